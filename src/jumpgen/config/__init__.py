@@ -1,0 +1,40 @@
+"""Configuration layer: parameters with units and validation, TOML in and out."""
+
+from jumpgen.config.fields import ParamInfo, param
+from jumpgen.config.io import (
+    config_from_dict,
+    config_to_dict,
+    dump_config,
+    load_config,
+    with_value,
+)
+from jumpgen.config.params import (
+    ArmParams,
+    CalibrationParams,
+    FootParams,
+    JumpgenConfig,
+    SimParams,
+    SlipParams,
+    TiptoeParams,
+    WholeBodyParams,
+    default_config,
+)
+
+__all__ = [
+    "ArmParams",
+    "CalibrationParams",
+    "FootParams",
+    "JumpgenConfig",
+    "ParamInfo",
+    "SimParams",
+    "SlipParams",
+    "TiptoeParams",
+    "WholeBodyParams",
+    "config_from_dict",
+    "config_to_dict",
+    "default_config",
+    "dump_config",
+    "load_config",
+    "param",
+    "with_value",
+]

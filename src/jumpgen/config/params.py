@@ -1,0 +1,146 @@
+"""The configuration of a jump: one frozen dataclass per section, every field with its unit.
+
+Defaults are the paper's values where it gives them (k = 5600 N/m, tiptoe over the last 30 %
+of the motion, 400 W knee target) and documented choices elsewhere (docs/method.md).
+Sign convention of every pitch angle: right-handed about the world/body +y axis (pointing to
+the robot's left), so knee flexion and forward trunk lean are positive, hip flexion, ankle
+dorsiflexion, shoulder flexion (arm forward/up) and elbow flexion are negative.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from jumpgen.config.fields import param
+
+
+@dataclass(frozen=True)
+class SlipParams:
+    """Spring-loaded inverted pendulum with a linear actuator (§II-B, Eqs. 1-2)."""
+
+    stiffness_n_per_m: float = param(5600.0, "leg spring stiffness k (Eqs. 1-2)", "N/m", gt=0)
+    stroke_amplitude_m: float = param(
+        0.05, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
+    )
+    stroke_period_s: float = param(
+        0.8, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
+    )
+    max_duration_s: float = param(
+        3.0, "give up when no take-off happens within this time", "s", gt=0, le=30.0
+    )
+
+
+@dataclass(frozen=True)
+class TiptoeParams:
+    """Tiptoe phase and the angular momentum that keeps the ZMP at the toe (§II-C, Eq. 3)."""
+
+    fraction: float = param(
+        0.3, "share of the motion (start to take-off) spent on the tiptoe", "-", gt=0, lt=1
+    )
+    zmp_margin_m: float = param(
+        0.01, "ZMP kept this far behind the toe contact point, inside the support", "m",
+        ge=0, le=0.1,
+    )
+    com_offset_m: float = param(
+        0.0, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
+    )
+
+
+@dataclass(frozen=True)
+class ArmParams:
+    """Arm swing by quintic splines through three keyframes (§II-D).
+
+    Keyframes are (initial posture, lowest point of the swing, top of the swing).
+    """
+
+    shoulder_keyframes_rad: tuple[float, float, float] = param(
+        (0.0, 0.8, -2.4), "shoulder pitch at the initial, lowest and top keyframes", "rad",
+        length=3,
+    )
+    elbow_keyframes_rad: tuple[float, float, float] = param(
+        (-0.3, -0.2, -0.5), "elbow pitch at the initial, lowest and top keyframes", "rad",
+        length=3,
+    )
+    low_time_s: float = param(0.35, "time of the lowest point of the swing", "s", gt=0)
+    top_time_s: float = param(0.75, "time of the top of the swing", "s", gt=0)
+
+
+@dataclass(frozen=True)
+class FootParams:
+    """Foot posture rules (§II-E)."""
+
+    ankle_threshold_margin_rad: float = param(
+        0.05, "heel raise starts this far before the ankle dorsiflexion limit", "rad",
+        ge=0, le=0.5,
+    )
+    tiptoe_pitch_rad: float = param(
+        0.5, "planned foot pitch (heel up) reached at take-off", "rad", ge=0, le=1.4
+    )
+    heel_contact_tolerance_m: float = param(
+        0.001, "heel counts as on the ground below this height above its rest height", "m",
+        gt=0, le=0.05,
+    )
+
+
+@dataclass(frozen=True)
+class WholeBodyParams:
+    """Whole-body resolution (§II-F, Eqs. 4-10)."""
+
+    rate_hz: float = param(1000.0, "output rate of the joint trajectory", "Hz", ge=50, le=20000)
+    com_gain_1_s: float = param(40.0, "feedback gain on the COM position error", "1/s", ge=0)
+    toe_gain_1_s: float = param(40.0, "feedback gain on the toe drift", "1/s", ge=0)
+    arm_gain_1_s: float = param(40.0, "feedback gain on the arm joint error", "1/s", ge=0)
+    foot_gain_1_s: float = param(40.0, "feedback gain on the foot pitch error", "1/s", ge=0)
+    damping: float = param(
+        1e-6, "damped least squares: damping added to the normal matrix", "-", ge=0, le=1.0
+    )
+    flight_duration_s: float = param(
+        0.5, "flight part appended after take-off (take-off posture held)", "s", ge=0, le=5.0
+    )
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """MuJoCo verification (§III)."""
+
+    timestep_s: float = param(0.0005, "physics timestep", "s", gt=0, le=0.005)
+    kp_nm_per_rad: float = param(3000.0, "servo stiffness of every joint", "N·m/rad", gt=0)
+    kv_nms_per_rad: float = param(60.0, "servo damping of every joint", "N·m·s/rad", ge=0)
+    settle_s: float = param(0.5, "settling time on the floor before the motion", "s", ge=0)
+    max_flight_s: float = param(1.0, "stop this long after take-off at the latest", "s", gt=0)
+
+
+@dataclass(frozen=True)
+class CalibrationParams:
+    """Adjustment of one motion parameter to a peak knee output (§III)."""
+
+    knee_power_target_w: float = param(
+        400.0, "target maximum instantaneous knee output", "W", gt=0, le=1e5
+    )
+    tolerance: float = param(0.02, "relative tolerance on the knee output", "-", gt=0, lt=1)
+    parameter: str = param(
+        "slip.stroke_amplitude_m", "the motion parameter that is adjusted", "-",
+        choices=("slip.stroke_amplitude_m",),
+    )
+    bracket: tuple[float, float] = param(
+        (0.005, 0.2), "range searched for the parameter", "m", length=2, gt=0
+    )
+    max_iterations: int = param(30, "root-finder iteration limit", "-", ge=1, le=200)
+
+
+@dataclass(frozen=True)
+class JumpgenConfig:
+    """The whole configuration of a jump; every section has documented defaults."""
+
+    slip: SlipParams = SlipParams()
+    tiptoe: TiptoeParams = TiptoeParams()
+    arm: ArmParams = ArmParams()
+    foot: FootParams = FootParams()
+    wholebody: WholeBodyParams = WholeBodyParams()
+    sim: SimParams = SimParams()
+    calibration: CalibrationParams = CalibrationParams()
+
+
+def default_config() -> JumpgenConfig:
+    """Return the default configuration (the paper's values where it gives them)."""
+    return JumpgenConfig()
