@@ -1,0 +1,49 @@
+"""Entry point of the `jumpgen` command: dispatch, logging, and error-to-exit-code mapping."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Callable, Sequence
+
+from jumpgen.cli.parser import build_parser
+from jumpgen.errors import JumpgenError
+
+
+def _cmd_config(args: argparse.Namespace) -> int:
+    from jumpgen.config import default_config, dump_config
+
+    sys.stdout.write(dump_config(default_config()) + "\n")
+    return 0
+
+
+def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
+    from jumpgen.cli import commands
+
+    return {
+        "config": _cmd_config,
+        "robot": commands.cmd_robot,
+        "plan": commands.cmd_plan,
+        "run": commands.cmd_run,
+        "reproduce": commands.cmd_reproduce,
+        "report": commands.cmd_report,
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the `jumpgen` command; return its exit code (2 on any `JumpgenError`)."""
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return _commands()[args.command](args)
+    except JumpgenError as exc:
+        sys.stderr.write(f"jumpgen {args.command}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("jumpgen: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,64 @@
+"""Argument parser of the `jumpgen` command with one-line usage errors (exit code 2)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import NoReturn
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An `ArgumentParser` whose usage errors are a single line on stderr and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``jumpgen <cmd>: error: <message>`` and exit with code 2."""
+        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        raise SystemExit(2)
+
+
+SCENARIO_CHOICES = ("no-swing", "add-swing", "arm-swing")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of every `jumpgen` sub-command."""
+    p = OneLineParser(prog="jumpgen", description=(
+        "Whole-body vertical jumping motions for humanoid robots (arm swing, recoil "
+        "sinking, tiptoe), verified in MuJoCo."))
+    sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
+    sub.add_parser("config", help="print the default configuration as commented TOML")
+
+    robot = sub.add_parser("robot", help="robot model commands")
+    rsub = robot.add_subparsers(dest="robot_command", required=True, parser_class=OneLineParser)
+    info = rsub.add_parser("info", help="name, mass, height, DOF and joints of a robot")
+    _add_robot(info)
+    info.add_argument("--json", action="store_true", help="print one JSON object")
+
+    plan = sub.add_parser("plan", help="task-space references and joint trajectory")
+    _add_common(plan)
+    plan.add_argument("--scenario", required=True, choices=SCENARIO_CHOICES)
+
+    run = sub.add_parser("run", help="plan and simulate one scenario")
+    _add_common(run)
+    run.add_argument("--scenario", required=True, choices=SCENARIO_CHOICES)
+    run.add_argument("--calibrate", action="store_true",
+                     help="adjust the calibration parameter to the knee power target first")
+    run.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
+
+    rep = sub.add_parser("reproduce", help="the paper's experiment: three scenarios, calibrated")
+    _add_common(rep)
+    rep.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
+
+    report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
+    report.add_argument("dir", help="a results folder written by reproduce or run")
+    return p
+
+
+def _add_robot(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default=None, metavar="PATH",
+                   help="robot spec TOML (default: the built-in WATHLETE-1-class humanoid)")
+
+
+def _add_common(p: argparse.ArgumentParser) -> None:
+    _add_robot(p)
+    p.add_argument("--config", default=None, metavar="FILE", help="configuration TOML")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (written atomically)")
