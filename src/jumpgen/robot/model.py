@@ -1,0 +1,256 @@
+"""`Robot`: the MuJoCo and Pinocchio models of one MJCF, with its spec and derived data."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from jumpgen.errors import RobotSpecError
+from jumpgen.robot.freejoint import pin_to_mj_qpos
+from jumpgen.robot.roles import apply_roles, role_joint_indices, role_matrix
+from jumpgen.robot.spec import ROLES, SITES, RobotSpec, SidePair, load_spec
+
+logger = logging.getLogger(__name__)
+
+FloatArray = npt.NDArray[np.float64]
+BASE_NQ = 7
+BASE_NV = 6
+SITE_MATCH_TOL_M = 1e-9
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A humanoid loaded once from its spec and MJCF; both models come from the same file.
+
+    Attributes:
+        spec: The validated spec.
+        mj_model: MuJoCo model (with floor, light, camera and actuators).
+        pin_model: Pinocchio model with the free flyer ``root`` (the MJCF ``<freejoint>``).
+        joint_names: Actuated joint names, MJCF order (= Pinocchio order, checked).
+        joint_ranges_rad: (n, 2) lower and upper joint limits [rad].
+        torque_limits_nm: (n,) actuator force range bound per joint [N·m].
+        velocity_limits_rad_s: (n,) velocity limits from the spec [rad/s].
+        mass_kg: Total mass (Pinocchio).
+        contact_radius_m: Radius of the contact spheres at the toe/heel sites [m].
+        site_frame_ids: ``"toe"`` / ``"heel"`` -> Pinocchio frame ids (left, right).
+        role_indices: Per role in `ROLES` order, the joint indices it drives.
+        role_matrix: (n, 6) selection matrix, ``v_joints = role_matrix @ v_roles``.
+    """
+
+    spec: RobotSpec
+    mj_model: mujoco.MjModel
+    pin_model: pin.Model
+    joint_names: tuple[str, ...]
+    joint_ranges_rad: FloatArray
+    torque_limits_nm: FloatArray
+    velocity_limits_rad_s: FloatArray
+    mass_kg: float
+    contact_radius_m: float
+    site_frame_ids: Mapping[str, tuple[int, int]]
+    role_indices: tuple[tuple[int, ...], ...]
+    role_matrix: FloatArray
+
+    @property
+    def dof(self) -> int:
+        """Number of actuated joints (22 for the built-in robot)."""
+        return len(self.joint_names)
+
+    @property
+    def mjcf_path(self) -> Path:
+        """The MJCF file both models were loaded from."""
+        return self.spec.mjcf_path
+
+    @property
+    def name(self) -> str:
+        """The robot name from the spec."""
+        return self.spec.name
+
+    def joint_index(self, name: str) -> int:
+        """Return the index of a joint in the joint vector (not in q or v)."""
+        try:
+            return self.joint_names.index(name)
+        except ValueError:
+            raise RobotSpecError(f"robot {self.name}: no joint {name!r}") from None
+
+    def stance_joints(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
+        """Return the joint vector of the stance (spec angles, both arms at the given pitch)."""
+        st = self.spec.stance
+        roles = np.array([shoulder_rad, elbow_rad, st["trunk"], st["hip"], st["knee"],
+                          st["ankle"]])
+        return apply_roles(np.zeros(self.dof), roles, self.role_indices)
+
+    def stance_q(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
+        """Return the Pinocchio q of the initial standing posture.
+
+        Base at x = y = 0, identity orientation (base pitch 0), height such that the lowest
+        contact sphere touches the floor (its centre at z = `contact_radius_m`).
+
+        Args:
+            shoulder_rad: Shoulder pitch of both arms [rad].
+            elbow_rad: Elbow pitch of both arms [rad].
+        """
+        q = pin.neutral(self.pin_model)
+        q[BASE_NQ:] = self.stance_joints(shoulder_rad, elbow_rad)
+        q[2] = 0.0
+        lowest = float(np.min(self.contact_points_world(q)[:, 2]))
+        q[2] = self.contact_radius_m - lowest
+        return np.asarray(q, dtype=float)
+
+    def stance_qpos(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
+        """Return `stance_q` as MuJoCo qpos."""
+        return pin_to_mj_qpos(self.stance_q(shoulder_rad, elbow_rad))
+
+    def contact_points_world(self, q: npt.ArrayLike) -> FloatArray:
+        """Return the (4, 3) world positions of l_toe, r_toe, l_heel, r_heel site frames."""
+        data = self.pin_model.createData()
+        pin.framesForwardKinematics(self.pin_model, data, np.asarray(q, dtype=float))
+        ids = [*self.site_frame_ids["toe"], *self.site_frame_ids["heel"]]
+        return np.array([data.oMf[i].translation for i in ids])
+
+    @cached_property
+    def standing_height_m(self) -> float:
+        """Top of the highest geom above the floor in the stance (arms at 0 rad) [m]."""
+        data = mujoco.MjData(self.mj_model)
+        data.qpos[:] = self.stance_qpos(0.0, 0.0)
+        mujoco.mj_kinematics(self.mj_model, data)
+        return max(_geom_top_z(self.mj_model, data, g) for g in _body_geoms(self.mj_model))
+
+
+def _body_geoms(model: mujoco.MjModel) -> list[int]:
+    return [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0]
+
+
+def _geom_top_z(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> float:
+    """Highest z of a geom: exact for spheres, capsules and boxes, bounding sphere otherwise."""
+    z = float(data.geom_xpos[g, 2])
+    R = data.geom_xmat[g].reshape(3, 3)
+    size = model.geom_size[g]
+    kind = model.geom_type[g]
+    if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+        return z + float(size[0])
+    if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
+        return z + abs(float(R[2, 2])) * float(size[1]) + float(size[0])
+    if kind == mujoco.mjtGeom.mjGEOM_BOX:
+        return z + float(np.abs(R[2, :]) @ size)
+    return z + float(model.geom_rbound[g])
+
+
+def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
+    try:
+        model = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
+    except ValueError as exc:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: {str(exc).strip()}") from None
+    if model.njnt == 0 or model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: the base body needs a <freejoint/> "
+                             "as the first joint")
+    return model
+
+
+def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
+    # The MJCF <freejoint> becomes a JointModelFreeFlyer; passing a root joint would add a
+    # second one on top of it, so the one-argument form is the right call.
+    model = pin.buildModelFromMJCF(str(spec.mjcf_path))
+    if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
+                             f"nv={model.nv}; expected a free flyer plus {len(joint_names)} "
+                             "one-DOF joints")
+    pin_names = tuple(model.names[2:])
+    if pin_names != joint_names:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: Pinocchio joint order {pin_names} "
+                             f"differs from MuJoCo's {joint_names}")
+    return model
+
+
+def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> int:
+    """Return the Pinocchio frame id of an MJCF site, adding the frame if the parser did not."""
+    if pin_model.existFrame(site):
+        return int(pin_model.getFrameId(site))
+    sid = mj_model.site(site).id
+    body = mj_model.body(int(mj_model.site_bodyid[sid])).name
+    parent = pin_model.frames[pin_model.getFrameId(body)]
+    placement = parent.placement * pin.SE3(np.eye(3), mj_model.site_pos[sid].copy())
+    logger.debug("adding Pinocchio frame for site %s on body %s", site, body)
+    return int(pin_model.addFrame(pin.Frame(site, parent.parentJoint, placement,
+                                            pin.FrameType.OP_FRAME)))
+
+
+def _contact_radius(spec: RobotSpec, model: mujoco.MjModel) -> float:
+    """Radius of the colliding spheres centred on the toe/heel sites (all must agree)."""
+    radii = set()
+    for key in SITES:
+        pair = spec.sites[key]
+        for name in (pair.left, pair.right):
+            radii.add(_sphere_at_site(spec, model, name))
+    if len(radii) != 1:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: contact spheres differ in radius {radii}")
+    return radii.pop()
+
+
+def _sphere_at_site(spec: RobotSpec, model: mujoco.MjModel, site: str) -> float:
+    sid = model.site(site).id
+    for g in range(model.ngeom):
+        if (model.geom_bodyid[g] == model.site_bodyid[sid]
+                and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+                and (model.geom_contype[g] or model.geom_conaffinity[g])
+                and np.linalg.norm(model.geom_pos[g] - model.site_pos[sid]) < SITE_MATCH_TOL_M):
+            return round(float(model.geom_size[g, 0]), 12)
+    raise RobotSpecError(f"MJCF {spec.mjcf_path}: site {site!r} has no colliding sphere geom "
+                         "centred on it")
+
+
+def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
+    limits = np.full(len(joints), np.inf)
+    for a in range(model.nu):
+        jid = int(model.actuator_trnid[a, 0])
+        name = model.joint(jid).name
+        if name in joints and model.actuator_forcelimited[a]:
+            limits[joints.index(name)] = float(np.max(np.abs(model.actuator_forcerange[a])))
+    missing = [n for n, t in zip(joints, limits, strict=True) if not np.isfinite(t)]
+    if missing:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: joints without a force-limited "
+                             f"actuator: {', '.join(missing)}")
+    return limits
+
+
+def robot_from_spec(spec: RobotSpec) -> Robot:
+    """Build a `Robot` from a validated spec (both models from `spec.mjcf_path`)."""
+    mj_model = _load_mujoco(spec)
+    joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
+    pin_model = _load_pinocchio(spec, joints)
+    site_ids = {key: (_site_frame(pin_model, mj_model, spec.sites[key].left),
+                      _site_frame(pin_model, mj_model, spec.sites[key].right)) for key in SITES}
+    indices = role_joint_indices(spec.roles, joints)
+    robot = Robot(
+        spec=spec, mj_model=mj_model, pin_model=pin_model, joint_names=joints,
+        joint_ranges_rad=np.array(mj_model.jnt_range[1:], dtype=float),
+        torque_limits_nm=_torque_limits(spec, mj_model, joints),
+        velocity_limits_rad_s=np.array([spec.velocity_limit(n) for n in joints]),
+        mass_kg=float(pin.computeTotalMass(pin_model)),
+        contact_radius_m=_contact_radius(spec, mj_model),
+        site_frame_ids=MappingProxyType(site_ids),
+        role_indices=indices, role_matrix=role_matrix(indices, len(joints)),
+    )
+    logger.info("loaded robot %s: %d joints, %.3f kg from %s", spec.name, robot.dof,
+                robot.mass_kg, spec.mjcf_path)
+    return robot
+
+
+def load_robot(path: str | Path | None = None) -> Robot:
+    """Load a robot from its spec TOML; ``None`` loads the built-in WATHLETE-class humanoid.
+
+    Raises:
+        RobotSpecError: The spec or its MJCF is missing, malformed or inconsistent.
+    """
+    return robot_from_spec(load_spec(path))
+
+
+__all__ = ["ROLES", "Robot", "SidePair", "load_robot", "robot_from_spec"]
