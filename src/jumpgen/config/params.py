@@ -20,10 +20,10 @@ class SlipParams:
 
     stiffness_n_per_m: float = param(5600.0, "leg spring stiffness k (Eqs. 1-2)", "N/m", gt=0)
     stroke_amplitude_m: float = param(
-        0.05, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
+        0.065, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
     )
     stroke_period_s: float = param(
-        0.8, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
+        0.5, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
     )
     max_duration_s: float = param(
         3.0, "give up when no take-off happens within this time", "s", gt=0, le=30.0
@@ -44,6 +44,11 @@ class TiptoeParams:
     com_offset_m: float = param(
         0.0, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
     )
+    momentum_anchor: str = param(
+        "tiptoe_start", "where the planned angular momentum L_y is zero besides t = 0: at the "
+        "tiptoe start, or at take-off (no rotation in flight)", "-",
+        choices=("tiptoe_start", "takeoff"),
+    )
 
 
 @dataclass(frozen=True)
@@ -61,8 +66,8 @@ class ArmParams:
         (-0.3, -0.2, -0.5), "elbow pitch at the initial, lowest and top keyframes", "rad",
         length=3,
     )
-    low_time_s: float = param(0.35, "time of the lowest point of the swing", "s", gt=0)
-    top_time_s: float = param(0.75, "time of the top of the swing", "s", gt=0)
+    low_time_s: float = param(0.2, "time of the lowest point of the swing", "s", gt=0)
+    top_time_s: float = param(0.45, "time of the top of the swing", "s", gt=0)
 
 
 @dataclass(frozen=True)

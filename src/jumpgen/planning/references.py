@@ -1,0 +1,155 @@
+"""Task-space references of one scenario on ``[0, t_takeoff]`` (§II-B to §II-E)."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+
+from jumpgen.config.params import JumpgenConfig
+from jumpgen.planning.angular_momentum import Anchor, MomentumTrajectory, zmp_x_from_momentum
+from jumpgen.planning.arm import ArmReference, arm_fixed, arm_swing
+from jumpgen.planning.body import ArmHeightTrajectory, PlanningBody
+from jumpgen.planning.com_forward import com_forward
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.planning.slip import ArmLoad, SlipSolution, solve_slip
+from jumpgen.planning.spline import PiecewiseQuintic
+from jumpgen.planning.timeline import Timeline, make_timeline
+from jumpgen.planning.trajectory import FloatArray, Trajectory, WindowedTrajectory
+
+log = logging.getLogger(__name__)
+
+TABLE_COLUMNS = ("t", "com_x", "com_z", "com_vx", "com_vz", "L_y", "shoulder_pitch",
+                 "elbow_pitch", "foot_pitch", "phase")
+
+
+@dataclass(frozen=True)
+class TakeoffVelocity:
+    """COM velocity at take-off.
+
+    Attributes:
+        vx: Horizontal [m/s].
+        vz: Vertical [m/s].
+    """
+
+    vx: float
+    vz: float
+
+
+@dataclass(frozen=True)
+class References:
+    """Everything the whole-body layer tracks, every trajectory on ``[0, t_takeoff]``.
+
+    Attributes:
+        scenario: The scenario planned.
+        timeline: Phase times [s].
+        com_x: COM x, world [m].
+        com_z: COM z, world [m].
+        L_y: Centroidal angular momentum about +y [kg·m²/s].
+        shoulder: Shoulder pitch [rad].
+        elbow: Elbow pitch [rad].
+        foot_pitch: Planned foot pitch, 0 until the tiptoe start, then a quintic to
+            ``foot.tiptoe_pitch_rad`` at take-off [rad] (heel up > 0).
+        slip: The SLIP solution behind ``com_z``.
+        takeoff_velocity: COM velocity at take-off [m/s].
+        zmp_x_m: ZMP x held on the tiptoe, ``toe_x - zmp_margin`` [m].
+    """
+
+    scenario: Scenario
+    timeline: Timeline
+    com_x: Trajectory
+    com_z: Trajectory
+    L_y: Trajectory
+    shoulder: Trajectory
+    elbow: Trajectory
+    foot_pitch: Trajectory
+    slip: SlipSolution
+    takeoff_velocity: TakeoffVelocity
+    zmp_x_m: float
+
+
+def _slip_for(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario,
+              swing: ArmReference) -> SlipSolution:
+    arm = None
+    if scenario.arm_in_slip:
+        arm = ArmLoad(body.arm.mass_kg, ArmHeightTrajectory(body.arm, swing.shoulder,
+                                                            swing.elbow))
+    return solve_slip(body.mass_kg, body.com_z_m, cfg.slip, arm)
+
+
+def _window(t_end: float, *trajs: Trajectory) -> list[Trajectory]:
+    return [WindowedTrajectory(tr, 0.0, t_end) for tr in trajs]
+
+
+def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) -> References:
+    """Plan COM, angular momentum, arm and foot references of a scenario.
+
+    No Swing: arms fixed at the initial keyframe, Eq. 1. Add Swing: the No Swing COM and
+    ``L_y`` with the arm swing references. Arm Swing: Eq. 2 with the swing.
+
+    Args:
+        body: Plain numbers about the robot.
+        cfg: The configuration (slip, tiptoe, arm, foot sections).
+        scenario: Which scenario.
+
+    Returns:
+        The references.
+
+    Raises:
+        ConfigError: An arm keyframe is outside the joint range.
+        PlanError: No take-off is reached.
+    """
+    swing = arm_swing(cfg.arm, body)
+    slip = _slip_for(body, cfg, scenario, swing)
+    tl = make_timeline(slip.t_lowest, slip.t_takeoff, cfg.tiptoe.fraction)
+    arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, tl.t_takeoff)
+    zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
+    com_x = com_forward(body, cfg.tiptoe, tl.t_tiptoe)
+    L_y = MomentumTrajectory(body.mass_kg, slip.trajectory, zmp_x - com_x.pos(tl.t_tiptoe),
+                             tl.t_tiptoe, cast(Anchor, cfg.tiptoe.momentum_anchor))
+    foot = PiecewiseQuintic((0.0, tl.t_tiptoe, tl.t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
+    cx, sh, el = _window(tl.t_takeoff, com_x, arms.shoulder, arms.elbow)
+    refs = References(scenario, tl, cx, slip.trajectory, L_y, sh, el, foot, slip,
+                      TakeoffVelocity(cx.vel(tl.t_takeoff), slip.v_takeoff), zmp_x)
+    _warn_zmp(refs, body)
+    return refs
+
+
+def planned_zmp_x(refs: References, ts: FloatArray) -> FloatArray:
+    """ZMP x [m] implied by the planned COM and ``L_y`` at times ``ts`` [s] (Eq. 3 inverted)."""
+    m = refs.slip.trajectory._m
+    x, z = refs.com_x.sample(ts), refs.com_z.sample(ts)
+    return zmp_x_from_momentum(m, x.pos, z.pos, x.acc, z.acc, refs.L_y.vel(ts))
+
+
+def _warn_zmp(refs: References, body: PlanningBody) -> None:
+    ts = np.linspace(0.0, refs.timeline.t_tiptoe, 200, endpoint=False)
+    zmp = planned_zmp_x(refs, ts)
+    lo, hi = float(zmp.min()), float(zmp.max())
+    if lo < body.heel_x_m or hi > body.toe_x_m:
+        log.warning("%s: planned ZMP before the tiptoe spans [%.3f, %.3f] m, outside the "
+                    "support [%.3f, %.3f] m", refs.scenario.key, lo, hi, body.heel_x_m,
+                    body.toe_x_m)
+
+
+def table_times(t_takeoff: float, rate_hz: float) -> FloatArray:
+    """Times ``k / rate_hz`` up to take-off, with ``t_takeoff`` itself as the last row [s]."""
+    ts = np.arange(int(np.floor(t_takeoff * rate_hz)) + 1) / rate_hz
+    return ts if np.isclose(ts[-1], t_takeoff, atol=1e-12) else np.append(ts, t_takeoff)
+
+
+def references_table(refs: References, rate_hz: float) -> dict[str, np.ndarray]:
+    """Columns of the references sampled at ``rate_hz`` [Hz], for CSV writing.
+
+    Columns: t [s], com_x, com_z [m], com_vx, com_vz [m/s], L_y [kg·m²/s], shoulder_pitch,
+    elbow_pitch, foot_pitch [rad], phase (str). The last row is take-off (phase "flight").
+    """
+    ts = table_times(refs.timeline.t_takeoff, rate_hz)
+    return {
+        "t": ts, "com_x": refs.com_x.pos(ts), "com_z": refs.com_z.pos(ts),
+        "com_vx": refs.com_x.vel(ts), "com_vz": refs.com_z.vel(ts), "L_y": refs.L_y.pos(ts),
+        "shoulder_pitch": refs.shoulder.pos(ts), "elbow_pitch": refs.elbow.pos(ts),
+        "foot_pitch": refs.foot_pitch.pos(ts), "phase": refs.timeline.phases_at(ts),
+    }

@@ -1,0 +1,53 @@
+"""Piecewise quintic splines through keyframes (position, velocity, acceleration)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from jumpgen.planning.quintic import QuinticSegment
+from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
+
+
+class PiecewiseQuintic(ClampedTrajectory):
+    """C² spline of quintic segments, one between each pair of consecutive keyframes.
+
+    Args:
+        times: Strictly increasing keyframe times [s] (at least two).
+        pos: Positions at the keyframes.
+        vel: Velocities at the keyframes (default zero) [unit/s].
+        acc: Accelerations at the keyframes (default zero) [unit/s²].
+
+    Raises:
+        ValueError: On mismatched lengths, fewer than two keyframes or non-increasing times.
+    """
+
+    def __init__(self, times: Sequence[float], pos: Sequence[float],
+                 vel: Sequence[float] | None = None, acc: Sequence[float] | None = None) -> None:
+        n = len(times)
+        v = list(vel) if vel is not None else [0.0] * n
+        a = list(acc) if acc is not None else [0.0] * n
+        if n < 2 or len(pos) != n or len(v) != n or len(a) != n:
+            raise ValueError("need >= 2 keyframes and equal lengths of times, pos, vel, acc")
+        if np.any(np.diff(np.asarray(times, dtype=float)) <= 0):
+            raise ValueError(f"keyframe times must be strictly increasing, got {list(times)}")
+        self.segments = tuple(
+            QuinticSegment(times[i], times[i + 1], pos[i], v[i], a[i], pos[i + 1], v[i + 1],
+                           a[i + 1]) for i in range(n - 1))
+        self.knots = np.asarray(times, dtype=float)
+        self.t_start, self.t_end = float(times[0]), float(times[-1])
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        idx = np.clip(np.searchsorted(self.knots, t, side="right") - 1, 0, len(self.segments) - 1)
+        out = np.empty_like(t)
+        for i, seg in enumerate(self.segments):
+            mask = idx == i
+            if np.any(mask):
+                out[mask] = seg._eval(t[mask], order)
+        return out
+
+
+def rest_to_rest_spline(times: Sequence[float], pos: Sequence[float]) -> PiecewiseQuintic:
+    """Spline through keyframes with zero velocity and acceleration at every keyframe."""
+    return PiecewiseQuintic(times, pos)

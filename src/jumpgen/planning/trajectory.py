@@ -1,0 +1,217 @@
+"""The one trajectory protocol of jumpgen and its generic implementations.
+
+Every trajectory is scalar-valued on a time domain ``[t_start, t_end]``; ``pos``, ``vel`` and
+``acc`` accept a float (and return a float) or an array (and return an array of the same shape).
+
+Outside the domain values are clamped (held):
+
+* before ``t_start`` the *start state* is returned (position, velocity and acceleration at
+  ``t_start``; every planner trajectory starts at rest, so this is a hold at rest);
+* after ``t_end`` the *end position* is returned with zero velocity and zero acceleration.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Literal, Protocol, overload, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicHermiteSpline
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Samples:
+    """Position, velocity and acceleration of a trajectory sampled at given times.
+
+    Attributes:
+        pos: Positions, same shape as the times [unit of the trajectory].
+        vel: First time derivatives [unit/s].
+        acc: Second time derivatives [unit/s²].
+    """
+
+    pos: FloatArray
+    vel: FloatArray
+    acc: FloatArray
+
+
+@runtime_checkable
+class Trajectory(Protocol):
+    """A scalar trajectory with two time derivatives on ``[t_start, t_end]`` (held outside)."""
+
+    @property
+    def t_start(self) -> float:
+        """Start of the domain [s]."""
+        ...
+
+    @property
+    def t_end(self) -> float:
+        """End of the domain [s]."""
+        ...
+
+    @overload
+    def pos(self, t: float) -> float: ...
+    @overload
+    def pos(self, t: FloatArray) -> FloatArray: ...
+    def pos(self, t: float | FloatArray) -> float | FloatArray:
+        """Position at time(s) ``t`` [s]."""
+        ...
+
+    @overload
+    def vel(self, t: float) -> float: ...
+    @overload
+    def vel(self, t: FloatArray) -> FloatArray: ...
+    def vel(self, t: float | FloatArray) -> float | FloatArray:
+        """Velocity at time(s) ``t`` [s]."""
+        ...
+
+    @overload
+    def acc(self, t: float) -> float: ...
+    @overload
+    def acc(self, t: FloatArray) -> FloatArray: ...
+    def acc(self, t: float | FloatArray) -> float | FloatArray:
+        """Acceleration at time(s) ``t`` [s]."""
+        ...
+
+    def sample(self, ts: FloatArray) -> Samples:
+        """Sample position, velocity and acceleration at the times ``ts`` [s]."""
+        ...
+
+
+def _out(values: FloatArray, scalar: bool) -> float | FloatArray:
+    return float(values.reshape(())) if scalar else values
+
+
+class ClampedTrajectory(ABC):
+    """Base class: subclasses evaluate inside the domain, this class clamps outside it.
+
+    Subclasses implement ``_eval(t, order)`` for ``t`` inside ``[t_start, t_end]`` (array in,
+    array out, order 0, 1 or 2) and set ``t_start``/``t_end``.
+    """
+
+    t_start: float
+    t_end: float
+
+    @abstractmethod
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        """Evaluate derivative ``order`` at times inside the domain."""
+
+    def _clamped(self, t: float | FloatArray, order: int) -> float | FloatArray:
+        ta = np.asarray(t, dtype=float)
+        flat = np.atleast_1d(ta).ravel()
+        inner = np.clip(flat, self.t_start, self.t_end)
+        values = np.array(self._eval(inner, order), dtype=float)
+        if order > 0:
+            values[flat > self.t_end] = 0.0
+        return _out(values.reshape(ta.shape), ta.ndim == 0)
+
+    @overload
+    def pos(self, t: float) -> float: ...
+    @overload
+    def pos(self, t: FloatArray) -> FloatArray: ...
+    def pos(self, t: float | FloatArray) -> float | FloatArray:
+        """Position at time(s) ``t`` [s] (held outside the domain)."""
+        return self._clamped(t, 0)
+
+    @overload
+    def vel(self, t: float) -> float: ...
+    @overload
+    def vel(self, t: FloatArray) -> FloatArray: ...
+    def vel(self, t: float | FloatArray) -> float | FloatArray:
+        """Velocity at time(s) ``t`` [s] (zero after the end)."""
+        return self._clamped(t, 1)
+
+    @overload
+    def acc(self, t: float) -> float: ...
+    @overload
+    def acc(self, t: FloatArray) -> FloatArray: ...
+    def acc(self, t: float | FloatArray) -> float | FloatArray:
+        """Acceleration at time(s) ``t`` [s] (zero after the end)."""
+        return self._clamped(t, 2)
+
+    def sample(self, ts: FloatArray) -> Samples:
+        """Sample position, velocity and acceleration at the times ``ts`` [s]."""
+        ts = np.asarray(ts, dtype=float)
+        return Samples(self.pos(ts), self.vel(ts), self.acc(ts))
+
+
+class ConstantTrajectory(ClampedTrajectory):
+    """A constant value on ``[t_start, t_end]`` (zero velocity and acceleration).
+
+    Args:
+        value: The constant position.
+        t_start: Start of the domain [s].
+        t_end: End of the domain [s].
+    """
+
+    def __init__(self, value: float, t_start: float = 0.0, t_end: float = 0.0) -> None:
+        self.value = float(value)
+        self.t_start = float(t_start)
+        self.t_end = float(t_end)
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        return np.full_like(t, self.value if order == 0 else 0.0)
+
+
+class SampledTrajectory(ClampedTrajectory):
+    """A trajectory interpolated from samples (e.g. an ODE solution).
+
+    ``"linear"`` interpolates each of pos, vel, acc linearly. ``"cubic_hermite"`` interpolates
+    the position with a cubic Hermite spline through (pos, vel), the velocity with one through
+    (vel, acc), and the acceleration linearly.
+
+    Args:
+        t: Strictly increasing sample times [s].
+        pos: Positions at ``t``.
+        vel: Velocities at ``t``.
+        acc: Accelerations at ``t``.
+        method: ``"linear"`` or ``"cubic_hermite"``.
+
+    Raises:
+        ValueError: On fewer than two samples, mismatched shapes or non-increasing times.
+    """
+
+    def __init__(self, t: FloatArray, pos: FloatArray, vel: FloatArray, acc: FloatArray,
+                 method: Literal["linear", "cubic_hermite"] = "cubic_hermite") -> None:
+        arrays = [np.asarray(a, dtype=float) for a in (t, pos, vel, acc)]
+        if any(a.shape != arrays[0].shape or a.ndim != 1 for a in arrays) or arrays[0].size < 2:
+            raise ValueError("t, pos, vel, acc must be 1-D arrays of one length >= 2")
+        if np.any(np.diff(arrays[0]) <= 0):
+            raise ValueError("sample times must be strictly increasing")
+        if method not in ("linear", "cubic_hermite"):
+            raise ValueError(f"unknown interpolation method {method!r}")
+        self._t, self._p, self._v, self._a = arrays
+        self.method = method
+        self.t_start = float(self._t[0])
+        self.t_end = float(self._t[-1])
+        if method == "cubic_hermite":
+            self._ps = CubicHermiteSpline(self._t, self._p, self._v)
+            self._vs = CubicHermiteSpline(self._t, self._v, self._a)
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        if order == 2 or self.method == "linear":
+            data = (self._p, self._v, self._a)[order]
+            return np.asarray(np.interp(t, self._t, data), dtype=float)
+        spline = self._ps if order == 0 else self._vs
+        return np.asarray(spline(t), dtype=float)
+
+
+class WindowedTrajectory(ClampedTrajectory):
+    """Another trajectory restricted to the domain ``[t_start, t_end]`` (clamped outside).
+
+    Args:
+        inner: The trajectory to evaluate inside the window.
+        t_start: Start of the window [s].
+        t_end: End of the window [s].
+    """
+
+    def __init__(self, inner: Trajectory, t_start: float, t_end: float) -> None:
+        self.inner = inner
+        self.t_start, self.t_end = float(t_start), float(t_end)
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        f = (self.inner.pos, self.inner.vel, self.inner.acc)[order]
+        return np.asarray(f(t), dtype=float)

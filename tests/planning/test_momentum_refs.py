@@ -1,0 +1,135 @@
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from jumpgen.config.params import ArmParams, JumpgenConfig, TiptoeParams
+from jumpgen.errors import ConfigError
+from jumpgen.planning.angular_momentum import (
+    centroidal_momentum_rate,
+    origin_momentum_rate,
+    zmp_x_from_momentum,
+)
+from jumpgen.planning.body import arm_com
+from jumpgen.planning.references import TABLE_COLUMNS, plan_references, references_table
+from jumpgen.planning.scenarios import Scenario, parse_scenario
+
+
+def test_zmp_at_toe_during_tiptoe(refs_all):
+    body, refs = refs_all
+    for r in refs.values():
+        tl = r.timeline
+        ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300)
+        x, z = r.com_x.sample(ts), r.com_z.sample(ts)
+        zmp = zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
+        assert np.max(np.abs(zmp - (body.toe_x_m - 0.01))) < 1e-6
+
+
+def test_momentum_integral_consistent(refs_all):
+    _, refs = refs_all
+    r = refs[Scenario.NO_SWING]
+    ts = np.linspace(0, r.timeline.t_takeoff, 4001)
+    L = r.L_y.pos(ts)
+    integral = np.concatenate([[0], np.cumsum(0.5 * np.diff(ts) * (r.L_y.vel(ts)[1:]
+                                                                   + r.L_y.vel(ts)[:-1]))])
+    np.testing.assert_allclose(L, integral, atol=1e-5)
+    tt = r.timeline.t_tiptoe
+    for f in (r.L_y.pos, r.L_y.vel, r.L_y.acc):  # C² across the tiptoe start
+        assert abs(f(tt - 1e-10) - f(tt + 1e-10)) < 1e-5
+
+
+def test_momentum_zero_at_start(refs_all):
+    _, refs = refs_all
+    for r in refs.values():
+        assert abs(r.L_y.pos(0.0)) < 1e-12 and abs(r.L_y.vel(0.0)) < 1e-12
+        assert abs(r.L_y.acc(0.0)) < 1e-12
+        assert abs(r.L_y.pos(r.timeline.t_tiptoe)) < 1e-12
+
+
+def test_takeoff_anchor_gives_zero_at_takeoff(body):
+    cfg = dataclasses.replace(JumpgenConfig(), tiptoe=TiptoeParams(momentum_anchor="takeoff"))
+    r = plan_references(body, cfg, Scenario.NO_SWING)
+    assert abs(r.L_y.pos(r.timeline.t_takeoff)) < 1e-9
+
+
+def test_origin_and_centroidal_forms_agree():
+    rng = np.random.default_rng(0)
+    m, cx, cz, ax, az, zx = 60, *rng.normal(size=5)
+    # L_origin = L_com + (C × P)_y, (C × P)_y = cz*px - cx*pz; d/dt = cz*m*ax - cx*m*az
+    d_cross = cz * m * ax - cx * m * az
+    lhs = origin_momentum_rate(m, cx, ax, az, zx)
+    rhs = centroidal_momentum_rate(m, cx, cz, ax, az, zx) + d_cross
+    assert abs(lhs - rhs) < 1e-9
+
+
+def test_arm_com_sign_and_derivatives(body):
+    arm = body.arm
+    hang = arm_com(arm, 0.0, 0.0)
+    assert float(hang.z) < 0 and abs(float(hang.x)) < 1e-12
+    fwd = arm_com(arm, -np.pi / 2, 0.0)  # shoulder flexion: arm forward
+    assert float(fwd.x) > 0
+    t, h = np.linspace(0, 1, 20), 1e-6
+    qs, qe = lambda t: 0.5 * np.sin(3 * t), lambda t: -0.3 * t**2
+    k = arm_com(arm, qs(t), qe(t), 1.5 * np.cos(3 * t), -0.6 * t, -4.5 * np.sin(3 * t), -0.6)
+    zp, zm = arm_com(arm, qs(t + h), qe(t + h)).z, arm_com(arm, qs(t - h), qe(t - h)).z
+    np.testing.assert_allclose((zp - zm) / (2 * h), k.vz, atol=1e-7)
+    vzp = arm_com(arm, qs(t + h), qe(t + h), 1.5 * np.cos(3 * (t + h)), -0.6 * (t + h)).vz
+    vzm = arm_com(arm, qs(t - h), qe(t - h), 1.5 * np.cos(3 * (t - h)), -0.6 * (t - h)).vz
+    np.testing.assert_allclose((vzp - vzm) / (2 * h), k.az, atol=1e-6)
+
+
+def test_arm_keyframe_outside_range(body):
+    cfg = dataclasses.replace(JumpgenConfig(),
+                              arm=ArmParams(shoulder_keyframes_rad=(0.0, 1.5, -2.4)))
+    with pytest.raises(ConfigError) as err:
+        plan_references(body, cfg, Scenario.ARM_SWING)
+    assert err.value.key == "arm.shoulder_keyframes_rad"
+    assert "-3.1" in str(err.value) and "1" in err.value.allowed
+
+
+def test_arm_references_per_scenario(refs_all):
+    _, refs = refs_all
+    a = ArmParams()
+    ns, add = refs[Scenario.NO_SWING], refs[Scenario.ADD_SWING]
+    assert ns.shoulder.pos(0.3) == a.shoulder_keyframes_rad[0]
+    assert abs(add.shoulder.pos(a.low_time_s) - a.shoulder_keyframes_rad[1]) < 1e-12
+    assert add.slip.t_takeoff == ns.slip.t_takeoff  # Add Swing keeps the No Swing COM
+    assert refs[Scenario.ARM_SWING].slip.v_takeoff > ns.slip.v_takeoff
+
+
+def test_table_columns_and_phases(refs_all):
+    _, refs = refs_all
+    r = refs[Scenario.ARM_SWING]
+    tab = references_table(r, 500.0)
+    assert tuple(tab) == TABLE_COLUMNS
+    n = tab["t"].size
+    assert all(v.shape == (n,) for v in tab.values())
+    assert tab["t"][-1] == r.timeline.t_takeoff
+    assert set(tab["phase"]) == {"sinking", "push_off", "tiptoe", "flight"}
+    assert tab["foot_pitch"][0] == 0.0 and abs(tab["foot_pitch"][-1] - 0.5) < 1e-12
+    assert abs(tab["com_x"][-1] - 0.15) < 1e-12
+
+
+def test_timeline(refs_all):
+    _, refs = refs_all
+    tl = refs[Scenario.NO_SWING].timeline
+    assert tl.phase_at(0.0) == "sinking" and tl.phase_at(tl.t_takeoff) == "flight"
+    assert abs((tl.t_takeoff - tl.t_tiptoe) / tl.t_takeoff - 0.3) < 1e-12
+    assert tl.phase_at(0.5 * (tl.t_lowest + tl.t_tiptoe)) == "push_off"
+
+
+def test_scenarios_parse():
+    assert parse_scenario("arm-swing") is Scenario.ARM_SWING
+    assert parse_scenario("no_swing") is Scenario.NO_SWING
+    assert Scenario.ADD_SWING.cli_name == "add-swing" and Scenario.ADD_SWING.key == "add_swing"
+    with pytest.raises(ConfigError, match="no-swing, add-swing, arm-swing"):
+        parse_scenario("swing")
+
+
+def test_no_pinocchio_or_mujoco_import():
+    code = ("import sys, jumpgen.planning, jumpgen.planning.references; "
+            "bad = [m for m in ('pinocchio', 'mujoco', 'jumpgen.robot') if m in sys.modules]; "
+            "sys.exit(1 if bad else 0)")
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
