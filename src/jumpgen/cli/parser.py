@@ -21,9 +21,13 @@ SCENARIO_CHOICES = ("no-swing", "add-swing", "arm-swing")
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of every `jumpgen` sub-command."""
-    p = OneLineParser(prog="jumpgen", description=(
-        "Whole-body vertical jumping motions for humanoid robots (arm swing, recoil "
-        "sinking, tiptoe), verified in MuJoCo."))
+    p = OneLineParser(
+        prog="jumpgen",
+        description=(
+            "Whole-body vertical jumping motions for humanoid robots (arm swing, recoil "
+            "sinking, tiptoe), verified in MuJoCo."
+        ),
+    )
     sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     sub.add_parser("config", help="print the default configuration as commented TOML")
 
@@ -40,8 +44,11 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="plan and simulate one scenario")
     _add_common(run)
     run.add_argument("--scenario", required=True, choices=SCENARIO_CHOICES)
-    run.add_argument("--calibrate", action="store_true",
-                     help="adjust the calibration parameter to the knee power target first")
+    run.add_argument(
+        "--calibrate",
+        action="store_true",
+        help="adjust the calibration parameter to the knee power target first",
+    )
     run.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
 
     rep = sub.add_parser("reproduce", help="the paper's experiment: three scenarios, calibrated")
@@ -54,8 +61,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_robot(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default=None, metavar="PATH",
-                   help="robot spec TOML (default: the built-in WATHLETE-1-class humanoid)")
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="PATH",
+        help="robot spec TOML (default: the built-in WATHLETE-1-class humanoid)",
+    )
 
 
 def _add_common(p: argparse.ArgumentParser) -> None:

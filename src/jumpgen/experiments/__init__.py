@@ -1,0 +1,1 @@
+"""Experiments layer: scenarios end to end, calibration, reproduce, results on disk."""

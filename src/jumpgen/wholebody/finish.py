@@ -1,0 +1,94 @@
+"""Turn the integrated reduced states into the `JointTrajectory`: flight, residuals, limits."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.wholebody.flight import TakeoffState, centroidal_pitch_inertia, flight_states
+from jumpgen.wholebody.limits import find_limit_violations
+from jumpgen.wholebody.problem import WholeBodyProblem
+from jumpgen.wholebody.result import JointTrajectory, Residuals
+
+if TYPE_CHECKING:
+    from jumpgen.wholebody.resolve import GroundPhase, ReferenceSamples
+
+
+def com_jacobian_sigma_min(rows: np.ndarray) -> np.ndarray:
+    """Smallest singular value of J_G (Eq. 8) per step, from the stacked primary rows (n, 5, 9)."""
+    Jp = -np.linalg.solve(rows[:, :3, :3], rows[:, :3, 3:])
+    J_G = rows[:, 3:, 3:] + rows[:, 3:, :3] @ Jp
+    return np.linalg.svd(J_G, compute_uv=False)[:, -1]
+
+
+def _residuals(
+    p: WholeBodyProblem,
+    cfg: JumpgenConfig,
+    rs: ReferenceSamples,
+    g: GroundPhase,
+    arm_ref: np.ndarray,
+    sigma: np.ndarray,
+) -> Residuals:
+    L = np.einsum("ij,ij->i", g.rows[:, 2, :], g.rates)
+    active = g.foot_mode != "free"
+    return Residuals(
+        com_max_m=float(np.max(np.linalg.norm(g.com - rs.com, axis=1))),
+        angular_momentum_max=float(np.max(np.abs(L - rs.L_y))),
+        toe_drift_max_m=float(np.max(np.linalg.norm(g.toe - p.toe0_world, axis=1))),
+        arm_max_rad=float(np.max(np.abs(g.states[:, 3:5] - arm_ref))),
+        foot_pitch_max_rad=float(np.max(np.abs(g.foot_error[active]), initial=0.0)),
+        sigma_min=float(np.min(sigma)),
+        damping_max=float(p.solver.damping_com),
+    )
+
+
+def assemble_trajectory(
+    p: WholeBodyProblem,
+    cfg: JumpgenConfig,
+    rs: ReferenceSamples,
+    g: GroundPhase,
+    arm_refs: ReferenceSamples | None,
+) -> JointTrajectory:
+    """Build the trajectory: Add Swing arm overlay, flight part, full q/v/a, residuals, limits."""
+    states, rates = g.states.copy(), g.rates.copy()
+    if arm_refs is not None:  # Add Swing: the arm trajectory simply added, no compensation
+        states[:, 3:5], rates[:, 3:5] = arm_refs.arm, arm_refs.arm_vel
+    sigma = com_jacobian_sigma_min(g.rows)
+    residuals = _residuals(p, cfg, rs, g, rs.arm, sigma)
+    dt = 1.0 / cfg.wholebody.rate_hz
+    n_f = round(cfg.wholebody.flight_duration_s / dt)
+    t_to = float(rs.t[-1])
+    if n_f:
+        to = TakeoffState(states[-1], g.com[-1], g.rows[-1, 3:5] @ g.rates[-1], float(rs.L_y[-1]))
+        i_yy = centroidal_pitch_inertia(p.model, p.evaluator.q_full(states[-1]))
+        fs, fr = flight_states(to, i_yy, dt * np.arange(1, n_f + 1))
+        states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
+    t = np.arange(len(states)) * dt
+    q = np.array([p.evaluator.q_full(s) for s in states])
+    v = np.array([p.evaluator.velocity_map(s[2]) @ sd for s, sd in zip(states, rates, strict=True)])
+    a = np.gradient(v, dt, axis=0)
+    violations = find_limit_violations(p.model, t, q, p.joint_names, p.joint_q_idx)
+    residuals = Residuals(**{**residuals.__dict__, "joint_limit_violations": violations})
+    flight = np.full(n_f, "flight", dtype=object)
+    com_world = np.vstack((g.com, np.full((n_f, 2), np.nan)))
+    return JointTrajectory(
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        state=states,
+        state_rate=rates,
+        phase=np.concatenate((rs.phase.astype(object), flight)),
+        foot_mode=np.concatenate((g.foot_mode, flight)),
+        joint_names=p.joint_names,
+        joint_q_idx=p.joint_q_idx,
+        takeoff_time_s=t_to,
+        residuals=residuals,
+        extras={
+            "sigma_min": np.concatenate((sigma, np.full(n_f, np.nan))),
+            "com_x": com_world[:, 0],
+            "com_z": com_world[:, 1],
+        },
+    )

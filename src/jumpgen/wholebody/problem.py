@@ -1,0 +1,82 @@
+"""Static set-up of a whole-body resolution for one robot: maps, evaluator, solver, start state."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.robot import Robot
+from jumpgen.wholebody.kkt import KKTSolver
+from jumpgen.wholebody.sagittal import ROLE_INDEX, SagittalMap, build_sagittal_map
+from jumpgen.wholebody.tasks import TaskEvaluator
+
+
+@dataclass(frozen=True)
+class WholeBodyProblem:
+    """Everything about the robot the resolution loop needs, computed once.
+
+    Attributes:
+        model: Pinocchio model.
+        smap: Sagittal reduced-coordinate map.
+        evaluator: Primary-task evaluator (left toe).
+        solver: Pre-assembled KKT solver.
+        s0: Initial reduced state (stance) [m, m, rad, rad...].
+        toe0_world: Initial toe site position (x, z) [m].
+        toe_heel_m: Toe-to-heel site distance [m].
+        ankle_range_rad: Ankle pitch (lower, upper) [rad]; lower = dorsiflexion limit.
+        joint_names: Joint names in Pinocchio (= MJCF) order.
+        joint_q_idx: Their ``q`` indices.
+    """
+
+    model: pin.Model
+    smap: SagittalMap
+    evaluator: TaskEvaluator
+    solver: KKTSolver
+    s0: np.ndarray
+    toe0_world: np.ndarray
+    toe_heel_m: float
+    ankle_range_rad: tuple[float, float]
+    joint_names: tuple[str, ...]
+    joint_q_idx: tuple[int, ...]
+
+
+def role_joints(robot: Robot) -> dict[str, tuple[str, ...]]:
+    """Role → its joint names (both sides; one joint when both sides name the same)."""
+    out: dict[str, tuple[str, ...]] = {}
+    for role in ROLE_INDEX:
+        pair = robot.spec.roles[role]
+        out[role] = (pair.left,) if pair.left == pair.right else (pair.left, pair.right)
+    return out
+
+
+def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
+    """Set up the resolution of ``robot`` starting from its stance with the initial arm pose."""
+    model = robot.pin_model
+    shoulder0, elbow0 = cfg.arm.shoulder_keyframes_rad[0], cfg.arm.elbow_keyframes_rad[0]
+    q0 = robot.stance_q(shoulder0, elbow0)
+    smap = build_sagittal_map(model, role_joints(robot), q0)
+    toe_id = model.getFrameId(robot.spec.sites["toe"].left)
+    heel_id = model.getFrameId(robot.spec.sites["heel"].left)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q0)
+    toe, heel = data.oMf[toe_id].translation, data.oMf[heel_id].translation
+    ankle = model.getJointId(robot.spec.roles["ankle"].left)
+    iq = model.joints[ankle].idx_q
+    names = tuple(model.names[j] for j in range(2, model.njoints))
+    solver = KKTSolver(cfg.wholebody.damping, 10.0 * cfg.wholebody.damping + 1e-9)
+    return WholeBodyProblem(
+        model=model,
+        smap=smap,
+        evaluator=TaskEvaluator(model, smap, toe_id),
+        solver=solver,
+        s0=smap.state_from_q(q0),
+        toe0_world=np.array((toe[0], toe[2])),
+        toe_heel_m=math.dist((toe[0], toe[2]), (heel[0], heel[2])),
+        ankle_range_rad=(float(model.lowerPositionLimit[iq]), float(model.upperPositionLimit[iq])),
+        joint_names=names,
+        joint_q_idx=tuple(model.joints[j].idx_q for j in range(2, model.njoints)),
+    )

@@ -1,0 +1,82 @@
+"""Per-step task Jacobians from Pinocchio: toe (Eq. 5), centroidal momentum (Eq. 4), COM (Eq. 7).
+
+Only Pinocchio's own algorithms are used (`computeCentroidalMap`, `jacobianCenterOfMass`,
+`computeFrameJacobian`); the rows are then expressed in the sagittal reduced coordinates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.wholebody.sagittal import SagittalMap
+
+
+@dataclass(frozen=True)
+class TaskRows:
+    """Primary task rows at one configuration.
+
+    Attributes:
+        M: Rows (toe x, toe z, L_y, COM x, COM z) against the reduced rates ṡ, shape (5, 9).
+        com_world: COM position (x, z) [m].
+        toe_world: Toe site position (x, z) [m].
+    """
+
+    M: np.ndarray
+    com_world: np.ndarray
+    toe_world: np.ndarray
+
+
+@dataclass
+class TaskEvaluator:
+    """Evaluates the primary task rows of the reduced state (owns a Pinocchio `Data`).
+
+    Args:
+        model: Pinocchio model (free-flyer root).
+        smap: The sagittal reduced-coordinate map.
+        toe_frame_id: Pinocchio frame id of the (left) toe site.
+    """
+
+    model: pin.Model
+    smap: SagittalMap
+    toe_frame_id: int
+    data: pin.Data = field(init=False)
+    _q_idx: np.ndarray = field(init=False)
+    _q_role: np.ndarray = field(init=False)
+    _T: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.data = self.model.createData()
+        self._q_idx = np.array([i for idx in self.smap.role_q_idx for i in idx])
+        self._q_role = np.array([3 + r for r, idx in enumerate(self.smap.role_q_idx) for _ in idx])
+        self._T = self.smap.velocity_map(0.0)
+
+    def q_full(self, s: np.ndarray) -> np.ndarray:
+        """Full configuration of the reduced state (fast path of `SagittalMap.q_full`)."""
+        q = self.smap.q_template.copy()
+        q[0], q[2] = s[0], s[1]
+        q[4], q[6] = np.sin(0.5 * s[2]), np.cos(0.5 * s[2])
+        q[self._q_idx] = s[self._q_role]
+        return q
+
+    def velocity_map(self, pitch: float) -> np.ndarray:
+        """``T`` with ``v_full = T @ ṡ`` (updated in place; copy it to keep it)."""
+        c, sn = np.cos(pitch), np.sin(pitch)
+        T = self._T
+        T[0, 0], T[2, 0], T[0, 1], T[2, 1] = c, sn, -sn, c
+        return T
+
+    def evaluate(self, s: np.ndarray) -> TaskRows:
+        """Compute the primary rows at the reduced state ``s``."""
+        model, data = self.model, self.data
+        q = self.q_full(s)
+        Ag = pin.computeCentroidalMap(model, data, q)
+        Jc = pin.jacobianCenterOfMass(model, data, q, False)
+        Jt = pin.computeFrameJacobian(model, data, q, self.toe_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        M_full = np.vstack((Jt[0:3:2], Ag[4:5], Jc[0:3:2]))
+        M = M_full @ self.velocity_map(s[2])
+        com = data.com[0]
+        toe = data.oMf[self.toe_frame_id].translation
+        return TaskRows(M, np.array((com[0], com[2])), np.array((toe[0], toe[2])))
