@@ -19,6 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import lapack
+
+from jumpgen.errors import WholeBodyError
 
 from jumpgen.wholebody.sagittal import N_STATE
 
@@ -74,4 +77,13 @@ class KKTSolver:
         K[N_STATE : N_STATE + 5, :N_STATE] = M
         K[:N_STATE, N_STATE : N_STATE + 5] = M.T
         self.rhs[N_STATE:] = b
-        return np.linalg.solve(K, self.rhs)[:N_STATE]
+        x, info = _solve(K, self.rhs)
+        if info != 0:
+            raise WholeBodyError(f"singular whole-body step (LAPACK dgesv info = {info})")
+        return x[:N_STATE]
+
+
+def _solve(K: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, int]:
+    """LU solve with LAPACK's dgesv directly (numpy's `solve` costs twice as much here)."""
+    _, _, x, info = lapack.dgesv(K, rhs)
+    return x, int(info)

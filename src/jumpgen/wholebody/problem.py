@@ -26,6 +26,7 @@ class WholeBodyProblem:
         solver: Pre-assembled KKT solver.
         s0: Initial reduced state (stance) [m, m, rad, rad...].
         toe0_world: Initial toe site position (x, z) [m].
+        toe0_z: Initial toe site height [m] (a float, for the per-step foot rule).
         toe_heel_m: Toe-to-heel site distance [m].
         ankle_range_rad: Ankle pitch (lower, upper) [rad]; lower = dorsiflexion limit.
         joint_names: Joint names in Pinocchio (= MJCF) order.
@@ -38,6 +39,7 @@ class WholeBodyProblem:
     solver: KKTSolver
     s0: np.ndarray
     toe0_world: np.ndarray
+    toe0_z: float
     toe_heel_m: float
     ankle_range_rad: tuple[float, float]
     joint_names: tuple[str, ...]
@@ -75,6 +77,7 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
         solver=solver,
         s0=smap.state_from_q(q0),
         toe0_world=np.array((toe[0], toe[2])),
+        toe0_z=float(toe[2]),
         toe_heel_m=math.dist((toe[0], toe[2]), (heel[0], heel[2])),
         ankle_range_rad=(float(model.lowerPositionLimit[iq]), float(model.upperPositionLimit[iq])),
         joint_names=names,

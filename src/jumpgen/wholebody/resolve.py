@@ -97,20 +97,22 @@ def _foot_command(
     cfg: JumpgenConfig,
     s: np.ndarray,
     toe_z: float,
-    rs: ReferenceSamples,
-    k: int,
+    plan: tuple[str, float, float],
 ) -> tuple[str, bool, float, float]:
-    """Foot-rule branch, whether the foot row is active, its rate target and pitch error."""
-    phi = s[2] + s[6] + s[7] + s[8]
-    toe_h = toe_z - p.toe0_world[1]
+    """Foot-rule branch, whether the foot row is active, its rate target and pitch error.
+
+    Args:
+        p: The static problem.
+        cfg: Configuration.
+        s: Reduced state.
+        toe_z: Toe height, world [m].
+        plan: (phase, planned foot pitch [rad], planned rate [rad/s]) at this sample.
+    """
+    _, _, pitch0, _, _, _, hip, knee, ankle = s.tolist()
+    phi = pitch0 + hip + knee + ankle
+    toe_h = toe_z - p.toe0_z
     state = FootState(
-        phase=str(rs.phase[k]),
-        ankle_pitch_rad=float(s[8]),
-        foot_pitch_rad=float(phi),
-        heel_height_m=toe_h + p.toe_heel_m * math.sin(phi),
-        toe_height_m=toe_h,
-        planned_pitch_rad=float(rs.foot_pitch[k]),
-        planned_rate_rad_s=float(rs.foot_rate[k]),
+        plan[0], ankle, phi, toe_h + p.toe_heel_m * math.sin(phi), toe_h, plan[1], plan[2]
     )
     tgt = foot_target(state, cfg.foot, p.ankle_range_rad[0])
     if not tgt.controlled:
@@ -119,29 +121,80 @@ def _foot_command(
     return tgt.mode, True, tgt.rate_rad_s + cfg.wholebody.foot_gain_1_s * err, err
 
 
+class GroundStepper:
+    """One resolution step of the ground phase per call, outputs stored in preallocated arrays.
+
+    The feed-forward part of every target (reference rates plus gain times reference
+    positions) is precomputed for all samples, so a step only subtracts the feedback.
+
+    Args:
+        p: The static problem.
+        cfg: Configuration (``wholebody`` gains, ``foot`` rule parameters).
+        rs: References on the output grid.
+    """
+
+    def __init__(self, p: WholeBodyProblem, cfg: JumpgenConfig, rs: ReferenceSamples) -> None:
+        n, wb = len(rs.t), cfg.wholebody
+        self.p, self.cfg, self.rs = p, cfg, rs
+        self.states, self.rates = np.empty((n, 9)), np.empty((n, 9))
+        self.rows, self.y = np.zeros((n, 5, 9)), np.zeros((n, 7))
+        self.modes, self.foot_err = np.empty(n, dtype=object), np.zeros(n)
+        # b[:7] = ff - gain * y with y = (toe x, toe z, 0, COM x, COM z, shoulder, elbow)
+        self._gain = np.array(
+            [wb.toe_gain_1_s] * 2 + [0.0] + [wb.com_gain_1_s] * 2 + [wb.arm_gain_1_s] * 2
+        )
+        self._ff = np.column_stack(
+            (
+                np.tile(wb.toe_gain_1_s * p.toe0_world, (n, 1)),
+                rs.L_y,
+                rs.com_vel + wb.com_gain_1_s * rs.com,
+                rs.arm_vel + wb.arm_gain_1_s * rs.arm,
+            )
+        )
+        self._plan = list(
+            zip(rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), strict=True)
+        )
+        self._b, self._foot_active = np.zeros(8), True
+        p.solver.set_foot_active(True)
+
+    def step(self, k: int, s: np.ndarray) -> np.ndarray:
+        """Resolve the rates ṡ at sample ``k`` and state ``s`` (Eqs. 4-10) and record them."""
+        p, b, ff, M, y = self.p, self._b, self._ff[k], self.rows[k], self.y[k]
+        p.evaluator.update(s, M, y)
+        y[5:7] = s[3:5]
+        np.subtract(ff, self._gain * y, out=b[:7])
+        mode, active, b[7], self.foot_err[k] = _foot_command(
+            p, self.cfg, s, float(y[1]), self._plan[k]
+        )
+        if active != self._foot_active:
+            p.solver.set_foot_active(active)
+            self._foot_active = active
+        sd = p.solver.solve(M, b)
+        self.modes[k], self.states[k], self.rates[k] = mode, s, sd
+        return sd
+
+    def result(self) -> GroundPhase:
+        """The recorded ground phase (restores the solver's default foot row)."""
+        self.p.solver.set_foot_active(True)
+        return GroundPhase(
+            self.states,
+            self.rates,
+            self.rows,
+            self.y[:, 3:5],
+            self.y[:, 0:2],
+            self.modes,
+            self.foot_err,
+        )
+
+
 def integrate_ground(p: WholeBodyProblem, cfg: JumpgenConfig, rs: ReferenceSamples) -> GroundPhase:
     """Integrate the reduced state over the ground phase (explicit Euler at the output rate)."""
-    wb = cfg.wholebody
-    n, dt = len(rs.t), 1.0 / wb.rate_hz
-    states, rates = np.empty((n, 9)), np.empty((n, 9))
-    rows, com, toe = np.empty((n, 5, 9)), np.empty((n, 2)), np.empty((n, 2))
-    modes, foot_err = np.empty(n, dtype=object), np.zeros(n)
-    s, b, active_prev = p.s0.copy(), np.zeros(8), True
-    for k in range(n):
-        tr = p.evaluator.evaluate(s)
-        b[0:2] = wb.toe_gain_1_s * (p.toe0_world - tr.toe_world)
-        b[2] = rs.L_y[k]
-        b[3:5] = rs.com_vel[k] + wb.com_gain_1_s * (rs.com[k] - tr.com_world)
-        b[5:7] = rs.arm_vel[k] + wb.arm_gain_1_s * (rs.arm[k] - s[3:5])
-        modes[k], active, b[7], foot_err[k] = _foot_command(p, cfg, s, tr.toe_world[1], rs, k)
-        if active != active_prev:
-            p.solver.set_foot_active(active)
-            active_prev = active
-        sd = p.solver.solve(tr.M, b)
-        states[k], rates[k], rows[k], com[k], toe[k] = s, sd, tr.M, tr.com_world, tr.toe_world
-        s = s + dt * sd
-    p.solver.set_foot_active(True)
-    return GroundPhase(states, rates, rows, com, toe, modes, foot_err)
+    stepper = GroundStepper(p, cfg, rs)
+    dt = 1.0 / cfg.wholebody.rate_hz
+    s = p.s0.copy()
+    for k in range(len(rs.t)):
+        s = s + dt * stepper.step(k, s)
+    return stepper.result()
 
 
 def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> JointTrajectory:
