@@ -22,7 +22,6 @@ import numpy as np
 from scipy.linalg import lapack
 
 from jumpgen.errors import WholeBodyError
-
 from jumpgen.wholebody.sagittal import N_STATE
 
 #: Rows: toe x, toe z, L_y, COM x, COM z, shoulder, elbow, foot pitch.
