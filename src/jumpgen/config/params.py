@@ -106,13 +106,43 @@ class WholeBodyParams:
 
 @dataclass(frozen=True)
 class SimParams:
-    """MuJoCo verification (§III)."""
+    """MuJoCo verification (§III); see docs/simulation.md for every choice."""
 
     timestep_s: float = param(0.0005, "physics timestep", "s", gt=0, le=0.005)
-    kp_nm_per_rad: float = param(3000.0, "servo stiffness of every joint", "N·m/rad", gt=0)
-    kv_nms_per_rad: float = param(60.0, "servo damping of every joint", "N·m·s/rad", ge=0)
+    kp_nm_per_rad: float = param(10000.0, "servo stiffness of every joint", "N·m/rad", gt=0)
+    kv_nms_per_rad: float = param(100.0, "servo damping of every joint", "N·m·s/rad", ge=0)
     settle_s: float = param(0.5, "settling time on the floor before the motion", "s", ge=0)
     max_flight_s: float = param(1.0, "stop this long after take-off at the latest", "s", gt=0)
+    apex_margin_s: float = param(
+        0.02,
+        "keep simulating this long after the COM starts to fall in flight",
+        "s",
+        ge=0,
+        le=1.0,
+    )
+    contact_force_threshold_n: float = param(
+        1.0, "a sphere carries load when its normal force exceeds this", "N", ge=0, le=100.0
+    )
+    fall_tilt_rad: float = param(
+        1.0, "fell: trunk tilt from the vertical beyond this", "rad", gt=0, le=3.2
+    )
+    fall_com_ratio: float = param(
+        0.5, "fell: COM height below this share of the standing COM height", "-", gt=0, lt=1
+    )
+    zmp_tolerance_m: float = param(
+        0.01,
+        "ZMP counts as inside the support this far beyond the contact points",
+        "m",
+        ge=0,
+        le=0.1,
+    )
+    diverge_speed: float = param(
+        200.0,
+        "diverged: any joint or base speed beyond this (13x the robot's joint velocity "
+        "limit; only a numerically unstable run gets there)",
+        "rad/s or m/s",
+        gt=0,
+    )
 
 
 @dataclass(frozen=True)

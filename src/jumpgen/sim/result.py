@@ -1,0 +1,49 @@
+"""`SimResult`: the outcome, the measurements and the recorded table of one simulation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from jumpgen.sim.metrics import JumpMetrics
+from jumpgen.sim.status import SimStatus
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """One simulated motion.
+
+    Attributes:
+        status: What happened (`SimStatus`).
+        reason: One line on why the status was given.
+        metrics: The measurements (all from MuJoCo data).
+        table: The `sim.csv` columns, one row per trajectory sample, motion time from 0.
+        takeoff_index: Table row of the take-off, None without flight.
+        apex_index: Table row of the flight apex, None when not reached.
+        timestep_s: Physics timestep [s].
+        record_stride: Physics steps per table row.
+        kp_nm_per_rad: Servo stiffness per actuated joint (table order) [N·m/rad].
+        kv_nms_per_rad: Servo damping per actuated joint [N·m·s/rad].
+        wall_time_s: Wall-clock time of the run [s].
+    """
+
+    status: SimStatus
+    reason: str
+    metrics: JumpMetrics
+    table: dict[str, FloatArray]
+    takeoff_index: int | None
+    apex_index: int | None
+    timestep_s: float
+    record_stride: int
+    kp_nm_per_rad: FloatArray
+    kv_nms_per_rad: FloatArray
+    wall_time_s: float
+
+    @property
+    def jumped(self) -> bool:
+        """True when the robot jumped (left the ground and reached the apex standing)."""
+        return self.status is SimStatus.JUMPED

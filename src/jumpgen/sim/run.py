@@ -1,0 +1,187 @@
+"""`simulate`: play a joint trajectory on the MuJoCo model with position servos and measure."""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import mujoco
+import numpy as np
+
+from jumpgen.config.params import JumpgenConfig, SimParams
+from jumpgen.errors import SimulationError
+from jumpgen.robot import Robot, pin_to_mj_qpos
+from jumpgen.sim.events import Monitor, Sample
+from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
+from jumpgen.sim.push import Push
+from jumpgen.sim.recorder import Recorder
+from jumpgen.sim.references import servo_controls, trajectory_columns
+from jumpgen.sim.result import SimResult
+from jumpgen.sim.setup import SimModel, build_sim_model
+from jumpgen.sim.status import SimStatus
+from jumpgen.sim.table import build_table
+from jumpgen.wholebody.result import JointTrajectory
+
+logger = logging.getLogger(__name__)
+BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
+BADCTRL = int(mujoco.mjtWarning.mjWARN_BADCTRL)
+
+
+def _unstable(data: mujoco.MjData, max_speed: float) -> str | None:
+    """Return why the state is unusable, else None.
+
+    Unusable: MuJoCo's reset warning (``mjWARN_BADQACC``; MuJoCo resets the state itself, so
+    NaN alone would go unnoticed), a non-finite state, or a speed beyond `max_speed` (a
+    numerically unstable servo flails within its force range without ever producing NaN).
+    """
+    if data.warning[BADQACC].number > 0:
+        return "MuJoCo mjWARN_BADQACC (unstable acceleration)"
+    if data.warning[BADCTRL].number > 0:
+        return "MuJoCo mjWARN_BADCTRL (huge control)"
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+        return "non-finite state"
+    speed = float(np.abs(data.qvel).max())
+    if speed > max_speed:
+        return f"speed {speed:.0f} beyond {max_speed:g} (rad/s or m/s)"
+    return None
+
+
+def initial_state(sm: SimModel, traj: JointTrajectory) -> tuple[np.ndarray, np.ndarray]:
+    """Return the MuJoCo qpos of the trajectory's first sample and the servo hold targets."""
+    qpos = pin_to_mj_qpos(np.asarray(traj.q[0], dtype=float))
+    if qpos.shape != (sm.model.nq,):
+        raise SimulationError(f"trajectory q has {qpos.size} entries, model nq = {sm.model.nq}")
+    q_cols, _ = trajectory_columns(sm, traj)
+    return qpos, np.asarray(traj.q[0], dtype=float)[q_cols]
+
+
+def settle(sm: SimModel, data: mujoco.MjData, hold: np.ndarray, duration_s: float) -> None:
+    """Step `duration_s` with the servos holding `hold`, base free on the floor."""
+    data.ctrl[:] = hold
+    for _ in range(round(duration_s / sm.timestep_s)):
+        mujoco.mj_step(sm.model, data)
+
+
+def record_stride(traj: JointTrajectory, timestep_s: float) -> int:
+    """Physics steps per trajectory sample (the table is recorded at the trajectory's rate)."""
+    dt_traj = float(traj.t[1] - traj.t[0])
+    return max(1, round(dt_traj / timestep_s))
+
+
+def _push_steps(push: Push | None, dt: float) -> tuple[int, int]:
+    if push is None:
+        return -1, -1
+    k0 = round(push.start_s / dt)
+    return k0, k0 + max(1, round(push.duration_s / dt))
+
+
+def _run_motion(sm: SimModel, data: mujoco.MjData, ctrl: np.ndarray, stride: int,
+                monitor: Monitor, push: Push | None) -> Recorder:
+    """Step through the motion, recording every `stride` steps, until the monitor stops."""
+    m, dt = sm.model, sm.timestep_s
+    rec = Recorder(sm, ctrl.shape[0] // stride + 1)
+    k_on, k_off = _push_steps(push, dt)
+    root = sm.root_body
+    max_speed = monitor.diverge_speed
+    for k in range(ctrl.shape[0]):
+        mujoco.mj_step1(m, data)
+        sample = k % stride == 0
+        if sample:
+            rec.record_state(data, k * dt)
+        data.ctrl[:] = ctrl[k]
+        if k == k_on and push is not None:
+            data.xfrc_applied[root, :3] = push.force_n
+        elif k == k_off:
+            data.xfrc_applied[root, :3] = 0.0
+        mujoco.mj_step2(m, data)
+        if not sample:
+            continue
+        bad = _unstable(data, max_speed)
+        if bad is not None:
+            monitor.diverged(k * dt, bad)
+            break
+        i = rec.n
+        rec.record_forces(data)
+        if monitor.update(Sample(i, k * dt, rec.normal_force_n(i), float(rec.com[i, 2]),
+                                 float(rec.com_vel[i, 2]), rec.trunk_tilt_rad(i),
+                                 bool(rec.other_contact[i]))):
+            break
+    monitor.finish()
+    return rec
+
+
+def _standing_com_z(sm: SimModel, data: mujoco.MjData) -> float:
+    mujoco.mj_kinematics(sm.model, data)
+    mujoco.mj_comPos(sm.model, data)
+    return float(data.subtree_com[sm.root_body, 2])
+
+
+def simulate(robot: Robot, traj: JointTrajectory, cfg: JumpgenConfig,
+             push: Push | None = None) -> SimResult:
+    """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
+
+    The first configuration is settled on the floor for ``cfg.sim.settle_s`` (servos holding
+    it), then motion time 0 starts: the position servos track the trajectory (linearly
+    interpolated to the physics step, feed-forward velocity folded into the target) until a
+    little after the flight apex, a fall, a divergence, or the end (see docs/simulation.md).
+    Falls and divergences are reported in the status, never raised.
+
+    Args:
+        robot: The robot (its MuJoCo model is copied, not changed).
+        traj: The joint trajectory (Pinocchio conventions), e.g. from `resolve_wholebody`.
+        cfg: Configuration; ``cfg.sim`` holds the timestep, gains and status thresholds.
+        push: Optional external force on the base during the motion (robustness tests).
+
+    Returns:
+        The status, the measured metrics and the recorded table.
+
+    Raises:
+        SimulationError: The trajectory does not fit the model.
+    """
+    wall0 = time.perf_counter()
+    p: SimParams = cfg.sim
+    sm = build_sim_model(robot, p)
+    data = mujoco.MjData(sm.model)
+    qpos0, hold = initial_state(sm, traj)
+    data.qpos[:] = qpos0
+    settle(sm, data, hold, p.settle_s)
+    motion_end = float(traj.t[-1] - traj.t[0])
+    n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
+    ctrl = servo_controls(sm, traj, n_steps)
+    stride = record_stride(traj, sm.timestep_s)
+    monitor = Monitor(p, _standing_com_z(sm, data), motion_end)
+    bad = _unstable(data, p.diverge_speed)
+    if bad is not None:
+        monitor.diverged(0.0, bad + " while settling")
+        rec = Recorder(sm, 1)
+    else:
+        data.time = 0.0
+        rec = _run_motion(sm, data, ctrl, stride, monitor, push)
+    return _result(robot, sm, rec, monitor, stride, p, wall0)
+
+
+def _result(robot: Robot, sm: SimModel, rec: Recorder, monitor: Monitor, stride: int,
+            p: SimParams, wall0: float) -> SimResult:
+    """Build the table and the metrics of a finished run."""
+    status = monitor.status if monitor.status is not None else SimStatus.NO_FLIGHT
+    table = build_table(sm, rec, p.contact_force_threshold_n)
+    roles = {role: (sm.joint_names[a], sm.joint_names[b])
+             for role, (a, b) in sm.role_actuators.items()}
+    n = rec.n
+    takeoff = monitor.takeoff_index if monitor.takeoff_index is not None and \
+        monitor.takeoff_index < n else None
+    apex = monitor.apex_index if monitor.apex_index is not None and \
+        monitor.apex_index < n else None
+    inputs = MetricInputs(status=status, takeoff_index=takeoff, apex_index=apex, roles=roles,
+                          sites=sm.sphere_sites, radius_m=sm.radius_m,
+                          threshold_n=p.contact_force_threshold_n,
+                          zmp_tolerance_m=p.zmp_tolerance_m)
+    metrics = compute_metrics(table, inputs) if n > 0 else empty_metrics(status)
+    wall = time.perf_counter() - wall0
+    logger.info("simulated %s: %s (%s), jump height %.4f m, %d samples in %.3f s",
+                robot.name, status.value, monitor.reason, metrics.jump_height_m, n, wall)
+    return SimResult(status=status, reason=monitor.reason, metrics=metrics, table=table,
+                     takeoff_index=takeoff, apex_index=apex, timestep_s=sm.timestep_s,
+                     record_stride=stride, kp_nm_per_rad=sm.kp.copy(),
+                     kv_nms_per_rad=sm.kv.copy(), wall_time_s=wall)

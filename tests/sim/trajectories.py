@@ -1,0 +1,91 @@
+"""Hand-built joint trajectories for the simulation tests (independent of the planner)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.robot import Robot
+from jumpgen.wholebody.result import JointTrajectory, Residuals
+
+PIN_BASE_NQ = 7
+PIN_BASE_NV = 6
+
+
+def trajectory_from_joints(robot: Robot, q0: np.ndarray, t: np.ndarray,
+                           joints: np.ndarray, takeoff_time_s: float = np.inf
+                           ) -> JointTrajectory:
+    """Build a JointTrajectory: base from `q0` (held), joints (n, dof), rates by differences.
+
+    Args:
+        robot: The robot.
+        q0: Pinocchio configuration of the first sample (gives the base pose).
+        t: Sample times [s], (n,).
+        joints: Joint angles per sample [rad], (n, dof).
+        takeoff_time_s: Planned take-off (only informative here) [s].
+    """
+    n = t.size
+    q = np.tile(q0, (n, 1))
+    q[:, PIN_BASE_NQ:] = joints
+    v = np.zeros((n, robot.pin_model.nv))
+    v[:, PIN_BASE_NV:] = np.gradient(joints, t, axis=0)
+    a = np.gradient(v, t, axis=0)
+    res = Residuals(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+    return JointTrajectory(
+        t=t, q=q, v=v, a=a, state=np.zeros((n, 9)), state_rate=np.zeros((n, 9)),
+        phase=np.array(["sinking"] * n), foot_mode=np.array(["flat"] * n),
+        joint_names=robot.joint_names,
+        joint_q_idx=tuple(range(PIN_BASE_NQ, PIN_BASE_NQ + robot.dof)),
+        takeoff_time_s=takeoff_time_s, residuals=res,
+    )
+
+
+def standing_trajectory(robot: Robot, duration_s: float = 1.0,
+                        rate_hz: float = 1000.0) -> JointTrajectory:
+    """The stance (arms at shoulder 0, elbow -0.3) held for `duration_s`."""
+    q0 = robot.stance_q(0.0, -0.3)
+    t = np.arange(round(duration_s * rate_hz) + 1) / rate_hz
+    joints = np.tile(q0[PIN_BASE_NQ:], (t.size, 1))
+    return trajectory_from_joints(robot, q0, t, joints)
+
+
+def smoothstep(s: np.ndarray) -> np.ndarray:
+    """Quintic 0 -> 1 on s in [0, 1] with zero end velocity and acceleration."""
+    s = np.clip(s, 0.0, 1.0)
+    return s**3 * (10 - 15 * s + 6 * s**2)
+
+
+def squat_jump_trajectory(robot: Robot, crouch: dict[str, float], extend: dict[str, float],
+                          hold_s: float = 0.3, push_s: float = 0.18, flight_s: float = 0.5,
+                          rate_hz: float = 1000.0) -> JointTrajectory:
+    """A squat jump: hold a crouch, extend the legs fast, hold the extension in flight.
+
+    Args:
+        robot: The robot.
+        crouch: Role -> angle of the crouch [rad] (others from the stance).
+        extend: Role -> angle at the end of the extension [rad].
+        hold_s: Time in the crouch before the push [s].
+        push_s: Duration of the extension [s].
+        flight_s: Time the extension is held afterwards [s].
+        rate_hz: Sample rate [Hz].
+    """
+    from jumpgen.robot.spec import ROLES
+
+    def joints_of(values: dict[str, float]) -> np.ndarray:
+        st = dict(robot.spec.stance, shoulder=0.0, elbow=-0.3)
+        st.update(values)
+        return robot.stance_joints(st["shoulder"], st["elbow"]) if False else _roles(st)
+
+    def _roles(st: dict[str, float]) -> np.ndarray:
+        from jumpgen.robot import apply_roles
+        return apply_roles(np.zeros(robot.dof), np.array([st[r] for r in ROLES]),
+                           robot.role_indices)
+
+    j0, j1 = joints_of(crouch), joints_of(extend)
+    q0 = robot.stance_q(0.0, -0.3)
+    q0[PIN_BASE_NQ:] = j0
+    q0[2] = 0.0
+    q0[2] = robot.contact_radius_m - float(np.min(robot.contact_points_world(q0)[:, 2]))
+    t = np.arange(round((hold_s + push_s + flight_s) * rate_hz) + 1) / rate_hz
+    s = smoothstep((t - hold_s) / push_s)[:, None]
+    joints = j0 + s * (j1 - j0)
+    return trajectory_from_joints(robot, q0, t, joints, takeoff_time_s=hold_s + push_s)
