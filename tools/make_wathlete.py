@@ -146,7 +146,7 @@ AX = {"yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0"}
 # name suffix -> (axis, range left side, torque limit). Right side mirrors roll/yaw ranges.
 LEG = [("hip_yaw", "yaw", (-0.6, 0.6), 100), ("hip_roll", "roll", (-0.4, 0.8), 100),
        ("hip_pitch", "pitch", (-2.0, 0.5), 300), ("knee", "pitch", (0.0, 2.3), 300),
-       ("ankle_pitch", "pitch", (-0.45, 1.0), 200), ("ankle_roll", "roll", (-0.4, 0.4), 100)]
+       ("ankle_pitch", "pitch", (-0.6, 1.0), 200), ("ankle_roll", "roll", (-0.4, 0.4), 100)]
 WAIST = [("waist_pitch", "pitch", (-0.5, 1.2), 150), ("waist_yaw", "yaw", (-0.8, 0.8), 150)]
 ARM = [("shoulder_pitch", "pitch", (-3.1, 1.0), 100), ("shoulder_roll", "roll", (-0.3, 2.8), 100),
        ("shoulder_yaw", "yaw", (-1.5, 1.5), 100), ("elbow", "pitch", (-2.4, 0.0), 60)]

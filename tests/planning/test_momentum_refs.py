@@ -5,7 +5,7 @@ import sys
 import numpy as np
 import pytest
 
-from jumpgen.config.params import ArmParams, JumpgenConfig, TiptoeParams
+from jumpgen.config.params import ArmParams, FootParams, JumpgenConfig, TiptoeParams
 from jumpgen.errors import ConfigError
 from jumpgen.planning.angular_momentum import (
     centroidal_momentum_rate,
@@ -94,7 +94,8 @@ def test_arm_references_per_scenario(refs_all):
     a = ArmParams()
     ns, add = refs[Scenario.NO_SWING], refs[Scenario.ADD_SWING]
     assert ns.shoulder.pos(0.3) == a.shoulder_keyframes_rad[0]
-    assert abs(add.shoulder.pos(a.low_time_s) - a.shoulder_keyframes_rad[1]) < 1e-12
+    t_jump = add.timeline.t_jump  # keyframe times count from the start of the jump proper
+    assert abs(add.shoulder.pos(t_jump + a.low_time_s) - a.shoulder_keyframes_rad[1]) < 1e-12
     assert add.slip.t_takeoff == ns.slip.t_takeoff  # Add Swing keeps the No Swing COM
     assert refs[Scenario.ARM_SWING].slip.v_takeoff > ns.slip.v_takeoff
 
@@ -107,16 +108,18 @@ def test_table_columns_and_phases(refs_all):
     n = tab["t"].size
     assert all(v.shape == (n,) for v in tab.values())
     assert tab["t"][-1] == r.timeline.t_takeoff
-    assert set(tab["phase"]) == {"sinking", "push_off", "tiptoe", "flight"}
-    assert tab["foot_pitch"][0] == 0.0 and abs(tab["foot_pitch"][-1] - 0.5) < 1e-12
-    assert abs(tab["com_x"][-1] - 0.15) < 1e-12
+    assert set(tab["phase"]) == {"shift", "sinking", "push_off", "tiptoe", "flight"}
+    tip = FootParams().tiptoe_pitch_rad
+    assert tab["foot_pitch"][0] == 0.0 and abs(tab["foot_pitch"][-1] - tip) < 1e-12
+    assert abs(tab["com_x"][-1] - (0.15 + TiptoeParams().com_offset_m)) < 1e-12
 
 
 def test_timeline(refs_all):
     _, refs = refs_all
     tl = refs[Scenario.NO_SWING].timeline
-    assert tl.phase_at(0.0) == "sinking" and tl.phase_at(tl.t_takeoff) == "flight"
-    assert abs((tl.t_takeoff - tl.t_tiptoe) / tl.t_takeoff - 0.3) < 1e-12
+    assert tl.phase_at(0.0) == "shift" and tl.phase_at(tl.t_takeoff) == "flight"
+    assert tl.phase_at(tl.t_jump + 1e-9) == "sinking"
+    assert abs((tl.t_takeoff - tl.t_tiptoe) / (tl.t_takeoff - tl.t_jump) - 0.3) < 1e-12
     assert tl.phase_at(0.5 * (tl.t_lowest + tl.t_tiptoe)) == "push_off"
 
 

@@ -88,7 +88,7 @@ def test_foot_geometry(robot: Robot) -> None:
 
 def test_limits_and_height(robot: Robot) -> None:
     i = robot.joint_index
-    assert tuple(robot.joint_ranges_rad[i("l_ankle_pitch")]) == (-0.45, 0.9)
+    assert tuple(robot.joint_ranges_rad[i("l_ankle_pitch")]) == (-0.6, 1.0)
     assert tuple(robot.joint_ranges_rad[i("r_knee")]) == (0.0, 2.3)
     assert robot.torque_limits_nm[i("l_knee")] == 300.0
     assert robot.torque_limits_nm[i("r_elbow")] == 60.0

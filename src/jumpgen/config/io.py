@@ -49,20 +49,27 @@ def _build_section(name: str, cls: type, table: Any) -> Any:
     fields = {f.name: f for f in dataclasses.fields(cls)}
     for key in table:
         if key not in fields:
-            raise ConfigError(f"{name}.{key}", table[key], "an unknown key; known keys: "
-                              + ", ".join(fields))
+            raise ConfigError(
+                f"{name}.{key}", table[key], "an unknown key; known keys: " + ", ".join(fields)
+            )
     values = {k: _check_value(f"{name}.{k}", v, fields[k]) for k, v in table.items()}
     return cls(**values)
 
 
 def _check_cross_fields(cfg: JumpgenConfig) -> None:
     if not cfg.arm.low_time_s < cfg.arm.top_time_s:
-        raise ConfigError("arm.top_time_s", cfg.arm.top_time_s,
-                          f"must be later than arm.low_time_s = {cfg.arm.low_time_s:g} [s]")
+        raise ConfigError(
+            "arm.top_time_s",
+            cfg.arm.top_time_s,
+            f"must be later than arm.low_time_s = {cfg.arm.low_time_s:g} [s]",
+        )
     lo, hi = cfg.calibration.bracket
     if not lo < hi:
-        raise ConfigError("calibration.bracket", list(cfg.calibration.bracket),
-                          "two numbers [low, high] with low < high")
+        raise ConfigError(
+            "calibration.bracket",
+            list(cfg.calibration.bracket),
+            "two numbers [low, high] with low < high",
+        )
 
 
 def config_from_dict(data: dict[str, Any]) -> JumpgenConfig:
@@ -81,8 +88,11 @@ def config_from_dict(data: dict[str, Any]) -> JumpgenConfig:
     built = {}
     for name, table in data.items():
         if name not in sections:
-            raise ConfigError(name, "[section]" if isinstance(table, dict) else table,
-                              "an unknown section; known sections: " + ", ".join(sections))
+            raise ConfigError(
+                name,
+                "[section]" if isinstance(table, dict) else table,
+                "an unknown section; known sections: " + ", ".join(sections),
+            )
         built[name] = _build_section(name, sections[name].default.__class__, table)
     cfg = JumpgenConfig(**built)
     _check_cross_fields(cfg)
@@ -133,9 +143,12 @@ def _toml_value(v: Any) -> str:
 
 def dump_config(cfg: JumpgenConfig) -> str:
     """Render the configuration as commented TOML (unit and meaning above every key)."""
-    lines = ["# jumpgen configuration. Copy, edit, and pass it with --config FILE.",
-             "# Pitch angles: right-handed about +y (robot's left): knee flexion > 0,",
-             "# hip/shoulder/elbow flexion and ankle dorsiflexion < 0.", ""]
+    lines = [
+        "# jumpgen configuration. Copy, edit, and pass it with --config FILE.",
+        "# Pitch angles: right-handed about +y (robot's left): knee flexion > 0,",
+        "# hip/shoulder/elbow flexion and ankle dorsiflexion < 0.",
+        "",
+    ]
     for sec in dataclasses.fields(cfg):
         obj = getattr(cfg, sec.name)
         doc = (type(obj).__doc__ or "").strip().splitlines()[0]

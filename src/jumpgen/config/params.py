@@ -38,15 +38,28 @@ class TiptoeParams:
         0.3, "share of the motion (start to take-off) spent on the tiptoe", "-", gt=0, lt=1
     )
     zmp_margin_m: float = param(
-        0.01, "ZMP kept this far behind the toe contact point, inside the support", "m",
-        ge=0, le=0.1,
+        0.01,
+        "ZMP kept this far behind the toe contact point, inside the support",
+        "m",
+        ge=0,
+        le=0.1,
     )
     com_offset_m: float = param(
-        0.0, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
+        -0.03, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
+    )
+    com_shift_s: float = param(
+        1.0,
+        "duration of the COM shift toward the toe before the stroke starts (0: the shift "
+        "runs from the stroke start to the tiptoe start instead)",
+        "s",
+        ge=0,
+        le=10.0,
     )
     momentum_anchor: str = param(
-        "tiptoe_start", "where the planned angular momentum L_y is zero besides t = 0: at the "
-        "tiptoe start, or at take-off (no rotation in flight)", "-",
+        "tiptoe_start",
+        "where the planned angular momentum L_y is zero besides t = 0: at the "
+        "tiptoe start, or at take-off (no rotation in flight)",
+        "-",
         choices=("tiptoe_start", "takeoff"),
     )
 
@@ -59,11 +72,15 @@ class ArmParams:
     """
 
     shoulder_keyframes_rad: tuple[float, float, float] = param(
-        (0.0, 0.8, -2.4), "shoulder pitch at the initial, lowest and top keyframes", "rad",
+        (0.0, 0.8, -2.4),
+        "shoulder pitch at the initial, lowest and top keyframes",
+        "rad",
         length=3,
     )
     elbow_keyframes_rad: tuple[float, float, float] = param(
-        (-0.3, -0.2, -0.5), "elbow pitch at the initial, lowest and top keyframes", "rad",
+        (-0.3, -0.2, -0.5),
+        "elbow pitch at the initial, lowest and top keyframes",
+        "rad",
         length=3,
     )
     low_time_s: float = param(0.2, "time of the lowest point of the swing", "s", gt=0)
@@ -75,15 +92,21 @@ class FootParams:
     """Foot posture rules (§II-E)."""
 
     ankle_threshold_margin_rad: float = param(
-        0.05, "heel raise starts this far before the ankle dorsiflexion limit", "rad",
-        ge=0, le=0.5,
+        0.05,
+        "heel raise starts this far before the ankle dorsiflexion limit",
+        "rad",
+        ge=0,
+        le=0.5,
     )
     tiptoe_pitch_rad: float = param(
-        0.5, "planned foot pitch (heel up) reached at take-off", "rad", ge=0, le=1.4
+        0.85, "planned foot pitch (heel up) reached at take-off", "rad", ge=0, le=1.4
     )
     heel_contact_tolerance_m: float = param(
-        0.001, "heel counts as on the ground below this height above its rest height", "m",
-        gt=0, le=0.05,
+        0.001,
+        "heel counts as on the ground below this height above its rest height",
+        "m",
+        gt=0,
+        le=0.05,
     )
 
 
@@ -92,10 +115,10 @@ class WholeBodyParams:
     """Whole-body resolution (§II-F, Eqs. 4-10)."""
 
     rate_hz: float = param(1000.0, "output rate of the joint trajectory", "Hz", ge=50, le=20000)
-    com_gain_1_s: float = param(40.0, "feedback gain on the COM position error", "1/s", ge=0)
-    toe_gain_1_s: float = param(40.0, "feedback gain on the toe drift", "1/s", ge=0)
-    arm_gain_1_s: float = param(40.0, "feedback gain on the arm joint error", "1/s", ge=0)
-    foot_gain_1_s: float = param(40.0, "feedback gain on the foot pitch error", "1/s", ge=0)
+    com_gain_1_s: float = param(200.0, "feedback gain on the COM position error", "1/s", ge=0)
+    toe_gain_1_s: float = param(600.0, "feedback gain on the toe drift", "1/s", ge=0)
+    arm_gain_1_s: float = param(200.0, "feedback gain on the arm joint error", "1/s", ge=0)
+    foot_gain_1_s: float = param(100.0, "feedback gain on the foot pitch error", "1/s", ge=0)
     damping: float = param(
         1e-6, "damped least squares: damping added to the normal matrix", "-", ge=0, le=1.0
     )
@@ -154,7 +177,9 @@ class CalibrationParams:
     )
     tolerance: float = param(0.02, "relative tolerance on the knee output", "-", gt=0, lt=1)
     parameter: str = param(
-        "slip.stroke_amplitude_m", "the motion parameter that is adjusted", "-",
+        "slip.stroke_amplitude_m",
+        "the motion parameter that is adjusted",
+        "-",
         choices=("slip.stroke_amplitude_m",),
     )
     bracket: tuple[float, float] = param(

@@ -17,7 +17,12 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.planning.slip import ArmLoad, SlipSolution, solve_slip
 from jumpgen.planning.spline import PiecewiseQuintic
 from jumpgen.planning.timeline import Timeline, make_timeline
-from jumpgen.planning.trajectory import FloatArray, Trajectory, WindowedTrajectory
+from jumpgen.planning.trajectory import (
+    DelayedTrajectory,
+    FloatArray,
+    Trajectory,
+    WindowedTrajectory,
+)
 
 log = logging.getLogger(__name__)
 
@@ -103,15 +108,18 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
     """
     swing = arm_swing(cfg.arm, body)
     slip = _slip_for(body, cfg, scenario, swing)
-    tl = make_timeline(slip.t_lowest, slip.t_takeoff, cfg.tiptoe.fraction)
-    arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, tl.t_takeoff)
+    d = cfg.tiptoe.com_shift_s  # the jump proper starts after the preparatory COM shift
+    tl = make_timeline(slip.t_lowest + d, slip.t_takeoff + d, cfg.tiptoe.fraction, d)
+    arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, slip.t_takeoff)
     zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
-    com_x = com_forward(body, cfg.tiptoe, tl.t_tiptoe)
+    com_x = com_forward(body, cfg.tiptoe, d if d > 0 else tl.t_tiptoe)
     L_y = MomentumTrajectory(body.mass_kg, slip.trajectory, zmp_x - com_x.pos(tl.t_tiptoe),
-                             tl.t_tiptoe, cast(Anchor, cfg.tiptoe.momentum_anchor))
+                             tl.t_tiptoe - d, cast(Anchor, cfg.tiptoe.momentum_anchor))
     foot = PiecewiseQuintic((0.0, tl.t_tiptoe, tl.t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
-    cx, sh, el = _window(tl.t_takeoff, com_x, arms.shoulder, arms.elbow)
-    refs = References(scenario, tl, cx, slip.trajectory, L_y, sh, el, foot, slip,
+    com_z, L_y, sh, el = (DelayedTrajectory(tr, d) for tr in
+                          (slip.trajectory, L_y, arms.shoulder, arms.elbow))
+    cx, sh, el = _window(tl.t_takeoff, com_x, sh, el)
+    refs = References(scenario, tl, cx, com_z, L_y, sh, el, foot, slip,
                       TakeoffVelocity(cx.vel(tl.t_takeoff), slip.v_takeoff), zmp_x)
     _warn_zmp(refs, body)
     return refs
@@ -120,7 +128,7 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
 def planned_zmp_x(refs: References, ts: FloatArray) -> FloatArray:
     """ZMP x [m] implied by the planned COM and ``L_y`` at times ``ts`` [s] (Eq. 3 inverted)."""
     m = refs.slip.trajectory._m
-    x, z = refs.com_x.sample(ts), refs.com_z.sample(ts)
+    x, z = refs.com_x.sample(ts), refs.com_z.sample(ts)  # com_z is the delayed SLIP
     return zmp_x_from_momentum(m, x.pos, z.pos, x.acc, z.acc, refs.L_y.vel(ts))
 
 

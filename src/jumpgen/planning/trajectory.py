@@ -215,3 +215,22 @@ class WindowedTrajectory(ClampedTrajectory):
     def _eval(self, t: FloatArray, order: int) -> FloatArray:
         f = (self.inner.pos, self.inner.vel, self.inner.acc)[order]
         return np.asarray(f(t), dtype=float)
+
+
+class DelayedTrajectory(ClampedTrajectory):
+    """Another trajectory started ``delay`` seconds later: ``pos(t) = inner.pos(t - delay)``.
+
+    Args:
+        inner: The trajectory to delay.
+        delay: Time shift [s], >= 0.
+    """
+
+    def __init__(self, inner: Trajectory, delay: float) -> None:
+        self.inner, self.delay = inner, float(delay)
+        self.t_start, self.t_end = inner.t_start + self.delay, inner.t_end + self.delay
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        f = (self.inner.pos, self.inner.vel, self.inner.acc)[order]
+        # clip against rounding of (t + delay) - delay at the ends of the inner domain
+        tau = np.clip(np.asarray(t, dtype=float) - self.delay, self.inner.t_start, self.inner.t_end)
+        return np.asarray(f(tau), dtype=float)
