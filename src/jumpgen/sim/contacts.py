@@ -1,4 +1,4 @@
-"""Contact forces on the four foot spheres, in the world frame."""
+"""Contact forces on the four foot spheres: logged raw per sample, resolved vectorised."""
 
 from __future__ import annotations
 
@@ -9,40 +9,67 @@ import numpy.typing as npt
 from jumpgen.sim.setup import SimModel
 
 FloatArray = npt.NDArray[np.float64]
+MAX_CONTACTS = 16
 
 
-def sphere_forces(sm: SimModel, data: mujoco.MjData, out: FloatArray,
-                  buf: FloatArray) -> bool:
-    """Sum the ground reaction force on each foot sphere into ``out`` (4, 3), world frame [N].
+class ContactLog:
+    """Per-sample raw contacts (geoms, frame, ``mj_contactForce``), cheap inside the loop.
 
-    Uses ``mj_contactForce`` (contact frame: normal first) rotated to the world; the sign is
-    flipped when the sphere is ``geom1`` so that ``out`` is the force *on* the sphere.
-
-    Args:
-        sm: The simulation model (geom -> sphere map).
-        data: MuJoCo data after the constraint solve of the current step.
-        out: (4, 3) array, overwritten.
-        buf: (6,) scratch array for ``mj_contactForce``.
-
-    Returns:
-        True when some contact is not between a foot sphere and the ground (a fall).
+    The per-sphere world forces are computed afterwards for all samples at once
+    (`sphere_forces`): contact-frame force (normal first) rotated to the world by the contact
+    frame, sign flipped when the sphere is ``geom1``, so each is the force *on* the sphere.
     """
-    out[:] = 0.0
-    ncon = data.ncon
-    if ncon == 0:
-        return False
-    other = False
-    geoms = data.contact.geom[:ncon]
-    frames = data.contact.frame[:ncon]
-    for c in range(ncon):
-        g1, g2 = int(geoms[c, 0]), int(geoms[c, 1])
-        if sm.is_ground_geom[g1] and sm.sphere_of_geom[g2] >= 0:
-            k, sign = int(sm.sphere_of_geom[g2]), 1.0
-        elif sm.is_ground_geom[g2] and sm.sphere_of_geom[g1] >= 0:
-            k, sign = int(sm.sphere_of_geom[g1]), -1.0
-        else:
-            other = True
-            continue
-        mujoco.mj_contactForce(sm.model, data, c, buf)
-        out[k] += sign * (frames[c].reshape(3, 3).T @ buf[:3])
-    return other
+
+    def __init__(self, sm: SimModel, capacity: int) -> None:
+        self._sm = sm
+        ng = sm.model.ngeom
+        allowed = np.zeros((ng, ng), dtype=bool)
+        ground = np.flatnonzero(sm.is_ground_geom)
+        spheres = np.flatnonzero(sm.sphere_of_geom >= 0)
+        allowed[np.ix_(ground, spheres)] = True
+        allowed[np.ix_(spheres, ground)] = True
+        self._allowed = allowed
+        self.count = np.zeros(capacity, dtype=np.int64)
+        self.geom = np.zeros((capacity, MAX_CONTACTS, 2), dtype=np.int64)
+        self.frame = np.zeros((capacity, MAX_CONTACTS, 9))
+        self.force = np.zeros((capacity, MAX_CONTACTS, 6))
+
+    def record(self, data: mujoco.MjData, i: int) -> tuple[float, bool]:
+        """Log the contacts of sample `i` (after the constraint solve).
+
+        Returns:
+            The summed contact normal force [N] and whether some contact is not between a
+            foot sphere and the ground (a fall; such contacts beyond `MAX_CONTACTS` count too).
+        """
+        ncon = int(data.ncon)
+        if ncon == 0:
+            self.count[i] = 0
+            return 0.0, False
+        n = min(ncon, MAX_CONTACTS)
+        self.count[i] = n
+        geoms = data.contact.geom[:n]
+        self.geom[i, :n] = geoms
+        self.frame[i, :n] = data.contact.frame[:n]
+        force = self.force[i]
+        model = self._sm.model
+        for c in range(n):
+            mujoco.mj_contactForce(model, data, c, force[c])
+        other = ncon > n or not bool(self._allowed[geoms[:, 0], geoms[:, 1]].all())
+        return float(force[:n, 0].sum()), other
+
+    def sphere_forces(self, n: int) -> FloatArray:
+        """Return the (n, 4, 3) world forces on the spheres of the first `n` samples [N]."""
+        sm = self._sm
+        geom = self.geom[:n]
+        valid = np.arange(MAX_CONTACTS)[None, :] < self.count[:n, None]
+        s1, s2 = sm.sphere_of_geom[geom[..., 0]], sm.sphere_of_geom[geom[..., 1]]
+        first = valid & sm.is_ground_geom[geom[..., 0]] & (s2 >= 0)
+        second = valid & sm.is_ground_geom[geom[..., 1]] & (s1 >= 0)
+        frames = self.frame[:n].reshape(n, MAX_CONTACTS, 3, 3)
+        world = np.einsum("ncji,ncj->nci", frames, self.force[:n, :, :3])
+        sign = np.where(first, 1.0, np.where(second, -1.0, 0.0))[..., None]
+        sphere = np.where(first, s2, np.where(second, s1, 0))
+        out = np.zeros((n, len(sm.sphere_site_ids), 3))
+        rows = np.broadcast_to(np.arange(n)[:, None], sphere.shape)
+        np.add.at(out, (rows, sphere), world * sign)
+        return out

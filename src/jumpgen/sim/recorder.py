@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from jumpgen.sim.contacts import sphere_forces
+from jumpgen.sim.contacts import ContactLog
 from jumpgen.sim.setup import SimModel
 
 FloatArray = npt.NDArray[np.float64]
@@ -36,11 +38,11 @@ class Recorder:
         self.com_vel = np.zeros((capacity, 3))
         self.angmom = np.zeros((capacity, 3))
         self.site_pos = np.zeros((capacity, len(sm.sphere_site_ids), 3))
-        self.sphere_force = np.zeros((capacity, len(sm.sphere_site_ids), 3))
         self.trunk_xmat = np.zeros((capacity, 9))
         self.base_xmat = np.zeros((capacity, 9))
         self.other_contact = np.zeros(capacity, dtype=bool)
-        self._buf = np.zeros(6)
+        self.normal_force = np.zeros(capacity)
+        self.contacts = ContactLog(sm, capacity)
 
     def record_state(self, data: mujoco.MjData, t: float) -> None:
         """Record the state half of sample `n` (call after ``mj_step1``)."""
@@ -60,13 +62,17 @@ class Recorder:
         """Record the force half of sample `n` and complete it (call after ``mj_step2``)."""
         i = self.n
         self.act_force[i] = data.actuator_force
-        self.other_contact[i] = sphere_forces(self._sm, data, self.sphere_force[i], self._buf)
+        self.normal_force[i], self.other_contact[i] = self.contacts.record(data, i)
         self.n = i + 1
 
     def normal_force_n(self, i: int) -> float:
         """Total normal (world z) force on the foot spheres at sample `i` [N]."""
-        return float(self.sphere_force[i, :, 2].sum())
+        return float(self.normal_force[i])
+
+    def sphere_forces(self) -> FloatArray:
+        """Return the (n, 4, 3) world forces on the foot spheres of all samples [N]."""
+        return self.contacts.sphere_forces(self.n)
 
     def trunk_tilt_rad(self, i: int) -> float:
         """Angle between the trunk's z axis and the world vertical at sample `i` [rad]."""
-        return float(np.arccos(np.clip(self.trunk_xmat[i, 8], -1.0, 1.0)))
+        return math.acos(max(-1.0, min(1.0, float(self.trunk_xmat[i, 8]))))

@@ -39,9 +39,9 @@ def _unstable(data: mujoco.MjData, max_speed: float) -> str | None:
         return "MuJoCo mjWARN_BADQACC (unstable acceleration)"
     if data.warning[BADCTRL].number > 0:
         return "MuJoCo mjWARN_BADCTRL (huge control)"
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+    speed = float(np.max(np.abs(data.qvel)))
+    if not math.isfinite(speed) or not math.isfinite(float(np.sum(data.qpos))):
         return "non-finite state"
-    speed = float(np.abs(data.qvel).max())
     if speed > max_speed:
         return f"speed {speed:.0f} beyond {max_speed:g} (rad/s or m/s)"
     return None
