@@ -4,7 +4,10 @@ Branches in priority order (the first that applies wins):
 
 1. ``"free"`` in flight: no foot control (pitch and rate NaN).
 2. ``"tiptoe"`` in the tiptoe phase: the planned transition onto the tiptoe (quintic from 0 at
-   the tiptoe start to ``foot.tiptoe_pitch_rad`` at take-off), planned pitch and rate.
+   the tiptoe start to ``foot.tiptoe_pitch_rad`` at take-off), planned pitch and rate. When the
+   heel is already up at the tiptoe start (raised by the ankle-limit rule), the transition
+   starts from that pitch instead: ``φ0 + (φ_tip - φ0) s(t)`` with ``s`` the planned quintic
+   normalised to [0, 1], so the foot is never pushed back down (no jump in the target).
 3. ``"ankle_limit"``: the ankle is dorsiflexed beyond the threshold
    ``limit + foot.ankle_threshold_margin_rad`` (dorsiflexion is negative); target pitch =
    current foot pitch + the excess ``threshold - ankle``, i.e. raise the heel by the excess;
@@ -39,6 +42,8 @@ class FootState:
         toe_height_m: Toe height above its rest height [m].
         planned_pitch_rad: Planned tiptoe foot pitch at this time [rad].
         planned_rate_rad_s: Planned tiptoe foot pitch rate at this time [rad/s].
+        tiptoe_start_pitch_rad: Foot pitch when the tiptoe phase began [rad] (0 before it).
+        tiptoe_pitch_rad: Planned foot pitch at take-off [rad] (end of the quintic).
     """
 
     phase: str
@@ -48,6 +53,8 @@ class FootState:
     toe_height_m: float
     planned_pitch_rad: float = 0.0
     planned_rate_rad_s: float = 0.0
+    tiptoe_start_pitch_rad: float = 0.0
+    tiptoe_pitch_rad: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -70,6 +77,17 @@ class FootTarget:
         return self.mode != "free"
 
 
+def _tiptoe_target(state: FootState) -> FootTarget:
+    """The planned transition onto the tiptoe, started from the pitch at the tiptoe start."""
+    phi0, tip = state.tiptoe_start_pitch_rad, state.tiptoe_pitch_rad
+    if phi0 <= 0.0 or tip <= phi0:
+        return FootTarget("tiptoe", state.planned_pitch_rad, state.planned_rate_rad_s)
+    scale = (tip - phi0) / tip
+    return FootTarget(
+        "tiptoe", phi0 + scale * state.planned_pitch_rad, scale * state.planned_rate_rad_s
+    )
+
+
 def foot_target(state: FootState, params: FootParams,
                 ankle_lower_limit_rad: float) -> FootTarget:
     """Apply the foot posture rule (pure function; priority order in the module docstring).
@@ -85,7 +103,7 @@ def foot_target(state: FootState, params: FootParams,
     if state.phase == "flight":
         return FootTarget("free", math.nan, math.nan)
     if state.phase == "tiptoe":
-        return FootTarget("tiptoe", state.planned_pitch_rad, state.planned_rate_rad_s)
+        return _tiptoe_target(state)
     threshold = ankle_lower_limit_rad + params.ankle_threshold_margin_rad
     if state.ankle_pitch_rad < threshold:
         excess = threshold - state.ankle_pitch_rad

@@ -98,6 +98,7 @@ def _foot_command(
     s: np.ndarray,
     toe_z: float,
     plan: tuple[str, float, float],
+    tiptoe_start_pitch: float,
 ) -> tuple[str, bool, float, float]:
     """Foot-rule branch, whether the foot row is active, its rate target and pitch error.
 
@@ -107,12 +108,14 @@ def _foot_command(
         s: Reduced state.
         toe_z: Toe height, world [m].
         plan: (phase, planned foot pitch [rad], planned rate [rad/s]) at this sample.
+        tiptoe_start_pitch: Foot pitch at the first tiptoe sample [rad] (0 before it).
     """
     _, _, pitch0, _, _, _, hip, knee, ankle = s.tolist()
     phi = pitch0 + hip + knee + ankle
     toe_h = toe_z - p.toe0_z
     state = FootState(
-        plan[0], ankle, phi, toe_h + p.toe_heel_m * math.sin(phi), toe_h, plan[1], plan[2]
+        plan[0], ankle, phi, toe_h + p.toe_heel_m * math.sin(phi), toe_h, plan[1], plan[2],
+        tiptoe_start_pitch, cfg.foot.tiptoe_pitch_rad,
     )
     tgt = foot_target(state, cfg.foot, p.ankle_range_rad[0])
     if not tgt.controlled:
@@ -155,6 +158,7 @@ class GroundStepper:
             zip(rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), strict=True)
         )
         self._b, self._foot_active = np.zeros(8), True
+        self._tiptoe_start: float | None = None
         p.solver.set_foot_active(True)
 
     def step(self, k: int, s: np.ndarray) -> np.ndarray:
@@ -163,8 +167,11 @@ class GroundStepper:
         p.evaluator.update(s, M, y)
         y[5:7] = s[3:5]
         np.subtract(ff, self._gain * y, out=b[:7])
+        plan = self._plan[k]
+        if plan[0] == "tiptoe" and self._tiptoe_start is None:
+            self._tiptoe_start = float(s[2] + s[6] + s[7] + s[8])
         mode, active, b[7], self.foot_err[k] = _foot_command(
-            p, self.cfg, s, float(y[1]), self._plan[k]
+            p, self.cfg, s, float(y[1]), plan, self._tiptoe_start or 0.0
         )
         if active != self._foot_active:
             p.solver.set_foot_active(active)
