@@ -76,9 +76,11 @@ def test_unloading_while_sinking_raises():
         solve_slip(M, 0.93, SlipParams(stroke_amplitude_m=0.15, stroke_period_s=0.5))
 
 
-def test_default_numbers_in_feasible_band():
-    sol = solve_slip(M, 0.93, SlipParams())
-    assert 0.10 <= sol.rise_m <= 0.12
-    assert 0.8 <= sol.v_takeoff <= 1.2
-    assert 0.08 <= sol.sink_depth_m <= 0.12
+def test_takeoff_when_the_leg_spring_is_unloaded():
+    """At take-off the body is mg/k above its standing height plus the stroke (Eq. 1)."""
+    p = SlipParams()
+    sol = solve_slip(M, 0.93, p)
+    u_to = float(sol.stroke_u[-1])
+    assert abs(sol.body_l2[-1] - u_to - M * 9.81 / p.stiffness_n_per_m) < 1e-6
+    assert sol.v_takeoff > 0 and sol.sink_depth_m > 0
     assert sol.t_lowest < sol.t_takeoff

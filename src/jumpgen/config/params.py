@@ -20,10 +20,10 @@ class SlipParams:
 
     stiffness_n_per_m: float = param(5600.0, "leg spring stiffness k (Eqs. 1-2)", "N/m", gt=0)
     stroke_amplitude_m: float = param(
-        0.065, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
+        0.05, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
     )
     stroke_period_s: float = param(
-        0.5, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
+        0.7, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
     )
     max_duration_s: float = param(
         3.0, "give up when no take-off happens within this time", "s", gt=0, le=30.0
@@ -72,7 +72,7 @@ class ArmParams:
     """
 
     shoulder_keyframes_rad: tuple[float, float, float] = param(
-        (0.0, 0.8, -2.4),
+        (0.0, 0.6, -2.0),
         "shoulder pitch at the initial, lowest and top keyframes",
         "rad",
         length=3,
@@ -83,8 +83,8 @@ class ArmParams:
         "rad",
         length=3,
     )
-    low_time_s: float = param(0.2, "time of the lowest point of the swing", "s", gt=0)
-    top_time_s: float = param(0.45, "time of the top of the swing", "s", gt=0)
+    low_time_s: float = param(0.25, "time of the lowest point of the swing", "s", gt=0)
+    top_time_s: float = param(0.65, "time of the top of the swing", "s", gt=0)
 
 
 @dataclass(frozen=True)
@@ -183,7 +183,7 @@ class CalibrationParams:
         choices=("slip.stroke_amplitude_m",),
     )
     bracket: tuple[float, float] = param(
-        (0.005, 0.2), "range searched for the parameter", "m", length=2, gt=0
+        (0.035, 0.08), "range searched for the parameter", "m", length=2, gt=0
     )
     max_iterations: int = param(30, "root-finder iteration limit", "-", ge=1, le=200)
 
