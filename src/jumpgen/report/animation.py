@@ -1,0 +1,220 @@
+"""Filmstrips (paper Fig. 8) and animated GIFs of each scenario, drawn from sim.csv."""
+
+from __future__ import annotations
+
+import logging
+import shutil
+import subprocess
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+from jumpgen.report.frames import (
+    CameraView,
+    contact_forces,
+    contact_radius,
+    render_pose,
+    side_view,
+)
+from jumpgen.report.kinematics import qpos_rows
+from jumpgen.report.load import Results, ScenarioData
+from jumpgen.report.palette import scenario_label
+
+logger = logging.getLogger(__name__)
+
+GIF_FPS = 20
+GIF_FRAMES = 60
+STRIP_CROP_PX = 300
+LABEL_PX = 16
+
+
+@dataclass(frozen=True)
+class KeyFrame:
+    """A filmstrip frame: what happens and the sim.csv row."""
+
+    label: str
+    row: int
+
+
+def _row_at(t: np.ndarray, time_s: float) -> int:
+    return int(np.argmin(np.abs(t - time_s)))
+
+
+def key_frames(s: ScenarioData) -> list[KeyFrame]:
+    """Return 6-10 instants of a scenario: start, lowest, tiptoe, take-off, apex, between."""
+    t, com_z = s.sim["t"], s.sim["com_z"]
+    pt = s.phase_times
+    t0 = max(pt["sinking"], float(t[0]))
+    ground = t < pt["flight"]
+    lowest = float(t[ground][np.argmin(com_z[ground])]) if ground.any() else pt["push_off"]
+    events = [
+        ("start", t0),
+        ("sinking", 0.5 * (t0 + lowest)),
+        ("lowest", lowest),
+        ("tiptoe", pt["tiptoe"]),
+        ("push", 0.5 * (pt["tiptoe"] + pt["flight"])),
+        ("take-off", pt["flight"]),
+    ]
+    apex = s.apex_index()
+    if apex is not None:
+        events += [("rising", 0.5 * (pt["flight"] + float(t[apex]))), ("apex", float(t[apex]))]
+    events.append(("end", float(t[-1])))
+    frames: list[KeyFrame] = []
+    for label, time in events:
+        row = _row_at(t, time)
+        if all(f.row != row for f in frames):
+            frames.append(KeyFrame(label, row))
+    return frames
+
+
+def _font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1
+        return ImageFont.load_default()
+
+
+def stamp(image: np.ndarray, lines: Sequence[str]) -> Image.Image:
+    """Return the frame as a PIL image with text lines in the top-left corner."""
+    img = Image.fromarray(image)
+    draw = ImageDraw.Draw(img)
+    font = _font(LABEL_PX)
+    for i, line in enumerate(lines):
+        xy = (6, 4 + i * (LABEL_PX + 3))
+        draw.text(xy, line, fill=(255, 255, 255), font=font, stroke_width=2, stroke_fill=(0, 0, 0))
+    return img
+
+
+def _crop_centre(img: Image.Image, width: int) -> Image.Image:
+    left = max(0, (img.width - width) // 2)
+    return img.crop((left, 0, min(img.width, left + width), img.height))
+
+
+@dataclass(frozen=True)
+class ScenarioFrames:
+    """Renders poses of one scenario with a fixed camera.
+
+    Attributes:
+        s: The scenario.
+        qpos: (n, nq) qpos of every sim.csv row.
+        view: The camera.
+        sites: Contact-sphere sites (GRF arrows).
+        radius_m: Contact sphere radius [m].
+    """
+
+    s: ScenarioData
+    qpos: np.ndarray
+    view: CameraView
+    sites: tuple[str, ...]
+    radius_m: float
+
+    def render(self, renderer: mujoco.Renderer, data: mujoco.MjData, row: int) -> np.ndarray:
+        """Render one sim.csv row with its GRF arrows."""
+        forces = contact_forces(self.s.sim, row, self.sites)
+        return render_pose(renderer, data, self.qpos[row], self.view, forces, self.radius_m)
+
+    def time(self, row: int) -> float:
+        """Motion time of a row [s]."""
+        return float(self.s.sim["t"][row])
+
+
+def scenario_frames(res: Results, model: mujoco.MjModel, key: str) -> ScenarioFrames:
+    """Prepare the rendering of one scenario."""
+    s = res.scenarios[key]
+    sites = tuple(n for pair in res.spec.sites.values() for n in (pair.left, pair.right))
+    return ScenarioFrames(
+        s,
+        qpos_rows(model, s.sim),
+        side_view(s.sim["base_x"]),
+        sites,
+        contact_radius(model, sites[0]),
+    )
+
+
+def filmstrip(sf: ScenarioFrames, renderer: mujoco.Renderer, path: Path) -> Path:
+    """Write the filmstrip PNG of a scenario: the key frames side by side, labelled."""
+    data = mujoco.MjData(renderer.model)
+    tiles = []
+    for i, kf in enumerate(key_frames(sf.s)):
+        lines = [kf.label, f"t = {sf.time(kf.row):.3f} s"]
+        if i == 0:
+            lines.insert(0, scenario_label(sf.s.key))
+        tile = _crop_centre(Image.fromarray(sf.render(renderer, data, kf.row)), STRIP_CROP_PX)
+        tiles.append(stamp(np.asarray(tile), lines))
+    strip = Image.new("RGB", (sum(t.width for t in tiles), tiles[0].height), "white")
+    x = 0
+    for tile in tiles:
+        strip.paste(tile, (x, 0))
+        x += tile.width
+    strip.save(path)
+    return path
+
+
+def gif_rows(sf: ScenarioFrames, n_frames: int = GIF_FRAMES) -> np.ndarray:
+    """Return the sim.csv rows of the animation frames, evenly spaced in time."""
+    t = sf.s.sim["t"]
+    times = np.linspace(float(t[0]), float(t[-1]), min(n_frames, len(t)))
+    return np.array([_row_at(t, x) for x in times])
+
+
+def animation_frames(sf: ScenarioFrames, renderer: mujoco.Renderer) -> list[Image.Image]:
+    """Render the stamped frames of the animation (slow motion factor stamped)."""
+    data = mujoco.MjData(renderer.model)
+    rows = gif_rows(sf)
+    duration = float(sf.s.sim["t"][-1] - sf.s.sim["t"][0])
+    slow = len(rows) / GIF_FPS / duration if duration > 0 else 1.0
+    label = f"{scenario_label(sf.s.key)}  (×{slow:.1f} slower)"
+    return [stamp(sf.render(renderer, data, r), [label, f"t = {sf.time(r):.3f} s"]) for r in rows]
+
+
+def write_gif(frames: Sequence[Image.Image], path: Path, fps: int = GIF_FPS) -> Path:
+    """Write frames as a looping animated GIF."""
+    frames[0].save(
+        path,
+        save_all=True,
+        append_images=list(frames[1:]),
+        duration=round(1000 / fps),
+        loop=0,
+        optimize=False,
+    )
+    return path
+
+
+def write_mp4(frames: Sequence[Image.Image], path: Path, fps: int = GIF_FPS) -> Path | None:
+    """Write frames as an H.264 MP4 if an ``ffmpeg`` executable exists; None otherwise."""
+    ffmpeg = shutil.which("ffmpeg")
+    if ffmpeg is None:
+        logger.info("no ffmpeg found: skipping %s", path.name)
+        return None
+    w, h = frames[0].size
+    cmd = [
+        ffmpeg,
+        "-y",
+        "-loglevel",
+        "error",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgb24",
+        "-s",
+        f"{w}x{h}",
+        "-r",
+        str(fps),
+        "-i",
+        "-",
+        "-pix_fmt",
+        "yuv420p",
+        "-vf",
+        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+        str(path),
+    ]
+    raw = b"".join(f.convert("RGB").tobytes() for f in frames)
+    done = subprocess.run(cmd, input=raw, check=False, capture_output=True)
+    if done.returncode != 0:
+        logger.warning("ffmpeg failed on %s: %s", path.name, done.stderr.decode()[-200:])
+        return None
+    return path

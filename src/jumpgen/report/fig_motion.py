@@ -1,0 +1,149 @@
+"""Task-space figures: COM, angular momentum, foot posture (Fig. 7), ground forces and ZMP."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from jumpgen.report.kinematics import qpos_rows, site_positions
+from jumpgen.report.load import Results, ScenarioData
+from jumpgen.report.palette import scenario_colour, scenario_label
+from jumpgen.report.plotting import (
+    FONT_SIZE,
+    figure_legend,
+    new_figure,
+    phase_handles,
+    scenario_handles,
+    shade_phases,
+)
+
+ROW_HEIGHT_IN = 2.2
+
+
+def _planned_vs_sim(ax: Axes, s: ScenarioData, column: str, scale: float = 1.0) -> None:
+    colour = scenario_colour(s.key)
+    shade_phases(ax, s.phase_times)
+    ax.plot(s.references["t"], scale * s.references[column], "--", color=colour, linewidth=1.2)
+    ax.plot(s.sim["t"], scale * s.sim[column], color=colour, linewidth=1.4)
+
+
+def _row_title(ax: Axes, s: ScenarioData, what: str) -> None:
+    ax.set_title(f"{scenario_label(s.key)}: {what}", fontsize=FONT_SIZE + 1)
+
+
+def _finish(fig: Figure, axes: list[Axes], ncols: int, title: str, keys: list[str]) -> Figure:
+    for ax in axes[-ncols:]:
+        ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
+    fig.suptitle(title, fontsize=FONT_SIZE + 3)
+    figure_legend(fig, scenario_handles(keys) + phase_handles())
+    return fig
+
+
+def com_figure(res: Results) -> Figure:
+    """COM height and forward position, planned vs simulated, one row per scenario."""
+    keys = list(res.scenarios)
+    fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys))
+    for i, key in enumerate(keys):
+        s = res.scenarios[key]
+        az, ax_ = axes[2 * i], axes[2 * i + 1]
+        _planned_vs_sim(az, s, "com_z")
+        _planned_vs_sim(ax_, s, "com_x")
+        _row_title(az, s, "COM height")
+        _row_title(ax_, s, "COM forward position")
+        az.set_ylabel("com_z [m]", fontsize=FONT_SIZE)
+        ax_.set_ylabel("com_x [m]", fontsize=FONT_SIZE)
+    return _finish(fig, axes, 2, "Centre of mass (planned dashed, simulated solid)", keys)
+
+
+def angular_momentum_figure(res: Results) -> Figure:
+    """Centroidal angular momentum about y, planned vs simulated, one row per scenario."""
+    keys = list(res.scenarios)
+    fig, axes = new_figure(len(keys), 1, 8.0, 1.2 + ROW_HEIGHT_IN * len(keys))
+    for ax, key in zip(axes, keys, strict=True):
+        s = res.scenarios[key]
+        _planned_vs_sim(ax, s, "L_y")
+        _row_title(ax, s, "angular momentum")
+        ax.set_ylabel("L_y [kg·m²/s]", fontsize=FONT_SIZE)
+    return _finish(
+        fig,
+        axes,
+        1,
+        "Angular momentum about the COM, pitch axis (planned dashed, simulated solid)",
+        keys,
+    )
+
+
+def foot_pitch_figure(res: Results) -> Figure:
+    """Foot posture of every scenario (paper Fig. 7), tiptoe start of each marked."""
+    keys = list(res.scenarios)
+    fig, axes = new_figure(1, 1, 8.0, 4.2)
+    ax = axes[0]
+    for key in keys:
+        s = res.scenarios[key]
+        colour = scenario_colour(key)
+        ax.plot(
+            s.references["t"],
+            np.degrees(s.references["foot_pitch"]),
+            "--",
+            color=colour,
+            linewidth=1.2,
+        )
+        ax.plot(s.sim["t"], np.degrees(s.sim["foot_pitch"]), color=colour, linewidth=1.4)
+        ax.axvline(s.phase_times["tiptoe"], color=colour, linestyle=":", linewidth=1.5)
+        if s.takeoff_s is not None:
+            ax.axvline(s.takeoff_s, color=colour, linestyle="-.", linewidth=1.0)
+    ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
+    ax.set_ylabel("foot pitch [deg] (heel up > 0)", fontsize=FONT_SIZE)
+    fig.suptitle("Foot posture (planned dashed, simulated solid)", fontsize=FONT_SIZE + 3)
+    marks = [
+        Line2D([], [], color="black", linestyle=":", label="tiptoe start"),
+        Line2D([], [], color="black", linestyle="-.", label="take-off"),
+    ]
+    figure_legend(fig, scenario_handles(keys) + marks, ncol=4)
+    return fig
+
+
+def _foot_x(res: Results, model: mujoco.MjModel, s: ScenarioData) -> tuple[np.ndarray, ...]:
+    sites = [res.spec.sites["toe"].left, res.spec.sites["heel"].left]
+    pos = site_positions(model, qpos_rows(model, s.sim), sites)
+    return pos[:, 0, 0], pos[:, 1, 0]
+
+
+def _grf_axes(ax: Axes, s: ScenarioData) -> None:
+    shade_phases(ax, s.phase_times)
+    ax.plot(s.sim["t"], s.sim["grf_toe_z"], color="#d62728", linewidth=1.4, label="toe")
+    ax.plot(s.sim["t"], s.sim["grf_heel_z"], color="#9467bd", linewidth=1.4, label="heel")
+    ax.set_ylabel("vertical GRF [N]", fontsize=FONT_SIZE)
+    _row_title(ax, s, "ground reaction force (both feet)")
+    ax.legend(fontsize=FONT_SIZE - 1, loc="upper left")
+
+
+def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) -> None:
+    shade_phases(ax, s.phase_times)
+    t = s.sim["t"]
+    ax.plot(t, toe_x, color="#d62728", linewidth=1.0, linestyle="--", label="toe x")
+    ax.plot(t, heel_x, color="#9467bd", linewidth=1.0, linestyle="--", label="heel x")
+    ax.plot(t, s.sim["zmp_x"], color=scenario_colour(s.key), linewidth=1.4, label="ZMP x")
+    ax.set_ylabel("x [m]", fontsize=FONT_SIZE)
+    _row_title(ax, s, "measured ZMP and support")
+    ax.legend(fontsize=FONT_SIZE - 1, loc="upper left")
+
+
+def grf_zmp_figure(res: Results, model: mujoco.MjModel) -> Figure:
+    """Toe and heel GRF and the measured ZMP against the toe and heel x, per scenario."""
+    keys = list(res.scenarios)
+    fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys))
+    for i, key in enumerate(keys):
+        s = res.scenarios[key]
+        _grf_axes(axes[2 * i], s)
+        _zmp_axes(axes[2 * i + 1], s, *_foot_x(res, model, s))
+    for ax in axes[-2:]:
+        ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
+    fig.suptitle(
+        "Ground reaction forces and ZMP (left foot sphere positions)", fontsize=FONT_SIZE + 3
+    )
+    figure_legend(fig, phase_handles())
+    return fig

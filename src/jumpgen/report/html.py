@@ -1,0 +1,120 @@
+"""The self-contained report page: tables, figures, filmstrips and animations embedded."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from jumpgen.report.tables import Table
+
+MIME = {".png": "image/png", ".gif": "image/gif", ".mp4": "video/mp4"}
+STYLE = """
+body { font-family: sans-serif; max-width: 1200px; margin: 1em auto; padding: 0 1em;
+       color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+th { background: #eee; }
+figure { margin: 1em 0; }
+figure img, figure video { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #555; }
+pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
+"""
+
+
+@dataclass(frozen=True)
+class Media:
+    """An image or video file shown in the report, with its caption."""
+
+    path: Path
+    caption: str
+
+
+def data_uri(path: Path) -> str:
+    """Return the file as a base64 data URI (PNG, GIF or MP4)."""
+    mime = MIME.get(path.suffix.lower(), "application/octet-stream")
+    return f"data:{mime};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
+
+
+def table_html(table: Table) -> str:
+    """Return one table (same cells as its markdown) with its heading and notes."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in table.headers)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in table.rows
+    )
+    notes = "".join(f"<li>{html.escape(n)}</li>" for n in table.notes)
+    return (
+        f"<h2>{html.escape(table.title)}</h2>\n<table><thead><tr>{head}</tr></thead>"
+        f"<tbody>{body}</tbody></table>\n" + (f"<ul>{notes}</ul>\n" if notes else "")
+    )
+
+
+def media_html(item: Media) -> str:
+    """Return a <figure> embedding one image or video."""
+    src = data_uri(item.path)
+    alt = html.escape(item.caption, quote=True)
+    if item.path.suffix.lower() == ".mp4":
+        body = f'<video controls loop src="{src}"></video>'
+    else:
+        body = f'<img src="{src}" alt="{alt}">'
+    return (
+        f"<figure>{body}<figcaption>{html.escape(item.caption)} "
+        f"({html.escape(item.path.name)})</figcaption></figure>\n"
+    )
+
+
+def _json_block(title: str, data: Any) -> str:
+    text = json.dumps(data, indent=2, sort_keys=True, default=str)
+    return f"<h2>{html.escape(title)}</h2>\n<pre>{html.escape(text)}</pre>\n"
+
+
+def _header(summary: Mapping[str, Any]) -> str:
+    value = summary.get("robot")
+    robot: Mapping[str, Any] = value if isinstance(value, Mapping) else {}
+    facts = [
+        f"robot {robot.get('name', '?')}",
+        f"mass {robot.get('mass_kg', '?')} kg",
+        f"{robot.get('dof', '?')} DOF",
+        f"knee power target {summary.get('knee_power_target_w', '?')} W",
+        f"wall time {summary.get('wall_time_s', '?')} s",
+    ]
+    return (
+        "<h1>jumpgen report</h1>\n<p>Whole-body vertical jumping with arm swing, recoil "
+        f"sinking and tiptoe: {html.escape(', '.join(map(str, facts)))}.</p>\n"
+    )
+
+
+def report_html(
+    summary: Mapping[str, Any],
+    tables: Sequence[Table],
+    figures: Sequence[Media],
+    frames: Sequence[Media],
+) -> str:
+    """Return the whole report page.
+
+    Args:
+        summary: ``summary.json`` (configuration and versions are shown).
+        tables: Table I and Table II.
+        figures: The plots, in order.
+        frames: Filmstrips, animations and videos, in order.
+    """
+    parts = [
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">',
+        f"<title>jumpgen report</title><style>{STYLE}</style></head><body>\n",
+        _header(summary),
+        *(table_html(t) for t in tables),
+        "<h2>Figures</h2>\n",
+        *(media_html(f) for f in figures),
+        "<h2>Frames and animations (paper Fig. 8)</h2>\n",
+        "<p>Red arrows: ground reaction force at each contact sphere.</p>\n",
+        *(media_html(f) for f in frames),
+        _json_block("Configuration", summary.get("config", {})),
+        _json_block("Software versions", summary.get("versions", {})),
+        "</body></html>\n",
+    ]
+    return "".join(parts)

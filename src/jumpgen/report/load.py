@@ -1,0 +1,232 @@
+"""Read a results folder (docs/results-format.md) into memory, checking what the report needs."""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from jumpgen.errors import ResultsError, RobotSpecError
+from jumpgen.experiments.tables import read_csv
+from jumpgen.report.palette import PHASES
+from jumpgen.report.tables import scenario_metrics
+from jumpgen.robot import RobotSpec, load_spec
+
+logger = logging.getLogger(__name__)
+
+Columns = dict[str, np.ndarray]
+FloatArray = npt.NDArray[np.float64]
+WRITER = "written by jumpgen reproduce or jumpgen run"
+BASE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
+SIM_COLUMNS = (
+    "t",
+    "com_x",
+    "com_z",
+    *BASE_COLUMNS,
+    "L_y",
+    "grf_toe_z",
+    "grf_heel_z",
+    "zmp_x",
+    "heel_z",
+    "toe_z",
+    "foot_pitch",
+)
+REF_COLUMNS = ("t", "com_x", "com_z", "L_y", "foot_pitch")
+PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
+
+
+@dataclass(frozen=True)
+class ScenarioData:
+    """Everything saved for one scenario.
+
+    Attributes:
+        key: Scenario key, e.g. ``arm_swing``.
+        metrics: ``summary.json`` scenarios entry.
+        plan: ``plan.json``.
+        references: ``references.csv`` columns (planned task space).
+        trajectory: ``trajectory.csv`` columns (planned joint space).
+        sim: ``sim.csv`` columns (measured).
+    """
+
+    key: str
+    metrics: Mapping[str, Any]
+    plan: Mapping[str, Any]
+    references: Columns
+    trajectory: Columns
+    sim: Columns
+
+    @property
+    def phase_times(self) -> dict[str, float]:
+        """Start times of the phases [s]: sinking, push_off, tiptoe, flight, and the end.
+
+        The flight starts at the simulated take-off (the planned one if there was none).
+        """
+        pt = self.plan["phase_times_s"]
+        takeoff = _finite(self.metrics.get("takeoff_time_s"), float(pt["takeoff"]))
+        starts = [float(pt.get("start", 0.0)), float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
+        out = dict(zip(PHASES, starts, strict=True))
+        out["end"] = float(self.sim["t"][-1])
+        return out
+
+    @property
+    def takeoff_s(self) -> float | None:
+        """Simulated take-off time [s], None without a flight."""
+        t = _finite(self.metrics.get("takeoff_time_s"), None)
+        return None if t is None else float(t)
+
+    def apex_index(self) -> int | None:
+        """Row of sim.csv with the highest COM after take-off, None without a flight."""
+        if self.takeoff_s is None:
+            return None
+        after = np.flatnonzero(self.sim["t"] >= self.takeoff_s)
+        if after.size == 0:
+            return None
+        return int(after[np.argmax(self.sim["com_z"][after])])
+
+
+@dataclass(frozen=True)
+class Results:
+    """A loaded results folder.
+
+    Attributes:
+        folder: The results folder.
+        summary: ``summary.json``.
+        spec: The robot spec named by the summary.
+        scenarios: Scenario key -> its data, in display order.
+    """
+
+    folder: Path
+    summary: Mapping[str, Any]
+    spec: RobotSpec
+    scenarios: dict[str, ScenarioData]
+
+
+def _finite(x: Any, default: Any) -> Any:
+    if isinstance(x, bool) or not isinstance(x, int | float) or not np.isfinite(x):
+        return default
+    return float(x)
+
+
+def _missing(folder: Path, rel: str) -> ResultsError:
+    return ResultsError(f"results folder {folder}: missing {rel} ({WRITER})")
+
+
+def _read_json(folder: Path, rel: str) -> dict[str, Any]:
+    path = folder / rel
+    if not path.is_file():
+        raise _missing(folder, rel)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ResultsError(f"results folder {folder}: {rel} is not valid JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise ResultsError(f"results folder {folder}: {rel} is not a JSON object")
+    return data
+
+
+def load_summary(folder: Path) -> dict[str, Any]:
+    """Read and check ``folder/summary.json``.
+
+    Raises:
+        ResultsError: The folder or the file is missing, or the file is malformed.
+    """
+    if not folder.is_dir():
+        raise ResultsError(f"results folder {folder}: not found ({WRITER})")
+    summary = _read_json(folder, "summary.json")
+    try:
+        scenario_metrics(summary)
+    except ResultsError as exc:
+        raise ResultsError(f"results folder {folder}: {exc}") from None
+    return summary
+
+
+def _read_columns(folder: Path, rel: str, required: tuple[str, ...]) -> Columns:
+    path = folder / rel
+    if not path.is_file():
+        raise _missing(folder, rel)
+    cols = read_csv(path)
+    lacking = [c for c in required if c not in cols]
+    if lacking:
+        raise ResultsError(f"results folder {folder}: {rel} lacks columns {lacking}")
+    if len(cols["t"]) < 2:
+        raise ResultsError(f"results folder {folder}: {rel} has fewer than 2 rows")
+    return cols
+
+
+def _check_plan(folder: Path, rel: str, plan: Mapping[str, Any]) -> None:
+    pt = plan.get("phase_times_s")
+    ok = isinstance(pt, Mapping) and all(_finite(pt.get(k), None) is not None for k in PHASE_KEYS)
+    if not ok:
+        raise ResultsError(
+            f"results folder {folder}: {rel} lacks phase_times_s {{{', '.join(PHASE_KEYS)}}} [s]"
+        )
+
+
+def role_joints(spec: RobotSpec) -> list[str]:
+    """Return the joints of every pitch role, both sides, without repeats."""
+    names = [n for pair in spec.roles.values() for n in (pair.left, pair.right)]
+    return list(dict.fromkeys(names))
+
+
+def load_scenario(
+    folder: Path, key: str, metrics: Mapping[str, Any], spec: RobotSpec
+) -> ScenarioData:
+    """Read the four files of one scenario.
+
+    Raises:
+        ResultsError: A file is missing or lacks what the report draws.
+    """
+    joints = role_joints(spec)
+    plan = _read_json(folder, f"{key}/plan.json")
+    _check_plan(folder, f"{key}/plan.json", plan)
+    sim_cols = (*SIM_COLUMNS, *(f"{p}:{j}" for j in joints for p in ("q", "v", "tau")))
+    return ScenarioData(
+        key=key,
+        metrics=metrics,
+        plan=plan,
+        references=_read_columns(folder, f"{key}/references.csv", REF_COLUMNS),
+        trajectory=_read_columns(folder, f"{key}/trajectory.csv", ("t", *BASE_COLUMNS, *joints)),
+        sim=_read_columns(folder, f"{key}/sim.csv", sim_cols),
+    )
+
+
+def summary_spec(summary: Mapping[str, Any]) -> RobotSpec:
+    """Return the robot spec named in the summary (the built-in one if it cannot be found).
+
+    Raises:
+        ResultsError: The spec exists but is invalid.
+    """
+    robot = summary.get("robot")
+    path = robot.get("spec_path") if isinstance(robot, Mapping) else None
+    if isinstance(path, str) and Path(path).is_file():
+        try:
+            return load_spec(path)
+        except RobotSpecError as exc:
+            raise ResultsError(f"summary.json robot.spec_path: {exc}") from None
+    logger.warning("robot spec %r not found; using the built-in robot", path)
+    return load_spec(None)
+
+
+def load_results(folder: Path) -> Results:
+    """Read a whole results folder.
+
+    Args:
+        folder: Folder written by ``jumpgen reproduce`` or ``jumpgen run``.
+
+    Raises:
+        ResultsError: A file is missing or malformed (the message names it).
+    """
+    folder = Path(folder)
+    summary = load_summary(folder)
+    spec = summary_spec(summary)
+    scenarios = {
+        key: load_scenario(folder, key, metrics, spec)
+        for key, metrics in scenario_metrics(summary).items()
+    }
+    return Results(folder=folder, summary=summary, spec=spec, scenarios=scenarios)

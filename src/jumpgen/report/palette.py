@@ -1,0 +1,65 @@
+"""One palette and naming for every table, figure and frame: scenarios, phases, roles."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+SCENARIO_ORDER: tuple[str, ...] = ("no_swing", "add_swing", "arm_swing")
+"""The paper's three scenarios in the order they are shown."""
+
+SCENARIO_LABELS: dict[str, str] = {
+    "no_swing": "No Swing",
+    "add_swing": "Add Swing",
+    "arm_swing": "Arm Swing",
+}
+
+SCENARIO_COLOURS: dict[str, str] = {
+    "no_swing": "#7f7f7f",
+    "add_swing": "#ff7f0e",
+    "arm_swing": "#1f77b4",
+}
+
+PHASES: tuple[str, ...] = ("sinking", "push_off", "tiptoe", "flight")
+"""Motion phases in time order (as in references.csv)."""
+
+PHASE_LABELS: dict[str, str] = {
+    "sinking": "sinking",
+    "push_off": "push-off",
+    "tiptoe": "tiptoe",
+    "flight": "flight",
+}
+
+PHASE_COLOURS: dict[str, str] = {
+    "sinking": "#c6dbef",
+    "push_off": "#c7e9c0",
+    "tiptoe": "#fdd0a2",
+    "flight": "#e5e5e5",
+}
+
+ROLE_LABELS: dict[str, str] = {
+    "shoulder": "Shoulder",
+    "elbow": "Elbow",
+    "trunk": "Trunk",
+    "hip": "Hip",
+    "knee": "Knee",
+    "ankle": "Ankle",
+}
+
+FALLBACK_COLOUR = "#2ca02c"
+
+
+def scenario_label(key: str) -> str:
+    """Return the display name of a scenario key (the key itself if unknown)."""
+    return SCENARIO_LABELS.get(key, key)
+
+
+def scenario_colour(key: str) -> str:
+    """Return the colour of a scenario (a fallback colour if unknown)."""
+    return SCENARIO_COLOURS.get(key, FALLBACK_COLOUR)
+
+
+def ordered_scenarios(keys: Iterable[str]) -> list[str]:
+    """Return scenario keys in the paper's order, unknown keys after them (sorted)."""
+    keys = list(keys)
+    known = [k for k in SCENARIO_ORDER if k in keys]
+    return known + sorted(k for k in keys if k not in SCENARIO_ORDER)

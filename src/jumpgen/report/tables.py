@@ -1,0 +1,245 @@
+"""Table I (motion figures) and Table II (peak power), as data and as markdown."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from jumpgen.errors import ResultsError
+from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
+
+PAPER_PEAK_POWER_W: dict[str, dict[str, float | None]] = {
+    "shoulder": {"no_swing": None, "add_swing": 500.0, "arm_swing": 350.0},
+    "elbow": {"no_swing": None, "add_swing": 80.0, "arm_swing": 200.0},
+    "trunk": {"no_swing": 80.0, "add_swing": 420.0, "arm_swing": 100.0},
+    "hip": {"no_swing": 120.0, "add_swing": 200.0, "arm_swing": 150.0},
+    "knee": {"no_swing": 400.0, "add_swing": 400.0, "arm_swing": 400.0},
+    "ankle": {"no_swing": 300.0, "add_swing": 250.0, "arm_swing": 300.0},
+}
+"""Table II of the paper: maximum instantaneous output per pitch role [W] (– = None)."""
+
+PAPER_HEIGHT_RATIO = 4.0
+"""The paper's claim: Arm Swing jumps "almost four times" as high as No Swing."""
+RATIO_REPRODUCED = (3.0, 5.0)
+"""Range of the Arm Swing / No Swing height ratio we call a reproduction of the claim."""
+DASH = "–"
+
+Formatter = Callable[[Any], str]
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table ready to be written as markdown or HTML.
+
+    Attributes:
+        title: Heading of the table.
+        headers: Column headers (with units).
+        rows: Cells, already formatted as text.
+        notes: Sentences shown under the table.
+    """
+
+    title: str
+    headers: list[str]
+    rows: list[list[str]]
+    notes: list[str] = field(default_factory=list)
+
+
+def number(digits: int, scale: float = 1.0) -> Formatter:
+    """Return a formatter of numbers with ``digits`` decimals (after ``scale``); – for null."""
+
+    def fmt(x: Any) -> str:
+        if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+            return DASH
+        return f"{x * scale:.{digits}f}"
+
+    return fmt
+
+
+def text(x: Any) -> str:
+    """Format a free value: – for null, yes/no for booleans, str otherwise."""
+    if x is None:
+        return DASH
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float):
+        return DASH if not math.isfinite(x) else f"{x:.4g}"
+    return str(x)
+
+
+TABLE_ONE_ROWS: tuple[tuple[str, str, Formatter], ...] = (
+    ("Status", "status", text),
+    ("Jump height [m]", "jump_height_m", number(3)),
+    ("Take-off velocity [m/s]", "takeoff_velocity_mps", number(3)),
+    ("Take-off time [s]", "takeoff_time_s", number(3)),
+    ("Flight time [s]", "flight_time_s", number(3)),
+    ("Sink depth [m]", "sink_depth_m", number(3)),
+    ("Foot clearance [m]", "foot_clearance_m", number(3)),
+    ("Tiptoe fraction [–]", "tiptoe_fraction", number(2)),
+    ("Heel penetration [mm]", "heel_penetration_m", number(1, 1000.0)),
+    ("ZMP in support [–]", "zmp_in_support", text),
+    ("Take-off pitch rate [rad/s]", "takeoff_pitch_rate_rad_s", number(3)),
+)
+"""Table I: row label (with unit), summary key, formatter."""
+
+CALIBRATION_ROWS: tuple[tuple[str, str, Formatter], ...] = (
+    ("Calibration parameter", "parameter", text),
+    ("Calibration value", "value", text),
+    ("Calibration iterations", "iterations", text),
+    ("Calibrated knee peak [W]", "knee_peak_w", number(0)),
+)
+
+PLANNED_ROWS: tuple[tuple[str, str, Formatter], ...] = (
+    ("Planned jump height [m]", "jump_height_m", number(3)),
+    ("Planned take-off velocity [m/s]", "takeoff_velocity_mps", number(3)),
+)
+
+
+def scenario_metrics(summary: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
+    """Return the per-scenario metrics of a summary in display order.
+
+    Raises:
+        ResultsError: ``scenarios`` is missing, not a table, empty, or holds a non-table.
+    """
+    scenarios = summary.get("scenarios") if isinstance(summary, Mapping) else None
+    if not isinstance(scenarios, Mapping) or not scenarios:
+        raise ResultsError("summary.json: missing or empty 'scenarios' table")
+    for key, value in scenarios.items():
+        if not isinstance(value, Mapping):
+            raise ResultsError(f"summary.json: scenarios.{key} is not a table")
+    return {key: scenarios[key] for key in ordered_scenarios(scenarios)}
+
+
+def _sub(metrics: Mapping[str, Any], key: str) -> Mapping[str, Any]:
+    value = metrics.get(key)
+    return value if isinstance(value, Mapping) else {}
+
+
+def table_one(summary: Mapping[str, Any]) -> Table:
+    """Return Table I: the motion figures of each scenario side by side, with the verdict."""
+    scen = scenario_metrics(summary)
+    rows = [
+        [label, *(fmt(m.get(key)) for m in scen.values())] for label, key, fmt in TABLE_ONE_ROWS
+    ]
+    rows += [
+        [label, *(fmt(_sub(m, "planned").get(key)) for m in scen.values())]
+        for label, key, fmt in PLANNED_ROWS
+    ]
+    rows += [
+        [label, *(fmt(_sub(m, "calibration").get(key)) for m in scen.values())]
+        for label, key, fmt in CALIBRATION_ROWS
+    ]
+    headers = ["Measure", *(scenario_label(k) for k in scen)]
+    return Table(
+        "Table I: jump height and motion figures (simulated)", headers, rows, claim_notes(scen)
+    )
+
+
+def table_two(summary: Mapping[str, Any]) -> Table:
+    """Return Table II: peak power per pitch role over the ground phase, ours beside the paper's."""
+    scen = scenario_metrics(summary)
+    headers = ["Joint"]
+    for key in scen:
+        headers += [f"{scenario_label(key)} ours [W]", f"{scenario_label(key)} paper [W]"]
+    fmt = number(0)
+    rows = []
+    for role, label in ROLE_LABELS.items():
+        row = [label]
+        for key, m in scen.items():
+            row += [fmt(_sub(m, "peak_power_w").get(role)), fmt(PAPER_PEAK_POWER_W[role].get(key))]
+        rows.append(row)
+    notes = [
+        "Peak |τ·q̇| of the larger side over the ground phase (start to take-off). "
+        "The paper's No Swing arms are fixed (–)."
+    ]
+    return Table("Table II: maximum instantaneous output of each joint", headers, rows, notes)
+
+
+def _height(scen: Mapping[str, Mapping[str, Any]], key: str) -> float | None:
+    if key not in scen:
+        return None
+    h = scen[key].get("jump_height_m")
+    if isinstance(h, bool) or not isinstance(h, int | float) or not math.isfinite(h):
+        return None
+    return float(h)
+
+
+def ratio_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
+    """Return the sentence comparing our Arm Swing / No Swing height ratio with the paper's."""
+    arm, no = _height(scen, "arm_swing"), _height(scen, "no_swing")
+    claim = 'paper: "almost four times" (≈ 4)'
+    if arm is None or no is None:
+        return f"Jump height ratio Arm Swing / No Swing: not available here ({claim})."
+    if no <= 0.0:
+        return (
+            f"Jump height ratio Arm Swing / No Swing: undefined, No Swing height is "
+            f"{no:.3f} m ({claim}). Not reproduced."
+        )
+    ratio = arm / no
+    lo, hi = RATIO_REPRODUCED
+    if lo <= ratio <= hi:
+        verdict = "Reproduced: Arm Swing jumps about four times as high as No Swing."
+    elif ratio > 1.0:
+        verdict = (
+            f"Partly reproduced: Arm Swing jumps higher than No Swing, but not "
+            f"{lo:g}–{hi:g} times as high."
+        )
+    else:
+        verdict = "Not reproduced: Arm Swing does not jump higher than No Swing."
+    return f"Jump height ratio Arm Swing / No Swing: ours {ratio:.2f} ({claim}). {verdict}"
+
+
+def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
+    """Return the sentence checking the paper's 'Add Swing lower than No Swing'."""
+    add, no = _height(scen, "add_swing"), _height(scen, "no_swing")
+    claim = "paper: Add Swing jumps lower than No Swing"
+    if add is None or no is None:
+        return f"Add Swing vs No Swing: not available here ({claim})."
+    verdict = (
+        "Reproduced: Add Swing is lower." if add < no else "Not reproduced: Add Swing is not lower."
+    )
+    return f"Add Swing vs No Swing: ours {add:.3f} m vs {no:.3f} m ({claim}). {verdict}"
+
+
+def claim_notes(scen: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """Return the paper's two jump-height claims next to ours, with verdicts."""
+    return [ratio_note(scen), add_swing_note(scen)]
+
+
+def _md_cell(cell: str) -> str:
+    return cell.replace("|", "\\|")
+
+
+def table_markdown(table: Table) -> str:
+    """Return one table as a markdown section (heading, pipe table, notes)."""
+    lines = [
+        f"## {table.title}",
+        "",
+        "| " + " | ".join(map(_md_cell, table.headers)) + " |",
+        "|" + "|".join(["---"] + ["---:"] * (len(table.headers) - 1)) + "|",
+    ]
+    lines += ["| " + " | ".join(map(_md_cell, row)) + " |" for row in table.rows]
+    if table.notes:
+        lines.append("")
+        lines += [f"- {note}" for note in table.notes]
+    return "\n".join(lines) + "\n"
+
+
+def report_tables(summary: Mapping[str, Any]) -> list[Table]:
+    """Return Table I and Table II of a summary."""
+    return [table_one(summary), table_two(summary)]
+
+
+def render_tables(summary: Mapping[str, Any]) -> str:
+    """Return the markdown of ``tables.md``: Table I and Table II.
+
+    Args:
+        summary: The content of ``summary.json``.
+
+    Raises:
+        ResultsError: The summary has no scenarios.
+    """
+    robot = _sub(summary, "robot").get("name", "robot")
+    head = f"# Results tables ({robot})\n"
+    return "\n".join([head, *(table_markdown(t) for t in report_tables(summary))])

@@ -1,0 +1,114 @@
+"""Write tables.md, figures, frames and report.html of a results folder."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from pathlib import Path
+
+import mujoco
+
+from jumpgen.errors import ResultsError, RobotSpecError
+from jumpgen.report.animation import (
+    animation_frames,
+    filmstrip,
+    scenario_frames,
+    write_gif,
+    write_mp4,
+)
+from jumpgen.report.figures import write_figures
+from jumpgen.report.frames import open_renderer
+from jumpgen.report.html import Media, report_html
+from jumpgen.report.load import Results, load_results, load_summary
+from jumpgen.report.palette import scenario_label
+from jumpgen.report.tables import render_tables, report_tables
+from jumpgen.robot import robot_from_spec
+
+logger = logging.getLogger(__name__)
+
+Progress = Callable[[str], None]
+FRAME_WIDTH_PX = 480
+FRAME_HEIGHT_PX = 360
+
+
+def write_tables(folder: Path) -> Path:
+    """Read ``folder/summary.json`` and write ``folder/tables.md``.
+
+    Raises:
+        ResultsError: The folder or summary.json is missing or malformed.
+    """
+    folder = Path(folder)
+    path = folder / "tables.md"
+    path.write_text(render_tables(load_summary(folder)), encoding="utf-8")
+    logger.info("wrote %s", path)
+    return path
+
+
+def _model(res: Results) -> mujoco.MjModel:
+    try:
+        return robot_from_spec(res.spec).mj_model
+    except RobotSpecError as exc:
+        raise ResultsError(f"results folder {res.folder}: robot model: {exc}") from None
+
+
+def _notify(progress: Progress | None, message: str) -> None:
+    logger.info(message)
+    if progress is not None:
+        progress(message)
+
+
+def write_frames(
+    res: Results, model: mujoco.MjModel, out_dir: Path, progress: Progress | None = None
+) -> list[Media]:
+    """Write each scenario's filmstrip PNG, animated GIF (and MP4 if ffmpeg exists).
+
+    Returns:
+        The written files with captions, in report order.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    media = []
+    with open_renderer(model, FRAME_WIDTH_PX, FRAME_HEIGHT_PX) as renderer:
+        for key in res.scenarios:
+            _notify(progress, f"frames {key}")
+            sf = scenario_frames(res, model, key)
+            label = scenario_label(key)
+            strip = filmstrip(sf, renderer, out_dir / f"{key}_strip.png")
+            media.append(Media(strip, f"{label}: frame by frame (paper Fig. 8)."))
+            frames = animation_frames(sf, renderer)
+            media.append(Media(write_gif(frames, out_dir / f"{key}.gif"), f"{label}: animation."))
+            mp4 = write_mp4(frames, out_dir / f"{key}.mp4")
+            if mp4 is not None:
+                media.append(Media(mp4, f"{label}: video."))
+    return media
+
+
+def write_report(folder: Path, progress: Progress | None = None) -> Path:
+    """Draw the whole report of a results folder from its saved files only.
+
+    Writes ``tables.md``, ``figures/*.png``, ``frames/*`` and ``report.html``.
+
+    Args:
+        folder: Folder written by ``jumpgen reproduce`` or ``jumpgen run``.
+        progress: Called with a short message at each step (e.g. the CLI's status line).
+
+    Returns:
+        The path of ``report.html``.
+
+    Raises:
+        ResultsError: A file is missing or malformed (the message names it).
+    """
+    folder = Path(folder)
+    _notify(progress, f"reading {folder}")
+    res = load_results(folder)
+    write_tables(folder)
+    model = _model(res)
+    figures = [
+        Media(f.path, f.caption) for f in write_figures(res, model, folder / "figures", progress)
+    ]
+    frames = write_frames(res, model, folder / "frames", progress)
+    _notify(progress, "writing report.html")
+    path = folder / "report.html"
+    page = report_html(res.summary, report_tables(res.summary), figures, frames)
+    path.write_text(page, encoding="utf-8")
+    logger.info("wrote %s", path)
+    return path

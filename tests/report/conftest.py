@@ -1,0 +1,47 @@
+"""Fixtures: a synthetic results folder from the real robot, and its report drawn once."""
+
+from __future__ import annotations
+
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from jumpgen.report import write_report
+from jumpgen.robot import Robot
+from report.synthetic import write_results
+
+
+@dataclass(frozen=True)
+class DrawnReport:
+    """A results folder with its report written, and the time it took [s]."""
+
+    folder: Path
+    html: Path
+    seconds: float
+    progress: list[str]
+
+
+@pytest.fixture(scope="session")
+def results_dir(robot: Robot, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A pristine results folder of the three scenarios (do not modify; copy it)."""
+    return write_results(robot, tmp_path_factory.mktemp("results") / "out")
+
+
+@pytest.fixture()
+def results_copy(results_dir: Path, tmp_path: Path) -> Path:
+    """A private copy of the results folder."""
+    return Path(shutil.copytree(results_dir, tmp_path / "out"))
+
+
+@pytest.fixture(scope="session")
+def drawn(results_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> DrawnReport:
+    """The report of a copy of the results folder, drawn once per session."""
+    folder = Path(shutil.copytree(results_dir, tmp_path_factory.mktemp("drawn") / "out"))
+    (folder / "tables.md").write_text("stale tables, to be rewritten")
+    messages: list[str] = []
+    t0 = time.perf_counter()
+    html = write_report(folder, progress=messages.append)
+    return DrawnReport(folder, html, time.perf_counter() - t0, messages)

@@ -1,0 +1,88 @@
+"""Table I and Table II markdown from summaries: all scenarios, one scenario, null measures."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import pytest
+
+from jumpgen.errors import ResultsError
+from jumpgen.report import render_tables, write_tables
+from jumpgen.report.tables import table_one, table_two
+
+
+def _summary(folder: Path) -> dict:
+    return json.loads((folder / "summary.json").read_text())
+
+
+def test_three_scenarios_side_by_side(results_dir: Path) -> None:
+    md = render_tables(_summary(results_dir))
+    assert "## Table I" in md and "## Table II" in md
+    assert "| Measure | No Swing | Add Swing | Arm Swing |" in md
+    assert "Jump height [m]" in md and "Heel penetration [mm]" in md
+    assert "slip.stroke_amplitude_m" in md
+    assert "almost four times" in md
+    assert "Add Swing jumps lower than No Swing" in md
+
+
+def test_table_two_has_paper_values(results_dir: Path) -> None:
+    t2 = table_two(_summary(results_dir))
+    rows = {r[0]: r for r in t2.rows}
+    # columns: joint, (ours, paper) x No/Add/Arm
+    assert rows["Shoulder"][2] == "–" and rows["Shoulder"][4] == "500"
+    assert rows["Elbow"][6] == "200"
+    assert rows["Trunk"][2] == "80" and rows["Trunk"][4] == "420"
+    assert [rows[r][2] for r in ("Hip", "Knee", "Ankle")] == ["120", "400", "300"]
+    assert all("[W]" in h for h in t2.headers[1:])
+
+
+def test_ratio_verdict(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    s["scenarios"]["no_swing"]["jump_height_m"] = 0.05
+    s["scenarios"]["arm_swing"]["jump_height_m"] = 0.19
+    s["scenarios"]["add_swing"]["jump_height_m"] = 0.04
+    notes = " ".join(table_one(s).notes)
+    assert "ours 3.80" in notes and "Reproduced: Arm Swing" in notes
+    assert "Reproduced: Add Swing is lower." in notes
+    s["scenarios"]["arm_swing"]["jump_height_m"] = 0.04
+    assert "Not reproduced: Arm Swing" in " ".join(table_one(s).notes)
+
+
+def test_one_scenario_only(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    s["scenarios"] = {"arm_swing": s["scenarios"]["arm_swing"]}
+    md = render_tables(s)
+    assert "| Measure | Arm Swing |" in md
+    assert "not available here" in md
+    assert (
+        "Arm Swing paper [W]" in md
+        and "No Swing" not in md.split("## Table II")[1].split("\n- ")[0]
+    )
+
+
+def test_null_measures(results_dir: Path) -> None:
+    s = copy.deepcopy(_summary(results_dir))
+    no = s["scenarios"]["no_swing"]
+    no.update(status="no_flight", jump_height_m=None, flight_time_s=None, calibration=None)
+    no["peak_power_w"]["knee"] = None
+    t1 = table_one(s)
+    rows = {r[0]: r for r in t1.rows}
+    assert rows["Status"][1] == "no_flight"
+    assert rows["Jump height [m]"][1] == "–" and rows["Flight time [s]"][1] == "–"
+    assert rows["Calibration parameter"][1] == "–"
+    assert rows["Take-off pitch rate [rad/s]"][2] == "–"  # null in the fixture
+    assert "not available here" in t1.notes[0]
+    assert {r[0]: r for r in table_two(s).rows}["Knee"][1] == "–"
+
+
+def test_no_scenarios_is_an_error() -> None:
+    with pytest.raises(ResultsError, match="scenarios"):
+        render_tables({"robot": {"name": "x"}})
+
+
+def test_write_tables(results_copy: Path) -> None:
+    path = write_tables(results_copy)
+    assert path == results_copy / "tables.md"
+    assert path.read_text() == render_tables(_summary(results_copy))
