@@ -1,0 +1,275 @@
+"""Calibration of one motion parameter to the knee power target of §III.
+
+The paper adjusts every scenario so that the maximum instantaneous knee output is about
+400 W. Here the parameter named by ``cfg.calibration.parameter`` (the SLIP stroke amplitude by
+default) is adjusted until the *simulated* knee peak power (``metrics.peak_power_w["knee"]``,
+ground phase, larger side) is within ``cfg.calibration.tolerance`` of
+``cfg.calibration.knee_power_target_w``:
+
+1. The bracket ``cfg.calibration.bracket`` is scanned on a coarse grid. Values whose plan
+   fails (`PlanError`, `WholeBodyError`: e.g. no take-off at a small amplitude, a leg that
+   unloads while still sinking at a large one) or whose simulation does not end in ``jumped``
+   count as failed evaluations and are skipped.
+2. Each sub-bracket where knee peak minus target changes sign between two successful
+   neighbours (smallest jump of the knee peak first) is refined with `scipy.optimize.brentq`;
+   the search stops as soon as an evaluation is within tolerance. A failed evaluation inside a
+   sub-bracket triggers one finer scan of that sub-bracket. A sub-bracket that refines to a
+   discontinuity (root outside the tolerance) is given up for the next one.
+3. No sign change, or none that refines to a value within tolerance, raise `CalibrationError`.
+
+Every scenario is calibrated on its own knee peak, including Add Swing: its plan is the No
+Swing plan with the arm swing added, so its knee peak differs from No Swing's at the same
+amplitude and its amplitude is searched separately (as the paper adjusts "each movement").
+Evaluations are cached by value, so the final run is never recomputed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from jumpgen.config import JumpgenConfig, with_value
+from jumpgen.config.fields import info_of
+from jumpgen.errors import CalibrationError, PlanError, WholeBodyError
+from jumpgen.experiments.scenario_run import (
+    CalibrationRecord,
+    ProgressFn,
+    ScenarioRun,
+    notify,
+    run_scenario,
+)
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
+from jumpgen.sim import SimStatus
+
+logger = logging.getLogger(__name__)
+
+SCAN_POINTS = 9
+"""Grid points of the coarse scan of the bracket (and of a refining scan)."""
+XTOL_REL = 1e-4
+"""Absolute brentq tolerance on the parameter, as a share of the bracket width."""
+
+
+@dataclass(frozen=True)
+class Calibrated:
+    """A calibrated scenario.
+
+    Attributes:
+        cfg: The configuration with the calibrated parameter value.
+        run: The plan and simulation at that value (``run.calibration`` is `record`).
+        record: Parameter, value, evaluations spent and the knee peak reached.
+    """
+
+    cfg: JumpgenConfig
+    run: ScenarioRun
+    record: CalibrationRecord
+
+
+@dataclass(frozen=True)
+class _Evaluation:
+    value: float
+    run: ScenarioRun | None
+    knee_w: float
+    failure: str
+
+    @property
+    def ok(self) -> bool:
+        return self.run is not None and math.isfinite(self.knee_w)
+
+
+class _Found(Exception):  # noqa: N818 - control flow, not an error
+    def __init__(self, ev: _Evaluation) -> None:
+        self.ev = ev
+
+
+class _Failed(Exception):  # noqa: N818 - control flow, not an error
+    def __init__(self, ev: _Evaluation) -> None:
+        self.ev = ev
+
+
+class _Evaluator:
+    """Plan + simulate at one parameter value, cached by value."""
+
+    def __init__(
+        self, robot: Robot, cfg: JumpgenConfig, scenario: Scenario, progress: ProgressFn | None
+    ) -> None:
+        self.robot = robot
+        self.cfg = cfg
+        self.scenario = scenario
+        self.progress = progress
+        self.key = cfg.calibration.parameter
+        self.target = cfg.calibration.knee_power_target_w
+        self.tol_w = cfg.calibration.tolerance * self.target
+        self.cache: dict[float, _Evaluation] = {}
+
+    def __call__(self, x: float) -> _Evaluation:
+        x = float(x)
+        if x not in self.cache:
+            self.cache[x] = self._evaluate(x)
+        return self.cache[x]
+
+    def _evaluate(self, x: float) -> _Evaluation:
+        cfg = with_value(self.cfg, self.key, x)
+        try:
+            run = run_scenario(self.robot, cfg, self.scenario)
+        except (PlanError, WholeBodyError) as exc:
+            notify(self.progress, f"{self.scenario.key}: {self.key} = {x:.5g}: no plan")
+            logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)
+            return _Evaluation(x, None, math.nan, f"{type(exc).__name__}: {exc}")
+        knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
+        status = run.sim.status
+        notify(
+            self.progress,
+            f"{self.scenario.key}: {self.key} = {x:.5g}: {status.value}, knee {knee:.0f} W",
+        )
+        if status is not SimStatus.JUMPED:
+            return _Evaluation(x, run, math.nan, f"{status.value}: {run.sim.reason}")
+        return _Evaluation(x, run, knee, "")
+
+    def meets(self, ev: _Evaluation) -> bool:
+        """Whether a successful evaluation is within tolerance of the target."""
+        return ev.ok and abs(ev.knee_w - self.target) <= self.tol_w
+
+    def residual(self, x: float) -> float:
+        """Knee peak minus target; raises `_Found` within tolerance, `_Failed` on failure."""
+        ev = self(x)
+        if not ev.ok:
+            raise _Failed(ev)
+        f = ev.knee_w - self.target
+        if abs(f) <= self.tol_w:
+            raise _Found(ev)
+        return f
+
+
+def calibrate(
+    robot: Robot, cfg: JumpgenConfig, scenario: Scenario, progress: ProgressFn | None = None
+) -> Calibrated:
+    """Adjust ``cfg.calibration.parameter`` until the simulated knee peak meets the target.
+
+    Args:
+        robot: The robot.
+        cfg: Configuration; ``cfg.calibration`` holds the target, tolerance, parameter,
+            bracket and iteration limit.
+        scenario: The scenario to calibrate.
+        progress: Called with one line per plan + simulate evaluation.
+
+    Returns:
+        The calibrated configuration, its run and the calibration record.
+
+    Raises:
+        ConfigError: A bracket end is not an allowed value of the parameter.
+        CalibrationError: The target is not reached in the bracket (the message names the
+            scenario, the parameter, the range and the knee peaks found).
+    """
+    p = cfg.calibration
+    lo, hi = (float(v) for v in p.bracket)
+    for end in (lo, hi):
+        with_value(cfg, p.parameter, end)  # ConfigError before any simulation
+    ev_of = _Evaluator(robot, cfg, scenario, progress)
+    found = _search(ev_of, lo, hi, depth=0)
+    assert found.run is not None  # _search returns successful evaluations only
+    record = CalibrationRecord(p.parameter, found.value, len(ev_of.cache), found.knee_w)
+    run = dataclasses.replace(found.run, calibration=record)
+    logger.info(
+        "%s: calibrated %s = %.5g (knee %.1f W, %d evaluations)",
+        scenario.key,
+        p.parameter,
+        found.value,
+        found.knee_w,
+        record.iterations,
+    )
+    return Calibrated(run.cfg, run, record)
+
+
+def _search(ev_of: _Evaluator, lo: float, hi: float, depth: int) -> _Evaluation:
+    """Scan [lo, hi], then refine sign changes with brentq until one meets the tolerance.
+
+    Sign changes are tried smallest knee-peak jump first (a jump of thousands of watts
+    between neighbours is more likely a discontinuity of the plan than a crossing).
+
+    Raises:
+        CalibrationError: No sign change, or none refines to a value within tolerance.
+    """
+    grid = np.linspace(lo, hi, SCAN_POINTS)
+    good = [e for e in (ev_of(x) for x in grid) if e.ok]
+    within = [e for e in good if ev_of.meets(e)]
+    if within:
+        return min(within, key=lambda e: abs(e.knee_w - ev_of.target))
+    pairs = _sign_changes(good, ev_of.target)
+    c = ev_of.cfg.calibration
+    if not pairs:
+        raise CalibrationError(_unreached_message(ev_of, *c.bracket, "no sign change"))
+    for a, b in pairs:
+        ev = _refine(ev_of, a, b, depth)
+        if ev is not None:
+            return ev
+    spans = ", ".join(f"[{a.value:.5g}, {b.value:.5g}]" for a, b in pairs)
+    raise CalibrationError(
+        _unreached_message(
+            ev_of, *c.bracket, f"the sign changes in {spans} refine to no value within tolerance"
+        )
+    )
+
+
+def _refine(ev_of: _Evaluator, a: _Evaluation, b: _Evaluation, depth: int) -> _Evaluation | None:
+    """Brentq on [a, b]; a failed evaluation inside triggers one finer scan of [a, b]."""
+    c = ev_of.cfg.calibration
+    try:
+        root = brentq(
+            ev_of.residual,
+            a.value,
+            b.value,
+            xtol=XTOL_REL * (c.bracket[1] - c.bracket[0]),
+            maxiter=c.max_iterations,
+        )
+    except _Found as hit:
+        return hit.ev
+    except _Failed:
+        if depth >= 1:
+            return None
+        try:
+            return _search(ev_of, a.value, b.value, depth + 1)
+        except CalibrationError:
+            return None
+    except RuntimeError as exc:  # brentq did not converge within maxiter
+        logger.info("%s: brentq on [%g, %g]: %s", ev_of.scenario.key, a.value, b.value, exc)
+        return None
+    ev = ev_of(float(root))
+    return ev if ev.ok and ev_of.meets(ev) else None
+
+
+def _sign_changes(good: list[_Evaluation], target: float) -> list[tuple[_Evaluation, _Evaluation]]:
+    pairs = [
+        (a, b) for a, b in itertools.pairwise(good) if (a.knee_w - target) * (b.knee_w - target) < 0
+    ]
+    return sorted(pairs, key=lambda p: abs(p[1].knee_w - p[0].knee_w))
+
+
+def _unit(cfg: JumpgenConfig, key: str) -> str:
+    section, _, name = key.partition(".")
+    for f in dataclasses.fields(getattr(cfg, section)):
+        if f.name == name:
+            return info_of(f).unit
+    return ""
+
+
+def _unreached_message(ev_of: _Evaluator, lo: float, hi: float, why: str) -> str:
+    """One line: scenario, target, parameter and range, knee peaks found, failed values."""
+    unit = _unit(ev_of.cfg, ev_of.key)
+    evs = sorted(ev_of.cache.values(), key=lambda e: e.value)
+    knees = [e.knee_w for e in evs if e.ok]
+    failed = [f"{e.value:.4g}" for e in evs if not e.ok]
+    peaks = (
+        f"simulated knee peaks {min(knees):.0f}-{max(knees):.0f} W" if knees else "no value jumped"
+    )
+    extra = f" (no jump at {', '.join(failed)} {unit})" if failed else ""
+    return (
+        f"{ev_of.scenario.key}: knee peak power {ev_of.target:g} W not reachable with "
+        f"{ev_of.key} in [{lo:g}, {hi:g}] {unit}: {peaks}{extra}; {why}"
+    )

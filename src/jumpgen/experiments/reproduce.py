@@ -1,0 +1,312 @@
+"""The paper's experiment (§III) end to end and the `run` / `reproduce` commands.
+
+Library functions (`reproduce`, `run_one`, `write_summary`) write a results folder laid out as
+docs/results-format.md and report progress through a ``progress(message)`` callback; the
+command functions (`run_command`, `reproduce_command`) add the atomic output folder, the
+report, a rich progress display and the closing summary table.
+"""
+
+from __future__ import annotations
+
+import logging
+import platform
+import queue
+import time
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ProcessPoolExecutor
+from contextlib import contextmanager
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from jumpgen import __version__
+from jumpgen.config import JumpgenConfig, config_to_dict, dump_config
+from jumpgen.errors import JumpgenError
+from jumpgen.experiments.calibrate import calibrate
+from jumpgen.experiments.outdir import atomic_dir
+from jumpgen.experiments.save import write_json
+from jumpgen.experiments.scenario_run import (
+    ProgressFn,
+    notify,
+    run_scenario,
+    scenario_summary,
+    write_scenario,
+)
+from jumpgen.planning.scenarios import Scenario, parse_scenario
+from jumpgen.robot import Robot, load_robot
+
+logger = logging.getLogger(__name__)
+
+WORKERS = 2
+"""Worker processes of `reproduce` (the three scenarios are independent)."""
+
+
+def versions() -> dict[str, str]:
+    """Versions of jumpgen, Python and the numerical libraries."""
+    import mujoco
+    import numpy
+    import pinocchio
+    import scipy
+
+    return {
+        "jumpgen": __version__,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "pinocchio": str(pinocchio.__version__),
+        "mujoco": mujoco.__version__,
+    }
+
+
+def summary_dict(
+    robot: Robot, cfg: JumpgenConfig, scenarios: dict[str, Any], wall_time_s: float
+) -> dict[str, Any]:
+    """The content of summary.json (docs/results-format.md)."""
+    return {
+        "robot": {
+            "name": robot.name,
+            "mass_kg": robot.mass_kg,
+            "dof": robot.dof,
+            "spec_path": str(robot.spec.spec_path),
+        },
+        "knee_power_target_w": cfg.calibration.knee_power_target_w,
+        "wall_time_s": wall_time_s,
+        "versions": versions(),
+        "config": config_to_dict(cfg),
+        "scenarios": scenarios,
+    }
+
+
+def write_summary(
+    folder: Path, robot: Robot, cfg: JumpgenConfig, scenarios: dict[str, Any], wall_time_s: float
+) -> dict[str, Any]:
+    """Write ``config.toml`` and ``summary.json`` into `folder`; return the summary."""
+    summary = summary_dict(robot, cfg, scenarios, wall_time_s)
+    (folder / "config.toml").write_text(dump_config(cfg), encoding="utf-8")
+    write_json(folder / "summary.json", summary)
+    return summary
+
+
+def scenario_result(
+    robot: Robot,
+    cfg: JumpgenConfig,
+    scenario: Scenario,
+    folder: Path,
+    calibrated: bool,
+    progress: ProgressFn | None = None,
+) -> dict[str, Any]:
+    """Plan and simulate (calibrated or not) one scenario, write its folder, summarise it.
+
+    Raises:
+        JumpgenError: Planning, simulation or calibration failed.
+    """
+    if calibrated:
+        notify(progress, f"{scenario.key}: calibrating {cfg.calibration.parameter}")
+        run = calibrate(robot, cfg, scenario, progress).run
+    else:
+        notify(progress, f"{scenario.key}: planning and simulating")
+        run = run_scenario(robot, cfg, scenario)
+    write_scenario(folder, run)
+    notify(progress, f"{scenario.key}: {run.sim.status.value}")
+    return scenario_summary(run)
+
+
+def run_one(
+    robot: Robot,
+    cfg: JumpgenConfig,
+    scenario: Scenario,
+    folder: Path,
+    calibrated: bool,
+    progress: ProgressFn | None = None,
+) -> dict[str, Any]:
+    """Write a results folder holding one scenario (`jumpgen run`); return the summary.
+
+    Raises:
+        JumpgenError: Planning, simulation or calibration failed.
+    """
+    t0 = time.perf_counter()
+    entry = scenario_result(robot, cfg, scenario, folder, calibrated, progress)
+    return write_summary(folder, robot, cfg, {scenario.key: entry}, time.perf_counter() - t0)
+
+
+def reproduce(
+    robot: Robot,
+    cfg: JumpgenConfig,
+    folder: Path,
+    progress: ProgressFn | None = None,
+    workers: int = WORKERS,
+) -> dict[str, Any]:
+    """Calibrate the three scenarios, write their folders, config.toml and summary.json.
+
+    Args:
+        robot: The robot (worker processes reload it from ``robot.spec.spec_path``).
+        cfg: Configuration; each scenario is calibrated on its own knee peak.
+        folder: An existing, empty folder to write into.
+        progress: Called with one line per evaluation.
+        workers: Worker processes; 1 runs the scenarios one after the other in-process.
+
+    Returns:
+        The summary (as written to summary.json).
+
+    Raises:
+        JumpgenError: A scenario could not be planned, simulated or calibrated.
+    """
+    t0 = time.perf_counter()
+    order = list(Scenario)
+    if workers <= 1:
+        entries = {s.key: scenario_result(robot, cfg, s, folder, True, progress) for s in order}
+    else:
+        entries = _reproduce_parallel(robot, cfg, folder, progress, workers)
+    scenarios = {s.key: entries[s.key] for s in order}
+    return write_summary(folder, robot, cfg, scenarios, time.perf_counter() - t0)
+
+
+@cache
+def _worker_robot(spec_path: str) -> Robot:
+    return load_robot(spec_path)
+
+
+def _worker(
+    spec_path: str, cfg: JumpgenConfig, scenario: Scenario, folder: str, messages: Any
+) -> dict[str, Any]:
+    """Worker-process body: one calibrated scenario; errors come back as picklable errors."""
+    try:
+        return scenario_result(
+            _worker_robot(spec_path), cfg, scenario, Path(folder), True, messages.put
+        )
+    except JumpgenError as exc:
+        if type(exc).__init__ is Exception.__init__:
+            raise
+        # Subclasses with their own constructor (e.g. ConfigError) do not survive pickling.
+        raise JumpgenError(str(exc)) from None
+
+
+def _reproduce_parallel(
+    robot: Robot, cfg: JumpgenConfig, folder: Path, progress: ProgressFn | None, workers: int
+) -> dict[str, Any]:
+    import multiprocessing
+
+    with multiprocessing.Manager() as manager, ProcessPoolExecutor(workers) as pool:
+        messages = manager.Queue()
+        futures: dict[str, Future[dict[str, Any]]] = {
+            s.key: pool.submit(_worker, str(robot.spec.spec_path), cfg, s, str(folder), messages)
+            for s in Scenario
+        }
+        while not all(f.done() for f in futures.values()):
+            _drain(messages, progress, timeout_s=0.1)
+        _drain(messages, progress, timeout_s=0.0)
+        try:
+            return {key: f.result() for key, f in futures.items()}
+        except BaseException:
+            for f in futures.values():
+                f.cancel()
+            raise
+
+
+def _drain(messages: Any, progress: ProgressFn | None, timeout_s: float) -> None:
+    try:
+        message = messages.get(timeout=timeout_s) if timeout_s > 0 else messages.get_nowait()
+    except queue.Empty:
+        return
+    while True:
+        if progress is not None:
+            progress(message)
+        try:
+            message = messages.get_nowait()
+        except queue.Empty:
+            return
+
+
+# ----------------------------------------------------------------------------- commands
+
+
+@contextmanager
+def _progress_display(label: str) -> Iterator[Callable[[str], None]]:
+    from rich.console import Console
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        SpinnerColumn(),
+        TextColumn("{task.description}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    ) as bar:
+        task = bar.add_task(label, total=None)
+
+        def update(message: str) -> None:
+            bar.update(task, description=f"{label}: {message}")
+
+        yield update
+
+
+def _finish(tmp: Path, report: bool, progress: ProgressFn) -> None:
+    from jumpgen.report import write_report, write_tables
+
+    write_tables(tmp)
+    if report:
+        progress("writing the report")
+        write_report(tmp, progress=progress)
+
+
+def _fmt(x: Any, spec: str) -> str:
+    return "-" if x is None else format(x, spec)
+
+
+def print_summary(summary: dict[str, Any], out: Path) -> None:
+    """Print one row per scenario (status, jump height, knee peak, calibration) to stderr."""
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{out} ({summary['wall_time_s']:.1f} s)")
+    for col in ("scenario", "status", "jump height [m]", "knee peak [W]", "calibration"):
+        table.add_column(col)
+    for key, s in summary["scenarios"].items():
+        cal = s["calibration"]
+        table.add_row(
+            key,
+            s["status"],
+            _fmt(s["jump_height_m"], ".3f"),
+            _fmt(s["peak_power_w"].get("knee"), ".0f"),
+            "-"
+            if cal is None
+            else f"{cal['parameter']} = {cal['value']:.5g} ({cal['iterations']} runs)",
+        )
+    Console(stderr=True).print(table)
+
+
+def run_command(
+    robot: Robot, cfg: JumpgenConfig, scenario_name: str, out: Path, calibrate: bool, report: bool
+) -> int:
+    """`jumpgen run`: one scenario (calibrated or as configured) into `out`, atomically.
+
+    A simulation that does not jump is reported in the summary, not raised.
+
+    Returns:
+        0.
+
+    Raises:
+        JumpgenError: Unknown scenario, planning or calibration failure; `out` is untouched.
+    """
+    scenario = parse_scenario(scenario_name)
+    with _progress_display(scenario.cli_name) as progress, atomic_dir(out) as tmp:
+        summary = run_one(robot, cfg, scenario, tmp, calibrate, progress)
+        _finish(tmp, report, progress)
+    print_summary(summary, out)
+    return 0
+
+
+def reproduce_command(robot: Robot, cfg: JumpgenConfig, out: Path, report: bool) -> int:
+    """`jumpgen reproduce`: the three calibrated scenarios into `out`, atomically.
+
+    Returns:
+        0.
+
+    Raises:
+        JumpgenError: A scenario could not be calibrated; `out` is untouched.
+    """
+    with _progress_display("reproduce") as progress, atomic_dir(out) as tmp:
+        summary = reproduce(robot, cfg, tmp, progress)
+        _finish(tmp, report, progress)
+    print_summary(summary, out)
+    return 0
