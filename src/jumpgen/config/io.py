@@ -63,6 +63,15 @@ def _check_cross_fields(cfg: JumpgenConfig) -> None:
             cfg.arm.top_time_s,
             f"must be later than arm.low_time_s = {cfg.arm.low_time_s:g} [s]",
         )
+    wb = cfg.wholebody
+    for name in ("com_gain_1_s", "toe_gain_1_s", "arm_gain_1_s", "foot_gain_1_s"):
+        gain = getattr(wb, name)
+        if gain > wb.rate_hz:  # explicit Euler feedback is stable only for gain * dt < 2
+            raise ConfigError(
+                f"wholebody.{name}",
+                gain,
+                f"at most wholebody.rate_hz = {wb.rate_hz:g} [1/s] (gain × dt ≤ 1)",
+            )
     lo, hi = cfg.calibration.bracket
     if not lo < hi:
         raise ConfigError(

@@ -26,8 +26,18 @@ from jumpgen.planning.trajectory import (
 
 log = logging.getLogger(__name__)
 
-TABLE_COLUMNS = ("t", "com_x", "com_z", "com_vx", "com_vz", "L_y", "shoulder_pitch",
-                 "elbow_pitch", "foot_pitch", "phase")
+TABLE_COLUMNS = (
+    "t",
+    "com_x",
+    "com_z",
+    "com_vx",
+    "com_vz",
+    "L_y",
+    "shoulder_pitch",
+    "elbow_pitch",
+    "foot_pitch",
+    "phase",
+)
 
 
 @dataclass(frozen=True)
@@ -75,12 +85,12 @@ class References:
     zmp_x_m: float
 
 
-def _slip_for(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario,
-              swing: ArmReference) -> SlipSolution:
+def _slip_for(
+    body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario, swing: ArmReference
+) -> SlipSolution:
     arm = None
     if scenario.arm_in_slip:
-        arm = ArmLoad(body.arm.mass_kg, ArmHeightTrajectory(body.arm, swing.shoulder,
-                                                            swing.elbow))
+        arm = ArmLoad(body.arm.mass_kg, ArmHeightTrajectory(body.arm, swing.shoulder, swing.elbow))
     return solve_slip(body.mass_kg, body.com_z_m, cfg.slip, arm)
 
 
@@ -113,14 +123,31 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
     arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, slip.t_takeoff)
     zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
     com_x = com_forward(body, cfg.tiptoe, d if d > 0 else tl.t_tiptoe)
-    L_y = MomentumTrajectory(body.mass_kg, slip.trajectory, zmp_x - com_x.pos(tl.t_tiptoe),
-                             tl.t_tiptoe - d, cast(Anchor, cfg.tiptoe.momentum_anchor))
+    L_jump = MomentumTrajectory(
+        body.mass_kg,
+        slip.trajectory,
+        zmp_x - com_x.pos(tl.t_tiptoe),
+        tl.t_tiptoe - d,
+        cast(Anchor, cfg.tiptoe.momentum_anchor),
+    )
     foot = PiecewiseQuintic((0.0, tl.t_tiptoe, tl.t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
-    com_z, L_y, sh, el = (DelayedTrajectory(tr, d) for tr in
-                          (slip.trajectory, L_y, arms.shoulder, arms.elbow))
-    cx, sh, el = _window(tl.t_takeoff, com_x, sh, el)
-    refs = References(scenario, tl, cx, com_z, L_y, sh, el, foot, slip,
-                      TakeoffVelocity(cx.vel(tl.t_takeoff), slip.v_takeoff), zmp_x)
+    com_z, L_y, sh_d, el_d = (
+        DelayedTrajectory(tr, d) for tr in (slip.trajectory, L_jump, arms.shoulder, arms.elbow)
+    )
+    cx, sh, el = _window(tl.t_takeoff, com_x, sh_d, el_d)
+    refs = References(
+        scenario,
+        tl,
+        cx,
+        com_z,
+        L_y,
+        sh,
+        el,
+        foot,
+        slip,
+        TakeoffVelocity(cx.vel(tl.t_takeoff), slip.v_takeoff),
+        zmp_x,
+    )
     _warn_zmp(refs, body)
     return refs
 
@@ -137,9 +164,15 @@ def _warn_zmp(refs: References, body: PlanningBody) -> None:
     zmp = planned_zmp_x(refs, ts)
     lo, hi = float(zmp.min()), float(zmp.max())
     if lo < body.heel_x_m or hi > body.toe_x_m:
-        log.warning("%s: planned ZMP before the tiptoe spans [%.3f, %.3f] m, outside the "
-                    "support [%.3f, %.3f] m", refs.scenario.key, lo, hi, body.heel_x_m,
-                    body.toe_x_m)
+        log.warning(
+            "%s: planned ZMP before the tiptoe spans [%.3f, %.3f] m, outside the "
+            "support [%.3f, %.3f] m",
+            refs.scenario.key,
+            lo,
+            hi,
+            body.heel_x_m,
+            body.toe_x_m,
+        )
 
 
 def table_times(t_takeoff: float, rate_hz: float) -> FloatArray:
@@ -156,8 +189,14 @@ def references_table(refs: References, rate_hz: float) -> dict[str, np.ndarray]:
     """
     ts = table_times(refs.timeline.t_takeoff, rate_hz)
     return {
-        "t": ts, "com_x": refs.com_x.pos(ts), "com_z": refs.com_z.pos(ts),
-        "com_vx": refs.com_x.vel(ts), "com_vz": refs.com_z.vel(ts), "L_y": refs.L_y.pos(ts),
-        "shoulder_pitch": refs.shoulder.pos(ts), "elbow_pitch": refs.elbow.pos(ts),
-        "foot_pitch": refs.foot_pitch.pos(ts), "phase": refs.timeline.phases_at(ts),
+        "t": ts,
+        "com_x": refs.com_x.pos(ts),
+        "com_z": refs.com_z.pos(ts),
+        "com_vx": refs.com_x.vel(ts),
+        "com_vz": refs.com_z.vel(ts),
+        "L_y": refs.L_y.pos(ts),
+        "shoulder_pitch": refs.shoulder.pos(ts),
+        "elbow_pitch": refs.elbow.pos(ts),
+        "foot_pitch": refs.foot_pitch.pos(ts),
+        "phase": refs.timeline.phases_at(ts),
     }

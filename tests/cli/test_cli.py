@@ -1,0 +1,151 @@
+"""The `jumpgen` command: outputs, one-line errors with exit code 2, atomic output folders."""
+
+from __future__ import annotations
+
+import csv
+import json
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from jumpgen.cli.main import main
+from jumpgen.config import config_from_dict, default_config
+
+
+def _run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_config_prints_commented_toml_that_loads_back(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(capsys, "config")
+    assert code == 0 and "[N/m]" in out and "# " in out
+    assert config_from_dict(tomllib.loads(out)) == default_config()
+
+
+def test_robot_info_json(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = _run(capsys, "robot", "info", "--json")
+    info = json.loads(out)
+    assert code == 0 and info["dof"] == 22 and abs(info["mass_kg"] - 60.0) < 1e-9
+    assert {"name", "height_m", "mjcf_path"} <= set(info)
+
+
+@pytest.mark.parametrize(
+    ("toml", "needle"),
+    [
+        ("[slip]\nstiffness_n_per_m = -1\n", "slip.stiffness_n_per_m = -1"),
+        ("[slip]\nstiffnes = 1\n", "slip.stiffnes"),
+        ("[tiptoe]\nfraction = 1.5\n", "tiptoe.fraction = 1.5"),
+        ("[slip]\nstroke_period_s = 'fast'\n", "slip.stroke_period_s = 'fast'"),
+        ("[arm]\nshoulder_keyframes_rad = [0.0, 0.6, -9.0]\n", "arm.shoulder_keyframes_rad"),
+        ("[slip\n", "valid TOML"),
+        ("[wholebody]\nrate_hz = 1\n", "wholebody.rate_hz = 1"),
+    ],
+)
+def test_bad_config_is_one_line_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], toml: str, needle: str
+) -> None:
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(toml, encoding="utf-8")
+    out_dir = tmp_path / "out"
+    code, _, err = _run(
+        capsys, "plan", "--scenario", "no-swing", "--config", str(cfg), "--out", str(out_dir)
+    )
+    assert code == 2
+    assert needle in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not out_dir.exists()
+
+
+def test_missing_config_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = _run(
+        capsys,
+        "plan",
+        "--scenario",
+        "no-swing",
+        "--config",
+        str(tmp_path / "nope.toml"),
+        "--out",
+        str(tmp_path / "o"),
+    )
+    assert code == 2 and "nope.toml" in err and len(err.strip().splitlines()) == 1
+
+
+def test_unknown_scenario_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["plan", "--scenario", "moon-jump", "--out", "x"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "moon-jump" in err and len(err.strip().splitlines()) == 1
+
+
+def test_plan_writes_references_trajectory_and_json(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out_dir = tmp_path / "plan"
+    code, _, _ = _run(capsys, "plan", "--scenario", "arm-swing", "--out", str(out_dir))
+    assert code == 0
+    with (out_dir / "references.csv").open() as fh:
+        header = next(csv.reader(fh))
+    assert {
+        "t",
+        "com_x",
+        "com_z",
+        "com_vx",
+        "com_vz",
+        "L_y",
+        "shoulder_pitch",
+        "elbow_pitch",
+        "foot_pitch",
+        "phase",
+    } <= set(header)
+    with (out_dir / "trajectory.csv").open() as fh:
+        header = next(csv.reader(fh))
+    assert header[:8] == [
+        "t",
+        "base_x",
+        "base_y",
+        "base_z",
+        "base_qw",
+        "base_qx",
+        "base_qy",
+        "base_qz",
+    ]
+    assert "l_knee" in header and len(header) == 8 + 22
+    plan = json.loads((out_dir / "plan.json").read_text())
+    assert {"config", "phase_times_s", "takeoff_time_s", "takeoff_velocity_mps"} <= set(plan)
+    assert {
+        "com_max_m",
+        "angular_momentum_max",
+        "toe_drift_max_m",
+        "arm_max_rad",
+        "joint_limit_violations",
+    } <= set(plan["residuals"])
+
+
+def test_failed_plan_leaves_existing_folder_untouched(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out_dir = tmp_path / "keep"
+    out_dir.mkdir()
+    (out_dir / "old.txt").write_text("precious", encoding="utf-8")
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[slip]\nstroke_amplitude_m = 0.001\n", encoding="utf-8")  # no take-off
+    code, _, err = _run(
+        capsys, "plan", "--scenario", "no-swing", "--config", str(cfg), "--out", str(out_dir)
+    )
+    assert code == 2 and "take-off" in err
+    assert [p.name for p in out_dir.iterdir()] == ["old.txt"]
+    assert (out_dir / "old.txt").read_text(encoding="utf-8") == "precious"
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".keep")] == []
+
+
+def test_feedback_gain_above_the_rate_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[wholebody]\nrate_hz = 100.0\n", encoding="utf-8")  # toe gain 600 > 100
+    code, _, err = _run(
+        capsys, "plan", "--scenario", "no-swing", "--config", str(cfg), "--out", str(tmp_path / "o")
+    )
+    assert code == 2 and "wholebody.com_gain_1_s" in err and "rate_hz" in err
