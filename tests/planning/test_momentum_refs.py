@@ -32,8 +32,9 @@ def test_momentum_integral_consistent(refs_all):
     r = refs[Scenario.NO_SWING]
     ts = np.linspace(0, r.timeline.t_takeoff, 4001)
     L = r.L_y.pos(ts)
-    integral = np.concatenate([[0], np.cumsum(0.5 * np.diff(ts) * (r.L_y.vel(ts)[1:]
-                                                                   + r.L_y.vel(ts)[:-1]))])
+    integral = np.concatenate(
+        [[0], np.cumsum(0.5 * np.diff(ts) * (r.L_y.vel(ts)[1:] + r.L_y.vel(ts)[:-1]))]
+    )
     np.testing.assert_allclose(L, integral, atol=1e-5)
     tt = r.timeline.t_tiptoe
     for f in (r.L_y.pos, r.L_y.vel, r.L_y.acc):  # C² across the tiptoe start
@@ -81,8 +82,9 @@ def test_arm_com_sign_and_derivatives(body):
 
 
 def test_arm_keyframe_outside_range(body):
-    cfg = dataclasses.replace(JumpgenConfig(),
-                              arm=ArmParams(shoulder_keyframes_rad=(0.0, 1.5, -2.4)))
+    cfg = dataclasses.replace(
+        JumpgenConfig(), arm=ArmParams(shoulder_keyframes_rad=(0.0, 1.5, -2.4))
+    )
     with pytest.raises(ConfigError) as err:
         plan_references(body, cfg, Scenario.ARM_SWING)
     assert err.value.key == "arm.shoulder_keyframes_rad"
@@ -132,7 +134,9 @@ def test_scenarios_parse():
 
 
 def test_no_pinocchio_or_mujoco_import():
-    code = ("import sys, jumpgen.planning, jumpgen.planning.references; "
-            "bad = [m for m in ('pinocchio', 'mujoco', 'jumpgen.robot') if m in sys.modules]; "
-            "sys.exit(1 if bad else 0)")
+    code = (
+        "import sys, jumpgen.planning, jumpgen.planning.references; "
+        "bad = [m for m in ('pinocchio', 'mujoco', 'jumpgen.robot') if m in sys.modules]; "
+        "sys.exit(1 if bad else 0)"
+    )
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0

@@ -10,8 +10,7 @@ val = st.floats(-10, 10)
 
 
 @settings(max_examples=200, deadline=None)
-@given(t0=st.floats(-2, 2), dur=st.floats(0.05, 5), p0=val, v0=val, a0=val, p1=val, v1=val,
-       a1=val)
+@given(t0=st.floats(-2, 2), dur=st.floats(0.05, 5), p0=val, v0=val, a0=val, p1=val, v1=val, a1=val)
 def test_quintic_boundary_conditions(t0, dur, p0, v0, a0, p1, v1, a1):
     q = QuinticSegment(t0, t0 + dur, p0, v0, a0, p1, v1, a1)
     t1 = t0 + dur
@@ -39,8 +38,10 @@ def test_clamping_outside_domain():
     assert isinstance(q.pos(1.5), float)
 
 
-@given(st.lists(st.floats(-3, 3), min_size=3, max_size=6),
-       st.lists(st.floats(0.05, 1.0), min_size=5, max_size=5))
+@given(
+    st.lists(st.floats(-3, 3), min_size=3, max_size=6),
+    st.lists(st.floats(0.05, 1.0), min_size=5, max_size=5),
+)
 @settings(max_examples=50, deadline=None)
 def test_spline_passes_keyframes_at_rest(pos, gaps):
     times = np.concatenate([[0.0], np.cumsum(gaps[: len(pos) - 1])])

@@ -14,8 +14,9 @@ SEEDS = range(6)
 
 def random_state(robot: Robot, seed: int) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(seed)
-    q = pin.randomConfiguration(robot.pin_model, -np.ones(robot.pin_model.nq),
-                                np.ones(robot.pin_model.nq))
+    q = pin.randomConfiguration(
+        robot.pin_model, -np.ones(robot.pin_model.nq), np.ones(robot.pin_model.nq)
+    )
     lo, hi = robot.joint_ranges_rad.T
     q[7:] = rng.uniform(lo, hi)
     quat = rng.normal(size=4)
@@ -74,8 +75,11 @@ def test_sites_agree(robot: Robot, seed: int) -> None:
     q, v = random_state(robot, seed)
     data = mj_state(robot, q, v)
     pts = robot.contact_points_world(q)
-    names = [robot.spec.sites[k].left if i == 0 else robot.spec.sites[k].right
-             for k in ("toe", "heel") for i in (0, 1)]
+    names = [
+        robot.spec.sites[k].left if i == 0 else robot.spec.sites[k].right
+        for k in ("toe", "heel")
+        for i in (0, 1)
+    ]
     for p, name in zip(pts, names, strict=True):
         np.testing.assert_allclose(p, data.site_xpos[robot.mj_model.site(name).id], atol=1e-9)
 

@@ -32,8 +32,9 @@ def test_role_matrix(robot: Robot) -> None:
     assert S.shape == (22, 6)
     np.testing.assert_array_equal(S.sum(axis=0), [2, 2, 1, 2, 2, 2])
     v_roles = np.arange(1.0, 7.0)
-    np.testing.assert_array_equal(S @ v_roles, apply_roles(np.zeros(22), v_roles,
-                                                           robot.role_indices))
+    np.testing.assert_array_equal(
+        S @ v_roles, apply_roles(np.zeros(22), v_roles, robot.role_indices)
+    )
     assert S[robot.joint_index("waist_pitch"), ROLES.index("trunk")] == 1.0
 
 
@@ -75,8 +76,9 @@ def test_stance_qpos_in_mujoco(robot: Robot) -> None:
 
 def test_only_spheres_collide(robot: Robot) -> None:
     m = robot.mj_model
-    colliding = [m.geom(g).name for g in range(m.ngeom)
-                 if m.geom_contype[g] or m.geom_conaffinity[g]]
+    colliding = [
+        m.geom(g).name for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]
+    ]
     assert sorted(colliding) == ["floor", "l_heel", "l_toe", "r_heel", "r_toe"]
 
 
@@ -101,7 +103,11 @@ def test_robot_info(robot: Robot) -> None:
     info = robot_info(robot)
     assert set(info) == {"name", "mass_kg", "height_m", "dof", "mjcf_path", "joints"}
     assert info["dof"] == len(info["joints"]) == 22
-    assert info["joints"][3] == {"name": "l_knee", "range_rad": [0.0, 2.3],
-                                 "torque_limit_nm": 300.0, "velocity_limit_rad_s": 15.0}
+    assert info["joints"][3] == {
+        "name": "l_knee",
+        "range_rad": [0.0, 2.3],
+        "torque_limit_nm": 300.0,
+        "velocity_limit_rad_s": 15.0,
+    }
     text = format_robot_info(info)
     assert "wathlete" in text and "l_knee" in text

@@ -40,8 +40,10 @@ def test_copy_loads(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("edit", "needle"),
     [
-        (('knee = { left = "l_knee"', 'knee = { left = "foo"'),
-         "roles.knee.left names joint 'foo'"),
+        (
+            ('knee = { left = "l_knee"', 'knee = { left = "foo"'),
+            "roles.knee.left names joint 'foo'",
+        ),
         (('toe = { left = "l_toe"', 'toe = { left = "l_tip"'), "sites.toe.left names site 'l_tip'"),
         (('elbow = { left = "l_elbow", right = "r_elbow" }\n', ""), "roles.elbow"),
         (("[stance]", "[stance"), "not valid TOML"),

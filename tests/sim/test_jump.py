@@ -44,22 +44,44 @@ def test_peak_powers_from_csv(squat_jump: SimResult, tmp_path: Path) -> None:
     tb = read_sim_csv(path)
     assert list(tb) == list(squat_jump.table)
     i = squat_jump.takeoff_index
-    pairs = {"shoulder": ("l_shoulder_pitch", "r_shoulder_pitch"), "elbow": ("l_elbow", "r_elbow"),
-             "trunk": ("waist_pitch", "waist_pitch"), "hip": ("l_hip_pitch", "r_hip_pitch"),
-             "knee": ("l_knee", "r_knee"), "ankle": ("l_ankle_pitch", "r_ankle_pitch")}
+    pairs = {
+        "shoulder": ("l_shoulder_pitch", "r_shoulder_pitch"),
+        "elbow": ("l_elbow", "r_elbow"),
+        "trunk": ("waist_pitch", "waist_pitch"),
+        "hip": ("l_hip_pitch", "r_hip_pitch"),
+        "knee": ("l_knee", "r_knee"),
+        "ankle": ("l_ankle_pitch", "r_ankle_pitch"),
+    }
     for role in PITCH_ROLES:
         power = np.max([np.abs(tb[f"tau:{j}"] * tb[f"v:{j}"]) for j in pairs[role]], axis=0)
         assert squat_jump.metrics.peak_power_w[role] == pytest.approx(power[:i].max(), rel=1e-6)
         assert squat_jump.metrics.peak_power_flight_w[role] == pytest.approx(
-            power[i:].max(), rel=1e-6, abs=1e-9)
+            power[i:].max(), rel=1e-6, abs=1e-9
+        )
     assert squat_jump.metrics.peak_power_w["knee"] > 100.0
 
 
 def test_table_columns(squat_jump: SimResult, robot: Robot) -> None:
     tb = squat_jump.table
-    for col in ("t", "com_x", "com_z", "base_x", "base_y", "base_z", "base_qw", "base_qx",
-                "base_qy", "base_qz", "L_y", "grf_toe_z", "grf_heel_z", "zmp_x", "heel_z",
-                "toe_z", "foot_pitch"):
+    for col in (
+        "t",
+        "com_x",
+        "com_z",
+        "base_x",
+        "base_y",
+        "base_z",
+        "base_qw",
+        "base_qx",
+        "base_qy",
+        "base_qz",
+        "L_y",
+        "grf_toe_z",
+        "grf_heel_z",
+        "zmp_x",
+        "heel_z",
+        "toe_z",
+        "foot_pitch",
+    ):
         assert col in tb
     for j in robot.joint_names:
         assert {f"q:{j}", f"v:{j}", f"tau:{j}"} <= set(tb)

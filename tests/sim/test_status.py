@@ -19,16 +19,24 @@ from sim.trajectories import standing_trajectory, trajectory_from_joints
 
 
 def test_push_makes_it_fall(robot: Robot, cfg: JumpgenConfig) -> None:
-    res = simulate(robot, standing_trajectory(robot, 2.0), cfg,
-                   push=Push(start_s=0.1, duration_s=0.2, force_n=(600.0, 0.0, 0.0)))
+    res = simulate(
+        robot,
+        standing_trajectory(robot, 2.0),
+        cfg,
+        push=Push(start_s=0.1, duration_s=0.2, force_n=(600.0, 0.0, 0.0)),
+    )
     assert res.status is SimStatus.FELL
     assert not res.jumped
     assert res.metrics.status == "fell"
 
 
 def test_small_push_is_survived(robot: Robot, cfg: JumpgenConfig) -> None:
-    res = simulate(robot, standing_trajectory(robot, 1.0), cfg,
-                   push=Push(start_s=0.1, duration_s=0.1, force_n=(50.0, 0.0, 0.0)))
+    res = simulate(
+        robot,
+        standing_trajectory(robot, 1.0),
+        cfg,
+        push=Push(start_s=0.1, duration_s=0.1, force_n=(50.0, 0.0, 0.0)),
+    )
     assert res.status is SimStatus.NO_FLIGHT
 
 
@@ -47,8 +55,9 @@ def test_bowing_far_forward_falls(robot: Robot, cfg: JumpgenConfig) -> None:
 
 
 def test_unstable_servo_reported_as_diverged(robot: Robot, cfg: JumpgenConfig) -> None:
-    sim = dataclasses.replace(cfg.sim, timestep_s=0.005, kp_nm_per_rad=1e6,
-                              kv_nms_per_rad=0.0, diverge_speed=30.0)
+    sim = dataclasses.replace(
+        cfg.sim, timestep_s=0.005, kp_nm_per_rad=1e6, kv_nms_per_rad=0.0, diverge_speed=30.0
+    )
     res = simulate(robot, standing_trajectory(robot, 0.5), dataclasses.replace(cfg, sim=sim))
     assert res.status is SimStatus.DIVERGED
     json.dumps(res.metrics.to_dict(), allow_nan=False)

@@ -11,9 +11,9 @@ PIN_BASE_NQ = 7
 PIN_BASE_NV = 6
 
 
-def trajectory_from_joints(robot: Robot, q0: np.ndarray, t: np.ndarray,
-                           joints: np.ndarray, takeoff_time_s: float = np.inf
-                           ) -> JointTrajectory:
+def trajectory_from_joints(
+    robot: Robot, q0: np.ndarray, t: np.ndarray, joints: np.ndarray, takeoff_time_s: float = np.inf
+) -> JointTrajectory:
     """Build a JointTrajectory: base from `q0` (held), joints (n, dof), rates by differences.
 
     Args:
@@ -31,16 +31,24 @@ def trajectory_from_joints(robot: Robot, q0: np.ndarray, t: np.ndarray,
     a = np.gradient(v, t, axis=0)
     res = Residuals(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
     return JointTrajectory(
-        t=t, q=q, v=v, a=a, state=np.zeros((n, 9)), state_rate=np.zeros((n, 9)),
-        phase=np.array(["sinking"] * n), foot_mode=np.array(["flat"] * n),
+        t=t,
+        q=q,
+        v=v,
+        a=a,
+        state=np.zeros((n, 9)),
+        state_rate=np.zeros((n, 9)),
+        phase=np.array(["sinking"] * n),
+        foot_mode=np.array(["flat"] * n),
         joint_names=robot.joint_names,
         joint_q_idx=tuple(range(PIN_BASE_NQ, PIN_BASE_NQ + robot.dof)),
-        takeoff_time_s=takeoff_time_s, residuals=res,
+        takeoff_time_s=takeoff_time_s,
+        residuals=res,
     )
 
 
-def standing_trajectory(robot: Robot, duration_s: float = 1.0,
-                        rate_hz: float = 1000.0) -> JointTrajectory:
+def standing_trajectory(
+    robot: Robot, duration_s: float = 1.0, rate_hz: float = 1000.0
+) -> JointTrajectory:
     """The stance (arms at shoulder 0, elbow -0.3) held for `duration_s`."""
     q0 = robot.stance_q(0.0, -0.3)
     t = np.arange(round(duration_s * rate_hz) + 1) / rate_hz
@@ -54,9 +62,15 @@ def smoothstep(s: np.ndarray) -> np.ndarray:
     return s**3 * (10 - 15 * s + 6 * s**2)
 
 
-def squat_jump_trajectory(robot: Robot, crouch: dict[str, float], extend: dict[str, float],
-                          hold_s: float = 0.3, push_s: float = 0.18, flight_s: float = 0.5,
-                          rate_hz: float = 1000.0) -> JointTrajectory:
+def squat_jump_trajectory(
+    robot: Robot,
+    crouch: dict[str, float],
+    extend: dict[str, float],
+    hold_s: float = 0.3,
+    push_s: float = 0.18,
+    flight_s: float = 0.5,
+    rate_hz: float = 1000.0,
+) -> JointTrajectory:
     """A squat jump: hold a crouch, extend the legs fast, hold the extension in flight.
 
     Args:
@@ -77,8 +91,10 @@ def squat_jump_trajectory(robot: Robot, crouch: dict[str, float], extend: dict[s
 
     def _roles(st: dict[str, float]) -> np.ndarray:
         from jumpgen.robot import apply_roles
-        return apply_roles(np.zeros(robot.dof), np.array([st[r] for r in ROLES]),
-                           robot.role_indices)
+
+        return apply_roles(
+            np.zeros(robot.dof), np.array([st[r] for r in ROLES]), robot.role_indices
+        )
 
     j0, j1 = joints_of(crouch), joints_of(extend)
     q0 = robot.stance_q(0.0, -0.3)

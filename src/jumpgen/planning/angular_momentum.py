@@ -30,9 +30,15 @@ from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
 Anchor = Literal["tiptoe_start", "takeoff"]
 
 
-def centroidal_momentum_rate(mass_kg: float, c_x: FloatArray, c_z: FloatArray,
-                             a_x: FloatArray, a_z: FloatArray, zmp_x: FloatArray | float,
-                             zmp_z: float = 0.0) -> FloatArray:
+def centroidal_momentum_rate(
+    mass_kg: float,
+    c_x: FloatArray,
+    c_z: FloatArray,
+    a_x: FloatArray,
+    a_z: FloatArray,
+    zmp_x: FloatArray | float,
+    zmp_z: float = 0.0,
+) -> FloatArray:
     """``L̇_y`` about the COM [kg·m²/s²] for a ZMP and COM motion.
 
     Args:
@@ -48,16 +54,30 @@ def centroidal_momentum_rate(mass_kg: float, c_x: FloatArray, c_z: FloatArray,
     return np.asarray(-fz * (zmp_x - np.asarray(c_x)) + (zmp_z - np.asarray(c_z)) * mass_kg * a_x)
 
 
-def origin_momentum_rate(mass_kg: float, c_x: FloatArray, a_x: FloatArray, a_z: FloatArray,
-                         zmp_x: FloatArray | float, zmp_z: float = 0.0) -> FloatArray:
+def origin_momentum_rate(
+    mass_kg: float,
+    c_x: FloatArray,
+    a_x: FloatArray,
+    a_z: FloatArray,
+    zmp_x: FloatArray | float,
+    zmp_z: float = 0.0,
+) -> FloatArray:
     """``L̇ᴼ_y`` about the world origin [kg·m²/s²], Eq. 3 with the typo corrected."""
     fz = mass_kg * (GRAVITY_M_S2 + np.asarray(a_z))
-    return np.asarray(-fz * zmp_x + mass_kg * GRAVITY_M_S2 * np.asarray(c_x)
-                      + zmp_z * mass_kg * np.asarray(a_x))
+    return np.asarray(
+        -fz * zmp_x + mass_kg * GRAVITY_M_S2 * np.asarray(c_x) + zmp_z * mass_kg * np.asarray(a_x)
+    )
 
 
-def zmp_x_from_momentum(mass_kg: float, c_x: FloatArray, c_z: FloatArray, a_x: FloatArray,
-                        a_z: FloatArray, dL_y: FloatArray, zmp_z: float = 0.0) -> FloatArray:
+def zmp_x_from_momentum(
+    mass_kg: float,
+    c_x: FloatArray,
+    c_z: FloatArray,
+    a_x: FloatArray,
+    a_z: FloatArray,
+    dL_y: FloatArray,
+    zmp_z: float = 0.0,
+) -> FloatArray:
     """ZMP x [m] from the centroidal ``L̇_y`` [kg·m²/s²] and the COM motion (inverse of Eq. 3).
 
     ``Z_x = C_x + ((Z_z - C_z) Ṗ_x - L̇_y) / (m g + Ṗ_z)``.
@@ -78,8 +98,14 @@ class MomentumTrajectory(ClampedTrajectory):
         anchor: Where ``L_y`` is zero besides t = 0: "tiptoe_start" or "takeoff".
     """
 
-    def __init__(self, mass_kg: float, com_z: SlipComTrajectory, zmp_minus_com_x: float,
-                 t_tiptoe: float, anchor: Anchor = "tiptoe_start") -> None:
+    def __init__(
+        self,
+        mass_kg: float,
+        com_z: SlipComTrajectory,
+        zmp_minus_com_x: float,
+        t_tiptoe: float,
+        anchor: Anchor = "tiptoe_start",
+    ) -> None:
         self._m, self._z, self._d, self._tt = mass_kg, com_z, zmp_minus_com_x, t_tiptoe
         self.t_start, self.t_end = 0.0, com_z.t_end
         self._L_tip = 0.0

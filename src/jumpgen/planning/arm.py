@@ -28,9 +28,11 @@ def _check_range(key: str, values: tuple[float, ...], rng: tuple[float, float]) 
     lo, hi = rng
     for v in values:
         if not lo <= v <= hi:
-            raise ConfigError(key, list(values),
-                              f"every keyframe within the robot's joint range "
-                              f"[{lo:g}, {hi:g}] [rad]")
+            raise ConfigError(
+                key,
+                list(values),
+                f"every keyframe within the robot's joint range [{lo:g}, {hi:g}] [rad]",
+            )
 
 
 def check_arm_keyframes(params: ArmParams, body: PlanningBody) -> None:
@@ -39,12 +41,16 @@ def check_arm_keyframes(params: ArmParams, body: PlanningBody) -> None:
     Raises:
         ConfigError: A keyframe is outside the joint range, or the times are not increasing.
     """
-    _check_range("arm.shoulder_keyframes_rad", params.shoulder_keyframes_rad,
-                 body.shoulder_range_rad)
+    _check_range(
+        "arm.shoulder_keyframes_rad", params.shoulder_keyframes_rad, body.shoulder_range_rad
+    )
     _check_range("arm.elbow_keyframes_rad", params.elbow_keyframes_rad, body.elbow_range_rad)
     if not 0.0 < params.low_time_s < params.top_time_s:
-        raise ConfigError("arm.top_time_s", params.top_time_s,
-                          f"later than arm.low_time_s = {params.low_time_s:g} > 0 [s]")
+        raise ConfigError(
+            "arm.top_time_s",
+            params.top_time_s,
+            f"later than arm.low_time_s = {params.low_time_s:g} > 0 [s]",
+        )
 
 
 def arm_swing(params: ArmParams, body: PlanningBody) -> ArmReference:
@@ -59,8 +65,10 @@ def arm_swing(params: ArmParams, body: PlanningBody) -> ArmReference:
     """
     check_arm_keyframes(params, body)
     times = (0.0, params.low_time_s, params.top_time_s)
-    return ArmReference(PiecewiseQuintic(times, params.shoulder_keyframes_rad),
-                        PiecewiseQuintic(times, params.elbow_keyframes_rad))
+    return ArmReference(
+        PiecewiseQuintic(times, params.shoulder_keyframes_rad),
+        PiecewiseQuintic(times, params.elbow_keyframes_rad),
+    )
 
 
 def arm_fixed(params: ArmParams, body: PlanningBody, t_end: float) -> ArmReference:
@@ -70,5 +78,7 @@ def arm_fixed(params: ArmParams, body: PlanningBody, t_end: float) -> ArmReferen
         ConfigError: The initial keyframe is outside the joint range.
     """
     check_arm_keyframes(params, body)
-    return ArmReference(ConstantTrajectory(params.shoulder_keyframes_rad[0], 0.0, t_end),
-                        ConstantTrajectory(params.elbow_keyframes_rad[0], 0.0, t_end))
+    return ArmReference(
+        ConstantTrajectory(params.shoulder_keyframes_rad[0], 0.0, t_end),
+        ConstantTrajectory(params.elbow_keyframes_rad[0], 0.0, t_end),
+    )

@@ -100,9 +100,15 @@ class ArmComKinematics:
     az: FloatArray
 
 
-def arm_com(arm: ArmSegments, q_s: FloatArray | float, q_e: FloatArray | float,
-            dq_s: FloatArray | float = 0.0, dq_e: FloatArray | float = 0.0,
-            ddq_s: FloatArray | float = 0.0, ddq_e: FloatArray | float = 0.0) -> ArmComKinematics:
+def arm_com(
+    arm: ArmSegments,
+    q_s: FloatArray | float,
+    q_e: FloatArray | float,
+    dq_s: FloatArray | float = 0.0,
+    dq_e: FloatArray | float = 0.0,
+    ddq_s: FloatArray | float = 0.0,
+    ddq_e: FloatArray | float = 0.0,
+) -> ArmComKinematics:
     """Arm COM relative to the shoulder from shoulder/elbow pitch and their rates.
 
     Args:

@@ -88,8 +88,7 @@ def _tiptoe_target(state: FootState) -> FootTarget:
     )
 
 
-def foot_target(state: FootState, params: FootParams,
-                ankle_lower_limit_rad: float) -> FootTarget:
+def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: float) -> FootTarget:
     """Apply the foot posture rule (pure function; priority order in the module docstring).
 
     Args:

@@ -30,18 +30,24 @@ class QuinticSegment(ClampedTrajectory):
         ValueError: If ``t1 <= t0``.
     """
 
-    def __init__(self, t0: float, t1: float, p0: float, v0: float, a0: float,
-                 p1: float, v1: float, a1: float) -> None:
+    def __init__(
+        self, t0: float, t1: float, p0: float, v0: float, a0: float, p1: float, v1: float, a1: float
+    ) -> None:
         if not t1 > t0:
             raise ValueError(f"quintic segment needs t1 > t0, got t0={t0}, t1={t1}")
         self.t_start, self.t_end = float(t0), float(t1)
         T, h = t1 - t0, p1 - p0
-        self.coeffs = np.array([
-            p0, v0, a0 / 2.0,
-            (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T**2) / (2 * T**3),
-            (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T**2) / (2 * T**4),
-            (12 * h - 6 * (v1 + v0) * T + (a1 - a0) * T**2) / (2 * T**5),
-        ], dtype=float)
+        self.coeffs = np.array(
+            [
+                p0,
+                v0,
+                a0 / 2.0,
+                (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T**2) / (2 * T**3),
+                (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T**2) / (2 * T**4),
+                (12 * h - 6 * (v1 + v0) * T + (a1 - a0) * T**2) / (2 * T**5),
+            ],
+            dtype=float,
+        )
 
     def derivative_coeffs(self, order: int) -> FloatArray:
         """Coefficients (ascending powers of ``τ``) of derivative ``order`` of the polynomial."""

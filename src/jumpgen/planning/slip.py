@@ -79,8 +79,16 @@ class SlipComTrajectory(ClampedTrajectory):
     (``z⃛ = k(u̇ - l̇_2)/m``).
     """
 
-    def __init__(self, dense: Any, t_takeoff: float, com_z0_m: float, mass_kg: float,
-                 stiffness: float, stroke: Stroke, arm: ArmLoad | None) -> None:
+    def __init__(
+        self,
+        dense: Any,
+        t_takeoff: float,
+        com_z0_m: float,
+        mass_kg: float,
+        stiffness: float,
+        stroke: Stroke,
+        arm: ArmLoad | None,
+    ) -> None:
         self._dense, self._z0, self._m, self._k = dense, com_z0_m, mass_kg, stiffness
         self._stroke, self._arm = stroke, arm
         self._l10 = arm.height.pos(0.0) if arm is not None else 0.0
@@ -147,8 +155,9 @@ class SlipSolution:
     trajectory: SlipComTrajectory
 
 
-def forced_oscillator(t: FloatArray | float, amplitude_m: float, period_s: float,
-                      mass_kg: float, stiffness: float) -> FloatArray:
+def forced_oscillator(
+    t: FloatArray | float, amplitude_m: float, period_s: float, mass_kg: float, stiffness: float
+) -> FloatArray:
     """Closed-form Eq. 1 during the stroke, ``x(0) = ẋ(0) = 0``, non-resonant.
 
     ``x = A ω²/(ω² - Ω²) (-sin Ωt + (Ω/ω) sin ωt)`` with ``ω = √(k/m)``, ``Ω = 2π/T``.
@@ -199,7 +208,8 @@ def _no_takeoff(params: SlipParams, m: float, k: float) -> PlanError:
         f"slip.stroke_period_s = {params.stroke_period_s:g} s: the leg spring never unloads "
         f"(needs l_2 - u = mg/k = {m * GRAVITY_M_S2 / k:.3f} m); increase the amplitude or "
         f"bring the period nearer the natural period 2π√(m/k) = "
-        f"{2 * math.pi * math.sqrt(m / k):.3f} s")
+        f"{2 * math.pi * math.sqrt(m / k):.3f} s"
+    )
 
 
 def _unloads_while_sinking(params: SlipParams, t: float, v: float) -> PlanError:
@@ -207,11 +217,13 @@ def _unloads_while_sinking(params: SlipParams, t: float, v: float) -> PlanError:
         f"the leg unloads at t = {t:.3f} s while the COM still moves at {v:.3f} m/s (not "
         f"upwards): the stroke (slip.stroke_amplitude_m = {params.stroke_amplitude_m:g} m, "
         f"slip.stroke_period_s = {params.stroke_period_s:g} s) retracts faster than free "
-        "fall; decrease the amplitude or lengthen the period")
+        "fall; decrease the amplitude or lengthen the period"
+    )
 
 
-def solve_slip(mass_kg: float, com_z_m: float, params: SlipParams,
-               arm: ArmLoad | None = None) -> SlipSolution:
+def solve_slip(
+    mass_kg: float, com_z_m: float, params: SlipParams, arm: ArmLoad | None = None
+) -> SlipSolution:
     """Integrate Eq. 1 (``arm=None`` or a constant arm) or Eq. 2 up to take-off.
 
     Args:
@@ -229,9 +241,17 @@ def solve_slip(mass_kg: float, com_z_m: float, params: SlipParams,
     """
     k = params.stiffness_n_per_m
     stroke = Stroke(params.stroke_amplitude_m, params.stroke_period_s)
-    sol = solve_ivp(_rhs(mass_kg, k, stroke, arm), (0.0, params.max_duration_s), [0.0, 0.0],
-                    method="DOP853", rtol=_RTOL, atol=_ATOL, dense_output=True,
-                    events=_events(mass_kg, k, stroke, arm), max_step=params.stroke_period_s / 50)
+    sol = solve_ivp(
+        _rhs(mass_kg, k, stroke, arm),
+        (0.0, params.max_duration_s),
+        [0.0, 0.0],
+        method="DOP853",
+        rtol=_RTOL,
+        atol=_ATOL,
+        dense_output=True,
+        events=_events(mass_kg, k, stroke, arm),
+        max_step=params.stroke_period_s / 50,
+    )
     if sol.status != 1 or sol.t_events[0].size == 0:
         raise _no_takeoff(params, mass_kg, k)
     t_to = float(sol.t_events[0][0])
@@ -243,8 +263,14 @@ def solve_slip(mass_kg: float, com_z_m: float, params: SlipParams,
     return _package(sol.t, traj, stroke, mass_kg, k, float(lows[0]) if lows.size else None)
 
 
-def _package(t_solver: FloatArray, traj: SlipComTrajectory, stroke: Stroke, m: float, k: float,
-             t_low: float | None) -> SlipSolution:
+def _package(
+    t_solver: FloatArray,
+    traj: SlipComTrajectory,
+    stroke: Stroke,
+    m: float,
+    k: float,
+    t_low: float | None,
+) -> SlipSolution:
     t_to = traj.t_end
     t = np.union1d(t_solver[t_solver <= t_to], np.linspace(0.0, t_to, 1001))
     s = traj.sample(t)
@@ -254,10 +280,26 @@ def _package(t_solver: FloatArray, traj: SlipComTrajectory, stroke: Stroke, m: f
         t_low = float(t[int(np.argmin(s.pos))])
     z0 = traj.pos(0.0)
     sol = SlipSolution(
-        t=t, com_z=s.pos, com_vz=s.vel, com_az=s.acc, body_l2=l2, stroke_u=u,
-        grf=m * GRAVITY_M_S2 + k * (u - l2), t_takeoff=t_to, v_takeoff=traj.vel(t_to),
-        t_lowest=t_low, sink_depth_m=z0 - traj.pos(t_low), rise_m=traj.pos(t_to) - z0,
-        trajectory=traj)
-    log.info("SLIP: take-off at %.3f s, vz %.3f m/s, rise %.3f m, sink %.3f m at %.3f s",
-             t_to, sol.v_takeoff, sol.rise_m, sol.sink_depth_m, t_low)
+        t=t,
+        com_z=s.pos,
+        com_vz=s.vel,
+        com_az=s.acc,
+        body_l2=l2,
+        stroke_u=u,
+        grf=m * GRAVITY_M_S2 + k * (u - l2),
+        t_takeoff=t_to,
+        v_takeoff=traj.vel(t_to),
+        t_lowest=t_low,
+        sink_depth_m=z0 - traj.pos(t_low),
+        rise_m=traj.pos(t_to) - z0,
+        trajectory=traj,
+    )
+    log.info(
+        "SLIP: take-off at %.3f s, vz %.3f m/s, rise %.3f m, sink %.3f m at %.3f s",
+        t_to,
+        sol.v_takeoff,
+        sol.rise_m,
+        sol.sink_depth_m,
+        t_low,
+    )
     return sol

@@ -23,8 +23,13 @@ class PiecewiseQuintic(ClampedTrajectory):
         ValueError: On mismatched lengths, fewer than two keyframes or non-increasing times.
     """
 
-    def __init__(self, times: Sequence[float], pos: Sequence[float],
-                 vel: Sequence[float] | None = None, acc: Sequence[float] | None = None) -> None:
+    def __init__(
+        self,
+        times: Sequence[float],
+        pos: Sequence[float],
+        vel: Sequence[float] | None = None,
+        acc: Sequence[float] | None = None,
+    ) -> None:
         n = len(times)
         v = list(vel) if vel is not None else [0.0] * n
         a = list(acc) if acc is not None else [0.0] * n
@@ -33,8 +38,11 @@ class PiecewiseQuintic(ClampedTrajectory):
         if np.any(np.diff(np.asarray(times, dtype=float)) <= 0):
             raise ValueError(f"keyframe times must be strictly increasing, got {list(times)}")
         self.segments = tuple(
-            QuinticSegment(times[i], times[i + 1], pos[i], v[i], a[i], pos[i + 1], v[i + 1],
-                           a[i + 1]) for i in range(n - 1))
+            QuinticSegment(
+                times[i], times[i + 1], pos[i], v[i], a[i], pos[i + 1], v[i + 1], a[i + 1]
+            )
+            for i in range(n - 1)
+        )
         self.knots = np.asarray(times, dtype=float)
         self.t_start, self.t_end = float(times[0]), float(times[-1])
 

@@ -174,8 +174,14 @@ class SampledTrajectory(ClampedTrajectory):
         ValueError: On fewer than two samples, mismatched shapes or non-increasing times.
     """
 
-    def __init__(self, t: FloatArray, pos: FloatArray, vel: FloatArray, acc: FloatArray,
-                 method: Literal["linear", "cubic_hermite"] = "cubic_hermite") -> None:
+    def __init__(
+        self,
+        t: FloatArray,
+        pos: FloatArray,
+        vel: FloatArray,
+        acc: FloatArray,
+        method: Literal["linear", "cubic_hermite"] = "cubic_hermite",
+    ) -> None:
         arrays = [np.asarray(a, dtype=float) for a in (t, pos, vel, acc)]
         if any(a.shape != arrays[0].shape or a.ndim != 1 for a in arrays) or arrays[0].size < 2:
             raise ValueError("t, pos, vel, acc must be 1-D arrays of one length >= 2")

@@ -21,9 +21,13 @@ def robot_info(robot: Robot) -> dict[str, Any]:
             "torque_limit_nm": float(tau),
             "velocity_limit_rad_s": float(vel),
         }
-        for name, (lo, hi), tau, vel in zip(robot.joint_names, robot.joint_ranges_rad,
-                                            robot.torque_limits_nm, robot.velocity_limits_rad_s,
-                                            strict=True)
+        for name, (lo, hi), tau, vel in zip(
+            robot.joint_names,
+            robot.joint_ranges_rad,
+            robot.torque_limits_nm,
+            robot.velocity_limits_rad_s,
+            strict=True,
+        )
     ]
     return {
         "name": robot.name,
@@ -46,6 +50,8 @@ def format_robot_info(info: dict[str, Any]) -> str:
     ]
     for j in info["joints"]:
         lo, hi = j["range_rad"]
-        lines.append(f"{j['name']:<18} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
-                     f"{j['torque_limit_nm']:>13.0f} {j['velocity_limit_rad_s']:>17.1f}")
+        lines.append(
+            f"{j['name']:<18} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
+            f"{j['torque_limit_nm']:>13.0f} {j['velocity_limit_rad_s']:>17.1f}"
+        )
     return "\n".join(lines)

@@ -84,8 +84,7 @@ class Robot:
     def stance_joints(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
         """Return the joint vector of the stance (spec angles, both arms at the given pitch)."""
         st = self.spec.stance
-        roles = np.array([shoulder_rad, elbow_rad, st["trunk"], st["hip"], st["knee"],
-                          st["ankle"]])
+        roles = np.array([shoulder_rad, elbow_rad, st["trunk"], st["hip"], st["knee"], st["ankle"]])
         return apply_roles(np.zeros(self.dof), roles, self.role_indices)
 
     def stance_q(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
@@ -150,8 +149,9 @@ def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
     except ValueError as exc:
         raise RobotSpecError(f"MJCF {spec.mjcf_path}: {str(exc).strip()}") from None
     if model.njnt == 0 or model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
-        raise RobotSpecError(f"MJCF {spec.mjcf_path}: the base body needs a <freejoint/> "
-                             "as the first joint")
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: the base body needs a <freejoint/> as the first joint"
+        )
     return model
 
 
@@ -160,13 +160,17 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     # second one on top of it, so the one-argument form is the right call.
     model = pin.buildModelFromMJCF(str(spec.mjcf_path))
     if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
-        raise RobotSpecError(f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
-                             f"nv={model.nv}; expected a free flyer plus {len(joint_names)} "
-                             "one-DOF joints")
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
+            f"nv={model.nv}; expected a free flyer plus {len(joint_names)} "
+            "one-DOF joints"
+        )
     pin_names = tuple(model.names[2:])
     if pin_names != joint_names:
-        raise RobotSpecError(f"MJCF {spec.mjcf_path}: Pinocchio joint order {pin_names} "
-                             f"differs from MuJoCo's {joint_names}")
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: Pinocchio joint order {pin_names} "
+            f"differs from MuJoCo's {joint_names}"
+        )
     return model
 
 
@@ -179,8 +183,9 @@ def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> in
     parent = pin_model.frames[pin_model.getFrameId(body)]
     placement = parent.placement * pin.SE3(np.eye(3), mj_model.site_pos[sid].copy())
     logger.debug("adding Pinocchio frame for site %s on body %s", site, body)
-    return int(pin_model.addFrame(pin.Frame(site, parent.parentJoint, placement,
-                                            pin.FrameType.OP_FRAME)))
+    return int(
+        pin_model.addFrame(pin.Frame(site, parent.parentJoint, placement, pin.FrameType.OP_FRAME))
+    )
 
 
 def _contact_radius(spec: RobotSpec, model: mujoco.MjModel) -> float:
@@ -198,13 +203,16 @@ def _contact_radius(spec: RobotSpec, model: mujoco.MjModel) -> float:
 def _sphere_at_site(spec: RobotSpec, model: mujoco.MjModel, site: str) -> float:
     sid = model.site(site).id
     for g in range(model.ngeom):
-        if (model.geom_bodyid[g] == model.site_bodyid[sid]
-                and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
-                and (model.geom_contype[g] or model.geom_conaffinity[g])
-                and np.linalg.norm(model.geom_pos[g] - model.site_pos[sid]) < SITE_MATCH_TOL_M):
+        if (
+            model.geom_bodyid[g] == model.site_bodyid[sid]
+            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+            and (model.geom_contype[g] or model.geom_conaffinity[g])
+            and np.linalg.norm(model.geom_pos[g] - model.site_pos[sid]) < SITE_MATCH_TOL_M
+        ):
             return round(float(model.geom_size[g, 0]), 12)
-    raise RobotSpecError(f"MJCF {spec.mjcf_path}: site {site!r} has no colliding sphere geom "
-                         "centred on it")
+    raise RobotSpecError(
+        f"MJCF {spec.mjcf_path}: site {site!r} has no colliding sphere geom centred on it"
+    )
 
 
 def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
@@ -216,8 +224,9 @@ def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ..
             limits[joints.index(name)] = float(np.max(np.abs(model.actuator_forcerange[a])))
     missing = [n for n, t in zip(joints, limits, strict=True) if not np.isfinite(t)]
     if missing:
-        raise RobotSpecError(f"MJCF {spec.mjcf_path}: joints without a force-limited "
-                             f"actuator: {', '.join(missing)}")
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: joints without a force-limited actuator: {', '.join(missing)}"
+        )
     return limits
 
 
@@ -226,21 +235,35 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     mj_model = _load_mujoco(spec)
     joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
     pin_model = _load_pinocchio(spec, joints)
-    site_ids = {key: (_site_frame(pin_model, mj_model, spec.sites[key].left),
-                      _site_frame(pin_model, mj_model, spec.sites[key].right)) for key in SITES}
+    site_ids = {
+        key: (
+            _site_frame(pin_model, mj_model, spec.sites[key].left),
+            _site_frame(pin_model, mj_model, spec.sites[key].right),
+        )
+        for key in SITES
+    }
     indices = role_joint_indices(spec.roles, joints)
     robot = Robot(
-        spec=spec, mj_model=mj_model, pin_model=pin_model, joint_names=joints,
+        spec=spec,
+        mj_model=mj_model,
+        pin_model=pin_model,
+        joint_names=joints,
         joint_ranges_rad=np.array(mj_model.jnt_range[1:], dtype=float),
         torque_limits_nm=_torque_limits(spec, mj_model, joints),
         velocity_limits_rad_s=np.array([spec.velocity_limit(n) for n in joints]),
         mass_kg=float(pin.computeTotalMass(pin_model)),
         contact_radius_m=_contact_radius(spec, mj_model),
         site_frame_ids=MappingProxyType(site_ids),
-        role_indices=indices, role_matrix=role_matrix(indices, len(joints)),
+        role_indices=indices,
+        role_matrix=role_matrix(indices, len(joints)),
     )
-    logger.info("loaded robot %s: %d joints, %.3f kg from %s", spec.name, robot.dof,
-                robot.mass_kg, spec.mjcf_path)
+    logger.info(
+        "loaded robot %s: %d joints, %.3f kg from %s",
+        spec.name,
+        robot.dof,
+        robot.mass_kg,
+        spec.mjcf_path,
+    )
     return robot
 
 

@@ -19,8 +19,9 @@ __all__ = ["ROLES", "apply_roles", "role_joint_indices", "role_matrix"]
 FloatArray = npt.NDArray[np.float64]
 
 
-def role_joint_indices(roles: Mapping[str, SidePair],
-                       joint_names: Sequence[str]) -> tuple[tuple[int, ...], ...]:
+def role_joint_indices(
+    roles: Mapping[str, SidePair], joint_names: Sequence[str]
+) -> tuple[tuple[int, ...], ...]:
     """Return, per role in `ROLES` order, the distinct joint indices it drives.
 
     Args:
@@ -51,8 +52,9 @@ def role_matrix(indices: Sequence[Sequence[int]], n_joints: int) -> FloatArray:
     return S
 
 
-def apply_roles(base: npt.ArrayLike, role_values: npt.ArrayLike,
-                indices: Sequence[Sequence[int]]) -> FloatArray:
+def apply_roles(
+    base: npt.ArrayLike, role_values: npt.ArrayLike, indices: Sequence[Sequence[int]]
+) -> FloatArray:
     """Return a copy of the joint vector `base` with the role joints set to `role_values`.
 
     Args:

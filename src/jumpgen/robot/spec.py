@@ -111,16 +111,19 @@ def _number(path: Path, value: Any, where: str) -> float:
     return float(value)
 
 
-def _pairs(path: Path, data: Mapping[str, Any], section: str,
-           keys: tuple[str, ...]) -> dict[str, SidePair]:
+def _pairs(
+    path: Path, data: Mapping[str, Any], section: str, keys: tuple[str, ...]
+) -> dict[str, SidePair]:
     table = _table(path, data, section)
     out = {}
     for key in keys:
         entry = table.get(key)
         if not isinstance(entry, dict):
-            raise _fail(path, f"missing {section}.{key} = {{ left = \"...\", right = \"...\" }}")
-        out[key] = SidePair(_string(path, entry, "left", f"{section}.{key}."),
-                            _string(path, entry, "right", f"{section}.{key}."))
+            raise _fail(path, f'missing {section}.{key} = {{ left = "...", right = "..." }}')
+        out[key] = SidePair(
+            _string(path, entry, "left", f"{section}.{key}."),
+            _string(path, entry, "right", f"{section}.{key}."),
+        )
     extra = sorted(set(table) - set(keys))
     if extra:
         raise _fail(path, f"unknown {section} {extra}; known: {', '.join(keys)}")
@@ -134,20 +137,27 @@ def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
         model = mujoco.MjModel.from_xml_path(str(mjcf))
     except ValueError as exc:
         raise _fail(path, f"MJCF {mjcf} does not compile: {str(exc).strip()}") from None
-    joints = [model.joint(i).name for i in range(model.njnt)
-              if model.jnt_type[i] != mujoco.mjtJoint.mjJNT_FREE]
+    joints = [
+        model.joint(i).name
+        for i in range(model.njnt)
+        if model.jnt_type[i] != mujoco.mjtJoint.mjJNT_FREE
+    ]
     sites = [model.site(i).name for i in range(model.nsite)]
     return joints, sites
 
 
-def _check_names(path: Path, pairs: Mapping[str, SidePair], section: str, kind: str,
-                 known: list[str]) -> None:
+def _check_names(
+    path: Path, pairs: Mapping[str, SidePair], section: str, kind: str, known: list[str]
+) -> None:
     for key, pair in pairs.items():
         for side in ("left", "right"):
             name = getattr(pair, side)
             if name not in known:
-                raise _fail(path, f"{section}.{key}.{side} names {kind} {name!r}, which the "
-                                  f"MJCF does not have; {kind}s: {', '.join(known)}")
+                raise _fail(
+                    path,
+                    f"{section}.{key}.{side} names {kind} {name!r}, which the "
+                    f"MJCF does not have; {kind}s: {', '.join(known)}",
+                )
 
 
 def _stance(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
@@ -163,8 +173,9 @@ def _stance(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
     return stance
 
 
-def _velocities(path: Path, data: Mapping[str, Any],
-                joints: list[str]) -> tuple[float, dict[str, float]]:
+def _velocities(
+    path: Path, data: Mapping[str, Any], joints: list[str]
+) -> tuple[float, dict[str, float]]:
     limits = data.get("limits", {})
     table = limits.get("velocity_rad_s", {}) if isinstance(limits, dict) else None
     if not isinstance(table, dict):
@@ -175,8 +186,11 @@ def _velocities(path: Path, data: Mapping[str, Any],
         if key == "default":
             continue
         if key not in joints:
-            raise _fail(path, f"limits.velocity_rad_s.{key} names joint {key!r}, which the "
-                              f"MJCF does not have; joints: {', '.join(joints)}")
+            raise _fail(
+                path,
+                f"limits.velocity_rad_s.{key} names joint {key!r}, which the "
+                f"MJCF does not have; joints: {', '.join(joints)}",
+            )
         per_joint[key] = _number(path, value, f"limits.velocity_rad_s.{key}")
     for key, value in [("default", default), *per_joint.items()]:
         if value <= 0:
@@ -208,8 +222,12 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     _check_names(p, sites, "sites", "site", site_names)
     default, per_joint = _velocities(p, data, joints)
     return RobotSpec(
-        name=name, spec_path=p, mjcf_path=mjcf,
-        roles=MappingProxyType(roles), sites=MappingProxyType(sites),
+        name=name,
+        spec_path=p,
+        mjcf_path=mjcf,
+        roles=MappingProxyType(roles),
+        sites=MappingProxyType(sites),
         stance=MappingProxyType(_stance(p, data)),
-        velocity_default_rad_s=default, velocity_rad_s=MappingProxyType(per_joint),
+        velocity_default_rad_s=default,
+        velocity_rad_s=MappingProxyType(per_joint),
     )

@@ -79,8 +79,9 @@ class Monitor:
         if s.other_contact:
             return self._decide(SimStatus.FELL, f"non-foot contact at t = {s.t:.4f} s")
         if s.trunk_tilt_rad > p.fall_tilt_rad:
-            return self._decide(SimStatus.FELL, f"trunk tilt {s.trunk_tilt_rad:.2f} rad at "
-                                f"t = {s.t:.4f} s")
+            return self._decide(
+                SimStatus.FELL, f"trunk tilt {s.trunk_tilt_rad:.2f} rad at t = {s.t:.4f} s"
+            )
         if s.com_z < self._min_com_z:
             return self._decide(SimStatus.FELL, f"COM at {s.com_z:.3f} m at t = {s.t:.4f} s")
         self._flight(s)

@@ -106,8 +106,9 @@ def joint_power(table: Mapping[str, FloatArray], joint: str) -> FloatArray:
     return np.asarray(np.abs(table[f"tau:{joint}"] * table[f"v:{joint}"]))
 
 
-def peak_powers(table: Mapping[str, FloatArray], roles: Mapping[str, tuple[str, str]],
-                rows: slice) -> dict[str, float]:
+def peak_powers(
+    table: Mapping[str, FloatArray], roles: Mapping[str, tuple[str, str]], rows: slice
+) -> dict[str, float]:
     """Return role -> max over `rows` of |τ q̇|, the larger of left and right [W]."""
     out = {}
     for role in PITCH_ROLES:
@@ -117,8 +118,13 @@ def peak_powers(table: Mapping[str, FloatArray], roles: Mapping[str, tuple[str, 
     return out
 
 
-def zmp_inside(table: Mapping[str, FloatArray], sites: tuple[str, ...], rows: slice,
-               threshold_n: float, tol_m: float) -> bool:
+def zmp_inside(
+    table: Mapping[str, FloatArray],
+    sites: tuple[str, ...],
+    rows: slice,
+    threshold_n: float,
+    tol_m: float,
+) -> bool:
     """Whether the ZMP stayed between the rearmost and foremost loaded contact points."""
     fz = np.stack([table[f"grf:{s}_z"][rows] for s in sites], axis=1)
     x = np.stack([table[f"pos:{s}_x"][rows] for s in sites], axis=1)
@@ -165,17 +171,22 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
         apex_t = float(t[ia])
         flight_t = 2.0 * (apex_t - to_t)
     return JumpMetrics(
-        status=mi.status.value, standing_com_z_m=standing, jump_height_m=height,
-        apex_rise_m=rise, foot_clearance_m=clearance, takeoff_time_s=to_t,
-        apex_time_s=apex_t, flight_time_s=flight_t, takeoff_velocity_mps=to_v,
+        status=mi.status.value,
+        standing_com_z_m=standing,
+        jump_height_m=height,
+        apex_rise_m=rise,
+        foot_clearance_m=clearance,
+        takeoff_time_s=to_t,
+        apex_time_s=apex_t,
+        flight_time_s=flight_t,
+        takeoff_velocity_mps=to_v,
         takeoff_pitch_rate_rad_s=to_w,
         sink_depth_m=standing - float(com_z[ground].min()) if i_to > 0 else NAN,
         peak_power_w=peak_powers(table, mi.roles, ground),
         peak_power_flight_w=peak_powers(table, mi.roles, flight),
         tiptoe_fraction=tiptoe,
         heel_penetration_m=max(0.0, float(-(heel_z - mi.radius_m).min())),
-        zmp_in_support=zmp_inside(table, mi.sites, slice(0, n), mi.threshold_n,
-                                  mi.zmp_tolerance_m),
+        zmp_in_support=zmp_inside(table, mi.sites, slice(0, n), mi.threshold_n, mi.zmp_tolerance_m),
         max_trunk_pitch_rad=float(np.max(np.abs(table["trunk_pitch"]))),
     )
 
@@ -184,9 +195,21 @@ def empty_metrics(status: SimStatus) -> JumpMetrics:
     """Metrics of a run that recorded nothing (diverged while settling): all NaN."""
     nan_roles = dict.fromkeys(PITCH_ROLES, NAN)
     return JumpMetrics(
-        status=status.value, standing_com_z_m=NAN, jump_height_m=NAN, apex_rise_m=NAN,
-        foot_clearance_m=NAN, takeoff_time_s=NAN, apex_time_s=NAN, flight_time_s=NAN,
-        takeoff_velocity_mps=NAN, takeoff_pitch_rate_rad_s=NAN, sink_depth_m=NAN,
-        peak_power_w=nan_roles, peak_power_flight_w=dict(nan_roles), tiptoe_fraction=NAN,
-        heel_penetration_m=NAN, zmp_in_support=False, max_trunk_pitch_rad=NAN,
+        status=status.value,
+        standing_com_z_m=NAN,
+        jump_height_m=NAN,
+        apex_rise_m=NAN,
+        foot_clearance_m=NAN,
+        takeoff_time_s=NAN,
+        apex_time_s=NAN,
+        flight_time_s=NAN,
+        takeoff_velocity_mps=NAN,
+        takeoff_pitch_rate_rad_s=NAN,
+        sink_depth_m=NAN,
+        peak_power_w=nan_roles,
+        peak_power_flight_w=dict(nan_roles),
+        tiptoe_fraction=NAN,
+        heel_penetration_m=NAN,
+        zmp_in_support=False,
+        max_trunk_pitch_rad=NAN,
     )

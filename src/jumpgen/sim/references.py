@@ -53,9 +53,14 @@ def _warn_speed(sm: SimModel, traj: JointTrajectory, peak: FloatArray) -> None:
     over = peak > sm.velocity_limits
     if over.any():
         worst = int(np.argmax(peak / sm.velocity_limits))
-        logger.warning("trajectory exceeds the velocity limit on %d joints (worst %s: %.1f "
-                       "rad/s > %.1f); the servos saturate", int(over.sum()),
-                       sm.joint_names[worst], peak[worst], sm.velocity_limits[worst])
+        logger.warning(
+            "trajectory exceeds the velocity limit on %d joints (worst %s: %.1f "
+            "rad/s > %.1f); the servos saturate",
+            int(over.sum()),
+            sm.joint_names[worst],
+            peak[worst],
+            sm.velocity_limits[worst],
+        )
 
 
 def servo_controls(sm: SimModel, traj: JointTrajectory, n_steps: int) -> FloatArray:

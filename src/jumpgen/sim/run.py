@@ -76,8 +76,14 @@ def _push_steps(push: Push | None, dt: float) -> tuple[int, int]:
     return k0, k0 + max(1, round(push.duration_s / dt))
 
 
-def _run_motion(sm: SimModel, data: mujoco.MjData, ctrl: np.ndarray, stride: int,
-                monitor: Monitor, push: Push | None) -> Recorder:
+def _run_motion(
+    sm: SimModel,
+    data: mujoco.MjData,
+    ctrl: np.ndarray,
+    stride: int,
+    monitor: Monitor,
+    push: Push | None,
+) -> Recorder:
     """Step through the motion, recording every `stride` steps, until the monitor stops."""
     m, dt = sm.model, sm.timestep_s
     rec = Recorder(sm, ctrl.shape[0] // stride + 1)
@@ -103,9 +109,17 @@ def _run_motion(sm: SimModel, data: mujoco.MjData, ctrl: np.ndarray, stride: int
             break
         i = rec.n
         rec.record_forces(data)
-        if monitor.update(Sample(i, k * dt, rec.normal_force_n(i), float(rec.com[i, 2]),
-                                 float(rec.com_vel[i, 2]), rec.trunk_tilt_rad(i),
-                                 bool(rec.other_contact[i]))):
+        if monitor.update(
+            Sample(
+                i,
+                k * dt,
+                rec.normal_force_n(i),
+                float(rec.com[i, 2]),
+                float(rec.com_vel[i, 2]),
+                rec.trunk_tilt_rad(i),
+                bool(rec.other_contact[i]),
+            )
+        ):
             break
     monitor.finish()
     return rec
@@ -117,8 +131,9 @@ def _standing_com_z(sm: SimModel, data: mujoco.MjData) -> float:
     return float(data.subtree_com[sm.root_body, 2])
 
 
-def simulate(robot: Robot, traj: JointTrajectory, cfg: JumpgenConfig,
-             push: Push | None = None) -> SimResult:
+def simulate(
+    robot: Robot, traj: JointTrajectory, cfg: JumpgenConfig, push: Push | None = None
+) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
     The first configuration is settled on the floor for ``cfg.sim.settle_s`` (servos holding
@@ -161,27 +176,59 @@ def simulate(robot: Robot, traj: JointTrajectory, cfg: JumpgenConfig,
     return _result(robot, sm, rec, monitor, stride, p, wall0)
 
 
-def _result(robot: Robot, sm: SimModel, rec: Recorder, monitor: Monitor, stride: int,
-            p: SimParams, wall0: float) -> SimResult:
+def _result(
+    robot: Robot,
+    sm: SimModel,
+    rec: Recorder,
+    monitor: Monitor,
+    stride: int,
+    p: SimParams,
+    wall0: float,
+) -> SimResult:
     """Build the table and the metrics of a finished run."""
     status = monitor.status if monitor.status is not None else SimStatus.NO_FLIGHT
     table = build_table(sm, rec, p.contact_force_threshold_n)
-    roles = {role: (sm.joint_names[a], sm.joint_names[b])
-             for role, (a, b) in sm.role_actuators.items()}
+    roles = {
+        role: (sm.joint_names[a], sm.joint_names[b]) for role, (a, b) in sm.role_actuators.items()
+    }
     n = rec.n
-    takeoff = monitor.takeoff_index if monitor.takeoff_index is not None and \
-        monitor.takeoff_index < n else None
-    apex = monitor.apex_index if monitor.apex_index is not None and \
-        monitor.apex_index < n else None
-    inputs = MetricInputs(status=status, takeoff_index=takeoff, apex_index=apex, roles=roles,
-                          sites=sm.sphere_sites, radius_m=sm.radius_m,
-                          threshold_n=p.contact_force_threshold_n,
-                          zmp_tolerance_m=p.zmp_tolerance_m)
+    takeoff = (
+        monitor.takeoff_index
+        if monitor.takeoff_index is not None and monitor.takeoff_index < n
+        else None
+    )
+    apex = monitor.apex_index if monitor.apex_index is not None and monitor.apex_index < n else None
+    inputs = MetricInputs(
+        status=status,
+        takeoff_index=takeoff,
+        apex_index=apex,
+        roles=roles,
+        sites=sm.sphere_sites,
+        radius_m=sm.radius_m,
+        threshold_n=p.contact_force_threshold_n,
+        zmp_tolerance_m=p.zmp_tolerance_m,
+    )
     metrics = compute_metrics(table, inputs) if n > 0 else empty_metrics(status)
     wall = time.perf_counter() - wall0
-    logger.info("simulated %s: %s (%s), jump height %.4f m, %d samples in %.3f s",
-                robot.name, status.value, monitor.reason, metrics.jump_height_m, n, wall)
-    return SimResult(status=status, reason=monitor.reason, metrics=metrics, table=table,
-                     takeoff_index=takeoff, apex_index=apex, timestep_s=sm.timestep_s,
-                     record_stride=stride, kp_nm_per_rad=sm.kp.copy(),
-                     kv_nms_per_rad=sm.kv.copy(), wall_time_s=wall)
+    logger.info(
+        "simulated %s: %s (%s), jump height %.4f m, %d samples in %.3f s",
+        robot.name,
+        status.value,
+        monitor.reason,
+        metrics.jump_height_m,
+        n,
+        wall,
+    )
+    return SimResult(
+        status=status,
+        reason=monitor.reason,
+        metrics=metrics,
+        table=table,
+        takeoff_index=takeoff,
+        apex_index=apex,
+        timestep_s=sm.timestep_s,
+        record_stride=stride,
+        kp_nm_per_rad=sm.kp.copy(),
+        kv_nms_per_rad=sm.kv.copy(),
+        wall_time_s=wall,
+    )

@@ -108,10 +108,12 @@ def _sphere_geom(model: mujoco.MjModel, site_id: int) -> int:
     """Return the colliding sphere geom centred on a site."""
     body = model.site_bodyid[site_id]
     for g in range(model.ngeom):
-        if (model.geom_bodyid[g] == body and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
-                and (model.geom_contype[g] or model.geom_conaffinity[g])
-                and np.linalg.norm(model.geom_pos[g] - model.site_pos[site_id])
-                < SITE_MATCH_TOL_M):
+        if (
+            model.geom_bodyid[g] == body
+            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+            and (model.geom_contype[g] or model.geom_conaffinity[g])
+            and np.linalg.norm(model.geom_pos[g] - model.site_pos[site_id]) < SITE_MATCH_TOL_M
+        ):
             return g
     raise SimulationError(f"site {model.site(site_id).name!r} has no contact sphere")
 
@@ -136,23 +138,29 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
     apply_servo_gains(model, kp, kv)
     jids = model.actuator_trnid[:, 0]
     names = tuple(model.joint(int(j)).name for j in jids)
-    sites = tuple(getattr(robot.spec.sites[key], ("left", "right")[side])
-                  for key, side in SPHERE_ORDER)
+    sites = tuple(
+        getattr(robot.spec.sites[key], ("left", "right")[side]) for key, side in SPHERE_ORDER
+    )
     site_ids = np.array([model.site(s).id for s in sites], dtype=np.int64)
     sphere_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
     for k, sid in enumerate(site_ids):
         sphere_of_geom[_sphere_geom(model, int(sid))] = k
     act_of_joint = {n: a for a, n in enumerate(names)}
-    roles = {role: (act_of_joint[pair.left], act_of_joint[pair.right])
-             for role, pair in robot.spec.roles.items()}
+    roles = {
+        role: (act_of_joint[pair.left], act_of_joint[pair.right])
+        for role, pair in robot.spec.roles.items()
+    }
     trunk_joint = model.joint(robot.spec.roles["trunk"].left).id
     return SimModel(
-        model=model, joint_names=names,
+        model=model,
+        joint_names=names,
         act_qpos=np.asarray(model.jnt_qposadr[jids], dtype=np.int64),
         act_dof=np.asarray(model.jnt_dofadr[jids], dtype=np.int64),
-        kp=kp, kv=kv,
+        kp=kp,
+        kv=kv,
         velocity_limits=np.array([robot.spec.velocity_limit(n) for n in names]),
-        sphere_sites=sites, sphere_site_ids=site_ids,
+        sphere_sites=sites,
+        sphere_site_ids=site_ids,
         is_toe=np.array([key == "toe" for key, _ in SPHERE_ORDER]),
         sphere_of_geom=sphere_of_geom,
         is_ground_geom=np.asarray(model.geom_bodyid == 0),

@@ -11,8 +11,9 @@ from jumpgen.sim.setup import SimModel
 FloatArray = npt.NDArray[np.float64]
 
 
-def zmp_x(site_pos: FloatArray, force: FloatArray, radius_m: float,
-          threshold_n: float) -> FloatArray:
+def zmp_x(
+    site_pos: FloatArray, force: FloatArray, radius_m: float, threshold_n: float
+) -> FloatArray:
     """Return the measured ZMP x on the floor from the sphere forces, NaN without contact [m].
 
     Each sphere's force acts at the sphere's lowest point (directly below its centre on a
@@ -53,8 +54,9 @@ def build_table(sm: SimModel, rec: Recorder, threshold_n: float) -> dict[str, Fl
     cols: dict[str, FloatArray] = {"t": rec.t[:n].copy()}
     cols["com_x"], cols["com_z"] = rec.com[:n, 0].copy(), rec.com[:n, 2].copy()
     cols["com_vx"], cols["com_vz"] = rec.com_vel[:n, 0].copy(), rec.com_vel[:n, 2].copy()
-    for k, name in enumerate(("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy",
-                              "base_qz")):
+    for k, name in enumerate(
+        ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
+    ):
         cols[name] = qpos[:, k].copy()
     cols["L_y"] = rec.angmom[:n, 1].copy()
     for a, joint in enumerate(sm.joint_names):
@@ -69,8 +71,9 @@ def build_table(sm: SimModel, rec: Recorder, threshold_n: float) -> dict[str, Fl
     cols["zmp_x"] = zmp_x(site, force, sm.radius_m, threshold_n)
     toe, heel = 0, 2
     cols["heel_z"], cols["toe_z"] = site[:, heel, 2].copy(), site[:, toe, 2].copy()
-    cols["foot_pitch"] = np.arctan2(site[:, heel, 2] - site[:, toe, 2],
-                                    site[:, toe, 0] - site[:, heel, 0])
+    cols["foot_pitch"] = np.arctan2(
+        site[:, heel, 2] - site[:, toe, 2], site[:, toe, 0] - site[:, heel, 0]
+    )
     for k, name in enumerate(sm.sphere_sites):
         cols[f"pos:{name}_x"] = site[:, k, 0].copy()
         cols[f"pos:{name}_z"] = site[:, k, 2].copy()

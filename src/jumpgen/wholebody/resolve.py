@@ -114,8 +114,15 @@ def _foot_command(
     phi = pitch0 + hip + knee + ankle
     toe_h = toe_z - p.toe0_z
     state = FootState(
-        plan[0], ankle, phi, toe_h + p.toe_heel_m * math.sin(phi), toe_h, plan[1], plan[2],
-        tiptoe_start_pitch, cfg.foot.tiptoe_pitch_rad,
+        plan[0],
+        ankle,
+        phi,
+        toe_h + p.toe_heel_m * math.sin(phi),
+        toe_h,
+        plan[1],
+        plan[2],
+        tiptoe_start_pitch,
+        cfg.foot.tiptoe_pitch_rad,
     )
     tgt = foot_target(state, cfg.foot, p.ankle_range_rad[0])
     if not tgt.controlled:
