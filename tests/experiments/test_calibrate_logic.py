@@ -1,0 +1,96 @@
+"""Calibration search logic on a synthetic knee-power curve (no planning, no physics)."""
+
+from __future__ import annotations
+
+import dataclasses
+from types import SimpleNamespace
+from typing import Any
+
+import pytest
+
+from jumpgen.config import default_config, with_value
+from jumpgen.errors import CalibrationError, ConfigError, PlanError
+from jumpgen.experiments import calibrate as cal
+from jumpgen.experiments.scenario_run import ScenarioRun
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.sim import SimStatus
+
+KEY = "slip.stroke_amplitude_m"
+
+
+def _fake(knee_of: Any, calls: list[float]) -> Any:
+    def run_scenario(robot: Any, cfg: Any, scenario: Scenario) -> ScenarioRun:
+        x = cfg.slip.stroke_amplitude_m
+        calls.append(x)
+        knee, status = knee_of(x)
+        sim = SimpleNamespace(
+            status=status, reason="synthetic", metrics=SimpleNamespace(peak_power_w={"knee": knee})
+        )
+        return ScenarioRun(scenario, cfg, SimpleNamespace(), sim)  # type: ignore[arg-type]
+
+    return run_scenario
+
+
+def _cfg(target: float, tol: float = 0.01, bracket: tuple[float, float] = (0.02, 0.12)) -> Any:
+    cfg = with_value(default_config(), "calibration.knee_power_target_w", target)
+    cfg = with_value(cfg, "calibration.tolerance", tol)
+    return with_value(cfg, "calibration.bracket", list(bracket))
+
+
+def _curve(x: float) -> tuple[float, SimStatus]:
+    if x < 0.04:
+        raise PlanError("no take-off")
+    if x > 0.11:
+        return 5000.0, SimStatus.FELL
+    return 1e4 * (x - 0.03), SimStatus.JUMPED
+
+
+def test_converges_with_failures_in_the_bracket(monkeypatch: pytest.MonkeyPatch) -> None:
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls))
+    out = cal.calibrate(None, _cfg(523.0), Scenario.NO_SWING)  # type: ignore[arg-type]
+    assert out.record.parameter == KEY
+    assert abs(out.record.knee_peak_w - 523.0) <= 0.01 * 523.0
+    assert out.record.value == pytest.approx(0.0823, abs=1e-3)
+    assert out.cfg.slip.stroke_amplitude_m == out.record.value
+    assert out.run.calibration == out.record
+    assert out.record.iterations == len(set(calls)) == len(calls)  # cached, counted
+
+
+def test_discontinuity_is_skipped_for_a_real_crossing(monkeypatch: pytest.MonkeyPatch) -> None:
+    def curve(x: float) -> tuple[float, SimStatus]:
+        # a jump from 2000 W down to 100 W at 0.05 (a spurious sign change), then rising
+        if x < 0.05:
+            return 2000.0, SimStatus.JUMPED
+        return 100.0 + 1e4 * (x - 0.05), SimStatus.JUMPED
+
+    monkeypatch.setattr(cal, "run_scenario", _fake(curve, []))
+    out = cal.calibrate(None, _cfg(400.0), Scenario.ARM_SWING)  # type: ignore[arg-type]
+    assert out.record.value == pytest.approx(0.08, abs=1e-3)
+
+
+def test_no_sign_change_names_scenario_range_and_peaks(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, []))
+    with pytest.raises(CalibrationError) as info:
+        cal.calibrate(None, _cfg(5.0), Scenario.ADD_SWING)  # type: ignore[arg-type]
+    msg = str(info.value)
+    assert msg.startswith("add_swing: knee peak power 5 W not reachable")
+    assert f"{KEY} in [0.02, 0.12] m" in msg
+    assert "simulated knee peaks" in msg and "no jump at 0.02" in msg
+
+
+def test_bracket_outside_the_parameter_range_is_a_config_error(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls))
+    with pytest.raises(ConfigError):
+        cal.calibrate(None, _cfg(400.0, bracket=(0.3, 0.6)), Scenario.NO_SWING)  # type: ignore[arg-type]
+    assert calls == []
+
+
+def test_record_is_frozen() -> None:
+    rec = cal.CalibrationRecord(KEY, 0.05, 3, 400.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        rec.value = 1.0  # type: ignore[misc]
+    assert rec.to_dict() == {"parameter": KEY, "value": 0.05, "iterations": 3, "knee_peak_w": 400.0}
