@@ -190,7 +190,7 @@ def _reproduce_parallel(
         messages = manager.Queue()
         futures: dict[str, Future[dict[str, Any]]] = {
             s.key: pool.submit(_worker, str(robot.spec.spec_path), cfg, s, str(folder), messages)
-            for s in Scenario
+            for s in sorted(Scenario, key=lambda s: not s.arm_in_slip)  # longest first
         }
         while not all(f.done() for f in futures.values()):
             _drain(messages, progress, timeout_s=0.1)
