@@ -28,6 +28,7 @@ logger = logging.getLogger(__name__)
 
 GIF_FPS = 20
 GIF_FRAMES = 60
+GIF_COLOURS = 128
 STRIP_CROP_PX = 300
 LABEL_PX = 16
 
@@ -52,7 +53,8 @@ def key_frames(s: ScenarioData) -> list[KeyFrame]:
     ground = t < pt["flight"]
     lowest = float(t[ground][np.argmin(com_z[ground])]) if ground.any() else pt["push_off"]
     events = [
-        ("start", t0),
+        ("start", float(t[0])),
+        ("sinking start", t0),
         ("sinking", 0.5 * (t0 + lowest)),
         ("lowest", lowest),
         ("tiptoe", pt["tiptoe"]),
@@ -171,12 +173,24 @@ def animation_frames(sf: ScenarioFrames, renderer: mujoco.Renderer) -> list[Imag
     return [stamp(sf.render(renderer, data, r), [label, f"t = {sf.time(r):.3f} s"]) for r in rows]
 
 
+def shared_palette(frames: Sequence[Image.Image], samples: int = 4) -> Image.Image:
+    """Return one palette image for all frames, from a few frames side by side."""
+    picks = [frames[i] for i in np.linspace(0, len(frames) - 1, samples).astype(int)]
+    w, h = picks[0].size
+    sheet = Image.new("RGB", (w * len(picks), h))
+    for k, img in enumerate(picks):
+        sheet.paste(img, (k * w, 0))
+    return sheet.quantize(colors=GIF_COLOURS, method=Image.Quantize.FASTOCTREE)
+
+
 def write_gif(frames: Sequence[Image.Image], path: Path, fps: int = GIF_FPS) -> Path:
-    """Write frames as a looping animated GIF."""
-    frames[0].save(
+    """Write frames as a looping animated GIF (one shared palette, no dithering: fast)."""
+    palette = shared_palette(frames)
+    indexed = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in frames]
+    indexed[0].save(
         path,
         save_all=True,
-        append_images=list(frames[1:]),
+        append_images=indexed[1:],
         duration=round(1000 / fps),
         loop=0,
         optimize=False,

@@ -9,6 +9,7 @@ from jumpgen.report.load import Results
 from jumpgen.report.palette import ROLE_LABELS, scenario_colour, scenario_label
 from jumpgen.report.plotting import (
     FONT_SIZE,
+    all_spans,
     figure_legend,
     new_figure,
     phase_handles,
@@ -35,7 +36,7 @@ def joint_figure(res: Results, keys: list[str], title: str) -> Figure:
     fig, axes = new_figure(2, 3, 10.0, 5.6)
     for ax, (role, label) in zip(axes, ROLE_LABELS.items(), strict=True):
         joint = role_joint(res, role)
-        shade_phases(ax, res.scenarios[keys[0]].phase_times)
+        shade_phases(ax, res.scenarios[keys[0]].phase_spans)
         for key in keys:
             s = res.scenarios[key]
             colour = scenario_colour(key)
@@ -52,7 +53,7 @@ def joint_figure(res: Results, keys: list[str], title: str) -> Figure:
     for ax in axes[3:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     fig.suptitle(title, fontsize=FONT_SIZE + 3)
-    figure_legend(fig, scenario_handles(keys) + phase_handles())
+    figure_legend(fig, scenario_handles(keys) + phase_handles(all_spans(res)))
     return fig
 
 

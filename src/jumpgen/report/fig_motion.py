@@ -13,6 +13,7 @@ from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import scenario_colour, scenario_label
 from jumpgen.report.plotting import (
     FONT_SIZE,
+    all_spans,
     figure_legend,
     new_figure,
     phase_handles,
@@ -25,7 +26,7 @@ ROW_HEIGHT_IN = 2.2
 
 def _planned_vs_sim(ax: Axes, s: ScenarioData, column: str, scale: float = 1.0) -> None:
     colour = scenario_colour(s.key)
-    shade_phases(ax, s.phase_times)
+    shade_phases(ax, s.phase_spans)
     ax.plot(s.references["t"], scale * s.references[column], "--", color=colour, linewidth=1.2)
     ax.plot(s.sim["t"], scale * s.sim[column], color=colour, linewidth=1.4)
 
@@ -34,11 +35,12 @@ def _row_title(ax: Axes, s: ScenarioData, what: str) -> None:
     ax.set_title(f"{scenario_label(s.key)}: {what}", fontsize=FONT_SIZE + 1)
 
 
-def _finish(fig: Figure, axes: list[Axes], ncols: int, title: str, keys: list[str]) -> Figure:
+def _finish(fig: Figure, axes: list[Axes], ncols: int, title: str, res: Results) -> Figure:
+    keys = list(res.scenarios)
     for ax in axes[-ncols:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     fig.suptitle(title, fontsize=FONT_SIZE + 3)
-    figure_legend(fig, scenario_handles(keys) + phase_handles())
+    figure_legend(fig, scenario_handles(keys) + phase_handles(all_spans(res)))
     return fig
 
 
@@ -55,7 +57,7 @@ def com_figure(res: Results) -> Figure:
         _row_title(ax_, s, "COM forward position")
         az.set_ylabel("com_z [m]", fontsize=FONT_SIZE)
         ax_.set_ylabel("com_x [m]", fontsize=FONT_SIZE)
-    return _finish(fig, axes, 2, "Centre of mass (planned dashed, simulated solid)", keys)
+    return _finish(fig, axes, 2, "Centre of mass (planned dashed, simulated solid)", res)
 
 
 def angular_momentum_figure(res: Results) -> Figure:
@@ -72,7 +74,7 @@ def angular_momentum_figure(res: Results) -> Figure:
         axes,
         1,
         "Angular momentum about the COM, pitch axis (planned dashed, simulated solid)",
-        keys,
+        res,
     )
 
 
@@ -113,7 +115,7 @@ def _foot_x(res: Results, model: mujoco.MjModel, s: ScenarioData) -> tuple[np.nd
 
 
 def _grf_axes(ax: Axes, s: ScenarioData) -> None:
-    shade_phases(ax, s.phase_times)
+    shade_phases(ax, s.phase_spans)
     ax.plot(s.sim["t"], s.sim["grf_toe_z"], color="#d62728", linewidth=1.4, label="toe")
     ax.plot(s.sim["t"], s.sim["grf_heel_z"], color="#9467bd", linewidth=1.4, label="heel")
     ax.set_ylabel("vertical GRF [N]", fontsize=FONT_SIZE)
@@ -122,7 +124,7 @@ def _grf_axes(ax: Axes, s: ScenarioData) -> None:
 
 
 def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) -> None:
-    shade_phases(ax, s.phase_times)
+    shade_phases(ax, s.phase_spans)
     t = s.sim["t"]
     ax.plot(t, toe_x, color="#d62728", linewidth=1.0, linestyle="--", label="toe x")
     ax.plot(t, heel_x, color="#9467bd", linewidth=1.0, linestyle="--", label="heel x")
@@ -135,7 +137,7 @@ def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) 
 def grf_zmp_figure(res: Results, model: mujoco.MjModel) -> Figure:
     """Toe and heel GRF and the measured ZMP against the toe and heel x, per scenario."""
     keys = list(res.scenarios)
-    fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys))
+    fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys), legend_rows=1)
     for i, key in enumerate(keys):
         s = res.scenarios[key]
         _grf_axes(axes[2 * i], s)
@@ -145,5 +147,5 @@ def grf_zmp_figure(res: Results, model: mujoco.MjModel) -> Figure:
     fig.suptitle(
         "Ground reaction forces and ZMP (left foot sphere positions)", fontsize=FONT_SIZE + 3
     )
-    figure_legend(fig, phase_handles())
+    figure_legend(fig, phase_handles(all_spans(res)))
     return fig

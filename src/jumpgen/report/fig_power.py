@@ -36,44 +36,62 @@ def _value(metrics: Mapping[str, Any], key: str, role: str) -> float | None:
 
 
 def _mark_peak(ax: Axes, s: ScenarioData, power: np.ndarray, peak: float | None) -> None:
+    """Dot at the ground-phase maximum of the curve, drawn at the summary's peak value."""
     if peak is None:
         return
     t = s.sim["t"]
     ground = t < (s.takeoff_s if s.takeoff_s is not None else np.inf)
     i = int(np.argmax(np.where(ground, power, -np.inf)))
-    colour = scenario_colour(s.key)
-    ax.plot([t[i]], [peak], "o", color=colour, markersize=5)
-    ax.annotate(
-        f"{peak:.0f} W",
-        (t[i], peak),
-        textcoords="offset points",
-        xytext=(4, 3),
-        fontsize=FONT_SIZE - 1,
-        color=colour,
-    )
+    ax.plot([t[i]], [peak], "o", color=scenario_colour(s.key), markersize=5)
+
+
+def _peak_box(ax: Axes, res: Results, role: str) -> None:
+    """List the summary's peaks of a role in the top-left corner, one line per scenario."""
+    for k, (key, s) in enumerate(res.scenarios.items()):
+        peak = _value(s.metrics, "peak_power_w", role)
+        text = f"{scenario_label(key)}: " + ("–" if peak is None else f"{peak:.0f} W")
+        ax.text(
+            0.03,
+            0.95 - 0.09 * k,
+            text,
+            transform=ax.transAxes,
+            fontsize=FONT_SIZE - 1,
+            color=scenario_colour(key),
+            va="top",
+            bbox={"facecolor": "white", "alpha": 0.7, "linewidth": 0, "pad": 1},
+        )
+
+
+def _active_window(res: Results) -> tuple[float, float]:
+    """Time span from shortly before the earliest sinking to the latest end [s]."""
+    starts = [s.phase_times["sinking"] for s in res.scenarios.values()]
+    ends = [s.phase_times["end"] for s in res.scenarios.values()]
+    return max(min(starts) - 0.1, 0.0), max(ends)
 
 
 def power_figure(res: Results) -> Figure:
     """|τ q̇| per pitch role for every scenario, with the summary's ground-phase peaks."""
-    keys = list(res.scenarios)
-    fig, axes = new_figure(2, 3, 10.0, 5.6)
+    fig, axes = new_figure(2, 3, 10.0, 5.4, legend_rows=1)
     for ax, (role, label) in zip(axes, ROLE_LABELS.items(), strict=True):
-        for key in keys:
-            s = res.scenarios[key]
+        for key, s in res.scenarios.items():
             power = role_power(res, s, role)
             ax.plot(s.sim["t"], power, color=scenario_colour(key), linewidth=1.2)
             _mark_peak(ax, s, power, _value(s.metrics, "peak_power_w", role))
             if s.takeoff_s is not None:
                 ax.axvline(s.takeoff_s, color=scenario_colour(key), linestyle=":", linewidth=1.0)
+        _peak_box(ax, res, role)
         ax.set_title(label, fontsize=FONT_SIZE + 1)
         ax.set_ylabel("|τ·q̇| [W]", fontsize=FONT_SIZE)
+        ax.margins(y=0.3)
+        ax.set_ylim(bottom=0.0)
+    axes[0].set_xlim(*_active_window(res))
     for ax in axes[3:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     fig.suptitle(
         "Joint power, larger side (dots: ground-phase peak; dotted: take-off)",
         fontsize=FONT_SIZE + 3,
     )
-    figure_legend(fig, scenario_handles(keys, planned=False))
+    figure_legend(fig, scenario_handles(list(res.scenarios), planned=False))
     return fig
 
 
@@ -95,7 +113,7 @@ def _bars(ax: Axes, keys: list[str], values: list[float | None], unit: str, digi
 def bars_figure(res: Results) -> Figure:
     """Jump height and peak knee power per scenario (knee: paper's 400 W marked)."""
     keys = list(res.scenarios)
-    fig, axes = new_figure(1, 2, 8.0, 3.6, sharex=False)
+    fig, axes = new_figure(1, 2, 8.0, 3.4, sharex=False, legend_rows=0)
     heights = [finite_or_none(s.metrics.get("jump_height_m")) for s in res.scenarios.values()]
     knee = [_value(s.metrics, "peak_power_w", "knee") for s in res.scenarios.values()]
     _bars(axes[0], keys, heights, "m", 3)
@@ -106,6 +124,11 @@ def bars_figure(res: Results) -> Figure:
     axes[1].axhline(
         paper_knee, color="black", linestyle="--", linewidth=1.0, label=f"paper {paper_knee:.0f} W"
     )
+    target = finite_or_none(res.summary.get("knee_power_target_w"))
+    if target is not None and target != paper_knee:
+        axes[1].axhline(
+            target, color="#d62728", linestyle=":", linewidth=1.2, label=f"target {target:.0f} W"
+        )
     axes[1].legend(fontsize=FONT_SIZE - 1, loc="lower right")
     axes[1].set_ylabel("peak knee power [W]", fontsize=FONT_SIZE)
     axes[1].set_title("Peak knee power (ground phase)", fontsize=FONT_SIZE + 1)

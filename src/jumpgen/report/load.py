@@ -42,6 +42,36 @@ PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
 
 
 @dataclass(frozen=True)
+class PhaseSpan:
+    """One motion phase: its name (as in references.csv) and its time span [s]."""
+
+    phase: str
+    start_s: float
+    end_s: float
+
+
+def _first_time(refs: Columns, phase: str, default: float) -> float:
+    if "phase" not in refs:
+        return default
+    rows = np.flatnonzero(refs["phase"].astype(str) == phase)
+    return float(refs["t"][rows[0]]) if rows.size else default
+
+
+def _prelude_spans(refs: Columns, sinking_s: float) -> list[PhaseSpan]:
+    """Spans of the phases references.csv lists before the sinking (e.g. ``shift``)."""
+    if "phase" not in refs:
+        return []
+    t, labels = refs["t"], refs["phase"].astype(str)
+    before = t < sinking_s
+    names = list(dict.fromkeys(labels[before]))
+    spans = []
+    for name in names:
+        rows = np.flatnonzero(before & (labels == name))
+        spans.append(PhaseSpan(name, float(t[rows[0]]), float(t[min(rows[-1] + 1, len(t) - 1)])))
+    return spans
+
+
+@dataclass(frozen=True)
 class ScenarioData:
     """Everything saved for one scenario.
 
@@ -65,14 +95,28 @@ class ScenarioData:
     def phase_times(self) -> dict[str, float]:
         """Start times of the phases [s]: sinking, push_off, tiptoe, flight, and the end.
 
-        The flight starts at the simulated take-off (the planned one if there was none).
+        From plan.json ``phase_times_s``; sinking starts at the first ``sinking`` row of
+        references.csv when a preparation phase (e.g. a COM shift) comes first; the flight
+        starts at the simulated take-off (the planned one if there was none).
         """
         pt = self.plan["phase_times_s"]
         takeoff = _finite(self.metrics.get("takeoff_time_s"), float(pt["takeoff"]))
-        starts = [float(pt.get("start", 0.0)), float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
+        sinking = _first_time(self.references, "sinking", float(pt.get("start", 0.0)))
+        starts = [sinking, float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
         out = dict(zip(PHASES, starts, strict=True))
-        out["end"] = float(self.sim["t"][-1])
+        out["end"] = max(float(self.sim["t"][-1]), takeoff)
         return out
+
+    @property
+    def phase_spans(self) -> list[PhaseSpan]:
+        """The phases as time spans, preparation phases of references.csv first."""
+        times = self.phase_times
+        spans = _prelude_spans(self.references, times["sinking"])
+        bounds = [times[p] for p in PHASES] + [times["end"]]
+        spans += [
+            PhaseSpan(p, lo, hi) for p, lo, hi in zip(PHASES, bounds, bounds[1:], strict=False)
+        ]
+        return [span for span in spans if span.end_s > span.start_s]
 
     @property
     def takeoff_s(self) -> float | None:

@@ -23,6 +23,7 @@ PHASES: tuple[str, ...] = ("sinking", "push_off", "tiptoe", "flight")
 """Motion phases in time order (as in references.csv)."""
 
 PHASE_LABELS: dict[str, str] = {
+    "shift": "COM shift",
     "sinking": "sinking",
     "push_off": "push-off",
     "tiptoe": "tiptoe",
@@ -30,6 +31,7 @@ PHASE_LABELS: dict[str, str] = {
 }
 
 PHASE_COLOURS: dict[str, str] = {
+    "shift": "#f0ecc0",
     "sinking": "#c6dbef",
     "push_off": "#c7e9c0",
     "tiptoe": "#fdd0a2",
@@ -46,6 +48,17 @@ ROLE_LABELS: dict[str, str] = {
 }
 
 FALLBACK_COLOUR = "#2ca02c"
+FALLBACK_PHASE_COLOUR = "#e0d8f0"
+
+
+def phase_label(phase: str) -> str:
+    """Return the display name of a phase (underscores as spaces if unknown)."""
+    return PHASE_LABELS.get(phase, phase.replace("_", " "))
+
+
+def phase_colour(phase: str) -> str:
+    """Return the shading colour of a phase."""
+    return PHASE_COLOURS.get(phase, FALLBACK_PHASE_COLOUR)
 
 
 def scenario_label(key: str) -> str:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -14,24 +14,63 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from jumpgen.report.load import PhaseSpan, Results
 from jumpgen.report.palette import (
-    PHASE_COLOURS,
-    PHASE_LABELS,
     PHASES,
+    phase_colour,
+    phase_label,
     scenario_colour,
     scenario_label,
 )
 
 DPI = 100
 FONT_SIZE = 9
+MARGIN_LEFT_IN, MARGIN_RIGHT_IN = 0.75, 0.15
+MARGIN_TOP_IN = 0.6
+AXIS_LABEL_IN, LEGEND_ROW_IN = 0.6, 0.27
+HSPACE_IN = 0.45
+LEGEND_COLUMNS = 6
+
+
+def _hspace(height_in: float, nrows: int, bottom_in: float) -> float:
+    """Gap between rows as a fraction of the axes height, for a gap of `HSPACE_IN`."""
+    avail = height_in - MARGIN_TOP_IN - bottom_in
+    axes_in = max((avail - (nrows - 1) * HSPACE_IN) / nrows, 0.1)
+    return HSPACE_IN / axes_in
 
 
 def new_figure(
-    nrows: int, ncols: int, width_in: float, height_in: float, sharex: bool = True
+    nrows: int,
+    ncols: int,
+    width_in: float,
+    height_in: float,
+    sharex: bool = True,
+    legend_rows: int = 2,
 ) -> tuple[Figure, list[Axes]]:
-    """Return a figure (not registered with pyplot) and its axes, flattened row by row."""
-    fig = Figure(figsize=(width_in, height_in), dpi=DPI, layout="constrained")
-    grid = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False)
+    """Return a figure (not registered with pyplot) and its axes, flattened row by row.
+
+    Margins are fixed in inches (the title on top, x labels and a two-row legend at the
+    bottom); a layout engine would double the drawing time.
+
+    Args:
+        nrows: Rows of axes.
+        ncols: Columns of axes.
+        width_in: Figure width [in].
+        height_in: Figure height [in].
+        sharex: Share the x axis between all axes.
+        legend_rows: Rows of the figure legend below the axes (room is kept for them).
+    """
+    fig = Figure(figsize=(width_in, height_in), dpi=DPI)
+    bottom_in = AXIS_LABEL_IN + LEGEND_ROW_IN * legend_rows
+    margins = {
+        "left": MARGIN_LEFT_IN / width_in,
+        "right": 1.0 - MARGIN_RIGHT_IN / width_in,
+        "top": 1.0 - MARGIN_TOP_IN / height_in,
+        "bottom": bottom_in / height_in,
+        "hspace": _hspace(height_in, nrows, bottom_in),
+        "wspace": 0.3,
+    }
+    grid = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False, gridspec_kw=margins)
     axes = [ax for row in grid for ax in row]
     for ax in axes:
         ax.tick_params(labelsize=FONT_SIZE - 1)
@@ -39,22 +78,35 @@ def new_figure(
     return fig, axes
 
 
-def shade_phases(ax: Axes, times: Mapping[str, float]) -> None:
-    """Shade the sinking, push-off, tiptoe and flight phases of one scenario.
+def shade_phases(ax: Axes, spans: Sequence[PhaseSpan]) -> None:
+    """Shade the phases (e.g. sinking, push-off, tiptoe, flight) of one scenario.
 
     Args:
         ax: Axes with time [s] on x.
-        times: Phase start times (keys of `PHASES`) and ``end`` [s].
+        spans: The phases of the scenario.
     """
-    bounds = [times[p] for p in PHASES] + [times["end"]]
-    for phase, lo, hi in zip(PHASES, bounds[:-1], bounds[1:], strict=True):
-        if hi > lo:
-            ax.axvspan(lo, hi, color=PHASE_COLOURS[phase], alpha=0.6, linewidth=0, zorder=0)
+    for span in spans:
+        ax.axvspan(
+            span.start_s,
+            span.end_s,
+            color=phase_colour(span.phase),
+            alpha=0.6,
+            linewidth=0,
+            zorder=0,
+        )
 
 
-def phase_handles() -> list[Patch]:
-    """Legend entries of the phase shading."""
-    return [Patch(color=PHASE_COLOURS[p], alpha=0.6, label=PHASE_LABELS[p]) for p in PHASES]
+def all_spans(res: Results) -> list[PhaseSpan]:
+    """Return the phase spans of every scenario of the results."""
+    return [span for s in res.scenarios.values() for span in s.phase_spans]
+
+
+def phase_handles(spans: Iterable[PhaseSpan] = ()) -> list[Patch]:
+    """Legend entries of the phase shading: the preparation phases in ``spans``, then the four."""
+    extra = [p for p in dict.fromkeys(s.phase for s in spans) if p not in PHASES]
+    return [
+        Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p)) for p in [*extra, *PHASES]
+    ]
 
 
 def scenario_handles(keys: list[str], planned: bool = True) -> list[Line2D]:
@@ -72,8 +124,9 @@ def figure_legend(fig: Figure, handles: list, ncol: int | None = None) -> None:
     """Put one legend for the whole figure below the axes."""
     fig.legend(
         handles=handles,
-        loc="outside lower center",
-        ncol=ncol or len(handles),
+        loc="lower center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=ncol or min(len(handles), LEGEND_COLUMNS),
         fontsize=FONT_SIZE,
         frameon=False,
     )

@@ -131,9 +131,8 @@ def table_one(summary: Mapping[str, Any]) -> Table:
         for label, key, fmt in CALIBRATION_ROWS
     ]
     headers = ["Measure", *(scenario_label(k) for k in scen)]
-    return Table(
-        "Table I: jump height and motion figures (simulated)", headers, rows, claim_notes(scen)
-    )
+    notes = [*claim_notes(scen), target_note(summary)]
+    return Table("Table I: jump height and motion figures (simulated)", headers, rows, notes)
 
 
 def table_two(summary: Mapping[str, Any]) -> Table:
@@ -200,6 +199,15 @@ def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
         "Reproduced: Add Swing is lower." if add < no else "Not reproduced: Add Swing is not lower."
     )
     return f"Add Swing vs No Swing: ours {add:.3f} m vs {no:.3f} m ({claim}). {verdict}"
+
+
+def target_note(summary: Mapping[str, Any]) -> str:
+    """Return the sentence naming the calibration target of the knee peak power."""
+    target = number(0)(summary.get("knee_power_target_w"))
+    return (
+        f"Each scenario is calibrated to a knee peak power of {target} W "
+        "(paper: approximately 400 W in all three)."
+    )
 
 
 def claim_notes(scen: Mapping[str, Mapping[str, Any]]) -> list[str]:

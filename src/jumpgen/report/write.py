@@ -27,8 +27,9 @@ from jumpgen.robot import robot_from_spec
 logger = logging.getLogger(__name__)
 
 Progress = Callable[[str], None]
-FRAME_WIDTH_PX = 480
+FRAME_WIDTH_PX = 300
 FRAME_HEIGHT_PX = 360
+"""Portrait frames: the standing robot fills the height; fewer pixels render faster."""
 
 
 def write_tables(folder: Path) -> Path:
