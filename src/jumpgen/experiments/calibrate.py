@@ -6,10 +6,11 @@ default) is adjusted until the *simulated* knee peak power (``metrics.peak_power
 ground phase, larger side) is within ``cfg.calibration.tolerance`` of
 ``cfg.calibration.knee_power_target_w``:
 
-1. The bracket ``cfg.calibration.bracket`` is scanned on a coarse grid. Values whose plan
-   fails (`PlanError`, `WholeBodyError`: e.g. no take-off at a small amplitude, a leg that
-   unloads while still sinking at a large one) or whose simulation does not end in ``jumped``
-   count as failed evaluations and are skipped.
+1. The bracket ``cfg.calibration.bracket`` is scanned on a coarse grid from the low end (the
+   first value within tolerance ends the search). Values whose plan fails (`PlanError`,
+   `WholeBodyError`: e.g. no take-off at a small amplitude, a leg that unloads while still
+   sinking at a large one) or whose simulation does not end in ``jumped`` count as failed
+   evaluations and are skipped.
 2. Each sub-bracket where knee peak minus target changes sign between two successful
    neighbours (smallest jump of the knee peak first) is refined with `scipy.optimize.brentq`;
    the search stops as soon as an evaluation is within tolerance. A failed evaluation inside a
@@ -196,19 +197,21 @@ def _search(ev_of: _Evaluator, lo: float, hi: float, depth: int) -> _Evaluation:
     Raises:
         CalibrationError: No sign change, or none refines to a value within tolerance.
     """
-    grid = np.linspace(lo, hi, SCAN_POINTS)
-    good = [e for e in (ev_of(x) for x in grid) if e.ok]
-    within = [e for e in good if ev_of.meets(e)]
-    if within:
-        return min(within, key=lambda e: abs(e.knee_w - ev_of.target))
+    good: list[_Evaluation] = []
+    for x in np.linspace(lo, hi, SCAN_POINTS):
+        ev = ev_of(x)
+        if ev_of.meets(ev):
+            return ev  # the first scan point within tolerance ends the search
+        if ev.ok:
+            good.append(ev)
     pairs = _sign_changes(good, ev_of.target)
     c = ev_of.cfg.calibration
     if not pairs:
         raise CalibrationError(_unreached_message(ev_of, *c.bracket, "no sign change"))
     for a, b in pairs:
-        ev = _refine(ev_of, a, b, depth)
-        if ev is not None:
-            return ev
+        refined = _refine(ev_of, a, b, depth)
+        if refined is not None:
+            return refined
     spans = ", ".join(f"[{a.value:.5g}, {b.value:.5g}]" for a, b in pairs)
     raise CalibrationError(
         _unreached_message(

@@ -1,0 +1,44 @@
+"""`reproduce`: three calibrated scenarios in two worker processes (wide tolerance, fast)."""
+
+from __future__ import annotations
+
+import json
+import pickle
+import queue
+from pathlib import Path
+
+import pytest
+
+from jumpgen.config import default_config, with_value
+from jumpgen.errors import ConfigError, JumpgenError
+from jumpgen.experiments.reproduce import _worker, reproduce
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
+
+
+def test_reproduce_in_two_workers(robot: Robot, tmp_path: Path) -> None:
+    x0 = default_config().slip.stroke_amplitude_m
+    cfg = with_value(default_config(), "calibration.knee_power_target_w", 1e4)
+    cfg = with_value(cfg, "calibration.tolerance", 0.99)  # any knee peak in [100, 19900] W
+    cfg = with_value(cfg, "calibration.bracket", [x0, x0 + 0.002])
+    messages: list[str] = []
+    summary = reproduce(robot, cfg, tmp_path, progress=messages.append, workers=2)
+    assert list(summary["scenarios"]) == [s.key for s in Scenario]
+    assert json.loads((tmp_path / "summary.json").read_text())["scenarios"].keys() == {
+        s.key for s in Scenario
+    }
+    for s in Scenario:
+        cal = summary["scenarios"][s.key]["calibration"]
+        assert cal["parameter"] == "slip.stroke_amplitude_m"
+        assert x0 <= cal["value"] <= x0 + 0.002
+        assert (tmp_path / s.key / "sim.csv").is_file()
+        assert any(m.startswith(f"{s.key}: ") for m in messages)
+    assert (tmp_path / "config.toml").is_file()
+
+
+def test_worker_errors_survive_pickling(robot: Robot) -> None:
+    cfg = with_value(default_config(), "calibration.bracket", [0.3, 0.6])
+    with pytest.raises(JumpgenError) as info:
+        _worker(str(robot.spec.spec_path), cfg, Scenario.NO_SWING, "/nonexistent", queue.Queue())
+    assert not isinstance(info.value, ConfigError)
+    assert "slip.stroke_amplitude_m" in str(pickle.loads(pickle.dumps(info.value)))
