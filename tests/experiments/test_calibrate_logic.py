@@ -71,8 +71,9 @@ def test_discontinuity_is_skipped_for_a_real_crossing(monkeypatch: pytest.Monkey
 
 def test_no_sign_change_names_scenario_range_and_peaks(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cal, "run_scenario", _fake(_curve, []))
+    cfg = with_value(_cfg(5.0), "calibration.if_unreached", "error")
     with pytest.raises(CalibrationError) as info:
-        cal.calibrate(None, _cfg(5.0), Scenario.ADD_SWING)  # type: ignore[arg-type]
+        cal.calibrate(None, cfg, Scenario.ADD_SWING)  # type: ignore[arg-type]
     msg = str(info.value)
     assert msg.startswith("add_swing: knee peak power 5 W not reachable")
     assert f"{KEY} in [0.02, 0.12] m" in msg
@@ -93,4 +94,23 @@ def test_record_is_frozen() -> None:
     rec = cal.CalibrationRecord(KEY, 0.05, 3, 400.0)
     with pytest.raises(dataclasses.FrozenInstanceError):
         rec.value = 1.0  # type: ignore[misc]
-    assert rec.to_dict() == {"parameter": KEY, "value": 0.05, "iterations": 3, "knee_peak_w": 400.0}
+    assert rec.to_dict() == {
+        "parameter": KEY,
+        "value": 0.05,
+        "iterations": 3,
+        "knee_peak_w": 400.0,
+        "reached": True,
+        "message": "",
+    }
+
+
+def test_unreached_target_falls_back_to_the_closest_value(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Default ``if_unreached = "closest"``: the run goes on, the record says why."""
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls))
+    out = cal.calibrate(None, _cfg(5.0), Scenario.ADD_SWING)  # type: ignore[arg-type]
+    rec = out.record
+    assert not rec.reached and "not reachable" in rec.message and "closest value" in rec.message
+    jumped = [x for x in calls if 0.04 <= x <= 0.11]  # where the synthetic curve jumps
+    assert rec.value == min(jumped)  # knee = 1e4 (x - 0.03) rises with x: lowest is closest
+    assert rec.knee_peak_w == pytest.approx(1e4 * (rec.value - 0.03), rel=1e-9)

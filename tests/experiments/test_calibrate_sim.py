@@ -67,6 +67,7 @@ def test_unreachable_target_raises(robot: Robot, probe: tuple[float, ...]) -> No
     a, b, _ = probe
     cfg = with_value(default_config(), "calibration.knee_power_target_w", 1e5)
     cfg = with_value(cfg, "calibration.bracket", [a, b])
+    cfg = with_value(cfg, "calibration.if_unreached", "error")
     with pytest.raises(CalibrationError) as info:
         calibrate(robot, cfg, Scenario.NO_SWING)
     msg = str(info.value)

@@ -185,6 +185,13 @@ class CalibrationParams:
     bracket: tuple[float, float] = param(
         (0.035, 0.08), "range searched for the parameter", "m", length=2, gt=0
     )
+    if_unreached: str = param(
+        "closest",
+        "when the target cannot be reached: run with the closest value tried and record why "
+        "(closest), or stop with an error (error)",
+        "-",
+        choices=("closest", "error"),
+    )
     max_iterations: int = param(30, "root-finder iteration limit", "-", ge=1, le=200)
 
 

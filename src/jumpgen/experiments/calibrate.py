@@ -173,9 +173,20 @@ def calibrate(
     for end in (lo, hi):
         with_value(cfg, p.parameter, end)  # ConfigError before any simulation
     ev_of = _Evaluator(robot, cfg, scenario, progress)
-    found = _search(ev_of, lo, hi, depth=0)
-    assert found.run is not None  # _search returns successful evaluations only
-    record = CalibrationRecord(p.parameter, found.value, len(ev_of.cache), found.knee_w)
+    message = ""
+    try:
+        found = _search(ev_of, lo, hi, depth=0)
+    except CalibrationError as exc:
+        closest = _closest(ev_of)
+        if p.if_unreached == "error" or closest is None:
+            raise
+        message = f"{exc}; using the closest value {closest.value:.5g}"
+        logger.warning("%s", message)
+        found = closest
+    assert found.run is not None  # successful evaluations only
+    record = CalibrationRecord(
+        p.parameter, found.value, len(ev_of.cache), found.knee_w, not message, message
+    )
     run = dataclasses.replace(found.run, calibration=record)
     logger.info(
         "%s: calibrated %s = %.5g (knee %.1f W, %d evaluations)",
@@ -186,6 +197,12 @@ def calibrate(
         record.iterations,
     )
     return Calibrated(run.cfg, run, record)
+
+
+def _closest(ev_of: _Evaluator) -> _Evaluation | None:
+    """The successful evaluation whose knee peak is closest to the target, if any."""
+    good = [e for e in ev_of.cache.values() if e.ok]
+    return min(good, key=lambda e: abs(e.knee_w - ev_of.target)) if good else None
 
 
 def _search(ev_of: _Evaluator, lo: float, hi: float, depth: int) -> _Evaluation:

@@ -30,12 +30,17 @@ class CalibrationRecord:
         value: The value found.
         iterations: Number of plan + simulate evaluations spent (scan and root finding).
         knee_peak_w: Simulated knee peak power at `value` [W].
+        reached: Whether the knee peak is within the tolerance of the target; when not
+            (``calibration.if_unreached = "closest"``), `value` is the closest one tried.
+        message: Why the target was not reached (empty when it was).
     """
 
     parameter: str
     value: float
     iterations: int
     knee_peak_w: float
+    reached: bool = True
+    message: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (the ``calibration`` entry of summary.json)."""
@@ -44,6 +49,8 @@ class CalibrationRecord:
             "value": self.value,
             "iterations": self.iterations,
             "knee_peak_w": self.knee_peak_w,
+            "reached": self.reached,
+            "message": self.message,
         }
 
 
