@@ -169,7 +169,7 @@ def animation_frames(sf: ScenarioFrames, renderer: mujoco.Renderer) -> list[Imag
     rows = gif_rows(sf)
     duration = float(sf.s.sim["t"][-1] - sf.s.sim["t"][0])
     slow = len(rows) / GIF_FPS / duration if duration > 0 else 1.0
-    label = f"{scenario_label(sf.s.key)}  (×{slow:.1f} slower)"
+    label = f"{scenario_label(sf.s.key)}  ({slow:.1f}x slower)"
     return [stamp(sf.render(renderer, data, r), [label, f"t = {sf.time(r):.3f} s"]) for r in rows]
 
 

@@ -22,10 +22,13 @@ logger = logging.getLogger(__name__)
 
 FloatArray = npt.NDArray[np.float64]
 Image = npt.NDArray[np.uint8]
-FORCE_SCALE_M_PER_N = 0.001
+FORCE_SCALE_M_PER_N = 0.002
+"""Arrow length per newton: 1 m per 500 N."""
+MAX_ARROW_M = 0.8
+"""Longer arrows (force spikes) are clipped to this length."""
 MIN_FORCE_N = 2.0
 ARROW_WIDTH_M = 0.012
-ARROW_TOWARDS_CAMERA_M = 0.05
+ARROW_TOWARDS_CAMERA_M = 0.1
 """Arrows are drawn this far in front of the sphere (towards the side camera at −y)."""
 ARROW_RGBA = np.array([0.9, 0.05, 0.05, 1.0], dtype=np.float32)
 
@@ -151,7 +154,9 @@ def add_force_arrows(
         start = data.site_xpos[model.site(site).id].copy()
         start[2] -= radius_m
         start[1] -= ARROW_TOWARDS_CAMERA_M
-        end = start + FORCE_SCALE_M_PER_N * np.array([fx, 0.0, fz])
+        arrow = FORCE_SCALE_M_PER_N * np.array([fx, 0.0, fz])
+        length = float(np.linalg.norm(arrow))
+        end = start + arrow * min(1.0, MAX_ARROW_M / length)
         _add_arrow(scene, start, end)
 
 

@@ -22,6 +22,8 @@ th:first-child, td:first-child { text-align: left; }
 th { background: #eee; }
 figure { margin: 1em 0; }
 figure img, figure video { max-width: 100%; border: 1px solid #ddd; }
+figure.wide { overflow-x: auto; }
+figure.wide img { max-width: none; }
 figcaption { font-size: 0.9em; color: #555; }
 pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
 """
@@ -29,10 +31,17 @@ pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; 
 
 @dataclass(frozen=True)
 class Media:
-    """An image or video file shown in the report, with its caption."""
+    """An image or video file shown in the report, with its caption.
+
+    Attributes:
+        path: The file.
+        caption: What it shows.
+        wide: Shown at its natural size in a horizontally scrolling box (filmstrips).
+    """
 
     path: Path
     caption: str
+    wide: bool = False
 
 
 def data_uri(path: Path) -> str:
@@ -62,8 +71,9 @@ def media_html(item: Media) -> str:
         body = f'<video controls loop src="{src}"></video>'
     else:
         body = f'<img src="{src}" alt="{alt}">'
+    css = ' class="wide"' if item.wide else ""
     return (
-        f"<figure>{body}<figcaption>{html.escape(item.caption)} "
+        f"<figure{css}>{body}<figcaption>{html.escape(item.caption)} "
         f"({html.escape(item.path.name)})</figcaption></figure>\n"
     )
 
@@ -111,7 +121,8 @@ def report_html(
         "<h2>Figures</h2>\n",
         *(media_html(f) for f in figures),
         "<h2>Frames and animations (paper Fig. 8)</h2>\n",
-        "<p>Red arrows: ground reaction force at each contact sphere.</p>\n",
+        "<p>Red arrows: ground reaction force at each contact sphere (1 m per 500 N, "
+        "clipped at 0.8 m).</p>\n",
         *(media_html(f) for f in frames),
         _json_block("Configuration", summary.get("config", {})),
         _json_block("Software versions", summary.get("versions", {})),

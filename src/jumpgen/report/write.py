@@ -74,7 +74,7 @@ def write_frames(
             sf = scenario_frames(res, model, key)
             label = scenario_label(key)
             strip = filmstrip(sf, renderer, out_dir / f"{key}_strip.png")
-            media.append(Media(strip, f"{label}: frame by frame (paper Fig. 8)."))
+            media.append(Media(strip, f"{label}: frame by frame (paper Fig. 8).", wide=True))
             frames = animation_frames(sf, renderer)
             media.append(Media(write_gif(frames, out_dir / f"{key}.gif"), f"{label}: animation."))
             mp4 = write_mp4(frames, out_dir / f"{key}.mp4")

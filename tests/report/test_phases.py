@@ -1,0 +1,61 @@
+"""Phase spans from plan.json, references.csv and the simulated take-off; no-flight runs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from jumpgen.experiments.tables import read_csv, write_csv
+from jumpgen.report import write_report
+from jumpgen.report.animation import key_frames
+from jumpgen.report.load import load_results
+from jumpgen.robot import Robot
+from report.synthetic import T_LOWEST, T_TAKEOFF, T_TIPTOE, write_results
+
+
+def test_phase_spans_of_plan_and_sim(results_dir: Path) -> None:
+    s = load_results(results_dir).scenarios["arm_swing"]
+    spans = [(p.phase, p.start_s, p.end_s) for p in s.phase_spans]
+    assert [p[0] for p in spans] == ["sinking", "push_off", "tiptoe", "flight"]
+    assert spans[0][1:] == (0.0, T_LOWEST)
+    assert spans[2][1:] == (T_TIPTOE, T_TAKEOFF)
+    assert spans[3][2] == s.sim["t"][-1]
+
+
+def test_preparation_phase_is_shaded_first(results_copy: Path) -> None:
+    path = results_copy / "arm_swing" / "references.csv"
+    refs = read_csv(path)
+    refs["phase"][refs["t"] < 0.1] = "shift"
+    write_csv(path, refs)
+    s = load_results(results_copy).scenarios["arm_swing"]
+    first, second = s.phase_spans[:2]
+    assert first.phase == "shift" and first.start_s == 0.0
+    assert second.phase == "sinking" and np.isclose(second.start_s, 0.1, atol=0.006)
+
+
+def test_key_frames_in_order(results_dir: Path) -> None:
+    s = load_results(results_dir).scenarios["arm_swing"]
+    frames = key_frames(s)
+    labels = [f.label for f in frames]
+    assert 6 <= len(frames) <= 10
+    assert labels[0] == "start" and "take-off" in labels and "apex" in labels
+    rows = [f.row for f in frames]
+    assert rows == sorted(rows)
+
+
+def test_report_without_flight(robot: Robot, tmp_path: Path) -> None:
+    folder = write_results(robot, tmp_path / "fell", scenarios=("no_swing",))
+    summary = json.loads((folder / "summary.json").read_text())
+    m = summary["scenarios"]["no_swing"]
+    for key in ("jump_height_m", "flight_time_s", "takeoff_time_s", "foot_clearance_m"):
+        m[key] = None
+    m["status"] = "no_flight"
+    m["peak_power_w"]["knee"] = None
+    (folder / "summary.json").write_text(json.dumps(summary))
+    write_report(folder)
+    tables = (folder / "tables.md").read_text()
+    assert "| Status | no_flight |" in tables and "| Jump height [m] | – |" in tables
+    labels = [f.label for f in key_frames(load_results(folder).scenarios["no_swing"])]
+    assert "apex" not in labels
