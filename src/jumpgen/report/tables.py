@@ -204,10 +204,18 @@ def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
 def target_note(summary: Mapping[str, Any]) -> str:
     """Return the sentence naming the calibration target of the knee peak power."""
     target = number(0)(summary.get("knee_power_target_w"))
-    return (
+    note = (
         f"Each scenario is calibrated to a knee peak power of {target} W "
         "(paper: approximately 400 W in all three)."
     )
+    missed = [
+        f"{key} (closest {number(0)(cal.get('knee_peak_w'))} W)"
+        for key, entry in summary.get("scenarios", {}).items()
+        if isinstance(cal := entry.get("calibration"), dict) and cal.get("reached") is False
+    ]
+    if missed:
+        note += " Not reached within the tolerance: " + ", ".join(missed) + "."
+    return note
 
 
 def claim_notes(scen: Mapping[str, Mapping[str, Any]]) -> list[str]:
