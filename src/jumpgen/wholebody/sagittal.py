@@ -23,6 +23,8 @@ N_STATE = 9
 class SagittalMap:
     """Map between reduced sagittal coordinates and full Pinocchio ``q``/``v``.
 
+    The configuration map itself is `TaskEvaluator.q_full` (the per-step fast path).
+
     Attributes:
         q_template: Full configuration supplying every coordinate not in the reduced state.
         role_q_idx: For each role, the ``q`` indices of its joints (1 or 2, both sides).
@@ -34,16 +36,6 @@ class SagittalMap:
     role_q_idx: tuple[tuple[int, ...], ...]
     role_v_idx: tuple[tuple[int, ...], ...]
     nv: int
-
-    def q_full(self, s: np.ndarray) -> np.ndarray:
-        """Full Pinocchio configuration of the reduced state ``s``."""
-        q = self.q_template.copy()
-        half = 0.5 * s[2]
-        q[3:7] = (0.0, np.sin(half), 0.0, np.cos(half))
-        for r, idx in enumerate(self.role_q_idx):
-            q[list(idx)] = s[3 + r]
-        q[0], q[2] = s[0], s[1]
-        return q
 
     def velocity_map(self, pitch: float) -> np.ndarray:
         """Matrix ``T`` (nv, 9) with ``v_full = T @ ṡ`` (Pinocchio base velocity is local)."""
