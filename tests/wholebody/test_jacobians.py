@@ -8,6 +8,7 @@ import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.robot import Robot, pin_to_mj_qpos, pin_to_mj_qvel
+from jumpgen.wholebody.finish import com_jacobian_sigma_min
 from jumpgen.wholebody.problem import build_problem
 
 EPS = 1e-6
@@ -104,3 +105,28 @@ def test_reduced_momentum_row_equals_full_model_momentum(robot: Robot, cfg: Jump
     foot = model.getFrameId(robot.spec.sites["toe"].left)
     J = pin.computeFrameJacobian(model, data, q, foot, pin.LOCAL_WORLD_ALIGNED)
     assert abs(J[4] @ v - p.solver.foot_row @ sd) < 1e-10  # Eq. 10: foot pitch rate row
+
+
+def test_batched_maps_equal_the_per_step_maps(robot: Robot, cfg: JumpgenConfig) -> None:
+    """`q_full_many` / `v_full_many` give the per-step `q_full` / `velocity_map` rows exactly."""
+    p = build_problem(robot, cfg)
+    rng = np.random.default_rng(11)
+    states = p.s0 + rng.normal(0.0, 0.3, (20, 9))
+    rates = rng.normal(0.0, 1.0, (20, 9))
+    q = p.smap.q_full_many(states)
+    v = p.smap.v_full_many(states, rates)
+    for k in range(20):
+        np.testing.assert_allclose(q[k], p.evaluator.q_full(states[k]), atol=1e-15)
+        np.testing.assert_allclose(
+            v[k], p.evaluator.velocity_map(states[k, 2]) @ rates[k], atol=1e-14
+        )
+
+
+def test_sigma_min_closed_form_equals_svd() -> None:
+    """The closed-form smallest singular value of J_G (Eq. 8) equals numpy's SVD."""
+    rng = np.random.default_rng(3)
+    rows = rng.normal(size=(50, 5, 9))
+    rows[:, :3, :3] += 3 * np.eye(3)  # invertible base block, as on the ground
+    rows[:, 3:, :3] = 0.0  # COM rows without base columns: J_G is their joint block
+    expected = np.linalg.svd(rows[:, 3:, 3:], compute_uv=False)[:, -1]
+    np.testing.assert_allclose(com_jacobian_sigma_min(rows), expected, rtol=1e-9)

@@ -22,17 +22,15 @@ Branches in priority order (the first that applies wins):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 from jumpgen.config.params import FootParams
 
 FootMode = Literal["flat", "ankle_limit", "parallel", "free", "tiptoe"]
 
 
-@dataclass(frozen=True)
-class FootState:
-    """What the foot rule looks at, at one instant.
+class FootState(NamedTuple):
+    """What the foot rule looks at, at one instant (a named tuple: it is built every step).
 
     Attributes:
         phase: Phase name ("sinking", "push_off", "tiptoe", "flight").
@@ -57,9 +55,8 @@ class FootState:
     tiptoe_pitch_rad: float = 0.0
 
 
-@dataclass(frozen=True)
-class FootTarget:
-    """Foot pitch target.
+class FootTarget(NamedTuple):
+    """Foot pitch target (a named tuple: it is built every step).
 
     Attributes:
         mode: Which branch of the rule applied.

@@ -113,6 +113,11 @@ class SlipComTrajectory(ClampedTrajectory):
             return self._k * (self._stroke.u(t) - l2) / self._m
         return (self._z0 + l2 if order == 0 else dl2) + self._arm_term(t, order)
 
+    def _eval_all(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        l2, dl2 = self.body(t)  # one evaluation of the dense solution for all three orders
+        acc = self._k * (self._stroke.u(t) - l2) / self._m
+        return self._z0 + l2 + self._arm_term(t, 0), dl2 + self._arm_term(t, 1), acc
+
     def jerk(self, t: FloatArray) -> FloatArray:
         """COM jerk at times inside the domain [m/s³] (right-hand limit at the stroke end)."""
         t = np.clip(np.asarray(t, dtype=float), self.t_start, self.t_end)

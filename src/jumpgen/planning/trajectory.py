@@ -132,10 +132,22 @@ class ClampedTrajectory(ABC):
         """Acceleration at time(s) ``t`` [s] (zero after the end)."""
         return self._clamped(t, 2)
 
+    def _eval_all(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """All three orders at times inside the domain (override when they share work)."""
+        return self._eval(t, 0), self._eval(t, 1), self._eval(t, 2)
+
     def sample(self, ts: FloatArray) -> Samples:
         """Sample position, velocity and acceleration at the times ``ts`` [s]."""
-        ts = np.asarray(ts, dtype=float)
-        return Samples(self.pos(ts), self.vel(ts), self.acc(ts))
+        ta = np.asarray(ts, dtype=float)
+        flat = np.atleast_1d(ta).ravel()
+        after = flat > self.t_end
+        out = []
+        for order, v in enumerate(self._eval_all(np.clip(flat, self.t_start, self.t_end))):
+            values = np.array(v, dtype=float)
+            if order > 0:
+                values[after] = 0.0
+            out.append(values.reshape(ta.shape))
+        return Samples(*out)
 
 
 class ConstantTrajectory(ClampedTrajectory):
@@ -240,3 +252,8 @@ class DelayedTrajectory(ClampedTrajectory):
         # clip against rounding of (t + delay) - delay at the ends of the inner domain
         tau = np.clip(np.asarray(t, dtype=float) - self.delay, self.inner.t_start, self.inner.t_end)
         return np.asarray(f(tau), dtype=float)
+
+    def _eval_all(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        tau = np.clip(np.asarray(t, dtype=float) - self.delay, self.inner.t_start, self.inner.t_end)
+        s = self.inner.sample(tau)
+        return s.pos, s.vel, s.acc

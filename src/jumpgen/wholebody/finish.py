@@ -20,7 +20,12 @@ def com_jacobian_sigma_min(rows: np.ndarray) -> np.ndarray:
     """Smallest singular value of J_G (Eq. 8) per step, from the stacked primary rows (n, 5, 9)."""
     Jp = -np.linalg.solve(rows[:, :3, :3], rows[:, :3, 3:])
     J_G = rows[:, 3:, 3:] + rows[:, 3:, :3] @ Jp
-    return np.linalg.svd(J_G, compute_uv=False)[:, -1]
+    # σ_min² is the smaller eigenvalue of the 2×2 Gram matrix J_G J_Gᵀ (closed form)
+    G = J_G @ np.swapaxes(J_G, 1, 2)
+    half_tr = 0.5 * (G[:, 0, 0] + G[:, 1, 1])
+    det = G[:, 0, 0] * G[:, 1, 1] - G[:, 0, 1] * G[:, 1, 0]
+    lam = half_tr - np.sqrt(np.maximum(half_tr**2 - det, 0.0))
+    return np.asarray(np.sqrt(np.maximum(lam, 0.0)))
 
 
 def _residuals(
@@ -66,8 +71,8 @@ def assemble_trajectory(
         fs, fr = flight_states(to, i_yy, dt * np.arange(1, n_f + 1))
         states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
     t = np.arange(len(states)) * dt
-    q = np.array([p.evaluator.q_full(s) for s in states])
-    v = np.array([p.evaluator.velocity_map(s[2]) @ sd for s, sd in zip(states, rates, strict=True)])
+    q = p.smap.q_full_many(states)
+    v = p.smap.v_full_many(states, rates)
     a = np.gradient(v, dt, axis=0)
     violations = find_limit_violations(p.model, t, q, p.joint_names, p.joint_q_idx)
     residuals = Residuals(**{**residuals.__dict__, "joint_limit_violations": violations})

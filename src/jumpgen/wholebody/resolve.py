@@ -88,7 +88,7 @@ def sample_references(refs: References, rate_hz: float, hold_arms: bool) -> Refe
         arm_vel=arm_vel,
         foot_pitch=foot.pos,
         foot_rate=foot.vel,
-        phase=np.array([refs.timeline.phase_at(float(x)) for x in t]),
+        phase=refs.timeline.phases_at(t),
     )
 
 
@@ -207,7 +207,7 @@ def integrate_ground(p: WholeBodyProblem, cfg: JumpgenConfig, rs: ReferenceSampl
     dt = 1.0 / cfg.wholebody.rate_hz
     s = p.s0.copy()
     for k in range(len(rs.t)):
-        s = s + dt * stepper.step(k, s)
+        s += dt * stepper.step(k, s)  # in place: the stepper has recorded a copy of s
     return stepper.result()
 
 

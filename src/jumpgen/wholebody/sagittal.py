@@ -23,7 +23,8 @@ N_STATE = 9
 class SagittalMap:
     """Map between reduced sagittal coordinates and full Pinocchio ``q``/``v``.
 
-    The configuration map itself is `TaskEvaluator.q_full` (the per-step fast path).
+    The per-step configuration map is `TaskEvaluator.q_full` (fast path for one state);
+    `q_full_many` / `v_full_many` map a whole trajectory at once.
 
     Attributes:
         q_template: Full configuration supplying every coordinate not in the reduced state.
@@ -47,6 +48,28 @@ class SagittalMap:
         for r, idx in enumerate(self.role_v_idx):
             T[list(idx), 3 + r] = 1.0
         return T
+
+    def q_full_many(self, states: np.ndarray) -> np.ndarray:
+        """Full configurations (n, nq) of reduced states (n, 9), vectorised over samples."""
+        n = len(states)
+        q = np.tile(self.q_template, (n, 1))
+        q[:, 0], q[:, 2] = states[:, 0], states[:, 1]
+        half = 0.5 * states[:, 2]
+        q[:, 4], q[:, 6] = np.sin(half), np.cos(half)
+        for r, idx in enumerate(self.role_q_idx):
+            q[:, list(idx)] = states[:, [3 + r]]
+        return q
+
+    def v_full_many(self, states: np.ndarray, rates: np.ndarray) -> np.ndarray:
+        """Full velocities (n, nv) of reduced rates (n, 9) at states (n, 9), vectorised."""
+        v = np.zeros((len(states), self.nv))
+        c, sn = np.cos(states[:, 2]), np.sin(states[:, 2])
+        v[:, 0] = c * rates[:, 0] - sn * rates[:, 1]
+        v[:, 2] = sn * rates[:, 0] + c * rates[:, 1]
+        v[:, 4] = rates[:, 2]
+        for r, idx in enumerate(self.role_v_idx):
+            v[:, list(idx)] = rates[:, [3 + r]]
+        return v
 
     def state_from_q(self, q: np.ndarray) -> np.ndarray:
         """Reduced state of a full configuration (the base pitch from its quaternion)."""

@@ -48,6 +48,8 @@ class TaskEvaluator:
     _q_role: np.ndarray = field(init=False)
     _T: np.ndarray = field(init=False)
     _M_full: np.ndarray = field(init=False)
+    _toe_world: np.ndarray = field(init=False)
+    _com_world: np.ndarray = field(init=False)
     M: np.ndarray = field(init=False)
     y: np.ndarray = field(init=False)
 
@@ -58,6 +60,9 @@ class TaskEvaluator:
         self._T = self.smap.velocity_map(0.0)
         self._M_full = np.zeros((5, self.model.nv))
         self.M, self.y = np.zeros((5, 9)), np.zeros(5)
+        # live views into `data` (its buffers are allocated once, in createData)
+        self._toe_world = self.data.oMf[self.toe_frame_id].translation
+        self._com_world = self.data.com[0]
 
     def q_full(self, s: np.ndarray) -> np.ndarray:
         """Full configuration of the reduced state (fast path of `SagittalMap.q_full`)."""
@@ -96,8 +101,8 @@ class TaskEvaluator:
         M_full[2] = Ag[4]
         M_full[3:5] = Jc[0:3:2]
         np.matmul(M_full, self.velocity_map(s[2]), out=M)
-        y[0:2] = data.oMf[self.toe_frame_id].translation[0:3:2]
-        y[3:5] = data.com[0][0:3:2]
+        y[0:2] = self._toe_world[0:3:2]
+        y[3:5] = self._com_world[0:3:2]
 
     def evaluate(self, s: np.ndarray) -> TaskRows:
         """Compute the primary rows at the reduced state ``s`` (copies of the buffers)."""
