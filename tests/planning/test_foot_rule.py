@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from jumpgen.config.params import FootParams
-from jumpgen.planning.foot_rule import FootState, foot_target
+from jumpgen.planning.foot_rule import FootState, foot_target, rate_blend
 
 P = FootParams()
 LIMIT = -0.6
@@ -52,3 +52,33 @@ def test_flat_when_heel_on_ground(ph, a, fp, hh, th):
 def test_free_when_heel_up(ph, a, fp, hh):
     t = foot_target(FootState(ph, a, fp, hh, hh), P, LIMIT)
     assert t.mode == "free" and math.isnan(t.rate_rad_s)
+
+
+@given(w0=st.floats(-5, 5), T=st.floats(0.05, 1.0))
+def test_rate_blend_boundary_conditions(w0, T):
+    """Offset 0 at both ends, rate ω0 at the start and 0 at the end."""
+    assert rate_blend(w0, 0.0, T) == (0.0, w0)
+    off, rate = rate_blend(w0, T, T)
+    assert abs(off) < 1e-12 and abs(rate) < 1e-12
+    assert rate_blend(w0, 2 * T, T) == rate_blend(w0, T, T)  # held after the end
+
+
+@given(w0=st.floats(-5, 5), T=st.floats(0.05, 1.0), frac=st.floats(0.01, 0.99))
+def test_rate_blend_rate_is_derivative_of_offset(w0, T, frac):
+    """The blend's rate is the time derivative of its offset (central difference)."""
+    e, dt = frac * T, 1e-6 * T
+    fd = (rate_blend(w0, e + dt, T)[0] - rate_blend(w0, e - dt, T)[0]) / (2 * dt)
+    assert abs(fd - rate_blend(w0, e, T)[1]) < 1e-6 * (1 + abs(w0))
+
+
+@given(
+    phi0=st.floats(0.01, 0.6), w0=st.floats(-3, 3), T=st.floats(0.1, 0.5), tip=st.floats(0.7, 1.0)
+)
+def test_tiptoe_target_continuous_at_start_and_planned_at_takeoff(phi0, w0, T, tip):
+    """At the tiptoe start the target is the current pitch and rate; at take-off the plan's."""
+    start = FootState("tiptoe", 0.0, phi0, 0.0, 0.0, 0.0, 0.0, phi0, tip, w0, 0.0, T)
+    t0 = foot_target(start, P, LIMIT)
+    assert abs(t0.pitch_rad - phi0) < 1e-12 and abs(t0.rate_rad_s - w0) < 1e-12
+    end = FootState("tiptoe", 0.0, tip, 0.0, 0.0, tip, 0.0, phi0, tip, w0, T, T)
+    t1 = foot_target(end, P, LIMIT)
+    assert abs(t1.pitch_rad - tip) < 1e-9 and abs(t1.rate_rad_s) < 1e-9

@@ -8,6 +8,10 @@ Branches in priority order (the first that applies wins):
    heel is already up at the tiptoe start (raised by the ankle-limit rule), the transition
    starts from that pitch instead: ``φ0 + (φ_tip - φ0) s(t)`` with ``s`` the planned quintic
    normalised to [0, 1], so the foot is never pushed back down (no jump in the target).
+   When the foot was already rotating at the tiptoe start (free heel rising), its rate
+   ``ω0`` is blended out over the tiptoe phase, ``+ ω0 T h(τ)`` with the quintic Hermite
+   ``h(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵`` (``h = h'' = 0`` at both ends, ``h'(0) = 1``, ``h'(1) = 0``),
+   so the target rate is continuous at the tiptoe start as well and the end state is the plan's.
 3. ``"ankle_limit"``: the ankle is dorsiflexed beyond the threshold
    ``limit + foot.ankle_threshold_margin_rad`` (dorsiflexion is negative); target pitch =
    current foot pitch + the excess ``threshold - ankle``, i.e. raise the heel by the excess;
@@ -42,6 +46,9 @@ class FootState(NamedTuple):
         planned_rate_rad_s: Planned tiptoe foot pitch rate at this time [rad/s].
         tiptoe_start_pitch_rad: Foot pitch when the tiptoe phase began [rad] (0 before it).
         tiptoe_pitch_rad: Planned foot pitch at take-off [rad] (end of the quintic).
+        tiptoe_start_rate_rad_s: Foot pitch rate when the tiptoe phase began [rad/s].
+        tiptoe_elapsed_s: Time since the tiptoe start [s].
+        tiptoe_duration_s: Tiptoe start to take-off [s] (0: no rate blend).
     """
 
     phase: str
@@ -53,6 +60,9 @@ class FootState(NamedTuple):
     planned_rate_rad_s: float = 0.0
     tiptoe_start_pitch_rad: float = 0.0
     tiptoe_pitch_rad: float = 0.0
+    tiptoe_start_rate_rad_s: float = 0.0
+    tiptoe_elapsed_s: float = 0.0
+    tiptoe_duration_s: float = 0.0
 
 
 class FootTarget(NamedTuple):
@@ -74,15 +84,33 @@ class FootTarget(NamedTuple):
         return self.mode != "free"
 
 
+def rate_blend(rate0: float, elapsed_s: float, duration_s: float) -> tuple[float, float]:
+    """Pitch offset [rad] and rate [rad/s] that start at rate ``rate0`` and fade out.
+
+    ``rate0 T h(τ)`` and ``rate0 h'(τ)`` with ``τ = elapsed / T`` clipped to [0, 1] and the
+    quintic Hermite ``h(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵``: offset 0 at both ends, rate ``rate0`` at
+    the start and 0 at the end, zero acceleration at both ends. (0, 0) when ``T <= 0``.
+    """
+    if duration_s <= 0.0:
+        return 0.0, 0.0
+    tau = min(max(elapsed_s / duration_s, 0.0), 1.0)
+    h = tau * (1.0 + tau * tau * (-6.0 + tau * (8.0 - 3.0 * tau)))
+    dh = 1.0 + tau * tau * (-18.0 + tau * (32.0 - 15.0 * tau))
+    return rate0 * duration_s * h, rate0 * dh
+
+
 def _tiptoe_target(state: FootState) -> FootTarget:
-    """The planned transition onto the tiptoe, started from the pitch at the tiptoe start."""
+    """The planned transition onto the tiptoe, started from the pitch and rate at its start."""
     phi0, tip = state.tiptoe_start_pitch_rad, state.tiptoe_pitch_rad
     if phi0 <= 0.0 or tip <= phi0:
-        return FootTarget("tiptoe", state.planned_pitch_rad, state.planned_rate_rad_s)
-    scale = (tip - phi0) / tip
-    return FootTarget(
-        "tiptoe", phi0 + scale * state.planned_pitch_rad, scale * state.planned_rate_rad_s
+        pitch, rate = state.planned_pitch_rad, state.planned_rate_rad_s
+    else:
+        scale = (tip - phi0) / tip
+        pitch, rate = phi0 + scale * state.planned_pitch_rad, scale * state.planned_rate_rad_s
+    d_pitch, d_rate = rate_blend(
+        state.tiptoe_start_rate_rad_s, state.tiptoe_elapsed_s, state.tiptoe_duration_s
     )
+    return FootTarget("tiptoe", pitch + d_pitch, rate + d_rate)
 
 
 def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: float) -> FootTarget:

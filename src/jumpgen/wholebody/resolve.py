@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -92,13 +93,34 @@ def sample_references(refs: References, rate_hz: float, hold_arms: bool) -> Refe
     )
 
 
+class TiptoeStart(NamedTuple):
+    """The foot when the tiptoe phase began (all zero before it).
+
+    Attributes:
+        pitch_rad: Foot pitch [rad].
+        rate_rad_s: Foot pitch rate of the step before [rad/s].
+        time_s: Time of the first tiptoe sample [s].
+        duration_s: From it to the last ground sample (take-off) [s].
+    """
+
+    pitch_rad: float = 0.0
+    rate_rad_s: float = 0.0
+    time_s: float = 0.0
+    duration_s: float = 0.0
+
+
+BEFORE_TIPTOE = TiptoeStart()
+"""What `_foot_command` gets before the tiptoe phase (no start pitch, no rate blend)."""
+
+
 def _foot_command(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
     s: np.ndarray,
     toe_z: float,
     plan: tuple[str, float, float],
-    tiptoe_start_pitch: float,
+    start: TiptoeStart,
+    t: float,
 ) -> tuple[str, bool, float, float]:
     """Foot-rule branch, whether the foot row is active, its rate target and pitch error.
 
@@ -108,7 +130,8 @@ def _foot_command(
         s: Reduced state.
         toe_z: Toe height, world [m].
         plan: (phase, planned foot pitch [rad], planned rate [rad/s]) at this sample.
-        tiptoe_start_pitch: Foot pitch at the first tiptoe sample [rad] (0 before it).
+        start: Foot state at the first tiptoe sample (zeros before it).
+        t: Time of this sample [s].
     """
     _, _, pitch0, _, _, _, hip, knee, ankle = s.tolist()
     phi = pitch0 + hip + knee + ankle
@@ -121,8 +144,11 @@ def _foot_command(
         toe_h,
         plan[1],
         plan[2],
-        tiptoe_start_pitch,
+        start.pitch_rad,
         cfg.foot.tiptoe_pitch_rad,
+        start.rate_rad_s,
+        t - start.time_s,
+        start.duration_s,
     )
     tgt = foot_target(state, cfg.foot, p.ankle_range_rad[0])
     if not tgt.controlled:
@@ -165,7 +191,8 @@ class GroundStepper:
             zip(rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), strict=True)
         )
         self._b, self._foot_active = np.zeros(8), True
-        self._tiptoe_start: float | None = None
+        self._t = rs.t.tolist()
+        self._tiptoe_start: TiptoeStart | None = None
         p.solver.set_foot_active(True)
 
     def step(self, k: int, s: np.ndarray) -> np.ndarray:
@@ -174,11 +201,11 @@ class GroundStepper:
         p.evaluator.update(s, M, y)
         y[5:7] = s[3:5]
         np.subtract(ff, self._gain * y, out=b[:7])
-        plan = self._plan[k]
+        plan, t = self._plan[k], self._t[k]
         if plan[0] == "tiptoe" and self._tiptoe_start is None:
-            self._tiptoe_start = float(s[2] + s[6] + s[7] + s[8])
+            self._tiptoe_start = self._start_tiptoe(k, s)
         mode, active, b[7], self.foot_err[k] = _foot_command(
-            p, self.cfg, s, float(y[1]), plan, self._tiptoe_start or 0.0
+            p, self.cfg, s, float(y[1]), plan, self._tiptoe_start or BEFORE_TIPTOE, t
         )
         if active != self._foot_active:
             p.solver.set_foot_active(active)
@@ -186,6 +213,12 @@ class GroundStepper:
         sd = p.solver.solve(M, b)
         self.modes[k], self.states[k], self.rates[k] = mode, s, sd
         return sd
+
+    def _start_tiptoe(self, k: int, s: np.ndarray) -> TiptoeStart:
+        """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
+        rate0 = float(self.p.solver.foot_row @ self.rates[k - 1]) if k else 0.0
+        t0 = self._t[k]
+        return TiptoeStart(float(s[2] + s[6] + s[7] + s[8]), rate0, t0, self._t[-1] - t0)
 
     def result(self) -> GroundPhase:
         """The recorded ground phase (restores the solver's default foot row)."""
