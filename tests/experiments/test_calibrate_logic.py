@@ -14,11 +14,12 @@ from jumpgen.experiments import calibrate as cal
 from jumpgen.experiments.scenario_run import ScenarioRun
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.sim import SimStatus
+from jumpgen.wholebody.result import SpeedViolation
 
 KEY = "slip.stroke_amplitude_m"
 
 
-def _fake(knee_of: Any, calls: list[float]) -> Any:
+def _fake(knee_of: Any, calls: list[float], speeding_above: float = 1.0) -> Any:
     def run_scenario(robot: Any, cfg: Any, scenario: Scenario) -> ScenarioRun:
         x = cfg.slip.stroke_amplitude_m
         calls.append(x)
@@ -26,7 +27,10 @@ def _fake(knee_of: Any, calls: list[float]) -> Any:
         sim = SimpleNamespace(
             status=status, reason="synthetic", metrics=SimpleNamespace(peak_power_w={"knee": knee})
         )
-        return ScenarioRun(scenario, cfg, SimpleNamespace(), sim)  # type: ignore[arg-type]
+        over = (SpeedViolation("knee", 1.5, 30.0, 15.0),) if x > speeding_above else ()
+        res = SimpleNamespace(joint_limit_violations=(), joint_speed_violations=over)
+        planned = SimpleNamespace(trajectory=SimpleNamespace(residuals=res))
+        return ScenarioRun(scenario, cfg, planned, sim)  # type: ignore[arg-type]
 
     return run_scenario
 
@@ -114,3 +118,17 @@ def test_unreached_target_falls_back_to_the_closest_value(monkeypatch: pytest.Mo
     jumped = [x for x in calls if 0.04 <= x <= 0.11]  # where the synthetic curve jumps
     assert rec.value == min(jumped)  # knee = 1e4 (x - 0.03) rises with x: lowest is closest
     assert rec.knee_peak_w == pytest.approx(1e4 * (rec.value - 0.03), rel=1e-9)
+
+
+def test_plans_over_the_speed_limit_are_skipped(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The target is met only where the plan exceeds a velocity limit: not a calibration."""
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls, speeding_above=0.06))
+    out = cal.calibrate(None, _cfg(523.0), Scenario.NO_SWING)  # type: ignore[arg-type]
+    rec = out.record
+    assert not rec.reached and rec.value <= 0.06
+    assert "plans over the joint limits at" in rec.message
+    allowed = with_value(_cfg(523.0), "calibration.feasible_plans_only", False)
+    calls.clear()
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls, speeding_above=0.06))
+    assert cal.calibrate(None, allowed, Scenario.NO_SWING).record.reached  # type: ignore[arg-type]

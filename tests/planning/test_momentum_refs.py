@@ -21,7 +21,8 @@ def test_zmp_at_toe_during_tiptoe(refs_all):
     body, refs = refs_all
     for r in refs.values():
         tl = r.timeline
-        ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300)
+        # the ZMP is undefined at take-off itself (vertical ground force 0)
+        ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300, endpoint=False)
         x, z = r.com_x.sample(ts), r.com_z.sample(ts)
         zmp = zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
         assert np.max(np.abs(zmp - (body.toe_x_m - 0.01))) < 1e-6

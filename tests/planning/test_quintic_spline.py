@@ -60,3 +60,20 @@ def test_sampled_trajectory_hermite_reproduces_cubic():
     np.testing.assert_allclose(tr.pos(tt), tt**3, atol=1e-12)
     lin = SampledTrajectory(t, p, v, a, method="linear")
     assert abs(lin.pos(0.05) - 0.0005) < 1e-12
+
+
+@given(st.integers(0, 10_000))
+@settings(max_examples=30, deadline=None)
+def test_spline_equals_closed_form_quintic_segments(seed):
+    """scipy's Hermite spline equals the closed-form quintic of each segment (any p, v, a)."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 6))
+    times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.1, 1.0, n - 1))])
+    p, v, a = rng.normal(size=n), rng.normal(size=n), rng.normal(size=n)
+    sp = PiecewiseQuintic(list(times), list(p), list(v), list(a))
+    for i in range(n - 1):
+        seg = QuinticSegment(times[i], times[i + 1], p[i], v[i], a[i], p[i + 1], v[i + 1], a[i + 1])
+        tt = np.linspace(times[i], times[i + 1], 13)[1:-1]
+        np.testing.assert_allclose(sp.pos(tt), seg.pos(tt), atol=1e-10)
+        np.testing.assert_allclose(sp.vel(tt), seg.vel(tt), atol=1e-9)
+        np.testing.assert_allclose(sp.acc(tt), seg.acc(tt), atol=1e-7)

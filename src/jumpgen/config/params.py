@@ -122,6 +122,13 @@ class WholeBodyParams:
     damping: float = param(
         1e-6, "damped least squares: damping added to the normal matrix", "-", ge=0, le=1.0
     )
+    joint_limits: str = param(
+        "enforce",
+        "joint ranges and velocity limits: keep every pitch-role rate within them, the COM and "
+        "secondary rows giving way (enforce), or only report violations (report)",
+        "-",
+        choices=("enforce", "report"),
+    )
     flight_duration_s: float = param(
         0.5, "flight part appended after take-off (take-off posture held)", "s", ge=0, le=5.0
     )
@@ -193,6 +200,12 @@ class CalibrationParams:
         choices=("closest", "error"),
     )
     max_iterations: int = param(30, "root-finder iteration limit", "-", ge=1, le=200)
+    feasible_plans_only: bool = param(
+        True,
+        "skip parameter values whose plan leaves a joint range or exceeds a joint velocity "
+        "limit (as failed evaluations)",
+        "-",
+    )
 
 
 @dataclass(frozen=True)

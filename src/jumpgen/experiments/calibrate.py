@@ -14,8 +14,12 @@ ground phase, larger side) is within ``cfg.calibration.tolerance`` of
 2. Each sub-bracket where knee peak minus target changes sign between two successful
    neighbours (smallest jump of the knee peak first) is refined with `scipy.optimize.brentq`;
    the search stops as soon as an evaluation is within tolerance. A failed evaluation inside a
-   sub-bracket triggers one finer scan of that sub-bracket. A sub-bracket that refines to a
-   discontinuity (root outside the tolerance) is given up for the next one.
+   sub-bracket triggers one finer scan of that sub-bracket. With
+   ``cfg.calibration.feasible_plans_only`` (default), a value whose plan leaves a joint range
+   or exceeds a joint velocity limit also counts as failed: a knee peak reached only by a
+   plan the robot cannot execute (e.g. the knee straightening at 50 rad/s into the
+   straight-knee singularity just before take-off) is not a calibration. A sub-bracket that
+   refines to a discontinuity (root outside the tolerance) is given up for the next one.
 3. No sign change, or none that refines to a value within tolerance, raise `CalibrationError`.
 
 Every scenario is calibrated on its own knee peak, including Add Swing: its plan is the No
@@ -123,6 +127,10 @@ class _Evaluator:
             notify(self.progress, f"{self.scenario.key}: {self.key} = {x:.5g}: no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)
             return _Evaluation(x, None, math.nan, f"{type(exc).__name__}: {exc}")
+        infeasible = _infeasibility(run) if self.cfg.calibration.feasible_plans_only else ""
+        if infeasible:
+            notify(self.progress, f"{self.scenario.key}: {self.key} = {x:.5g}: {infeasible}")
+            return _Evaluation(x, None, math.nan, infeasible)
         knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
         status = run.sim.status
         notify(
@@ -197,6 +205,21 @@ def calibrate(
         record.iterations,
     )
     return Calibrated(run.cfg, run, record)
+
+
+def _infeasibility(run: ScenarioRun) -> str:
+    """Why the plan of ``run`` is infeasible (joint range or velocity limit), "" when it is not."""
+    res = run.planned.trajectory.residuals
+    if res.joint_limit_violations:
+        v = res.joint_limit_violations[0]
+        return f"infeasible plan: {v.joint} leaves its range at t = {v.time_s:.3f} s"
+    if res.joint_speed_violations:
+        w = max(res.joint_speed_violations, key=lambda w: w.rate_rad_s / w.limit_rad_s)
+        return (
+            f"infeasible plan: {w.joint} at {w.rate_rad_s:.1f} rad/s "
+            f"(limit {w.limit_rad_s:.1f}) at t = {w.time_s:.3f} s"
+        )
+    return ""
 
 
 def _closest(ev_of: _Evaluator) -> _Evaluation | None:
@@ -284,11 +307,15 @@ def _unreached_message(ev_of: _Evaluator, lo: float, hi: float, why: str) -> str
     unit = _unit(ev_of.cfg, ev_of.key)
     evs = sorted(ev_of.cache.values(), key=lambda e: e.value)
     knees = [e.knee_w for e in evs if e.ok]
-    failed = [f"{e.value:.4g}" for e in evs if not e.ok]
+    failed = [f"{e.value:.4g}" for e in evs if not e.ok and not e.failure.startswith("infeas")]
+    infeasible = [f"{e.value:.4g}" for e in evs if e.failure.startswith("infeasible")]
     peaks = (
         f"simulated knee peaks {min(knees):.0f}-{max(knees):.0f} W" if knees else "no value jumped"
     )
-    extra = f" (no jump at {', '.join(failed)} {unit})" if failed else ""
+    notes = [f"no jump at {', '.join(failed)} {unit}"] if failed else []
+    if infeasible:
+        notes.append(f"plans over the joint limits at {', '.join(infeasible)} {unit}")
+    extra = f" ({'; '.join(notes)})" if notes else ""
     return (
         f"{ev_of.scenario.key}: knee peak power {ev_of.target:g} W not reachable with "
         f"{ev_of.key} in [{lo:g}, {hi:g}] {unit}: {peaks}{extra}; {why}"

@@ -46,4 +46,13 @@ def plan_jump(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlannedJu
             v.time_s,
             v.value_rad,
         )
+    for w in traj.residuals.joint_speed_violations:
+        logger.warning(
+            "%s: joint %s exceeds its velocity limit %.1f rad/s at t = %.3f s (worst %.1f rad/s)",
+            scenario.key,
+            w.joint,
+            w.limit_rad_s,
+            w.time_s,
+            w.rate_rad_s,
+        )
     return PlannedJump(scenario, body, refs, traj)

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.interpolate import BPoly, PPoly
 
-from jumpgen.planning.quintic import QuinticSegment
 from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
 
 
@@ -37,23 +37,15 @@ class PiecewiseQuintic(ClampedTrajectory):
             raise ValueError("need >= 2 keyframes and equal lengths of times, pos, vel, acc")
         if np.any(np.diff(np.asarray(times, dtype=float)) <= 0):
             raise ValueError(f"keyframe times must be strictly increasing, got {list(times)}")
-        self.segments = tuple(
-            QuinticSegment(
-                times[i], times[i + 1], pos[i], v[i], a[i], pos[i + 1], v[i + 1], a[i + 1]
-            )
-            for i in range(n - 1)
-        )
         self.knots = np.asarray(times, dtype=float)
+        # scipy's Bernstein-basis Hermite interpolant: quintic on each segment, C² at the knots
+        derivs = [[p, vi, ai] for p, vi, ai in zip(pos, v, a, strict=True)]
+        p0 = PPoly.from_bernstein_basis(BPoly.from_derivatives(self.knots, derivs))
+        self._polys = (p0, p0.derivative(1), p0.derivative(2))  # power basis: fast to evaluate
         self.t_start, self.t_end = float(times[0]), float(times[-1])
 
     def _eval(self, t: FloatArray, order: int) -> FloatArray:
-        idx = np.clip(np.searchsorted(self.knots, t, side="right") - 1, 0, len(self.segments) - 1)
-        out = np.empty_like(t)
-        for i, seg in enumerate(self.segments):
-            mask = idx == i
-            if np.any(mask):
-                out[mask] = seg._eval(t[mask], order)
-        return out
+        return np.asarray(self._polys[order](t))
 
 
 def rest_to_rest_spline(times: Sequence[float], pos: Sequence[float]) -> PiecewiseQuintic:

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.wholebody.flight import TakeoffState, centroidal_pitch_inertia, flight_states
-from jumpgen.wholebody.limits import find_limit_violations
+from jumpgen.wholebody.limits import find_limit_violations, find_speed_violations
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.result import JointTrajectory, Residuals
 
@@ -46,6 +47,7 @@ def _residuals(
         foot_pitch_max_rad=float(np.max(np.abs(g.foot_error[active]), initial=0.0)),
         sigma_min=float(np.min(sigma)),
         damping_max=float(p.solver.damping_com),
+        limits_active_s=float(np.count_nonzero(g.bounded)) / cfg.wholebody.rate_hz,
     )
 
 
@@ -75,7 +77,10 @@ def assemble_trajectory(
     v = p.smap.v_full_many(states, rates)
     a = np.gradient(v, dt, axis=0)
     violations = find_limit_violations(p.model, t, q, p.joint_names, p.joint_q_idx)
-    residuals = Residuals(**{**residuals.__dict__, "joint_limit_violations": violations})
+    speeding = find_speed_violations(t, v, p.joint_names, p.joint_v_idx, p.velocity_limits_rad_s)
+    residuals = dataclasses.replace(
+        residuals, joint_limit_violations=violations, joint_speed_violations=speeding
+    )
     flight = np.full(n_f, "flight", dtype=object)
     com_world = np.vstack((g.com, np.full((n_f, 2), np.nan)))
     return JointTrajectory(
@@ -93,6 +98,7 @@ def assemble_trajectory(
         residuals=residuals,
         extras={
             "sigma_min": np.concatenate((sigma, np.full(n_f, np.nan))),
+            "bounded_roles": np.concatenate((g.bounded, np.zeros(n_f, dtype=np.int8))),
             "com_x": com_world[:, 0],
             "com_z": com_world[:, 1],
         },

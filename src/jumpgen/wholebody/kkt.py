@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import lapack
+from scipy.optimize import lsq_linear
 
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.sagittal import N_STATE
@@ -28,6 +29,10 @@ from jumpgen.wholebody.sagittal import N_STATE
 N_ROWS = 8
 #: Row of the foot-pitch task in the constraint block.
 FOOT_ROW = 7
+#: A rate counts as over its bound beyond this [rad/s].
+BOUND_TOL = 1e-9
+#: A rate this close to a bound counts as held there [rad/s].
+ACTIVE_TOL = 1e-7
 
 
 @dataclass
@@ -80,6 +85,67 @@ class KKTSolver:
         if info != 0:
             raise WholeBodyError(f"singular whole-body step (LAPACK dgesv info = {info})")
         return x[:N_STATE]
+
+    def solve_bounded(
+        self, M: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray
+    ) -> BoundedSolution:
+        """`solve` with the six role rates kept in ``[lo, hi]`` [rad/s].
+
+        When the unbounded solution is within the bounds it is returned as is (one LAPACK
+        call). Otherwise the same problem, with the hard toe and angular-momentum rows
+        eliminated through the base rates (the 3×3 base block is invertible on the ground),
+        is a bounded linear least-squares problem in ``θ̇``: ``‖θ̇‖²`` plus each damped row's
+        squared residual over its damping. It is solved exactly by `scipy.optimize.lsq_linear`
+        (bounded-variable least squares); the COM and secondary rows give way, the toe and
+        angular momentum stay exact.
+        """
+        x = self.solve(M, b)
+        r = x[3:N_STATE]
+        if np.all(r <= hi + BOUND_TOL) and np.all(r >= lo - BOUND_TOL):
+            return BoundedSolution(x, ())
+        return self.resolve_bounded(lo, hi)
+
+    def resolve_bounded(self, lo: np.ndarray, hi: np.ndarray) -> BoundedSolution:
+        """The bounded problem of `solve_bounded` for the rows and targets of the last `solve`.
+
+        For callers that have checked the unbounded solution themselves.
+        """
+        x = self._bounded_lsq(lo, hi)
+        r = x[3:N_STATE]
+        at = (r >= hi - ACTIVE_TOL) | (r <= lo + ACTIVE_TOL)
+        return BoundedSolution(x, tuple(int(j) for j in np.nonzero(at)[0]))
+
+    def _bounded_lsq(self, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        """Bounded least squares in θ̇ after eliminating the hard rows (see `solve_bounded`)."""
+        n = N_STATE
+        A, rhs = self.K[n:, :n], self.rhs[n:]
+        damping = -np.diag(self.K[n:, n:])
+        hard = np.arange(3)
+        soft = np.array([i for i in range(3, N_ROWS) if A[i].any()])
+        B_inv = np.linalg.inv(A[hard, :3])
+        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, 3:]  # base rates = c0 + C θ̇
+        w = 1.0 / np.sqrt(np.maximum(damping[soft], 1e-12))[:, None]
+        G = A[soft, :3] @ C + A[soft, 3:]
+        h = rhs[soft] - A[soft, :3] @ c0
+        lhs = np.vstack((np.eye(N_STATE - 3), w * G))
+        res = lsq_linear(lhs, np.concatenate((np.zeros(N_STATE - 3), w[:, 0] * h)), (lo, hi))
+        if not res.success:
+            raise WholeBodyError(f"bounded whole-body step failed: {res.message}")
+        theta = np.clip(res.x, lo, hi)
+        return np.concatenate((c0 + C @ theta, theta))
+
+
+@dataclass(frozen=True)
+class BoundedSolution:
+    """Result of `KKTSolver.solve_bounded`.
+
+    Attributes:
+        rates: ṡ, shape (9,).
+        active: Roles (0-5: shoulder, elbow, trunk, hip, knee, ankle) held at a bound.
+    """
+
+    rates: np.ndarray
+    active: tuple[int, ...]
 
 
 def _solve(K: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, int]:

@@ -31,6 +31,11 @@ class WholeBodyProblem:
         ankle_range_rad: Ankle pitch (lower, upper) [rad]; lower = dorsiflexion limit.
         joint_names: Joint names in Pinocchio (= MJCF) order.
         joint_q_idx: Their ``q`` indices.
+        joint_v_idx: Their ``v`` indices.
+        velocity_limits_rad_s: Their velocity limits (robot spec) [rad/s].
+        role_rate_limit_rad_s: Per pitch role (shoulder … ankle), the smallest velocity
+            limit of its joints [rad/s], (6,).
+        role_range_rad: Per pitch role, the intersection of its joints' ranges [rad], (6, 2).
     """
 
     model: pin.Model
@@ -44,6 +49,10 @@ class WholeBodyProblem:
     ankle_range_rad: tuple[float, float]
     joint_names: tuple[str, ...]
     joint_q_idx: tuple[int, ...]
+    joint_v_idx: tuple[int, ...]
+    velocity_limits_rad_s: np.ndarray
+    role_rate_limit_rad_s: np.ndarray
+    role_range_rad: np.ndarray
 
 
 def role_joints(robot: Robot) -> dict[str, tuple[str, ...]]:
@@ -82,4 +91,16 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
         ankle_range_rad=(float(model.lowerPositionLimit[iq]), float(model.upperPositionLimit[iq])),
         joint_names=names,
         joint_q_idx=tuple(model.joints[j].idx_q for j in range(2, model.njoints)),
+        joint_v_idx=tuple(model.joints[j].idx_v for j in range(2, model.njoints)),
+        velocity_limits_rad_s=np.array([robot.spec.velocity_limit(n) for n in names]),
+        role_rate_limit_rad_s=np.array(
+            [min(robot.spec.velocity_limit(n) for n in js) for js in role_joints(robot).values()]
+        ),
+        role_range_rad=_role_ranges(model, smap),
     )
+
+
+def _role_ranges(model: pin.Model, smap: SagittalMap) -> np.ndarray:
+    """(6, 2) intersection of the ranges of each role's joints [rad]."""
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+    return np.array([(max(lo[i] for i in ix), min(hi[i] for i in ix)) for ix in smap.role_q_idx])

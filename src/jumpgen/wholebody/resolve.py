@@ -66,6 +66,7 @@ class GroundPhase:
     toe: np.ndarray
     foot_mode: np.ndarray
     foot_error: np.ndarray
+    bounded: np.ndarray
 
 
 def sample_references(refs: References, rate_hz: float, hold_arms: bool) -> ReferenceSamples:
@@ -116,7 +117,7 @@ BEFORE_TIPTOE = TiptoeStart()
 def _foot_command(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
-    s: np.ndarray,
+    s: list[float],
     toe_z: float,
     plan: tuple[str, float, float],
     start: TiptoeStart,
@@ -127,13 +128,13 @@ def _foot_command(
     Args:
         p: The static problem.
         cfg: Configuration.
-        s: Reduced state.
+        s: Reduced state (as a list).
         toe_z: Toe height, world [m].
         plan: (phase, planned foot pitch [rad], planned rate [rad/s]) at this sample.
         start: Foot state at the first tiptoe sample (zeros before it).
         t: Time of this sample [s].
     """
-    _, _, pitch0, _, _, _, hip, knee, ankle = s.tolist()
+    _, _, pitch0, _, _, _, hip, knee, ankle = s
     phi = pitch0 + hip + knee + ankle
     toe_h = toe_z - p.toe0_z
     state = FootState(
@@ -190,6 +191,18 @@ class GroundStepper:
         self._plan = list(
             zip(rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), strict=True)
         )
+        self.bounded = np.zeros(n, dtype=np.int8)  # bit j set: role j held at a bound
+        self._enforce = wb.joint_limits == "enforce"
+        self._dt = 1.0 / wb.rate_hz
+        # per role: (velocity limit, lower, upper) as floats for the per-step check
+        self._limits = list(
+            zip(
+                p.role_rate_limit_rad_s.tolist(),
+                p.role_range_rad[:, 0].tolist(),
+                p.role_range_rad[:, 1].tolist(),
+                strict=True,
+            )
+        )
         self._b, self._foot_active = np.zeros(8), True
         self._t = rs.t.tolist()
         self._tiptoe_start: TiptoeStart | None = None
@@ -204,15 +217,43 @@ class GroundStepper:
         plan, t = self._plan[k], self._t[k]
         if plan[0] == "tiptoe" and self._tiptoe_start is None:
             self._tiptoe_start = self._start_tiptoe(k, s)
+        sl = s.tolist()
         mode, active, b[7], self.foot_err[k] = _foot_command(
-            p, self.cfg, s, float(y[1]), plan, self._tiptoe_start or BEFORE_TIPTOE, t
+            p, self.cfg, sl, float(y[1]), plan, self._tiptoe_start or BEFORE_TIPTOE, t
         )
         if active != self._foot_active:
             p.solver.set_foot_active(active)
             self._foot_active = active
-        sd = p.solver.solve(M, b)
+        sd = self._solve(k, s, sl, M, b) if self._enforce else p.solver.solve(M, b)
         self.modes[k], self.states[k], self.rates[k] = mode, s, sd
         return sd
+
+    def _solve(
+        self, k: int, s: np.ndarray, sl: list[float], M: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        """Rates within the velocity limits and such that the next step stays in range."""
+        sd = self.p.solver.solve(M, b)
+        if self._within_limits(sl, sd.tolist()):
+            return sd
+        lo, hi = self._rate_bounds(s)
+        sol = self.p.solver.resolve_bounded(lo, hi)
+        self.bounded[k] = sum(1 << j for j in sol.active)
+        return sol.rates
+
+    def _within_limits(self, sl: list[float], rl: list[float]) -> bool:
+        """Whether every role rate is within its velocity limit and keeps the role in range."""
+        dt = self._dt
+        for j, (vmax, lo, hi) in enumerate(self._limits):
+            v = rl[3 + j]
+            if not -vmax <= v <= vmax or not lo <= sl[3 + j] + dt * v <= hi:
+                return False
+        return True
+
+    def _rate_bounds(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per-role rate bounds [rad/s]: velocity limits, and the range reached in one step."""
+        vmax, lo, hi = (np.array(c) for c in zip(*self._limits, strict=True))
+        th = s[3:]
+        return np.maximum(-vmax, (lo - th) / self._dt), np.minimum(vmax, (hi - th) / self._dt)
 
     def _start_tiptoe(self, k: int, s: np.ndarray) -> TiptoeStart:
         """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
@@ -231,6 +272,7 @@ class GroundStepper:
             self.y[:, 0:2],
             self.modes,
             self.foot_err,
+            self.bounded,
         )
 
 

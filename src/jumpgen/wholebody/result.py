@@ -35,6 +35,32 @@ class LimitViolation:
 
 
 @dataclass(frozen=True)
+class SpeedViolation:
+    """A joint whose planned rate exceeded its velocity limit: first time over, and the worst.
+
+    Attributes:
+        joint: Joint name (as in the MJCF).
+        time_s: First time the rate was above the limit [s].
+        rate_rad_s: The largest absolute rate reached [rad/s].
+        limit_rad_s: The joint's velocity limit (robot spec) [rad/s].
+    """
+
+    joint: str
+    time_s: float
+    rate_rad_s: float
+    limit_rad_s: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "joint": self.joint,
+            "time_s": self.time_s,
+            "rate_rad_s": self.rate_rad_s,
+            "limit_rad_s": self.limit_rad_s,
+        }
+
+
+@dataclass(frozen=True)
 class Residuals:
     """How well the resolved motion meets the references (largest errors over the ground phase).
 
@@ -46,7 +72,11 @@ class Residuals:
         foot_pitch_max_rad: Largest foot pitch error while the foot task is active [rad].
         sigma_min: Smallest singular value of the COM Jacobian J_G (Eq. 8) [m/rad].
         damping_max: Largest damping λ² used on the COM rows [m²/rad²].
+        limits_active_s: Time during which a joint rate was held at a velocity or range
+            bound (``wholebody.joint_limits = "enforce"``), the COM and secondary rows
+            giving way [s].
         joint_limit_violations: Joints that left their range (empty when none).
+        joint_speed_violations: Joints whose rate exceeded the velocity limit (empty when none).
     """
 
     com_max_m: float
@@ -56,7 +86,14 @@ class Residuals:
     foot_pitch_max_rad: float
     sigma_min: float
     damping_max: float
+    limits_active_s: float = 0.0
     joint_limit_violations: tuple[LimitViolation, ...] = ()
+    joint_speed_violations: tuple[SpeedViolation, ...] = ()
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every joint stays within its range and its velocity limit."""
+        return not self.joint_limit_violations and not self.joint_speed_violations
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -70,9 +107,14 @@ class Residuals:
                 "foot_pitch_max_rad",
                 "sigma_min",
                 "damping_max",
+                "limits_active_s",
             )
         }
-        return {**d, "joint_limit_violations": [v.to_dict() for v in self.joint_limit_violations]}
+        return {
+            **d,
+            "joint_limit_violations": [v.to_dict() for v in self.joint_limit_violations],
+            "joint_speed_violations": [v.to_dict() for v in self.joint_speed_violations],
+        }
 
 
 @dataclass(frozen=True)
@@ -92,7 +134,8 @@ class JointTrajectory:
         joint_q_idx: Index of each joint in ``q``.
         takeoff_time_s: Planned take-off time [s].
         residuals: Errors against the references.
-        extras: Per-sample diagnostics: ``com_x``, ``com_z``, ``L_y``, ``sigma_min`` ...
+        extras: Per-sample diagnostics: ``com_x``, ``com_z``, ``sigma_min``, ``bounded_roles``
+            (bit ``j`` set: pitch role ``j`` held at a rate bound) ...
     """
 
     t: np.ndarray
