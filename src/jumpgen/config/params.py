@@ -153,6 +153,13 @@ class SimParams:
     contact_force_threshold_n: float = param(
         1.0, "a sphere carries load when its normal force exceeds this", "N", ge=0, le=100.0
     )
+    heel_lift_m: float = param(
+        0.002,
+        "a heel counts as raised (tiptoe) when its sphere is this far above the floor",
+        "m",
+        gt=0,
+        le=0.05,
+    )
     fall_tilt_rad: float = param(
         1.0, "fell: trunk tilt from the vertical beyond this", "rad", gt=0, le=3.2
     )

@@ -35,7 +35,9 @@ class JumpMetrics:
         sink_depth_m: `standing_com_z_m` minus the lowest COM z before take-off [m].
         peak_power_w: Role -> max |τ q̇| over the ground phase [0, take-off), larger side [W].
         peak_power_flight_w: The same over the flight [take-off, end] [W].
-        tiptoe_fraction: Share of the ground phase with loaded toes and unloaded heels [-].
+        tiptoe_fraction: Share of the jumping motion (from its start, after the preparatory
+            COM shift, to take-off) spent on the tiptoe: toes loaded, both heels unloaded and
+            raised by at least ``sim.heel_lift_m`` [-] (the paper plans 0.3).
         heel_penetration_m: Deepest heel-sphere point below the floor (≥ 0) [m].
         zmp_in_support: The ZMP stayed within the loaded contact points (± tolerance) [-].
         max_trunk_pitch_rad: Largest |trunk pitch| (world y) over the run [rad].
@@ -89,6 +91,8 @@ class MetricInputs:
         radius_m: Contact sphere radius [m].
         threshold_n: A sphere is loaded above this normal force [N].
         zmp_tolerance_m: Allowed ZMP excursion beyond the loaded points [m].
+        jump_start_index: Table row where the jumping motion starts (after the shift).
+        heel_lift_m: Heel height above the floor that counts as raised [m].
     """
 
     status: SimStatus
@@ -99,6 +103,18 @@ class MetricInputs:
     radius_m: float
     threshold_n: float
     zmp_tolerance_m: float
+    jump_start_index: int = 0
+    heel_lift_m: float = 0.002
+
+
+def tiptoe_share(table: Mapping[str, FloatArray], mi: MetricInputs, rows: slice) -> float:
+    """Share of ``rows`` with toes loaded and both heels unloaded and raised (NaN if empty)."""
+    heel_z = np.stack([table[f"pos:{s}_z"][rows] for s in mi.sites[2:]], axis=1)
+    raised = np.all(heel_z - mi.radius_m > mi.heel_lift_m, axis=1)
+    toe_load = table["grf_toe_z"][rows] > mi.threshold_n
+    heel_free = table["grf_heel_z"][rows] <= mi.threshold_n
+    on_tiptoe = toe_load & heel_free & raised
+    return float(np.mean(on_tiptoe)) if on_tiptoe.size else NAN
 
 
 def joint_power(table: Mapping[str, FloatArray], joint: str) -> FloatArray:
@@ -153,9 +169,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
     ground = slice(0, i_to)
     flight = slice(i_to, n)
     heel_z = np.stack([table[f"pos:{s}_z"] for s in mi.sites[2:]], axis=1)
-    toe_load = table["grf_toe_z"][ground] > mi.threshold_n
-    heel_free = table["grf_heel_z"][ground] <= mi.threshold_n
-    tiptoe = float(np.mean(toe_load & heel_free)) if i_to > 0 else NAN
+    tiptoe = tiptoe_share(table, mi, slice(min(mi.jump_start_index, i_to), i_to))
     rise = height = clearance = apex_t = flight_t = NAN
     to_t = to_v = to_w = NAN
     if mi.takeoff_index is not None:

@@ -173,7 +173,13 @@ def simulate(
     else:
         data.time = 0.0
         rec = _run_motion(sm, data, ctrl, stride, monitor, push)
-    return _result(robot, sm, rec, monitor, stride, p, wall0)
+    return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
+
+
+def _jump_start_s(traj: JointTrajectory) -> float:
+    """Motion time where the jumping motion starts: the first sample after the "shift"."""
+    after = np.nonzero(np.asarray(traj.phase) != "shift")[0]
+    return float(traj.t[after[0]] - traj.t[0]) if after.size else 0.0
 
 
 def _result(
@@ -184,6 +190,7 @@ def _result(
     stride: int,
     p: SimParams,
     wall0: float,
+    jump_start_s: float,
 ) -> SimResult:
     """Build the table and the metrics of a finished run."""
     status = monitor.status if monitor.status is not None else SimStatus.NO_FLIGHT
@@ -207,6 +214,8 @@ def _result(
         radius_m=sm.radius_m,
         threshold_n=p.contact_force_threshold_n,
         zmp_tolerance_m=p.zmp_tolerance_m,
+        jump_start_index=int(np.searchsorted(table["t"], jump_start_s - 1e-9)) if n else 0,
+        heel_lift_m=p.heel_lift_m,
     )
     metrics = compute_metrics(table, inputs) if n > 0 else empty_metrics(status)
     wall = time.perf_counter() - wall0
