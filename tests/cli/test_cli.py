@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import csv
 import json
+import logging
 import tomllib
 from pathlib import Path
 
 import pytest
 
-from jumpgen.cli.main import main
+from jumpgen.cli.main import OnceFilter, main
 from jumpgen.config import config_from_dict, default_config
 
 
@@ -149,3 +150,13 @@ def test_feedback_gain_above_the_rate_is_refused(
         capsys, "plan", "--scenario", "no-swing", "--config", str(cfg), "--out", str(tmp_path / "o")
     )
     assert code == 2 and "wholebody.com_gain_1_s" in err and "rate_hz" in err
+
+
+def test_once_filter_passes_each_distinct_message_once() -> None:
+    f = OnceFilter()
+
+    def rec(msg: str, level: int = logging.WARNING) -> logging.LogRecord:
+        return logging.LogRecord("jumpgen.x", level, __file__, 1, msg, None, None)
+
+    assert [f.filter(rec("a")), f.filter(rec("a")), f.filter(rec("b"))] == [True, False, True]
+    assert f.filter(rec("a", logging.ERROR))  # another level is another message

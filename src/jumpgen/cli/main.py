@@ -31,10 +31,42 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     }
 
 
+class OnceFilter(logging.Filter):
+    """Let each distinct log message through once.
+
+    The calibration plans a scenario dozens of times; the same planning warning would
+    otherwise repeat for every evaluation.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.seen: set[tuple[str, int, str]] = set()
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        """True the first time a (logger, level, message) is seen."""
+        key = (record.name, record.levelno, record.getMessage())
+        if key in self.seen:
+            return False
+        self.seen.add(key)
+        return True
+
+
+def _setup_logging() -> None:
+    """Warnings to stderr, each distinct one once (unless the host configured logging)."""
+    root = logging.getLogger()
+    if root.handlers:
+        return
+    handler = logging.StreamHandler()
+    handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+    handler.addFilter(OnceFilter())
+    root.addHandler(handler)
+    root.setLevel(logging.WARNING)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the `jumpgen` command; return its exit code (2 on any `JumpgenError`)."""
     args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    _setup_logging()
     try:
         return _commands()[args.command](args)
     except JumpgenError as exc:
