@@ -7,6 +7,8 @@ Prints one JSON object:
   implementation of this step can cost);
 - ``ratio`` = us_per_tick / floor_us;
 - ``jump_ms``: resolving one whole Arm Swing jump at 1 kHz (median of runs);
+- ``jump_ms_limits``: the same at a 7.5 cm stroke, where the joint-rate bounds are active near
+  take-off (``limits_active_ms`` of the plan), each such step a bounded least-squares solve;
 - ``pink_us`` / ``pink_ratio`` when pin-pink is installed: pink's ``solve_ik`` with COM, toe
   frame and posture tasks on the same model with the daqp solver.
 
@@ -23,7 +25,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from jumpgen.config import default_config
+from jumpgen.config import default_config, with_value
 from jumpgen.planning.references import plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import load_robot
@@ -123,6 +125,11 @@ def main() -> None:
         "ticks_per_jump": len(sample_references(refs, cfg.wholebody.rate_hz, False).t),
         "dof": robot.dof,
     }
+    big = with_value(cfg, "slip.stroke_amplitude_m", 0.075)
+    refs_big = plan_references(planning_body(robot, big), big, Scenario.ARM_SWING)
+    out["jump_ms_limits"] = round(bench_jump(robot, big, refs_big, args.repeats), 2)
+    res = resolve_wholebody(robot, refs_big, big).residuals
+    out["limits_active_ms"] = round(1e3 * res.limits_active_s, 1)
     pink_us = bench_pink(robot, cfg, 2000)
     if pink_us is not None:
         out["pink_us"] = round(pink_us, 2)

@@ -128,7 +128,8 @@ class KKTSolver:
         G = A[soft, :3] @ C + A[soft, 3:]
         h = rhs[soft] - A[soft, :3] @ c0
         lhs = np.vstack((np.eye(N_STATE - 3), w * G))
-        res = lsq_linear(lhs, np.concatenate((np.zeros(N_STATE - 3), w[:, 0] * h)), (lo, hi))
+        rhs_ls = np.concatenate((np.zeros(N_STATE - 3), w[:, 0] * h))
+        res = lsq_linear(lhs, rhs_ls, (lo, hi), method="bvls")  # exact active set, small: fast
         if not res.success:
             raise WholeBodyError(f"bounded whole-body step failed: {res.message}")
         theta = np.clip(res.x, lo, hi)
