@@ -106,3 +106,19 @@ def test_default_plan_needs_no_bounds(robot: Robot, cfg: JumpgenConfig) -> None:
     res = plan_jump(robot, cfg, Scenario.NO_SWING).trajectory.residuals
     assert res.limits_active_s == 0 and res.feasible
     assert dataclasses.asdict(res)["joint_speed_violations"] == ()
+
+
+@pytest.mark.parametrize("scenario", [Scenario.NO_SWING, Scenario.ARM_SWING])
+def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> None:
+    """While bounds are active the rates change by < 2.5 rad/s per 1 ms step.
+
+    Without the damping floor of the bounded problem the active set alternated between
+    vertices (±15 rad/s from one step to the next), and a joint reaching its range stopped
+    within a step; the velocity damper (`wholebody.limit_approach_s`) slows it down first.
+    """
+    c = with_value(cfg, "slip.stroke_amplitude_m", 0.08)
+    tr = plan_jump(robot, c, scenario).trajectory
+    n = int(np.searchsorted(tr.t, tr.takeoff_time_s - 1e-9))
+    assert np.count_nonzero(tr.extras["bounded_roles"][:n]) > 10
+    jumps = np.abs(np.diff(tr.state_rate[:n, 3:], axis=0))
+    assert jumps.max() < 2.5, jumps.max()

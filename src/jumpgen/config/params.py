@@ -45,7 +45,7 @@ class TiptoeParams:
         le=0.1,
     )
     com_offset_m: float = param(
-        -0.03, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
+        -0.04, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
     )
     com_shift_s: float = param(
         1.0,
@@ -129,6 +129,14 @@ class WholeBodyParams:
         "-",
         choices=("enforce", "report"),
     )
+    limit_approach_s: float = param(
+        0.02,
+        "with enforced limits, a joint moves toward a range limit at most at (distance to it) "
+        "/ this, so it slows down before the stop instead of hitting it",
+        "s",
+        gt=0,
+        le=1.0,
+    )
     flight_duration_s: float = param(
         0.5, "flight part appended after take-off (take-off posture held)", "s", ge=0, le=5.0
     )
@@ -197,7 +205,7 @@ class CalibrationParams:
         choices=("slip.stroke_amplitude_m",),
     )
     bracket: tuple[float, float] = param(
-        (0.035, 0.08), "range searched for the parameter", "m", length=2, gt=0
+        (0.035, 0.09), "range searched for the parameter", "m", length=2, gt=0
     )
     if_unreached: str = param(
         "closest",

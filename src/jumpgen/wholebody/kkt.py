@@ -33,6 +33,11 @@ FOOT_ROW = 7
 BOUND_TOL = 1e-9
 #: A rate this close to a bound counts as held there [rad/s].
 ACTIVE_TOL = 1e-7
+#: Smallest damping of the soft rows in the bounded problem. There the COM rows cannot all be
+#: met anyway; with their own λ² = 1e-6 the active set alternated between vertices from one
+#: step to the next (per-step rate jumps up to 30 rad/s), with 1e-4 (a COM velocity error of
+#: 1 cm/s weighs as much as 1 rad/s of joint rate) the rates stay smooth (jumps ≤ 1.4 rad/s).
+BOUNDED_MIN_DAMPING = 1e-4
 
 
 @dataclass
@@ -95,9 +100,9 @@ class KKTSolver:
         call). Otherwise the same problem, with the hard toe and angular-momentum rows
         eliminated through the base rates (the 3×3 base block is invertible on the ground),
         is a bounded linear least-squares problem in ``θ̇``: ``‖θ̇‖²`` plus each damped row's
-        squared residual over its damping. It is solved exactly by `scipy.optimize.lsq_linear`
-        (bounded-variable least squares); the COM and secondary rows give way, the toe and
-        angular momentum stay exact.
+        squared residual over its damping (at least `BOUNDED_MIN_DAMPING`). It is solved
+        exactly by `scipy.optimize.lsq_linear` (bounded-variable least squares); the COM and
+        secondary rows give way, the toe and angular momentum stay exact.
         """
         x = self.solve(M, b)
         r = x[3:N_STATE]
@@ -124,7 +129,7 @@ class KKTSolver:
         soft = np.array([i for i in range(3, N_ROWS) if A[i].any()])
         B_inv = np.linalg.inv(A[hard, :3])
         c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, 3:]  # base rates = c0 + C θ̇
-        w = 1.0 / np.sqrt(np.maximum(damping[soft], 1e-12))[:, None]
+        w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
         G = A[soft, :3] @ C + A[soft, 3:]
         h = rhs[soft] - A[soft, :3] @ c0
         lhs = np.vstack((np.eye(N_STATE - 3), w * G))

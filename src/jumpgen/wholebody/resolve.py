@@ -194,6 +194,7 @@ class GroundStepper:
         self.bounded = np.zeros(n, dtype=np.int8)  # bit j set: role j held at a bound
         self._enforce = wb.joint_limits == "enforce"
         self._dt = 1.0 / wb.rate_hz
+        self._approach = max(wb.limit_approach_s, self._dt)
         # per role: (velocity limit, lower, upper) as floats for the per-step check
         self._limits = list(
             zip(
@@ -241,19 +242,24 @@ class GroundStepper:
         return sol.rates
 
     def _within_limits(self, sl: list[float], rl: list[float]) -> bool:
-        """Whether every role rate is within its velocity limit and keeps the role in range."""
-        dt = self._dt
+        """Whether every role rate is within the bounds of `_rate_bounds`."""
+        tau = self._approach
         for j, (vmax, lo, hi) in enumerate(self._limits):
             v = rl[3 + j]
-            if not -vmax <= v <= vmax or not lo <= sl[3 + j] + dt * v <= hi:
+            if not -vmax <= v <= vmax or not lo <= sl[3 + j] + tau * v <= hi:
                 return False
         return True
 
     def _rate_bounds(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Per-role rate bounds [rad/s]: velocity limits, and the range reached in one step."""
+        """Per-role rate bounds [rad/s].
+
+        The velocity limits, and toward each range limit at most (distance to it) /
+        ``wholebody.limit_approach_s`` (a velocity damper: the joint slows down exponentially
+        before the stop instead of hitting it).
+        """
         vmax, lo, hi = (np.array(c) for c in zip(*self._limits, strict=True))
-        th = s[3:]
-        return np.maximum(-vmax, (lo - th) / self._dt), np.minimum(vmax, (hi - th) / self._dt)
+        th, tau = s[3:], self._approach
+        return np.maximum(-vmax, (lo - th) / tau), np.minimum(vmax, (hi - th) / tau)
 
     def _start_tiptoe(self, k: int, s: np.ndarray) -> TiptoeStart:
         """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
