@@ -158,6 +158,15 @@ def _foot_command(
     return tgt.mode, True, tgt.rate_rad_s + cfg.wholebody.foot_gain_1_s * err, err
 
 
+def _role_limits(p: WholeBodyProblem) -> list[tuple[float, float, float]]:
+    """Per pitch role: (velocity limit [rad/s], lower, upper [rad]) as plain floats.
+
+    The stepper checks every step against them; floats are cheaper than numpy at this size.
+    """
+    lo, hi = p.role_range_rad[:, 0].tolist(), p.role_range_rad[:, 1].tolist()
+    return list(zip(p.role_rate_limit_rad_s.tolist(), lo, hi, strict=True))
+
+
 class GroundStepper:
     """One resolution step of the ground phase per call, outputs stored in preallocated arrays.
 
@@ -195,15 +204,7 @@ class GroundStepper:
         self._enforce = wb.joint_limits == "enforce"
         self._dt = 1.0 / wb.rate_hz
         self._approach = max(wb.limit_approach_s, self._dt)
-        # per role: (velocity limit, lower, upper) as floats for the per-step check
-        self._limits = list(
-            zip(
-                p.role_rate_limit_rad_s.tolist(),
-                p.role_range_rad[:, 0].tolist(),
-                p.role_range_rad[:, 1].tolist(),
-                strict=True,
-            )
-        )
+        self._limits = _role_limits(p)
         self._b, self._foot_active = np.zeros(8), True
         self._t = rs.t.tolist()
         self._tiptoe_start: TiptoeStart | None = None
