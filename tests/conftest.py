@@ -1,6 +1,8 @@
-"""Shared fixtures: the built-in robot, loaded once per test session."""
+"""Shared fixtures: the built-in robot and the second test robot, loaded once per session."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
@@ -11,3 +13,15 @@ from jumpgen.robot import Robot, load_robot
 def robot() -> Robot:
     """The built-in WATHLETE-class humanoid."""
     return load_robot()
+
+
+@pytest.fixture(scope="session")
+def compact_robot() -> Robot:
+    """A second, smaller humanoid with other joint names (tests/data/compact)."""
+    return load_robot(Path(__file__).parent / "data" / "compact" / "robot.toml")
+
+
+@pytest.fixture(scope="session", params=["builtin", "compact"])
+def any_robot(request: pytest.FixtureRequest, robot: Robot, compact_robot: Robot) -> Robot:
+    """Each of the two robots in turn (for checks that must hold for any robot)."""
+    return robot if request.param == "builtin" else compact_robot

@@ -51,7 +51,8 @@ def test_mass(robot: Robot) -> None:
     assert float(np.sum(robot.mj_model.body_mass)) == pytest.approx(60.0, abs=1e-9)
 
 
-def test_pitch_axes_are_plus_y(robot: Robot) -> None:
+def test_pitch_axes_are_plus_y(any_robot: Robot) -> None:
+    robot = any_robot
     for name in robot.joint_names:
         axis = robot.mj_model.jnt_axis[robot.mj_model.joint(name).id]
         if "pitch" in name or name.endswith(("knee", "elbow")):
@@ -59,7 +60,8 @@ def test_pitch_axes_are_plus_y(robot: Robot) -> None:
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_com_and_angular_momentum_agree(robot: Robot, seed: int) -> None:
+def test_com_and_angular_momentum_agree(any_robot: Robot, seed: int) -> None:
+    robot = any_robot
     q, v = random_state(robot, seed)
     data = mj_state(robot, q, v)
     pdata = robot.pin_model.createData()
@@ -71,7 +73,8 @@ def test_com_and_angular_momentum_agree(robot: Robot, seed: int) -> None:
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_sites_agree(robot: Robot, seed: int) -> None:
+def test_sites_agree(any_robot: Robot, seed: int) -> None:
+    robot = any_robot
     q, v = random_state(robot, seed)
     data = mj_state(robot, q, v)
     pts = robot.contact_points_world(q)
@@ -93,8 +96,9 @@ def test_freejoint_round_trip(robot: Robot, seed: int) -> None:
     np.testing.assert_allclose(mj_to_pin_v(qpos, pin_to_mj_qvel(q, v)), v, atol=1e-12)
 
 
-def test_base_velocity_frames(robot: Robot) -> None:
+def test_base_velocity_frames(any_robot: Robot) -> None:
     """World-frame base velocity from MuJoCo matches Pinocchio's local velocity rotated."""
+    robot = any_robot
     q, v = random_state(robot, 3)
     data = mj_state(robot, q, v)
     pdata = robot.pin_model.createData()
