@@ -1,5 +1,6 @@
 import math
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -48,10 +49,31 @@ def test_flat_when_heel_on_ground(ph, a, fp, hh, th):
     assert (t.mode, t.pitch_rad, t.rate_rad_s) == ("flat", 0.0, 0.0)
 
 
-@given(ph=stance, a=ankle_ok, fp=pitch, hh=st.floats(1.001 * TOL, 0.1))
+BAND = P.ankle_release_band_rad
+
+
+@given(ph=stance, a=st.floats(THR + BAND, 0.8), fp=pitch, hh=st.floats(1.001 * TOL, 0.1))
 def test_free_when_heel_up(ph, a, fp, hh):
     t = foot_target(FootState(ph, a, fp, hh, hh), P, LIMIT)
     assert t.mode == "free" and math.isnan(t.rate_rad_s)
+
+
+@given(ph=stance, u=st.floats(0.0, 1.0, exclude_max=True), fp=pitch, hh=st.floats(2 * TOL, 0.1))
+def test_ankle_limit_hold_fades_over_the_release_band(ph, u, fp, hh):
+    """Heel up, ankle a share u into the band above the threshold: hold the current pitch
+    with weight 1 - u (1 at the threshold, → 0 at the band's end, where "free" starts)."""
+    t = foot_target(FootState(ph, THR + u * BAND, fp, hh, hh), P, LIMIT)
+    assert (t.mode, t.pitch_rad, t.rate_rad_s) == ("ankle_limit", fp, 0.0)
+    assert t.weight == pytest.approx(1.0 - u, abs=1e-9)
+
+
+@given(ph=stance, fp=pitch, hh=st.floats(2 * TOL, 0.1), eps=st.floats(1e-9, 1e-6))
+def test_weight_continuous_at_both_band_ends(ph, fp, hh, eps):
+    below = foot_target(FootState(ph, THR - eps, fp, hh, hh), P, LIMIT)
+    above = foot_target(FootState(ph, THR + eps, fp, hh, hh), P, LIMIT)
+    assert below.weight == 1.0 and above.weight == pytest.approx(1.0, abs=1e-4)
+    inside = foot_target(FootState(ph, THR + BAND - eps, fp, hh, hh), P, LIMIT)
+    assert inside.weight == pytest.approx(0.0, abs=1e-4)
 
 
 @given(w0=st.floats(-5, 5), T=st.floats(0.05, 1.0))

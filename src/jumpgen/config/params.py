@@ -98,6 +98,13 @@ class FootParams:
         ge=0,
         le=0.5,
     )
+    ankle_release_band_rad: float = param(
+        0.03,
+        "above the threshold, the ankle-limit hold fades out over this band (0: switch at once)",
+        "rad",
+        ge=0,
+        le=0.3,
+    )
     tiptoe_pitch_rad: float = param(
         0.85, "planned foot pitch (heel up) reached at take-off", "rad", ge=0, le=1.4
     )

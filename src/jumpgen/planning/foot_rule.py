@@ -20,7 +20,13 @@ Branches in priority order (the first that applies wins):
    sink into the ground): keep the foot parallel to the ground, target pitch 0, rate 0.
 5. ``"flat"``: heel on the ground (within the contact tolerance) before the tiptoe: pitch 0,
    rate 0.
-6. ``"free"`` otherwise (heel up, ankle within range): no control, pitch and rate NaN.
+6. ``"ankle_limit"`` released gradually: heel up and the ankle less than
+   ``foot.ankle_release_band_rad`` above the threshold: hold the current pitch (rate 0) with
+   weight ``w = (threshold + band - ankle) / band``, 1 at the threshold, 0 at the band's end.
+   Without the band the rule switched between "ankle_limit" and "free" every few steps at
+   the lowest point of the sinking (the free solution lowers the heel, the ankle crosses the
+   threshold, the rule raises it again), with joint-rate jumps up to 0.9 rad/s per step.
+7. ``"free"`` otherwise (heel up, ankle within range): no control, pitch and rate NaN.
 """
 
 from __future__ import annotations
@@ -72,11 +78,14 @@ class FootTarget(NamedTuple):
         mode: Which branch of the rule applied.
         pitch_rad: Target foot pitch [rad] (NaN when free).
         rate_rad_s: Target foot pitch rate [rad/s] (NaN when free).
+        weight: How firmly the target is held, in (0, 1]: 1 for a hard target; below 1 only
+            in the release band of the ankle-limit rule, fading to 0 (free) at its end.
     """
 
     mode: FootMode
     pitch_rad: float
     rate_rad_s: float
+    weight: float = 1.0
 
     @property
     def controlled(self) -> bool:
@@ -137,4 +146,8 @@ def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: flo
         return FootTarget("parallel", 0.0, 0.0)
     if state.heel_height_m <= tol:
         return FootTarget("flat", 0.0, 0.0)
+    band = params.ankle_release_band_rad
+    if band > 0.0 and state.ankle_pitch_rad < threshold + band:
+        w = (threshold + band - state.ankle_pitch_rad) / band
+        return FootTarget("ankle_limit", state.foot_pitch_rad, 0.0, w)
     return FootTarget("free", math.nan, math.nan)

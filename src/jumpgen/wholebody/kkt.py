@@ -29,6 +29,9 @@ from jumpgen.wholebody.sagittal import N_STATE
 N_ROWS = 8
 #: Row of the foot-pitch task in the constraint block.
 FOOT_ROW = 7
+#: Damping of the foot row at weight 1/2: a pitch-rate error of 1 rad/s then weighs as much
+#: as 1 rad/s of joint rate.
+FADE_SCALE = 1.0
 #: A rate counts as over its bound beyond this [rad/s].
 BOUND_TOL = 1e-9
 #: A rate this close to a bound counts as held there [rad/s].
@@ -76,6 +79,17 @@ class KKTSolver:
         self.K[r, :N_STATE] = row
         self.K[:N_STATE, r] = row
         self.K[r, r] = -self.damping_secondary if active else -1.0
+
+    def set_foot_weight(self, weight: float) -> None:
+        """Hold the (active) foot row with ``weight`` in (0, 1].
+
+        Its damping becomes ``λ²_sec + (1 - w) / w · FADE_SCALE``: the row fades out
+        continuously as w → 0 (and is `λ²_sec`, the hard secondary row, at w = 1).
+        """
+        w = min(max(weight, 1e-9), 1.0)
+        self.K[N_STATE + FOOT_ROW, N_STATE + FOOT_ROW] = -(
+            self.damping_secondary + (1.0 - w) / w * FADE_SCALE
+        )
 
     def solve(self, M: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Return ṡ for primary rows ``M`` (5, 9) and all targets ``b`` (8,).

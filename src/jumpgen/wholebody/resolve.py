@@ -122,8 +122,8 @@ def _foot_command(
     plan: tuple[str, float, float],
     start: TiptoeStart,
     t: float,
-) -> tuple[str, bool, float, float]:
-    """Foot-rule branch, whether the foot row is active, its rate target and pitch error.
+) -> tuple[str, float, float, float]:
+    """Foot-rule branch, the foot row's weight (0: off), its rate target and pitch error.
 
     Args:
         p: The static problem.
@@ -153,9 +153,9 @@ def _foot_command(
     )
     tgt = foot_target(state, cfg.foot, p.ankle_range_rad[0])
     if not tgt.controlled:
-        return tgt.mode, False, 0.0, 0.0
+        return tgt.mode, 0.0, 0.0, 0.0
     err = tgt.pitch_rad - phi
-    return tgt.mode, True, tgt.rate_rad_s + cfg.wholebody.foot_gain_1_s * err, err
+    return tgt.mode, tgt.weight, tgt.rate_rad_s + cfg.wholebody.foot_gain_1_s * err, err
 
 
 def _role_limits(p: WholeBodyProblem) -> list[tuple[float, float, float]]:
@@ -205,7 +205,7 @@ class GroundStepper:
         self._dt = 1.0 / wb.rate_hz
         self._approach = max(wb.limit_approach_s, self._dt)
         self._limits = _role_limits(p)
-        self._b, self._foot_active = np.zeros(8), True
+        self._b, self._foot_weight = np.zeros(8), 1.0
         self._t = rs.t.tolist()
         self._tiptoe_start: TiptoeStart | None = None
         p.solver.set_foot_active(True)
@@ -220,12 +220,11 @@ class GroundStepper:
         if plan[0] == "tiptoe" and self._tiptoe_start is None:
             self._tiptoe_start = self._start_tiptoe(k, s)
         sl = s.tolist()
-        mode, active, b[7], self.foot_err[k] = _foot_command(
+        mode, weight, b[7], self.foot_err[k] = _foot_command(
             p, self.cfg, sl, float(y[1]), plan, self._tiptoe_start or BEFORE_TIPTOE, t
         )
-        if active != self._foot_active:
-            p.solver.set_foot_active(active)
-            self._foot_active = active
+        if weight != self._foot_weight:
+            self._set_foot_weight(weight)
         sd = self._solve(k, s, sl, M, b) if self._enforce else p.solver.solve(M, b)
         self.modes[k], self.states[k], self.rates[k] = mode, s, sd
         return sd
@@ -261,6 +260,14 @@ class GroundStepper:
         vmax, lo, hi = (np.array(c) for c in zip(*self._limits, strict=True))
         th, tau = s[3:], self._approach
         return np.maximum(-vmax, (lo - th) / tau), np.minimum(vmax, (hi - th) / tau)
+
+    def _set_foot_weight(self, weight: float) -> None:
+        """Switch the foot row on or off, or fade it (0 < weight < 1)."""
+        if (weight > 0.0) != (self._foot_weight > 0.0):
+            self.p.solver.set_foot_active(weight > 0.0)
+        if weight > 0.0:
+            self.p.solver.set_foot_weight(weight)
+        self._foot_weight = weight
 
     def _start_tiptoe(self, k: int, s: np.ndarray) -> TiptoeStart:
         """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
