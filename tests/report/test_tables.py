@@ -86,3 +86,19 @@ def test_write_tables(results_copy: Path) -> None:
     path = write_tables(results_copy)
     assert path == results_copy / "tables.md"
     assert path.read_text() == render_tables(_summary(results_copy))
+
+
+def test_plan_residual_rows(results_dir: Path) -> None:
+    """COM error in mm, time at a rate limit, and the violation counts; – where not saved."""
+    summary = _summary(results_dir)
+    res = summary["scenarios"]["arm_swing"]["residuals"]
+    res.update(
+        com_max_m=0.0123,
+        limits_active_s=0.037,
+        joint_speed_violations=[{"joint": "l_knee"}, {"joint": "r_knee"}],
+    )
+    rows = {r[0]: r[1:] for r in table_one(summary).rows}
+    assert rows["Plan: largest COM error [mm]"][2] == "12.3"
+    assert rows["Plan: time at a joint-rate limit [s]"] == ["–", "–", "0.037"]
+    assert rows["Plan: joints over their velocity limit"] == ["–", "–", "2"]
+    assert rows["Plan: joints leaving their range"][2] == "0"

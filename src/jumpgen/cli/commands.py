@@ -53,7 +53,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"v_z = {planned.references.takeoff_velocity.vz:.3f} m/s; "
         f"COM error {res.com_max_m * 1e3:.3f} mm, toe drift "
         f"{res.toe_drift_max_m * 1e3:.3f} mm, "
-        f"{len(res.joint_limit_violations)} joint-limit violation(s) -> {Path(args.out)}"
+        f"{res.limits_active_s:.3f} s at a joint-rate limit, "
+        f"{len(res.joint_limit_violations)} joint-range and "
+        f"{len(res.joint_speed_violations)} joint-speed violation(s) -> {Path(args.out)}"
     )
     return 0
 

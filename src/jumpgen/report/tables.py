@@ -96,6 +96,19 @@ PLANNED_ROWS: tuple[tuple[str, str, Formatter], ...] = (
 )
 
 
+def count(x: Any) -> str:
+    """Format the length of a list (– when missing)."""
+    return str(len(x)) if isinstance(x, list) else DASH
+
+
+RESIDUAL_ROWS: tuple[tuple[str, str, Formatter], ...] = (
+    ("Plan: largest COM error [mm]", "com_max_m", number(1, 1000.0)),
+    ("Plan: time at a joint-rate limit [s]", "limits_active_s", number(3)),
+    ("Plan: joints leaving their range", "joint_limit_violations", count),
+    ("Plan: joints over their velocity limit", "joint_speed_violations", count),
+)
+
+
 def scenario_metrics(summary: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
     """Return the per-scenario metrics of a summary in display order.
 
@@ -125,6 +138,10 @@ def table_one(summary: Mapping[str, Any]) -> Table:
     rows += [
         [label, *(fmt(_sub(m, "planned").get(key)) for m in scen.values())]
         for label, key, fmt in PLANNED_ROWS
+    ]
+    rows += [
+        [label, *(fmt(_sub(m, "residuals").get(key)) for m in scen.values())]
+        for label, key, fmt in RESIDUAL_ROWS
     ]
     rows += [
         [label, *(fmt(_sub(m, "calibration").get(key)) for m in scen.values())]
