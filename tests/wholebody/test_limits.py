@@ -24,9 +24,11 @@ def _qp_reference(kkt: KKTSolver, M: np.ndarray, b: np.ndarray, lo, hi) -> np.nd
     D = np.array([0, 0, 0] + [kkt.damping_com] * 2 + [kkt.damping_secondary] * 3)
     soft = D > 0
 
+    W = np.asarray(kkt.joint_weights)
+
     def cost(x: np.ndarray) -> float:
         r = A[soft] @ x - b[soft]
-        return 0.5 * float(x[3:] @ x[3:]) + 0.5 * float(np.sum(r**2 / D[soft]))
+        return 0.5 * float(x[3:] @ (W * x[3:])) + 0.5 * float(np.sum(r**2 / D[soft]))
 
     hard = {"type": "eq", "fun": lambda x: A[~soft] @ x - b[~soft], "jac": lambda x: A[~soft]}
     bounds = [(None, None)] * 3 + list(zip(lo, hi, strict=True))
@@ -122,3 +124,25 @@ def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: S
     assert np.count_nonzero(tr.extras["bounded_roles"][:n]) > 10
     jumps = np.abs(np.diff(tr.state_rate[:n, 3:], axis=0))
     assert jumps.max() < 2.5, jumps.max()
+
+
+@pytest.mark.parametrize("bounded", [False, True])
+def test_joint_weights_give_the_weighted_minimum(
+    robot: Robot, cfg: JumpgenConfig, bounded: bool
+) -> None:
+    """``wholebody.joint_weights``: the step minimises θ̇ᵀ W θ̇ (SLSQP on the same QP), and a
+    heavier trunk moves less than with the plain minimum norm."""
+    p = build_problem(robot, cfg)
+    M = p.evaluator.evaluate(p.s0 + np.random.default_rng(7).normal(0.0, 0.1, 9)).M
+    b = np.array([0.0, 0.0, 2.0, 0.3, -0.4, 0.5, -0.2, 0.1])
+    weights = (1.0, 1.0, 20.0, 2.0, 1.0, 0.5)
+    kkt = KKTSolver(damping_com=1e-2, damping_secondary=1e-1, joint_weights=weights)
+    plain = KKTSolver(damping_com=1e-2, damping_secondary=1e-1).solve(M, b)
+    lo, hi = np.full(6, -1e3), np.full(6, 1e3)
+    if bounded:
+        j = int(np.argmax(np.abs(kkt.solve(M, b)[3:])))
+        hi[j], lo[j] = (0.5, -1e3) if kkt.solve(M, b)[3 + j] > 0 else (1e3, -0.5)
+    sol = kkt.solve_bounded(M, b, lo, hi)
+    np.testing.assert_allclose(sol.rates, _qp_reference(kkt, M, b, lo, hi), atol=1e-4)
+    if not bounded:
+        assert abs(sol.rates[5]) < abs(plain[5])  # the trunk (role 2) moves less

@@ -129,6 +129,15 @@ class WholeBodyParams:
     damping: float = param(
         1e-6, "damped least squares: damping added to the normal matrix", "-", ge=0, le=1.0
     )
+    joint_weights: tuple[float, float, float, float, float, float] = param(
+        (1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
+        "weights of the minimised joint-rate norm per role (shoulder, elbow, trunk, hip, knee, "
+        "ankle); all 1 is the paper's minimum norm, a larger weight makes a joint move less",
+        "-",
+        length=6,
+        gt=0,
+        le=1e6,
+    )
     joint_limits: str = param(
         "enforce",
         "joint ranges and velocity limits: keep every pitch-role rate within them, the COM and "

@@ -2,13 +2,16 @@
 
 When the primary rows (toe, L_y, COM) and the secondary rows (arm, foot pitch) can all be met,
 the prioritised solution of Eqs. 6-10 (`jumpgen.wholebody.solver.solve_rates`) is the rate
-vector of minimum joint-rate norm ``‖θ̇‖`` that meets every row. That is one equality-constrained
+vector of minimum joint-rate norm ``‖θ̇‖`` that meets every row (with
+``wholebody.joint_weights`` the weighted norm ``θ̇ᵀ W θ̇``, the weight matrix the paper
+names as future work). That is one equality-constrained
 least-norm problem, solved with one KKT system::
 
     [ W   Aᵀ ] [ṡ]   [0]
     [ A  -D  ] [λ] = [b]
 
-with ``W = diag(0, 0, 0, 1, …, 1)`` (base rates are not penalised) and ``D`` the damping of
+with ``W = diag(0, 0, 0, w_shoulder, …, w_ankle)`` (base rates are not penalised; the joint
+weights are 1 by default) and ``D`` the damping of
 each row: 0 for the hard toe and angular-momentum rows, ``λ²_COM`` on the COM rows (damped
 least squares near a singularity, knee straight) and ``λ²_sec > λ²_COM`` on the secondary rows,
 so near a singularity the COM keeps precedence over the arm and foot, as in the paper.
@@ -52,19 +55,22 @@ class KKTSolver:
         damping_secondary: ``λ²`` on the arm and foot rows [-].
         arm_cols: Reduced-state columns of the shoulder and elbow roles.
         foot_row: Foot pitch rate against ṡ (Eq. 10: base pitch + hip + knee + ankle), (9,).
+        joint_weights: ``W`` of the minimised ``θ̇ᵀ W θ̇`` per role (shoulder … ankle); all 1
+            is the paper's minimum norm.
     """
 
     damping_com: float
     damping_secondary: float
     arm_cols: tuple[int, int] = (3, 4)
     foot_row: np.ndarray = field(default_factory=lambda: np.array([0, 0, 1, 0, 0, 0, 1, 1, 1.0]))
+    joint_weights: tuple[float, ...] = (1.0,) * 6
     K: np.ndarray = field(init=False)
     rhs: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         n = N_STATE + N_ROWS
         K = np.zeros((n, n))
-        K[np.arange(3, N_STATE), np.arange(3, N_STATE)] = 1.0
+        K[np.arange(3, N_STATE), np.arange(3, N_STATE)] = self.joint_weights
         rows = N_STATE + np.arange(N_ROWS)
         K[rows, rows] = -np.array([0, 0, 0] + [self.damping_com] * 2 + [self.damping_secondary] * 3)
         for r, c in zip((5, 6), self.arm_cols, strict=True):
@@ -113,7 +119,7 @@ class KKTSolver:
         When the unbounded solution is within the bounds it is returned as is (one LAPACK
         call). Otherwise the same problem, with the hard toe and angular-momentum rows
         eliminated through the base rates (the 3×3 base block is invertible on the ground),
-        is a bounded linear least-squares problem in ``θ̇``: ``‖θ̇‖²`` plus each damped row's
+        is a bounded linear least-squares problem in ``θ̇``: ``θ̇ᵀ W θ̇`` plus each damped row's
         squared residual over its damping (at least `BOUNDED_MIN_DAMPING`). It is solved
         exactly by `scipy.optimize.lsq_linear` (bounded-variable least squares); the COM and
         secondary rows give way, the toe and angular momentum stay exact.
@@ -146,7 +152,7 @@ class KKTSolver:
         w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
         G = A[soft, :3] @ C + A[soft, 3:]
         h = rhs[soft] - A[soft, :3] @ c0
-        lhs = np.vstack((np.eye(N_STATE - 3), w * G))
+        lhs = np.vstack((np.diag(np.sqrt(self.joint_weights)), w * G))
         rhs_ls = np.concatenate((np.zeros(N_STATE - 3), w[:, 0] * h))
         res = lsq_linear(lhs, rhs_ls, (lo, hi), method="bvls")  # exact active set, small: fast
         if not res.success:

@@ -78,7 +78,11 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
     ankle = model.getJointId(robot.spec.roles["ankle"].left)
     iq = model.joints[ankle].idx_q
     names = tuple(model.names[j] for j in range(2, model.njoints))
-    solver = KKTSolver(cfg.wholebody.damping, 10.0 * cfg.wholebody.damping + 1e-9)
+    solver = KKTSolver(
+        cfg.wholebody.damping,
+        10.0 * cfg.wholebody.damping + 1e-9,
+        joint_weights=tuple(cfg.wholebody.joint_weights),
+    )
     return WholeBodyProblem(
         model=model,
         smap=smap,
