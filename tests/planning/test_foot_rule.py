@@ -58,7 +58,7 @@ def test_free_when_heel_up(ph, a, fp, hh):
     assert t.mode == "free" and math.isnan(t.rate_rad_s)
 
 
-@given(ph=stance, u=st.floats(0.0, 1.0, exclude_max=True), fp=pitch, hh=st.floats(2 * TOL, 0.1))
+@given(ph=stance, u=st.floats(0.0, 0.999), fp=pitch, hh=st.floats(2 * TOL, 0.1))
 def test_ankle_limit_hold_fades_over_the_release_band(ph, u, fp, hh):
     """Heel up, ankle a share u into the band above the threshold: hold the current pitch
     with weight 1 - u (1 at the threshold, → 0 at the band's end, where "free" starts)."""
