@@ -14,6 +14,8 @@ from jumpgen.robot import Robot
 
 KEY = "slip.stroke_amplitude_m"
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def probe(robot: Robot) -> tuple[float, float, float]:

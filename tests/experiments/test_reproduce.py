@@ -16,6 +16,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 
 
+@pytest.mark.slow
 def test_reproduce_in_two_workers(robot: Robot, tmp_path: Path) -> None:
     x0 = default_config().slip.stroke_amplitude_m
     cfg = with_value(default_config(), "calibration.knee_power_target_w", 1e4)

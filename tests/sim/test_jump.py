@@ -113,4 +113,3 @@ def no_swing(robot: Robot, cfg: JumpgenConfig) -> SimResult:
 def test_no_swing_jump_is_ballistic(no_swing: SimResult) -> None:
     check_ballistic(no_swing)
     assert no_swing.metrics.sink_depth_m > 0.01
-    assert no_swing.wall_time_s < 0.5

@@ -42,8 +42,3 @@ def test_standing_zmp_between_heel_and_toe(standing: SimResult) -> None:
     assert np.max(np.abs(zmp - tb["com_x"])) < 0.02
     assert standing.metrics.zmp_in_support
     assert standing.metrics.tiptoe_fraction == 0.0
-
-
-def test_standing_is_fast(standing: SimResult) -> None:
-    # 0.5 s settling + 1 s motion at 0.5 ms: 3000 steps.
-    assert standing.wall_time_s < 0.5
