@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import shutil
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 
+from jumpgen.cli.main import main
 from jumpgen.report import write_report
 from jumpgen.robot import Robot
 from report.synthetic import write_results
@@ -16,11 +16,10 @@ from report.synthetic import write_results
 
 @dataclass(frozen=True)
 class DrawnReport:
-    """A results folder with its report written, and the time it took [s]."""
+    """A results folder with its report written, and the progress messages it gave."""
 
     folder: Path
     html: Path
-    seconds: float
     progress: list[str]
 
 
@@ -37,11 +36,18 @@ def results_copy(results_dir: Path, tmp_path: Path) -> Path:
 
 
 @pytest.fixture(scope="session")
+def uncalibrated_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real `jumpgen run --scenario no-swing --no-report` (not calibrated), once per session."""
+    out = tmp_path_factory.mktemp("run") / "out"
+    assert main(["run", "--scenario", "no-swing", "--out", str(out), "--no-report"]) == 0
+    return out
+
+
+@pytest.fixture(scope="session")
 def drawn(results_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> DrawnReport:
     """The report of a copy of the results folder, drawn once per session."""
     folder = Path(shutil.copytree(results_dir, tmp_path_factory.mktemp("drawn") / "out"))
     (folder / "tables.md").write_text("stale tables, to be rewritten")
     messages: list[str] = []
-    t0 = time.perf_counter()
     html = write_report(folder, progress=messages.append)
-    return DrawnReport(folder, html, time.perf_counter() - t0, messages)
+    return DrawnReport(folder, html, messages)

@@ -204,6 +204,8 @@ def metrics(robot: Robot, key: str, m: Motion, sim: dict[str, np.ndarray]) -> di
             "value": 0.065,
             "iterations": 6,
             "knee_peak_w": peaks["knee"],
+            "reached": True,
+            "message": "",
         },
         "planned": {
             "takeoff_time_s": T_TAKEOFF,
@@ -253,7 +255,11 @@ def write_results(
             "pinocchio": "3.x",
             "mujoco": mujoco.__version__,
         },
-        "config": {"slip": {"stiffness_n_per_m": 5600.0}, "sim": {"rate_hz": RATE_HZ}},
+        "config": {
+            "slip": {"stiffness_n_per_m": 5600.0, "stroke_amplitude_m": 0.05},
+            "sim": {"rate_hz": RATE_HZ},
+            "calibration": {"parameter": "slip.stroke_amplitude_m"},
+        },
         "scenarios": {},
     }
     for key in scenarios:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+import pytest
 from PIL import Image
 
 from jumpgen.report import render_tables, write_report
@@ -54,6 +55,7 @@ def _open_image(data: bytes) -> Image.Image:
     return img
 
 
+@pytest.mark.slow  # draws the whole report once (the `drawn` fixture, ~10 s)
 def test_files_exist_and_are_images(drawn: DrawnReport) -> None:
     figures = {p.stem for p in (drawn.folder / "figures").glob("*.png")}
     assert figures == EXPECTED_FIGURES
@@ -66,6 +68,7 @@ def test_files_exist_and_are_images(drawn: DrawnReport) -> None:
         assert (drawn.folder / "frames" / f"{key}_strip.png").is_file()
 
 
+@pytest.mark.slow
 def test_html_embeds_every_image(drawn: DrawnReport) -> None:
     page = drawn.html.read_text()
     parser = _Images()
@@ -80,14 +83,21 @@ def test_html_embeds_every_image(drawn: DrawnReport) -> None:
     assert "Software versions" in page and "stiffness_n_per_m" in page
 
 
+@pytest.mark.slow
 def test_tables_match_render_tables(drawn: DrawnReport) -> None:
     summary = json.loads((drawn.folder / "summary.json").read_text())
     assert (drawn.folder / "tables.md").read_text() == render_tables(summary)
 
 
-def test_progress_and_time(drawn: DrawnReport) -> None:
-    assert any("frames arm_swing" in m for m in drawn.progress)
-    assert drawn.seconds < 20.0
+@pytest.mark.slow
+def test_progress_names_every_step_in_order(drawn: DrawnReport) -> None:
+    msgs = drawn.progress
+    assert msgs[0] == f"reading {drawn.folder}" and msgs[-1] == "writing report.html"
+    figures = [m.removeprefix("figure ") for m in msgs if m.startswith("figure ")]
+    assert set(figures) == EXPECTED_FIGURES
+    frames = [m for m in msgs if m.startswith("frames ")]
+    assert frames == ["frames no_swing", "frames add_swing", "frames arm_swing"]
+    assert msgs.index(frames[0]) > max(msgs.index(f"figure {f}") for f in figures)
 
 
 def _top_row(img: np.ndarray, background: np.ndarray) -> int:

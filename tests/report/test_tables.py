@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from jumpgen.config import default_config
 from jumpgen.errors import ResultsError
 from jumpgen.report import render_tables, write_tables
 from jumpgen.report.tables import table_one, table_two
@@ -71,7 +72,9 @@ def test_null_measures(results_dir: Path) -> None:
     rows = {r[0]: r for r in t1.rows}
     assert rows["Status"][1] == "no_flight"
     assert rows["Jump height [m]"][1] == "–" and rows["Flight time [s]"][1] == "–"
-    assert rows["Calibration parameter"][1] == "–"
+    assert rows["Calibration"][1] == "not calibrated"
+    assert rows["Calibration parameter"][1] == "slip.stroke_amplitude_m"
+    assert rows["Calibration iterations"][1] == "–"
     assert rows["Take-off pitch rate [rad/s]"][2] == "–"  # null in the fixture
     assert "not available here" in t1.notes[0]
     assert {r[0]: r for r in table_two(s).rows}["Knee"][1] == "–"
@@ -102,3 +105,69 @@ def test_plan_residual_rows(results_dir: Path) -> None:
     assert rows["Plan: time at a joint-rate limit [s]"] == ["–", "–", "0.037"]
     assert rows["Plan: joints over their velocity limit"] == ["–", "–", "2"]
     assert rows["Plan: joints leaving their range"][2] == "0"
+
+
+def _calibration_rows(summary: dict) -> dict[str, list[str]]:
+    return {r[0]: r[1:] for r in table_one(summary).rows if r[0].startswith("Calibrat")}
+
+
+def test_calibrated_scenarios_reached_or_not(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    s["scenarios"]["arm_swing"]["calibration"].update(reached=False, knee_peak_w=350.4)
+    rows = _calibration_rows(s)
+    assert rows["Calibration"] == [
+        "to 400 W, reached",
+        "to 400 W, reached",
+        "to 400 W, not reached",
+    ]
+    assert rows["Calibration value"] == ["0.065 m"] * 3  # synthetic.py: value 0.065 [m]
+    note = table_one(s).notes[-1]
+    assert note.startswith(
+        "Each scenario is calibrated (slip.stroke_amplitude_m) to a knee peak power of 400 W"
+    )
+    assert note.endswith("Not reached within the tolerance: arm_swing (closest 350 W).")
+    assert "Not calibrated" not in note
+
+
+def test_uncalibrated_scenarios_say_so(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    s["config"]["slip"]["stroke_amplitude_m"] = 0.0612
+    for m in s["scenarios"].values():
+        m["calibration"] = None
+    rows = _calibration_rows(s)
+    assert rows["Calibration"] == ["not calibrated"] * 3
+    assert rows["Calibration value"] == ["0.0612 m (as configured)"] * 3
+    assert rows["Calibration knee peak [W]"] == ["–"] * 3
+    note = table_one(s).notes[-1]
+    assert note.startswith("Not calibrated: slip.stroke_amplitude_m as configured = 0.0612 m;")
+    md = render_tables(s).lower()
+    # Every "calibrated" in the tables is a "not calibrated".
+    assert md.count("calibrated") == md.count("not calibrated") > 0
+
+
+def test_some_scenarios_calibrated(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    s["scenarios"]["no_swing"]["calibration"] = None
+    note = table_one(s).notes[-1]
+    assert "add_swing, arm_swing: calibrated (slip.stroke_amplitude_m) to a knee peak" in note
+    assert "Not calibrated (no_swing): slip.stroke_amplitude_m as configured = 0.05 m;" in note
+    assert "Each scenario" not in note
+
+
+def test_configured_value_not_saved(results_dir: Path) -> None:
+    s = _summary(results_dir)
+    del s["config"]
+    s["scenarios"]["no_swing"]["calibration"] = None
+    rows = _calibration_rows(s)
+    assert rows["Calibration parameter"][0] == "slip.stroke_amplitude_m"  # the default
+    assert rows["Calibration value"][0] == "– (as configured)"
+
+
+def test_uncalibrated_run_writes_what_was_done(uncalibrated_run: Path) -> None:
+    """`jumpgen run` without --calibrate: tables.md says so, with the configured stroke."""
+    md = (uncalibrated_run / "tables.md").read_text()
+    stroke = default_config().slip.stroke_amplitude_m
+    assert "| Calibration | not calibrated |" in md
+    assert f"| Calibration value | {stroke:.4g} m (as configured) |" in md
+    assert f"Not calibrated: slip.stroke_amplitude_m as configured = {stroke:.4g} m;" in md
+    assert md.lower().count("calibrated") == md.lower().count("not calibrated")

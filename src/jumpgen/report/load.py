@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,6 +40,12 @@ SIM_COLUMNS = (
 )
 REF_COLUMNS = ("t", "com_x", "com_z", "L_y", "foot_pitch")
 PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
+REPORT_FILES = ("tables.md", "report.html")
+"""Files `jumpgen report` writes into the results folder."""
+REPORT_DIRS = ("figures", "frames")
+"""Sub-folders `jumpgen report` writes (and overwrites the files of)."""
+MAX_LISTED = 5
+"""Most missing column names an error message lists."""
 
 
 @dataclass(frozen=True)
@@ -101,7 +108,7 @@ class ScenarioData:
         """
         pt = self.plan["phase_times_s"]
         takeoff = _finite(self.metrics.get("takeoff_time_s"), float(pt["takeoff"]))
-        sinking = _first_time(self.references, "sinking", float(pt.get("start", 0.0)))
+        sinking = _first_time(self.references, "sinking", _finite(pt.get("start"), 0.0))
         starts = [sinking, float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
         out = dict(zip(PHASES, starts, strict=True))
         out["end"] = max(float(self.sim["t"][-1]), takeoff)
@@ -161,27 +168,94 @@ def _missing(folder: Path, rel: str) -> ResultsError:
     return ResultsError(f"results folder {folder}: missing {rel} ({WRITER})")
 
 
+def _is_file(folder: Path, rel: str) -> bool:
+    """Whether ``folder/rel`` is a file (a folder that cannot be searched is an error)."""
+    try:
+        return (folder / rel).is_file()
+    except OSError as exc:
+        raise ResultsError(
+            f"results folder {folder}: cannot look up {rel} ({exc.strerror or exc})"
+        ) from None
+
+
 def _read_json(folder: Path, rel: str) -> dict[str, Any]:
     path = folder / rel
-    if not path.is_file():
+    if not _is_file(folder, rel):
         raise _missing(folder, rel)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ResultsError(f"results folder {folder}: {rel} is not valid JSON ({exc})") from None
+    except OSError as exc:
+        raise ResultsError(
+            f"results folder {folder}: cannot read {rel} ({exc.strerror or exc})"
+        ) from None
+    except (ValueError, RecursionError) as exc:
+        # ValueError covers json.JSONDecodeError and UnicodeDecodeError.
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise ResultsError(f"results folder {folder}: {rel} is not valid JSON ({reason})") from None
     if not isinstance(data, dict):
         raise ResultsError(f"results folder {folder}: {rel} is not a JSON object")
     return data
 
 
-def load_summary(folder: Path) -> dict[str, Any]:
-    """Read and check ``folder/summary.json``.
+def _writable(path: Path) -> bool:
+    """Whether this process may write `path` (a folder: create files in it)."""
+    mode = os.W_OK | (os.X_OK if path.is_dir() else 0)
+    if os.access in os.supports_effective_ids:
+        return os.access(path, mode, effective_ids=True)
+    return os.access(path, mode)  # pragma: no cover - platforms without faccessat
+
+
+def check_writable(folder: Path) -> None:
+    """Check that the report can be written into `folder` before anything is drawn.
+
+    The folder itself, the report's files (``tables.md``, ``report.html``) and its
+    sub-folders (``figures/``, ``frames/``) with the files in them, where they exist,
+    must be writable by this process (its effective user).
 
     Raises:
-        ResultsError: The folder or the file is missing, or the file is malformed.
+        ResultsError: Something the report would write is read-only or in the way.
     """
-    if not folder.is_dir():
-        raise ResultsError(f"results folder {folder}: not found ({WRITER})")
+    if not _writable(folder):
+        raise ResultsError(
+            f"results folder {folder}: read-only, the report cannot be written into it "
+            "(make it writable, or copy the folder and report the copy)"
+        )
+    paths = [folder / name for name in REPORT_FILES]
+    for name in REPORT_DIRS:
+        sub = folder / name
+        if sub.exists() and not sub.is_dir():
+            raise ResultsError(
+                f"results folder {folder}: {name} is not a folder (the report writes {name}/)"
+            )
+        if sub.is_dir():
+            paths += [sub, *sorted(sub.iterdir())]
+    for path in paths:
+        if path.exists() and not _writable(path):
+            rel = path.relative_to(folder).as_posix()
+            what = "write into it" if path.is_dir() else "overwrite it"
+            raise ResultsError(
+                f"results folder {folder}: {rel} is read-only, the report cannot {what}"
+            )
+
+
+def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
+    """Read and check ``folder/summary.json``.
+
+    Args:
+        folder: The results folder.
+        writable: Also check (with `check_writable`) that the report can be written there.
+
+    Raises:
+        ResultsError: The folder or the file is missing, the file is malformed, or (with
+            `writable`) the report's outputs cannot be written.
+    """
+    try:
+        if not folder.is_dir():
+            raise ResultsError(f"results folder {folder}: not found ({WRITER})")
+        if writable:
+            check_writable(folder)
+    except OSError as exc:
+        raise ResultsError(f"results folder {folder}: {exc.strerror or exc}") from None
     summary = _read_json(folder, "summary.json")
     try:
         scenario_metrics(summary)
@@ -192,14 +266,21 @@ def load_summary(folder: Path) -> dict[str, Any]:
 
 def _read_columns(folder: Path, rel: str, required: tuple[str, ...]) -> Columns:
     path = folder / rel
-    if not path.is_file():
+    if not _is_file(folder, rel):
         raise _missing(folder, rel)
     cols = read_csv(path)
     lacking = [c for c in required if c not in cols]
     if lacking:
-        raise ResultsError(f"results folder {folder}: {rel} lacks columns {lacking}")
-    if len(cols["t"]) < 2:
+        more = len(lacking) - MAX_LISTED
+        listed = f"{lacking[:MAX_LISTED]}" + (f" and {more} more" if more > 0 else "")
+        raise ResultsError(f"results folder {folder}: {rel} lacks columns {listed}")
+    t = cols["t"]
+    if len(t) < 2:
         raise ResultsError(f"results folder {folder}: {rel} has fewer than 2 rows")
+    if not (np.all(np.isfinite(t)) and np.all(np.diff(t) >= 0.0)):
+        raise ResultsError(
+            f"results folder {folder}: {rel} column t is not finite and non-decreasing [s]"
+        )
     return cols
 
 
@@ -257,17 +338,19 @@ def summary_spec(summary: Mapping[str, Any]) -> RobotSpec:
     return load_spec(None)
 
 
-def load_results(folder: Path) -> Results:
+def load_results(folder: Path, writable: bool = True) -> Results:
     """Read a whole results folder.
 
     Args:
         folder: Folder written by ``jumpgen reproduce`` or ``jumpgen run``.
+        writable: Also check that the report can be written there (see `check_writable`).
 
     Raises:
-        ResultsError: A file is missing or malformed (the message names it).
+        ResultsError: A file is missing or malformed, or (with `writable`) the report's
+            outputs cannot be written (the message names the file).
     """
     folder = Path(folder)
-    summary = load_summary(folder)
+    summary = load_summary(folder, writable)
     spec = summary_spec(summary)
     scenarios = {
         key: load_scenario(folder, key, metrics, spec)

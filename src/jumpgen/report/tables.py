@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from jumpgen.config import JumpgenConfig
+from jumpgen.config.fields import info_of
 from jumpgen.errors import ResultsError
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
 
@@ -87,8 +90,10 @@ CALIBRATION_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Calibration parameter", "parameter", text),
     ("Calibration value", "value", text),
     ("Calibration iterations", "iterations", text),
-    ("Calibrated knee peak [W]", "knee_peak_w", number(0)),
+    ("Calibration knee peak [W]", "knee_peak_w", number(0)),
 )
+"""Rows of a calibrated scenario's ``calibration`` entry (– for an uncalibrated one, except
+the parameter and its configured value)."""
 
 PLANNED_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Planned jump height [m]", "jump_height_m", number(3)),
@@ -143,8 +148,9 @@ def table_one(summary: Mapping[str, Any]) -> Table:
         [label, *(fmt(_sub(m, "residuals").get(key)) for m in scen.values())]
         for label, key, fmt in RESIDUAL_ROWS
     ]
+    rows.append(["Calibration", *(calibration_status(summary, m) for m in scen.values())])
     rows += [
-        [label, *(fmt(_sub(m, "calibration").get(key)) for m in scen.values())]
+        [label, *(_calibration_cell(summary, m, key, fmt) for m in scen.values())]
         for label, key, fmt in CALIBRATION_ROWS
     ]
     headers = ["Measure", *(scenario_label(k) for k in scen)]
@@ -218,21 +224,112 @@ def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
     return f"Add Swing vs No Swing: ours {add:.3f} m vs {no:.3f} m ({claim}). {verdict}"
 
 
+def _calibration(metrics: Mapping[str, Any]) -> Mapping[str, Any] | None:
+    """The ``calibration`` entry of a scenario, None when it was not calibrated."""
+    cal = metrics.get("calibration")
+    return cal if isinstance(cal, Mapping) else None
+
+
+def _config(summary: Mapping[str, Any], dotted: str) -> Any:
+    """The value of a dotted key in the summary's ``config`` (None when not saved)."""
+    section, _, name = dotted.partition(".")
+    return _sub(_sub(summary, "config"), section).get(name)
+
+
+def calibrated_parameter(summary: Mapping[str, Any]) -> str:
+    """The dotted key the calibration adjusts (as configured; the default when not saved)."""
+    key = _sub(_sub(summary, "config"), "calibration").get("parameter")
+    return key if isinstance(key, str) else JumpgenConfig().calibration.parameter
+
+
+def parameter_unit(dotted: str) -> str:
+    """The unit of a dotted configuration key, e.g. ``m``; empty when unknown or none."""
+    section, _, name = dotted.partition(".")
+    for sec in dataclasses.fields(JumpgenConfig):
+        if sec.name != section:
+            continue
+        for f in dataclasses.fields(getattr(JumpgenConfig(), section)):
+            if f.name == name:
+                unit = info_of(f).unit
+                return "" if unit == "-" else unit
+    return ""
+
+
+def with_unit(value: Any, key: str) -> str:
+    """A parameter value with the unit of its dotted key, e.g. ``0.05 m`` (– for null)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        return DASH
+    unit = parameter_unit(key)
+    return f"{value:.4g}" + (f" {unit}" if unit else "")
+
+
+def configured_value(summary: Mapping[str, Any]) -> str:
+    """The calibrated parameter as configured, with its unit, e.g. ``0.05 m`` (– if unsaved)."""
+    key = calibrated_parameter(summary)
+    return with_unit(_config(summary, key), key)
+
+
+def calibration_status(summary: Mapping[str, Any], metrics: Mapping[str, Any]) -> str:
+    """What was done to one scenario: ``to 400 W, reached`` / ``not reached`` / not calibrated."""
+    cal = _calibration(metrics)
+    if cal is None:
+        return "not calibrated"
+    out = f"to {number(0)(summary.get('knee_power_target_w'))} W"
+    reached = cal.get("reached")
+    if isinstance(reached, bool):
+        out += ", reached" if reached else ", not reached"
+    return out
+
+
+def _calibration_cell(
+    summary: Mapping[str, Any], metrics: Mapping[str, Any], key: str, fmt: Formatter
+) -> str:
+    cal = _calibration(metrics)
+    if cal is not None and key == "value":
+        parameter = cal.get("parameter")
+        return with_unit(cal.get("value"), parameter if isinstance(parameter, str) else "")
+    if cal is not None:
+        return fmt(cal.get(key))
+    if key == "parameter":
+        return calibrated_parameter(summary)
+    if key == "value":
+        return f"{configured_value(summary)} (as configured)"
+    return DASH
+
+
 def target_note(summary: Mapping[str, Any]) -> str:
-    """Return the sentence naming the calibration target of the knee peak power."""
+    """Return the sentence saying what was done to the knee peak power.
+
+    Calibrated scenarios: the parameter, the target and those that missed it; uncalibrated
+    ones: the parameter's configured value (the knee peak is then as simulated).
+    """
     target = number(0)(summary.get("knee_power_target_w"))
-    note = (
-        f"Each scenario is calibrated to a knee peak power of {target} W "
-        "(paper: approximately 400 W in all three)."
-    )
-    missed = [
-        f"{key} (closest {number(0)(cal.get('knee_peak_w'))} W)"
-        for key, entry in summary.get("scenarios", {}).items()
-        if isinstance(cal := entry.get("calibration"), dict) and cal.get("reached") is False
-    ]
-    if missed:
-        note += " Not reached within the tolerance: " + ", ".join(missed) + "."
-    return note
+    paper = "paper: approximately 400 W in all three"
+    scen = scenario_metrics(summary)
+    calibrated = {key: cal for key, m in scen.items() if (cal := _calibration(m)) is not None}
+    uncalibrated = [key for key in scen if key not in calibrated]
+    notes = []
+    if calibrated:
+        parameter = calibrated_parameter(summary)
+        who = "Each scenario is" if not uncalibrated else ", ".join(calibrated) + ":"
+        notes.append(
+            f"{who} calibrated ({parameter}) to a knee peak power of {target} W ({paper})."
+        )
+        missed = [
+            f"{key} (closest {number(0)(cal.get('knee_peak_w'))} W)"
+            for key, cal in calibrated.items()
+            if cal.get("reached") is False
+        ]
+        if missed:
+            notes.append("Not reached within the tolerance: " + ", ".join(missed) + ".")
+    if uncalibrated:
+        who = "" if not calibrated else " (" + ", ".join(uncalibrated) + ")"
+        notes.append(
+            f"Not calibrated{who}: {calibrated_parameter(summary)} as configured = "
+            f"{configured_value(summary)}; the knee peak power is as simulated, not adjusted "
+            f"to the {target} W target ({paper})."
+        )
+    return " ".join(notes)
 
 
 def claim_notes(scen: Mapping[str, Mapping[str, Any]]) -> list[str]:
