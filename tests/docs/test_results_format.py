@@ -1,0 +1,155 @@
+"""docs/results-format.md lists every column and key jumpgen writes (with a unit), and no other.
+
+A real results folder is written (`run_one`, No Swing, not calibrated); its CSV headers and
+JSON keys, with joint and site names replaced by the doc's placeholders, must equal the
+names in the doc's tables, in order for the CSV files.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from jumpgen.config import default_config
+from jumpgen.experiments.reproduce import run_one
+from jumpgen.experiments.scenario_run import CalibrationRecord
+from jumpgen.experiments.tables import read_csv
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
+from jumpgen.wholebody.result import LimitViolation, SpeedViolation
+
+ROOT = Path(__file__).resolve().parents[2]
+DOC = ROOT / "docs" / "results-format.md"
+ROW = re.compile(r"^\| `([^`]+)` \| ([^|]*) \|", flags=re.M)
+
+
+def _section(heading: str) -> str:
+    text = DOC.read_text(encoding="utf-8")
+    start = text.index(f"\n## {heading}\n")
+    end = text.find("\n## ", start + 1)
+    return text[start : end if end >= 0 else len(text)]
+
+
+def _documented(heading: str) -> list[str]:
+    """Names in the first column of the section's table, in order."""
+    rows = ROW.findall(_section(heading))
+    assert rows, f"docs/results-format.md: no table under '## {heading}'"
+    empty = [name for name, unit in rows if not unit.strip()]
+    assert not empty, f"{heading}: no unit given for {empty}"
+    return [name for name, _ in rows]
+
+
+@pytest.fixture(scope="module")
+def folder(robot: Robot, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("format") / "out"
+    out.mkdir()
+    run_one(robot, default_config(), Scenario.NO_SWING, out, calibrated=False)
+    return out
+
+
+def _sites(robot: Robot) -> set[str]:
+    return {getattr(pair, side) for pair in robot.spec.sites.values() for side in ("left", "right")}
+
+
+def _placeholders(robot: Robot, header: list[str]) -> list[str]:
+    """The header with joint and site names replaced by the doc's placeholders, unique."""
+    joints, sites = set(robot.joint_names), _sites(robot)
+    out = []
+    for name in header:
+        if name in joints:
+            name = "<joint>"
+        elif (m := re.fullmatch(r"(q|v|tau):(.+)", name)) and m[2] in joints:
+            name = f"{m[1]}:<joint>"
+        elif (m := re.fullmatch(r"(grf|pos):(.+)_(x|z)", name)) and m[2] in sites:
+            name = f"{m[1]}:<site>_{m[3]}"
+        out.append(name)
+    return list(dict.fromkeys(out))
+
+
+def _header(path: Path) -> list[str]:
+    return path.read_text(encoding="utf-8").splitlines()[0].split(",")
+
+
+@pytest.mark.parametrize("name", ["references.csv", "trajectory.csv", "sim.csv"])
+def test_every_csv_column_is_documented_in_order(robot: Robot, folder: Path, name: str) -> None:
+    written = _placeholders(robot, _header(folder / "no_swing" / name))
+    assert written == _documented(name)
+
+
+def test_placeholders_cover_every_joint_and_site(robot: Robot, folder: Path) -> None:
+    header = _header(folder / "no_swing" / "sim.csv")
+    for joint in robot.joint_names:
+        assert {f"q:{joint}", f"v:{joint}", f"tau:{joint}"} <= set(header)
+    for site in _sites(robot):
+        assert {f"grf:{site}_x", f"grf:{site}_z", f"pos:{site}_x", f"pos:{site}_z"} <= set(header)
+    assert set(robot.joint_names) <= set(_header(folder / "no_swing" / "trajectory.csv"))
+
+
+def _keys(data: Mapping[str, Any], prefix: str = "") -> Iterator[str]:
+    """Dotted keys of nested JSON; a list of tables adds ``key[].sub``; `config` is a leaf."""
+    for key, value in data.items():
+        path = prefix + key
+        if isinstance(value, Mapping) and value and path != "config":
+            yield from _keys(value, path + ".")
+            continue
+        yield path
+        if isinstance(value, list) and value and isinstance(value[0], Mapping):
+            yield from _keys(value[0], path + "[].")
+
+
+def _normalise(key: str) -> str:
+    key = re.sub(r"^scenarios\.[^.]+\.", "scenarios.<scenario>.", key)
+    key = re.sub(r"\.(peak_power(?:_flight)?_w)\.[^.]+$", r".\1.<role>", key)
+    key = re.sub(r"^versions\.[^.]+$", "versions.<package>", key)
+    return re.sub(r"^(scenarios\.<scenario>\.residuals)\..+$", r"\1.*", key)
+
+
+def _violations() -> dict[str, Any]:
+    """Residual lists holding one entry each (the real run has none)."""
+    return {
+        "joint_limit_violations": [LimitViolation("l_knee", 1.2, 2.7, (0.0, 2.6)).to_dict()],
+        "joint_speed_violations": [SpeedViolation("l_knee", 1.3, 21.0, 20.0).to_dict()],
+    }
+
+
+def test_every_summary_key_is_documented(folder: Path) -> None:
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    entry = summary["scenarios"]["no_swing"]
+    assert entry["calibration"] is None  # not calibrated: documented as null
+    written = {_normalise(k) for k in _keys(summary)}
+    # The entry of a calibrated scenario.
+    calibrated = {
+        "scenarios": {"x": {"calibration": CalibrationRecord("p", 0.06, 3, 401.0).to_dict()}}
+    }
+    written |= {_normalise(k) for k in _keys(calibrated)}
+    written.add("scenarios.<scenario>.calibration")
+    assert written == set(_documented("summary.json"))
+    # The residuals of summary.json are those of plan.json (documented there).
+    plan = json.loads((folder / "no_swing" / "plan.json").read_text(encoding="utf-8"))
+    assert entry["residuals"] == plan["residuals"]
+
+
+def test_every_plan_key_is_documented(folder: Path) -> None:
+    plan = json.loads((folder / "no_swing" / "plan.json").read_text(encoding="utf-8"))
+    assert plan["residuals"]["joint_limit_violations"] == []
+    written = set(_keys(plan))
+    written |= set(_keys({"residuals": _violations()}))
+    assert written == set(_documented("plan.json"))
+
+
+def test_zmp_is_nan_exactly_when_the_feet_carry_no_load(folder: Path) -> None:
+    """The doc's claim about zmp_x, checked on the written sim.csv."""
+    assert "NaN whenever the feet carry no load" in _section("sim.csv")
+    sim = read_csv(folder / "no_swing" / "sim.csv")
+    threshold_n = default_config().sim.contact_force_threshold_n
+    load_n = sim["grf_toe_z"] + sim["grf_heel_z"]
+    clear = np.abs(load_n - threshold_n) > 1e-6  # rows not at the rounding edge
+    unloaded = load_n <= threshold_n
+    np.testing.assert_array_equal(np.isnan(sim["zmp_x"])[clear], unloaded[clear])
+    assert unloaded.any() and (~unloaded).any()  # a flight and a stance were both recorded
