@@ -12,35 +12,84 @@ from jumpgen.config.fields import ParamInfo, info_of
 from jumpgen.config.params import JumpgenConfig
 from jumpgen.errors import ConfigError
 
+MAX_PLANNED_SAMPLES = 200_000
+"""Upper limit of `planned_samples`: about 7 s of whole-body resolution on two cores."""
+MAX_PHYSICS_STEPS = 600_000
+"""Upper limit of `physics_steps`: about 10 s of MuJoCo stepping on two cores (15 s with the
+recording of `MAX_PLANNED_SAMPLES` rows); with the SLIP integration (at most about 10 s at
+the bounds of `slip`) one plan + simulate run stays well under a minute."""
+
+
+def _kind_of(f: dataclasses.Field[Any]) -> type:
+    """The type of a field's value, of its items for a tuple field."""
+    default = f.default
+    return type(default[0]) if isinstance(default, tuple) else type(default)
+
+
+def allowed_of(f: dataclasses.Field[Any]) -> str:
+    """Return what a configuration field accepts, in words (with its bounds and unit)."""
+    return info_of(f).allowed(_kind_of(f))
+
 
 def _check_scalar(key: str, value: Any, info: ParamInfo, kind: type) -> Any:
     if kind is str:
-        if not isinstance(value, str):
-            raise ConfigError(key, value, "a string" if info.choices is None else info.allowed())
-        if info.choices is not None and value not in info.choices:
-            raise ConfigError(key, value, info.allowed())
+        if not isinstance(value, str) or (info.choices is not None and value not in info.choices):
+            raise ConfigError(key, value, info.allowed(kind))
         return value
     if kind is bool:
         if not isinstance(value, bool):
-            raise ConfigError(key, value, "true or false")
+            raise ConfigError(key, value, info.allowed(kind))
         return value
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(key, value, info.allowed())
+        raise ConfigError(key, value, info.allowed(kind))
     if kind is int and not isinstance(value, int):
-        raise ConfigError(key, value, "an integer, " + info.allowed())
-    if not math.isfinite(value) or not info.contains(value):
-        raise ConfigError(key, value, info.allowed())
+        raise ConfigError(key, value, info.allowed(kind))
+    # ints compare exactly with the float bounds, so a huge int never reaches float() unbounded
+    if (isinstance(value, float) and not math.isfinite(value)) or not info.contains(value):
+        raise ConfigError(key, value, info.allowed(kind))
     return kind(value)
 
 
 def _check_value(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
-    info = info_of(f)
-    default = f.default
-    if isinstance(default, tuple):
-        if not isinstance(value, list | tuple) or len(value) != len(default):
-            raise ConfigError(key, value, info.allowed())
-        return tuple(_check_scalar(key, v, info, type(default[0])) for v in value)
-    return _check_scalar(key, value, info, type(default))
+    info, kind = info_of(f), _kind_of(f)
+    if isinstance(f.default, tuple):
+        if not isinstance(value, list | tuple) or len(value) != len(f.default):
+            raise ConfigError(key, value, info.allowed(kind))
+        for v in value:
+            try:
+                _check_scalar(key, v, info, kind)
+            except ConfigError:  # name the whole list, say what the list must be
+                raise ConfigError(key, value, info.allowed(kind)) from None
+        return tuple(kind(v) for v in value)
+    return _check_scalar(key, value, info, kind)
+
+
+def _field_of(key: str) -> dataclasses.Field[Any] | None:
+    """The dataclass field of a dotted key such as ``"slip.stiffness_n_per_m"``, if any."""
+    section, _, name = key.partition(".")
+    if section not in {sec.name for sec in dataclasses.fields(JumpgenConfig)}:
+        return None
+    obj: Any = getattr(JumpgenConfig(), section)
+    return next((f for f in dataclasses.fields(obj) if f.name == name), None)
+
+
+def check_value(key: str, value: Any) -> Any:
+    """Validate one value on its own: its type, length and bounds (no cross-field rules).
+
+    Args:
+        key: Dotted key, e.g. ``"sim.timestep_s"``.
+        value: The value, as parsed from TOML (a list for a tuple field).
+
+    Returns:
+        The value as the configuration holds it (a tuple for a list, a float for an int).
+
+    Raises:
+        ConfigError: The key is unknown or the value is not allowed for it.
+    """
+    f = _field_of(key)
+    if f is None:
+        raise ConfigError(key, value, "a known dotted key such as slip.stroke_amplitude_m")
+    return _check_value(key, value, f)
 
 
 def _build_section(name: str, cls: type, table: Any) -> Any:
@@ -54,6 +103,59 @@ def _build_section(name: str, cls: type, table: Any) -> Any:
             )
     values = {k: _check_value(f"{name}.{k}", v, fields[k]) for k, v in table.items()}
     return cls(**values)
+
+
+def planned_samples(cfg: JumpgenConfig) -> float:
+    """Return an upper estimate of the joint-trajectory samples of one run.
+
+    The planned motion lasts at most ``tiptoe.com_shift_s + slip.max_duration_s +
+    wholebody.flight_duration_s`` (take-off comes within ``slip.max_duration_s``), and the
+    simulation records at most ``sim.max_flight_s`` more at the same rate.
+    """
+    return cfg.wholebody.rate_hz * (
+        cfg.tiptoe.com_shift_s
+        + cfg.slip.max_duration_s
+        + cfg.wholebody.flight_duration_s
+        + cfg.sim.max_flight_s
+    )
+
+
+def physics_steps(cfg: JumpgenConfig) -> float:
+    """Return an upper estimate of the MuJoCo steps of one simulation.
+
+    Simulated time is at most the settling, the planned motion and the longest flight.
+    """
+    simulated_s = (
+        cfg.sim.settle_s
+        + cfg.tiptoe.com_shift_s
+        + cfg.slip.max_duration_s
+        + cfg.wholebody.flight_duration_s
+        + cfg.sim.max_flight_s
+    )
+    return simulated_s / cfg.sim.timestep_s
+
+
+def _check_run_length(cfg: JumpgenConfig) -> None:
+    """Reject combinations whose run would take minutes (each field alone is in range)."""
+    durations = "tiptoe.com_shift_s + slip.max_duration_s + wholebody.flight_duration_s"
+    samples = planned_samples(cfg)
+    if samples > MAX_PLANNED_SAMPLES:
+        raise ConfigError(
+            "wholebody.rate_hz",
+            cfg.wholebody.rate_hz,
+            f"rate_hz × ({durations} + sim.max_flight_s) = {samples:.4g} samples, at most "
+            f"{MAX_PLANNED_SAMPLES} (one run under about a minute); lower the rate or "
+            "shorten those durations",
+        )
+    steps = physics_steps(cfg)
+    if steps > MAX_PHYSICS_STEPS:
+        raise ConfigError(
+            "sim.timestep_s",
+            cfg.sim.timestep_s,
+            f"(sim.settle_s + {durations} + sim.max_flight_s) / timestep_s = {steps:.4g} "
+            f"physics steps, at most {MAX_PHYSICS_STEPS} (one run under about a minute); "
+            "lengthen the timestep or shorten those durations",
+        )
 
 
 def _check_cross_fields(cfg: JumpgenConfig) -> None:
@@ -79,6 +181,7 @@ def _check_cross_fields(cfg: JumpgenConfig) -> None:
             list(cfg.calibration.bracket),
             "two numbers [low, high] with low < high",
         )
+    _check_run_length(cfg)
 
 
 def config_from_dict(data: dict[str, Any]) -> JumpgenConfig:
@@ -112,18 +215,30 @@ def load_config(path: str | Path | None) -> JumpgenConfig:
     """Load and validate a TOML configuration file; ``None`` gives the defaults.
 
     Raises:
-        ConfigError: The file is missing, is not valid TOML, or holds an invalid entry.
+        ConfigError: The file is missing, unreadable (permissions, a folder, any OS error),
+            is not valid TOML, or holds an invalid entry.
     """
     if path is None:
         return JumpgenConfig()
     p = Path(path)
-    if not p.is_file():
-        raise ConfigError("--config", str(p), "an existing TOML file")
+    try:  # is_file() too raises on a path under an unreadable folder
+        if not p.is_file():
+            raise ConfigError("--config", str(p), "an existing TOML file")
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError("--config", str(p), f"a UTF-8 text file ({exc.reason})") from None
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise ConfigError("--config", str(p), f"a readable TOML file ({why})") from None
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ConfigError("--config", str(p), f"valid TOML ({exc})") from None
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("--config", str(p), f"valid TOML ({_one_line(str(exc))})") from None
     return config_from_dict(data)
+
+
+def _one_line(text: str) -> str:
+    return "; ".join(line.strip() for line in text.splitlines() if line.strip())
 
 
 def config_to_dict(cfg: JumpgenConfig) -> dict[str, dict[str, Any]]:
@@ -164,7 +279,7 @@ def dump_config(cfg: JumpgenConfig) -> str:
         lines += [f"[{sec.name}]", f"# {doc}"]
         for f in dataclasses.fields(obj):
             info = info_of(f)
-            lines.append(f"# {info.help}; [{info.unit}]; allowed: {info.allowed()}")
+            lines.append(f"# {info.help}; [{info.unit}]; allowed: {allowed_of(f)}")
             lines.append(f"{f.name} = {_toml_value(getattr(obj, f.name))}")
         lines.append("")
     return "\n".join(lines)

@@ -2,6 +2,10 @@
 
 Defaults are the paper's values where it gives them (k = 5600 N/m, tiptoe over the last 30 %
 of the motion, 400 W knee target) and documented choices elsewhere (docs/method.md).
+Every numeric field has a lower and an upper bound (`jumpgen config` prints them). The bounds
+keep the physically plausible ranges and the defaults, and keep one plan + simulate run
+bounded in time (about a minute at most on two cores); the combined durations are checked
+in `jumpgen.config.io` (planned samples and physics steps).
 Sign convention of every pitch angle: right-handed about the world/body +y axis (pointing to
 the robot's left), so knee flexion and forward trunk lean are positive, hip flexion, ankle
 dorsiflexion, shoulder flexion (arm forward/up) and elbow flexion are negative.
@@ -9,6 +13,7 @@ dorsiflexion, shoulder flexion (arm forward/up) and elbow flexion are negative.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from jumpgen.config.fields import param
@@ -18,15 +23,17 @@ from jumpgen.config.fields import param
 class SlipParams:
     """Spring-loaded inverted pendulum with a linear actuator (§II-B, Eqs. 1-2)."""
 
-    stiffness_n_per_m: float = param(5600.0, "leg spring stiffness k (Eqs. 1-2)", "N/m", gt=0)
+    stiffness_n_per_m: float = param(
+        5600.0, "leg spring stiffness k (Eqs. 1-2)", "N/m", ge=100.0, le=1e6
+    )
     stroke_amplitude_m: float = param(
         0.05, "amplitude of the sine stroke of the linear actuator", "m", gt=0, le=0.5
     )
     stroke_period_s: float = param(
-        0.7, "period of the sine stroke (sinking, then push-off)", "s", gt=0, le=5.0
+        0.7, "period of the sine stroke (sinking, then push-off)", "s", ge=0.1, le=5.0
     )
     max_duration_s: float = param(
-        3.0, "give up when no take-off happens within this time", "s", gt=0, le=30.0
+        3.0, "give up when no take-off happens within this time", "s", ge=0.1, le=10.0
     )
 
 
@@ -76,15 +83,19 @@ class ArmParams:
         "shoulder pitch at the initial, lowest and top keyframes",
         "rad",
         length=3,
+        ge=-math.pi,
+        le=math.pi,
     )
     elbow_keyframes_rad: tuple[float, float, float] = param(
         (-0.3, -0.2, -0.5),
         "elbow pitch at the initial, lowest and top keyframes",
         "rad",
         length=3,
+        ge=-math.pi,
+        le=math.pi,
     )
-    low_time_s: float = param(0.25, "time of the lowest point of the swing", "s", gt=0)
-    top_time_s: float = param(0.65, "time of the top of the swing", "s", gt=0)
+    low_time_s: float = param(0.25, "time of the lowest point of the swing", "s", ge=0.01, le=10.0)
+    top_time_s: float = param(0.65, "time of the top of the swing", "s", ge=0.01, le=10.0)
 
 
 @dataclass(frozen=True)
@@ -122,10 +133,16 @@ class WholeBodyParams:
     """Whole-body resolution (§II-F, Eqs. 4-10)."""
 
     rate_hz: float = param(1000.0, "output rate of the joint trajectory", "Hz", ge=50, le=20000)
-    com_gain_1_s: float = param(200.0, "feedback gain on the COM position error", "1/s", ge=0)
-    toe_gain_1_s: float = param(600.0, "feedback gain on the toe drift", "1/s", ge=0)
-    arm_gain_1_s: float = param(200.0, "feedback gain on the arm joint error", "1/s", ge=0)
-    foot_gain_1_s: float = param(100.0, "feedback gain on the foot pitch error", "1/s", ge=0)
+    com_gain_1_s: float = param(
+        200.0, "feedback gain on the COM position error", "1/s", ge=0, le=10000.0
+    )
+    toe_gain_1_s: float = param(600.0, "feedback gain on the toe drift", "1/s", ge=0, le=10000.0)
+    arm_gain_1_s: float = param(
+        200.0, "feedback gain on the arm joint error", "1/s", ge=0, le=10000.0
+    )
+    foot_gain_1_s: float = param(
+        100.0, "feedback gain on the foot pitch error", "1/s", ge=0, le=10000.0
+    )
     damping: float = param(
         1e-6, "damped least squares: damping added to the normal matrix", "-", ge=0, le=1.0
     )
@@ -162,11 +179,17 @@ class WholeBodyParams:
 class SimParams:
     """MuJoCo verification (§III); see docs/simulation.md for every choice."""
 
-    timestep_s: float = param(0.0005, "physics timestep", "s", gt=0, le=0.005)
-    kp_nm_per_rad: float = param(10000.0, "servo stiffness of every joint", "N·m/rad", gt=0)
-    kv_nms_per_rad: float = param(100.0, "servo damping of every joint", "N·m·s/rad", ge=0)
-    settle_s: float = param(0.5, "settling time on the floor before the motion", "s", ge=0)
-    max_flight_s: float = param(1.0, "stop this long after take-off at the latest", "s", gt=0)
+    timestep_s: float = param(0.0005, "physics timestep", "s", ge=1e-5, le=0.005)
+    kp_nm_per_rad: float = param(
+        10000.0, "servo stiffness of every joint", "N·m/rad", ge=1.0, le=1e6
+    )
+    kv_nms_per_rad: float = param(
+        100.0, "servo damping of every joint", "N·m·s/rad", ge=0, le=10000.0
+    )
+    settle_s: float = param(0.5, "settling time on the floor before the motion", "s", ge=0, le=10.0)
+    max_flight_s: float = param(
+        1.0, "stop this long after take-off at the latest", "s", gt=0, le=5.0
+    )
     apex_margin_s: float = param(
         0.02,
         "keep simulating this long after the COM starts to fall in flight",
@@ -202,7 +225,8 @@ class SimParams:
         "diverged: any joint or base speed beyond this (13x the robot's joint velocity "
         "limit; only a numerically unstable run gets there)",
         "rad/s or m/s",
-        gt=0,
+        ge=10.0,
+        le=10000.0,
     )
 
 
@@ -213,7 +237,7 @@ class CalibrationParams:
     knee_power_target_w: float = param(
         400.0, "target maximum instantaneous knee output", "W", gt=0, le=1e5
     )
-    tolerance: float = param(0.02, "relative tolerance on the knee output", "-", gt=0, lt=1)
+    tolerance: float = param(0.02, "relative tolerance on the knee output", "-", ge=0.001, lt=1)
     parameter: str = param(
         "slip.stroke_amplitude_m",
         "the motion parameter that is adjusted",
@@ -221,7 +245,13 @@ class CalibrationParams:
         choices=("slip.stroke_amplitude_m",),
     )
     bracket: tuple[float, float] = param(
-        (0.035, 0.09), "range searched for the parameter", "m", length=2, gt=0
+        (0.035, 0.09),
+        "range searched for the parameter (both ends must also be allowed values of it, "
+        "checked before the first run)",
+        "m",
+        length=2,
+        gt=0,
+        le=1.0,
     )
     if_unreached: str = param(
         "closest",

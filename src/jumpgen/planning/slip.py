@@ -222,7 +222,9 @@ def _unloads_while_sinking(params: SlipParams, t: float, v: float) -> PlanError:
         f"the leg unloads at t = {t:.3f} s while the COM still moves at {v:.3f} m/s (not "
         f"upwards): the stroke (slip.stroke_amplitude_m = {params.stroke_amplitude_m:g} m, "
         f"slip.stroke_period_s = {params.stroke_period_s:g} s) retracts faster than free "
-        "fall; decrease the amplitude or lengthen the period"
+        f"fall on the leg spring (slip.stiffness_n_per_m = {params.stiffness_n_per_m:g} N/m; "
+        "a stiffer spring unloads sooner); decrease the amplitude, lengthen the period or "
+        "soften the spring"
     )
 
 

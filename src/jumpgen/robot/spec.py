@@ -16,6 +16,9 @@ A spec file looks like ``data/wathlete/robot.toml``::
     ankle = -0.25
     [limits]
     velocity_rad_s = { default = 15.0 }   # plus optional per-joint overrides
+
+Keys and tables other than these (e.g. a misspelt ``[limit]``) are rejected, like unknown
+keys of a configuration; every error is one line naming the file.
 """
 
 from __future__ import annotations
@@ -37,6 +40,11 @@ ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 
 SITES: tuple[str, ...] = ("toe", "heel")
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
+TOP_TABLES: tuple[str, ...] = ("roles", "sites", "stance", "limits")
+TOP_KEYS: tuple[str, ...] = ("name", "mjcf", *TOP_TABLES)
+"""The top-level keys and tables of a spec file; anything else is rejected."""
+LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s",)
+SIDES: tuple[str, ...] = ("left", "right")
 BUILTIN_SPEC = Path(__file__).resolve().parent / "data" / "wathlete" / "robot.toml"
 FLAT_SOLE_TOL_RAD = 1e-6
 
@@ -78,17 +86,50 @@ class RobotSpec:
         return self.velocity_rad_s.get(joint, self.velocity_default_rad_s)
 
 
+def _one_line(text: str) -> str:
+    """Join the non-empty lines of a (library's) message with ``"; "`` (``" "`` after a colon)."""
+    out = ""
+    for line in (part.strip() for part in str(text).splitlines()):
+        if line:
+            out += ("" if not out else " " if out.endswith(":") else "; ") + line
+    return out
+
+
 def _fail(path: Path, msg: str) -> RobotSpecError:
-    return RobotSpecError(f"robot spec {path}: {msg}")
+    return RobotSpecError(_one_line(f"robot spec {path}: {msg}"))
+
+
+def _os_reason(exc: OSError) -> str:
+    return exc.strerror or type(exc).__name__
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
-    if not path.is_file():
-        raise _fail(path, "file not found")
+    try:  # is_file() too raises on a path under an unreadable folder
+        if not path.is_file():
+            raise _fail(path, "file not found")
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise _fail(path, f"not a UTF-8 text file ({exc.reason})") from None
+    except OSError as exc:
+        raise _fail(path, f"cannot be read ({_os_reason(exc)})") from None
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
         raise _fail(path, f"not valid TOML ({exc})") from None
+
+
+def _reject_unknown(
+    path: Path, table: Mapping[str, Any], known: tuple[str, ...], section: str
+) -> None:
+    """Raise on the first key of `table` not in `known` (`section`: ``""`` at the top level)."""
+    for key, value in table.items():
+        if key in known:
+            continue
+        if not section:
+            what = f"table [{key}]" if isinstance(value, dict) else f"key {key}"
+            shown = (f"[{k}]" if k in TOP_TABLES else k for k in known)
+            raise _fail(path, f"unknown {what}; known keys and tables: {', '.join(shown)}")
+        raise _fail(path, f"unknown key {section}.{key}; known: {', '.join(known)}")
 
 
 def _table(path: Path, data: Mapping[str, Any], key: str) -> Mapping[str, Any]:
@@ -120,6 +161,7 @@ def _pairs(
         entry = table.get(key)
         if not isinstance(entry, dict):
             raise _fail(path, f'missing {section}.{key} = {{ left = "...", right = "..." }}')
+        _reject_unknown(path, entry, SIDES, f"{section}.{key}")
         out[key] = SidePair(
             _string(path, entry, "left", f"{section}.{key}."),
             _string(path, entry, "right", f"{section}.{key}."),
@@ -131,12 +173,17 @@ def _pairs(
 
 
 def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
-    if not mjcf.is_file():
-        raise _fail(path, f"mjcf = {str(mjcf)!r}: file not found")
+    try:  # MuJoCo's own messages for a folder or an unreadable file are vaguer
+        if not mjcf.is_file():
+            raise _fail(path, f"mjcf = {str(mjcf)!r}: file not found")
+        with mjcf.open("rb"):
+            pass
+    except OSError as exc:
+        raise _fail(path, f"MJCF {mjcf} cannot be read ({_os_reason(exc)})") from None
     try:
         model = mujoco.MjModel.from_xml_path(str(mjcf))
-    except ValueError as exc:
-        raise _fail(path, f"MJCF {mjcf} does not compile: {str(exc).strip()}") from None
+    except ValueError as exc:  # MuJoCo's message spans lines: one line of it, "; "-joined
+        raise _fail(path, f"MJCF {mjcf} does not compile: {exc}") from None
     joints = [
         model.joint(i).name
         for i in range(model.njnt)
@@ -162,6 +209,7 @@ def _check_names(
 
 def _stance(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
     table = _table(path, data, "stance")
+    _reject_unknown(path, table, STANCE_KEYS, "stance")
     stance = {}
     for key in STANCE_KEYS:
         if key not in table:
@@ -177,7 +225,10 @@ def _velocities(
     path: Path, data: Mapping[str, Any], joints: list[str]
 ) -> tuple[float, dict[str, float]]:
     limits = data.get("limits", {})
-    table = limits.get("velocity_rad_s", {}) if isinstance(limits, dict) else None
+    if not isinstance(limits, dict):
+        raise _fail(path, "limits must be a table [limits]")
+    _reject_unknown(path, limits, LIMIT_KEYS, "limits")
+    table = limits.get("velocity_rad_s", {})
     if not isinstance(table, dict):
         raise _fail(path, "limits.velocity_rad_s must be a table { default = ..., joint = ... }")
     default = _number(path, table.get("default", 15.0), "limits.velocity_rad_s.default")
@@ -208,13 +259,23 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         The validated spec, with absolute paths.
 
     Raises:
-        RobotSpecError: The file is missing or not TOML, a key is missing, or a role, site or
-            limit names a joint or site that the MJCF lacks (one line naming it and the file).
+        RobotSpecError: The file is missing, unreadable or not TOML, a key is missing or
+            unknown (a misspelt table too), the MJCF is unreadable or does not compile, or a
+            role, site or limit names a joint or site that the MJCF lacks (one line naming
+            it and the file).
     """
-    p = Path(path).resolve() if path is not None else BUILTIN_SPEC
+    try:
+        p = Path(path).resolve() if path is not None else BUILTIN_SPEC
+    except (OSError, RuntimeError) as exc:  # e.g. a symlink loop
+        raise RobotSpecError(_one_line(f"robot spec {path}: cannot be resolved ({exc})")) from None
     data = _read_toml(p)
+    _reject_unknown(p, data, TOP_KEYS, "")
     name = _string(p, data, "name", "")
-    mjcf = (p.parent / _string(p, data, "mjcf", "")).resolve()
+    mjcf_name = _string(p, data, "mjcf", "")
+    try:
+        mjcf = (p.parent / mjcf_name).resolve()
+    except (OSError, RuntimeError) as exc:
+        raise _fail(p, f"mjcf = {mjcf_name!r} cannot be resolved ({exc})") from None
     joints, site_names = _mjcf_names(p, mjcf)
     roles = _pairs(p, data, "roles", ROLES)
     sites = _pairs(p, data, "sites", SITES)
