@@ -47,3 +47,7 @@ class CalibrationError(JumpgenError):
 
 class ResultsError(JumpgenError):
     """A results folder is missing files or holds malformed ones."""
+
+
+class OutputDirError(JumpgenError):
+    """An output folder is refused (it holds others' files, is in use, read-only, ...)."""

@@ -12,6 +12,7 @@ import pytest
 
 from jumpgen.cli.main import OnceFilter, main
 from jumpgen.config import config_from_dict, default_config
+from jumpgen.results import MARKER
 
 
 def _run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
@@ -129,6 +130,7 @@ def test_failed_plan_leaves_existing_folder_untouched(
 ) -> None:
     out_dir = tmp_path / "keep"
     out_dir.mkdir()
+    (out_dir / MARKER).write_text("{}", encoding="utf-8")  # an earlier jumpgen output
     (out_dir / "old.txt").write_text("precious", encoding="utf-8")
     cfg = tmp_path / "c.toml"
     cfg.write_text("[slip]\nstroke_amplitude_m = 0.001\n", encoding="utf-8")  # no take-off
@@ -136,9 +138,24 @@ def test_failed_plan_leaves_existing_folder_untouched(
         capsys, "plan", "--scenario", "no-swing", "--config", str(cfg), "--out", str(out_dir)
     )
     assert code == 2 and "take-off" in err
-    assert [p.name for p in out_dir.iterdir()] == ["old.txt"]
+    assert sorted(p.name for p in out_dir.iterdir()) == [MARKER, "old.txt"]
     assert (out_dir / "old.txt").read_text(encoding="utf-8") == "precious"
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".keep")] == []
+
+
+def test_error_names_the_output_folder_not_the_temporary_one(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from jumpgen.errors import ResultsError
+    from jumpgen.experiments import reproduce
+
+    def fail(tmp: Path, report: bool, progress: object) -> None:
+        raise ResultsError(f"results folder {tmp}: no_swing/sim.csv is broken")
+
+    monkeypatch.setattr(reproduce, "_finish", fail)
+    out_dir = tmp_path / "named"
+    code, _, err = _run(capsys, "run", "--scenario", "no-swing", "--out", str(out_dir))
+    assert code == 2 and f"results folder {out_dir}: no_swing" in err and "jumpgen-tmp" not in err
 
 
 def test_feedback_gain_above_the_rate_is_refused(

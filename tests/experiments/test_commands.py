@@ -11,6 +11,7 @@ import pytest
 from jumpgen.config import default_config, with_value
 from jumpgen.errors import ConfigError
 from jumpgen.experiments.reproduce import run_command
+from jumpgen.results import MARKER
 from jumpgen.robot import Robot
 
 SUMMARY_KEYS = {"robot", "knee_power_target_w", "wall_time_s", "versions", "config", "scenarios"}
@@ -44,7 +45,9 @@ def test_run_command_writes_the_results_schema(robot: Robot, tmp_path: Path) -> 
     assert run_command(robot, default_config(), "no-swing", out, calibrate=False, report=False) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) == SUMMARY_KEYS
-    assert set(summary["robot"]) == {"name", "mass_kg", "dof", "spec_path"}
+    assert set(summary["robot"]) == {"name", "mass_kg", "dof", "spec", "source_spec_path"}
+    assert summary["robot"]["spec"] == "robot/robot.toml"
+    assert (out / "robot" / "robot.toml").is_file() and (out / "robot" / "wathlete.xml").is_file()
     assert {"jumpgen", "python", "numpy", "scipy", "pinocchio", "mujoco"} <= set(
         summary["versions"]
     )
@@ -82,6 +85,7 @@ def _snapshot(folder: Path) -> dict[str, bytes]:
 def test_failing_run_leaves_out_untouched(robot: Robot, tmp_path: Path) -> None:
     out = tmp_path / "out"
     (out / "no_swing").mkdir(parents=True)
+    (out / MARKER).write_text("{}\n")  # an earlier jumpgen result
     (out / "summary.json").write_text('{"old": true}\n')
     (out / "no_swing" / "sim.csv").write_bytes(b"t\n0\n")
     before = _snapshot(out)

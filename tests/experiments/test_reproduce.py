@@ -3,15 +3,12 @@
 from __future__ import annotations
 
 import json
-import pickle
-import queue
 from pathlib import Path
 
 import pytest
 
 from jumpgen.config import default_config, with_value
-from jumpgen.errors import ConfigError, JumpgenError
-from jumpgen.experiments.reproduce import _worker, reproduce
+from jumpgen.experiments.reproduce import reproduce
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 
@@ -35,11 +32,3 @@ def test_reproduce_in_two_workers(robot: Robot, tmp_path: Path) -> None:
         assert (tmp_path / s.key / "sim.csv").is_file()
         assert any(m.startswith(f"{s.key}: ") for m in messages)
     assert (tmp_path / "config.toml").is_file()
-
-
-def test_worker_errors_survive_pickling(robot: Robot) -> None:
-    cfg = with_value(default_config(), "calibration.bracket", [0.3, 0.6])
-    with pytest.raises(JumpgenError) as info:
-        _worker(str(robot.spec.spec_path), cfg, Scenario.NO_SWING, "/nonexistent", queue.Queue())
-    assert not isinstance(info.value, ConfigError)
-    assert "slip.stroke_amplitude_m" in str(pickle.loads(pickle.dumps(info.value)))

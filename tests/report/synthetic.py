@@ -15,6 +15,8 @@ import mujoco
 import numpy as np
 
 from jumpgen.experiments.tables import write_csv
+from jumpgen.results import MARKER
+from jumpgen.results.robot_files import copy_robot_files
 from jumpgen.robot import Robot
 
 G = 9.81
@@ -239,12 +241,15 @@ def write_results(
 ) -> Path:
     """Write a results folder of the given scenarios; returns ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
+    (folder / MARKER).write_text("{}\n")
+    copy_robot_files(robot.spec, folder)
     summary: dict = {
         "robot": {
             "name": robot.name,
             "mass_kg": robot.mass_kg,
             "dof": robot.dof,
-            "spec_path": str(robot.spec.spec_path),
+            "spec": "robot/robot.toml",
+            "source_spec_path": str(robot.spec.spec_path),
         },
         "knee_power_target_w": 400.0,
         "wall_time_s": 1.0,

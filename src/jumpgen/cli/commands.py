@@ -6,6 +6,13 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+from jumpgen.errors import ResultsError
+
+if TYPE_CHECKING:
+    from jumpgen.results import OutputTarget
+    from jumpgen.robot import Robot
 
 
 def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
@@ -13,6 +20,16 @@ def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     from jumpgen.robot import load_robot
 
     return load_robot(args.robot), load_config(getattr(args, "config", None))
+
+
+def _target(args: argparse.Namespace, robot: Robot) -> OutputTarget:
+    """The checked ``--out`` folder: the robot files and the config in use are protected."""
+    from jumpgen.results import check_output
+
+    protected = [robot.spec.spec_path, robot.spec.mjcf_path]
+    if getattr(args, "config", None):
+        protected.append(Path(args.config))
+    return check_output(args.out, force=args.force, protected=protected)
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
@@ -34,18 +51,21 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """`jumpgen plan --scenario S --out DIR`: references.csv, trajectory.csv, plan.json."""
     from rich.console import Console
 
-    from jumpgen.experiments.outdir import atomic_dir
     from jumpgen.experiments.pipeline import plan_jump
     from jumpgen.experiments.save import write_plan
     from jumpgen.planning.scenarios import parse_scenario
+    from jumpgen.results import atomic_dir
+    from jumpgen.results.robot_files import copy_robot_files
 
     robot, cfg = _load(args)
+    target = _target(args, robot)
     scenario = parse_scenario(args.scenario)
     console = Console(stderr=True)
     with console.status(f"planning {scenario.cli_name}"):
         planned = plan_jump(robot, cfg, scenario)
-    with atomic_dir(args.out) as tmp:
+    with atomic_dir(target) as tmp:
         write_plan(tmp, planned, cfg)
+        copy_robot_files(robot.spec, tmp)
     res = planned.trajectory.residuals
     tl = planned.references.timeline
     console.print(
@@ -69,7 +89,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         robot,
         cfg,
         args.scenario,
-        Path(args.out),
+        _target(args, robot),
         calibrate=args.calibrate,
         report=not args.no_report,
     )
@@ -80,12 +100,18 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     from jumpgen.experiments.reproduce import reproduce_command
 
     robot, cfg = _load(args)
-    return reproduce_command(robot, cfg, Path(args.out), report=not args.no_report)
+    return reproduce_command(robot, cfg, _target(args, robot), report=not args.no_report)
 
 
 def cmd_report(args: argparse.Namespace) -> int:
     """`jumpgen report DIR`: tables, figures and report.html from saved results only."""
     from jumpgen.report import write_report
+    from jumpgen.results import recover
 
-    write_report(Path(args.dir))
+    folder = Path(args.dir)
+    try:
+        recover(folder.absolute())
+    except OSError as exc:
+        raise ResultsError(f"{folder}: cannot clean up after an earlier run ({exc})") from None
+    write_report(folder)
     return 0

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import logging
+import signal
 import sys
 from collections.abc import Callable, Sequence
+from types import FrameType
 
 from jumpgen.cli.parser import build_parser
 from jumpgen.errors import JumpgenError
@@ -63,18 +65,45 @@ def _setup_logging() -> None:
     root.setLevel(logging.WARNING)
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that every clean-up runs (like Ctrl-C)."""
+
+
+def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    raise Terminated
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the `jumpgen` command; return its exit code (2 on any `JumpgenError`)."""
+    """Run the `jumpgen` command; return its exit code.
+
+    Returns:
+        0 on success, 2 on any `JumpgenError` or operating-system error (one line on stderr),
+        130 on Ctrl-C and 143 on SIGTERM (after the temporary output is removed).
+    """
     args = build_parser().parse_args(argv)
     _setup_logging()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         return _commands()[args.command](args)
     except JumpgenError as exc:
-        sys.stderr.write(f"jumpgen {args.command}: error: {exc}\n")
+        sys.stderr.write(f"jumpgen {args.command}: error: {_one_line(str(exc))}\n")
+        return 2
+    except OSError as exc:
+        where = f": {exc.filename}" if exc.filename else ""
+        sys.stderr.write(f"jumpgen {args.command}: error: {exc.strerror or exc}{where}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("jumpgen: interrupted\n")
         return 130
+    except Terminated:
+        sys.stderr.write("jumpgen: terminated\n")
+        return 143
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

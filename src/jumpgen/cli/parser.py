@@ -72,4 +72,16 @@ def _add_robot(p: argparse.ArgumentParser) -> None:
 def _add_common(p: argparse.ArgumentParser) -> None:
     _add_robot(p)
     p.add_argument("--config", default=None, metavar="FILE", help="configuration TOML")
-    p.add_argument("--out", required=True, metavar="DIR", help="output folder (written atomically)")
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="output folder: written whole, then swapped in; an existing one is replaced only "
+        "if it is empty or was written by jumpgen",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="also replace a non-empty --out folder that jumpgen did not write (never the "
+        "current or home folder, one holding them, or one holding the robot files in use)",
+    )

@@ -10,20 +10,15 @@ from __future__ import annotations
 
 import logging
 import platform
-import queue
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 from jumpgen import __version__
 from jumpgen.config import JumpgenConfig, config_to_dict, dump_config
-from jumpgen.errors import JumpgenError
 from jumpgen.experiments.calibrate import calibrate
-from jumpgen.experiments.outdir import atomic_dir
 from jumpgen.experiments.save import write_json
 from jumpgen.experiments.scenario_run import (
     ProgressFn,
@@ -32,7 +27,10 @@ from jumpgen.experiments.scenario_run import (
     scenario_summary,
     write_scenario,
 )
+from jumpgen.experiments.workers import Job, run_jobs
 from jumpgen.planning.scenarios import Scenario, parse_scenario
+from jumpgen.results import OutputTarget, atomic_dir, check_output
+from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME, copy_robot_files
 from jumpgen.robot import Robot, load_robot
 
 logger = logging.getLogger(__name__)
@@ -67,7 +65,8 @@ def summary_dict(
             "name": robot.name,
             "mass_kg": robot.mass_kg,
             "dof": robot.dof,
-            "spec_path": str(robot.spec.spec_path),
+            "spec": f"{ROBOT_DIR}/{SPEC_NAME}",
+            "source_spec_path": str(robot.spec.spec_path),
         },
         "knee_power_target_w": cfg.calibration.knee_power_target_w,
         "wall_time_s": wall_time_s,
@@ -80,7 +79,15 @@ def summary_dict(
 def write_summary(
     folder: Path, robot: Robot, cfg: JumpgenConfig, scenarios: dict[str, Any], wall_time_s: float
 ) -> dict[str, Any]:
-    """Write ``config.toml`` and ``summary.json`` into `folder`; return the summary."""
+    """Write ``config.toml``, ``summary.json`` and the robot's files into `folder`.
+
+    Returns:
+        The summary.
+
+    Raises:
+        ResultsError: The robot files cannot be copied.
+    """
+    copy_robot_files(robot.spec, folder)
     summary = summary_dict(robot, cfg, scenarios, wall_time_s)
     (folder / "config.toml").write_text(dump_config(cfg), encoding="utf-8")
     write_json(folder / "summary.json", summary)
@@ -161,60 +168,22 @@ def reproduce(
     return write_summary(folder, robot, cfg, scenarios, time.perf_counter() - t0)
 
 
-@cache
-def _worker_robot(spec_path: str) -> Robot:
-    return load_robot(spec_path)
-
-
-def _worker(
-    spec_path: str, cfg: JumpgenConfig, scenario: Scenario, folder: str, messages: Any
+def _scenario_job(
+    spec_path: str, cfg: JumpgenConfig, scenario: Scenario, folder: str, progress: ProgressFn
 ) -> dict[str, Any]:
-    """Worker-process body: one calibrated scenario; errors come back as picklable errors."""
-    try:
-        return scenario_result(
-            _worker_robot(spec_path), cfg, scenario, Path(folder), True, messages.put
-        )
-    except JumpgenError as exc:
-        if type(exc).__init__ is Exception.__init__:
-            raise
-        # Subclasses with their own constructor (e.g. ConfigError) do not survive pickling.
-        raise JumpgenError(str(exc)) from None
+    """Worker-process body: one calibrated scenario (the robot reloaded from its spec)."""
+    return scenario_result(load_robot(spec_path), cfg, scenario, Path(folder), True, progress)
 
 
 def _reproduce_parallel(
     robot: Robot, cfg: JumpgenConfig, folder: Path, progress: ProgressFn | None, workers: int
 ) -> dict[str, Any]:
-    import multiprocessing
-
-    with multiprocessing.Manager() as manager, ProcessPoolExecutor(workers) as pool:
-        messages = manager.Queue()
-        futures: dict[str, Future[dict[str, Any]]] = {
-            s.key: pool.submit(_worker, str(robot.spec.spec_path), cfg, s, str(folder), messages)
-            for s in sorted(Scenario, key=lambda s: not s.arm_in_slip)  # longest first
-        }
-        while not all(f.done() for f in futures.values()):
-            _drain(messages, progress, timeout_s=0.1)
-        _drain(messages, progress, timeout_s=0.0)
-        try:
-            return {key: f.result() for key, f in futures.items()}
-        except BaseException:
-            for f in futures.values():
-                f.cancel()
-            raise
-
-
-def _drain(messages: Any, progress: ProgressFn | None, timeout_s: float) -> None:
-    try:
-        message = messages.get(timeout=timeout_s) if timeout_s > 0 else messages.get_nowait()
-    except queue.Empty:
-        return
-    while True:
-        if progress is not None:
-            progress(message)
-        try:
-            message = messages.get_nowait()
-        except queue.Empty:
-            return
+    spec = str(robot.spec.spec_path)
+    jobs = [
+        Job(s.key, _scenario_job, (spec, cfg, s, str(folder)))
+        for s in sorted(Scenario, key=lambda s: not s.arm_in_slip)  # longest first
+    ]
+    return run_jobs(jobs, workers, progress)
 
 
 # ----------------------------------------------------------------------------- commands
@@ -275,8 +244,20 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
     Console(stderr=True).print(table)
 
 
+def _target(out: OutputTarget | str | Path, robot: Robot) -> OutputTarget:
+    """`out` checked by the output-folder rule, the robot's files protected."""
+    if isinstance(out, OutputTarget):
+        return out
+    return check_output(out, protected=(robot.spec.spec_path, robot.spec.mjcf_path))
+
+
 def run_command(
-    robot: Robot, cfg: JumpgenConfig, scenario_name: str, out: Path, calibrate: bool, report: bool
+    robot: Robot,
+    cfg: JumpgenConfig,
+    scenario_name: str,
+    out: OutputTarget | str | Path,
+    calibrate: bool,
+    report: bool,
 ) -> int:
     """`jumpgen run`: one scenario (calibrated or as configured) into `out`, atomically.
 
@@ -289,14 +270,17 @@ def run_command(
         JumpgenError: Unknown scenario, planning or calibration failure; `out` is untouched.
     """
     scenario = parse_scenario(scenario_name)
-    with _progress_display(scenario.cli_name) as progress, atomic_dir(out) as tmp:
+    target = _target(out, robot)
+    with _progress_display(scenario.cli_name) as progress, atomic_dir(target) as tmp:
         summary = run_one(robot, cfg, scenario, tmp, calibrate, progress)
         _finish(tmp, report, progress)
-    print_summary(summary, out)
+    print_summary(summary, target.path)
     return 0
 
 
-def reproduce_command(robot: Robot, cfg: JumpgenConfig, out: Path, report: bool) -> int:
+def reproduce_command(
+    robot: Robot, cfg: JumpgenConfig, out: OutputTarget | str | Path, report: bool
+) -> int:
     """`jumpgen reproduce`: the three calibrated scenarios into `out`, atomically.
 
     Returns:
@@ -305,8 +289,9 @@ def reproduce_command(robot: Robot, cfg: JumpgenConfig, out: Path, report: bool)
     Raises:
         JumpgenError: A scenario could not be calibrated; `out` is untouched.
     """
-    with _progress_display("reproduce") as progress, atomic_dir(out) as tmp:
+    target = _target(out, robot)
+    with _progress_display("reproduce") as progress, atomic_dir(target) as tmp:
         summary = reproduce(robot, cfg, tmp, progress)
         _finish(tmp, report, progress)
-    print_summary(summary, out)
+    print_summary(summary, target.path)
     return 0

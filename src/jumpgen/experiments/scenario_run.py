@@ -108,11 +108,13 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     """The summary.json entry of one scenario (docs/results-format.md).
 
     Returns:
-        ``sim.metrics.to_dict()`` plus ``calibration`` (or None), ``planned`` (take-off time,
+        ``sim.metrics.to_dict()`` plus ``status_reason`` (why the simulation ended so),
+        ``calibration`` (or None), ``planned`` (take-off time,
         vertical take-off velocity and jump height of the plan) and ``residuals``.
     """
     plan = plan_summary(run.planned, run.cfg)
     out = run.sim.metrics.to_dict()
+    out["status_reason"] = run.sim.reason
     out["calibration"] = None if run.calibration is None else run.calibration.to_dict()
     out["planned"] = {
         "takeoff_time_s": plan["takeoff_time_s"],

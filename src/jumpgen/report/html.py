@@ -104,6 +104,7 @@ def report_html(
     tables: Sequence[Table],
     figures: Sequence[Media],
     frames: Sequence[Media],
+    notes: Sequence[str] = (),
 ) -> str:
     """Return the whole report page.
 
@@ -112,6 +113,7 @@ def report_html(
         tables: Table I and Table II.
         figures: The plots, in order.
         frames: Filmstrips, animations and videos, in order.
+        notes: Sentences shown above the figures (e.g. scenarios that could not be drawn).
     """
     parts = [
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">',
@@ -119,6 +121,7 @@ def report_html(
         _header(summary),
         *(table_html(t) for t in tables),
         "<h2>Figures</h2>\n",
+        *(f'<p class="note">{html.escape(n)}</p>\n' for n in notes),
         *(media_html(f) for f in figures),
         "<h2>Frames and animations (paper Fig. 8)</h2>\n",
         "<p>Red arrows: ground reaction force at each contact sphere (1 m per 500 N, "

@@ -6,7 +6,7 @@ import json
 import logging
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -111,7 +111,8 @@ class ScenarioData:
         sinking = _first_time(self.references, "sinking", _finite(pt.get("start"), 0.0))
         starts = [sinking, float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
         out = dict(zip(PHASES, starts, strict=True))
-        out["end"] = max(float(self.sim["t"][-1]), takeoff)
+        sim_end = float(self.sim["t"][-1]) if len(self.sim["t"]) else 0.0
+        out["end"] = max(sim_end, takeoff)
         return out
 
     @property
@@ -149,13 +150,17 @@ class Results:
         folder: The results folder.
         summary: ``summary.json``.
         spec: The robot spec named by the summary.
-        scenarios: Scenario key -> its data, in display order.
+        scenarios: Scenario key -> its data, in display order: those whose simulation
+            recorded the motion (at least 2 rows of sim.csv), which the figures draw.
+        unrecorded: Scenario key -> its status and reason, for those whose simulation
+            recorded nothing to draw (e.g. diverged while settling); tables still list them.
     """
 
     folder: Path
     summary: Mapping[str, Any]
     spec: RobotSpec
     scenarios: dict[str, ScenarioData]
+    unrecorded: dict[str, str] = field(default_factory=dict)
 
 
 def _finite(x: Any, default: Any) -> Any:
@@ -264,7 +269,7 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
     return summary
 
 
-def _read_columns(folder: Path, rel: str, required: tuple[str, ...]) -> Columns:
+def _read_columns(folder: Path, rel: str, required: tuple[str, ...], min_rows: int = 2) -> Columns:
     path = folder / rel
     if not _is_file(folder, rel):
         raise _missing(folder, rel)
@@ -275,8 +280,8 @@ def _read_columns(folder: Path, rel: str, required: tuple[str, ...]) -> Columns:
         listed = f"{lacking[:MAX_LISTED]}" + (f" and {more} more" if more > 0 else "")
         raise ResultsError(f"results folder {folder}: {rel} lacks columns {listed}")
     t = cols["t"]
-    if len(t) < 2:
-        raise ResultsError(f"results folder {folder}: {rel} has fewer than 2 rows")
+    if len(t) < min_rows:
+        raise ResultsError(f"results folder {folder}: {rel} has fewer than {min_rows} rows")
     if not (np.all(np.isfinite(t)) and np.all(np.diff(t) >= 0.0)):
         raise ResultsError(
             f"results folder {folder}: {rel} column t is not finite and non-decreasing [s]"
@@ -304,6 +309,9 @@ def load_scenario(
 ) -> ScenarioData:
     """Read the four files of one scenario.
 
+    A simulation that did not jump (fell, diverged) may have recorded nothing: its sim.csv
+    may hold a header only, and the report draws what there is.
+
     Raises:
         ResultsError: A file is missing or lacks what the report draws.
     """
@@ -317,25 +325,38 @@ def load_scenario(
         plan=plan,
         references=_read_columns(folder, f"{key}/references.csv", REF_COLUMNS),
         trajectory=_read_columns(folder, f"{key}/trajectory.csv", ("t", *BASE_COLUMNS, *joints)),
-        sim=_read_columns(folder, f"{key}/sim.csv", sim_cols),
+        sim=_read_columns(
+            folder,
+            f"{key}/sim.csv",
+            sim_cols,
+            min_rows=2 if metrics.get("status") == "jumped" else 0,
+        ),
     )
 
 
-def summary_spec(summary: Mapping[str, Any]) -> RobotSpec:
-    """Return the robot spec named in the summary (the built-in one if it cannot be found).
+def summary_spec(folder: Path, summary: Mapping[str, Any]) -> RobotSpec:
+    """Return the robot spec saved in the results folder (``robot.spec`` of summary.json).
+
+    The robot files travel with the results (``robot/``), so a moved folder is drawn on the
+    robot that produced it.
 
     Raises:
-        ResultsError: The spec exists but is invalid.
+        ResultsError: The copy is missing or does not load.
     """
     robot = summary.get("robot")
-    path = robot.get("spec_path") if isinstance(robot, Mapping) else None
-    if isinstance(path, str) and Path(path).is_file():
-        try:
-            return load_spec(path)
-        except RobotSpecError as exc:
-            raise ResultsError(f"summary.json robot.spec_path: {exc}") from None
-    logger.warning("robot spec %r not found; using the built-in robot", path)
-    return load_spec(None)
+    rel = robot.get("spec") if isinstance(robot, Mapping) else None
+    if not isinstance(rel, str) or not rel:
+        raise ResultsError(
+            f"results folder {folder}: summary.json names no robot.spec (the copy of the robot "
+            "files that jumpgen saves with its results); run the experiment again"
+        )
+    path = Path(folder) / rel
+    if not path.is_file():
+        raise ResultsError(f"results folder {folder}: {rel} (the robot spec) is missing")
+    try:
+        return load_spec(path)
+    except RobotSpecError as exc:
+        raise ResultsError(f"results folder {folder}: {rel}: {exc}") from None
 
 
 def load_results(folder: Path, writable: bool = True) -> Results:
@@ -351,9 +372,15 @@ def load_results(folder: Path, writable: bool = True) -> Results:
     """
     folder = Path(folder)
     summary = load_summary(folder, writable)
-    spec = summary_spec(summary)
-    scenarios = {
-        key: load_scenario(folder, key, metrics, spec)
+    spec = summary_spec(folder, summary)
+    loaded = [
+        load_scenario(folder, key, metrics, spec)
         for key, metrics in scenario_metrics(summary).items()
+    ]
+    scenarios = {s.key: s for s in loaded if len(s.sim["t"]) >= 2}
+    unrecorded = {
+        s.key: f"{s.metrics.get('status')}: {s.metrics.get('status_reason') or 'no reason saved'}"
+        for s in loaded
+        if s.key not in scenarios
     }
-    return Results(folder=folder, summary=summary, spec=spec, scenarios=scenarios)
+    return Results(folder, summary, spec, scenarios, unrecorded)

@@ -103,13 +103,21 @@ def write_report(folder: Path, progress: Progress | None = None) -> Path:
     res = load_results(folder)
     write_tables(folder)
     model = _model(res)
-    figures = [
-        Media(f.path, f.caption) for f in write_figures(res, model, folder / "figures", progress)
+    figures: list[Media] = []
+    frames: list[Media] = []
+    if res.scenarios:
+        figures = [
+            Media(f.path, f.caption)
+            for f in write_figures(res, model, folder / "figures", progress)
+        ]
+        frames = write_frames(res, model, folder / "frames", progress)
+    notes = [
+        f"{scenario_label(key)} is not drawn: its simulation recorded nothing ({why})."
+        for key, why in res.unrecorded.items()
     ]
-    frames = write_frames(res, model, folder / "frames", progress)
     _notify(progress, "writing report.html")
     path = folder / "report.html"
-    page = report_html(res.summary, report_tables(res.summary), figures, frames)
+    page = report_html(res.summary, report_tables(res.summary), figures, frames, notes)
     path.write_text(page, encoding="utf-8")
     logger.info("wrote %s", path)
     return path

@@ -1,0 +1,99 @@
+"""The robot files travel with the results: a copy of the spec and its MJCF in ``robot/``.
+
+A results folder is self-contained: ``robot/`` holds the spec TOML, the MJCF and the files
+the MJCF names (includes, meshes, textures) at the same relative paths, so a folder moved to
+another machine is redrawn on the robot that produced it, not on whatever robot is installed.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import tomllib
+import xml.etree.ElementTree as ET
+from pathlib import Path, PurePosixPath
+
+from jumpgen.errors import ResultsError, RobotSpecError
+from jumpgen.robot import RobotSpec, load_spec
+
+ROBOT_DIR = "robot"
+"""Sub-folder of a results folder holding the robot files."""
+
+SPEC_NAME = "robot.toml"
+_ASSET_DIR_OF_TAG = {
+    "mesh": "meshdir",
+    "skin": "meshdir",
+    "hfield": "meshdir",
+    "texture": "texturedir",
+}
+_MJCF_KEY = re.compile(r"""^(mjcf\s*=\s*)("(?:[^"\\]|\\.)*"|'[^']*')""", re.MULTILINE)
+
+
+def saved_spec_path(folder: Path) -> Path:
+    """Where the copy of the robot spec lives in a results folder."""
+    return Path(folder) / ROBOT_DIR / SPEC_NAME
+
+
+def _asset_files(mjcf: Path) -> list[PurePosixPath]:
+    """Relative paths (from the MJCF's folder) of the files the MJCF names."""
+    try:
+        root = ET.parse(mjcf).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ResultsError(f"cannot copy robot MJCF {mjcf}: {exc}") from None
+    compiler = root.find("compiler")
+    dirs = {} if compiler is None else compiler.attrib
+    files = []
+    for element in root.iter():
+        name = element.get("file")
+        if name is None:
+            continue
+        base = "" if element.tag == "include" else dirs.get(_ASSET_DIR_OF_TAG.get(element.tag, ""))
+        base = base or dirs.get("assetdir", "")
+        rel = PurePosixPath(base) / name
+        if rel.is_absolute() or ".." in rel.parts:
+            continue  # absolute and outside-the-folder files load from where they are
+        files.append(rel)
+    return files
+
+
+def _spec_text(spec: RobotSpec, mjcf_name: str) -> str:
+    """The spec's text, with its ``mjcf`` key pointing at `mjcf_name` beside it."""
+    text = spec.spec_path.read_text(encoding="utf-8")
+    if tomllib.loads(text).get("mjcf") == mjcf_name:
+        return text
+    quoted = '"' + mjcf_name.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    new = _MJCF_KEY.sub(lambda m: m.group(1) + quoted, text, count=1)
+    if tomllib.loads(new).get("mjcf") != mjcf_name:
+        raise ResultsError(f"cannot rewrite the mjcf key of {spec.spec_path} for its copy")
+    return new
+
+
+def copy_robot_files(spec: RobotSpec, folder: Path) -> RobotSpec:
+    """Copy the robot spec, its MJCF and the MJCF's relative assets into ``folder/robot``.
+
+    Args:
+        spec: The spec in use.
+        folder: The results folder being written.
+
+    Returns:
+        The spec loaded from the copy (so the copy is known to compile).
+
+    Raises:
+        ResultsError: A file cannot be read or written, or the copy does not load.
+    """
+    dest = Path(folder) / ROBOT_DIR
+    mjcf_dir = spec.mjcf_path.parent
+    try:
+        dest.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(spec.mjcf_path, dest / spec.mjcf_path.name)
+        for rel in _asset_files(spec.mjcf_path):
+            target = dest / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(mjcf_dir / rel, target)
+        saved_spec_path(folder).write_text(_spec_text(spec, spec.mjcf_path.name), encoding="utf-8")
+    except OSError as exc:
+        raise ResultsError(f"cannot copy the robot files into {dest}: {exc}") from None
+    try:
+        return load_spec(saved_spec_path(folder))
+    except RobotSpecError as exc:
+        raise ResultsError(f"the copy of the robot in {dest} does not load: {exc}") from None

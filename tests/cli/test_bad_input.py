@@ -1,0 +1,296 @@
+"""Bad input, every class of it: exit 2, one line on stderr, no traceback, nothing touched.
+
+Each case builds its input inside a sandbox folder, runs the real `jumpgen` command in-process,
+and compares every file and folder of the sandbox (hidden ones included) before and after.
+Cases about permissions run with the effective user id of `nobody` (root ignores permissions);
+they are skipped, with the reason, where that cannot be arranged.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from jumpgen.cli.main import main
+from jumpgen.results import MARKER
+
+NOBODY = 65534
+COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact"
+
+
+@dataclass(frozen=True)
+class Case:
+    """One bad input.
+
+    Attributes:
+        name: Test id.
+        argv: The command line; ``{S}`` stands for the sandbox folder.
+        needle: Text the one error line must contain.
+        setup: Prepares the sandbox (beyond the common content).
+        unprivileged: Run as a non-root user (the case is about permissions).
+    """
+
+    name: str
+    argv: str
+    needle: str
+    setup: Callable[[Path], None] | None = None
+    unprivileged: bool = False
+
+
+def _write(rel: str, text: str | bytes, mode: int | None = None) -> Callable[[Path], None]:
+    def setup(s: Path) -> None:
+        p = s / rel
+        p.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(text, bytes):
+            p.write_bytes(text)
+        else:
+            p.write_text(text, encoding="utf-8")
+        if mode is not None:
+            p.chmod(mode)
+
+    return setup
+
+
+def _chmod(rel: str, mode: int) -> Callable[[Path], None]:
+    return lambda s: (s / rel).chmod(mode)
+
+
+def _spec_edit(old: str, new: str) -> Callable[[Path], None]:
+    def setup(s: Path) -> None:
+        spec = s / "my" / "robot.toml"
+        text = spec.read_text(encoding="utf-8")
+        assert old in text
+        spec.write_text(text.replace(old, new), encoding="utf-8")
+
+    return setup
+
+
+def _mjcf_break(s: Path) -> None:
+    mjcf = s / "my" / "compact.xml"
+    mjcf.write_text(mjcf.read_text(encoding="utf-8").replace("<body ", "<bdoy ", 1))
+
+
+def _sim_csv(edit: Callable[[bytes], bytes]) -> Callable[[Path], None]:
+    def setup(s: Path) -> None:
+        p = s / "res" / "no_swing" / "sim.csv"
+        p.write_bytes(edit(p.read_bytes()))
+
+    return setup
+
+
+def _one_text_cell(data: bytes) -> bytes:
+    lines = data.split(b"\n")
+    cells = lines[5].split(b",")
+    cells[3] = b"oops"
+    lines[5] = b",".join(cells)
+    return b"\n".join(lines)
+
+
+def _cfg(text: str) -> Callable[[Path], None]:
+    return _write("c.toml", text)
+
+
+PLAN = "plan --scenario arm-swing"
+CASES = [
+    # output folders: never a user's, the current, the home folder or the robot's own
+    Case("out-dot", f"{PLAN} --out .", "current folder"),
+    Case("out-dot-force", f"{PLAN} --out . --force", "current folder"),
+    Case("out-empty", f"{PLAN} --out=", "empty path"),
+    Case("out-parent-force", f"{PLAN} --out .. --force", "current folder"),
+    Case("out-home-force", f"{PLAN} --out {{HOME}} --force", "home folder"),
+    Case("out-user-folder", f"{PLAN} --out u", "did not write"),
+    Case("run-user-folder", "run --scenario no-swing --out u", "did not write"),
+    Case("reproduce-user-folder", "reproduce --out u", "did not write"),
+    Case("out-robot-folder", f"{PLAN} --robot my/robot.toml --out my", "which this run uses"),
+    Case(
+        "out-robot-folder-force",
+        f"{PLAN} --robot my/robot.toml --out my --force",
+        "which this run uses",
+    ),
+    Case(
+        "out-config-folder",
+        f"{PLAN} --config cfgdir/c.toml --out cfgdir",
+        "which this run uses",
+        _write("cfgdir/c.toml", ""),
+    ),
+    Case("out-symlink", f"{PLAN} --out link", "symbolic link"),
+    Case("out-symlink-force", f"{PLAN} --out link --force", "symbolic link"),
+    Case("out-file", f"{PLAN} --out u/thesis.txt --force", "not a folder"),
+    Case(
+        "out-under-read-only",
+        f"{PLAN} --out ro/new",
+        "permission denied",
+        lambda s: ((s / "ro").mkdir(), (s / "ro").chmod(0o555)),
+        unprivileged=True,
+    ),
+    Case(
+        "out-read-only-results",
+        f"{PLAN} --out res",
+        "read-only",
+        _chmod("res", 0o555),
+        unprivileged=True,
+    ),
+    # configuration files and values
+    Case("config-missing", f"{PLAN} --config nope.toml --out o", "nope.toml"),
+    Case("config-folder", f"{PLAN} --config u --out o", "--config"),
+    Case(
+        "config-unreadable",
+        f"{PLAN} --config c.toml --out o",
+        "c.toml",
+        _write("c.toml", "", mode=0o000),
+        unprivileged=True,
+    ),
+    Case("config-bad-toml", f"{PLAN} --config c.toml --out o", "valid TOML", _cfg("[slip\n")),
+    Case(
+        "config-unknown-key",
+        f"{PLAN} --config c.toml --out o",
+        "slip.stiffnes",
+        _cfg("[slip]\nstiffnes = 1\n"),
+    ),
+    Case(
+        "config-max-flight",
+        f"{PLAN} --config c.toml --out o",
+        "sim.max_flight_s",
+        _cfg("[sim]\nmax_flight_s = 1e300\n"),
+    ),
+    Case(
+        "config-stiffness",
+        f"{PLAN} --config c.toml --out o",
+        "slip.stiffness_n_per_m",
+        _cfg("[slip]\nstiffness_n_per_m = 1e300\n"),
+    ),
+    Case(
+        "config-timestep",
+        "run --scenario no-swing --config c.toml --out o",
+        "sim.timestep_s",
+        _cfg("[sim]\ntimestep_s = 1e-9\n"),
+    ),
+    Case(
+        "config-settle",
+        "run --scenario no-swing --config c.toml --out o",
+        "sim.settle_s",
+        _cfg("[sim]\nsettle_s = 1e9\n"),
+    ),
+    Case(
+        "config-no-takeoff",
+        f"{PLAN} --config c.toml --out res",
+        "take-off",
+        _cfg("[slip]\nstroke_amplitude_m = 0.001\n"),
+    ),
+    # robot specs and models
+    Case("spec-missing", f"{PLAN} --robot nope.toml --out o", "nope.toml"),
+    Case(
+        "spec-unreadable",
+        f"{PLAN} --robot my/robot.toml --out o",
+        "robot.toml",
+        _chmod("my/robot.toml", 0o000),
+        unprivileged=True,
+    ),
+    Case(
+        "spec-misspelt-table",
+        f"{PLAN} --robot my/robot.toml --out o",
+        "limit",
+        _spec_edit("[limits]", "[limit]"),
+    ),
+    Case("mjcf-error", f"{PLAN} --robot my/robot.toml --out o", "compact.xml", _mjcf_break),
+    # report of a results folder
+    Case("report-missing", "report nope", "nope"),
+    Case("report-not-results", "report u", "summary.json"),
+    Case("report-binary-csv", "report res", "sim.csv", _sim_csv(lambda b: bytes(range(256)) * 40)),
+    Case("report-text-cell", "report res", "sim.csv", _sim_csv(_one_text_cell)),
+    Case("report-read-only", "report res", "res", _chmod("res", 0o555), unprivileged=True),
+    # usage errors
+    Case("unknown-scenario", "plan --scenario moon-jump --out o", "moon-jump"),
+    Case("missing-out", "plan --scenario no-swing", "--out"),
+    Case("unknown-flag", f"{PLAN} --out o --fast", "--fast"),
+]
+
+
+def _snapshot(folder: Path) -> dict[str, object]:
+    """Every entry below `folder`: files by content, links by target, folders by mode."""
+    snap: dict[str, object] = {}
+    for p in sorted(folder.rglob("*")):
+        rel = str(p.relative_to(folder))
+        if p.is_symlink():
+            snap[rel] = ("link", os.readlink(p))
+        elif p.is_dir():
+            snap[rel] = ("dir", p.stat().st_mode)
+        else:
+            snap[rel] = ("file", p.stat().st_mode, p.read_bytes())
+    return snap
+
+
+@contextlib.contextmanager
+def _as_nobody(enabled: bool) -> Iterator[None]:
+    if not enabled or os.geteuid() != 0:
+        yield
+        return
+    os.setegid(NOBODY)
+    os.seteuid(NOBODY)
+    try:
+        yield
+    finally:
+        os.seteuid(0)
+        os.setegid(0)
+
+
+@pytest.fixture(scope="module")
+def saved_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real `jumpgen run --scenario no-swing --no-report` results folder, made once."""
+    out = tmp_path_factory.mktemp("saved") / "res"
+    assert main(["run", "--scenario", "no-swing", "--no-report", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.fixture
+def sandbox(saved_run: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+    """A folder every user may enter: a user's folder, a robot, saved results, a link."""
+    s = Path(tempfile.mkdtemp(prefix="jumpgen-bad-input-"))
+    s.chmod(0o777)
+    (s / "u").mkdir()
+    (s / "u" / "thesis.txt").write_text("years of work", encoding="utf-8")
+    shutil.copytree(COMPACT, s / "my")
+    shutil.copytree(saved_run, s / "res")
+    (s / "link").symlink_to("u")
+    home = s / "home"
+    home.mkdir()
+    monkeypatch.setenv("HOME", str(home))
+    monkeypatch.chdir(s)
+    yield s
+    for p in [s, *s.rglob("*")]:
+        if not p.is_symlink():
+            p.chmod(0o755)
+    shutil.rmtree(s)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_bad_input_is_one_line_exit_2_and_touches_nothing(
+    case: Case, sandbox: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    if case.unprivileged and os.geteuid() == 0 and not hasattr(os, "seteuid"):
+        pytest.skip("cannot drop root privileges here, and root ignores file permissions")
+    if case.setup is not None:
+        case.setup(sandbox)
+    argv = case.argv.replace("{HOME}", os.environ["HOME"]).split(" ")
+    argv = [a for a in argv if a]
+    before = _snapshot(sandbox)
+    assert (sandbox / "res" / MARKER).is_file()
+    capsys.readouterr()
+    with _as_nobody(case.unprivileged):
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse usage errors
+            code = exc.code  # type: ignore[assignment]
+    err = capsys.readouterr().err
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err and case.needle in lines[0], err
+    assert _snapshot(sandbox) == before
