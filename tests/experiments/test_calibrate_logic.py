@@ -132,3 +132,35 @@ def test_plans_over_the_speed_limit_are_skipped(monkeypatch: pytest.MonkeyPatch)
     calls.clear()
     monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls, speeding_above=0.06))
     assert cal.calibrate(None, allowed, Scenario.NO_SWING).record.reached  # type: ignore[arg-type]
+
+
+def test_when_nothing_jumps_the_nearest_simulated_run_is_the_result(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A scenario that falls everywhere is a result (status fell), not an aborted command."""
+    calls: list[float] = []
+
+    def curve(x: float) -> tuple[float, SimStatus]:
+        if x < 0.04:
+            raise PlanError("no take-off")
+        return 900.0, SimStatus.FELL
+
+    monkeypatch.setattr(cal, "run_scenario", _fake(curve, calls))
+    cfg = with_value(_cfg(400.0), KEY, 0.07)
+    out = cal.calibrate(None, cfg, Scenario.NO_SWING)  # type: ignore[arg-type]
+    simulated = [x for x in calls if x >= 0.04]
+    assert out.record.value == min(simulated, key=lambda x: abs(x - 0.07))
+    assert out.run.sim.status is SimStatus.FELL
+    assert not out.record.reached and "no evaluation jumped" in out.record.message
+    assert out.record.message.endswith("fell")
+
+
+def test_when_nothing_can_be_planned_the_calibration_fails(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def curve(x: float) -> tuple[float, SimStatus]:
+        raise PlanError("no take-off")
+
+    monkeypatch.setattr(cal, "run_scenario", _fake(curve, []))
+    with pytest.raises(CalibrationError, match="not reachable"):
+        cal.calibrate(None, _cfg(400.0), Scenario.NO_SWING)  # type: ignore[arg-type]

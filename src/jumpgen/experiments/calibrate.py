@@ -186,12 +186,22 @@ def calibrate(
         found = _search(ev_of, lo, hi, depth=0)
     except CalibrationError as exc:
         closest = _closest(ev_of)
-        if p.if_unreached == "error" or closest is None:
+        if p.if_unreached == "error":
             raise
-        message = f"{exc}; using the closest value {closest.value:.5g}"
+        if closest is not None:
+            message = f"{exc}; using the closest value {closest.value:.5g}"
+        else:
+            closest = _nearest_simulated(ev_of)
+            if closest is None:
+                raise
+            assert closest.run is not None
+            message = (
+                f"{exc}; no evaluation jumped, so the run at {closest.value:.5g} (the simulated "
+                f"value nearest the configured one) is shown: {closest.run.sim.status.value}"
+            )
         logger.warning("%s", message)
         found = closest
-    assert found.run is not None  # successful evaluations only
+    assert found.run is not None  # simulated evaluations only
     record = CalibrationRecord(
         p.parameter, found.value, len(ev_of.cache), found.knee_w, not message, message
     )
@@ -226,6 +236,17 @@ def _closest(ev_of: _Evaluator) -> _Evaluation | None:
     """The successful evaluation whose knee peak is closest to the target, if any."""
     good = [e for e in ev_of.cache.values() if e.ok]
     return min(good, key=lambda e: abs(e.knee_w - ev_of.target)) if good else None
+
+
+def _nearest_simulated(ev_of: _Evaluator) -> _Evaluation | None:
+    """The simulated evaluation (fell, diverged, no flight) nearest the configured value.
+
+    When no value jumps, the scenario is still a result: this run is written and shown.
+    """
+    section, _, name = ev_of.key.partition(".")
+    configured = float(getattr(getattr(ev_of.cfg, section), name))
+    simulated = [e for e in ev_of.cache.values() if e.run is not None]
+    return min(simulated, key=lambda e: abs(e.value - configured)) if simulated else None
 
 
 def _search(ev_of: _Evaluator, lo: float, hi: float, depth: int) -> _Evaluation:
