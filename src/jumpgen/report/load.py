@@ -350,6 +350,8 @@ def summary_spec(folder: Path, summary: Mapping[str, Any]) -> RobotSpec:
             f"results folder {folder}: summary.json names no robot.spec (the copy of the robot "
             "files that jumpgen saves with its results); run the experiment again"
         )
+    if Path(rel).is_absolute() or ".." in Path(rel).parts:
+        raise ResultsError(f"results folder {folder}: robot.spec = {rel!r} leaves the folder")
     path = Path(folder) / rel
     if not path.is_file():
         raise ResultsError(f"results folder {folder}: {rel} (the robot spec) is missing")
