@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from jumpgen.robot import Robot, load_robot
+from unprivileged import shared_folder
 
 
 @pytest.fixture(scope="session")
@@ -25,3 +27,10 @@ def compact_robot() -> Robot:
 def any_robot(request: pytest.FixtureRequest, robot: Robot, compact_robot: Robot) -> Robot:
     """Each of the two robots in turn (for checks that must hold for any robot)."""
     return robot if request.param == "builtin" else compact_robot
+
+
+@pytest.fixture
+def shared_dir() -> Iterator[Path]:
+    """A folder an unprivileged user may enter (see `unprivileged`)."""
+    with shared_folder("jumpgen-test-") as folder:
+        yield folder

@@ -8,10 +8,8 @@ they are skipped, with the reason, where that cannot be arranged.
 
 from __future__ import annotations
 
-import contextlib
 import os
 import shutil
-import tempfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,8 +18,8 @@ import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.results import MARKER
+from unprivileged import shared_folder, unprivileged
 
-NOBODY = 65534
 COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact"
 
 
@@ -227,20 +225,6 @@ def _snapshot(folder: Path) -> dict[str, object]:
     return snap
 
 
-@contextlib.contextmanager
-def _as_nobody(enabled: bool) -> Iterator[None]:
-    if not enabled or os.geteuid() != 0:
-        yield
-        return
-    os.setegid(NOBODY)
-    os.seteuid(NOBODY)
-    try:
-        yield
-    finally:
-        os.seteuid(0)
-        os.setegid(0)
-
-
 @pytest.fixture(scope="module")
 def saved_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real `jumpgen run --scenario no-swing --no-report` results folder, made once."""
@@ -252,8 +236,11 @@ def saved_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture
 def sandbox(saved_run: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     """A folder every user may enter: a user's folder, a robot, saved results, a link."""
-    s = Path(tempfile.mkdtemp(prefix="jumpgen-bad-input-"))
-    s.chmod(0o777)
+    with shared_folder("jumpgen-bad-input-") as s:
+        yield _fill(s, saved_run, monkeypatch)
+
+
+def _fill(s: Path, saved_run: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     (s / "u").mkdir()
     (s / "u" / "thesis.txt").write_text("years of work", encoding="utf-8")
     shutil.copytree(COMPACT, s / "my")
@@ -263,19 +250,13 @@ def sandbox(saved_run: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     home.mkdir()
     monkeypatch.setenv("HOME", str(home))
     monkeypatch.chdir(s)
-    yield s
-    for p in [s, *s.rglob("*")]:
-        if not p.is_symlink():
-            p.chmod(0o755)
-    shutil.rmtree(s)
+    return s
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_bad_input_is_one_line_exit_2_and_touches_nothing(
     case: Case, sandbox: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    if case.unprivileged and os.geteuid() == 0 and not hasattr(os, "seteuid"):
-        pytest.skip("cannot drop root privileges here, and root ignores file permissions")
     if case.setup is not None:
         case.setup(sandbox)
     argv = case.argv.replace("{HOME}", os.environ["HOME"]).split(" ")
@@ -283,7 +264,7 @@ def test_bad_input_is_one_line_exit_2_and_touches_nothing(
     before = _snapshot(sandbox)
     assert (sandbox / "res" / MARKER).is_file()
     capsys.readouterr()
-    with _as_nobody(case.unprivileged):
+    with unprivileged(case.unprivileged):
         try:
             code = main(argv)
         except SystemExit as exc:  # argparse usage errors

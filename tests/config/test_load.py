@@ -7,50 +7,13 @@ file modes apply as they are; where neither works the case is skipped with the r
 
 from __future__ import annotations
 
-import contextlib
-import os
-import shutil
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from jumpgen.config import default_config, load_config
 from jumpgen.errors import ConfigError
-
-NOBODY = 65534
-
-
-@contextlib.contextmanager
-def unprivileged() -> Iterator[None]:
-    """Run the body as a user that file permissions apply to (skip if none can be had)."""
-    if os.geteuid() != 0:
-        yield
-        return
-    try:
-        os.setegid(NOBODY)
-        os.seteuid(NOBODY)
-    except OSError as exc:
-        os.setegid(0)
-        pytest.skip(f"running as root and cannot drop to uid {NOBODY}: {exc}")
-    try:
-        yield
-    finally:
-        os.seteuid(0)
-        os.setegid(0)
-
-
-@pytest.fixture
-def shared_dir() -> Iterator[Path]:
-    """A folder every user may enter (pytest's tmp_path is private to its owner)."""
-    folder = Path(tempfile.mkdtemp(prefix="jumpgen-config-"))
-    folder.chmod(0o755)
-    yield folder
-    for p in [folder, *folder.rglob("*")]:
-        if not p.is_symlink():
-            p.chmod(0o755)
-    shutil.rmtree(folder)
+from unprivileged import unprivileged
 
 
 def _load_error(path: Path | str) -> ConfigError:

@@ -3,11 +3,8 @@
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import tempfile
 from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -15,6 +12,7 @@ import pytest
 from jumpgen.cli.main import main
 from jumpgen.errors import ResultsError
 from jumpgen.report import write_report, write_tables
+from unprivileged import shared_folder, unprivileged
 
 
 def test_missing_folder(tmp_path: Path) -> None:
@@ -215,49 +213,22 @@ def test_cli_prints_one_line_and_exits_2(
 
 # --- Outputs that cannot be written. ----------------------------------------------------------
 
-NOBODY = 65534
-
-
-@contextmanager
-def _as_nobody() -> Iterator[None]:
-    """Run the body as an unprivileged user (root ignores file modes); skip if impossible."""
-    if not hasattr(os, "seteuid"):
-        pytest.skip("no os.seteuid on this platform: permissions cannot be tested")
-    if os.geteuid() != 0:
-        yield  # already unprivileged: the modes apply as they are
-        return
-    try:
-        os.seteuid(NOBODY)
-    except OSError as exc:
-        pytest.skip(f"cannot switch to uid {NOBODY} to test permissions: {exc}")
-    try:
-        yield
-    finally:
-        os.seteuid(0)
-
 
 @pytest.fixture()
 def shared_copy(results_dir: Path) -> Iterator[Path]:
     """A copy of the results that an unprivileged user can reach (pytest's tmp is 0700)."""
-    base = Path(tempfile.mkdtemp(prefix="jumpgen-ro-"))
-    try:
-        base.chmod(0o755)
+    with shared_folder("jumpgen-ro-") as base:
         out = Path(shutil.copytree(results_dir, base / "out"))
         for p in out.rglob("*"):
             p.chmod(0o755 if p.is_dir() else 0o644)
         out.chmod(0o755)
         yield out
-    finally:
-        for p in [base, *base.rglob("*")]:
-            if p.is_dir():
-                p.chmod(0o755)
-        shutil.rmtree(base)
 
 
 def test_read_only_folder(shared_copy: Path) -> None:
     shared_copy.chmod(0o555)
     before = _snapshot(shared_copy)
-    with _as_nobody(), pytest.raises(ResultsError) as info:
+    with unprivileged(), pytest.raises(ResultsError) as info:
         write_report(shared_copy)
     msg = str(info.value)
     assert "\n" not in msg
@@ -267,7 +238,7 @@ def test_read_only_folder(shared_copy: Path) -> None:
 
 def test_read_only_tables_alone(shared_copy: Path) -> None:
     shared_copy.chmod(0o555)
-    with _as_nobody(), pytest.raises(ResultsError, match="read-only"):
+    with unprivileged(), pytest.raises(ResultsError, match="read-only"):
         write_tables(shared_copy)
     assert not (shared_copy / "tables.md").exists()
 
@@ -280,7 +251,7 @@ def test_read_only_output_file(shared_copy: Path, rel: str) -> None:
     path.write_bytes(b"old")
     path.chmod(0o444)
     shared_copy.chmod(0o777)  # the folder itself is writable
-    with _as_nobody(), pytest.raises(ResultsError) as info:
+    with unprivileged(), pytest.raises(ResultsError) as info:
         write_report(shared_copy)
     msg = str(info.value)
     assert "\n" not in msg
@@ -294,7 +265,7 @@ def test_read_only_output_file(shared_copy: Path, rel: str) -> None:
 def test_read_only_figures_folder(shared_copy: Path) -> None:
     (shared_copy / "figures").mkdir(mode=0o555)
     shared_copy.chmod(0o777)
-    with _as_nobody(), pytest.raises(ResultsError, match=r": figures is read-only, the report"):
+    with unprivileged(), pytest.raises(ResultsError, match=r": figures is read-only, the report"):
         write_report(shared_copy)
 
 
@@ -306,7 +277,7 @@ def test_figures_in_the_way(results_copy: Path) -> None:
 def test_unreadable_sim_csv(shared_copy: Path) -> None:
     (shared_copy / "no_swing" / "sim.csv").chmod(0o000)
     shared_copy.chmod(0o777)
-    with _as_nobody(), pytest.raises(ResultsError) as info:
+    with unprivileged(), pytest.raises(ResultsError) as info:
         write_report(shared_copy)
     msg = str(info.value)
     assert "\n" not in msg

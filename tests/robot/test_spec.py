@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
-import contextlib
-import os
 import shutil
-import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot import BUILTIN_SPEC, ROLES, load_spec
+from unprivileged import unprivileged
 
 
 def copy_spec(tmp_path: Path, edit: tuple[str, str] | None = None) -> Path:
@@ -140,39 +137,6 @@ def test_spec_symlink_loop(tmp_path: Path) -> None:
     with pytest.raises(RobotSpecError, match=r"a\.toml") as err:
         load_spec(tmp_path / "a.toml")
     assert "\n" not in str(err.value)
-
-
-NOBODY = 65534
-
-
-@contextlib.contextmanager
-def unprivileged() -> Iterator[None]:
-    """Run the body as a user that file permissions apply to (skip if none can be had)."""
-    if os.geteuid() != 0:
-        yield
-        return
-    try:
-        os.setegid(NOBODY)
-        os.seteuid(NOBODY)
-    except OSError as exc:
-        os.setegid(0)
-        pytest.skip(f"running as root and cannot drop to uid {NOBODY}: {exc}")
-    try:
-        yield
-    finally:
-        os.seteuid(0)
-        os.setegid(0)
-
-
-@pytest.fixture
-def shared_dir() -> Iterator[Path]:
-    """A folder every user may enter (pytest's tmp_path is private to its owner)."""
-    folder = Path(tempfile.mkdtemp(prefix="jumpgen-spec-"))
-    folder.chmod(0o755)
-    yield folder
-    for p in [folder, *folder.rglob("*")]:
-        p.chmod(0o755)
-    shutil.rmtree(folder)
 
 
 @pytest.mark.parametrize(
