@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import JumpgenConfig
-from jumpgen.robot import Robot
-from jumpgen.sim import PITCH_ROLES, SimResult, SimStatus, read_sim_csv, simulate, write_sim_csv
+from jumpgen.robot import ROLES, Robot
+from jumpgen.sim import SimResult, SimStatus, read_sim_csv, simulate, write_sim_csv
 
 G = 9.81
 
@@ -52,7 +52,7 @@ def test_peak_powers_from_csv(squat_jump: SimResult, tmp_path: Path) -> None:
         "knee": ("l_knee", "r_knee"),
         "ankle": ("l_ankle_pitch", "r_ankle_pitch"),
     }
-    for role in PITCH_ROLES:
+    for role in ROLES:
         power = np.max([np.abs(tb[f"tau:{j}"] * tb[f"v:{j}"]) for j in pairs[role]], axis=0)
         assert squat_jump.metrics.peak_power_w[role] == pytest.approx(power[:i].max(), rel=1e-6)
         assert squat_jump.metrics.peak_power_flight_w[role] == pytest.approx(

@@ -16,13 +16,13 @@ from PIL import Image, ImageDraw, ImageFont
 from jumpgen.report.frames import (
     CameraView,
     contact_forces,
-    contact_radius,
     render_pose,
     side_view,
 )
 from jumpgen.report.kinematics import qpos_rows
 from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import scenario_label
+from jumpgen.robot import contact_spheres
 
 logger = logging.getLogger(__name__)
 
@@ -133,7 +133,7 @@ def scenario_frames(res: Results, model: mujoco.MjModel, key: str) -> ScenarioFr
         qpos_rows(model, s.sim),
         side_view(s.sim["base_x"]),
         sites,
-        contact_radius(model, sites[0]),
+        contact_spheres(res.spec, model)[0].radius_m,
     )
 
 

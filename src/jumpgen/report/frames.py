@@ -187,17 +187,3 @@ def render_pose(
     if forces is not None:
         add_force_arrows(renderer.scene, model, data, forces, radius_m)
     return np.asarray(renderer.render(), dtype=np.uint8)
-
-
-def contact_radius(model: mujoco.MjModel, site: str) -> float:
-    """Return the radius of the sphere geom centred at a contact site [m]."""
-    sid = model.site(site).id
-    body = model.site_bodyid[sid]
-    for g in range(model.ngeom):
-        if (
-            model.geom_bodyid[g] == body
-            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
-            and np.allclose(model.geom_pos[g], model.site_pos[sid])
-        ):
-            return float(model.geom_size[g, 0])
-    return 0.0

@@ -15,6 +15,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from jumpgen.errors import RobotSpecError
+from jumpgen.robot.contacts import ContactSphere, contact_spheres
 from jumpgen.robot.freejoint import pin_to_mj_qpos
 from jumpgen.robot.roles import apply_roles, role_joint_indices, role_matrix
 from jumpgen.robot.spec import ROLES, SITES, RobotSpec, SidePair, load_spec
@@ -24,7 +25,6 @@ logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]
 BASE_NQ = 7
 BASE_NV = 6
-SITE_MATCH_TOL_M = 1e-9
 
 
 @dataclass(frozen=True)
@@ -40,10 +40,15 @@ class Robot:
         torque_limits_nm: (n,) actuator force range bound per joint [N·m].
         velocity_limits_rad_s: (n,) velocity limits from the spec [rad/s].
         mass_kg: Total mass (Pinocchio).
+        contact_spheres: The four foot contact spheres (l_toe, r_toe, l_heel, r_heel).
         contact_radius_m: Radius of the contact spheres at the toe/heel sites [m].
         site_frame_ids: ``"toe"`` / ``"heel"`` -> Pinocchio frame ids (left, right).
         role_indices: Per role in `ROLES` order, the joint indices it drives.
         role_matrix: (n, 6) selection matrix, ``v_joints = role_matrix @ v_roles``.
+        role_joint_names: Role -> the distinct joints it drives (one, or left and right).
+        role_velocity_limits_rad_s: (6,) per role in `ROLES` order, the smallest velocity
+            limit of its joints [rad/s].
+        role_ranges_rad: (6, 2) per role, the range every one of its joints allows [rad].
     """
 
     spec: RobotSpec
@@ -54,10 +59,14 @@ class Robot:
     torque_limits_nm: FloatArray
     velocity_limits_rad_s: FloatArray
     mass_kg: float
+    contact_spheres: tuple[ContactSphere, ...]
     contact_radius_m: float
     site_frame_ids: Mapping[str, tuple[int, int]]
     role_indices: tuple[tuple[int, ...], ...]
     role_matrix: FloatArray
+    role_joint_names: Mapping[str, tuple[str, ...]]
+    role_velocity_limits_rad_s: FloatArray
+    role_ranges_rad: FloatArray
 
     @property
     def dof(self) -> int:
@@ -188,33 +197,6 @@ def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> in
     )
 
 
-def _contact_radius(spec: RobotSpec, model: mujoco.MjModel) -> float:
-    """Radius of the colliding spheres centred on the toe/heel sites (all must agree)."""
-    radii = set()
-    for key in SITES:
-        pair = spec.sites[key]
-        for name in (pair.left, pair.right):
-            radii.add(_sphere_at_site(spec, model, name))
-    if len(radii) != 1:
-        raise RobotSpecError(f"MJCF {spec.mjcf_path}: contact spheres differ in radius {radii}")
-    return radii.pop()
-
-
-def _sphere_at_site(spec: RobotSpec, model: mujoco.MjModel, site: str) -> float:
-    sid = model.site(site).id
-    for g in range(model.ngeom):
-        if (
-            model.geom_bodyid[g] == model.site_bodyid[sid]
-            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
-            and (model.geom_contype[g] or model.geom_conaffinity[g])
-            and np.linalg.norm(model.geom_pos[g] - model.site_pos[sid]) < SITE_MATCH_TOL_M
-        ):
-            return round(float(model.geom_size[g, 0]), 12)
-    raise RobotSpecError(
-        f"MJCF {spec.mjcf_path}: site {site!r} has no colliding sphere geom centred on it"
-    )
-
-
 def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
     limits = np.full(len(joints), np.inf)
     for a in range(model.nu):
@@ -243,19 +225,30 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         for key in SITES
     }
     indices = role_joint_indices(spec.roles, joints)
+    ranges = np.array(mj_model.jnt_range[1:], dtype=float)
+    velocities = np.array([spec.velocity_limit(n) for n in joints])
+    spheres = contact_spheres(spec, mj_model)
     robot = Robot(
         spec=spec,
         mj_model=mj_model,
         pin_model=pin_model,
         joint_names=joints,
-        joint_ranges_rad=np.array(mj_model.jnt_range[1:], dtype=float),
+        joint_ranges_rad=ranges,
         torque_limits_nm=_torque_limits(spec, mj_model, joints),
-        velocity_limits_rad_s=np.array([spec.velocity_limit(n) for n in joints]),
+        velocity_limits_rad_s=velocities,
         mass_kg=float(pin.computeTotalMass(pin_model)),
-        contact_radius_m=_contact_radius(spec, mj_model),
+        contact_spheres=spheres,
+        contact_radius_m=spheres[0].radius_m,
         site_frame_ids=MappingProxyType(site_ids),
         role_indices=indices,
         role_matrix=role_matrix(indices, len(joints)),
+        role_joint_names=MappingProxyType(
+            {role: tuple(joints[i] for i in idx) for role, idx in zip(ROLES, indices, strict=True)}
+        ),
+        role_velocity_limits_rad_s=np.array([velocities[list(idx)].min() for idx in indices]),
+        role_ranges_rad=np.array(
+            [[ranges[list(idx), 0].max(), ranges[list(idx), 1].min()] for idx in indices]
+        ),
     )
     logger.info(
         "loaded robot %s: %d joints, %.3f kg from %s",

@@ -4,7 +4,7 @@ Entry point: `simulate(robot, traj, cfg) -> SimResult`; see docs/simulation.md.
 """
 
 from jumpgen.sim.csvio import read_sim_csv, write_sim_csv
-from jumpgen.sim.metrics import PITCH_ROLES, JumpMetrics, joint_power
+from jumpgen.sim.metrics import JumpMetrics, joint_power
 from jumpgen.sim.push import Push
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.run import simulate
@@ -12,7 +12,6 @@ from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
 
 __all__ = [
-    "PITCH_ROLES",
     "JumpMetrics",
     "Push",
     "SimModel",

@@ -10,10 +10,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.robot import ROLES
 from jumpgen.sim.status import SimStatus
 
 FloatArray = npt.NDArray[np.float64]
-PITCH_ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 NAN = float("nan")
 
 
@@ -127,7 +127,7 @@ def peak_powers(
 ) -> dict[str, float]:
     """Return role -> max over `rows` of |τ q̇|, the larger of left and right [W]."""
     out = {}
-    for role in PITCH_ROLES:
+    for role in ROLES:
         left, right = roles[role]
         p = np.maximum(joint_power(table, left)[rows], joint_power(table, right)[rows])
         out[role] = float(p.max()) if p.size else NAN
@@ -207,7 +207,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
 
 def empty_metrics(status: SimStatus) -> JumpMetrics:
     """Metrics of a run that recorded nothing (diverged while settling): all NaN."""
-    nan_roles = dict.fromkeys(PITCH_ROLES, NAN)
+    nan_roles = dict.fromkeys(ROLES, NAN)
     return JumpMetrics(
         status=status.value,
         standing_com_z_m=NAN,

@@ -20,10 +20,6 @@ from jumpgen.robot import Robot
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 
-SPHERE_ORDER: tuple[tuple[str, int], ...] = (("toe", 0), ("toe", 1), ("heel", 0), ("heel", 1))
-"""Contact spheres in table order: l_toe, r_toe, l_heel, r_heel (site key, side 0=left)."""
-SITE_MATCH_TOL_M = 1e-9
-
 
 @dataclass(frozen=True)
 class SimModel:
@@ -37,7 +33,7 @@ class SimModel:
         kp: Servo stiffness per actuator [N·m/rad], (nu,).
         kv: Servo damping per actuator [N·m·s/rad], (nu,).
         velocity_limits: Velocity limit per actuator from the robot spec [rad/s], (nu,).
-        sphere_sites: Site names of the contact spheres in `SPHERE_ORDER`.
+        sphere_sites: Site names of the contact spheres (`jumpgen.robot.SPHERE_ORDER`).
         sphere_site_ids: MuJoCo site ids of the spheres, (4,).
         is_toe: True for the toe spheres, (4,).
         sphere_of_geom: Sphere index (0-3) of each geom, -1 for other geoms, (ngeom,).
@@ -104,20 +100,6 @@ def apply_servo_gains(model: mujoco.MjModel, kp: FloatArray, kv: FloatArray) -> 
     model.actuator_ctrllimited[:] = 0
 
 
-def _sphere_geom(model: mujoco.MjModel, site_id: int) -> int:
-    """Return the colliding sphere geom centred on a site."""
-    body = model.site_bodyid[site_id]
-    for g in range(model.ngeom):
-        if (
-            model.geom_bodyid[g] == body
-            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
-            and (model.geom_contype[g] or model.geom_conaffinity[g])
-            and np.linalg.norm(model.geom_pos[g] - model.site_pos[site_id]) < SITE_MATCH_TOL_M
-        ):
-            return g
-    raise SimulationError(f"site {model.site(site_id).name!r} has no contact sphere")
-
-
 def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
     """Copy the robot's MuJoCo model and apply the timestep and servo gains.
 
@@ -138,13 +120,10 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
     apply_servo_gains(model, kp, kv)
     jids = model.actuator_trnid[:, 0]
     names = tuple(model.joint(int(j)).name for j in jids)
-    sites = tuple(
-        getattr(robot.spec.sites[key], ("left", "right")[side]) for key, side in SPHERE_ORDER
-    )
-    site_ids = np.array([model.site(s).id for s in sites], dtype=np.int64)
+    spheres = robot.contact_spheres  # the copied model keeps every id
     sphere_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
-    for k, sid in enumerate(site_ids):
-        sphere_of_geom[_sphere_geom(model, int(sid))] = k
+    for k, sphere in enumerate(spheres):
+        sphere_of_geom[sphere.geom_id] = k
     act_of_joint = {n: a for a, n in enumerate(names)}
     roles = {
         role: (act_of_joint[pair.left], act_of_joint[pair.right])
@@ -158,10 +137,10 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         act_dof=np.asarray(model.jnt_dofadr[jids], dtype=np.int64),
         kp=kp,
         kv=kv,
-        velocity_limits=np.array([robot.spec.velocity_limit(n) for n in names]),
-        sphere_sites=sites,
-        sphere_site_ids=site_ids,
-        is_toe=np.array([key == "toe" for key, _ in SPHERE_ORDER]),
+        velocity_limits=robot.velocity_limits_rad_s[[robot.joint_index(n) for n in names]],
+        sphere_sites=tuple(sphere.site for sphere in spheres),
+        sphere_site_ids=np.array([sphere.site_id for sphere in spheres], dtype=np.int64),
+        is_toe=np.array([sphere.key == "toe" for sphere in spheres]),
         sphere_of_geom=sphere_of_geom,
         is_ground_geom=np.asarray(model.geom_bodyid == 0),
         radius_m=robot.contact_radius_m,
