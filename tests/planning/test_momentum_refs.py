@@ -8,13 +8,12 @@ import pytest
 from jumpgen.config.params import ArmParams, FootParams, JumpgenConfig, TiptoeParams
 from jumpgen.errors import ConfigError
 from jumpgen.planning.angular_momentum import (
-    centroidal_momentum_rate,
-    origin_momentum_rate,
     zmp_x_from_momentum,
 )
 from jumpgen.planning.body import arm_com
 from jumpgen.planning.references import TABLE_COLUMNS, plan_references, references_table
 from jumpgen.planning.scenarios import Scenario, parse_scenario
+from planning.closed_forms import centroidal_momentum_rate, origin_momentum_rate
 
 
 def test_zmp_at_toe_during_tiptoe(refs_all):
@@ -64,6 +63,13 @@ def test_origin_and_centroidal_forms_agree():
     lhs = origin_momentum_rate(m, cx, ax, az, zx)
     rhs = centroidal_momentum_rate(m, cx, cz, ax, az, zx) + d_cross
     assert abs(lhs - rhs) < 1e-9
+
+
+def test_zmp_from_momentum_inverts_the_centroidal_form():
+    rng = np.random.default_rng(1)
+    m, cx, cz, ax, az, zx = 60, *rng.normal(size=(5, 50))
+    dL = centroidal_momentum_rate(m, cx, cz + 1.0, ax, az, zx)
+    np.testing.assert_allclose(zmp_x_from_momentum(m, cx, cz + 1.0, ax, az, dL), zx, atol=1e-9)
 
 
 def test_arm_com_sign_and_derivatives(body):

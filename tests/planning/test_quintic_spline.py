@@ -4,7 +4,6 @@ from hypothesis import strategies as st
 
 from jumpgen.planning.quintic import QuinticSegment, rest_to_rest
 from jumpgen.planning.spline import PiecewiseQuintic
-from jumpgen.planning.trajectory import SampledTrajectory
 
 val = st.floats(-10, 10)
 
@@ -50,16 +49,6 @@ def test_spline_passes_keyframes_at_rest(pos, gaps):
         assert abs(sp.pos(float(t)) - p) < 1e-9
         assert abs(sp.vel(float(t))) < 1e-7
         assert abs(sp.acc(float(t))) < 1e-5 * max(1.0, 1 / min(gaps) ** 2)
-
-
-def test_sampled_trajectory_hermite_reproduces_cubic():
-    t = np.linspace(0, 1, 11)
-    p, v, a = t**3, 3 * t**2, 6 * t
-    tr = SampledTrajectory(t, p, v, a, method="cubic_hermite")
-    tt = np.linspace(0, 1, 97)
-    np.testing.assert_allclose(tr.pos(tt), tt**3, atol=1e-12)
-    lin = SampledTrajectory(t, p, v, a, method="linear")
-    assert abs(lin.pos(0.05) - 0.0005) < 1e-12
 
 
 @given(st.integers(0, 10_000))

@@ -10,10 +10,10 @@ from jumpgen.planning.slip import (
     GRAVITY_M_S2,
     ArmLoad,
     Stroke,
-    forced_oscillator,
     solve_slip,
 )
 from jumpgen.planning.trajectory import ConstantTrajectory
+from planning.closed_forms import forced_oscillator
 
 M, K = 60.0, 5600.0
 

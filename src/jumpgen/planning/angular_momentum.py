@@ -30,45 +30,6 @@ from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
 Anchor = Literal["tiptoe_start", "takeoff"]
 
 
-def centroidal_momentum_rate(
-    mass_kg: float,
-    c_x: FloatArray,
-    c_z: FloatArray,
-    a_x: FloatArray,
-    a_z: FloatArray,
-    zmp_x: FloatArray | float,
-    zmp_z: float = 0.0,
-) -> FloatArray:
-    """``L̇_y`` about the COM [kg·m²/s²] for a ZMP and COM motion.
-
-    Args:
-        mass_kg: Total mass [kg].
-        c_x: COM x [m].
-        c_z: COM z [m].
-        a_x: COM x acceleration [m/s²].
-        a_z: COM z acceleration [m/s²].
-        zmp_x: ZMP x [m].
-        zmp_z: ZMP height [m] (ground: 0).
-    """
-    fz = mass_kg * (GRAVITY_M_S2 + np.asarray(a_z))
-    return np.asarray(-fz * (zmp_x - np.asarray(c_x)) + (zmp_z - np.asarray(c_z)) * mass_kg * a_x)
-
-
-def origin_momentum_rate(
-    mass_kg: float,
-    c_x: FloatArray,
-    a_x: FloatArray,
-    a_z: FloatArray,
-    zmp_x: FloatArray | float,
-    zmp_z: float = 0.0,
-) -> FloatArray:
-    """``L̇ᴼ_y`` about the world origin [kg·m²/s²], Eq. 3 with the typo corrected."""
-    fz = mass_kg * (GRAVITY_M_S2 + np.asarray(a_z))
-    return np.asarray(
-        -fz * zmp_x + mass_kg * GRAVITY_M_S2 * np.asarray(c_x) + zmp_z * mass_kg * np.asarray(a_x)
-    )
-
-
 def zmp_x_from_momentum(
     mass_kg: float,
     c_x: FloatArray,

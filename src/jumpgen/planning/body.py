@@ -138,11 +138,6 @@ def arm_com(
     )
 
 
-def arm_com_z(arm: ArmSegments, q_s: float, q_e: float) -> float:
-    """Vertical arm COM relative to the shoulder at a posture [m]."""
-    return float(arm_com(arm, q_s, q_e).z)
-
-
 class ArmHeightTrajectory(ClampedTrajectory):
     """Vertical arm COM relative to the shoulder, ``l_1(t)`` of Eq. 2, from joint trajectories.
 

@@ -160,28 +160,6 @@ class SlipSolution:
     trajectory: SlipComTrajectory
 
 
-def forced_oscillator(
-    t: FloatArray | float, amplitude_m: float, period_s: float, mass_kg: float, stiffness: float
-) -> FloatArray:
-    """Closed-form Eq. 1 during the stroke, ``x(0) = ẋ(0) = 0``, non-resonant.
-
-    ``x = A ω²/(ω² - Ω²) (-sin Ωt + (Ω/ω) sin ωt)`` with ``ω = √(k/m)``, ``Ω = 2π/T``.
-
-    Args:
-        t: Times within the stroke [s].
-        amplitude_m: Stroke amplitude ``A`` [m].
-        period_s: Stroke period ``T`` [s].
-        mass_kg: Mass ``m`` [kg].
-        stiffness: Spring stiffness ``k`` [N/m].
-
-    Returns:
-        Displacement ``x`` from standing [m].
-    """
-    t = np.asarray(t, dtype=float)
-    w, W = math.sqrt(stiffness / mass_kg), 2 * math.pi / period_s
-    return amplitude_m * w**2 / (w**2 - W**2) * (-np.sin(W * t) + W / w * np.sin(w * t))
-
-
 def _rhs(m: float, k: float, stroke: Stroke, arm: ArmLoad | None) -> Any:
     ma = arm.mass_kg if arm is not None else 0.0
 

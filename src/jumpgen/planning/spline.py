@@ -46,8 +46,3 @@ class PiecewiseQuintic(ClampedTrajectory):
 
     def _eval(self, t: FloatArray, order: int) -> FloatArray:
         return np.asarray(self._polys[order](t))
-
-
-def rest_to_rest_spline(times: Sequence[float], pos: Sequence[float]) -> PiecewiseQuintic:
-    """Spline through keyframes with zero velocity and acceleration at every keyframe."""
-    return PiecewiseQuintic(times, pos)

@@ -14,11 +14,10 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Literal, Protocol, overload, runtime_checkable
+from typing import Protocol, overload, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import CubicHermiteSpline
 
 FloatArray = NDArray[np.float64]
 
@@ -166,55 +165,6 @@ class ConstantTrajectory(ClampedTrajectory):
 
     def _eval(self, t: FloatArray, order: int) -> FloatArray:
         return np.full_like(t, self.value if order == 0 else 0.0)
-
-
-class SampledTrajectory(ClampedTrajectory):
-    """A trajectory interpolated from samples (e.g. an ODE solution).
-
-    ``"linear"`` interpolates each of pos, vel, acc linearly. ``"cubic_hermite"`` interpolates
-    the position with a cubic Hermite spline through (pos, vel), the velocity with one through
-    (vel, acc), and the acceleration linearly.
-
-    Args:
-        t: Strictly increasing sample times [s].
-        pos: Positions at ``t``.
-        vel: Velocities at ``t``.
-        acc: Accelerations at ``t``.
-        method: ``"linear"`` or ``"cubic_hermite"``.
-
-    Raises:
-        ValueError: On fewer than two samples, mismatched shapes or non-increasing times.
-    """
-
-    def __init__(
-        self,
-        t: FloatArray,
-        pos: FloatArray,
-        vel: FloatArray,
-        acc: FloatArray,
-        method: Literal["linear", "cubic_hermite"] = "cubic_hermite",
-    ) -> None:
-        arrays = [np.asarray(a, dtype=float) for a in (t, pos, vel, acc)]
-        if any(a.shape != arrays[0].shape or a.ndim != 1 for a in arrays) or arrays[0].size < 2:
-            raise ValueError("t, pos, vel, acc must be 1-D arrays of one length >= 2")
-        if np.any(np.diff(arrays[0]) <= 0):
-            raise ValueError("sample times must be strictly increasing")
-        if method not in ("linear", "cubic_hermite"):
-            raise ValueError(f"unknown interpolation method {method!r}")
-        self._t, self._p, self._v, self._a = arrays
-        self.method = method
-        self.t_start = float(self._t[0])
-        self.t_end = float(self._t[-1])
-        if method == "cubic_hermite":
-            self._ps = CubicHermiteSpline(self._t, self._p, self._v)
-            self._vs = CubicHermiteSpline(self._t, self._v, self._a)
-
-    def _eval(self, t: FloatArray, order: int) -> FloatArray:
-        if order == 2 or self.method == "linear":
-            data = (self._p, self._v, self._a)[order]
-            return np.asarray(np.interp(t, self._t, data), dtype=float)
-        spline = self._ps if order == 0 else self._vs
-        return np.asarray(spline(t), dtype=float)
 
 
 class WindowedTrajectory(ClampedTrajectory):
