@@ -13,13 +13,12 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import SimulationError
+from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.sim.setup import SimModel
 from jumpgen.wholebody.result import JointTrajectory
 
 logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]
-PIN_BASE_NQ = 7
-PIN_BASE_NV = 6
 
 
 def trajectory_columns(sm: SimModel, traj: JointTrajectory) -> tuple[list[int], list[int]]:
@@ -33,7 +32,7 @@ def trajectory_columns(sm: SimModel, traj: JointTrajectory) -> tuple[list[int], 
     if missing:
         raise SimulationError(f"trajectory lacks actuated joints: {', '.join(missing)}")
     q_cols = [int(traj.joint_q_idx[index[n]]) for n in sm.joint_names]
-    v_cols = [c - PIN_BASE_NQ + PIN_BASE_NV for c in q_cols]
+    v_cols = [c - BASE_NQ + BASE_NV for c in q_cols]
     return q_cols, v_cols
 
 
