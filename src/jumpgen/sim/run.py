@@ -16,8 +16,8 @@ from jumpgen.sim.events import Monitor, Sample
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
 from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder
-from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.result import SimResult
+from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
 from jumpgen.sim.table import build_table
