@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jumpgen.robot import Robot
+from jumpgen.robot import ROLES, Robot, apply_roles
 from jumpgen.wholebody.result import JointTrajectory, Residuals
 
 PIN_BASE_NQ = 7
@@ -82,25 +82,13 @@ def squat_jump_trajectory(
         flight_s: Time the extension is held afterwards [s].
         rate_hz: Sample rate [Hz].
     """
-    from jumpgen.robot.spec import ROLES
 
     def joints_of(values: dict[str, float]) -> np.ndarray:
-        st = dict(robot.spec.stance, shoulder=0.0, elbow=-0.3)
-        st.update(values)
-        return robot.stance_joints(st["shoulder"], st["elbow"]) if False else _roles(st)
-
-    def _roles(st: dict[str, float]) -> np.ndarray:
-        from jumpgen.robot import apply_roles
-
-        return apply_roles(
-            np.zeros(robot.dof), np.array([st[r] for r in ROLES]), robot.role_indices
-        )
+        st = dict(robot.spec.stance, shoulder=0.0, elbow=-0.3) | values
+        return apply_roles(np.zeros(robot.dof), [st[r] for r in ROLES], robot.role_indices)
 
     j0, j1 = joints_of(crouch), joints_of(extend)
-    q0 = robot.stance_q(0.0, -0.3)
-    q0[PIN_BASE_NQ:] = j0
-    q0[2] = 0.0
-    q0[2] = robot.contact_radius_m - float(np.min(robot.contact_points_world(q0)[:, 2]))
+    q0 = robot.q_on_floor(j0)
     t = np.arange(round((hold_s + push_s + flight_s) * rate_hz) + 1) / rate_hz
     s = smoothstep((t - hold_s) / push_s)[:, None]
     joints = j0 + s * (j1 - j0)

@@ -97,17 +97,25 @@ class Robot:
         return apply_roles(np.zeros(self.dof), roles, self.role_indices)
 
     def stance_q(self, shoulder_rad: float, elbow_rad: float) -> FloatArray:
-        """Return the Pinocchio q of the initial standing posture.
-
-        Base at x = y = 0, identity orientation (base pitch 0), height such that the lowest
-        contact sphere touches the floor (its centre at z = `contact_radius_m`).
+        """Return the Pinocchio q of the initial standing posture (`q_on_floor` of the stance).
 
         Args:
             shoulder_rad: Shoulder pitch of both arms [rad].
             elbow_rad: Elbow pitch of both arms [rad].
         """
+        return self.q_on_floor(self.stance_joints(shoulder_rad, elbow_rad))
+
+    def q_on_floor(self, joints: npt.ArrayLike) -> FloatArray:
+        """Return the Pinocchio q of a joint vector with the feet on the floor.
+
+        Base at x = y = 0, identity orientation (base pitch 0), height such that the lowest
+        contact sphere touches the floor (its centre at z = `contact_radius_m`).
+
+        Args:
+            joints: The joint vector (n,) [rad].
+        """
         q = pin.neutral(self.pin_model)
-        q[BASE_NQ:] = self.stance_joints(shoulder_rad, elbow_rad)
+        q[BASE_NQ:] = np.asarray(joints, dtype=float)
         q[2] = 0.0
         lowest = float(np.min(self.contact_points_world(q)[:, 2]))
         q[2] = self.contact_radius_m - lowest
