@@ -1,0 +1,212 @@
+"""Inverse dynamics of a planned motion: the contact forces that realise it, and joint torques.
+
+At every sample of the ground phase the planned motion asks for a centroidal wrench: the rate
+of change of the centroidal momentum plus gravity,
+
+    Σ f_i = ḣ_lin + m g e_z,        Σ (p_i − c) × f_i = ḣ_ang          (about the COM c)
+
+(Pinocchio's `computeCentroidalMomentumTimeVariation`). The floor can only push, within
+friction: each loaded contact point ``p_i`` (toe and heel spheres of both feet; a heel that the
+plan has raised carries nothing) gets a force in the linearised friction pyramid,
+``f_i = Σ_k λ_ik g_k`` with ``λ ≥ 0`` and the four edges ``g_k = (±μ, 0, 1), (0, ±μ, 1)``.
+The split is the non-negative least-squares solution of the wrench equations, with a small
+Tikhonov term that shares the load (`FORCE_REGULARISATION`). What the floor cannot provide
+(a pull, a centre of pressure outside the loaded points, a slide) is left as the wrench error,
+and the plan is infeasible there.
+
+The joint torques are then ``τ = RNEA(q, v, a)_joints − Σ J_iᵀ f_i`` (Pinocchio), and checked
+against the model's torque limits.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+from scipy.optimize import nnls
+
+from jumpgen.robot import Robot
+
+FloatArray = npt.NDArray[np.float64]
+GRAVITY_M_S2 = 9.81
+FORCE_REGULARISATION = 1e-6
+"""Weight of ``‖λ‖²`` against the wrench error [(N or N·m)²/N²]: shares the load between the
+points without measurably changing a feasible wrench (its error stays below 1e-3 N)."""
+WRENCH_TOLERANCE_N = 1.0
+"""A wrench error below this [N, and N·m per m] counts as met (NNLS and finite differences)."""
+
+
+@dataclass(frozen=True)
+class ContactPoint:
+    """One point contact: a foot contact sphere's lowest point on the floor.
+
+    Attributes:
+        name: The site name (e.g. ``l_toe``).
+        frame_id: Pinocchio frame id of the sphere centre.
+        friction: Coulomb friction coefficient with the floor.
+    """
+
+    name: str
+    frame_id: int
+    friction: float
+
+
+@dataclass(frozen=True)
+class PlannedDynamics:
+    """Contact forces and joint torques of a planned motion, sample by sample.
+
+    Attributes:
+        t: Time [s], (n,).
+        loaded: (n, 4) whether each contact point may carry load (in `contact_points` order).
+        contact_forces_world_n: (n, 4, 3) force of the floor on each point, world frame [N].
+        required_wrench: (n, 6) the centroidal wrench the motion asks for: force x, y, z [N],
+            moment about the COM x, y, z [N·m].
+        wrench_error: (n, 6) required minus realised wrench (0 where the floor can provide it).
+        cop_x_m: (n,) x of the centre of pressure the motion asks for on the floor [m]
+            (NaN without vertical force).
+        joint_torques_nm: (n, n_joints) joint torques [N·m], MJCF joint order.
+        base_residual: (n, 6) what the base would need besides the contact forces (the free
+            flyer's rows of ``RNEA − Σ Jᵀ f``, base frame): zero where the wrench is met.
+    """
+
+    t: FloatArray
+    loaded: npt.NDArray[np.bool_]
+    contact_forces_world_n: FloatArray
+    required_wrench: FloatArray
+    wrench_error: FloatArray
+    cop_x_m: FloatArray
+    joint_torques_nm: FloatArray
+    base_residual: FloatArray
+
+
+def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
+    """The four foot contacts (l_toe, r_toe, l_heel, r_heel) with their floor friction.
+
+    The friction of a sphere on the floor is the larger of the two geoms' (MuJoCo's default).
+    """
+    m = robot.mj_model
+    floor = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g]]
+    floor_mu = max((float(m.geom_friction[g, 0]) for g in floor), default=0.0)
+    frames = {robot.spec.sites[key].left: ids[0] for key, ids in robot.site_frame_ids.items()} | {
+        robot.spec.sites[key].right: ids[1] for key, ids in robot.site_frame_ids.items()
+    }
+    return tuple(
+        ContactPoint(s.site, frames[s.site], max(float(m.geom_friction[s.geom_id, 0]), floor_mu))
+        for s in robot.contact_spheres
+    )
+
+
+def _generators(mu: float) -> FloatArray:
+    """(3, 4) edges of the linearised friction pyramid of one point."""
+    return np.array([[mu, -mu, 0.0, 0.0], [0.0, 0.0, mu, -mu], [1.0, 1.0, 1.0, 1.0]])
+
+
+def _skew(r: FloatArray) -> FloatArray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def split_wrench(
+    wrench: FloatArray,
+    points_rel_com: FloatArray,
+    friction: FloatArray,
+    loaded: npt.NDArray[np.bool_],
+) -> tuple[FloatArray, FloatArray]:
+    """Contact forces within the friction pyramids that best realise a centroidal wrench.
+
+    Args:
+        wrench: (6,) required force [N] and moment about the COM [N·m].
+        points_rel_com: (k, 3) contact points minus the COM, world frame [m].
+        friction: (k,) friction coefficients.
+        loaded: (k,) which points may carry load.
+
+    Returns:
+        ``(forces, error)``: (k, 3) forces [N] (zero at unloaded points) and the (6,) wrench
+        error, required minus realised.
+    """
+    k = len(points_rel_com)
+    forces = np.zeros((k, 3))
+    idx = np.flatnonzero(loaded)
+    if idx.size == 0:
+        return forces, wrench.copy()
+    blocks = []
+    for i in idx:
+        g = _generators(float(friction[i]))
+        blocks.append(np.vstack((g, _skew(points_rel_com[i]) @ g)))
+    A = np.hstack(blocks)
+    n_lambda = A.shape[1]
+    A_reg = np.vstack((A, np.sqrt(FORCE_REGULARISATION) * np.eye(n_lambda)))
+    b_reg = np.concatenate((wrench, np.zeros(n_lambda)))
+    lam, _ = nnls(A_reg, b_reg, maxiter=50 * n_lambda)
+    for j, i in enumerate(idx):
+        forces[i] = _generators(float(friction[i])) @ lam[4 * j : 4 * j + 4]
+    return forces, wrench - A @ lam
+
+
+def centre_of_pressure_x(com_world: FloatArray, wrench: FloatArray) -> float:
+    """X of the point on the floor (z = 0) where the required wrench acts [m].
+
+    From ``M_y = (p − c)_z F_x − (p − c)_x F_z`` with ``p_z = 0``.
+    """
+    fx, fz, my = wrench[0], wrench[2], wrench[4]
+    if fz <= 1e-9:
+        return float("nan")
+    return float(com_world[0] - (my + com_world[2] * fx) / fz)
+
+
+def plan_dynamics(
+    robot: Robot,
+    t: FloatArray,
+    q: FloatArray,
+    v: FloatArray,
+    a: FloatArray,
+    loaded: npt.NDArray[np.bool_],
+) -> PlannedDynamics:
+    """Contact forces and joint torques of a planned motion (Pinocchio conventions).
+
+    Args:
+        robot: The robot.
+        t: (n,) time [s].
+        q: (n, nq) configurations.
+        v: (n, nv) velocities.
+        a: (n, nv) accelerations.
+        loaded: (n, 4) which contact points may carry load (all False in flight).
+
+    Returns:
+        The forces, the wrench the floor could not provide, and the joint torques.
+    """
+    model = robot.pin_model
+    data = model.createData()
+    points = contact_points(robot)
+    mu = np.array([p.friction for p in points])
+    mass = float(pin.computeTotalMass(model))
+    n = len(t)
+    forces = np.zeros((n, len(points), 3))
+    required = np.zeros((n, 6))
+    error = np.zeros((n, 6))
+    cop = np.full(n, np.nan)
+    torques = np.zeros((n, model.nv - 6))
+    base = np.zeros((n, 6))
+    offset = np.array([0.0, 0.0, -robot.contact_radius_m])
+    gravity_n = np.array([0.0, 0.0, mass * GRAVITY_M_S2])
+    for k in range(n):
+        qk, vk, ak = q[k], v[k], a[k]
+        dh = pin.computeCentroidalMomentumTimeVariation(model, data, qk, vk, ak)
+        com = data.com[0].copy()
+        wrench = np.concatenate((dh.linear + gravity_n, dh.angular))
+        pin.updateFramePlacements(model, data)
+        rel = np.array([data.oMf[p.frame_id].translation - com for p in points])
+        rel[:, 2] -= robot.contact_radius_m  # the sphere's lowest point, on the floor
+        f, err = split_wrench(wrench, rel, mu, loaded[k])
+        tau = pin.rnea(model, data, qk, vk, ak).copy()
+        pin.computeJointJacobians(model, data, qk)
+        for i, p in enumerate(points):
+            if loaded[k, i]:
+                # the force acts at the sphere's lowest point, `offset` from its centre frame
+                J = pin.getFrameJacobian(model, data, p.frame_id, pin.LOCAL_WORLD_ALIGNED)
+                tau -= J.T @ np.concatenate((f[i], np.cross(offset, f[i])))
+        forces[k], required[k], error[k] = f, wrench, err
+        cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
+        base[k], torques[k] = tau[:6], tau[6:]
+    return PlannedDynamics(t, loaded, forces, required, error, cop, torques, base)
