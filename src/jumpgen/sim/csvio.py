@@ -1,4 +1,8 @@
-"""Writing and reading `sim.csv` (one header row, one row per sample)."""
+"""Deprecated: `sim.csv` is written and read by `jumpgen.results` (`write_csv`, `read_csv`).
+
+Kept only while ``jumpgen.sim`` re-exports these two names (tests use them); both delegate to
+the one CSV writer and reader of `jumpgen.results.csvfile`.
+"""
 
 from __future__ import annotations
 
@@ -8,37 +12,21 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from jumpgen.errors import ResultsError
+from jumpgen.results.csvfile import read_csv, write_csv
+from jumpgen.results.schema import SIM_CSV
 
 FloatArray = npt.NDArray[np.float64]
 
 
 def write_sim_csv(path: str | Path, table: Mapping[str, FloatArray]) -> Path:
-    """Write the table as CSV with a header row; NaN is written as ``nan``.
-
-    Returns:
-        The path written.
-    """
-    path = Path(path)
-    names = list(table)
-    data = np.column_stack([np.asarray(table[k], dtype=float) for k in names])
-    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.9g")
-    return path
+    """Write `table` as sim.csv (`jumpgen.results.write_csv` with `SIM_CSV`)."""
+    return write_csv(Path(path), SIM_CSV, table)
 
 
 def read_sim_csv(path: str | Path) -> dict[str, FloatArray]:
-    """Read a table written by `write_sim_csv`.
+    """Read a sim.csv (`jumpgen.results.read_csv`).
 
     Raises:
         ResultsError: The file is missing or malformed.
     """
-    path = Path(path)
-    try:
-        with path.open() as fh:
-            names = fh.readline().strip().split(",")
-            data = np.loadtxt(fh, delimiter=",", ndmin=2)
-    except (OSError, ValueError) as exc:
-        raise ResultsError(f"{path}: cannot read sim table: {exc}") from None
-    if data.shape[1] != len(names):
-        raise ResultsError(f"{path}: {len(names)} header names but {data.shape[1]} columns")
-    return {name: data[:, k].copy() for k, name in enumerate(names)}
+    return read_csv(Path(path), text_columns=SIM_CSV.text_columns)

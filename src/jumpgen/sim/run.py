@@ -132,7 +132,11 @@ def _standing_com_z(sm: SimModel, data: mujoco.MjData) -> float:
 
 
 def simulate(
-    robot: Robot, traj: JointTrajectory, cfg: JumpgenConfig, push: Push | None = None
+    robot: Robot,
+    traj: JointTrajectory,
+    cfg: JumpgenConfig,
+    push: Push | None = None,
+    feedforward_nm: np.ndarray | None = None,
 ) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
@@ -147,6 +151,8 @@ def simulate(
         traj: The joint trajectory (Pinocchio conventions), e.g. from `resolve_wholebody`.
         cfg: Configuration; ``cfg.sim`` holds the timestep, gains and status thresholds.
         push: Optional external force on the base during the motion (robustness tests).
+        feedforward_nm: Optional joint torques of the plan (n_samples, n_joints), trajectory
+            joint order [N·m], added to the servos' (see `servo_controls`).
 
     Returns:
         The status, the measured metrics and the recorded table.
@@ -163,7 +169,7 @@ def simulate(
     settle(sm, data, hold, p.settle_s)
     motion_end = float(traj.t[-1] - traj.t[0])
     n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
-    ctrl = servo_controls(sm, traj, n_steps)
+    ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
     monitor = Monitor(p, _standing_com_z(sm, data), motion_end)
     bad = _unstable(data, p.diverge_speed)

@@ -62,15 +62,29 @@ def _warn_speed(sm: SimModel, traj: JointTrajectory, peak: FloatArray) -> None:
         )
 
 
-def servo_controls(sm: SimModel, traj: JointTrajectory, n_steps: int) -> FloatArray:
+def servo_controls(
+    sm: SimModel,
+    traj: JointTrajectory,
+    n_steps: int,
+    feedforward_nm: FloatArray | None = None,
+) -> FloatArray:
     """Return the actuator controls of motion steps 0 .. n_steps-1, shape (n_steps, nu).
 
     Step k applies the reference at motion time ``k * dt`` (the trajectory's time shifted to
     start at 0); after the trajectory's end its last posture is held with zero velocity.
+    A feed-forward torque is folded into the position target like the velocity,
+    ``ctrl = q_ref + (kv v_ref + τ_ff) / kp``, so the servo's force range still bounds the total.
+
+    Args:
+        sm: The simulation model.
+        traj: The joint trajectory.
+        n_steps: Number of physics steps.
+        feedforward_nm: Optional (n_samples, n_joints) joint torques of the plan, in the
+            trajectory's joint order [N·m]; zero after the trajectory's end.
 
     Raises:
         SimulationError: The trajectory has fewer than two samples, non-increasing time or
-            non-finite values.
+            non-finite values, or the feed-forward torques do not fit it.
     """
     t = np.asarray(traj.t, dtype=float) - float(traj.t[0])
     if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -85,4 +99,23 @@ def servo_controls(sm: SimModel, traj: JointTrajectory, n_steps: int) -> FloatAr
     q_ref = interpolate_columns(t, q_src, t_phys)
     v_ref = interpolate_columns(t, v_src, t_phys)
     v_ref[t_phys > t[-1]] = 0.0
-    return np.asarray(q_ref + v_ref * (sm.kv / sm.kp))
+    ctrl = q_ref + v_ref * (sm.kv / sm.kp)
+    if feedforward_nm is not None:
+        ctrl += _feedforward(sm, traj, feedforward_nm, t, t_phys) / sm.kp
+    return np.asarray(ctrl)
+
+
+def _feedforward(
+    sm: SimModel, traj: JointTrajectory, tau: FloatArray, t: FloatArray, t_phys: FloatArray
+) -> FloatArray:
+    """The feed-forward torques per actuator on the physics time grid [N·m]."""
+    tau = np.asarray(tau, dtype=float)
+    if tau.shape != (len(t), len(traj.joint_names)) or not np.isfinite(tau).all():
+        raise SimulationError(
+            f"feed-forward torques of shape {tau.shape} do not fit the trajectory "
+            f"({len(t)} samples x {len(traj.joint_names)} joints) or are not finite"
+        )
+    index = {n: k for k, n in enumerate(traj.joint_names)}
+    out = interpolate_columns(t, tau[:, [index[n] for n in sm.joint_names]], t_phys)
+    out[t_phys > t[-1]] = 0.0
+    return out
