@@ -146,13 +146,13 @@ def test_failed_plan_leaves_existing_folder_untouched(
 def test_error_names_the_output_folder_not_the_temporary_one(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    from jumpgen.cli import experiment_commands
     from jumpgen.errors import ResultsError
-    from jumpgen.experiments import reproduce
 
     def fail(tmp: Path, report: bool, progress: object) -> None:
         raise ResultsError(f"results folder {tmp}: no_swing/sim.csv is broken")
 
-    monkeypatch.setattr(reproduce, "_finish", fail)
+    monkeypatch.setattr(experiment_commands, "finish", fail)
     out_dir = tmp_path / "named"
     code, _, err = _run(capsys, "run", "--scenario", "no-swing", "--out", str(out_dir))
     assert code == 2 and f"results folder {out_dir}: no_swing" in err and "jumpgen-tmp" not in err

@@ -1,8 +1,10 @@
 """docs/results-format.md lists every column and key jumpgen writes (with a unit), and no other.
 
-A real results folder is written (`run_one`, No Swing, not calibrated); its CSV headers and
-JSON keys, with joint and site names replaced by the doc's placeholders, must equal the
-names in the doc's tables, in order for the CSV files.
+The CSV columns are defined once, in `jumpgen.results.schema`: the doc's tables must list
+exactly the schema's columns, in order, with the schema's units. A real results folder is
+written (`run_one`, No Swing, not calibrated); its CSV headers must be the schema's columns for
+the robot's joints and sites, and its JSON keys, with names replaced by the doc's
+placeholders, must equal the keys in the doc's tables.
 """
 
 from __future__ import annotations
@@ -19,8 +21,9 @@ import pytest
 from jumpgen.config import default_config
 from jumpgen.experiments.reproduce import run_one
 from jumpgen.experiments.scenario_run import CalibrationRecord
-from jumpgen.experiments.tables import read_csv
 from jumpgen.planning.scenarios import Scenario
+from jumpgen.results import CSV_FILES, SIM_CSV, TRAJECTORY_CSV, CsvSchema, read_csv
+from jumpgen.results.csvfile import header_items
 from jumpgen.robot import Robot
 from jumpgen.wholebody.result import LimitViolation, SpeedViolation
 
@@ -36,13 +39,18 @@ def _section(heading: str) -> str:
     return text[start : end if end >= 0 else len(text)]
 
 
+def _documented_rows(heading: str) -> list[tuple[str, str]]:
+    """(name, unit) of every row of the section's table, in order."""
+    rows = [(name, unit.strip()) for name, unit in ROW.findall(_section(heading))]
+    assert rows, f"docs/results-format.md: no table under '## {heading}'"
+    empty = [name for name, unit in rows if not unit]
+    assert not empty, f"{heading}: no unit given for {empty}"
+    return rows
+
+
 def _documented(heading: str) -> list[str]:
     """Names in the first column of the section's table, in order."""
-    rows = ROW.findall(_section(heading))
-    assert rows, f"docs/results-format.md: no table under '## {heading}'"
-    empty = [name for name, unit in rows if not unit.strip()]
-    assert not empty, f"{heading}: no unit given for {empty}"
-    return [name for name, _ in rows]
+    return [name for name, _ in _documented_rows(heading)]
 
 
 @pytest.fixture(scope="module")
@@ -57,38 +65,35 @@ def _sites(robot: Robot) -> set[str]:
     return {getattr(pair, side) for pair in robot.spec.sites.values() for side in ("left", "right")}
 
 
-def _placeholders(robot: Robot, header: list[str]) -> list[str]:
-    """The header with joint and site names replaced by the doc's placeholders, unique."""
-    joints, sites = set(robot.joint_names), _sites(robot)
-    out = []
-    for name in header:
-        if name in joints:
-            name = "<joint>"
-        elif (m := re.fullmatch(r"(q|v|tau):(.+)", name)) and m[2] in joints:
-            name = f"{m[1]}:<joint>"
-        elif (m := re.fullmatch(r"(grf|pos):(.+)_(x|z)", name)) and m[2] in sites:
-            name = f"{m[1]}:<site>_{m[3]}"
-        out.append(name)
-    return list(dict.fromkeys(out))
-
-
 def _header(path: Path) -> list[str]:
     return path.read_text(encoding="utf-8").splitlines()[0].split(",")
 
 
-@pytest.mark.parametrize("name", ["references.csv", "trajectory.csv", "sim.csv"])
-def test_every_csv_column_is_documented_in_order(robot: Robot, folder: Path, name: str) -> None:
-    written = _placeholders(robot, _header(folder / "no_swing" / name))
-    assert written == _documented(name)
+@pytest.mark.parametrize("schema", CSV_FILES, ids=lambda s: s.file_name)
+def test_the_doc_lists_the_schema_columns_in_order(schema: CsvSchema) -> None:
+    documented = _documented_rows(schema.file_name)
+    assert documented == [(c.name, c.unit) for c in schema.columns]
+
+
+@pytest.mark.parametrize("schema", CSV_FILES, ids=lambda s: s.file_name)
+def test_written_csv_files_follow_the_schema(robot: Robot, folder: Path, schema: CsvSchema) -> None:
+    header = _header(folder / "no_swing" / schema.file_name)
+    joints, sites = header_items(schema, header)  # ValueError when not the schema's
+    if any(c.placeholder == "<joint>" for c in schema.columns):
+        assert set(joints) == set(robot.joint_names)
+    if any(c.placeholder == "<site>" for c in schema.columns):
+        assert set(sites) == _sites(robot)
+    assert header == schema.header(joints, sites)
 
 
 def test_placeholders_cover_every_joint_and_site(robot: Robot, folder: Path) -> None:
-    header = _header(folder / "no_swing" / "sim.csv")
+    header = _header(folder / "no_swing" / SIM_CSV.file_name)
     for joint in robot.joint_names:
         assert {f"q:{joint}", f"v:{joint}", f"tau:{joint}"} <= set(header)
     for site in _sites(robot):
         assert {f"grf:{site}_x", f"grf:{site}_z", f"pos:{site}_x", f"pos:{site}_z"} <= set(header)
-    assert set(robot.joint_names) <= set(_header(folder / "no_swing" / "trajectory.csv"))
+    trajectory = _header(folder / "no_swing" / TRAJECTORY_CSV.file_name)
+    assert trajectory == TRAJECTORY_CSV.header(robot.joint_names)
 
 
 def _keys(data: Mapping[str, Any], prefix: str = "") -> Iterator[str]:
@@ -146,7 +151,7 @@ def test_every_plan_key_is_documented(folder: Path) -> None:
 def test_zmp_is_nan_exactly_when_the_feet_carry_no_load(folder: Path) -> None:
     """The doc's claim about zmp_x, checked on the written sim.csv."""
     assert "NaN whenever the feet carry no load" in _section("sim.csv")
-    sim = read_csv(folder / "no_swing" / "sim.csv")
+    sim = read_csv(folder / "no_swing" / SIM_CSV.file_name)
     threshold_n = default_config().sim.contact_force_threshold_n
     load_n = sim["grf_toe_z"] + sim["grf_heel_z"]
     clear = np.abs(load_n - threshold_n) > 1e-6  # rows not at the rounding edge

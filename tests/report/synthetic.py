@@ -2,20 +2,31 @@
 
 The robot stands, bends its knees (soles flat, toes fixed on the floor), rises onto its toes,
 takes off and flies ballistically with the joints held; the arms swing in the swing scenarios.
-Files follow docs/results-format.md.
+Files follow docs/results-format.md: the CSV columns are those of `jumpgen.results.schema`
+(a column the schema lists but the fixture does not build is a KeyError), written by the one
+writer of `jumpgen.results`.
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from jumpgen.experiments.tables import write_csv
-from jumpgen.results import MARKER
+from jumpgen.results import (
+    BASE_COLUMNS,
+    MARKER,
+    PLAN_JSON,
+    REFERENCES_CSV,
+    SIM_CSV,
+    SUMMARY_JSON,
+    TRAJECTORY_CSV,
+    CsvSchema,
+    write_csv,
+    write_json,
+)
 from jumpgen.results.robot_files import copy_robot_files
 from jumpgen.robot import Robot
 
@@ -112,12 +123,18 @@ def _grf(m: Motion, mass: float) -> np.ndarray:
     return f
 
 
+def in_schema_order(
+    schema: CsvSchema, cols: dict[str, np.ndarray], joints: tuple[str, ...], sites: tuple[str, ...]
+) -> dict[str, np.ndarray]:
+    """`cols` in the order of the schema (KeyError when one of its columns is missing)."""
+    return {name: cols[name] for name in schema.header(joints, sites)}
+
+
 def sim_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
     """The sim.csv columns of a motion."""
     cols: dict[str, np.ndarray] = {"t": m.t, "com_x": m.com[:, 0], "com_z": m.com[:, 2]}
-    for k, name in enumerate(
-        ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
-    ):
+    cols["com_vx"], cols["com_vz"] = np.gradient(m.com[:, 0], m.t), np.gradient(m.com[:, 2], m.t)
+    for k, name in enumerate(BASE_COLUMNS):
         cols[name] = m.qpos[:, k]
     cols["L_y"] = 3.0 * np.sin(2 * np.pi * m.t / T_TAKEOFF) * (m.t < T_TAKEOFF)
     for j, joint in enumerate(robot.joint_names):
@@ -136,7 +153,11 @@ def sim_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
     cols["foot_pitch"] = np.arctan2(
         m.sites[:, 2, 2] - m.sites[:, 0, 2], m.sites[:, 0, 0] - m.sites[:, 2, 0]
     )
-    return cols
+    for k, name in enumerate(SPHERES):
+        cols[f"pos:{name}_x"], cols[f"pos:{name}_z"] = m.sites[:, k, 0], m.sites[:, k, 2]
+    cols["trunk_pitch"] = cols["base_pitch"] = np.zeros_like(m.t)
+    cols["base_pitch_rate"] = np.zeros_like(m.t)
+    return in_schema_order(SIM_CSV, cols, robot.joint_names, SPHERES)
 
 
 def _planned(t: np.ndarray) -> np.ndarray:
@@ -147,13 +168,11 @@ def trajectory_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
     """The trajectory.csv columns: the motion up to take-off, joints slightly off the sim."""
     rows = _planned(m.t)
     cols = {"t": m.t[rows]}
-    for k, name in enumerate(
-        ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
-    ):
+    for k, name in enumerate(BASE_COLUMNS):
         cols[name] = m.qpos[rows, k]
     for j, joint in enumerate(robot.joint_names):
         cols[joint] = 1.05 * m.qpos[rows, 7 + j]
-    return cols
+    return in_schema_order(TRAJECTORY_CSV, cols, robot.joint_names, ())
 
 
 def references_table(m: Motion, sim: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -164,7 +183,7 @@ def references_table(m: Motion, sim: dict[str, np.ndarray]) -> dict[str, np.ndar
     phase[t < T_LOWEST] = "sinking"
     phase[t >= T_TIPTOE] = "tiptoe"
     phase[-1] = "flight"
-    return {
+    cols = {
         "t": t,
         "com_x": m.com[rows, 0] + 0.005,
         "com_z": m.com[rows, 2] + 0.003,
@@ -176,6 +195,7 @@ def references_table(m: Motion, sim: dict[str, np.ndarray]) -> dict[str, np.ndar
         "foot_pitch": 0.9 * sim["foot_pitch"][rows],
         "phase": phase,
     }
+    return in_schema_order(REFERENCES_CSV, cols, (), ())
 
 
 def metrics(robot: Robot, key: str, m: Motion, sim: dict[str, np.ndarray]) -> dict:
@@ -272,11 +292,11 @@ def write_results(
         sim = sim_table(robot, m)
         sub = folder / key
         sub.mkdir(exist_ok=True)
-        write_csv(sub / "sim.csv", sim)
-        write_csv(sub / "trajectory.csv", trajectory_table(robot, m))
-        write_csv(sub / "references.csv", references_table(m, sim))
-        (sub / "plan.json").write_text(json.dumps(plan_json(key), indent=2))
+        write_csv(sub / SIM_CSV.file_name, SIM_CSV, sim)
+        write_csv(sub / TRAJECTORY_CSV.file_name, TRAJECTORY_CSV, trajectory_table(robot, m))
+        write_csv(sub / REFERENCES_CSV.file_name, REFERENCES_CSV, references_table(m, sim))
+        write_json(sub / PLAN_JSON, plan_json(key))
         summary["scenarios"][key] = metrics(robot, key, m, sim)
-    (folder / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_json(folder / SUMMARY_JSON, summary)
     (folder / "config.toml").write_text("[slip]\nstiffness_n_per_m = 5600.0\n")
     return folder

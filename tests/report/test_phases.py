@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from jumpgen.experiments.tables import read_csv, write_csv
 from jumpgen.report import write_report
 from jumpgen.report.animation import key_frames
 from jumpgen.report.load import load_results
+from jumpgen.results import REFERENCES_CSV, read_csv, write_csv
 from jumpgen.robot import Robot
 from report.synthetic import T_LOWEST, T_TAKEOFF, T_TIPTOE, write_results
 
@@ -28,7 +28,7 @@ def test_preparation_phase_is_shaded_first(results_copy: Path) -> None:
     path = results_copy / "arm_swing" / "references.csv"
     refs = read_csv(path)
     refs["phase"][refs["t"] < 0.1] = "shift"
-    write_csv(path, refs)
+    write_csv(path, REFERENCES_CSV, refs)
     s = load_results(results_copy).scenarios["arm_swing"]
     first, second = s.phase_spans[:2]
     assert first.phase == "shift" and first.start_s == 0.0

@@ -82,7 +82,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """`jumpgen run --scenario S --out DIR [--calibrate]`: plan and simulate one scenario."""
-    from jumpgen.experiments.reproduce import run_command
+    from jumpgen.cli.experiment_commands import run_command
 
     robot, cfg = _load(args)
     return run_command(
@@ -97,7 +97,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """`jumpgen reproduce --out DIR`: the paper's three scenarios, calibrated, with a report."""
-    from jumpgen.experiments.reproduce import reproduce_command
+    from jumpgen.cli.experiment_commands import reproduce_command
 
     robot, cfg = _load(args)
     return reproduce_command(robot, cfg, _target(args, robot), report=not args.no_report)

@@ -1,9 +1,9 @@
-"""The paper's experiment (§III) end to end and the `run` / `reproduce` commands.
+"""The paper's experiment (§III) end to end: `reproduce` (three scenarios) and `run_one`.
 
-Library functions (`reproduce`, `run_one`, `write_summary`) write a results folder laid out as
-docs/results-format.md and report progress through a ``progress(message)`` callback; the
-command functions (`run_command`, `reproduce_command`) add the atomic output folder, the
-report, a rich progress display and the closing summary table.
+Library functions only: they write a results folder laid out as docs/results-format.md into
+a given folder and report progress through a ``progress(message)`` callback. The commands
+(`jumpgen.cli.experiment_commands`) add the atomic output folder, the report, the progress
+display and the closing summary table.
 """
 
 from __future__ import annotations
@@ -11,15 +11,12 @@ from __future__ import annotations
 import logging
 import platform
 import time
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 from jumpgen import __version__
 from jumpgen.config import JumpgenConfig, config_to_dict, dump_config
 from jumpgen.experiments.calibrate import calibrate
-from jumpgen.experiments.save import write_json
 from jumpgen.experiments.scenario_run import (
     ProgressFn,
     notify,
@@ -28,8 +25,8 @@ from jumpgen.experiments.scenario_run import (
     write_scenario,
 )
 from jumpgen.experiments.workers import Job, run_jobs
-from jumpgen.planning.scenarios import Scenario, parse_scenario
-from jumpgen.results import OutputTarget, atomic_dir, check_output
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.results import CONFIG_TOML, SUMMARY_JSON, write_json
 from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME, copy_robot_files
 from jumpgen.robot import Robot, load_robot
 
@@ -89,8 +86,8 @@ def write_summary(
     """
     copy_robot_files(robot.spec, folder)
     summary = summary_dict(robot, cfg, scenarios, wall_time_s)
-    (folder / "config.toml").write_text(dump_config(cfg), encoding="utf-8")
-    write_json(folder / "summary.json", summary)
+    (folder / CONFIG_TOML).write_text(dump_config(cfg), encoding="utf-8")
+    write_json(folder / SUMMARY_JSON, summary)
     return summary
 
 
@@ -184,114 +181,3 @@ def _reproduce_parallel(
         for s in sorted(Scenario, key=lambda s: not s.arm_in_slip)  # longest first
     ]
     return run_jobs(jobs, workers, progress)
-
-
-# ----------------------------------------------------------------------------- commands
-
-
-@contextmanager
-def _progress_display(label: str) -> Iterator[Callable[[str], None]]:
-    from rich.console import Console
-    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
-    with Progress(
-        SpinnerColumn(),
-        TextColumn("{task.description}"),
-        TimeElapsedColumn(),
-        console=Console(stderr=True),
-        transient=True,
-    ) as bar:
-        task = bar.add_task(label, total=None)
-
-        def update(message: str) -> None:
-            bar.update(task, description=f"{label}: {message}")
-
-        yield update
-
-
-def _finish(tmp: Path, report: bool, progress: ProgressFn) -> None:
-    from jumpgen.report import write_report, write_tables
-
-    write_tables(tmp)
-    if report:
-        progress("writing the report")
-        write_report(tmp, progress=progress)
-
-
-def _fmt(x: Any, spec: str) -> str:
-    return "-" if x is None else format(x, spec)
-
-
-def print_summary(summary: dict[str, Any], out: Path) -> None:
-    """Print one row per scenario (status, jump height, knee peak, calibration) to stderr."""
-    from rich.console import Console
-    from rich.table import Table
-
-    table = Table(title=f"{out} ({summary['wall_time_s']:.1f} s)")
-    for col in ("scenario", "status", "jump height [m]", "knee peak [W]", "calibration"):
-        table.add_column(col)
-    for key, s in summary["scenarios"].items():
-        cal = s["calibration"]
-        table.add_row(
-            key,
-            s["status"],
-            _fmt(s["jump_height_m"], ".3f"),
-            _fmt(s["peak_power_w"].get("knee"), ".0f"),
-            "-"
-            if cal is None
-            else f"{cal['parameter']} = {cal['value']:.5g} ({cal['iterations']} runs)",
-        )
-    Console(stderr=True).print(table)
-
-
-def _target(out: OutputTarget | str | Path, robot: Robot) -> OutputTarget:
-    """`out` checked by the output-folder rule, the robot's files protected."""
-    if isinstance(out, OutputTarget):
-        return out
-    return check_output(out, protected=(robot.spec.spec_path, robot.spec.mjcf_path))
-
-
-def run_command(
-    robot: Robot,
-    cfg: JumpgenConfig,
-    scenario_name: str,
-    out: OutputTarget | str | Path,
-    calibrate: bool,
-    report: bool,
-) -> int:
-    """`jumpgen run`: one scenario (calibrated or as configured) into `out`, atomically.
-
-    A simulation that does not jump is reported in the summary, not raised.
-
-    Returns:
-        0.
-
-    Raises:
-        JumpgenError: Unknown scenario, planning or calibration failure; `out` is untouched.
-    """
-    scenario = parse_scenario(scenario_name)
-    target = _target(out, robot)
-    with _progress_display(scenario.cli_name) as progress, atomic_dir(target) as tmp:
-        summary = run_one(robot, cfg, scenario, tmp, calibrate, progress)
-        _finish(tmp, report, progress)
-    print_summary(summary, target.path)
-    return 0
-
-
-def reproduce_command(
-    robot: Robot, cfg: JumpgenConfig, out: OutputTarget | str | Path, report: bool
-) -> int:
-    """`jumpgen reproduce`: the three calibrated scenarios into `out`, atomically.
-
-    Returns:
-        0.
-
-    Raises:
-        JumpgenError: A scenario could not be calibrated; `out` is untouched.
-    """
-    target = _target(out, robot)
-    with _progress_display("reproduce") as progress, atomic_dir(target) as tmp:
-        summary = reproduce(robot, cfg, tmp, progress)
-        _finish(tmp, report, progress)
-    print_summary(summary, target.path)
-    return 0

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from jumpgen.config import JumpgenConfig, config_to_dict
 from jumpgen.experiments.pipeline import PlannedJump
-from jumpgen.experiments.tables import write_csv
 from jumpgen.planning.references import references_table
+from jumpgen.results import PLAN_JSON, REFERENCES_CSV, TRAJECTORY_CSV, write_csv, write_json
 
 G = 9.81
 
@@ -38,26 +37,14 @@ def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
     }
 
 
-def write_json(path: Path, data: Any) -> None:
-    """Write indented JSON (NaN written as null)."""
-    path.write_text(json.dumps(_nan_to_none(data), indent=2) + "\n", encoding="utf-8")
-
-
-def _nan_to_none(x: Any) -> Any:
-    if isinstance(x, float) and x != x:
-        return None
-    if isinstance(x, dict):
-        return {k: _nan_to_none(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_nan_to_none(v) for v in x]
-    return x
-
-
 def write_plan(folder: Path, planned: PlannedJump, cfg: JumpgenConfig) -> None:
-    """Write references.csv, trajectory.csv and plan.json of one planned scenario."""
+    """Write references.csv, trajectory.csv and plan.json of one planned scenario.
+
+    Raises:
+        ValueError: A table's columns are not those of `jumpgen.results.schema` (a bug).
+    """
     folder.mkdir(parents=True, exist_ok=True)
-    write_csv(
-        folder / "references.csv", references_table(planned.references, cfg.wholebody.rate_hz)
-    )
-    write_csv(folder / "trajectory.csv", planned.trajectory.mujoco_table())
-    write_json(folder / "plan.json", plan_summary(planned, cfg))
+    refs = references_table(planned.references, cfg.wholebody.rate_hz)
+    write_csv(folder / REFERENCES_CSV.file_name, REFERENCES_CSV, refs)
+    write_csv(folder / TRAJECTORY_CSV.file_name, TRAJECTORY_CSV, planned.trajectory.mujoco_table())
+    write_json(folder / PLAN_JSON, plan_summary(planned, cfg))

@@ -12,8 +12,9 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.experiments.save import plan_summary, write_plan
 from jumpgen.planning.scenarios import Scenario
+from jumpgen.results import SIM_CSV, write_csv
 from jumpgen.robot import Robot
-from jumpgen.sim import SimResult, simulate, write_sim_csv
+from jumpgen.sim import SimResult, simulate
 
 logger = logging.getLogger(__name__)
 
@@ -133,5 +134,5 @@ def write_scenario(folder: Path, run: ScenarioRun) -> Path:
     """
     sub = Path(folder) / run.scenario.key
     write_plan(sub, run.planned, run.cfg)
-    write_sim_csv(sub / "sim.csv", run.sim.table)
+    write_csv(sub / SIM_CSV.file_name, SIM_CSV, run.sim.table)
     return sub

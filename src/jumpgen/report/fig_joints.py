@@ -16,6 +16,7 @@ from jumpgen.report.plotting import (
     scenario_handles,
     shade_phases,
 )
+from jumpgen.results.schema import joint_columns
 
 
 def role_joint(res: Results, role: str) -> str:
@@ -47,7 +48,9 @@ def joint_figure(res: Results, keys: list[str], title: str) -> Figure:
                 color=colour,
                 linewidth=1.2,
             )
-            ax.plot(s.sim["t"], np.degrees(s.sim[f"q:{joint}"]), color=colour, linewidth=1.4)
+            ax.plot(
+                s.sim["t"], np.degrees(s.sim[joint_columns(joint)[0]]), color=colour, linewidth=1.4
+            )
         ax.set_title(f"{label} ({joint})", fontsize=FONT_SIZE + 1)
         ax.set_ylabel("angle [deg]", fontsize=FONT_SIZE)
     for ax in axes[3:]:

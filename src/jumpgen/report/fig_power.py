@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -12,27 +11,28 @@ from matplotlib.figure import Figure
 
 from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import ROLE_LABELS, scenario_colour, scenario_label
+from jumpgen.report.paper_tables import PAPER_PEAK_POWER_W
 from jumpgen.report.plotting import FONT_SIZE, figure_legend, new_figure, scenario_handles
-from jumpgen.report.tables import PAPER_PEAK_POWER_W
+from jumpgen.results import number_or_none
+from jumpgen.results.schema import joint_columns
 
 
 def role_power(res: Results, s: ScenarioData, role: str) -> np.ndarray:
     """Return |τ q̇| of a role, the larger of its two sides, per sim.csv row [W]."""
     pair = res.spec.roles[role]
-    sides = [np.abs(s.sim[f"tau:{j}"] * s.sim[f"v:{j}"]) for j in (pair.left, pair.right)]
+    sides = [_power(s.sim, j) for j in (pair.left, pair.right)]
     return np.asarray(np.maximum(*sides))
 
 
-def finite_or_none(x: Any) -> float | None:
-    """Return ``x`` as a float if it is a finite number, else None."""
-    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-        return None
-    return float(x)
+def _power(sim: Mapping[str, np.ndarray], joint: str) -> np.ndarray:
+    """|τ q̇| of one joint per sim.csv row [W]."""
+    _, v_col, tau_col = joint_columns(joint)
+    return np.asarray(np.abs(sim[tau_col] * sim[v_col]))
 
 
 def _value(metrics: Mapping[str, Any], key: str, role: str) -> float | None:
     table = metrics.get(key)
-    return finite_or_none(table.get(role) if isinstance(table, Mapping) else None)
+    return number_or_none(table.get(role) if isinstance(table, Mapping) else None)
 
 
 def _mark_peak(ax: Axes, s: ScenarioData, power: np.ndarray, peak: float | None) -> None:
@@ -114,7 +114,7 @@ def bars_figure(res: Results) -> Figure:
     """Jump height and peak knee power per scenario (knee: paper's 400 W marked)."""
     keys = list(res.scenarios)
     fig, axes = new_figure(1, 2, 8.0, 3.4, sharex=False, legend_rows=0)
-    heights = [finite_or_none(s.metrics.get("jump_height_m")) for s in res.scenarios.values()]
+    heights = [number_or_none(s.metrics.get("jump_height_m")) for s in res.scenarios.values()]
     knee = [_value(s.metrics, "peak_power_w", "knee") for s in res.scenarios.values()]
     _bars(axes[0], keys, heights, "m", 3)
     axes[0].set_ylabel("jump height [m]", fontsize=FONT_SIZE)
@@ -124,7 +124,7 @@ def bars_figure(res: Results) -> Figure:
     axes[1].axhline(
         paper_knee, color="black", linestyle="--", linewidth=1.0, label=f"paper {paper_knee:.0f} W"
     )
-    target = finite_or_none(res.summary.get("knee_power_target_w"))
+    target = number_or_none(res.summary.get("knee_power_target_w"))
     if target is not None and target != paper_knee:
         axes[1].axhline(
             target, color="#d62728", linestyle=":", linewidth=1.2, label=f"target {target:.0f} W"

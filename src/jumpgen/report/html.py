@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from jumpgen.report.tables import Table
+from jumpgen.report.paper_tables import Table
 
 MIME = {".png": "image/png", ".gif": "image/gif", ".mp4": "video/mp4"}
 STYLE = """

@@ -9,9 +9,9 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import ResultsError
+from jumpgen.results import BASE_COLUMNS
 
 FloatArray = npt.NDArray[np.float64]
-BASE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
 
 
 def hinge_joints(model: mujoco.MjModel) -> list[tuple[str, int]]:

@@ -14,9 +14,20 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import ResultsError, RobotSpecError
-from jumpgen.experiments.tables import read_csv
 from jumpgen.report.palette import PHASES
-from jumpgen.report.tables import scenario_metrics
+from jumpgen.report.paper_tables import scenario_metrics
+from jumpgen.results import (
+    BASE_COLUMNS,
+    PLAN_JSON,
+    REFERENCES_CSV,
+    SIM_CSV,
+    SUMMARY_JSON,
+    TRAJECTORY_CSV,
+    CsvSchema,
+    number_or_none,
+    read_csv,
+)
+from jumpgen.results.schema import joint_columns
 from jumpgen.robot import RobotSpec, load_spec
 
 logger = logging.getLogger(__name__)
@@ -24,7 +35,6 @@ logger = logging.getLogger(__name__)
 Columns = dict[str, np.ndarray]
 FloatArray = npt.NDArray[np.float64]
 WRITER = "written by jumpgen reproduce or jumpgen run"
-BASE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
 SIM_COLUMNS = (
     "t",
     "com_x",
@@ -38,7 +48,9 @@ SIM_COLUMNS = (
     "toe_z",
     "foot_pitch",
 )
+"""The sim.csv columns the report draws besides the joints' (a subset of `SIM_CSV`)."""
 REF_COLUMNS = ("t", "com_x", "com_z", "L_y", "foot_pitch")
+"""The references.csv columns the report draws (a subset of `REFERENCES_CSV`)."""
 PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
 REPORT_FILES = ("tables.md", "report.html")
 """Files `jumpgen report` writes into the results folder."""
@@ -164,9 +176,9 @@ class Results:
 
 
 def _finite(x: Any, default: Any) -> Any:
-    if isinstance(x, bool) or not isinstance(x, int | float) or not np.isfinite(x):
-        return default
-    return float(x)
+    """A saved number (`number_or_none`), `default` when it is undefined."""
+    value = number_or_none(x)
+    return default if value is None else value
 
 
 def _missing(folder: Path, rel: str) -> ResultsError:
@@ -261,7 +273,7 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
             check_writable(folder)
     except OSError as exc:
         raise ResultsError(f"results folder {folder}: {exc.strerror or exc}") from None
-    summary = _read_json(folder, "summary.json")
+    summary = _read_json(folder, SUMMARY_JSON)
     try:
         scenario_metrics(summary)
     except ResultsError as exc:
@@ -269,11 +281,13 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
     return summary
 
 
-def _read_columns(folder: Path, rel: str, required: tuple[str, ...], min_rows: int = 2) -> Columns:
+def _read_columns(
+    folder: Path, rel: str, schema: CsvSchema, required: tuple[str, ...], min_rows: int = 2
+) -> Columns:
     path = folder / rel
     if not _is_file(folder, rel):
         raise _missing(folder, rel)
-    cols = read_csv(path)
+    cols = read_csv(path, text_columns=schema.text_columns)
     lacking = [c for c in required if c not in cols]
     if lacking:
         more = len(lacking) - MAX_LISTED
@@ -316,18 +330,26 @@ def load_scenario(
         ResultsError: A file is missing or lacks what the report draws.
     """
     joints = role_joints(spec)
-    plan = _read_json(folder, f"{key}/plan.json")
-    _check_plan(folder, f"{key}/plan.json", plan)
-    sim_cols = (*SIM_COLUMNS, *(f"{p}:{j}" for j in joints for p in ("q", "v", "tau")))
+    plan = _read_json(folder, f"{key}/{PLAN_JSON}")
+    _check_plan(folder, f"{key}/{PLAN_JSON}", plan)
+    sim_cols = (*SIM_COLUMNS, *(c for j in joints for c in joint_columns(j)))
     return ScenarioData(
         key=key,
         metrics=metrics,
         plan=plan,
-        references=_read_columns(folder, f"{key}/references.csv", REF_COLUMNS),
-        trajectory=_read_columns(folder, f"{key}/trajectory.csv", ("t", *BASE_COLUMNS, *joints)),
+        references=_read_columns(
+            folder, f"{key}/{REFERENCES_CSV.file_name}", REFERENCES_CSV, REF_COLUMNS
+        ),
+        trajectory=_read_columns(
+            folder,
+            f"{key}/{TRAJECTORY_CSV.file_name}",
+            TRAJECTORY_CSV,
+            ("t", *BASE_COLUMNS, *joints),
+        ),
         sim=_read_columns(
             folder,
-            f"{key}/sim.csv",
+            f"{key}/{SIM_CSV.file_name}",
+            SIM_CSV,
             sim_cols,
             min_rows=2 if metrics.get("status") == "jumped" else 0,
         ),

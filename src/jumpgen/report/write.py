@@ -21,7 +21,7 @@ from jumpgen.report.frames import open_renderer
 from jumpgen.report.html import Media, report_html
 from jumpgen.report.load import Results, load_results, load_summary
 from jumpgen.report.palette import scenario_label
-from jumpgen.report.tables import render_tables, report_tables
+from jumpgen.report.paper_tables import render_tables, report_tables
 from jumpgen.robot import robot_from_spec
 
 logger = logging.getLogger(__name__)

@@ -12,6 +12,7 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.config.fields import info_of
 from jumpgen.errors import ResultsError
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
+from jumpgen.results import number_or_none
 
 PAPER_PEAK_POWER_W: dict[str, dict[str, float | None]] = {
     "shoulder": {"no_swing": None, "add_swing": 500.0, "arm_swing": 350.0},
@@ -53,9 +54,8 @@ def number(digits: int, scale: float = 1.0) -> Formatter:
     """Return a formatter of numbers with ``digits`` decimals (after ``scale``); – for null."""
 
     def fmt(x: Any) -> str:
-        if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-            return DASH
-        return f"{x * scale:.{digits}f}"
+        value = number_or_none(x)
+        return DASH if value is None else f"{value * scale:.{digits}f}"
 
     return fmt
 
@@ -181,10 +181,7 @@ def table_two(summary: Mapping[str, Any]) -> Table:
 def _height(scen: Mapping[str, Mapping[str, Any]], key: str) -> float | None:
     if key not in scen:
         return None
-    h = scen[key].get("jump_height_m")
-    if isinstance(h, bool) or not isinstance(h, int | float) or not math.isfinite(h):
-        return None
-    return float(h)
+    return number_or_none(scen[key].get("jump_height_m"))
 
 
 def ratio_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
@@ -257,10 +254,11 @@ def parameter_unit(dotted: str) -> str:
 
 def with_unit(value: Any, key: str) -> str:
     """A parameter value with the unit of its dotted key, e.g. ``0.05 m`` (– for null)."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+    number = number_or_none(value)
+    if number is None:
         return DASH
     unit = parameter_unit(key)
-    return f"{value:.4g}" + (f" {unit}" if unit else "")
+    return f"{number:.4g}" + (f" {unit}" if unit else "")
 
 
 def configured_value(summary: Mapping[str, Any]) -> str:

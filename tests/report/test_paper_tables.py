@@ -11,7 +11,7 @@ import pytest
 from jumpgen.config import default_config
 from jumpgen.errors import ResultsError
 from jumpgen.report import render_tables, write_tables
-from jumpgen.report.tables import table_one, table_two
+from jumpgen.report.paper_tables import table_one, table_two
 
 
 def _summary(folder: Path) -> dict:

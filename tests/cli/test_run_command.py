@@ -1,4 +1,4 @@
-"""`run_command` writes the results layout of docs/results-format.md, atomically."""
+"""`run_command` writes the results layout of docs/results-format.md (its schema), atomically."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from pathlib import Path
 
 import pytest
 
+from jumpgen.cli.experiment_commands import run_command
 from jumpgen.config import default_config, with_value
 from jumpgen.errors import ConfigError
-from jumpgen.experiments.reproduce import run_command
-from jumpgen.results import MARKER
+from jumpgen.results import BASE_COLUMNS, MARKER, SIM_CSV, TRAJECTORY_CSV
+from jumpgen.results.csvfile import header_items
 from jumpgen.robot import Robot
 
 SUMMARY_KEYS = {"robot", "knee_power_target_w", "wall_time_s", "versions", "config", "scenarios"}
@@ -59,22 +60,11 @@ def test_run_command_writes_the_results_schema(robot: Robot, tmp_path: Path) -> 
     folder = out / "no_swing"
     for name in ("references.csv", "trajectory.csv", "plan.json", "sim.csv"):
         assert (folder / name).is_file(), name
-    sim = _header(folder / "sim.csv")
-    assert sim[:3] == ["t", "com_x", "com_z"]
-    for prefix in ("q:", "v:", "tau:"):
-        assert {c[len(prefix) :] for c in sim if c.startswith(prefix)} == set(robot.joint_names)
+    joints, sites = header_items(SIM_CSV, _header(folder / "sim.csv"))
+    assert set(joints) == set(robot.joint_names) and len(sites) == 4
     traj = _header(folder / "trajectory.csv")
-    assert traj[:8] == [
-        "t",
-        "base_x",
-        "base_y",
-        "base_z",
-        "base_qw",
-        "base_qx",
-        "base_qy",
-        "base_qz",
-    ]
-    assert traj[8:] == list(robot.joint_names)
+    assert traj == TRAJECTORY_CSV.header(robot.joint_names)
+    assert traj[1:8] == list(BASE_COLUMNS)
     assert not list(tmp_path.glob(".out.*"))
 
 
