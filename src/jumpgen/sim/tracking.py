@@ -1,0 +1,153 @@
+"""How faithfully the simulation executed the plan: the measured motion against the planned one.
+
+Every figure compares a simulated table (`SimResult.table`, motion time) with the joint
+trajectory it executed, over the ground phase (motion start to the planned take-off).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+NAN = float("nan")
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """Simulated against planned, over the ground phase.
+
+    Attributes:
+        com_error_max_m: Largest distance between the simulated and the planned COM (x-z) [m].
+        joint_rms_error_rad: RMS of every joint's angle error over every sample [rad].
+        takeoff_time_error_s: Simulated minus planned take-off time [s] (NaN: no take-off).
+        takeoff_velocity_error: Simulated minus planned vertical take-off velocity, relative to
+            the planned one [-] (NaN: no take-off).
+        heel_off_s: First time the heels carry no load, simulated [s] (NaN: never).
+        heel_off_planned_s: The same in the plan [s] (NaN: never).
+        airborne_before_takeoff_s: Total time without foot load before the take-off [s].
+        airborne_longest_s: The longest such interval [s].
+        torque_ratio_max: Largest |simulated joint torque| / its limit [-].
+        torque_ratio_joint: The joint where it occurs.
+    """
+
+    com_error_max_m: float
+    joint_rms_error_rad: float
+    takeoff_time_error_s: float
+    takeoff_velocity_error: float
+    heel_off_s: float
+    heel_off_planned_s: float
+    airborne_before_takeoff_s: float
+    airborne_longest_s: float
+    torque_ratio_max: float
+    torque_ratio_joint: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (the ``tracking`` entry of a summary.json scenario)."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class PlannedMotion:
+    """What the plan says, on its own time grid.
+
+    Attributes:
+        t: Motion time [s], (n,).
+        joints_rad: (n, n_joints) planned joint angles, `joint_names` order [rad].
+        joint_names: The joints.
+        com_world: (n, 2) planned COM x, z [m].
+        takeoff_time_s: Planned take-off [s].
+        takeoff_vz_mps: Planned vertical COM velocity at take-off [m/s].
+        heel_off_s: Planned first instant without heel load [s] (NaN: never).
+    """
+
+    t: FloatArray
+    joints_rad: FloatArray
+    joint_names: tuple[str, ...]
+    com_world: FloatArray
+    takeoff_time_s: float
+    takeoff_vz_mps: float
+    heel_off_s: float
+
+
+def _first(t: FloatArray, mask: npt.NDArray[np.bool_]) -> float:
+    idx = np.flatnonzero(mask)
+    return float(t[idx[0]]) if idx.size else NAN
+
+
+def _longest_run(mask: npt.NDArray[np.bool_]) -> int:
+    """Length of the longest run of True in `mask`."""
+    padded = np.concatenate(([0], mask.astype(np.int8), [0]))
+    edges = np.flatnonzero(np.diff(padded))
+    return int(np.max(edges[1::2] - edges[::2])) if edges.size else 0
+
+
+def tracking(
+    table: dict[str, FloatArray],
+    plan: PlannedMotion,
+    takeoff_index: int | None,
+    torque_limits_nm: dict[str, float],
+    threshold_n: float,
+    jump_start_s: float = 0.0,
+) -> Tracking:
+    """Compare a simulated table with the plan it executed.
+
+    Args:
+        table: The simulated columns (`SimResult.table`).
+        plan: The planned motion.
+        takeoff_index: Row of the simulated take-off, None when there was none.
+        torque_limits_nm: Joint -> torque limit [N·m].
+        threshold_n: A sphere carries load above this normal force [N].
+        jump_start_s: Heel-off is looked for from this motion time on [s] (after a shift).
+
+    Returns:
+        The tracking figures.
+    """
+    t = table["t"]
+    if t.size == 0:
+        return Tracking(NAN, NAN, NAN, NAN, NAN, plan.heel_off_s, NAN, NAN, NAN, "")
+    t_end = plan.takeoff_time_s
+    ground = t < t_end
+    com_plan = np.column_stack([np.interp(t, plan.t, plan.com_world[:, i]) for i in range(2)])
+    com_sim = np.column_stack((table["com_x"], table["com_z"]))
+    com_err = np.linalg.norm(com_sim - com_plan, axis=1)
+    errors = [
+        table[f"q:{name}"] - np.interp(t, plan.t, plan.joints_rad[:, k])
+        for k, name in enumerate(plan.joint_names)
+        if f"q:{name}" in table
+    ]
+    sq = np.concatenate([e[ground] ** 2 for e in errors]) if errors else np.array([NAN])
+    load = table["grf_toe_z"] + table["grf_heel_z"]
+    end = takeoff_index if takeoff_index is not None else t.size
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    free = load[:end] <= threshold_n
+    airborne = float(np.count_nonzero(free)) * dt
+    heel_off = _first(t, (t >= jump_start_s) & (table["grf_heel_z"] <= threshold_n))
+    ratios = {
+        name: float(np.max(np.abs(table[f"tau:{name}"])) / limit)
+        for name, limit in torque_limits_nm.items()
+        if f"tau:{name}" in table
+    }
+    worst = max(ratios, key=ratios.__getitem__) if ratios else ""
+    if takeoff_index is not None:
+        t_err = float(t[takeoff_index]) - plan.takeoff_time_s
+        vz = float(table["com_vz"][takeoff_index])
+        v_err = (vz - plan.takeoff_vz_mps) / plan.takeoff_vz_mps if plan.takeoff_vz_mps else NAN
+    else:
+        t_err = v_err = NAN
+    return Tracking(
+        com_error_max_m=float(np.max(com_err[ground])) if ground.any() else NAN,
+        joint_rms_error_rad=float(math.sqrt(float(np.mean(sq)))),
+        takeoff_time_error_s=t_err,
+        takeoff_velocity_error=v_err,
+        heel_off_s=heel_off,
+        heel_off_planned_s=plan.heel_off_s,
+        airborne_before_takeoff_s=airborne,
+        airborne_longest_s=_longest_run(free) * dt,
+        torque_ratio_max=ratios.get(worst, NAN),
+        torque_ratio_joint=worst,
+    )
