@@ -1,9 +1,10 @@
 """Calibration of one motion parameter to the knee power target of §III.
 
 The paper adjusts every scenario so that the maximum instantaneous knee output is about
-400 W. Here the parameter named by ``cfg.calibration.parameter`` (the SLIP stroke amplitude by
-default) is adjusted until the *simulated* knee peak power (``metrics.peak_power_w["knee"]``,
-ground phase, larger side) is within ``cfg.calibration.tolerance`` of
+400 W. Here the parameter named by ``cfg.calibration.parameter`` (the SLIP stroke amplitude, a
+typed `CalibrationParameter` of `jumpgen.experiments.calibration_parameter`) is adjusted
+until the *simulated* knee peak power (``metrics.peak_power_w["knee"]``, ground phase, larger
+side) is within ``cfg.calibration.tolerance`` of
 ``cfg.calibration.knee_power_target_w``:
 
 1. The bracket ``cfg.calibration.bracket`` is scanned on a coarse grid from the low end (the
@@ -39,9 +40,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from jumpgen.config import JumpgenConfig, with_value
-from jumpgen.config.fields import info_of
+from jumpgen.config import JumpgenConfig
 from jumpgen.errors import CalibrationError, PlanError, WholeBodyError
+from jumpgen.experiments.calibration_parameter import CalibrationParameter, parameter_of
 from jumpgen.experiments.scenario_run import (
     CalibrationRecord,
     ProgressFn,
@@ -108,7 +109,8 @@ class _Evaluator:
         self.cfg = cfg
         self.scenario = scenario
         self.progress = progress
-        self.key = cfg.calibration.parameter
+        self.parameter: CalibrationParameter = parameter_of(cfg)
+        self.key = self.parameter.key
         self.target = cfg.calibration.knee_power_target_w
         self.tol_w = cfg.calibration.tolerance * self.target
         self.cache: dict[float, _Evaluation] = {}
@@ -120,7 +122,7 @@ class _Evaluator:
         return self.cache[x]
 
     def _evaluate(self, x: float) -> _Evaluation:
-        cfg = with_value(self.cfg, self.key, x)
+        cfg = self.parameter.apply(self.cfg, x)
         try:
             run = run_scenario(self.robot, cfg, self.scenario)
         except (PlanError, WholeBodyError) as exc:
@@ -177,9 +179,10 @@ def calibrate(
             scenario, the parameter, the range and the knee peaks found).
     """
     p = cfg.calibration
+    parameter = parameter_of(cfg)
     lo, hi = (float(v) for v in p.bracket)
     for end in (lo, hi):
-        with_value(cfg, p.parameter, end)  # ConfigError before any simulation
+        parameter.apply(cfg, end)  # ConfigError before any simulation
     ev_of = _Evaluator(robot, cfg, scenario, progress)
     message = ""
     try:
@@ -203,13 +206,13 @@ def calibrate(
         found = closest
     assert found.run is not None  # simulated evaluations only
     record = CalibrationRecord(
-        p.parameter, found.value, len(ev_of.cache), found.knee_w, not message, message
+        parameter.key, found.value, len(ev_of.cache), found.knee_w, not message, message
     )
     run = dataclasses.replace(found.run, calibration=record)
     logger.info(
         "%s: calibrated %s = %.5g (knee %.1f W, %d evaluations)",
         scenario.key,
-        p.parameter,
+        parameter.key,
         found.value,
         found.knee_w,
         record.iterations,
@@ -243,8 +246,7 @@ def _nearest_simulated(ev_of: _Evaluator) -> _Evaluation | None:
 
     When no value jumps, the scenario is still a result: this run is written and shown.
     """
-    section, _, name = ev_of.key.partition(".")
-    configured = float(getattr(getattr(ev_of.cfg, section), name))
+    configured = ev_of.parameter.value_in(ev_of.cfg)
     simulated = [e for e in ev_of.cache.values() if e.run is not None]
     return min(simulated, key=lambda e: abs(e.value - configured)) if simulated else None
 
@@ -315,17 +317,9 @@ def _sign_changes(good: list[_Evaluation], target: float) -> list[tuple[_Evaluat
     return sorted(pairs, key=lambda p: abs(p[1].knee_w - p[0].knee_w))
 
 
-def _unit(cfg: JumpgenConfig, key: str) -> str:
-    section, _, name = key.partition(".")
-    for f in dataclasses.fields(getattr(cfg, section)):
-        if f.name == name:
-            return info_of(f).unit
-    return ""
-
-
 def _unreached_message(ev_of: _Evaluator, lo: float, hi: float, why: str) -> str:
     """One line: scenario, target, parameter and range, knee peaks found, failed values."""
-    unit = _unit(ev_of.cfg, ev_of.key)
+    unit = ev_of.parameter.unit
     evs = sorted(ev_of.cache.values(), key=lambda e: e.value)
     knees = [e.knee_w for e in evs if e.ok]
     failed = [f"{e.value:.4g}" for e in evs if not e.ok and not e.failure.startswith("infeas")]
