@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import ResultsError
+from jumpgen.results.schema import site_force_columns
 
 logger = logging.getLogger(__name__)
 
@@ -86,10 +87,11 @@ def contact_forces(sim: Mapping[str, np.ndarray], row: int, sites: Sequence[str]
     def col(name: str) -> float:
         return float(sim[name][row]) if name in sim else 0.0
 
+    columns = [site_force_columns(s) for s in sites]
     return ContactForces(
         tuple(sites),
-        tuple(col(f"grf:{s}_x") for s in sites),
-        tuple(col(f"grf:{s}_z") for s in sites),
+        tuple(col(fx) for fx, _ in columns),
+        tuple(col(fz) for _, fz in columns),
     )
 
 
