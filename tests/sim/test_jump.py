@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import JumpgenConfig
+from jumpgen.results.csvfile import read_csv, write_csv
+from jumpgen.results.schema import SIM_CSV
 from jumpgen.robot import ROLES, Robot
-from jumpgen.sim import SimResult, SimStatus, read_sim_csv, simulate, write_sim_csv
+from jumpgen.sim import SimResult, SimStatus, simulate
 
 G = 9.81
 
@@ -40,8 +42,8 @@ def test_squat_jump_is_ballistic(squat_jump: SimResult) -> None:
 
 
 def test_peak_powers_from_csv(squat_jump: SimResult, tmp_path: Path) -> None:
-    path = write_sim_csv(tmp_path / "sim.csv", squat_jump.table)
-    tb = read_sim_csv(path)
+    path = write_csv(tmp_path / "sim.csv", SIM_CSV, squat_jump.table)
+    tb = read_csv(path, text_columns=SIM_CSV.text_columns)
     assert list(tb) == list(squat_jump.table)
     i = squat_jump.takeoff_index
     pairs = {

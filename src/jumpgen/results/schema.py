@@ -165,7 +165,7 @@ SIM_CSV = CsvSchema(
     ),
     digits=9,
 )
-"""What MuJoCo measured (built by ``jumpgen.sim.sim_columns.build_table``)."""
+"""What MuJoCo measured (built by ``jumpgen.sim.measured_columns.build_table``)."""
 
 CSV_FILES = (REFERENCES_CSV, TRAJECTORY_CSV, SIM_CSV)
 """The CSV files of every scenario folder."""

@@ -3,7 +3,6 @@
 Entry point: `simulate(robot, traj, cfg) -> SimResult`; see docs/simulation.md.
 """
 
-from jumpgen.sim.csvio import read_sim_csv, write_sim_csv
 from jumpgen.sim.metrics import JumpMetrics, joint_power
 from jumpgen.sim.push import Push
 from jumpgen.sim.result import SimResult
@@ -19,7 +18,5 @@ __all__ = [
     "SimStatus",
     "build_sim_model",
     "joint_power",
-    "read_sim_csv",
     "simulate",
-    "write_sim_csv",
 ]

@@ -13,6 +13,7 @@ from jumpgen.config.params import JumpgenConfig, SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.sim.events import Monitor, Sample
+from jumpgen.sim.measured_columns import build_table
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
 from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder
@@ -20,8 +21,7 @@ from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
-from jumpgen.sim.table import build_table
-from jumpgen.wholebody.result import JointTrajectory
+from jumpgen.wholebody.trajectory import JointTrajectory
 
 logger = logging.getLogger(__name__)
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
