@@ -312,12 +312,6 @@ def _check_plan(folder: Path, rel: str, plan: Mapping[str, Any]) -> None:
         )
 
 
-def role_joints(spec: RobotSpec) -> list[str]:
-    """Return the joints of every pitch role, both sides, without repeats."""
-    names = [n for pair in spec.roles.values() for n in (pair.left, pair.right)]
-    return list(dict.fromkeys(names))
-
-
 def load_scenario(
     folder: Path, key: str, metrics: Mapping[str, Any], spec: RobotSpec
 ) -> ScenarioData:
@@ -329,7 +323,7 @@ def load_scenario(
     Raises:
         ResultsError: A file is missing or lacks what the report draws.
     """
-    joints = role_joints(spec)
+    joints = spec.pitch_joints
     plan = _read_json(folder, f"{key}/{PLAN_JSON}")
     _check_plan(folder, f"{key}/{PLAN_JSON}", plan)
     sim_cols = (*SIM_COLUMNS, *(c for j in joints for c in joint_columns(j)))

@@ -250,9 +250,7 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         site_frame_ids=MappingProxyType(site_ids),
         role_indices=indices,
         role_matrix=role_matrix(indices, len(joints)),
-        role_joint_names=MappingProxyType(
-            {role: tuple(joints[i] for i in idx) for role, idx in zip(ROLES, indices, strict=True)}
-        ),
+        role_joint_names=MappingProxyType({role: spec.role_joints(role) for role in ROLES}),
         role_velocity_limits_rad_s=np.array([velocities[list(idx)].min() for idx in indices]),
         role_ranges_rad=np.array(
             [[ranges[list(idx), 0].max(), ranges[list(idx), 1].min()] for idx in indices]

@@ -85,6 +85,16 @@ class RobotSpec:
         """Return the velocity limit of a joint [rad/s]."""
         return self.velocity_rad_s.get(joint, self.velocity_default_rad_s)
 
+    def role_joints(self, role: str) -> tuple[str, ...]:
+        """The distinct joints a pitch role drives: one (a central joint) or left and right."""
+        pair = self.roles[role]
+        return tuple(dict.fromkeys((pair.left, pair.right)))
+
+    @property
+    def pitch_joints(self) -> tuple[str, ...]:
+        """The joints of every pitch role, in `ROLES` order, without repeats."""
+        return tuple(dict.fromkeys(n for role in ROLES for n in self.role_joints(role)))
+
 
 def _one_line(text: str) -> str:
     """Join the non-empty lines of a (library's) message with ``"; "`` (``" "`` after a colon)."""
