@@ -30,10 +30,12 @@ from jumpgen.planning.references import plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import load_robot
 from jumpgen.wholebody.body_model import planning_body
-from jumpgen.wholebody.kkt import N_ROWS
+from jumpgen.wholebody.ground_phase import GroundStepper
+from jumpgen.wholebody.layout import N_STATE
 from jumpgen.wholebody.problem import build_problem
-from jumpgen.wholebody.resolve import GroundStepper, resolve_wholebody, sample_references
-from jumpgen.wholebody.sagittal import N_STATE
+from jumpgen.wholebody.reference_samples import sample_references
+from jumpgen.wholebody.resolution import resolve_wholebody
+from jumpgen.wholebody.tasks import N_ROWS
 
 
 def _median_us(samples: list[int]) -> float:

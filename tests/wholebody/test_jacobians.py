@@ -6,10 +6,14 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from jumpgen.config import JumpgenConfig
 from jumpgen.robot import Robot, pin_to_mj_qpos, pin_to_mj_qvel
-from jumpgen.wholebody.finish import com_jacobian_sigma_min
-from jumpgen.wholebody.problem import build_problem
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import BASE_PITCH, N_STATE
+from jumpgen.wholebody.problem import WholeBodyProblem
+from jumpgen.wholebody.tasks import N_ROWS, TASK_ROWS, TaskSetup
+from jumpgen.wholebody.trajectory_assembly import com_jacobian_sigma_min
+
+from .conftest import make_solver, task_rows_at
 
 EPS = 1e-6
 
@@ -73,53 +77,65 @@ def test_centroidal_map_against_mujoco_and_com_jacobian(robot: Robot) -> None:
         np.testing.assert_allclose(Ag[3:] @ v, md.subtree_angmom[1], atol=1e-9)
 
 
+def _kinematics(p: WholeBodyProblem) -> SagittalKinematics:
+    return SagittalKinematics(p.model, p.smap, p.toe_frame_id)
+
+
+def _toe_and_com_xz(kin: SagittalKinematics, s: np.ndarray) -> np.ndarray:
+    kin.update(s)
+    return np.r_[kin.toe_world[[0, 2]], kin.com_world[[0, 2]]]
+
+
 def test_reduced_rows_match_finite_differences_of_the_reduced_state(
-    robot: Robot, cfg: JumpgenConfig
+    problem: WholeBodyProblem, setup: TaskSetup
 ) -> None:
-    """Symmetric map: the reduced rows equal d/ds of toe and COM positions of the full model."""
-    p = build_problem(robot, cfg)
+    """Symmetric map: the toe and COM task rows equal d/ds of the full model's positions."""
+    kin, solver = _kinematics(problem), make_solver(setup, 1e-6, 1e-5)
+    rows = np.r_[np.arange(N_ROWS)[TASK_ROWS["toe"]], np.arange(N_ROWS)[TASK_ROWS["com"]]]
     rng = np.random.default_rng(4)
     for _ in range(3):
-        s = p.s0 + rng.normal(0.0, 0.2, 9)
-        M = p.evaluator.evaluate(s).M
+        s = problem.s0 + rng.normal(0.0, 0.2, N_STATE)
+        J = task_rows_at(solver, kin, s)
         cols = []
-        for i in range(9):
-            ds = np.zeros(9)
+        for i in range(N_STATE):
+            ds = np.zeros(N_STATE)
             ds[i] = EPS
-            hi, lo = p.evaluator.evaluate(s + ds), p.evaluator.evaluate(s - ds)
-            cols.append(np.r_[hi.toe_world - lo.toe_world, hi.com_world - lo.com_world] / (2 * EPS))
-        np.testing.assert_allclose(M[[0, 1, 3, 4]], np.array(cols).T, atol=1e-7)
+            hi, lo = _toe_and_com_xz(kin, s + ds), _toe_and_com_xz(kin, s - ds)
+            cols.append((hi - lo) / (2 * EPS))
+        np.testing.assert_allclose(J[rows], np.array(cols).T, atol=1e-7)
 
 
-def test_reduced_momentum_row_equals_full_model_momentum(robot: Robot, cfg: JumpgenConfig) -> None:
-    """L_y row times ṡ equals Pinocchio's centroidal momentum of the mapped full velocity."""
-    p = build_problem(robot, cfg)
+def test_reduced_momentum_row_equals_full_model_momentum(
+    robot: Robot, problem: WholeBodyProblem, setup: TaskSetup
+) -> None:
+    """L_y row times ṡ equals Pinocchio's centroidal momentum of the mapped full velocity,
+    and the foot-pitch row the toe frame's angular rate (Eq. 10)."""
+    kin, solver = _kinematics(problem), make_solver(setup, 1e-6, 1e-5)
     model, data = robot.pin_model, robot.pin_model.createData()
     rng = np.random.default_rng(5)
-    s, sd = p.s0 + rng.normal(0.0, 0.2, 9), rng.normal(0.0, 1.0, 9)
-    M = p.evaluator.evaluate(s).M
-    q = p.evaluator.q_full(s)
-    v = p.evaluator.velocity_map(s[2]) @ sd
+    s, sd = problem.s0 + rng.normal(0.0, 0.2, N_STATE), rng.normal(0.0, 1.0, N_STATE)
+    J = task_rows_at(solver, kin, s)
+    q = kin.q_full(s)
+    v = kin.update_velocity_map(s[BASE_PITCH]) @ sd
     h = pin.computeCentroidalMomentum(model, data, q, v)
-    assert abs(M[2] @ sd - h.angular[1]) < 1e-10
+    assert abs(J[TASK_ROWS["angular_momentum"]][0] @ sd - h.angular[1]) < 1e-10
     foot = model.getFrameId(robot.spec.sites["toe"].left)
-    J = pin.computeFrameJacobian(model, data, q, foot, pin.LOCAL_WORLD_ALIGNED)
-    assert abs(J[4] @ v - p.solver.foot_row @ sd) < 1e-10  # Eq. 10: foot pitch rate row
+    Jf = pin.computeFrameJacobian(model, data, q, foot, pin.LOCAL_WORLD_ALIGNED)
+    assert abs(Jf[4] @ v - J[TASK_ROWS["foot_pitch"]][0] @ sd) < 1e-10
 
 
-def test_batched_maps_equal_the_per_step_maps(robot: Robot, cfg: JumpgenConfig) -> None:
-    """`q_full_many` / `v_full_many` give the per-step `q_full` / `velocity_map` rows exactly."""
-    p = build_problem(robot, cfg)
+def test_batched_maps_equal_the_per_step_maps(problem: WholeBodyProblem) -> None:
+    """`q_full_many` / `v_full_many` give the per-step `q_full` / velocity map rows exactly."""
+    p, kin = problem, _kinematics(problem)
     rng = np.random.default_rng(11)
-    states = p.s0 + rng.normal(0.0, 0.3, (20, 9))
-    rates = rng.normal(0.0, 1.0, (20, 9))
+    states = p.s0 + rng.normal(0.0, 0.3, (20, N_STATE))
+    rates = rng.normal(0.0, 1.0, (20, N_STATE))
     q = p.smap.q_full_many(states)
     v = p.smap.v_full_many(states, rates)
     for k in range(20):
-        np.testing.assert_allclose(q[k], p.evaluator.q_full(states[k]), atol=1e-15)
-        np.testing.assert_allclose(
-            v[k], p.evaluator.velocity_map(states[k, 2]) @ rates[k], atol=1e-14
-        )
+        np.testing.assert_allclose(q[k], kin.q_full(states[k]), atol=1e-15)
+        T = kin.update_velocity_map(states[k, BASE_PITCH])
+        np.testing.assert_allclose(v[k], T @ rates[k], atol=1e-14)
 
 
 def test_sigma_min_closed_form_equals_svd() -> None:

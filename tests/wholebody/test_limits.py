@@ -13,26 +13,45 @@ from jumpgen.config import JumpgenConfig, with_value
 from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
-from jumpgen.wholebody.kkt import KKTSolver
-from jumpgen.wholebody.limits import find_speed_violations
-from jumpgen.wholebody.problem import build_problem
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.kkt import BOUND_TOL, KKTSolver, StepSolution
+from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES, TRUNK
+from jumpgen.wholebody.limits import JointRangeLimit, JointVelocityLimit
+from jumpgen.wholebody.problem import WholeBodyProblem
+from jumpgen.wholebody.tasks import HARD_ROWS, N_ROWS, TaskSetup
+from jumpgen.wholebody.violations import find_speed_violations
+
+from .conftest import make_solver, row_damping, task_rows_at
 
 
-def _qp_reference(kkt: KKTSolver, M: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray:
+def _kinematics(p: WholeBodyProblem) -> SagittalKinematics:
+    return SagittalKinematics(p.model, p.smap, p.toe_frame_id)
+
+
+def _solve_within(kkt: KKTSolver, lo: np.ndarray, hi: np.ndarray) -> StepSolution:
+    """The rows and targets written into ``kkt``, solved with the role rates in [lo, hi]."""
+    x = kkt.solve()
+    r = x[ROLES]
+    if np.all(r <= hi + BOUND_TOL) and np.all(r >= lo - BOUND_TOL):
+        return StepSolution(x)
+    return kkt.solve_bounded(lo, hi)
+
+
+def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray:  # type: ignore[no-untyped-def]
     """The bounded minimum-norm problem solved by SLSQP on the full 9-vector."""
-    A = np.vstack((M, np.eye(9)[3], np.eye(9)[4], kkt.foot_row))
-    D = np.array([0, 0, 0] + [kkt.damping_com] * 2 + [kkt.damping_secondary] * 3)
+    D = row_damping(kkt)
     soft = D > 0
+    assert not soft[HARD_ROWS].any() and soft[HARD_ROWS.stop :].all()
 
     W = np.asarray(kkt.joint_weights)
 
     def cost(x: np.ndarray) -> float:
         r = A[soft] @ x - b[soft]
-        return 0.5 * float(x[3:] @ (W * x[3:])) + 0.5 * float(np.sum(r**2 / D[soft]))
+        return 0.5 * float(x[ROLES] @ (W * x[ROLES])) + 0.5 * float(np.sum(r**2 / D[soft]))
 
     hard = {"type": "eq", "fun": lambda x: A[~soft] @ x - b[~soft], "jac": lambda x: A[~soft]}
     bounds = [(None, None)] * 3 + list(zip(lo, hi, strict=True))
-    x0 = np.concatenate((np.zeros(3), np.clip(np.zeros(6), lo, hi)))
+    x0 = np.concatenate((np.zeros(3), np.clip(np.zeros(N_ROLES), lo, hi)))
     res = minimize(
         cost,
         x0,
@@ -45,36 +64,65 @@ def _qp_reference(kkt: KKTSolver, M: np.ndarray, b: np.ndarray, lo, hi) -> np.nd
     return np.asarray(res.x)
 
 
+def _loaded(kkt: KKTSolver, kin: SagittalKinematics, s: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Write the task rows at ``s`` and the targets ``b`` into ``kkt``; return the rows."""
+    A = task_rows_at(kkt, kin, s)
+    kkt.rate_target[:] = b
+    return A
+
+
 @pytest.mark.parametrize("seed", range(4))
-def test_bounded_step_equals_qp_solution(robot: Robot, cfg: JumpgenConfig, seed: int) -> None:
+def test_bounded_step_equals_qp_solution(
+    problem: WholeBodyProblem, setup: TaskSetup, seed: int
+) -> None:
     """Bounds met, toe and L_y rows exact, and the QP optimum (SLSQP) reproduced."""
-    p = build_problem(robot, cfg)
     rng = np.random.default_rng(seed)
-    M = p.evaluator.evaluate(p.s0 + rng.normal(0.0, 0.1, 9)).M
-    b = rng.normal(0.0, 1.0, 8)
-    kkt = KKTSolver(damping_com=1e-2, damping_secondary=1e-1)
-    free = kkt.solve(M, b)[3:]
-    lo, hi = np.full(6, -1e3), np.full(6, 1e3)
+    kkt = make_solver(setup, 1e-2, 1e-1)
+    s = problem.s0 + rng.normal(0.0, 0.1, N_STATE)
+    A = _loaded(kkt, _kinematics(problem), s, rng.normal(0.0, 1.0, N_ROWS))
+    b = kkt.rate_target.copy()
+    free = kkt.solve()[ROLES]
+    lo, hi = np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)
     for j in np.argsort(-np.abs(free))[:2]:  # bound the two fastest roles at half their rate
         if free[j] > 0:
             hi[j] = 0.5 * free[j]
         else:
             lo[j] = 0.5 * free[j]
-    sol = kkt.solve_bounded(M, b, lo, hi)
-    assert len(sol.active) >= 1
-    assert np.all(sol.rates[3:] <= hi + 1e-9) and np.all(sol.rates[3:] >= lo - 1e-9)
-    np.testing.assert_allclose(M[:3] @ sol.rates, b[:3], atol=1e-9)
-    ref = _qp_reference(kkt, M, b, lo, hi)
+    sol = _solve_within(kkt, lo, hi)
+    assert sol.bounded and len(sol.active) >= 1
+    assert np.all(sol.rates[ROLES] <= hi + 1e-9) and np.all(sol.rates[ROLES] >= lo - 1e-9)
+    np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
+    ref = _qp_reference(kkt, A, b, lo, hi)
     np.testing.assert_allclose(sol.rates, ref, atol=1e-4)
 
 
-def test_unbounded_case_is_the_plain_solve(robot: Robot, cfg: JumpgenConfig) -> None:
-    p = build_problem(robot, cfg)
-    M = p.evaluator.evaluate(p.s0).M
-    b = np.array([0.0, 0.0, 0.5, 0.1, -0.2, 0.3, 0.0, 0.0])
-    sol = p.solver.solve_bounded(M, b, np.full(6, -1e3), np.full(6, 1e3))
-    assert sol.active == ()
-    np.testing.assert_array_equal(sol.rates, p.solver.solve(M, b))
+def test_step_within_wide_limits_is_the_plain_solve(
+    problem: WholeBodyProblem, setup: TaskSetup
+) -> None:
+    """`KKTSolver.step` with limits that are not reached: the unbounded solution, as is."""
+    wide = np.column_stack((np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)))
+    limits = (JointVelocityLimit(np.full(N_ROLES, 1e3)), JointRangeLimit(wide, 0.02))
+    kkt, plain = make_solver(setup, 1e-6, 1e-5, limits=limits), make_solver(setup, 1e-6, 1e-5)
+    kin = _kinematics(problem)
+    kin.update(problem.s0)
+    sol = kkt.step(kin, 10)
+    assert not sol.bounded and sol.active == ()
+    np.testing.assert_array_equal(sol.rates, plain.step(kin, 10).rates)
+
+
+def test_step_beyond_a_velocity_limit_is_bounded(
+    problem: WholeBodyProblem, setup: TaskSetup
+) -> None:
+    """A velocity limit below the unbounded rates: `KKTSolver.step` holds the roles there."""
+    kin = _kinematics(problem)
+    kin.update(problem.s0)
+    k = len(setup.refs.t) - 1  # take-off: the fastest rates
+    free = make_solver(setup, 1e-6, 1e-5).step(kin, k).rates[ROLES]
+    vmax = 0.5 * np.abs(free) + 1e-3
+    kkt = make_solver(setup, 1e-6, 1e-5, limits=(JointVelocityLimit(vmax),))
+    sol = kkt.step(kin, k)
+    assert sol.bounded and sol.active
+    assert np.all(np.abs(sol.rates[ROLES]) <= vmax + 1e-9)
 
 
 def test_speed_violations_on_synthetic_rates() -> None:
@@ -99,8 +147,10 @@ def test_large_stroke_plan_within_limits_only_when_enforced(
     if mode == "enforce":
         assert res.feasible and res.limits_active_s > 0
         assert res.toe_drift_max_m < 1e-4  # the hard rows still hold
+        assert res.damping_max == max(cfg.wholebody.damping, 1e-4)  # the bounded steps' floor
     else:
         assert not res.feasible and res.limits_active_s == 0
+        assert res.damping_max == cfg.wholebody.damping
         assert any(w.joint.endswith("knee") for w in res.joint_speed_violations)
 
 
@@ -122,27 +172,33 @@ def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: S
     tr = plan_jump(robot, c, scenario).trajectory
     n = int(np.searchsorted(tr.t, tr.takeoff_time_s - 1e-9))
     assert np.count_nonzero(tr.extras["bounded_roles"][:n]) > 10
-    jumps = np.abs(np.diff(tr.state_rate[:n, 3:], axis=0))
+    jumps = np.abs(np.diff(tr.state_rate[:n, ROLES], axis=0))
     assert jumps.max() < 2.5, jumps.max()
 
 
 @pytest.mark.parametrize("bounded", [False, True])
 def test_joint_weights_give_the_weighted_minimum(
-    robot: Robot, cfg: JumpgenConfig, bounded: bool
+    problem: WholeBodyProblem, setup: TaskSetup, bounded: bool
 ) -> None:
     """``wholebody.joint_weights``: the step minimises θ̇ᵀ W θ̇ (SLSQP on the same QP), and a
     heavier trunk moves less than with the plain minimum norm."""
-    p = build_problem(robot, cfg)
-    M = p.evaluator.evaluate(p.s0 + np.random.default_rng(7).normal(0.0, 0.1, 9)).M
+    kin = _kinematics(problem)
+    s = problem.s0 + np.random.default_rng(7).normal(0.0, 0.1, N_STATE)
     b = np.array([0.0, 0.0, 2.0, 0.3, -0.4, 0.5, -0.2, 0.1])
     weights = (1.0, 1.0, 20.0, 2.0, 1.0, 0.5)
-    kkt = KKTSolver(damping_com=1e-2, damping_secondary=1e-1, joint_weights=weights)
-    plain = KKTSolver(damping_com=1e-2, damping_secondary=1e-1).solve(M, b)
-    lo, hi = np.full(6, -1e3), np.full(6, 1e3)
+    kkt = make_solver(setup, 1e-2, 1e-1, joint_weights=weights)
+    plain_kkt = make_solver(setup, 1e-2, 1e-1)
+    _loaded(plain_kkt, kin, s, b)
+    plain = plain_kkt.solve()
+    A = _loaded(kkt, kin, s, b)
+    lo, hi = np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)
     if bounded:
-        j = int(np.argmax(np.abs(kkt.solve(M, b)[3:])))
-        hi[j], lo[j] = (0.5, -1e3) if kkt.solve(M, b)[3 + j] > 0 else (1e3, -0.5)
-    sol = kkt.solve_bounded(M, b, lo, hi)
-    np.testing.assert_allclose(sol.rates, _qp_reference(kkt, M, b, lo, hi), atol=1e-4)
+        free = kkt.solve()[ROLES]
+        j = int(np.argmax(np.abs(free)))
+        hi[j], lo[j] = (0.5, -1e3) if free[j] > 0 else (1e3, -0.5)
+    sol = _solve_within(kkt, lo, hi)
+    assert sol.bounded == bounded
+    np.testing.assert_allclose(sol.rates, _qp_reference(kkt, A, b, lo, hi), atol=1e-4)
     if not bounded:
-        assert abs(sol.rates[5]) < abs(plain[5])  # the trunk (role 2) moves less
+        assert abs(sol.rates[TRUNK]) < abs(plain[TRUNK])  # the trunk moves less
+    assert sol.rates[BASE].shape == (3,)

@@ -11,8 +11,8 @@ from jumpgen.planning.references import References, plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.body_model import planning_body
-from jumpgen.wholebody.resolve import resolve_wholebody
-from jumpgen.wholebody.result import JointTrajectory
+from jumpgen.wholebody.resolution import resolve_wholebody
+from jumpgen.wholebody.trajectory import JointTrajectory
 
 logger = logging.getLogger(__name__)
 

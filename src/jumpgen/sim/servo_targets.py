@@ -15,7 +15,7 @@ import numpy.typing as npt
 from jumpgen.errors import SimulationError
 from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.sim.setup import SimModel
-from jumpgen.wholebody.result import JointTrajectory
+from jumpgen.wholebody.trajectory import JointTrajectory
 
 logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from jumpgen.wholebody.sagittal import N_STATE
+from jumpgen.wholebody.layout import BASE_PITCH, BASE_POSITION, BASE_X, BASE_Z, N_STATE
 
 #: Standard gravity [m/s²].
 G = 9.81
@@ -52,9 +52,9 @@ def flight_states(
     """
     s0, c0, v0 = takeoff.state, takeoff.com_world, takeoff.com_vel_world
     omega = takeoff.L_y / inertia_yy
-    p0 = s0[2]
+    p0 = s0[BASE_PITCH]
     c, sn = np.cos(p0), np.sin(p0)
-    rel = s0[:2] - c0  # base - COM in the world x-z plane at take-off
+    rel = s0[BASE_POSITION] - c0  # base - COM in the world x-z plane at take-off
     r_body = np.array([c * rel[0] - sn * rel[1], sn * rel[0] + c * rel[1]])  # R(p0)ᵀ rel
     pitch = p0 + omega * ts
     com_x = c0[0] + v0[0] * ts
@@ -64,9 +64,9 @@ def flight_states(
     base_x = com_x + cp * r_body[0] + sp * r_body[1]
     base_z = com_z - sp * r_body[0] + cp * r_body[1]
     states = np.tile(s0, (len(ts), 1))
-    states[:, 0], states[:, 1], states[:, 2] = base_x, base_z, pitch
+    states[:, BASE_X], states[:, BASE_Z], states[:, BASE_PITCH] = base_x, base_z, pitch
     rates = np.zeros((len(ts), N_STATE))
-    rates[:, 0] = v0[0] + omega * (-sp * r_body[0] + cp * r_body[1])
-    rates[:, 1] = v0[1] - G * ts + omega * (-cp * r_body[0] - sp * r_body[1])
-    rates[:, 2] = omega
+    rates[:, BASE_X] = v0[0] + omega * (-sp * r_body[0] + cp * r_body[1])
+    rates[:, BASE_Z] = v0[1] - G * ts + omega * (-cp * r_body[0] - sp * r_body[1])
+    rates[:, BASE_PITCH] = omega
     return states, rates

@@ -1,39 +1,61 @@
-"""Fast single-solve form of the resolution of §II-F, used at every step.
+"""The whole-body step of §II-F: tasks and limits assembled into one KKT system, once.
 
-When the primary rows (toe, L_y, COM) and the secondary rows (arm, foot pitch) can all be met,
-the prioritised solution of Eqs. 6-10 (`jumpgen.wholebody.solver.solve_rates`) is the rate
-vector of minimum joint-rate norm ``‖θ̇‖`` that meets every row (with
-``wholebody.joint_weights`` the weighted norm ``θ̇ᵀ W θ̇``, the weight matrix the paper
-names as future work). That is one equality-constrained
-least-norm problem, solved with one KKT system::
+When the hard rows (toe, L_y), the COM rows and the secondary rows (arm, foot pitch) can all
+be met, the prioritised solution of Eqs. 6-10 (the reference oracle in
+``tests/wholebody/prioritised_oracle.py``) is the rate vector of minimum joint-rate norm
+``‖θ̇‖`` that meets every row (with ``wholebody.joint_weights`` the weighted norm
+``θ̇ᵀ W θ̇``, the weight matrix the paper names as future work). That is one
+equality-constrained least-norm problem, solved with one KKT system::
 
-    [ W   Aᵀ ] [ṡ]   [0]
-    [ A  -D  ] [λ] = [b]
+    [ W   Jᵀ ] [ṡ]   [0]
+    [ J  -D  ] [λ] = [ṙ]
 
 with ``W = diag(0, 0, 0, w_shoulder, …, w_ankle)`` (base rates are not penalised; the joint
-weights are 1 by default) and ``D`` the damping of
-each row: 0 for the hard toe and angular-momentum rows, ``λ²_COM`` on the COM rows (damped
-least squares near a singularity, knee straight) and ``λ²_sec > λ²_COM`` on the secondary rows,
-so near a singularity the COM keeps precedence over the arm and foot, as in the paper.
+weights are 1 by default), ``J = J_v T`` the task Jacobian (every task's rows against the full
+velocity, stacked in `GROUND_TASKS` order, mapped to ṡ by the velocity map ``T``), ``ṙ``
+the commanded task rates and ``D`` the damping of each row by the task's `Level`
+(`RowDamping`): 0 for the hard rows, ``λ²_COM`` on the COM rows (damped least
+squares near a singularity, knee straight) and ``λ²_sec > λ²_COM`` on the secondary rows, so
+near a singularity the COM keeps precedence over the arm and foot, as in the paper.
+
+`KKTSolver` allocates the matrix and ``J_v`` once and hands every task views of its rows
+(`TaskBlock`); a step is the tasks writing their rows in place, one product ``J_v T``, one
+LAPACK solve and, only when a limit is crossed, the bounded solve (`KKTSolver.solve_bounded`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import lapack
 from scipy.optimize import lsq_linear
 
 from jumpgen.errors import WholeBodyError
-from jumpgen.wholebody.sagittal import N_STATE
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import BASE, N_STATE, ROLES
+from jumpgen.wholebody.limits import Limit
+from jumpgen.wholebody.tasks import (
+    GROUND_TASKS,
+    Level,
+    Task,
+    TaskBlock,
+    TaskError,
+    TaskSetup,
+    level_rows,
+    row_slices,
+)
 
-#: Rows: toe x, toe z, L_y, COM x, COM z, shoulder, elbow, foot pitch.
-N_ROWS = 8
-#: Row of the foot-pitch task in the constraint block.
-FOOT_ROW = 7
-#: Damping of the foot row at weight 1/2: a pitch-rate error of 1 rad/s then weighs as much
-#: as 1 rad/s of joint rate.
+#: ``λ²_sec = SECONDARY_DAMPING_RATIO · λ²_COM + SECONDARY_DAMPING_FLOOR``: the secondary
+#: rows give way before the COM rows near a singularity.
+SECONDARY_DAMPING_RATIO = 10.0
+#: Keeps the secondary rows damped (and the KKT matrix regular when two of them coincide)
+#: when ``wholebody.damping`` is 0 [-].
+SECONDARY_DAMPING_FLOOR = 1e-9
+#: Damping added to a fading row at weight 1/2: a rate error of 1 (task unit/s) then weighs
+#: as much as 1 rad/s of joint rate.
 FADE_SCALE = 1.0
 #: A rate counts as over its bound beyond this [rad/s].
 BOUND_TOL = 1e-9
@@ -46,114 +68,210 @@ ACTIVE_TOL = 1e-7
 BOUNDED_MIN_DAMPING = 1e-4
 
 
-@dataclass
-class KKTSolver:
-    """Pre-assembled KKT system; only the Jacobian block and the targets change per step.
+@dataclass(frozen=True)
+class RowDamping:
+    """Damping ``λ²`` of the task rows by priority level (hard rows: 0).
 
-    Args:
-        damping_com: ``λ²`` on the COM rows [m²/rad²].
-        damping_secondary: ``λ²`` on the arm and foot rows [-].
-        arm_cols: Reduced-state columns of the shoulder and elbow roles.
-        foot_row: Foot pitch rate against ṡ (Eq. 10: base pitch + hip + knee + ankle), (9,).
-        joint_weights: ``W`` of the minimised ``θ̇ᵀ W θ̇`` per role (shoulder … ankle); all 1
-            is the paper's minimum norm.
+    Attributes:
+        com: On the COM rows [m²/rad²].
+        secondary: On the secondary rows (arm, foot pitch) [-].
     """
 
-    damping_com: float
-    damping_secondary: float
-    arm_cols: tuple[int, int] = (3, 4)
-    foot_row: np.ndarray = field(default_factory=lambda: np.array([0, 0, 1, 0, 0, 0, 1, 1, 1.0]))
-    joint_weights: tuple[float, ...] = (1.0,) * 6
-    K: np.ndarray = field(init=False)
-    rhs: np.ndarray = field(init=False)
+    com: float
+    secondary: float
 
-    def __post_init__(self) -> None:
-        n = N_STATE + N_ROWS
-        K = np.zeros((n, n))
-        K[np.arange(3, N_STATE), np.arange(3, N_STATE)] = self.joint_weights
-        rows = N_STATE + np.arange(N_ROWS)
-        K[rows, rows] = -np.array([0, 0, 0] + [self.damping_com] * 2 + [self.damping_secondary] * 3)
-        for r, c in zip((5, 6), self.arm_cols, strict=True):
-            K[N_STATE + r, c] = K[c, N_STATE + r] = 1.0
-        self.K, self.rhs = K, np.zeros(n)
-        self.set_foot_active(True)
+    @classmethod
+    def from_com(cls, com: float) -> RowDamping:
+        """The damping of the resolution for ``λ²_COM = com`` (``wholebody.damping``)."""
+        return cls(com, SECONDARY_DAMPING_RATIO * com + SECONDARY_DAMPING_FLOOR)
 
-    def set_foot_active(self, active: bool) -> None:
-        """Switch the foot-pitch row on (task held) or off (foot free, row decoupled)."""
-        r = N_STATE + FOOT_ROW
-        row = self.foot_row if active else np.zeros(N_STATE)
-        self.K[r, :N_STATE] = row
-        self.K[:N_STATE, r] = row
-        self.K[r, r] = -self.damping_secondary if active else -1.0
+    def of(self, level: Level) -> float:
+        """``λ²`` of the rows at ``level``."""
+        if level is Level.HARD:
+            return 0.0
+        return self.com if level is Level.COM else self.secondary
 
-    def set_foot_weight(self, weight: float) -> None:
-        """Hold the (active) foot row with ``weight`` in (0, 1].
+    @property
+    def bounded_com(self) -> float:
+        """``λ²`` of the COM rows in a bounded step (at least `BOUNDED_MIN_DAMPING`)."""
+        return max(self.com, BOUNDED_MIN_DAMPING)
 
-        Its damping becomes ``λ²_sec + (1 - w) / w · FADE_SCALE``: the row fades out
-        continuously as w → 0 (and is `λ²_sec`, the hard secondary row, at w = 1).
+
+class StepSolution(NamedTuple):
+    """Rates of one step and the roles held at a bound.
+
+    Attributes:
+        rates: ṡ, shape (9,).
+        bounded: Whether the bounded problem was solved (a limit was crossed).
+        active: Roles (0-5: shoulder, elbow, trunk, hip, knee, ankle) held at a bound.
+    """
+
+    rates: np.ndarray
+    bounded: bool = False
+    active: tuple[int, ...] = ()
+
+
+class KKTSolver:
+    """The KKT system of the ground step, assembled once from tasks and limits.
+
+    Args:
+        setup: What the tasks are built from.
+        damping: Row damping by level.
+        joint_weights: ``W`` of the minimised ``θ̇ᵀ W θ̇`` per role (shoulder … ankle); all 1
+            is the paper's minimum norm.
+        task_types: The tasks, from the highest level down (default: `GROUND_TASKS`).
+        limits: Limits on the role rates (empty: unbounded steps).
+
+    Attributes:
+        tasks: The tasks, in row order.
+        errors: The last `TaskError` of every task (after `update`).
+        task_jacobian: The stacked task rows against ṡ, (n_rows, 9) (a view into the matrix).
+        velocity_jacobian: The stacked task rows against ``v``, ``J_v`` (n_rows, nv).
+        rate_target: The stacked commanded task rates, (n_rows,) (a view).
+
+    Raises:
+        WholeBodyError: When the tasks are not listed by level or their hard rows do not match
+            the base coordinates (Eq. 6 needs a square base block).
+    """
+
+    def __init__(
+        self,
+        setup: TaskSetup,
+        damping: RowDamping,
+        joint_weights: Sequence[float] = (1.0,) * 6,
+        task_types: Sequence[type[Task]] = GROUND_TASKS,
+        limits: Sequence[Limit] = (),
+    ) -> None:
+        _check_task_order(task_types)
+        self.damping, self.joint_weights = damping, tuple(joint_weights)
+        self._hard = level_rows(task_types, Level.HARD)
+        rows = list(row_slices(task_types).values())
+        n_rows = sum(t.dim for t in task_types)
+        n = N_STATE
+        K = np.zeros((n + n_rows, n + n_rows))
+        K[ROLES, ROLES] = np.diag(self.joint_weights)
+        self._K, self._rhs = K, np.zeros(n + n_rows)
+        self.task_jacobian, self.rate_target = K[n:, :n], self._rhs[n:]
+        self.velocity_jacobian = J_v = np.zeros((n_rows, setup.problem.model.nv))
+        self._diag = [np.arange(n + r.start, n + r.stop) for r in rows]
+        self._levels = [t.level for t in task_types]
+        for diag, level in zip(self._diag, self._levels, strict=True):
+            K[diag, diag] = -damping.of(level)
+        self.tasks: list[Task] = [
+            t.build(setup, TaskBlock(J_v[r], self.rate_target[r]))
+            for t, r in zip(task_types, rows, strict=True)
+        ]
+        self._rows = rows
+        self._constant_rows = [
+            J_v[r].copy() if t.constant_jacobian else None
+            for t, r in zip(task_types, rows, strict=True)
+        ]
+        self._dynamic = [i for i, t in enumerate(task_types) if not t.constant_jacobian]
+        self._weights = [1.0] * len(task_types)
+        self.errors: list[TaskError | None] = [None] * len(task_types)
+        self._limits = tuple(limits)
+        self._x = np.zeros(n + n_rows)
+
+    def set_weight(self, i: int, weight: float) -> None:
+        """Hold task ``i`` with ``weight`` in [0, 1]: 0 decouples its rows (target ignored).
+
+        At 0 < w ≤ 1 the damping of its rows becomes ``λ²_level + (1 - w) / w · FADE_SCALE``:
+        the rows fade out continuously as w → 0 (and are the level's rows at w = 1).
         """
-        w = min(max(weight, 1e-9), 1.0)
-        self.K[N_STATE + FOOT_ROW, N_STATE + FOOT_ROW] = -(
-            self.damping_secondary + (1.0 - w) / w * FADE_SCALE
-        )
+        K, J_v, r, diag = self._K, self.velocity_jacobian, self._rows[i], self._diag[i]
+        was_on = self._weights[i] > 0.0
+        if weight <= 0.0:
+            J_v[r] = 0.0
+            K[diag, diag] = -1.0
+        else:
+            const = self._constant_rows[i]
+            if not was_on and const is not None:
+                J_v[r] = const
+            w = min(max(weight, 1e-9), 1.0)
+            K[diag, diag] = -(self.damping.of(self._levels[i]) + (1.0 - w) / w * FADE_SCALE)
+        self._weights[i] = weight
 
-    def solve(self, M: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Return ṡ for primary rows ``M`` (5, 9) and all targets ``b`` (8,).
+    def update(self, kin: SagittalKinematics, k: int) -> None:
+        """Write every task's rows and commanded rates at sample ``k`` and state ``kin``."""
+        tasks, weights, errors = self.tasks, self._weights, self.errors
+        for i, task in enumerate(tasks):
+            err = task.compute_error(kin, k)
+            if err.weight != weights[i]:
+                self.set_weight(i, err.weight)
+            errors[i] = err
+        for i in self._dynamic:
+            if weights[i] > 0.0:
+                tasks[i].compute_jacobian(kin)
+        self.map_jacobian(kin)
 
-        An inactive foot row's target is ignored (its multiplier is 0 when its target is 0).
+    def map_jacobian(self, kin: SagittalKinematics) -> None:
+        """``task_jacobian = J_v T``: the rows against ``v`` mapped to ṡ (done by `update`)."""
+        np.matmul(self.velocity_jacobian, kin.velocity_map, out=self.task_jacobian)
+
+    def solve(self) -> np.ndarray:
+        """ṡ meeting the rows and targets of `task_jacobian` / `rate_target` (no limits).
+
+        A decoupled row's target is ignored (its multiplier is 0 when its target is 0).
+
+        Raises:
+            WholeBodyError: When the KKT matrix is singular.
         """
-        K = self.K
-        K[N_STATE : N_STATE + 5, :N_STATE] = M
-        K[:N_STATE, N_STATE : N_STATE + 5] = M.T
-        self.rhs[N_STATE:] = b
-        x, info = _solve(K, self.rhs)
+        K, n = self._K, N_STATE
+        K[:n, n:] = self.task_jacobian.T
+        x, info = _solve(K, self._rhs)
         if info != 0:
             raise WholeBodyError(f"singular whole-body step (LAPACK dgesv info = {info})")
-        return x[:N_STATE]
+        self._x = x
+        return x[:n]
 
-    def solve_bounded(
-        self, M: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray
-    ) -> BoundedSolution:
-        """`solve` with the six role rates kept in ``[lo, hi]`` [rad/s].
+    def step(self, kin: SagittalKinematics, k: int) -> StepSolution:
+        """Step ``k``: `update`, `solve`, then `solve_bounded` if a limit is crossed."""
+        self.update(kin, k)
+        rates = self.solve()
+        if not self._limits:
+            return StepSolution(rates)
+        rl = rates.tolist()
+        for limit in self._limits:
+            if not limit.is_satisfied(kin, rl):
+                break
+        else:
+            return StepSolution(rates)
+        bounds = [limit.compute_qp_inequalities(kin) for limit in self._limits]
+        lo = bounds[0].lower
+        hi = bounds[0].upper
+        for b in bounds[1:]:
+            lo, hi = np.maximum(lo, b.lower), np.minimum(hi, b.upper)
+        return self.solve_bounded(lo, hi)
 
-        When the unbounded solution is within the bounds it is returned as is (one LAPACK
-        call). Otherwise the same problem, with the hard toe and angular-momentum rows
-        eliminated through the base rates (the 3×3 base block is invertible on the ground),
-        is a bounded linear least-squares problem in ``θ̇``: ``θ̇ᵀ W θ̇`` plus each damped row's
-        squared residual over its damping (at least `BOUNDED_MIN_DAMPING`). It is solved
-        exactly by `scipy.optimize.lsq_linear` (bounded-variable least squares); the COM and
-        secondary rows give way, the toe and angular momentum stay exact.
-        """
-        x = self.solve(M, b)
-        r = x[3:N_STATE]
-        if np.all(r <= hi + BOUND_TOL) and np.all(r >= lo - BOUND_TOL):
-            return BoundedSolution(x, ())
-        return self.resolve_bounded(lo, hi)
+    def solve_bounded(self, lo: np.ndarray, hi: np.ndarray) -> StepSolution:
+        """The problem of the last `solve` with the six role rates kept in ``[lo, hi]`` [rad/s].
 
-    def resolve_bounded(self, lo: np.ndarray, hi: np.ndarray) -> BoundedSolution:
-        """The bounded problem of `solve_bounded` for the rows and targets of the last `solve`.
-
-        For callers that have checked the unbounded solution themselves.
+        With the hard rows eliminated through the base rates (the 3×3 base block is invertible
+        on the ground), it is a bounded linear least-squares problem in ``θ̇``: ``θ̇ᵀ W θ̇``
+        plus each damped row's squared residual over its damping (at least
+        `BOUNDED_MIN_DAMPING`). It is solved exactly by `scipy.optimize.lsq_linear`
+        (bounded-variable least squares); the COM and secondary rows give way, the hard rows
+        stay exact.
         """
         x = self._bounded_lsq(lo, hi)
-        r = x[3:N_STATE]
+        r = x[ROLES]
         at = (r >= hi - ACTIVE_TOL) | (r <= lo + ACTIVE_TOL)
-        return BoundedSolution(x, tuple(int(j) for j in np.nonzero(at)[0]))
+        return StepSolution(x, True, tuple(int(j) for j in np.nonzero(at)[0]))
 
     def _bounded_lsq(self, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
         """Bounded least squares in θ̇ after eliminating the hard rows (see `solve_bounded`)."""
         n = N_STATE
-        A, rhs = self.K[n:, :n], self.rhs[n:]
-        damping = -np.diag(self.K[n:, n:])
-        hard = np.arange(3)
-        soft = np.array([i for i in range(3, N_ROWS) if A[i].any()])
-        B_inv = np.linalg.inv(A[hard, :3])
-        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, 3:]  # base rates = c0 + C θ̇
+        A, rhs = self._K[n:, :n], self._rhs[n:]
+        damping = -np.diag(self._K[n:, n:])
+        hard = np.arange(self._hard.start, self._hard.stop)
+        soft = np.array([i for i in range(self._hard.stop, len(A)) if A[i].any()])
+        B_inv = np.linalg.inv(A[hard, BASE])
+        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, ROLES]  # base rates = c0 + C θ̇
         w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
-        G = A[soft, :3] @ C + A[soft, 3:]
-        h = rhs[soft] - A[soft, :3] @ c0
+        G = A[soft, BASE] @ C + A[soft, ROLES]
+        h = rhs[soft] - A[soft, BASE] @ c0
         lhs = np.vstack((np.diag(np.sqrt(self.joint_weights)), w * G))
-        rhs_ls = np.concatenate((np.zeros(N_STATE - 3), w[:, 0] * h))
+        rhs_ls = np.concatenate((np.zeros(len(self.joint_weights)), w[:, 0] * h))
         res = lsq_linear(lhs, rhs_ls, (lo, hi), method="bvls")  # exact active set, small: fast
         if not res.success:
             raise WholeBodyError(f"bounded whole-body step failed: {res.message}")
@@ -161,17 +279,17 @@ class KKTSolver:
         return np.concatenate((c0 + C @ theta, theta))
 
 
-@dataclass(frozen=True)
-class BoundedSolution:
-    """Result of `KKTSolver.solve_bounded`.
-
-    Attributes:
-        rates: ṡ, shape (9,).
-        active: Roles (0-5: shoulder, elbow, trunk, hip, knee, ankle) held at a bound.
-    """
-
-    rates: np.ndarray
-    active: tuple[int, ...]
+def _check_task_order(task_types: Sequence[type[Task]]) -> None:
+    """Raise `WholeBodyError` unless the tasks are listed by level with 3 hard rows."""
+    order = list(Level)
+    ranks = [order.index(t.level) for t in task_types]
+    if ranks != sorted(ranks):
+        raise WholeBodyError("whole-body tasks must be listed from the highest level down")
+    hard = level_rows(task_types, Level.HARD)
+    if hard.stop - hard.start != BASE.stop - BASE.start:
+        raise WholeBodyError(
+            f"the hard task rows ({hard.stop - hard.start}) must match the base coordinates (3)"
+        )
 
 
 def _solve(K: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, int]:

@@ -1,4 +1,4 @@
-"""Static set-up of a whole-body resolution for one robot: maps, evaluator, solver, start state."""
+"""Static set-up of a whole-body resolution for one robot: maps, frames, limits, start state."""
 
 from __future__ import annotations
 
@@ -10,9 +10,8 @@ import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.robot import Robot
-from jumpgen.wholebody.kkt import KKTSolver
-from jumpgen.wholebody.sagittal import ROLE_INDEX, SagittalMap, build_sagittal_map
-from jumpgen.wholebody.tasks import TaskEvaluator
+from jumpgen.wholebody.layout import ROLE_NAMES
+from jumpgen.wholebody.sagittal import SagittalMap, build_sagittal_map
 
 
 @dataclass(frozen=True)
@@ -22,8 +21,7 @@ class WholeBodyProblem:
     Attributes:
         model: Pinocchio model.
         smap: Sagittal reduced-coordinate map.
-        evaluator: Primary-task evaluator (left toe).
-        solver: Pre-assembled KKT solver.
+        toe_frame_id: Pinocchio frame id of the left toe site (the constrained contact).
         s0: Initial reduced state (stance) [m, m, rad, rad...].
         toe0_world: Initial toe site position (x, z) [m].
         toe0_z: Initial toe site height [m] (a float, for the per-step foot rule).
@@ -36,12 +34,13 @@ class WholeBodyProblem:
         role_rate_limit_rad_s: Per pitch role (shoulder … ankle), the smallest velocity
             limit of its joints [rad/s], (6,).
         role_range_rad: Per pitch role, the intersection of its joints' ranges [rad], (6, 2).
+        damping_com: ``λ²`` of the COM rows (``wholebody.damping``) [m²/rad²].
+        joint_weights: ``W`` of the minimised ``θ̇ᵀ W θ̇`` per role (``wholebody.joint_weights``).
     """
 
     model: pin.Model
     smap: SagittalMap
-    evaluator: TaskEvaluator
-    solver: KKTSolver
+    toe_frame_id: int
     s0: np.ndarray
     toe0_world: np.ndarray
     toe0_z: float
@@ -53,12 +52,14 @@ class WholeBodyProblem:
     velocity_limits_rad_s: np.ndarray
     role_rate_limit_rad_s: np.ndarray
     role_range_rad: np.ndarray
+    damping_com: float
+    joint_weights: tuple[float, ...]
 
 
 def role_joints(robot: Robot) -> dict[str, tuple[str, ...]]:
     """Role → its joint names (both sides; one joint when both sides name the same)."""
     out: dict[str, tuple[str, ...]] = {}
-    for role in ROLE_INDEX:
+    for role in ROLE_NAMES:
         pair = robot.spec.roles[role]
         out[role] = (pair.left,) if pair.left == pair.right else (pair.left, pair.right)
     return out
@@ -78,16 +79,10 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
     ankle = model.getJointId(robot.spec.roles["ankle"].left)
     iq = model.joints[ankle].idx_q
     names = tuple(model.names[j] for j in range(2, model.njoints))
-    solver = KKTSolver(
-        cfg.wholebody.damping,
-        10.0 * cfg.wholebody.damping + 1e-9,
-        joint_weights=tuple(cfg.wholebody.joint_weights),
-    )
     return WholeBodyProblem(
         model=model,
         smap=smap,
-        evaluator=TaskEvaluator(model, smap, toe_id),
-        solver=solver,
+        toe_frame_id=toe_id,
         s0=smap.state_from_q(q0),
         toe0_world=np.array((toe[0], toe[2])),
         toe0_z=float(toe[2]),
@@ -101,6 +96,8 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
             [min(robot.spec.velocity_limit(n) for n in js) for js in role_joints(robot).values()]
         ),
         role_range_rad=_role_ranges(model, smap),
+        damping_com=cfg.wholebody.damping,
+        joint_weights=tuple(cfg.wholebody.joint_weights),
     )
 
 

@@ -1,8 +1,8 @@
 """Sagittal, symmetric reduced coordinates of a floating-base humanoid.
 
-The reduced state is ``s = [x_0, z_0, pitch_0, θ_shoulder, θ_elbow, θ_trunk, θ_hip, θ_knee,
-θ_ankle]``: base position in the world x-z plane [m], base pitch about +y [rad] and the six
-pitch-role angles [rad], mapped onto both sides by the robot spec. Every other coordinate of
+The reduced state ``s`` (named in `jumpgen.wholebody.layout`) holds the base position in the
+world x-z plane [m], the base pitch about +y [rad] and the six pitch-role angles [rad], mapped
+onto both sides by the robot spec. Every other coordinate of
 the full Pinocchio configuration stays at its value in a template configuration.
 """
 
@@ -13,17 +13,17 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-#: Index of each pitch role in the 6-vector of role angles.
-ROLE_INDEX = {"shoulder": 0, "elbow": 1, "trunk": 2, "hip": 3, "knee": 4, "ankle": 5}
-#: Size of the reduced state: 3 base coordinates + 6 roles.
-N_STATE = 9
+from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, ROLE_NAMES, SHOULDER
+
+#: Index of the base pitch rate (angular y, base frame) in Pinocchio's free-flyer velocity.
+V_BASE_PITCH_RATE = 4
 
 
 @dataclass(frozen=True)
 class SagittalMap:
     """Map between reduced sagittal coordinates and full Pinocchio ``q``/``v``.
 
-    The per-step configuration map is `TaskEvaluator.q_full` (fast path for one state);
+    The per-step configuration map is `SagittalKinematics.q_full` (fast path for one state);
     `q_full_many` / `v_full_many` map a whole trajectory at once.
 
     Attributes:
@@ -38,37 +38,41 @@ class SagittalMap:
     role_v_idx: tuple[tuple[int, ...], ...]
     nv: int
 
+    def role_v_index(self, role: str) -> int:
+        """Index in ``v`` of the (left) joint of pitch role ``role``."""
+        return self.role_v_idx[ROLE_NAMES.index(role)][0]
+
     def velocity_map(self, pitch: float) -> np.ndarray:
         """Matrix ``T`` (nv, 9) with ``v_full = T @ ṡ`` (Pinocchio base velocity is local)."""
         T = np.zeros((self.nv, N_STATE))
         c, sn = np.cos(pitch), np.sin(pitch)
-        T[0, 0], T[2, 0] = c, sn  # local linear velocity = Rᵀ [ẋ, 0, ż]
-        T[0, 1], T[2, 1] = -sn, c
-        T[4, 2] = 1.0
+        T[0, BASE_X], T[2, BASE_X] = c, sn  # local linear velocity = Rᵀ [ẋ, 0, ż]
+        T[0, BASE_Z], T[2, BASE_Z] = -sn, c
+        T[V_BASE_PITCH_RATE, BASE_PITCH] = 1.0
         for r, idx in enumerate(self.role_v_idx):
-            T[list(idx), 3 + r] = 1.0
+            T[list(idx), SHOULDER + r] = 1.0
         return T
 
     def q_full_many(self, states: np.ndarray) -> np.ndarray:
         """Full configurations (n, nq) of reduced states (n, 9), vectorised over samples."""
         n = len(states)
         q = np.tile(self.q_template, (n, 1))
-        q[:, 0], q[:, 2] = states[:, 0], states[:, 1]
-        half = 0.5 * states[:, 2]
+        q[:, 0], q[:, 2] = states[:, BASE_X], states[:, BASE_Z]
+        half = 0.5 * states[:, BASE_PITCH]
         q[:, 4], q[:, 6] = np.sin(half), np.cos(half)
         for r, idx in enumerate(self.role_q_idx):
-            q[:, list(idx)] = states[:, [3 + r]]
+            q[:, list(idx)] = states[:, [SHOULDER + r]]
         return q
 
     def v_full_many(self, states: np.ndarray, rates: np.ndarray) -> np.ndarray:
         """Full velocities (n, nv) of reduced rates (n, 9) at states (n, 9), vectorised."""
         v = np.zeros((len(states), self.nv))
-        c, sn = np.cos(states[:, 2]), np.sin(states[:, 2])
-        v[:, 0] = c * rates[:, 0] - sn * rates[:, 1]
-        v[:, 2] = sn * rates[:, 0] + c * rates[:, 1]
-        v[:, 4] = rates[:, 2]
+        c, sn = np.cos(states[:, BASE_PITCH]), np.sin(states[:, BASE_PITCH])
+        v[:, 0] = c * rates[:, BASE_X] - sn * rates[:, BASE_Z]
+        v[:, 2] = sn * rates[:, BASE_X] + c * rates[:, BASE_Z]
+        v[:, V_BASE_PITCH_RATE] = rates[:, BASE_PITCH]
         for r, idx in enumerate(self.role_v_idx):
-            v[:, list(idx)] = rates[:, [3 + r]]
+            v[:, list(idx)] = rates[:, [SHOULDER + r]]
         return v
 
     def state_from_q(self, q: np.ndarray) -> np.ndarray:
@@ -85,11 +89,11 @@ def build_sagittal_map(
 
     Args:
         model: Pinocchio model with a free-flyer root.
-        role_joints: For each role of `ROLE_INDEX`, its joint names (one or both sides).
+        role_joints: For each role of `ROLE_NAMES`, its joint names (one or both sides).
         q_template: Full configuration for every coordinate outside the reduced state.
     """
     q_idx, v_idx = [], []
-    for role in ROLE_INDEX:
+    for role in ROLE_NAMES:
         jids = [model.getJointId(name) for name in role_joints[role]]
         q_idx.append(tuple(model.joints[j].idx_q for j in jids))
         v_idx.append(tuple(model.joints[j].idx_v for j in jids))

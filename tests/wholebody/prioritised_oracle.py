@@ -1,9 +1,13 @@
-"""The rate resolution of §II-F (Eqs. 6, 8, 9, 10) in the sagittal reduced coordinates.
+"""Test-only reference oracle: the rate resolution of §II-F (Eqs. 6, 8, 9, 10), prioritised.
+
+The literal, prioritised form of the paper, against which the one-solve KKT form of
+`jumpgen.wholebody.kkt` is checked (tests/wholebody/test_solver.py). In the sagittal reduced
+coordinates:
 
 Unknowns: the base rates ``[ẋ_0, ż_0, ω_0y]`` (world frame) and the joint rates ``θ̇`` of the
 six pitch roles. The primary rows hold, in this order, the toe velocity (x, z) (Eq. 5), the
 centroidal angular momentum L_y (Eq. 4) and the COM velocity (x, z) (Eq. 7), each written as
-``M_base @ base_rates + M_theta @ θ̇``. The secondary rows (Eqs. 9-10) are arm joint rates and
+``J_base @ base_rates + J_theta @ θ̇``. The secondary rows (Eqs. 9-10) are arm joint rates and
 the foot pitch rate, resolved in the null space of the COM task; what redundancy is left is
 resolved by the minimum norm of θ̇, as the paper does.
 """
@@ -38,19 +42,19 @@ class RateSolution:
 
 
 def eliminate_base(
-    M_base: np.ndarray, M_theta: np.ndarray, b_contact: np.ndarray
+    J_base: np.ndarray, J_theta: np.ndarray, b_contact: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 6: base rates from the toe and angular-momentum rows, ``base = J' θ̇ + V' b``.
 
     Args:
-        M_base: Rows (toe x, toe z, L_y) against the base rates, shape (3, 3).
-        M_theta: The same rows against θ̇, shape (3, 6).
+        J_base: Rows (toe x, toe z, L_y) against the base rates, shape (3, 3).
+        J_theta: The same rows against θ̇, shape (3, 6).
         b_contact: Targets ``[ṗ_toe_x, ṗ_toe_z, L_y]`` [m/s, m/s, kg·m²/s].
 
     Returns:
         ``(J', V'b)``: shape (3, 6) and (3,).
     """
-    sol = np.linalg.solve(M_base, np.column_stack((M_theta, b_contact)))
+    sol = np.linalg.solve(J_base, np.column_stack((J_theta, b_contact)))
     return -sol[:, :N_ROLES], sol[:, N_ROLES]
 
 
@@ -77,8 +81,8 @@ def damped_pinv_rows2(
 
 
 def solve_rates(
-    M_base: np.ndarray,
-    M_theta: np.ndarray,
+    J_base: np.ndarray,
+    J_theta: np.ndarray,
     b_primary: np.ndarray,
     S_secondary: np.ndarray,
     b_secondary: np.ndarray,
@@ -88,8 +92,8 @@ def solve_rates(
     """Resolve one step: Eqs. 6 and 8, with the secondary tasks of Eqs. 9-10 in the null space.
 
     Args:
-        M_base: Primary rows (toe x, toe z, L_y, COM x, COM z) against the base rates, (5, 3).
-        M_theta: The same rows against θ̇, (5, 6).
+        J_base: Primary rows (toe x, toe z, L_y, COM x, COM z) against the base rates, (5, 3).
+        J_theta: The same rows against θ̇, (5, 6).
         b_primary: Their targets, (5,).
         S_secondary: Secondary rows, each against ``[base_rates, θ̇]`` (k, 9); k may be 0.
         b_secondary: Their targets, (k,).
@@ -99,9 +103,9 @@ def solve_rates(
     Returns:
         The base and joint rates with the conditioning of the step.
     """
-    Jp, Vb = eliminate_base(M_base[:3], M_theta[:3], b_primary[:3])
-    J_G = M_theta[3:] + M_base[3:] @ Jp
-    rhs = b_primary[3:] - M_base[3:] @ Vb
+    Jp, Vb = eliminate_base(J_base[:3], J_theta[:3], b_primary[:3])
+    J_G = J_theta[3:] + J_base[3:] @ Jp
+    rhs = b_primary[3:] - J_base[3:] @ Vb
     J_G_pinv, sigma_min, lam2 = damped_pinv_rows2(J_G, sigma_eps, lam_max)
     theta_dot = J_G_pinv @ rhs
     if S_secondary.shape[0]:

@@ -3,24 +3,37 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.wholebody.flight import TakeoffState, centroidal_pitch_inertia, flight_states
-from jumpgen.wholebody.limits import find_limit_violations, find_speed_violations
+from jumpgen.wholebody.ground_phase import GroundPhase
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import ARM, BASE, ROLES
 from jumpgen.wholebody.problem import WholeBodyProblem
-from jumpgen.wholebody.result import JointTrajectory, Residuals
+from jumpgen.wholebody.reference_samples import ReferenceSamples
+from jumpgen.wholebody.tasks import HARD_ROWS, TASK_ROWS, AngularMomentumTask, ComTask
+from jumpgen.wholebody.trajectory import JointTrajectory, Residuals
+from jumpgen.wholebody.violations import find_limit_violations, find_speed_violations
 
-if TYPE_CHECKING:
-    from jumpgen.wholebody.resolve import GroundPhase, ReferenceSamples
+#: The COM rows of the stacked task Jacobian.
+COM_ROWS = TASK_ROWS[ComTask.name]
+#: The angular-momentum row.
+ANGULAR_MOMENTUM_ROW = TASK_ROWS[AngularMomentumTask.name].start
 
 
-def com_jacobian_sigma_min(rows: np.ndarray) -> np.ndarray:
-    """Smallest singular value of J_G (Eq. 8) per step, from the stacked primary rows (n, 5, 9)."""
-    Jp = -np.linalg.solve(rows[:, :3, :3], rows[:, :3, 3:])
-    J_G = rows[:, 3:, 3:] + rows[:, 3:, :3] @ Jp
+def com_jacobian_sigma_min(
+    task_jacobian: np.ndarray, hard: slice = HARD_ROWS, com: slice = COM_ROWS
+) -> np.ndarray:
+    """Smallest singular value of J_G (Eq. 8) per step, from the stacked task rows (n, rows, 9).
+
+    Eq. 6 eliminates the base rates through the ``hard`` rows, which leaves the ``com`` rows
+    against the joint rates: ``J_G`` (2, 6).
+    """
+    J = task_jacobian
+    Jp = -np.linalg.solve(J[:, hard, BASE], J[:, hard, ROLES])
+    J_G = J[:, com, ROLES] + J[:, com, BASE] @ Jp
     # σ_min² is the smaller eigenvalue of the 2×2 Gram matrix J_G J_Gᵀ (closed form)
     G = J_G @ np.swapaxes(J_G, 1, 2)
     half_tr = 0.5 * (G[:, 0, 0] + G[:, 1, 1])
@@ -37,17 +50,17 @@ def _residuals(
     arm_ref: np.ndarray,
     sigma: np.ndarray,
 ) -> Residuals:
-    L = np.einsum("ij,ij->i", g.rows[:, 2, :], g.rates)
+    L = np.einsum("ij,ij->i", g.task_jacobian[:, ANGULAR_MOMENTUM_ROW, :], g.rates)
     active = g.foot_mode != "free"
     return Residuals(
-        com_max_m=float(np.max(np.linalg.norm(g.com - rs.com, axis=1))),
+        com_max_m=float(np.max(np.linalg.norm(g.com_world - rs.com, axis=1))),
         angular_momentum_max=float(np.max(np.abs(L - rs.L_y))),
-        toe_drift_max_m=float(np.max(np.linalg.norm(g.toe - p.toe0_world, axis=1))),
-        arm_max_rad=float(np.max(np.abs(g.states[:, 3:5] - arm_ref))),
-        foot_pitch_max_rad=float(np.max(np.abs(g.foot_error[active]), initial=0.0)),
+        toe_drift_max_m=float(np.max(np.linalg.norm(g.toe_world - p.toe0_world, axis=1))),
+        arm_max_rad=float(np.max(np.abs(g.states[:, ARM] - arm_ref))),
+        foot_pitch_max_rad=float(np.max(np.abs(g.foot_pitch_error_rad[active]), initial=0.0)),
         sigma_min=float(np.min(sigma)),
-        damping_max=float(p.solver.damping_com),
-        limits_active_s=float(np.count_nonzero(g.bounded)) / cfg.wholebody.rate_hz,
+        damping_max=float(np.max(g.com_damping)),
+        limits_active_s=float(np.count_nonzero(g.bounded_roles)) / cfg.wholebody.rate_hz,
     )
 
 
@@ -61,15 +74,17 @@ def assemble_trajectory(
     """Build the trajectory: Add Swing arm overlay, flight part, full q/v/a, residuals, limits."""
     states, rates = g.states.copy(), g.rates.copy()
     if arm_refs is not None:  # Add Swing: the arm trajectory simply added, no compensation
-        states[:, 3:5], rates[:, 3:5] = arm_refs.arm, arm_refs.arm_vel
-    sigma = com_jacobian_sigma_min(g.rows)
+        states[:, ARM], rates[:, ARM] = arm_refs.arm, arm_refs.arm_vel
+    sigma = com_jacobian_sigma_min(g.task_jacobian)
     residuals = _residuals(p, cfg, rs, g, rs.arm, sigma)
     dt = 1.0 / cfg.wholebody.rate_hz
     n_f = round(cfg.wholebody.flight_duration_s / dt)
     t_to = float(rs.t[-1])
     if n_f:
-        to = TakeoffState(states[-1], g.com[-1], g.rows[-1, 3:5] @ g.rates[-1], float(rs.L_y[-1]))
-        i_yy = centroidal_pitch_inertia(p.model, p.evaluator.q_full(states[-1]))
+        com_vel = g.task_jacobian[-1, COM_ROWS] @ g.rates[-1]
+        to = TakeoffState(states[-1], g.com_world[-1], com_vel, float(rs.L_y[-1]))
+        q_takeoff = SagittalKinematics(p.model, p.smap, p.toe_frame_id).q_full(states[-1])
+        i_yy = centroidal_pitch_inertia(p.model, q_takeoff)
         fs, fr = flight_states(to, i_yy, dt * np.arange(1, n_f + 1))
         states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
     t = np.arange(len(states)) * dt
@@ -82,7 +97,7 @@ def assemble_trajectory(
         residuals, joint_limit_violations=violations, joint_speed_violations=speeding
     )
     flight = np.full(n_f, "flight", dtype=object)
-    com_world = np.vstack((g.com, np.full((n_f, 2), np.nan)))
+    com_world = np.vstack((g.com_world, np.full((n_f, 2), np.nan)))
     return JointTrajectory(
         t=t,
         q=q,
@@ -98,7 +113,7 @@ def assemble_trajectory(
         residuals=residuals,
         extras={
             "sigma_min": np.concatenate((sigma, np.full(n_f, np.nan))),
-            "bounded_roles": np.concatenate((g.bounded, np.zeros(n_f, dtype=np.int8))),
+            "bounded_roles": np.concatenate((g.bounded_roles, np.zeros(n_f, dtype=np.int8))),
             "com_x": com_world[:, 0],
             "com_z": com_world[:, 1],
         },

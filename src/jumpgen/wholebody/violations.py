@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from jumpgen.wholebody.result import LimitViolation, SpeedViolation
+from jumpgen.wholebody.trajectory import LimitViolation, SpeedViolation
 
 
 def find_limit_violations(

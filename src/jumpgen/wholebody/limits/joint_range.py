@@ -1,0 +1,39 @@
+"""Joint range limit as a velocity damper: each role slows down before its range limit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import ROLES, SHOULDER
+from jumpgen.wholebody.limits.limit import Limit, RateBounds
+
+
+class JointRangeLimit(Limit):
+    """Toward a range limit, at most (distance to it) / ``approach_s`` per role.
+
+    The joint then slows down exponentially before the stop instead of hitting it within a
+    step (``wholebody.limit_approach_s``).
+
+    Args:
+        range_rad: Per role, the intersection of its joints' ranges [rad], (6, 2).
+        approach_s: Time constant of the approach [s] (at least one step).
+    """
+
+    def __init__(self, range_rad: np.ndarray, approach_s: float) -> None:
+        self._lower, self._upper = range_rad[:, 0].copy(), range_rad[:, 1].copy()
+        self._ranges = list(zip(self._lower.tolist(), self._upper.tolist(), strict=True))
+        self._approach_s = approach_s
+
+    def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
+        """Whether one approach time at these rates keeps every role within its range."""
+        tau, s = self._approach_s, kin.state_list
+        for j, (lo, hi) in enumerate(self._ranges):
+            if not lo <= s[SHOULDER + j] + tau * rates[SHOULDER + j] <= hi:
+                return False
+        return True
+
+    def compute_qp_inequalities(self, kin: SagittalKinematics) -> RateBounds:
+        """``(lower - θ) / τ ≤ θ̇ ≤ (upper - θ) / τ`` per role [rad/s]."""
+        theta, tau = kin.state[ROLES], self._approach_s
+        return RateBounds((self._lower - theta) / tau, (self._upper - theta) / tau)

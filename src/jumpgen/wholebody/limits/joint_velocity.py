@@ -1,0 +1,33 @@
+"""Joint velocity limit: every pitch-role rate within its joints' velocity limit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import SHOULDER
+from jumpgen.wholebody.limits.limit import Limit, RateBounds
+
+
+class JointVelocityLimit(Limit):
+    """``|θ̇_role| ≤ v_max,role`` (the smallest velocity limit of the role's joints).
+
+    Args:
+        rate_limit_rad_s: Per role (shoulder … ankle) [rad/s], (6,).
+    """
+
+    def __init__(self, rate_limit_rad_s: np.ndarray) -> None:
+        self._vmax = rate_limit_rad_s.tolist()
+        self._bounds = RateBounds(-np.asarray(rate_limit_rad_s), np.asarray(rate_limit_rad_s))
+
+    def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
+        """Whether every role rate is within its velocity limit."""
+        # a plain loop: cheaper than all() over a generator, and this runs at every step
+        for j, vmax in enumerate(self._vmax):  # noqa: SIM110
+            if not -vmax <= rates[SHOULDER + j] <= vmax:
+                return False
+        return True
+
+    def compute_qp_inequalities(self, kin: SagittalKinematics) -> RateBounds:
+        """``[-v_max, v_max]`` per role (the same at every state)."""
+        return self._bounds

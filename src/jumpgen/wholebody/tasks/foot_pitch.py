@@ -1,0 +1,160 @@
+"""Eq. 10: the foot pitch follows the foot rule (§II-E) in the COM null space."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar, NamedTuple, Self
+
+import numpy as np
+
+from jumpgen.config.params import FootParams
+from jumpgen.planning.foot_rule import FootState, foot_target
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import ANKLE, BASE_PITCH, FOOT_PITCH_CHAIN, HIP, KNEE, N_STATE
+from jumpgen.wholebody.problem import WholeBodyProblem
+from jumpgen.wholebody.reference_samples import ReferenceSamples
+from jumpgen.wholebody.sagittal import V_BASE_PITCH_RATE
+from jumpgen.wholebody.tasks.task import (
+    Level,
+    Task,
+    TaskBlock,
+    TaskError,
+    TaskJacobian,
+    TaskSetup,
+)
+
+
+class TiptoeStart(NamedTuple):
+    """The foot when the tiptoe phase began (all zero before it).
+
+    Attributes:
+        pitch_rad: Foot pitch [rad].
+        rate_rad_s: Foot pitch rate of the step before [rad/s].
+        time_s: Time of the first tiptoe sample [s].
+        duration_s: From it to the last ground sample (take-off) [s].
+    """
+
+    pitch_rad: float = 0.0
+    rate_rad_s: float = 0.0
+    time_s: float = 0.0
+    duration_s: float = 0.0
+
+
+BEFORE_TIPTOE = TiptoeStart()
+"""What the foot rule gets before the tiptoe phase (no start pitch, no rate blend)."""
+
+
+@dataclass(frozen=True, slots=True)
+class FootPitchError(TaskError):
+    """`TaskError` of the foot task, with the foot-rule branch that produced it.
+
+    Attributes:
+        mode: Foot-rule branch ("flat", "ankle_limit", "parallel", "free", "tiptoe").
+    """
+
+    mode: str = "flat"
+
+
+class FootPitchTask(Task):
+    """Foot pitch rate [rad/s] (base pitch + hip + knee + ankle: all pitch axes parallel).
+
+    One row against ``v``: the base pitch rate and the left hip, knee and ankle rates.
+    Target from the foot rule plus ``wholebody.foot_gain_1_s`` × the pitch error; weight 0
+    (row off) when the rule says "free", fading in the rule's release band.
+
+    Args:
+        block: The task's rows in the KKT system.
+        problem: The static problem (toe height, toe-heel distance, ankle range).
+        refs: The references (phase, planned foot pitch and rate, time grid).
+        foot: Foot-rule parameters.
+        gain_1_s: Pitch feedback gain (``wholebody.foot_gain_1_s``) [1/s].
+
+    Attributes:
+        last_error: The error of the last `compute_error` (with its foot-rule branch).
+    """
+
+    name: ClassVar[str] = "foot_pitch"
+    dim: ClassVar[int] = 1
+    level: ClassVar[Level] = Level.SECONDARY
+    constant_jacobian: ClassVar[bool] = True
+
+    def __init__(
+        self,
+        block: TaskBlock,
+        problem: WholeBodyProblem,
+        refs: ReferenceSamples,
+        foot: FootParams,
+        gain_1_s: float,
+    ) -> None:
+        self._jacobian = TaskJacobian(block.jacobian)
+        self._jacobian.rows[:] = 0.0
+        smap = problem.smap
+        v_chain = [V_BASE_PITCH_RATE] + [smap.role_v_index(r) for r in ("hip", "knee", "ankle")]
+        self._jacobian.rows[0, v_chain] = 1.0
+        self._rate_target = block.rate_target
+        self._row = np.zeros(N_STATE)  # the same row against ṡ
+        self._row[list(FOOT_PITCH_CHAIN)] = 1.0
+        self._error_rad = np.zeros(1)
+        self._toe0_z, self._toe_heel_m = problem.toe0_z, problem.toe_heel_m
+        self._dorsiflexion_limit_rad = problem.ankle_range_rad[0]
+        self._foot, self._gain_1_s = foot, gain_1_s
+        self._plan = list(
+            zip(refs.phase.tolist(), refs.foot_pitch.tolist(), refs.foot_rate.tolist(), strict=True)
+        )
+        self._t = refs.t.tolist()
+        self._tiptoe_start: TiptoeStart | None = None
+        self.last_error = FootPitchError(self._error_rad, self._rate_target)
+
+    @classmethod
+    def build(cls, setup: TaskSetup, block: TaskBlock) -> Self:
+        """The foot task of ``setup`` (``foot`` rule, ``wholebody.foot_gain_1_s``)."""
+        cfg = setup.cfg
+        return cls(block, setup.problem, setup.refs, cfg.foot, cfg.wholebody.foot_gain_1_s)
+
+    def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
+        """The foot pitch row (Eq. 10, constant)."""
+        return self._jacobian
+
+    def compute_error(self, kin: SagittalKinematics, k: int) -> FootPitchError:
+        """Foot-rule branch, weight (0: off), commanded pitch rate and pitch error [rad]."""
+        plan, t = self._plan[k], self._t[k]
+        if plan[0] == "tiptoe" and self._tiptoe_start is None:
+            self._tiptoe_start = self._start_tiptoe(kin, k)
+        s = kin.state_list
+        ankle = s[ANKLE]
+        phi = s[BASE_PITCH] + s[HIP] + s[KNEE] + ankle  # foot pitch (Eq. 10)
+        toe_h = float(kin.toe_world[2]) - self._toe0_z
+        start = self._tiptoe_start or BEFORE_TIPTOE
+        state = FootState(
+            plan[0],
+            ankle,
+            phi,
+            toe_h + self._toe_heel_m * math.sin(phi),
+            toe_h,
+            plan[1],
+            plan[2],
+            start.pitch_rad,
+            self._foot.tiptoe_pitch_rad,
+            start.rate_rad_s,
+            t - start.time_s,
+            start.duration_s,
+        )
+        tgt = foot_target(state, self._foot, self._dorsiflexion_limit_rad)
+        if not tgt.controlled:
+            self._rate_target[0] = self._error_rad[0] = 0.0
+            self.last_error = FootPitchError(self._error_rad, self._rate_target, 0.0, tgt.mode)
+            return self.last_error
+        lag = tgt.pitch_rad - phi
+        self._rate_target[0] = tgt.rate_rad_s + self._gain_1_s * lag
+        self._error_rad[0] = -lag
+        self.last_error = FootPitchError(self._error_rad, self._rate_target, tgt.weight, tgt.mode)
+        return self.last_error
+
+    def _start_tiptoe(self, kin: SagittalKinematics, k: int) -> TiptoeStart:
+        """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
+        rate0 = float(self._row @ kin.state_rate_before) if k else 0.0
+        t0 = self._t[k]
+        s = kin.state
+        pitch = float(s[BASE_PITCH] + s[HIP] + s[KNEE] + s[ANKLE])
+        return TiptoeStart(pitch, rate0, t0, self._t[-1] - t0)

@@ -1,0 +1,167 @@
+"""Containers of the whole-body resolution: the joint trajectory and its residuals."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class LimitViolation:
+    """A joint that left its range: first time out, and the worst value reached.
+
+    Attributes:
+        joint: Joint name (as in the MJCF).
+        time_s: First time the joint was outside its range [s].
+        value_rad: The farthest value outside the range [rad].
+        range_rad: The joint range (lower, upper) [rad].
+    """
+
+    joint: str
+    time_s: float
+    value_rad: float
+    range_rad: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "joint": self.joint,
+            "time_s": self.time_s,
+            "value_rad": self.value_rad,
+            "range_rad": list(self.range_rad),
+        }
+
+
+@dataclass(frozen=True)
+class SpeedViolation:
+    """A joint whose planned rate exceeded its velocity limit: first time over, and the worst.
+
+    Attributes:
+        joint: Joint name (as in the MJCF).
+        time_s: First time the rate was above the limit [s].
+        rate_rad_s: The largest absolute rate reached [rad/s].
+        limit_rad_s: The joint's velocity limit (robot spec) [rad/s].
+    """
+
+    joint: str
+    time_s: float
+    rate_rad_s: float
+    limit_rad_s: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "joint": self.joint,
+            "time_s": self.time_s,
+            "rate_rad_s": self.rate_rad_s,
+            "limit_rad_s": self.limit_rad_s,
+        }
+
+
+@dataclass(frozen=True)
+class Residuals:
+    """How well the resolved motion meets the references (largest errors over the ground phase).
+
+    Attributes:
+        com_max_m: Largest COM position error (x-z norm) [m].
+        angular_momentum_max: Largest |L_y - L_y_ref| [kg·m²/s].
+        toe_drift_max_m: Largest toe displacement from its initial position [m].
+        arm_max_rad: Largest arm joint error against the arm references [rad].
+        foot_pitch_max_rad: Largest foot pitch error while the foot task is active [rad].
+        sigma_min: Smallest singular value of the COM Jacobian J_G (Eq. 8) [m/rad].
+        damping_max: Largest damping λ² used on the COM rows [m²/rad²]: ``wholebody.damping``,
+            or `jumpgen.wholebody.kkt.BOUNDED_MIN_DAMPING` when larger and a joint-rate bound
+            was active at some step.
+        limits_active_s: Time during which a joint rate was held at a velocity or range
+            bound (``wholebody.joint_limits = "enforce"``), the COM and secondary rows
+            giving way [s].
+        joint_limit_violations: Joints that left their range (empty when none).
+        joint_speed_violations: Joints whose rate exceeded the velocity limit (empty when none).
+    """
+
+    com_max_m: float
+    angular_momentum_max: float
+    toe_drift_max_m: float
+    arm_max_rad: float
+    foot_pitch_max_rad: float
+    sigma_min: float
+    damping_max: float
+    limits_active_s: float = 0.0
+    joint_limit_violations: tuple[LimitViolation, ...] = ()
+    joint_speed_violations: tuple[SpeedViolation, ...] = ()
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every joint stays within its range and its velocity limit."""
+        return not self.joint_limit_violations and not self.joint_speed_violations
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        d = {
+            k: float(getattr(self, k))
+            for k in (
+                "com_max_m",
+                "angular_momentum_max",
+                "toe_drift_max_m",
+                "arm_max_rad",
+                "foot_pitch_max_rad",
+                "sigma_min",
+                "damping_max",
+                "limits_active_s",
+            )
+        }
+        return {
+            **d,
+            "joint_limit_violations": [v.to_dict() for v in self.joint_limit_violations],
+            "joint_speed_violations": [v.to_dict() for v in self.joint_speed_violations],
+        }
+
+
+@dataclass(frozen=True)
+class JointTrajectory:
+    """A whole-body joint trajectory sampled at a fixed rate (Pinocchio conventions).
+
+    Attributes:
+        t: Time [s], shape (n,).
+        q: Pinocchio configurations (base x y z, quaternion x y z w, joints) [m, -, rad], (n, nq).
+        v: Pinocchio velocities (base twist in the local frame, joint rates), (n, nv).
+        a: Accelerations (finite differences of v), (n, nv).
+        state: Reduced sagittal state [x_0, z_0, pitch_0, 6 roles] [m, m, rad, rad], (n, 9).
+        state_rate: Its time derivative, (n, 9).
+        phase: Phase name per sample ("sinking", "push_off", "tiptoe", "flight").
+        foot_mode: Foot-rule branch active per sample ("flight" after take-off).
+        joint_names: Joint names in MJCF (= Pinocchio) order.
+        joint_q_idx: Index of each joint in ``q``.
+        takeoff_time_s: Planned take-off time [s].
+        residuals: Errors against the references.
+        extras: Per-sample diagnostics: ``com_x``, ``com_z``, ``sigma_min``, ``bounded_roles``
+            (bit ``j`` set: pitch role ``j`` held at a rate bound) ...
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    state: np.ndarray
+    state_rate: np.ndarray
+    phase: np.ndarray
+    foot_mode: np.ndarray
+    joint_names: tuple[str, ...]
+    joint_q_idx: tuple[int, ...]
+    takeoff_time_s: float
+    residuals: Residuals
+    extras: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def mujoco_table(self) -> dict[str, np.ndarray]:
+        """Columns of `trajectory.csv`: t, base pose (world, MuJoCo order w x y z), joints."""
+        q = self.q
+        cols: dict[str, np.ndarray] = {"t": self.t}
+        for i, name in enumerate(("base_x", "base_y", "base_z")):
+            cols[name] = q[:, i]
+        for name, i in (("base_qw", 6), ("base_qx", 3), ("base_qy", 4), ("base_qz", 5)):
+            cols[name] = q[:, i]
+        for name, i in zip(self.joint_names, self.joint_q_idx, strict=True):
+            cols[name] = q[:, i]
+        return cols
