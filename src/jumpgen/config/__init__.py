@@ -11,6 +11,7 @@ from jumpgen.config.io import (
 from jumpgen.config.params import (
     ArmParams,
     CalibrationParams,
+    FeasibilityParams,
     FootParams,
     JumpgenConfig,
     SimParams,
@@ -23,6 +24,7 @@ from jumpgen.config.params import (
 __all__ = [
     "ArmParams",
     "CalibrationParams",
+    "FeasibilityParams",
     "FootParams",
     "JumpgenConfig",
     "ParamInfo",

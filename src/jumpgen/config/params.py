@@ -270,6 +270,28 @@ class CalibrationParams:
 
 
 @dataclass(frozen=True)
+class FeasibilityParams:
+    """What a plan must meet to be physically feasible (the project's extension, method.md)."""
+
+    cop_margin_m: float = param(
+        0.02,
+        "with the heels down, the planned centre of pressure at least this far inside the "
+        "heel-toe support (on the tiptoe it must be at the toe: the support is a line)",
+        "m",
+        ge=0.0,
+        le=0.1,
+    )
+    wrench_tolerance_n: float = param(
+        2.0,
+        "the contact forces meet the planned centroidal wrench when the error is below this "
+        "(force [N], and moment [N·m] per metre)",
+        "N",
+        ge=0.01,
+        le=100.0,
+    )
+
+
+@dataclass(frozen=True)
 class JumpgenConfig:
     """The whole configuration of a jump; every section has documented defaults."""
 
@@ -280,6 +302,7 @@ class JumpgenConfig:
     wholebody: WholeBodyParams = WholeBodyParams()
     sim: SimParams = SimParams()
     calibration: CalibrationParams = CalibrationParams()
+    feasibility: FeasibilityParams = FeasibilityParams()
 
 
 def default_config() -> JumpgenConfig:

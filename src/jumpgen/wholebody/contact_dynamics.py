@@ -60,6 +60,7 @@ class PlannedDynamics:
     Attributes:
         t: Time [s], (n,).
         loaded: (n, 4) whether each contact point may carry load (in `contact_points` order).
+        contact_points_world_m: (n, 4, 3) where each point touches the floor, world [m].
         contact_forces_world_n: (n, 4, 3) force of the floor on each point, world frame [N].
         required_wrench: (n, 6) the centroidal wrench the motion asks for: force x, y, z [N],
             moment about the COM x, y, z [N·m].
@@ -73,6 +74,7 @@ class PlannedDynamics:
 
     t: FloatArray
     loaded: npt.NDArray[np.bool_]
+    contact_points_world_m: FloatArray
     contact_forces_world_n: FloatArray
     required_wrench: FloatArray
     wrench_error: FloatArray
@@ -96,6 +98,24 @@ def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
         ContactPoint(s.site, frames[s.site], max(float(m.geom_friction[s.geom_id, 0]), floor_mu))
         for s in robot.contact_spheres
     )
+
+
+def contact_schedule(
+    robot: Robot, q: FloatArray, on_ground: npt.NDArray[np.bool_], tolerance_m: float
+) -> npt.NDArray[np.bool_]:
+    """Which contact points may carry load at each sample: on the ground and not raised.
+
+    Args:
+        robot: The robot.
+        q: (n, nq) configurations.
+        on_ground: (n,) False in flight.
+        tolerance_m: A point counts as down below its standing height plus this [m].
+
+    Returns:
+        (n, 4) in `contact_points` order.
+    """
+    heights = np.array([robot.contact_points_world(qk)[:, 2] for qk in q])
+    return np.asarray(on_ground[:, None] & (heights <= heights[0] + tolerance_m))
 
 
 def _generators(mu: float) -> FloatArray:
@@ -183,6 +203,7 @@ def plan_dynamics(
     mass = float(pin.computeTotalMass(model))
     n = len(t)
     forces = np.zeros((n, len(points), 3))
+    where = np.zeros((n, len(points), 3))
     required = np.zeros((n, 6))
     error = np.zeros((n, 6))
     cop = np.full(n, np.nan)
@@ -206,7 +227,7 @@ def plan_dynamics(
                 # the force acts at the sphere's lowest point, `offset` from its centre frame
                 J = pin.getFrameJacobian(model, data, p.frame_id, pin.LOCAL_WORLD_ALIGNED)
                 tau -= J.T @ np.concatenate((f[i], np.cross(offset, f[i])))
-        forces[k], required[k], error[k] = f, wrench, err
+        forces[k], required[k], error[k], where[k] = f, wrench, err, rel + com
         cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
         base[k], torques[k] = tau[:6], tau[6:]
-    return PlannedDynamics(t, loaded, forces, required, error, cop, torques, base)
+    return PlannedDynamics(t, loaded, where, forces, required, error, cop, torques, base)

@@ -1,0 +1,170 @@
+"""Is a planned motion physically feasible? Contact and torque checks on its inverse dynamics.
+
+Every ground sample is checked (`check_dynamics`):
+
+* ``pull``: the motion asks for a negative vertical ground force (the floor would have to pull;
+  e.g. decelerating the COM on the ground faster than gravity);
+* ``cop``: the centre of pressure the motion asks for lies outside the loaded contact points,
+  or, with the heels down, closer than ``feasibility.cop_margin_m`` to the heel or the toe;
+* ``friction``: the contact forces cannot meet the wrench within the friction pyramids
+  although the vertical force and the centre of pressure could be;
+* ``torque``: a joint torque beyond its limit (the model's actuator force range), on the
+  ground or in flight.
+
+Each kind is reported once per joint or once for the contacts: first time, total time and the
+worst value, so a plan "says where and why" it cannot be done.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from jumpgen.config.params import FeasibilityParams
+from jumpgen.wholebody.contact_dynamics import PlannedDynamics
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DynamicViolation:
+    """One way the plan cannot be realised.
+
+    Attributes:
+        kind: ``pull``, ``cop``, ``friction`` or ``torque``.
+        where: The joint (torque) or ``contacts``.
+        time_s: First time it happens [s].
+        duration_s: Total time it happens [s].
+        worst: The worst value: the most negative vertical force [N] (pull), the farthest
+            distance of the centre of pressure outside the allowed span [m] (cop), the largest
+            wrench error [N] (friction), the largest |torque| [N·m] (torque).
+        limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit).
+    """
+
+    kind: str
+    where: str
+    time_s: float
+    duration_s: float
+    worst: float
+    limit: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class DynamicFeasibility:
+    """The contact and torque checks of a plan.
+
+    Attributes:
+        violations: Every violation found (empty: feasible).
+        torque_ratio_max: Largest |planned torque| / limit over the motion [-].
+        cop_margin_min_m: Smallest distance of the flat-foot centre of pressure inside the
+            heel-toe support [m] (negative: outside).
+    """
+
+    violations: tuple[DynamicViolation, ...]
+    torque_ratio_max: float
+    cop_margin_min_m: float
+
+    @property
+    def feasible(self) -> bool:
+        """Whether the floor and the joints can produce the planned motion."""
+        return not self.violations
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (``dynamics`` in plan.json)."""
+        return {
+            "feasible": self.feasible,
+            "torque_ratio_max": self.torque_ratio_max,
+            "cop_margin_min_m": self.cop_margin_min_m,
+            "violations": [v.to_dict() for v in self.violations],
+        }
+
+
+def _violation(
+    kind: str,
+    where: str,
+    t: FloatArray,
+    mask: npt.NDArray[np.bool_],
+    values: FloatArray,
+    limit: float,
+    worst_is_min: bool = False,
+) -> DynamicViolation | None:
+    if not mask.any():
+        return None
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    picked = values[mask]
+    worst = float(picked.min() if worst_is_min else picked.max())
+    return DynamicViolation(kind, where, float(t[mask][0]), float(mask.sum()) * dt, worst, limit)
+
+
+def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
+    """How far the required centre of pressure lies outside its allowed span [m] (≤ 0 inside).
+
+    The span is the loaded points' x range; with a heel loaded (a flat foot) it is narrowed by
+    `margin_m` at both ends; on the toes alone it is the toe line itself.
+    """
+    n = len(dyn.t)
+    out = np.full(n, -np.inf)
+    for k in range(n):
+        loaded = dyn.loaded[k]
+        if not loaded.any() or not np.isfinite(dyn.cop_x_m[k]):
+            continue
+        xs = dyn.contact_points_world_m[k, loaded, 0]
+        heel_down = bool(loaded[2:].any())
+        lo = xs.min() + (margin_m if heel_down else 0.0)
+        hi = xs.max() - (margin_m if heel_down else 0.0)
+        out[k] = max(lo - dyn.cop_x_m[k], dyn.cop_x_m[k] - hi)
+    return out
+
+
+def check_dynamics(
+    dyn: PlannedDynamics,
+    joint_names: tuple[str, ...],
+    torque_limits_nm: FloatArray,
+    params: FeasibilityParams,
+) -> DynamicFeasibility:
+    """Check the inverse dynamics of a plan against the floor and the joints' torque limits.
+
+    Args:
+        dyn: The plan's contact forces and torques (`plan_dynamics`).
+        joint_names: The joints, in the columns' order of ``dyn.joint_torques_nm``.
+        torque_limits_nm: Their torque limits [N·m].
+        params: Margins and tolerances.
+
+    Returns:
+        The violations, the largest torque ratio and the smallest flat-foot CoP margin.
+    """
+    t = dyn.t
+    ground = dyn.loaded.any(axis=1)
+    fz = dyn.required_wrench[:, 2]
+    error = np.linalg.norm(dyn.wrench_error, axis=1)
+    outside = cop_outside_m(dyn, params.cop_margin_m)
+    pull = ground & (fz < 0.0)
+    cop = ground & ~pull & (outside > 1e-9)
+    friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)
+    found = [
+        _violation("pull", "contacts", t, pull, fz, 0.0, worst_is_min=True),
+        _violation("cop", "contacts", t, cop, outside, params.cop_margin_m),
+        _violation("friction", "contacts", t, friction, error, params.wrench_tolerance_n),
+    ]
+    ratio = np.abs(dyn.joint_torques_nm) / torque_limits_nm
+    for j, name in enumerate(joint_names):
+        over = ratio[:, j] > 1.0
+        found.append(
+            _violation(
+                "torque", name, t, over, np.abs(dyn.joint_torques_nm[:, j]), torque_limits_nm[j]
+            )
+        )
+    heel_down = ground & dyn.loaded[:, 2:].any(axis=1)
+    flat_margin = params.cop_margin_m - outside[heel_down] if heel_down.any() else np.array([])
+    return DynamicFeasibility(
+        violations=tuple(v for v in found if v is not None),
+        torque_ratio_max=float(ratio.max()) if ratio.size else 0.0,
+        cop_margin_min_m=float(flat_margin.min()) if flat_margin.size else float("nan"),
+    )

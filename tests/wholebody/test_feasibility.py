@@ -1,0 +1,85 @@
+"""Feasibility checks of a plan's inverse dynamics, on synthetic dynamics with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from jumpgen.config.params import FeasibilityParams
+from jumpgen.wholebody.contact_dynamics import PlannedDynamics
+from jumpgen.wholebody.feasibility import check_dynamics, cop_outside_m
+
+N = 100
+T = np.arange(N) * 0.001
+TOE_X, HEEL_X = 0.14, -0.06
+
+
+def _dynamics(
+    cop_x: np.ndarray,
+    fz: np.ndarray,
+    heels: np.ndarray,
+    tau: np.ndarray,
+    error: np.ndarray | None = None,
+) -> PlannedDynamics:
+    loaded = np.column_stack((np.ones(N, bool), np.ones(N, bool), heels, heels))
+    points = np.zeros((N, 4, 3))
+    points[:, :2, 0], points[:, 2:, 0] = TOE_X, HEEL_X
+    wrench = np.zeros((N, 6))
+    wrench[:, 2] = fz
+    return PlannedDynamics(
+        t=T,
+        loaded=loaded,
+        contact_points_world_m=points,
+        contact_forces_world_n=np.zeros((N, 4, 3)),
+        required_wrench=wrench,
+        wrench_error=np.zeros((N, 6)) if error is None else error,
+        cop_x_m=cop_x,
+        joint_torques_nm=tau,
+        base_residual=np.zeros((N, 6)),
+    )
+
+
+def test_a_feasible_plan() -> None:
+    dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.full((N, 2), 10.0))
+    report = check_dynamics(dyn, ("a", "b"), np.array([100.0, 20.0]), FeasibilityParams())
+    assert report.feasible and report.torque_ratio_max == pytest.approx(0.5)
+    assert report.cop_margin_min_m == pytest.approx(0.10)  # 0.04 is 10 cm from both ends
+
+
+def test_pull_cop_and_torque_are_found_where_they_happen() -> None:
+    cop = np.full(N, 0.04)
+    cop[20:30] = TOE_X - 0.01  # heels down, 1 cm from the toe: inside, but within the margin
+    fz = np.full(N, 600.0)
+    fz[80:85] = -50.0  # the floor would have to pull
+    tau = np.full((N, 2), 10.0)
+    tau[60:62, 1] = 30.0
+    dyn = _dynamics(cop, fz, np.ones(N, bool), tau)
+    report = check_dynamics(dyn, ("a", "b"), np.array([100.0, 20.0]), FeasibilityParams())
+    kinds = {(v.kind, v.where): v for v in report.violations}
+    assert set(kinds) == {("cop", "contacts"), ("pull", "contacts"), ("torque", "b")}
+    assert kinds["cop", "contacts"].time_s == pytest.approx(0.020)
+    assert kinds["cop", "contacts"].duration_s == pytest.approx(0.010)
+    assert kinds["cop", "contacts"].worst == pytest.approx(0.01)  # 1 cm into the 2 cm margin
+    assert kinds["pull", "contacts"].worst == -50.0 and kinds["pull", "contacts"].time_s == 0.08
+    assert kinds["torque", "b"].worst == 30.0 and kinds["torque", "b"].limit == 20.0
+    assert report.cop_margin_min_m == pytest.approx(0.01)
+
+
+def test_on_the_toes_the_cop_must_be_at_the_toe() -> None:
+    heels = np.zeros(N, bool)
+    cop = np.full(N, TOE_X)
+    cop[50:] = TOE_X - 0.01  # 1 cm behind the toe line with the heels up: cannot be done
+    dyn = _dynamics(cop, np.full(N, 600.0), heels, np.zeros((N, 1)))
+    out = cop_outside_m(dyn, 0.02)
+    assert np.all(out[:50] <= 1e-12) and out[50:] == pytest.approx(0.01)
+    report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
+    assert [v.kind for v in report.violations] == ["cop"]
+    assert np.isnan(report.cop_margin_min_m)
+
+
+def test_a_wrench_error_with_a_good_cop_is_friction() -> None:
+    error = np.zeros((N, 6))
+    error[10:15, 0] = 40.0
+    dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)), error)
+    report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
+    assert [(v.kind, v.time_s, v.worst) for v in report.violations] == [("friction", 0.01, 40.0)]
