@@ -80,16 +80,14 @@ class GroundStepper:
         self._bounded_com_damping = damping.bounded_com
         self.states, self.rates = np.empty((n, N_STATE)), np.empty((n, N_STATE))
         self.task_jacobian = np.zeros((n, N_ROWS, N_STATE))
-        self.com_world, self.toe_world = np.zeros((n, 2)), np.zeros((n, 2))
+        self._com3, self._toe3 = np.zeros((n, 3)), np.zeros((n, 3))  # x, y, z: no slicing
         self.foot_mode, self.foot_error = np.empty(n, dtype=object), np.zeros(n)
         self.bounded = np.zeros(n, dtype=np.int8)
         self.com_damping = np.full(n, damping.com)
-        self._no_rate = np.zeros(N_STATE)
 
     def step(self, k: int, s: np.ndarray) -> np.ndarray:
         """Resolve the rates ṡ at sample ``k`` and state ``s`` (Eqs. 4-10) and record them."""
         kin = self.kinematics
-        kin.state_rate_before = self.rates[k - 1] if k else self._no_rate
         kin.update(s)
         sd, bounded, active = self.solver.step(kin, k)
         if bounded:
@@ -98,8 +96,9 @@ class GroundStepper:
         self.task_jacobian[k] = self.solver.task_jacobian
         foot = self._foot.last_error
         self.foot_mode[k], self.foot_error[k] = foot.mode, foot.error[0]
-        self.com_world[k], self.toe_world[k] = kin.com_world[0:3:2], kin.toe_world[0:3:2]
+        self._com3[k], self._toe3[k] = kin.com_world, kin.toe_world
         self.states[k], self.rates[k] = s, sd
+        kin.state_rate_before = sd
         return sd
 
     def result(self) -> GroundPhase:
@@ -108,8 +107,8 @@ class GroundStepper:
             self.states,
             self.rates,
             self.task_jacobian,
-            self.com_world,
-            self.toe_world,
+            self._com3[:, 0:3:2],
+            self._toe3[:, 0:3:2],
             self.foot_mode,
             self.foot_error,
             self.bounded,

@@ -33,8 +33,8 @@ class SagittalKinematics:
     Attributes:
         state: The reduced state of the last `update`, (9,).
         state_list: The same as plain floats (cheaper for scalar rules).
-        state_rate_before: ṡ of the previous step (zeros at the first), (9,); set by the
-            caller.
+        state_rate_before: ṡ of the previous step (zeros before the first), (9,); set by
+            the caller after each step.
         centroidal_map: Pinocchio's centroidal momentum matrix ``A_G``, (6, nv).
         com_jacobian: COM Jacobian against the full velocity, (3, nv).
         toe_jacobian: Toe-site Jacobian, LOCAL_WORLD_ALIGNED, (6, nv).
@@ -77,9 +77,13 @@ class SagittalKinematics:
 
     def q_full(self, s: np.ndarray) -> np.ndarray:
         """Full configuration of the reduced state (fast path of `SagittalMap.q_full_many`)."""
+        return self._q_full(s, s.tolist())
+
+    def _q_full(self, s: np.ndarray, sl: list[float]) -> np.ndarray:
+        """`q_full` of ``s``, given ``sl = s.tolist()``."""
         q = self.smap.q_template.copy()
-        q[0], q[2] = s[BASE_X], s[BASE_Z]
-        half = 0.5 * float(s[BASE_PITCH])
+        q[0], q[2] = sl[BASE_X], sl[BASE_Z]
+        half = 0.5 * sl[BASE_PITCH]
         q[4], q[6] = math.sin(half), math.cos(half)
         q[self._q_idx] = s[self._q_role]
         return q
@@ -94,12 +98,12 @@ class SagittalKinematics:
     def update(self, s: np.ndarray) -> None:
         """Evaluate the Pinocchio quantities at the reduced state ``s``."""
         model, data = self.model, self.data
-        q = self.q_full(s)
         self.state = s
-        self.state_list = s.tolist()
+        self.state_list = sl = s.tolist()
+        q = self._q_full(s, sl)
         self.centroidal_map = pin.computeCentroidalMap(model, data, q)
         self.com_jacobian = pin.jacobianCenterOfMass(model, data, q, False)
         self.toe_jacobian = pin.computeFrameJacobian(
             model, data, q, self.toe_frame_id, pin.LOCAL_WORLD_ALIGNED
         )
-        self.update_velocity_map(float(s[BASE_PITCH]))
+        self.update_velocity_map(sl[BASE_PITCH])

@@ -166,7 +166,8 @@ class KKTSolver:
             J_v[r].copy() if t.constant_jacobian else None
             for t, r in zip(task_types, rows, strict=True)
         ]
-        self._dynamic = [i for i, t in enumerate(task_types) if not t.constant_jacobian]
+        self._indexed_tasks = list(enumerate(self.tasks))
+        self._dynamic = [(i, t) for i, t in self._indexed_tasks if not t.constant_jacobian]
         self._weights = [1.0] * len(task_types)
         self.errors: list[TaskError | None] = [None] * len(task_types)
         self._limits = tuple(limits)
@@ -193,16 +194,15 @@ class KKTSolver:
 
     def update(self, kin: SagittalKinematics, k: int) -> None:
         """Write every task's rows and commanded rates at sample ``k`` and state ``kin``."""
-        tasks, weights, errors = self.tasks, self._weights, self.errors
-        for i, task in enumerate(tasks):
-            err = task.compute_error(kin, k)
+        weights, errors = self._weights, self.errors
+        for i, task in self._indexed_tasks:
+            err = errors[i] = task.compute_error(kin, k)
             if err.weight != weights[i]:
                 self.set_weight(i, err.weight)
-            errors[i] = err
-        for i in self._dynamic:
+        for i, task in self._dynamic:
             if weights[i] > 0.0:
-                tasks[i].compute_jacobian(kin)
-        self.map_jacobian(kin)
+                task.compute_jacobian(kin)
+        np.matmul(self.velocity_jacobian, kin.velocity_map, out=self.task_jacobian)
 
     def map_jacobian(self, kin: SagittalKinematics) -> None:
         """``task_jacobian = J_v T``: the rows against ``v`` mapped to ṡ (done by `update`)."""

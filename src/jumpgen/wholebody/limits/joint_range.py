@@ -22,14 +22,21 @@ class JointRangeLimit(Limit):
 
     def __init__(self, range_rad: np.ndarray, approach_s: float) -> None:
         self._lower, self._upper = range_rad[:, 0].copy(), range_rad[:, 1].copy()
-        self._ranges = list(zip(self._lower.tolist(), self._upper.tolist(), strict=True))
+        # (column of ṡ, lower, upper) per role, plain floats for the per-step check
+        self._checks = [
+            (SHOULDER + j, lo, hi)
+            for j, (lo, hi) in enumerate(
+                zip(self._lower.tolist(), self._upper.tolist(), strict=True)
+            )
+        ]
         self._approach_s = approach_s
 
     def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
         """Whether one approach time at these rates keeps every role within its range."""
         tau, s = self._approach_s, kin.state_list
-        for j, (lo, hi) in enumerate(self._ranges):
-            if not lo <= s[SHOULDER + j] + tau * rates[SHOULDER + j] <= hi:
+        # a plain loop: cheaper than all() over a generator, and this runs at every step
+        for j, lo, hi in self._checks:  # noqa: SIM110
+            if not lo <= s[j] + tau * rates[j] <= hi:
                 return False
         return True
 

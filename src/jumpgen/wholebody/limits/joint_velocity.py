@@ -17,14 +17,15 @@ class JointVelocityLimit(Limit):
     """
 
     def __init__(self, rate_limit_rad_s: np.ndarray) -> None:
-        self._vmax = rate_limit_rad_s.tolist()
+        # (column of ṡ, limit) per role, plain floats for the per-step check
+        self._checks = [(SHOULDER + j, vmax) for j, vmax in enumerate(rate_limit_rad_s.tolist())]
         self._bounds = RateBounds(-np.asarray(rate_limit_rad_s), np.asarray(rate_limit_rad_s))
 
     def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
         """Whether every role rate is within its velocity limit."""
         # a plain loop: cheaper than all() over a generator, and this runs at every step
-        for j, vmax in enumerate(self._vmax):  # noqa: SIM110
-            if not -vmax <= rates[SHOULDER + j] <= vmax:
+        for j, vmax in self._checks:  # noqa: SIM110
+            if not -vmax <= rates[j] <= vmax:
                 return False
         return True
 

@@ -141,14 +141,15 @@ class FootPitchTask(Task):
             start.duration_s,
         )
         tgt = foot_target(state, self._foot, self._dorsiflexion_limit_rad)
-        if not tgt.controlled:
-            self._rate_target[0] = self._error_rad[0] = 0.0
-            self.last_error = FootPitchError(self._error_rad, self._rate_target, 0.0, tgt.mode)
-            return self.last_error
-        lag = tgt.pitch_rad - phi
-        self._rate_target[0] = tgt.rate_rad_s + self._gain_1_s * lag
-        self._error_rad[0] = -lag
-        self.last_error = FootPitchError(self._error_rad, self._rate_target, tgt.weight, tgt.mode)
+        if tgt.controlled:
+            lag = tgt.pitch_rad - phi
+            self._rate_target[0] = tgt.rate_rad_s + self._gain_1_s * lag
+            self._error_rad[0], weight = -lag, tgt.weight
+        else:
+            self._rate_target[0] = self._error_rad[0] = weight = 0.0
+        last = self.last_error  # its arrays are this task's buffers: new only on a change
+        if weight != last.weight or tgt.mode != last.mode:
+            self.last_error = FootPitchError(self._error_rad, self._rate_target, weight, tgt.mode)
         return self.last_error
 
     def _start_tiptoe(self, kin: SagittalKinematics, k: int) -> TiptoeStart:
