@@ -43,14 +43,6 @@ ONLY: dict[str, frozenset[str]] = {
 """Layers allowed fewer imports than all layers to their left: planning is pure numerics, and
 the report draws saved files only (it never imports experiments, which never imports it)."""
 
-KNOWN_CYCLES: dict[frozenset[str], str] = {
-    frozenset({"jumpgen.wholebody.finish", "jumpgen.wholebody.resolve"}): (
-        "issue 10 item 1: wholebody/finish.py <-> wholebody/resolve.py (type-only "
-        "GroundPhase, ReferenceSamples) is broken by the wholebody vocabulary work"
-    ),
-}
-"""Cycles still being removed, each with the reason its test is an expected failure."""
-
 
 @dataclass(frozen=True)
 class Import:
@@ -197,19 +189,10 @@ def test_cycle_finder_finds_a_cycle() -> None:
 
 
 def test_no_import_cycles_between_files() -> None:
-    cycles = [c for c in _cycles(GRAPH) if c not in KNOWN_CYCLES]
+    cycles = _cycles(GRAPH)
     assert not cycles, "import cycles between files: " + "; ".join(
         " <-> ".join(sorted(c)) for c in cycles
     )
-
-
-@pytest.mark.parametrize(
-    "cycle", sorted(KNOWN_CYCLES, key=sorted), ids=lambda c: "-".join(sorted(c))
-)
-def test_known_cycle_is_gone(cycle: frozenset[str]) -> None:
-    """A cycle being removed: an expected failure while it exists (and only that cycle)."""
-    if cycle in _cycles(GRAPH):
-        pytest.xfail(KNOWN_CYCLES[cycle])
 
 
 def test_docs_show_the_same_layer_order() -> None:

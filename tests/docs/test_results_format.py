@@ -25,7 +25,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import CSV_FILES, SIM_CSV, TRAJECTORY_CSV, CsvSchema, read_csv
 from jumpgen.results.csvfile import header_items
 from jumpgen.robot import Robot
-from jumpgen.wholebody.result import LimitViolation, SpeedViolation
+from jumpgen.wholebody.trajectory import LimitViolation, SpeedViolation
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "results-format.md"

@@ -14,7 +14,7 @@ from jumpgen.experiments import calibrate as cal
 from jumpgen.experiments.scenario_run import ScenarioRun
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.sim import SimStatus
-from jumpgen.wholebody.result import SpeedViolation
+from jumpgen.wholebody.trajectory import SpeedViolation
 
 KEY = "slip.stroke_amplitude_m"
 

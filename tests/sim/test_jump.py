@@ -8,10 +8,14 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import JumpgenConfig
+from jumpgen.planning.references import plan_references
+from jumpgen.planning.scenarios import Scenario
 from jumpgen.results.csvfile import read_csv, write_csv
 from jumpgen.results.schema import SIM_CSV
 from jumpgen.robot import ROLES, Robot
 from jumpgen.sim import SimResult, SimStatus, simulate
+from jumpgen.wholebody.body_model import planning_body
+from jumpgen.wholebody.resolution import resolve_wholebody
 
 G = 9.81
 
@@ -101,13 +105,6 @@ def test_table_columns(squat_jump: SimResult, robot: Robot) -> None:
 
 @pytest.fixture(scope="module")
 def no_swing(robot: Robot, cfg: JumpgenConfig) -> SimResult:
-    try:
-        from jumpgen.planning.references import plan_references
-        from jumpgen.planning.scenarios import Scenario
-        from jumpgen.wholebody.body_model import planning_body
-        from jumpgen.wholebody.resolve import resolve_wholebody
-    except ImportError:  # pragma: no cover - the planner is developed in parallel
-        pytest.skip("whole-body planner not available")
     refs = plan_references(planning_body(robot, cfg), cfg, Scenario.NO_SWING)
     return simulate(robot, resolve_wholebody(robot, refs, cfg), cfg)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from jumpgen.robot import ROLES, Robot, apply_roles
-from jumpgen.wholebody.result import JointTrajectory, Residuals
+from jumpgen.wholebody.trajectory import JointTrajectory, Residuals
 
 PIN_BASE_NQ = 7
 PIN_BASE_NV = 6
