@@ -113,7 +113,7 @@ def test_plan_writes_references_trajectory_and_json(
         "base_qy",
         "base_qz",
     ]
-    assert "l_knee" in header and len(header) == 8 + 22
+    assert "l_knee" in header and len(header) == 8 + 22 + 22 + 8  # angles, torques, 4 forces
     plan = json.loads((out_dir / "plan.json").read_text())
     assert {"config", "phase_times_s", "takeoff_time_s", "takeoff_velocity_mps"} <= set(plan)
     assert {

@@ -63,7 +63,7 @@ def test_run_command_writes_the_results_schema(robot: Robot, tmp_path: Path) -> 
     joints, sites = header_items(SIM_CSV, _header(folder / "sim.csv"))
     assert set(joints) == set(robot.joint_names) and len(sites) == 4
     traj = _header(folder / "trajectory.csv")
-    assert traj == TRAJECTORY_CSV.header(robot.joint_names)
+    assert traj == TRAJECTORY_CSV.header(robot.joint_names, sites)
     assert traj[1:8] == list(BASE_COLUMNS)
     assert not list(tmp_path.glob(".out.*"))
 

@@ -93,7 +93,11 @@ def test_placeholders_cover_every_joint_and_site(robot: Robot, folder: Path) -> 
     for site in _sites(robot):
         assert {f"grf:{site}_x", f"grf:{site}_z", f"pos:{site}_x", f"pos:{site}_z"} <= set(header)
     trajectory = _header(folder / "no_swing" / TRAJECTORY_CSV.file_name)
-    assert trajectory == TRAJECTORY_CSV.header(robot.joint_names)
+    assert trajectory == TRAJECTORY_CSV.header(robot.joint_names, _sites_in_order(robot))
+
+
+def _sites_in_order(robot: Robot) -> list[str]:
+    return [sphere.site for sphere in robot.contact_spheres]
 
 
 def _keys(data: Mapping[str, Any], prefix: str = "") -> Iterator[str]:

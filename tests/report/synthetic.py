@@ -172,7 +172,12 @@ def trajectory_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
         cols[name] = m.qpos[rows, k]
     for j, joint in enumerate(robot.joint_names):
         cols[joint] = 1.05 * m.qpos[rows, 7 + j]
-    return in_schema_order(TRAJECTORY_CSV, cols, robot.joint_names, ())
+        cols[f"tau:{joint}"] = 10.0 * np.sin(m.t[rows] + j)
+    grf = _grf(m, robot.mass_kg)[rows]
+    sites = tuple(sphere.site for sphere in robot.contact_spheres)
+    for k, site in enumerate(sites):
+        cols[f"grf:{site}_x"], cols[f"grf:{site}_z"] = grf[:, k, 0], grf[:, k, 2]
+    return in_schema_order(TRAJECTORY_CSV, cols, robot.joint_names, sites)
 
 
 def references_table(m: Motion, sim: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -141,7 +141,7 @@ def test_trajectory_lacking_joint_columns(results_copy: Path) -> None:
     header = lines[0].split(",")
     keep = [i for i, h in enumerate(header) if "knee" not in h]
     path.write_text("\n".join(",".join(line.split(",")[i] for i in keep) for line in lines) + "\n")
-    knees = [h for h in header if "knee" in h]
+    knees = [h for h in header if "knee" in h and ":" not in h]  # the angle columns
     assert knees
     msg = _one_line_error(results_copy, "arm_swing/trajectory.csv lacks columns")
     assert all(k in msg for k in knees)

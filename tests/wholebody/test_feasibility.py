@@ -28,6 +28,7 @@ def _dynamics(
     wrench[:, 2] = fz
     return PlannedDynamics(
         t=T,
+        point_names=("l_toe", "r_toe", "l_heel", "r_heel"),
         loaded=loaded,
         contact_points_world_m=points,
         contact_forces_world_n=np.zeros((N, 4, 3)),

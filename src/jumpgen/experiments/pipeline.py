@@ -5,12 +5,16 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
+import numpy as np
+
 from jumpgen.config import JumpgenConfig
 from jumpgen.planning.body import PlanningBody
 from jumpgen.planning.references import References, plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.body_model import planning_body
+from jumpgen.wholebody.contact_dynamics import PlannedDynamics, contact_schedule, plan_dynamics
+from jumpgen.wholebody.feasibility import DynamicFeasibility, check_dynamics
 from jumpgen.wholebody.resolution import resolve_wholebody
 from jumpgen.wholebody.trajectory import JointTrajectory
 
@@ -19,12 +23,47 @@ logger = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class PlannedJump:
-    """The plan of one scenario: the robot summary, task-space references, joint trajectory."""
+    """The plan of one scenario.
+
+    Attributes:
+        scenario: The scenario.
+        body: The plain numbers about the robot the planner used.
+        references: The task-space references.
+        trajectory: The whole-body joint trajectory.
+        dynamics: Its inverse dynamics: contact forces and joint torques.
+        feasibility: Whether the floor and the joints can produce it, and where not.
+    """
 
     scenario: Scenario
     body: PlanningBody
     references: References
     trajectory: JointTrajectory
+    dynamics: PlannedDynamics
+    feasibility: DynamicFeasibility
+
+
+def planned_dynamics(
+    robot: Robot, cfg: JumpgenConfig, traj: JointTrajectory
+) -> tuple[PlannedDynamics, DynamicFeasibility]:
+    """The inverse dynamics of a joint trajectory and its contact and torque checks."""
+    on_ground = np.asarray(traj.phase) != "flight"
+    loaded = contact_schedule(robot, traj.q, on_ground, cfg.foot.heel_contact_tolerance_m)
+    dyn = plan_dynamics(robot, traj.t, traj.q, traj.v, traj.a, loaded)
+    return dyn, check_dynamics(dyn, robot.joint_names, robot.torque_limits_nm, cfg.feasibility)
+
+
+def _log_infeasibility(scenario: Scenario, feasibility: DynamicFeasibility) -> None:
+    for v in feasibility.violations:
+        logger.warning(
+            "%s: plan infeasible (%s at %s) from t = %.3f s for %.3f s, worst %.4g (allowed %.4g)",
+            scenario.key,
+            v.kind,
+            v.where,
+            v.time_s,
+            v.duration_s,
+            v.worst,
+            v.limit,
+        )
 
 
 def plan_jump(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlannedJump:
@@ -55,4 +94,6 @@ def plan_jump(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlannedJu
             w.time_s,
             w.rate_rad_s,
         )
-    return PlannedJump(scenario, body, refs, traj)
+    dyn, feasibility = planned_dynamics(robot, cfg, traj)
+    _log_infeasibility(scenario, feasibility)
+    return PlannedJump(scenario, body, refs, traj, dyn, feasibility)

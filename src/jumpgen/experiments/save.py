@@ -9,6 +9,7 @@ from jumpgen.config import JumpgenConfig, config_to_dict
 from jumpgen.experiments.pipeline import PlannedJump
 from jumpgen.planning.references import references_table
 from jumpgen.results import PLAN_JSON, REFERENCES_CSV, TRAJECTORY_CSV, write_csv, write_json
+from jumpgen.results.schema import site_force_columns
 
 G = 9.81
 
@@ -34,7 +35,21 @@ def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
             + max(vz, 0.0) ** 2 / (2 * G)
         ),
         "residuals": planned.trajectory.residuals.to_dict(),
+        "dynamics": planned.feasibility.to_dict(),
     }
+
+
+def trajectory_table(planned: PlannedJump) -> dict[str, Any]:
+    """The columns of trajectory.csv: the joint trajectory, its torques and contact forces."""
+    traj, dyn = planned.trajectory, planned.dynamics
+    cols: dict[str, Any] = dict(traj.mujoco_table())
+    for j, name in enumerate(traj.joint_names):
+        cols[f"tau:{name}"] = dyn.joint_torques_nm[:, j]
+    for i, site in enumerate(dyn.point_names):
+        fx, fz = site_force_columns(site)
+        cols[fx] = dyn.contact_forces_world_n[:, i, 0]
+        cols[fz] = dyn.contact_forces_world_n[:, i, 2]
+    return cols
 
 
 def write_plan(folder: Path, planned: PlannedJump, cfg: JumpgenConfig) -> None:
@@ -46,5 +61,5 @@ def write_plan(folder: Path, planned: PlannedJump, cfg: JumpgenConfig) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     refs = references_table(planned.references, cfg.wholebody.rate_hz)
     write_csv(folder / REFERENCES_CSV.file_name, REFERENCES_CSV, refs)
-    write_csv(folder / TRAJECTORY_CSV.file_name, TRAJECTORY_CSV, planned.trajectory.mujoco_table())
+    write_csv(folder / TRAJECTORY_CSV.file_name, TRAJECTORY_CSV, trajectory_table(planned))
     write_json(folder / PLAN_JSON, plan_summary(planned, cfg))

@@ -82,7 +82,10 @@ def _item(template: str, placeholder: str, name: str) -> str | None:
     head, _, tail = template.partition(placeholder)
     if not (name.startswith(head) and name.endswith(tail)) or len(name) <= len(head) + len(tail):
         return None
-    return name[len(head) : len(name) - len(tail)]
+    item = name[len(head) : len(name) - len(tail)]
+    # A bare ``<joint>`` column is a joint's name itself; ``kind:...`` names belong to the
+    # groups after it (``tau:<joint>``, ``grf:<site>_x``).
+    return None if ":" in item else item
 
 
 def write_csv(path: Path, schema: CsvSchema, columns: Mapping[str, ArrayLike]) -> Path:

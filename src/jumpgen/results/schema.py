@@ -110,7 +110,7 @@ def joint_columns(joint: str) -> tuple[str, str, str]:
 
 
 def site_force_columns(site: str) -> tuple[str, str]:
-    """The ``sim.csv`` x and z force columns of one contact sphere."""
+    """The x and z force columns of one contact sphere (``sim.csv``, ``trajectory.csv``)."""
     return (f"grf:{site}_x", f"grf:{site}_z")
 
 
@@ -141,10 +141,16 @@ REFERENCES_CSV = CsvSchema(
 
 TRAJECTORY_CSV = CsvSchema(
     "trajectory.csv",
-    (_group(("t", "s"), *_BASE), _group((JOINT, "rad"))),
+    (
+        _group(("t", "s"), *_BASE),
+        _group((JOINT, "rad")),
+        _group((f"tau:{JOINT}", "N·m")),
+        _group(*((name, "N") for name in site_force_columns(SITE))),
+    ),
     digits=10,
 )
-"""The planned joint-space motion (written from ``JointTrajectory.mujoco_table``)."""
+"""The planned joint-space motion (``JointTrajectory.mujoco_table``) with its inverse
+dynamics: joint torques and the floor's force on each contact sphere (``PlannedDynamics``)."""
 
 SIM_CSV = CsvSchema(
     "sim.csv",

@@ -59,6 +59,7 @@ class PlannedDynamics:
 
     Attributes:
         t: Time [s], (n,).
+        point_names: The contact points' site names (l_toe, r_toe, l_heel, r_heel order).
         loaded: (n, 4) whether each contact point may carry load (in `contact_points` order).
         contact_points_world_m: (n, 4, 3) where each point touches the floor, world [m].
         contact_forces_world_n: (n, 4, 3) force of the floor on each point, world frame [N].
@@ -73,6 +74,7 @@ class PlannedDynamics:
     """
 
     t: FloatArray
+    point_names: tuple[str, ...]
     loaded: npt.NDArray[np.bool_]
     contact_points_world_m: FloatArray
     contact_forces_world_n: FloatArray
@@ -230,4 +232,5 @@ def plan_dynamics(
         forces[k], required[k], error[k], where[k] = f, wrench, err, rel + com
         cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
         base[k], torques[k] = tau[:6], tau[6:]
-    return PlannedDynamics(t, loaded, where, forces, required, error, cop, torques, base)
+    names = tuple(p.name for p in points)
+    return PlannedDynamics(t, names, loaded, where, forces, required, error, cop, torques, base)
