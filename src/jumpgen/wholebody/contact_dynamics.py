@@ -116,7 +116,13 @@ def contact_schedule(
     Returns:
         (n, 4) in `contact_points` order.
     """
-    heights = np.array([robot.contact_points_world(qk)[:, 2] for qk in q])
+    model = robot.pin_model
+    data = model.createData()
+    frames = [p.frame_id for p in contact_points(robot)]
+    heights = np.empty((len(q), len(frames)))
+    for k, qk in enumerate(q):
+        pin.framesForwardKinematics(model, data, qk)
+        heights[k] = [data.oMf[f].translation[2] for f in frames]
     return np.asarray(on_ground[:, None] & (heights <= heights[0] + tolerance_m))
 
 
@@ -211,7 +217,7 @@ def plan_dynamics(
     cop = np.full(n, np.nan)
     torques = np.zeros((n, model.nv - 6))
     base = np.zeros((n, 6))
-    offset = np.array([0.0, 0.0, -robot.contact_radius_m])
+    radius = robot.contact_radius_m
     gravity_n = np.array([0.0, 0.0, mass * GRAVITY_M_S2])
     for k in range(n):
         qk, vk, ak = q[k], v[k], a[k]
@@ -226,9 +232,11 @@ def plan_dynamics(
         pin.computeJointJacobians(model, data, qk)
         for i, p in enumerate(points):
             if loaded[k, i]:
-                # the force acts at the sphere's lowest point, `offset` from its centre frame
+                # the force acts at the sphere's lowest point, `radius` below its centre frame
                 J = pin.getFrameJacobian(model, data, p.frame_id, pin.LOCAL_WORLD_ALIGNED)
-                tau -= J.T @ np.concatenate((f[i], np.cross(offset, f[i])))
+                # offset × f with offset = (0, 0, -r): (r f_y, -r f_x, 0)
+                moment = (radius * f[i, 1], -radius * f[i, 0], 0.0)
+                tau -= J.T @ np.concatenate((f[i], moment))
         forces[k], required[k], error[k], where[k] = f, wrench, err, rel + com
         cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
         base[k], torques[k] = tau[:6], tau[6:]
