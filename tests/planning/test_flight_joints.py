@@ -1,4 +1,4 @@
-"""Flight joint motions: from the take-off state to the target at rest, within the limits."""
+"""Flight joint motions: stopped from the take-off state, then to the target, within limits."""
 
 from __future__ import annotations
 
@@ -7,45 +7,53 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jumpgen.planning.flight_joints import DURATION_GRID_S, joint_flight, sample_flights
-from jumpgen.planning.quintic import QuinticSegment
+from jumpgen.planning.flight_joints import JointLimits, joint_flight, sample_flights
+
+LIMITS = JointLimits(15.0, 400.0, (-2.5, 2.5))
 
 
 @settings(max_examples=100, deadline=None)
 @given(
     pos=st.floats(-1.5, 1.5),
     rate=st.floats(-14.0, 14.0),
+    acc=st.floats(-50.0, 50.0),
     target=st.floats(-1.5, 1.5),
-    a_lim=st.floats(50.0, 2000.0),
 )
-def test_starts_at_take_off_ends_at_rest_within_limits(
-    pos: float, rate: float, target: float, a_lim: float
+def test_from_take_off_to_rest_at_the_target_within_limits(
+    pos: float, rate: float, acc: float, target: float
 ) -> None:
-    f = joint_flight(1.0, pos, rate, 0.0, target, 15.0, a_lim)
-    s0, s1 = f.segment.sample(np.array([1.0])), f.segment.sample(np.array([1.0 + f.duration_s]))
-    assert s0.pos[0] == pytest.approx(pos, abs=1e-12) and s0.vel[0] == pytest.approx(rate, abs=1e-9)
-    assert s1.pos[0] == pytest.approx(target, abs=1e-9) and abs(s1.vel[0]) < 1e-8
-    ts = np.linspace(1.0, 1.0 + f.duration_s, 2001)
-    dense = f.segment.sample(ts)
-    if f.within_limits:
-        assert np.abs(dense.vel).max() <= 15.0 * (1 + 1e-3)
-        assert np.abs(dense.acc).max() <= a_lim * (1 + 1e-2)
-        shorter = [d for d in DURATION_GRID_S if d < f.duration_s]
-        if shorter:  # the duration is the shortest on the grid that fits
-            prev = QuinticSegment(1.0, 1.0 + shorter[-1], pos, rate, 0.0, target, 0.0, 0.0)
-            p = prev.sample(np.linspace(1.0, 1.0 + shorter[-1], 2001))
-            assert np.abs(p.vel).max() > 15.0 or np.abs(p.acc).max() > a_lim * (1 - 1e-2)
-    else:
-        assert f.duration_s == DURATION_GRID_S[-1]
+    f = joint_flight(1.0, pos, rate, acc, target, LIMITS)
+    ts = np.linspace(1.0, 1.0 + f.duration_s, 4001)
+    q, v, a = f.sample(ts)
+    assert q[0] == pytest.approx(pos, abs=1e-12) and v[0] == pytest.approx(rate, abs=1e-9)
+    assert a[0] == pytest.approx(acc, abs=1e-6)  # continuous acceleration at take-off
+    assert q[-1] == pytest.approx(target, abs=1e-9) and abs(v[-1]) < 1e-7
+    assert np.all(np.abs(np.diff(v)) < 1.0)  # no step in the rate
+    assert f.within_limits  # from these states a stop within 400 rad/s² always fits
+    assert np.abs(v).max() <= max(abs(rate), 15.0) * (1 + 1e-3)
+    assert np.abs(a).max() <= 400.0 * 1.02 + abs(acc)
+    assert q.min() >= -2.5 - 1e-9 and q.max() <= 2.5 + 1e-9
 
 
-def test_too_fast_a_take_off_is_reported_not_clipped() -> None:
-    f = joint_flight(0.0, 0.0, 20.0, 0.0, 0.0, 15.0, 1e4)
-    assert not f.within_limits and f.peak_rate >= 20.0
+def test_a_stop_that_would_leave_the_range_is_reported_not_clipped() -> None:
+    # 14 rad/s toward the upper limit 0.2 rad away: no stop within 400 rad/s² stays in range.
+    f = joint_flight(0.0, 2.3, 14.0, 0.0, 0.0, LIMITS)
+    assert not f.within_limits and f.peak_acceleration > 400.0
+    q, v, _ = f.sample(np.linspace(0.0, f.duration_s, 2001))
+    assert q.max() <= 2.5 + 1e-9 and np.abs(v).max() <= 15.0 + 1e-6  # range and rate kept
+    # 0.05 rad away, even the shortest stop leaves the range: reported, and it shows.
+    g = joint_flight(0.0, 2.45, 14.0, 0.0, 0.0, LIMITS)
+    assert not g.within_limits and g.sample(np.array([g.stop.t_end]))[0][0] > 2.5
+
+
+def test_the_move_uses_the_closed_form_peaks() -> None:
+    f = joint_flight(0.0, 0.0, 0.0, 0.0, 1.0, JointLimits(2.0, 1000.0))
+    assert f.move.t_end - f.move.t_start == pytest.approx(1.875 / 2.0)  # rate-bound
+    assert f.peak_rate == pytest.approx(2.0, rel=1e-3)
 
 
 def test_sampling_many_joints() -> None:
-    flights = [joint_flight(0.0, p, 1.0, 0.0, 0.0, 15.0, 500.0) for p in (0.1, -0.2, 0.3)]
+    flights = [joint_flight(0.0, p, 1.0, 0.0, 0.0, LIMITS) for p in (0.1, -0.2, 0.3)]
     pos, vel, acc = sample_flights(flights, np.array([0.0, 0.05, 5.0]))
     assert pos.shape == vel.shape == acc.shape == (3, 3)
     np.testing.assert_allclose(pos[0], [0.1, -0.2, 0.3])

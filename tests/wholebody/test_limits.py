@@ -143,6 +143,7 @@ def test_large_stroke_plan_within_limits_only_when_enforced(
     """At a 7 cm stroke the knee reaches straight before take-off: the unbounded plan
     exceeds the 15 rad/s limits; the enforced one holds the rates at the bounds."""
     c = with_value(with_value(cfg, "slip.stroke_amplitude_m", 0.07), "wholebody.joint_limits", mode)
+    c = with_value(c, "wholebody.takeoff_rule", "slip")  # to the spring's unloading
     res = plan_jump(robot, c, Scenario.NO_SWING).trajectory.residuals
     if mode == "enforce":
         assert res.feasible and res.limits_active_s > 0
@@ -169,6 +170,7 @@ def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: S
     within a step; the velocity damper (`wholebody.limit_approach_s`) slows it down first.
     """
     c = with_value(cfg, "slip.stroke_amplitude_m", 0.08)
+    c = with_value(c, "wholebody.takeoff_rule", "slip")  # the push's end, where bounds act
     tr = plan_jump(robot, c, scenario).trajectory
     n = int(np.searchsorted(tr.t, tr.takeoff_time_s - 1e-9))
     assert np.count_nonzero(tr.extras["bounded_roles"][:n]) > 10

@@ -170,8 +170,37 @@ class WholeBodyParams:
         gt=0,
         le=1.0,
     )
+    takeoff_rule: str = param(
+        "ground_force",
+        "where the ground phase ends: when the resolved motion's vertical ground force "
+        "m (z_G'' + g) first reaches zero in the push-off (ground_force), or at the spring "
+        "model's unloading time as in the paper, even where the floor would have to pull "
+        "(slip; the plan then reports the pull)",
+        "-",
+        choices=("ground_force", "slip"),
+    )
     flight_duration_s: float = param(
-        0.5, "flight part appended after take-off (take-off posture held)", "s", ge=0, le=5.0
+        0.5,
+        "flight part appended after take-off (the joints decelerate toward the stance)",
+        "s",
+        ge=0,
+        le=5.0,
+    )
+    flight_jerk_limit_rad_s3: float = param(
+        10000.0,
+        "in flight no joint's acceleration changes faster than this (10 rad/s² per 1 ms "
+        "sample), so the accelerations do not step at take-off",
+        "rad/s³",
+        ge=100.0,
+        le=1e6,
+    )
+    flight_torque_share: float = param(
+        0.5,
+        "in flight each joint decelerates with at most this share of its torque limit "
+        "(over its inertia; the rest is left for the coupling between joints)",
+        "-",
+        gt=0,
+        le=1.0,
     )
 
 

@@ -1,12 +1,15 @@
-"""Joint motion in flight: each joint brought from its take-off state to a target, within limits.
+"""Joint motion in flight: each joint stopped, then brought to a target, within its limits.
 
-After take-off every joint follows a quintic from its take-off angle, rate and acceleration to
-the target posture (the start of the landing) at rest. Its duration is the shortest on a
-geometric grid (`DURATION_GRID_S`) for which the joint stays within its velocity limit and an
-acceleration limit (the torque limit over the joint's inertia, which the caller supplies, so
-the joint decelerates "scaled to its limit"). A joint that no duration can keep within its
-limits (it leaves the ground faster than its velocity limit) gets the longest duration and is
-reported, never clipped.
+After take-off a joint is first brought to rest: a quintic from its take-off angle, rate and
+acceleration to rest at ``q_stop = q_to + v_to T_1 / 2`` (the distance of a uniform
+deceleration over ``T_1``), with the shortest ``T_1`` on a geometric grid (`DURATION_GRID_S`)
+that keeps the acceleration and the jerk within their limits, the rate within
+``max(|v_to|, limit)`` and the angle within the joint's range. Then a rest-to-rest quintic
+takes it to the target posture (the start of the landing), again with the shortest duration
+within the rate, acceleration and jerk limits.
+A joint that cannot be stopped so (it leaves the ground too fast, too close to its range) gets
+the gentlest stop that keeps its range and rate (its hard limits) and is reported
+(``within_limits`` False), never clipped.
 """
 
 from __future__ import annotations
@@ -15,38 +18,121 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jumpgen.planning.quintic import QuinticSegment
+from jumpgen.planning.quintic import QuinticSegment, rest_to_rest
 from jumpgen.planning.trajectory import FloatArray
 
-DURATION_GRID_S = np.geomspace(0.02, 1.0, 60)
-"""Durations tried for a joint's flight motion, shortest first [s]."""
-CHECK_SAMPLES = 201
-"""Samples per duration at which the velocity and acceleration limits are checked."""
+DURATION_GRID_S = np.geomspace(0.01, 1.0, 80)
+"""Durations tried for each part of a joint's flight motion, shortest first [s]."""
+CHECK_SAMPLES = 101
+"""Samples per part at which the limits are checked."""
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """The limits of one joint's flight motion.
+
+    Attributes:
+        rate_rad_s: Velocity limit [rad/s].
+        acceleration_rad_s2: Acceleration limit [rad/s²].
+        range_rad: (lower, upper) angle range [rad].
+        jerk_rad_s3: Jerk limit [rad/s³] (keeps the acceleration from stepping between
+            samples).
+    """
+
+    rate_rad_s: float
+    acceleration_rad_s2: float
+    range_rad: tuple[float, float] = (-np.inf, np.inf)
+    jerk_rad_s3: float = np.inf
 
 
 @dataclass(frozen=True)
 class JointFlight:
-    """One joint's flight motion.
+    """One joint's flight motion: a stop, then a move to the target.
 
     Attributes:
-        segment: The quintic from the take-off state to the target at rest.
-        duration_s: Its duration [s].
+        stop: Quintic from the take-off state to rest.
+        move: Rest-to-rest quintic from there to the target.
         peak_rate: Largest |rate| on the way [rad/s].
         peak_acceleration: Largest |acceleration| on the way [rad/s²].
-        within_limits: Whether both stay within the limits given.
+        within_limits: Whether the motion keeps the limits (rate, acceleration, range).
     """
 
-    segment: QuinticSegment
-    duration_s: float
+    stop: QuinticSegment
+    move: QuinticSegment
     peak_rate: float
     peak_acceleration: float
     within_limits: bool
 
+    @property
+    def duration_s(self) -> float:
+        """From take-off to rest at the target [s]."""
+        return self.move.t_end - self.stop.t_start
 
-def _peaks(segment: QuinticSegment) -> tuple[float, float]:
-    ts = np.linspace(segment.t_start, segment.t_end, CHECK_SAMPLES)
-    s = segment.sample(ts)
-    return float(np.max(np.abs(s.vel))), float(np.max(np.abs(s.acc)))
+    def sample(self, ts: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Angle, rate and acceleration at times ``ts`` (held at the target afterwards)."""
+        first = ts < self.stop.t_end
+        a, b = self.stop.sample(ts), self.move.sample(ts)
+        return (
+            np.where(first, a.pos, b.pos),
+            np.where(first, a.vel, b.vel),
+            np.where(first, a.acc, b.acc),
+        )
+
+
+def _peaks(seg: QuinticSegment) -> tuple[float, float, float, float, float]:
+    ts = np.linspace(seg.t_start, seg.t_end, CHECK_SAMPLES)
+    s = seg.sample(ts)
+    jerk = np.polynomial.polynomial.polyval(ts - seg.t_start, seg.derivative_coeffs(3))
+    return (
+        float(np.max(np.abs(s.vel))),
+        float(np.max(np.abs(s.acc))),
+        float(s.pos.min()),
+        float(s.pos.max()),
+        float(np.max(np.abs(jerk))),
+    )
+
+
+def _stop(
+    t0: float, pos: float, rate: float, acc: float, limits: JointLimits
+) -> tuple[QuinticSegment, bool]:
+    """The stop, and whether it keeps every limit.
+
+    The shortest duration that keeps the range, the rate, the acceleration and the jerk;
+    where none does, the gentlest (longest) one that keeps the range and the rate (the
+    joint's hard limits), else the gentlest that keeps the range.
+    """
+    rate_cap = max(abs(rate), limits.rate_rad_s) * (1 + 1e-9)
+    lo, hi = limits.range_rad
+    gentlest: QuinticSegment | None = None
+    gentlest_in_rate: QuinticSegment | None = None
+    for duration in DURATION_GRID_S:
+        d = float(duration)
+        seg = QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0)
+        peak_v, peak_a, q_min, q_max, peak_j = _peaks(seg)
+        if q_min < min(lo, pos) or q_max > max(hi, pos):
+            break  # a longer stop only goes farther
+        gentlest = seg
+        if peak_v <= rate_cap:
+            gentlest_in_rate = seg
+            if peak_a <= limits.acceleration_rad_s2 and peak_j <= limits.jerk_rad_s3:
+                return seg, True
+    best = gentlest_in_rate or gentlest
+    if best is not None:
+        return best, False
+    d = float(DURATION_GRID_S[0])  # nothing stays in range: the shortest stop, reported
+    return QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0), False
+
+
+def _move(t0: float, start: float, target: float, limits: JointLimits) -> QuinticSegment:
+    # Rest to rest: peak rate 1.875 h/T, acceleration 5.7735 h/T², jerk 60 h/T³ (closed form).
+    h = abs(target - start)
+    duration = max(
+        1.875 * h / limits.rate_rad_s,
+        float(np.sqrt(5.7735 * h / limits.acceleration_rad_s2)),
+        float(np.cbrt(60.0 * h / limits.jerk_rad_s3)),
+        float(DURATION_GRID_S[0]),
+    )
+    return rest_to_rest(t0, t0 + duration, start, target)
 
 
 def joint_flight(
@@ -55,39 +141,31 @@ def joint_flight(
     rate: float,
     acceleration: float,
     target: float,
-    rate_limit: float,
-    acceleration_limit: float,
+    limits: JointLimits,
 ) -> JointFlight:
-    """The shortest flight motion of one joint within its limits.
+    """One joint's flight motion: stopped within its limits, then brought to `target`.
 
     Args:
         t_takeoff: Take-off time [s].
         pos: Angle at take-off [rad].
         rate: Rate at take-off [rad/s].
-        acceleration: Acceleration at take-off [rad/s²] (0 for a jerk-free start is not
-            required: the quintic starts from the given value, so the acceleration is continuous).
+        acceleration: Acceleration at take-off [rad/s²] (the motion starts from it, so the
+            acceleration is continuous at take-off).
         target: Target angle, reached at rest [rad].
-        rate_limit: Velocity limit [rad/s].
-        acceleration_limit: Acceleration limit [rad/s²].
+        limits: The joint's rate, acceleration and range limits.
 
     Returns:
-        The motion; ``within_limits`` is False when no duration keeps both limits.
+        The motion; ``within_limits`` is False when the stop cannot keep the limits.
     """
-    best: JointFlight | None = None
-    for duration in DURATION_GRID_S:
-        seg = QuinticSegment(
-            t_takeoff, t_takeoff + float(duration), pos, rate, acceleration, target, 0.0, 0.0
-        )
-        peak_v, peak_a = _peaks(seg)
-        ok = peak_v <= rate_limit and peak_a <= acceleration_limit
-        best = JointFlight(seg, float(duration), peak_v, peak_a, ok)
-        if ok:
-            return best
-    assert best is not None
-    return best
+    stop, ok = _stop(t_takeoff, pos, rate, acceleration, limits)
+    q_stop = float(stop.pos(stop.t_end))
+    move = _move(stop.t_end, q_stop, target, limits)
+    v1, a1, _, _, _ = _peaks(stop)
+    v2, a2, _, _, _ = _peaks(move)
+    return JointFlight(stop, move, max(v1, v2), max(a1, a2), ok)
 
 
 def sample_flights(flights: list[JointFlight], ts: FloatArray) -> tuple[FloatArray, ...]:
     """Angles, rates and accelerations of every joint at times ``ts``, each (len(ts), n)."""
-    samples = [f.segment.sample(ts) for f in flights]
-    return tuple(np.column_stack([getattr(s, k) for s in samples]) for k in ("pos", "vel", "acc"))
+    samples = [f.sample(ts) for f in flights]
+    return tuple(np.column_stack([s[k] for s in samples]) for k in range(3))

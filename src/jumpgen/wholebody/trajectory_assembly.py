@@ -7,9 +7,14 @@ import dataclasses
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
-from jumpgen.wholebody.flight import TakeoffState, centroidal_pitch_inertia, flight_states
+from jumpgen.wholebody.flight import (
+    FlightLimits,
+    flight_motion,
+    role_acceleration_limits,
+    role_flights,
+    takeoff_state,
+)
 from jumpgen.wholebody.ground_phase import GroundPhase
-from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import ARM, BASE, ROLES
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.reference_samples import ReferenceSamples
@@ -64,14 +69,43 @@ def _residuals(
     )
 
 
+def _flight(
+    p: WholeBodyProblem,
+    cfg: JumpgenConfig,
+    states: np.ndarray,
+    rates: np.ndarray,
+    limits: FlightLimits,
+    t_to: float,
+    n_f: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The flight part: joints decelerating toward the target, base from COM and L_y."""
+    dt = 1.0 / cfg.wholebody.rate_hz
+    to = takeoff_state(p.model, p.smap, states, rates, dt)
+    q_to = p.smap.q_full_many(states[-1:])[0]
+    acc_limits = role_acceleration_limits(p.model, p.smap, q_to, limits)
+    flights = role_flights(to, t_to, dt, limits, acc_limits)
+    ts = t_to + dt * np.arange(1, n_f + 1)
+    return flight_motion(p.model, p.smap, to, flights, ts, cfg.wholebody.com_gain_1_s)
+
+
 def assemble_trajectory(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
     rs: ReferenceSamples,
     g: GroundPhase,
     arm_refs: ReferenceSamples | None,
+    flight_limits: FlightLimits,
 ) -> JointTrajectory:
-    """Build the trajectory: Add Swing arm overlay, flight part, full q/v/a, residuals, limits."""
+    """Build the trajectory: Add Swing arm overlay, flight part, full q/v/a, residuals, limits.
+
+    Args:
+        p: The problem.
+        cfg: The configuration.
+        rs: The reference samples of the ground phase.
+        g: The integrated ground phase.
+        arm_refs: Add Swing: the arm references written over the arms; else None.
+        flight_limits: The flight's target posture and the roles' limits.
+    """
     states, rates = g.states.copy(), g.rates.copy()
     if arm_refs is not None:  # Add Swing: the arm trajectory simply added, no compensation
         states[:, ARM], rates[:, ARM] = arm_refs.arm, arm_refs.arm_vel
@@ -81,11 +115,7 @@ def assemble_trajectory(
     n_f = round(cfg.wholebody.flight_duration_s / dt)
     t_to = float(rs.t[-1])
     if n_f:
-        com_vel = g.task_jacobian[-1, COM_ROWS] @ g.rates[-1]
-        to = TakeoffState(states[-1], g.com_world[-1], com_vel, float(rs.L_y[-1]))
-        q_takeoff = SagittalKinematics(p.model, p.smap, p.toe_frame_id).q_full(states[-1])
-        i_yy = centroidal_pitch_inertia(p.model, q_takeoff)
-        fs, fr = flight_states(to, i_yy, dt * np.arange(1, n_f + 1))
+        fs, fr = _flight(p, cfg, states, rates, flight_limits, t_to, n_f)
         states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
     t = np.arange(len(states)) * dt
     q = p.smap.q_full_many(states)
