@@ -80,6 +80,8 @@ class GroundStepper:
         self._bounded_com_damping = damping.bounded_com
         self.states, self.rates = np.empty((n, N_STATE)), np.empty((n, N_STATE))
         self.task_jacobian = np.zeros((n, N_ROWS, N_STATE))
+        self._task_jacobian_at = list(self.task_jacobian)  # per-sample views, made once
+        self._solver_step = self.solver.step
         self._com3, self._toe3 = np.zeros((n, 3)), np.zeros((n, 3))  # x, y, z: no slicing
         self.foot_mode, self.foot_error = np.empty(n, dtype=object), np.zeros(n)
         self.bounded = np.zeros(n, dtype=np.int8)
@@ -89,11 +91,10 @@ class GroundStepper:
         """Resolve the rates ṡ at sample ``k`` and state ``s`` (Eqs. 4-10) and record them."""
         kin = self.kinematics
         kin.update(s)
-        sd, bounded, active = self.solver.step(kin, k)
+        sd, bounded, active = self._solver_step(kin, k, self._task_jacobian_at[k])
         if bounded:
             self.bounded[k] = sum(1 << j for j in active)
             self.com_damping[k] = self._bounded_com_damping
-        self.task_jacobian[k] = self.solver.task_jacobian
         foot = self._foot.last_error
         self.foot_mode[k], self.foot_error[k] = foot.mode, foot.error[0]
         self._com3[k], self._toe3[k] = kin.com_world, kin.toe_world

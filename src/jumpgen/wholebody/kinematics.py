@@ -17,13 +17,23 @@ import pinocchio as pin
 from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, SHOULDER
 from jumpgen.wholebody.sagittal import SagittalMap
 
+#: Row of ``L_y`` (angular y, about the COM) in Pinocchio's centroidal momentum matrix.
+_ANGULAR_Y = slice(4, 5)
+#: Rows x and z of a 3-vector or of a 3-row Jacobian.
+_XZ = slice(0, 3, 2)
+#: Flat indices in ``T`` (nv × 9, row-major) of the base rotation: row (local x or z of the
+#: base velocity) × column (world ẋ_0 or ż_0).
+_T_X_X, _T_Z_X = 0 * N_STATE + BASE_X, 2 * N_STATE + BASE_X
+_T_X_Z, _T_Z_Z = 0 * N_STATE + BASE_Z, 2 * N_STATE + BASE_Z
+
 
 @dataclass
 class SagittalKinematics:
     """Kinematics of the reduced state of the current step (owns a Pinocchio `Data`).
 
-    `update` refreshes every array in place (no allocation per step); the arrays are live
-    views, valid until the next `update`.
+    `update` refreshes every array in place: the Pinocchio quantities are live views into
+    its `Data` (bound once, never re-created), valid until the next `update`; only
+    `toe_jacobian` is a new array at each `update` (Pinocchio returns it so).
 
     Args:
         model: Pinocchio model (free-flyer root).
@@ -35,8 +45,10 @@ class SagittalKinematics:
         state_list: The same as plain floats (cheaper for scalar rules).
         state_rate_before: ṡ of the previous step (zeros before the first), (9,); set by
             the caller after each step.
-        centroidal_map: Pinocchio's centroidal momentum matrix ``A_G``, (6, nv).
-        com_jacobian: COM Jacobian against the full velocity, (3, nv).
+        centroidal_map: Pinocchio's centroidal momentum matrix ``A_G`` (``data.Ag``), (6, nv).
+        angular_momentum_y_row: Its row of ``L_y`` (angular y, about the COM), (1, nv).
+        com_jacobian: COM Jacobian against the full velocity (``data.Jcom``), (3, nv).
+        com_jacobian_xz: Its rows x and z, (2, nv).
         toe_jacobian: Toe-site Jacobian, LOCAL_WORLD_ALIGNED, (6, nv).
         com_world: COM position (x, y, z), world [m], (3,).
         toe_world: Toe-site position (x, y, z), world [m], (3,).
@@ -51,13 +63,17 @@ class SagittalKinematics:
     state_list: list[float] = field(init=False)
     state_rate_before: np.ndarray = field(init=False)
     centroidal_map: np.ndarray = field(init=False)
+    angular_momentum_y_row: np.ndarray = field(init=False)
     com_jacobian: np.ndarray = field(init=False)
+    com_jacobian_xz: np.ndarray = field(init=False)
     toe_jacobian: np.ndarray = field(init=False)
     com_world: np.ndarray = field(init=False)
     toe_world: np.ndarray = field(init=False)
     velocity_map: np.ndarray = field(init=False)
     _q_idx: np.ndarray = field(init=False)
     _q_role: np.ndarray = field(init=False)
+    _q: np.ndarray = field(init=False)
+    _velocity_map_flat: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         self.data = self.model.createData()
@@ -66,24 +82,24 @@ class SagittalKinematics:
             [SHOULDER + r for r, idx in enumerate(self.smap.role_q_idx) for _ in idx]
         )
         self.velocity_map = self.smap.velocity_map(0.0)
+        self._velocity_map_flat = self.velocity_map.reshape(-1)  # a view: T is contiguous
         self.state, self.state_rate_before = np.zeros(N_STATE), np.zeros(N_STATE)
         self.state_list = self.state.tolist()
-        nv = self.model.nv
-        self.centroidal_map, self.com_jacobian = np.zeros((6, nv)), np.zeros((3, nv))
-        self.toe_jacobian = np.zeros((6, nv))
-        # live views into `data` (its buffers are allocated once, in createData)
+        self._q = self.smap.q_template.copy()  # the configuration of `update`, in place
+        self.toe_jacobian = np.zeros((6, self.model.nv))
+        # live views into `data` (its buffers are allocated once, in createData; Pinocchio's
+        # algorithms write into them, their return values are copies)
+        self.centroidal_map, self.com_jacobian = self.data.Ag, self.data.Jcom
+        self.angular_momentum_y_row = self.centroidal_map[_ANGULAR_Y]
+        self.com_jacobian_xz = self.com_jacobian[_XZ]
         self.toe_world = self.data.oMf[self.toe_frame_id].translation
         self.com_world = self.data.com[0]
 
     def q_full(self, s: np.ndarray) -> np.ndarray:
         """Full configuration of the reduced state (fast path of `SagittalMap.q_full_many`)."""
-        return self._q_full(s, s.tolist())
-
-    def _q_full(self, s: np.ndarray, sl: list[float]) -> np.ndarray:
-        """`q_full` of ``s``, given ``sl = s.tolist()``."""
         q = self.smap.q_template.copy()
-        q[0], q[2] = sl[BASE_X], sl[BASE_Z]
-        half = 0.5 * sl[BASE_PITCH]
+        q[0], q[2] = s[BASE_X], s[BASE_Z]
+        half = 0.5 * float(s[BASE_PITCH])
         q[4], q[6] = math.sin(half), math.cos(half)
         q[self._q_idx] = s[self._q_role]
         return q
@@ -91,19 +107,27 @@ class SagittalKinematics:
     def update_velocity_map(self, pitch: float) -> np.ndarray:
         """``T`` with ``v_full = T @ ṡ`` at base pitch ``pitch`` (in place; copy to keep it)."""
         c, sn = math.cos(pitch), math.sin(pitch)
-        T = self.velocity_map
-        T[0, BASE_X], T[2, BASE_X], T[0, BASE_Z], T[2, BASE_Z] = c, sn, -sn, c
-        return T
+        flat = self._velocity_map_flat
+        flat[_T_X_X], flat[_T_Z_X], flat[_T_X_Z], flat[_T_Z_Z] = c, sn, -sn, c
+        return self.velocity_map
 
     def update(self, s: np.ndarray) -> None:
         """Evaluate the Pinocchio quantities at the reduced state ``s``."""
-        model, data = self.model, self.data
+        model, data, q = self.model, self.data, self._q
         self.state = s
         self.state_list = sl = s.tolist()
-        q = self._q_full(s, sl)
-        self.centroidal_map = pin.computeCentroidalMap(model, data, q)
-        self.com_jacobian = pin.jacobianCenterOfMass(model, data, q, False)
+        # `q_full` into a buffer (only the reduced coordinates change) and
+        # `update_velocity_map`, inline: a call layer less per step
+        q[0], q[2] = sl[BASE_X], sl[BASE_Z]
+        pitch = sl[BASE_PITCH]
+        half = 0.5 * pitch
+        q[4], q[6] = math.sin(half), math.cos(half)
+        q[self._q_idx] = s[self._q_role]
+        pin.computeCentroidalMap(model, data, q)  # into data.Ag (`centroidal_map`)
+        pin.jacobianCenterOfMass(model, data, q, False)  # into data.Jcom (`com_jacobian`)
         self.toe_jacobian = pin.computeFrameJacobian(
             model, data, q, self.toe_frame_id, pin.LOCAL_WORLD_ALIGNED
         )
-        self.update_velocity_map(sl[BASE_PITCH])
+        c, sn = math.cos(pitch), math.sin(pitch)
+        flat = self._velocity_map_flat
+        flat[_T_X_X], flat[_T_Z_X], flat[_T_X_Z], flat[_T_Z_Z] = c, sn, -sn, c

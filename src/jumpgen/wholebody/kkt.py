@@ -21,6 +21,8 @@ near a singularity the COM keeps precedence over the arm and foot, as in the pap
 `KKTSolver` allocates the matrix and ``J_v`` once and hands every task views of its rows
 (`TaskBlock`); a step is the tasks writing their rows in place, one product ``J_v T``, one
 LAPACK solve and, only when a limit is crossed, the bounded solve (`KKTSolver.solve_bounded`).
+The step runs at every sample, so it calls the tasks' and limits' bound methods from lists
+made once and looks at a task's weight only when its error container is a new one.
 """
 
 from __future__ import annotations
@@ -111,6 +113,10 @@ class StepSolution(NamedTuple):
     active: tuple[int, ...] = ()
 
 
+#: A `StepSolution` from a tuple of its fields (`_make`: cheaper than the constructor).
+_step_solution = StepSolution._make
+
+
 class KKTSolver:
     """The KKT system of the ground step, assembled once from tasks and limits.
 
@@ -148,11 +154,15 @@ class KKTSolver:
         rows = list(row_slices(task_types).values())
         n_rows = sum(t.dim for t in task_types)
         n = N_STATE
-        K = np.zeros((n + n_rows, n + n_rows))
+        # Fortran order: LAPACK's own layout, so dgesv copies K without transposing it
+        K = np.zeros((n + n_rows, n + n_rows), order="F")
         K[ROLES, ROLES] = np.diag(self.joint_weights)
         self._K, self._rhs = K, np.zeros(n + n_rows)
         self.task_jacobian, self.rate_target = K[n:, :n], self._rhs[n:]
+        # the transposed block and its source, as views made once (slicing costs per step)
+        self._jacobian_block_t, self._task_jacobian_t = K[:n, n:], self.task_jacobian.T
         self.velocity_jacobian = J_v = np.zeros((n_rows, setup.problem.model.nv))
+        self._mapped = np.zeros((n_rows, n))  # J_v T when the caller keeps no copy of it
         self._diag = [np.arange(n + r.start, n + r.stop) for r in rows]
         self._levels = [t.level for t in task_types]
         for diag, level in zip(self._diag, self._levels, strict=True):
@@ -166,11 +176,14 @@ class KKTSolver:
             J_v[r].copy() if t.constant_jacobian else None
             for t, r in zip(task_types, rows, strict=True)
         ]
-        self._indexed_tasks = list(enumerate(self.tasks))
-        self._dynamic = [(i, t) for i, t in self._indexed_tasks if not t.constant_jacobian]
+        self._dynamic = [(i, t) for i, t in enumerate(self.tasks) if not t.constant_jacobian]
         self._weights = [1.0] * len(task_types)
         self.errors: list[TaskError | None] = [None] * len(task_types)
+        # bound methods, listed once: a step then runs no attribute look-ups per task
+        self._compute_errors = [(i, t.compute_error) for i, t in enumerate(self.tasks)]
+        self._compute_jacobians = [t.compute_jacobian for _, t in self._dynamic]
         self._limits = tuple(limits)
+        self._limit_checks = [limit.is_satisfied for limit in self._limits]
         self._x = np.zeros(n + n_rows)
 
     def set_weight(self, i: int, weight: float) -> None:
@@ -191,22 +204,38 @@ class KKTSolver:
             w = min(max(weight, 1e-9), 1.0)
             K[diag, diag] = -(self.damping.of(self._levels[i]) + (1.0 - w) / w * FADE_SCALE)
         self._weights[i] = weight
+        # a decoupled task's rows stay zero: its Jacobian is not computed
+        self._compute_jacobians = [
+            t.compute_jacobian for j, t in self._dynamic if self._weights[j] > 0.0
+        ]
 
-    def update(self, kin: SagittalKinematics, k: int) -> None:
-        """Write every task's rows and commanded rates at sample ``k`` and state ``kin``."""
-        weights, errors = self._weights, self.errors
-        for i, task in self._indexed_tasks:
-            err = errors[i] = task.compute_error(kin, k)
-            if err.weight != weights[i]:
-                self.set_weight(i, err.weight)
-        for i, task in self._dynamic:
-            if weights[i] > 0.0:
-                task.compute_jacobian(kin)
-        np.matmul(self.velocity_jacobian, kin.velocity_map, out=self.task_jacobian)
+    def update(self, kin: SagittalKinematics, k: int, out: np.ndarray | None = None) -> None:
+        """Write every task's rows and commanded rates at sample ``k`` and state ``kin``.
+
+        Args:
+            kin: The kinematics at the state of the step.
+            k: The sample.
+            out: Also receives the rows against ṡ (C-contiguous, (n_rows, 9)), e.g. the
+                caller's record of the step (saves a copy of `task_jacobian`).
+        """
+        errors, weights = self.errors, self._weights
+        for i, compute_error in self._compute_errors:
+            err = compute_error(kin, k)
+            if err is not errors[i]:  # a task returns a new container only on a change
+                errors[i] = err
+                if err.weight != weights[i]:
+                    self.set_weight(i, err.weight)
+        for compute_jacobian in self._compute_jacobians:
+            compute_jacobian(kin)
+        mapped = self._mapped if out is None else out  # `map_jacobian`, inline
+        np.dot(self.velocity_jacobian, kin.velocity_map, out=mapped)
+        self.task_jacobian[...] = mapped
 
     def map_jacobian(self, kin: SagittalKinematics) -> None:
         """``task_jacobian = J_v T``: the rows against ``v`` mapped to ṡ (done by `update`)."""
-        np.matmul(self.velocity_jacobian, kin.velocity_map, out=self.task_jacobian)
+        # np.dot into a contiguous buffer: BLAS without matmul's ufunc overhead
+        np.dot(self.velocity_jacobian, kin.velocity_map, out=self._mapped)
+        self.task_jacobian[...] = self._mapped
 
     def solve(self) -> np.ndarray:
         """ṡ meeting the rows and targets of `task_jacobian` / `rate_target` (no limits).
@@ -216,26 +245,34 @@ class KKTSolver:
         Raises:
             WholeBodyError: When the KKT matrix is singular.
         """
-        K, n = self._K, N_STATE
-        K[:n, n:] = self.task_jacobian.T
-        x, info = _solve(K, self._rhs)
+        self._jacobian_block_t[...] = self._task_jacobian_t  # K is symmetric
+        # LAPACK's dgesv directly: numpy's `solve` costs twice as much here
+        _, _, x, info = lapack.dgesv(self._K, self._rhs)
         if info != 0:
             raise WholeBodyError(f"singular whole-body step (LAPACK dgesv info = {info})")
         self._x = x
-        return x[:n]
+        rates: np.ndarray = x[:N_STATE]
+        return rates
 
-    def step(self, kin: SagittalKinematics, k: int) -> StepSolution:
-        """Step ``k``: `update`, `solve`, then `solve_bounded` if a limit is crossed."""
-        self.update(kin, k)
+    def step(self, kin: SagittalKinematics, k: int, out: np.ndarray | None = None) -> StepSolution:
+        """Step ``k``: `update`, `solve`, then `solve_bounded` if a limit is crossed.
+
+        Args:
+            kin: The kinematics at the state of the step.
+            k: The sample.
+            out: Also receives the rows against ṡ; see `update`.
+        """
+        self.update(kin, k, out)
         rates = self.solve()
-        if not self._limits:
-            return StepSolution(rates)
-        rl = rates.tolist()
-        for limit in self._limits:
-            if not limit.is_satisfied(kin, rl):
-                break
-        else:
-            return StepSolution(rates)
+        if self._limit_checks:
+            rl = rates.tolist()
+            for is_satisfied in self._limit_checks:
+                if not is_satisfied(kin, rl):
+                    return self._solve_limited(kin)
+        return _step_solution((rates, False, ()))
+
+    def _solve_limited(self, kin: SagittalKinematics) -> StepSolution:
+        """`solve_bounded` within the intersection of every limit's bounds at ``kin``."""
         bounds = [limit.compute_qp_inequalities(kin) for limit in self._limits]
         lo = bounds[0].lower
         hi = bounds[0].upper
@@ -290,9 +327,3 @@ def _check_task_order(task_types: Sequence[type[Task]]) -> None:
         raise WholeBodyError(
             f"the hard task rows ({hard.stop - hard.start}) must match the base coordinates (3)"
         )
-
-
-def _solve(K: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, int]:
-    """LU solve with LAPACK's dgesv directly (numpy's `solve` costs twice as much here)."""
-    _, _, x, info = lapack.dgesv(K, rhs)
-    return x, int(info)

@@ -17,15 +17,17 @@ class JointVelocityLimit(Limit):
     """
 
     def __init__(self, rate_limit_rad_s: np.ndarray) -> None:
-        # (column of ṡ, limit) per role, plain floats for the per-step check
-        self._checks = [(SHOULDER + j, vmax) for j, vmax in enumerate(rate_limit_rad_s.tolist())]
+        # (column of ṡ, lower, upper) per role, plain floats for the per-step check
+        self._checks = [
+            (SHOULDER + j, -vmax, vmax) for j, vmax in enumerate(rate_limit_rad_s.tolist())
+        ]
         self._bounds = RateBounds(-np.asarray(rate_limit_rad_s), np.asarray(rate_limit_rad_s))
 
     def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
         """Whether every role rate is within its velocity limit."""
         # a plain loop: cheaper than all() over a generator, and this runs at every step
-        for j, vmax in self._checks:  # noqa: SIM110
-            if not -vmax <= rates[j] <= vmax:
+        for j, lo, hi in self._checks:  # noqa: SIM110
+            if not lo <= rates[j] <= hi:
                 return False
         return True
 

@@ -16,9 +16,6 @@ from jumpgen.wholebody.tasks.task import (
     TaskSetup,
 )
 
-#: Row of ``L_y`` (angular y, about the COM) in Pinocchio's centroidal momentum matrix.
-_ANGULAR_Y = slice(4, 5)
-
 
 class AngularMomentumTask(Task):
     """Centroidal angular momentum ``L_y`` [kg·m²/s], equal to the planned one.
@@ -37,6 +34,7 @@ class AngularMomentumTask(Task):
     level: ClassVar[Level] = Level.HARD
 
     def __init__(self, block: TaskBlock, reference: np.ndarray) -> None:
+        self._rows, self._target = block.jacobian, block.rate_target
         self._jacobian = TaskJacobian(block.jacobian)
         self._error = TaskError(np.zeros(0), block.rate_target)
         self._reference = reference.tolist()
@@ -47,11 +45,11 @@ class AngularMomentumTask(Task):
         return cls(block, setup.refs.L_y)
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
-        """``L_y`` row against ``v``."""
-        self._jacobian.rows[:] = kin.centroidal_map[_ANGULAR_Y]
+        """``L_y`` row against ``v`` (`SagittalKinematics.angular_momentum_y_row`)."""
+        self._rows[:] = kin.angular_momentum_y_row
         return self._jacobian
 
     def compute_error(self, kin: SagittalKinematics, k: int) -> TaskError:
         """The planned ``L_y`` at sample ``k`` as the target (no error term)."""
-        self._error.rate_target[0] = self._reference[k]
+        self._target[0] = self._reference[k]
         return self._error

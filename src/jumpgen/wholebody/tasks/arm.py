@@ -49,6 +49,7 @@ class ArmTask(Task):
         self._jacobian.rows[:] = 0.0
         self._jacobian.rows[[0, 1], list(v_index)] = 1.0
         self._error = TaskError(np.zeros(self.dim), block.rate_target)
+        self._target = block.rate_target
         self._reference = arm_rad.tolist()
         self._gain_1_s = gain_1_s
         self._feedforward = (arm_rate_rad_s + gain_1_s * arm_rad).tolist()
@@ -69,7 +70,7 @@ class ArmTask(Task):
         s = kin.state_list
         sh, el = s[SHOULDER], s[ELBOW]
         (rs, re), (fs, fe), g = self._reference[k], self._feedforward[k], self._gain_1_s
-        err, target = self._error.error, self._error.rate_target
+        err, target = self._error.error, self._target
         err[0], err[1] = sh - rs, el - re
         target[0], target[1] = fs - g * sh, fe - g * el
         return self._error

@@ -16,9 +16,6 @@ from jumpgen.wholebody.tasks.task import (
     TaskSetup,
 )
 
-#: Rows x and z of a 3-vector or of a 3-row Jacobian.
-_XZ = slice(0, 3, 2)
-
 
 class ComTask(Task):
     """COM velocity (x, z) [m/s]: planned velocity plus feedback on the position error.
@@ -41,6 +38,7 @@ class ComTask(Task):
     def __init__(
         self, block: TaskBlock, com_world: np.ndarray, com_vel_world: np.ndarray, gain_1_s: float
     ) -> None:
+        self._rows, self._target = block.jacobian, block.rate_target
         self._jacobian = TaskJacobian(block.jacobian)
         self._error = TaskError(np.zeros(self.dim), block.rate_target)
         self._reference = com_world.tolist()
@@ -53,15 +51,15 @@ class ComTask(Task):
         return cls(block, setup.refs.com, setup.refs.com_vel, setup.cfg.wholebody.com_gain_1_s)
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
-        """COM velocity (x, z) rows against ``v``."""
-        self._jacobian.rows[:] = kin.com_jacobian[_XZ]
+        """COM velocity (x, z) rows against ``v`` (`SagittalKinematics.com_jacobian_xz`)."""
+        self._rows[:] = kin.com_jacobian_xz
         return self._jacobian
 
     def compute_error(self, kin: SagittalKinematics, k: int) -> TaskError:
         """COM position error [m] and the commanded COM velocity [m/s] at sample ``k``."""
         x, _, z = kin.com_world.tolist()  # plain floats: cheaper than numpy at this size
         (rx, rz), (fx, fz), g = self._reference[k], self._feedforward[k], self._gain_1_s
-        err, target = self._error.error, self._error.rate_target
+        err, target = self._error.error, self._target
         err[0], err[1] = x - rx, z - rz
         target[0], target[1] = fx - g * x, fz - g * z
         return self._error

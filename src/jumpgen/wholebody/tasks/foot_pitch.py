@@ -99,11 +99,19 @@ class FootPitchTask(Task):
         self._toe0_z, self._toe_heel_m = problem.toe0_z, problem.toe_heel_m
         self._dorsiflexion_limit_rad = problem.ankle_range_rad[0]
         self._foot, self._gain_1_s = foot, gain_1_s
+        self._tiptoe_pitch_rad = foot.tiptoe_pitch_rad
+        # (phase, planned pitch [rad], planned rate [rad/s], time [s]) per sample, plain values
         self._plan = list(
-            zip(refs.phase.tolist(), refs.foot_pitch.tolist(), refs.foot_rate.tolist(), strict=True)
+            zip(
+                refs.phase.tolist(),
+                refs.foot_pitch.tolist(),
+                refs.foot_rate.tolist(),
+                refs.t.tolist(),
+                strict=True,
+            )
         )
         self._t = refs.t.tolist()
-        self._tiptoe_start: TiptoeStart | None = None
+        self._start = BEFORE_TIPTOE  # until the first tiptoe sample
         self.last_error = FootPitchError(self._error_rad, self._rate_target)
 
     @classmethod
@@ -118,27 +126,29 @@ class FootPitchTask(Task):
 
     def compute_error(self, kin: SagittalKinematics, k: int) -> FootPitchError:
         """Foot-rule branch, weight (0: off), commanded pitch rate and pitch error [rad]."""
-        plan, t = self._plan[k], self._t[k]
-        if plan[0] == "tiptoe" and self._tiptoe_start is None:
-            self._tiptoe_start = self._start_tiptoe(kin, k)
+        phase, planned_pitch_rad, planned_rate_rad_s, t = self._plan[k]
+        if phase == "tiptoe" and self._start is BEFORE_TIPTOE:
+            self._start = self._start_tiptoe(kin, k)
         s = kin.state_list
         ankle = s[ANKLE]
         phi = s[BASE_PITCH] + s[HIP] + s[KNEE] + ankle  # foot pitch (Eq. 10)
-        toe_h = float(kin.toe_world[2]) - self._toe0_z
-        start = self._tiptoe_start or BEFORE_TIPTOE
-        state = FootState(
-            plan[0],
-            ankle,
-            phi,
-            toe_h + self._toe_heel_m * math.sin(phi),
-            toe_h,
-            plan[1],
-            plan[2],
-            start.pitch_rad,
-            self._foot.tiptoe_pitch_rad,
-            start.rate_rad_s,
-            t - start.time_s,
-            start.duration_s,
+        toe_h = kin.toe_world.item(2) - self._toe0_z
+        start = self._start
+        state = FootState._make(  # _make: cheaper than the keyword-capable constructor
+            (
+                phase,
+                ankle,
+                phi,
+                toe_h + self._toe_heel_m * math.sin(phi),
+                toe_h,
+                planned_pitch_rad,
+                planned_rate_rad_s,
+                start.pitch_rad,
+                self._tiptoe_pitch_rad,
+                start.rate_rad_s,
+                t - start.time_s,
+                start.duration_s,
+            )
         )
         tgt = foot_target(state, self._foot, self._dorsiflexion_limit_rad)
         if tgt.controlled:

@@ -82,6 +82,9 @@ class TaskJacobian:
 class TaskError:
     """Error and commanded rate of a task at one step.
 
+    A task may return the same container (over its buffers) at every step while its weight
+    stays: the solver looks at the weight of a new container only.
+
     Attributes:
         error: Task value minus its reference, (dim,) in the task's units; empty when the
             task has no position of its own (angular momentum).

@@ -37,6 +37,7 @@ class ToeTask(Task):
     level: ClassVar[Level] = Level.HARD
 
     def __init__(self, block: TaskBlock, toe0_world: np.ndarray, gain_1_s: float) -> None:
+        self._rows, self._target = block.jacobian, block.rate_target
         self._jacobian = TaskJacobian(block.jacobian)
         self._error = TaskError(np.zeros(self.dim), block.rate_target)
         self._toe0_world = [float(x) for x in toe0_world]
@@ -50,14 +51,14 @@ class ToeTask(Task):
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """Toe velocity (x, z) rows against ``v``."""
-        self._jacobian.rows[:] = kin.toe_jacobian[_XZ]
+        self._rows[:] = kin.toe_jacobian[_XZ]
         return self._jacobian
 
     def compute_error(self, kin: SagittalKinematics, k: int) -> TaskError:
         """Toe displacement from its initial position [m] and the feedback rate [m/s]."""
         x, _, z = kin.toe_world.tolist()  # plain floats: cheaper than numpy at this size
         (x0, z0), (fx, fz), g = self._toe0_world, self._feedforward, self._gain_1_s
-        err, target = self._error.error, self._error.rate_target
+        err, target = self._error.error, self._target
         err[0], err[1] = x - x0, z - z0
         target[0], target[1] = fx - g * x, fz - g * z
         return self._error
