@@ -13,6 +13,7 @@ from jumpgen.errors import ResultsError
 if TYPE_CHECKING:
     from jumpgen.results import OutputTarget
     from jumpgen.robot import Robot
+    from jumpgen.wholebody.feasibility import DynamicFeasibility
 
 
 def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
@@ -67,9 +68,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         write_plan(tmp, planned, cfg)
         copy_robot_files(robot.spec, tmp)
     res = planned.trajectory.residuals
-    tl = planned.references.timeline
     console.print(
-        f"[bold]{scenario.cli_name}[/]: take-off at {tl.t_takeoff:.3f} s, "
+        f"[bold]{scenario.cli_name}[/]: take-off at {planned.trajectory.takeoff_time_s:.3f} s, "
         f"v_z = {planned.references.takeoff_velocity.vz:.3f} m/s; "
         f"COM error {res.com_max_m * 1e3:.3f} mm, toe drift "
         f"{res.toe_drift_max_m * 1e3:.3f} mm, "
@@ -77,7 +77,22 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"{len(res.joint_limit_violations)} joint-range and "
         f"{len(res.joint_speed_violations)} joint-speed violation(s) -> {Path(args.out)}"
     )
+    console.print(_dynamics_line(planned.feasibility))
     return 0
+
+
+def _dynamics_line(feasibility: DynamicFeasibility) -> str:
+    """One line on the plan's contact and torque feasibility (plan.json ``dynamics``)."""
+    if feasibility.feasible:
+        return (
+            f"dynamics: feasible (largest torque {feasibility.torque_ratio_max:.0%} of its limit)"
+        )
+    parts = [
+        f"{v.kind} at {v.where} from {v.time_s:.3f} s for {v.duration_s:.3f} s "
+        f"(worst {v.worst:.4g}, allowed {v.limit:.4g})"
+        for v in feasibility.violations
+    ]
+    return "dynamics: infeasible: " + "; ".join(parts)
 
 
 def cmd_run(args: argparse.Namespace) -> int:

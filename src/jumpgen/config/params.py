@@ -209,6 +209,13 @@ class SimParams:
     """MuJoCo verification (§III); see docs/simulation.md for every choice."""
 
     timestep_s: float = param(0.0005, "physics timestep", "s", ge=1e-5, le=0.005)
+    feedforward: str = param(
+        "plan",
+        "joint torques added to the position servos: the plan's inverse dynamics (plan), or "
+        "none (the servos alone track the joint angles)",
+        "-",
+        choices=("none", "plan"),
+    )
     kp_nm_per_rad: float = param(
         10000.0, "servo stiffness of every joint", "N·m/rad", ge=1.0, le=1e6
     )

@@ -32,6 +32,7 @@ class PlannedJump:
         trajectory: The whole-body joint trajectory.
         dynamics: Its inverse dynamics: contact forces and joint torques.
         feasibility: Whether the floor and the joints can produce it, and where not.
+        torque_limits_nm: The joints' torque limits (MJCF), trajectory joint order [N·m].
     """
 
     scenario: Scenario
@@ -40,6 +41,7 @@ class PlannedJump:
     trajectory: JointTrajectory
     dynamics: PlannedDynamics
     feasibility: DynamicFeasibility
+    torque_limits_nm: np.ndarray
 
 
 def planned_dynamics(
@@ -53,8 +55,10 @@ def planned_dynamics(
 
 
 def _log_infeasibility(scenario: Scenario, feasibility: DynamicFeasibility) -> None:
+    # INFO, not WARNING: the calibration plans dozens of strokes; plan.json and the plan
+    # command's summary line say it for the plan that is kept.
     for v in feasibility.violations:
-        logger.warning(
+        logger.info(
             "%s: plan infeasible (%s at %s) from t = %.3f s for %.3f s, worst %.4g (allowed %.4g)",
             scenario.key,
             v.kind,
@@ -96,4 +100,4 @@ def plan_jump(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlannedJu
         )
     dyn, feasibility = planned_dynamics(robot, cfg, traj)
     _log_infeasibility(scenario, feasibility)
-    return PlannedJump(scenario, body, refs, traj, dyn, feasibility)
+    return PlannedJump(scenario, body, refs, traj, dyn, feasibility, robot.torque_limits_nm)

@@ -15,9 +15,14 @@ G = 9.81
 
 
 def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
-    """The content of plan.json: configuration, phase times, take-off, residuals."""
+    """The content of plan.json: configuration, phase times, take-off, residuals, dynamics.
+
+    The take-off is the joint trajectory's (where the floor stops pushing, with the default
+    ``wholebody.takeoff_rule``); the spring model's own unloading time is kept beside it.
+    """
     tl = planned.references.timeline
-    vx, vz = planned.references.takeoff_velocity.vx, planned.references.takeoff_velocity.vz
+    traj = planned.trajectory
+    vx, vz = traj.takeoff_com_velocity_mps
     return {
         "scenario": planned.scenario.key,
         "config": config_to_dict(cfg),
@@ -25,16 +30,15 @@ def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
             "start": tl.t_start,
             "lowest": tl.t_lowest,
             "tiptoe": tl.t_tiptoe,
-            "takeoff": tl.t_takeoff,
+            "takeoff": traj.takeoff_time_s,
         },
-        "takeoff_time_s": tl.t_takeoff,
+        "takeoff_time_s": traj.takeoff_time_s,
+        "spring_takeoff_time_s": tl.t_takeoff,
         "takeoff_velocity_mps": {"x": vx, "z": vz},
         "planned_jump_height_m": (
-            planned.references.com_z.pos(tl.t_takeoff)
-            - planned.body.com_z_m
-            + max(vz, 0.0) ** 2 / (2 * G)
+            traj.takeoff_com_world[1] - planned.body.com_z_m + max(vz, 0.0) ** 2 / (2 * G)
         ),
-        "residuals": planned.trajectory.residuals.to_dict(),
+        "residuals": traj.residuals.to_dict(),
         "dynamics": planned.feasibility.to_dict(),
     }
 

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
@@ -15,6 +18,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import SIM_CSV, write_csv
 from jumpgen.robot import Robot
 from jumpgen.sim import SimResult, simulate
+from jumpgen.sim.tracking import PlannedMotion, Tracking, tracking
 
 logger = logging.getLogger(__name__)
 
@@ -93,7 +97,8 @@ def run_scenario(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> Scenar
         SimulationError: The simulation could not be set up.
     """
     planned = plan_jump(robot, cfg, scenario)
-    sim = simulate(robot, planned.trajectory, cfg)
+    torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
+    sim = simulate(robot, planned.trajectory, cfg, feedforward_nm=torques)
     logger.info(
         "%s: %s, knee peak %.0f W, jump height %.3f m (%s)",
         scenario.key,
@@ -123,7 +128,43 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
         "jump_height_m": plan["planned_jump_height_m"],
     }
     out["residuals"] = plan["residuals"]
+    out["tracking"] = scenario_tracking(run).to_dict()
     return out
+
+
+def planned_motion(planned: PlannedJump) -> PlannedMotion:
+    """What the plan says, for the tracking figures (`jumpgen.sim.tracking`)."""
+    traj, dyn = planned.trajectory, planned.dynamics
+    joints = traj.q[:, list(traj.joint_q_idx)]
+    com = np.column_stack((traj.extras["com_x"], traj.extras["com_z"]))
+    after_shift = np.asarray(traj.phase) != "shift"
+    heel_up = after_shift & ~dyn.loaded[:, 2:].any(axis=1)
+    heel_off = float(traj.t[np.flatnonzero(heel_up)[0]]) if heel_up.any() else math.nan
+    return PlannedMotion(
+        t=traj.t,
+        joints_rad=joints,
+        joint_names=traj.joint_names,
+        com_world=com,
+        takeoff_time_s=traj.takeoff_time_s,
+        takeoff_vz_mps=traj.takeoff_com_velocity_mps[1],
+        heel_off_s=heel_off,
+    )
+
+
+def scenario_tracking(run: ScenarioRun) -> Tracking:
+    """The simulated motion against its plan (``tracking`` in summary.json)."""
+    traj = run.planned.trajectory
+    after = np.flatnonzero(np.asarray(traj.phase) != "shift")
+    jump_start = float(traj.t[after[0]]) if after.size else 0.0
+    limits = dict(zip(traj.joint_names, run.planned.torque_limits_nm.tolist(), strict=True))
+    return tracking(
+        run.sim.table,
+        planned_motion(run.planned),
+        run.sim.takeoff_index,
+        limits,
+        run.cfg.sim.contact_force_threshold_n,
+        jump_start,
+    )
 
 
 def write_scenario(folder: Path, run: ScenarioRun) -> Path:

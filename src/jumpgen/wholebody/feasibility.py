@@ -27,6 +27,9 @@ from jumpgen.config.params import FeasibilityParams
 from jumpgen.wholebody.contact_dynamics import PlannedDynamics
 
 FloatArray = npt.NDArray[np.float64]
+COP_MIN_FORCE_SHARE = 0.05
+"""The centre of pressure is checked where the vertical force is at least this share of its
+largest value in the motion."""
 
 
 @dataclass(frozen=True)
@@ -107,13 +110,17 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
     """How far the required centre of pressure lies outside its allowed span [m] (≤ 0 inside).
 
     The span is the loaded points' x range; with a heel loaded (a flat foot) it is narrowed by
-    `margin_m` at both ends; on the toes alone it is the toe line itself.
+    `margin_m` at both ends; on the toes alone it is the toe line itself. Where the vertical
+    force is below `COP_MIN_FORCE_SHARE` of its largest value (just before take-off) the centre
+    of pressure means little and is not checked (the wrench error still is).
     """
     n = len(dyn.t)
     out = np.full(n, -np.inf)
+    fz = dyn.required_wrench[:, 2]
+    min_force = COP_MIN_FORCE_SHARE * float(np.max(fz, initial=0.0))
     for k in range(n):
         loaded = dyn.loaded[k]
-        if not loaded.any() or not np.isfinite(dyn.cop_x_m[k]):
+        if not loaded.any() or not np.isfinite(dyn.cop_x_m[k]) or fz[k] < min_force:
             continue
         xs = dyn.contact_points_world_m[k, loaded, 0]
         heel_down = bool(loaded[2:].any())
@@ -147,7 +154,7 @@ def check_dynamics(
     outside = cop_outside_m(dyn, params.cop_margin_m)
     pull = ground & (fz < 0.0)
     cop = ground & ~pull & (outside > 1e-9)
-    friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)
+    friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
     found = [
         _violation("pull", "contacts", t, pull, fz, 0.0, worst_is_min=True),
         _violation("cop", "contacts", t, cop, outside, params.cop_margin_m),

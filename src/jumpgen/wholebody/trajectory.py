@@ -138,6 +138,8 @@ class JointTrajectory:
         residuals: Errors against the references.
         extras: Per-sample diagnostics: ``com_x``, ``com_z``, ``sigma_min``, ``bounded_roles``
             (bit ``j`` set: pitch role ``j`` held at a rate bound) ...
+        takeoff_com_world: COM (x, z) at the take-off sample [m].
+        takeoff_com_velocity_mps: COM velocity (x, z) over the step after it [m/s].
     """
 
     t: np.ndarray
@@ -153,6 +155,8 @@ class JointTrajectory:
     takeoff_time_s: float
     residuals: Residuals
     extras: dict[str, np.ndarray] = field(default_factory=dict)
+    takeoff_com_world: tuple[float, float] = (float("nan"), float("nan"))
+    takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))
 
     def mujoco_table(self) -> dict[str, np.ndarray]:
         """Columns of `trajectory.csv`: t, base pose (world, MuJoCo order w x y z), joints."""

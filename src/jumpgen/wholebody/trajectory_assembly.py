@@ -9,6 +9,7 @@ import numpy as np
 from jumpgen.config import JumpgenConfig
 from jumpgen.wholebody.flight import (
     FlightLimits,
+    TakeoffState,
     flight_motion,
     role_acceleration_limits,
     role_flights,
@@ -72,16 +73,14 @@ def _residuals(
 def _flight(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
-    states: np.ndarray,
-    rates: np.ndarray,
+    to: TakeoffState,
     limits: FlightLimits,
     t_to: float,
     n_f: int,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The flight part: joints decelerating toward the target, base from COM and L_y."""
     dt = 1.0 / cfg.wholebody.rate_hz
-    to = takeoff_state(p.model, p.smap, states, rates, dt)
-    q_to = p.smap.q_full_many(states[-1:])[0]
+    q_to = p.smap.q_full_many(to.state[None])[0]
     acc_limits = role_acceleration_limits(p.model, p.smap, q_to, limits)
     flights = role_flights(to, t_to, dt, limits, acc_limits)
     ts = t_to + dt * np.arange(1, n_f + 1)
@@ -114,8 +113,9 @@ def assemble_trajectory(
     dt = 1.0 / cfg.wholebody.rate_hz
     n_f = round(cfg.wholebody.flight_duration_s / dt)
     t_to = float(rs.t[-1])
+    to = takeoff_state(p.model, p.smap, states, rates, dt)
     if n_f:
-        fs, fr = _flight(p, cfg, states, rates, flight_limits, t_to, n_f)
+        fs, fr = _flight(p, cfg, to, flight_limits, t_to, n_f)
         states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
     t = np.arange(len(states)) * dt
     q = p.smap.q_full_many(states)
@@ -141,6 +141,8 @@ def assemble_trajectory(
         joint_q_idx=p.joint_q_idx,
         takeoff_time_s=t_to,
         residuals=residuals,
+        takeoff_com_world=(float(to.com_world[0]), float(to.com_world[1])),
+        takeoff_com_velocity_mps=(float(to.com_vel_world[0]), float(to.com_vel_world[1])),
         extras={
             "sigma_min": np.concatenate((sigma, np.full(n_f, np.nan))),
             "bounded_roles": np.concatenate((g.bounded_roles, np.zeros(n_f, dtype=np.int8))),
