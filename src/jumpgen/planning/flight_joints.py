@@ -14,6 +14,7 @@ the gentlest stop that keeps its range and rate (its hard limits) and is reporte
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -99,28 +100,61 @@ def _stop(
 
     The shortest duration that keeps the range, the rate, the acceleration and the jerk;
     where none does, the gentlest (longest) one that keeps the range and the rate (the
-    joint's hard limits), else the gentlest that keeps the range.
+    joint's hard limits), else the gentlest that keeps the range. Longer stops are gentler
+    but go farther, so the grid is bisected: first for the longest stop within the range,
+    then, below it, for the shortest that keeps the other limits.
     """
     rate_cap = max(abs(rate), limits.rate_rad_s) * (1 + 1e-9)
     lo, hi = limits.range_rad
-    gentlest: QuinticSegment | None = None
-    gentlest_in_rate: QuinticSegment | None = None
-    for duration in DURATION_GRID_S:
-        d = float(duration)
-        seg = QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0)
-        peak_v, peak_a, q_min, q_max, peak_j = _peaks(seg)
-        if q_min < min(lo, pos) or q_max > max(hi, pos):
-            break  # a longer stop only goes farther
-        gentlest = seg
-        if peak_v <= rate_cap:
-            gentlest_in_rate = seg
-            if peak_a <= limits.acceleration_rad_s2 and peak_j <= limits.jerk_rad_s3:
-                return seg, True
-    best = gentlest_in_rate or gentlest
-    if best is not None:
-        return best, False
-    d = float(DURATION_GRID_S[0])  # nothing stays in range: the shortest stop, reported
-    return QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0), False
+
+    def segment(i: int) -> QuinticSegment:
+        d = float(DURATION_GRID_S[i])
+        return QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0)
+
+    def in_range(i: int) -> bool:
+        _, _, q_min, q_max, _ = _peaks(segment(i))
+        return q_min >= min(lo, pos) and q_max <= max(hi, pos)
+
+    def gentle(i: int) -> bool:
+        peak_v, peak_a, _, _, peak_j = _peaks(segment(i))
+        return (
+            peak_v <= rate_cap
+            and peak_a <= limits.acceleration_rad_s2
+            and (peak_j <= limits.jerk_rad_s3)
+        )
+
+    last = _last_true(in_range, len(DURATION_GRID_S))
+    if last < 0:  # nothing stays in range: the shortest stop, reported
+        return segment(0), False
+    first = _first_true(gentle, last + 1)
+    if first <= last:
+        return segment(first), True
+    rate_ok = _last_true(lambda i: _peaks(segment(i))[0] <= rate_cap, last + 1)
+    return segment(rate_ok if rate_ok >= 0 else last), False
+
+
+def _last_true(predicate: Callable[[int], bool], n: int) -> int:
+    """Largest i < n with predicate(i), for a predicate true up to some index (-1: none)."""
+    lo, hi = -1, n - 1
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if predicate(mid):
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo if lo >= 0 and predicate(lo) else -1
+
+
+def _first_true(predicate: Callable[[int], bool], n: int) -> int:
+    """Smallest i < n with predicate(i), for a predicate true from some index on (n: none)."""
+    lo, hi = 0, n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if predicate(mid):
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
 
 
 def _move(t0: float, start: float, target: float, limits: JointLimits) -> QuinticSegment:

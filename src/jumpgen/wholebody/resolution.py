@@ -70,14 +70,18 @@ def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joi
         arm_refs = None if arm_refs is None else _first(arm_refs, n)
     limits = flight_limits(robot, cfg)
     traj = assemble_trajectory(problem, cfg, rs, ground, arm_refs, limits)
+    ratio = flight_torque_ratio(robot, traj)
     for _ in range(FLIGHT_TORQUE_PASSES):
-        ratio = flight_torque_ratio(robot, traj)
         if ratio <= 1.0:
             break
         # In flight the joint torques are inertial (the whole body falls): they scale with the
         # decelerations, so a smaller share of the limit brings the worst joint within it.
         limits = dataclasses.replace(limits, torque_share=limits.torque_share * 0.95 / ratio)
-        traj = assemble_trajectory(problem, cfg, rs, ground, arm_refs, limits)
+        retry = assemble_trajectory(problem, cfg, rs, ground, arm_refs, limits)
+        retry_ratio = flight_torque_ratio(robot, retry)
+        if retry_ratio >= 0.95 * ratio:
+            break  # a stop forced by a joint's range, not its share: reported, not retried
+        traj, ratio = retry, retry_ratio
     return traj
 
 
