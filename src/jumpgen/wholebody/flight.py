@@ -23,14 +23,12 @@ import numpy as np
 import pinocchio as pin
 
 from jumpgen.planning.flight_joints import JointFlight, JointLimits, joint_flight, sample_flights
-from jumpgen.wholebody.layout import BASE, BASE_PITCH, N_ROLES, N_STATE, ROLES
+from jumpgen.wholebody.kinematics import SagittalKinematics
+from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES
 from jumpgen.wholebody.sagittal import SagittalMap
 
 #: Standard gravity [m/s²].
 G = 9.81
-#: Row of the angular momentum about y in Pinocchio's centroidal map (linear x y z, angular x
-#: y z).
-L_Y_ROW = 4
 
 
 @dataclass(frozen=True)
@@ -146,8 +144,7 @@ def role_flights(
 
 
 def flight_motion(
-    model: pin.Model,
-    smap: SagittalMap,
+    kin: SagittalKinematics,
     takeoff: TakeoffState,
     flights: list[JointFlight],
     ts: np.ndarray,
@@ -156,8 +153,7 @@ def flight_motion(
     """Reduced states and rates at times ``ts`` (after take-off, uniform step).
 
     Args:
-        model: Pinocchio model.
-        smap: The sagittal map.
+        kin: The sagittal kinematics (its Pinocchio data is used for every step).
         takeoff: The state at take-off (time ``ts[0] - dt``).
         flights: The role motions (`role_flights`).
         ts: Times after take-off [s], uniform, ``ts[0] = t_takeoff + dt``.
@@ -166,7 +162,6 @@ def flight_motion(
     Returns:
         ``(states, rates)``, each (len(ts), 9).
     """
-    data = model.createData()
     dt = float(ts[1] - ts[0]) if len(ts) > 1 else float(ts[0])
     t0 = float(ts[0]) - dt
     roles, _, _ = sample_flights(flights, ts)
@@ -184,12 +179,10 @@ def flight_motion(
         tau = float(t) - t0
         c_ref = c0 + v0 * tau + np.array([0.0, 0.5 * G * tau * (dt - tau)])
         dc_ref = v0 + np.array([0.0, -G * tau])
-        q = smap.q_full_many(s[None])[0]
-        A_G = pin.computeCentroidalMap(model, data, q)
-        J_com = pin.jacobianCenterOfMass(model, data, q, False)
-        T = smap.velocity_map(float(s[BASE_PITCH]))
-        rows = np.vstack((J_com[[0, 2]] @ T, A_G[L_Y_ROW] @ T))
-        com = data.com[0][[0, 2]]
+        kin.update(s)
+        T = kin.velocity_map
+        rows = np.vstack((kin.com_jacobian_xz @ T, kin.angular_momentum_y_row @ T))
+        com = kin.com_world[[0, 2]]
         rhs = np.concatenate((dc_ref + com_gain_1_s * (c_ref - com), [takeoff.L_y]))
         rate = np.zeros(N_STATE)
         rate[ROLES] = role_rates[k]

@@ -16,6 +16,7 @@ from jumpgen.wholebody.flight import (
     takeoff_state,
 )
 from jumpgen.wholebody.ground_phase import GroundPhase
+from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import ARM, BASE, ROLES
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.reference_samples import ReferenceSamples
@@ -84,7 +85,8 @@ def _flight(
     acc_limits = role_acceleration_limits(p.model, p.smap, q_to, limits)
     flights = role_flights(to, t_to, dt, limits, acc_limits)
     ts = t_to + dt * np.arange(1, n_f + 1)
-    return flight_motion(p.model, p.smap, to, flights, ts, cfg.wholebody.com_gain_1_s)
+    kin = SagittalKinematics(p.model, p.smap, p.toe_frame_id)
+    return flight_motion(kin, to, flights, ts, cfg.wholebody.com_gain_1_s)
 
 
 def assemble_trajectory(
