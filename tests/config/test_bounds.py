@@ -186,10 +186,10 @@ def test_the_dump_lists_every_key_with_its_range() -> None:
 
 def test_the_run_length_estimates_of_the_defaults() -> None:
     cfg = default_config()
-    # 1000 Hz over 1 s shift + 3 s SLIP limit + 0.5 s flight part + 1 s simulated flight
-    assert planned_samples(cfg) == pytest.approx(5500.0)
+    # 1000 Hz over 1.25 s shift + 3 s SLIP limit + 0.5 s flight part + 1 s simulated flight
+    assert planned_samples(cfg) == pytest.approx(5750.0)
     # 0.5 s settling on top, at 0.5 ms
-    assert physics_steps(cfg) == pytest.approx(12000.0)
+    assert physics_steps(cfg) == pytest.approx(12500.0)
 
 
 def _with(cfg: JumpgenConfig, **values: Any) -> JumpgenConfig:

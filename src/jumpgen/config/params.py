@@ -55,9 +55,10 @@ class TiptoeParams:
         -0.04, "forward COM target relative to the toe at the tiptoe start", "m", ge=-0.2, le=0.2
     )
     com_shift_s: float = param(
-        1.0,
+        1.25,
         "duration of the COM shift toward the toe before the stroke starts (0: the shift "
-        "runs from the stroke start to the tiptoe start instead)",
+        "runs from the stroke start to the tiptoe start instead); 1.25 s keeps the planned "
+        "ZMP 2 cm inside the foot on the built-in robot",
         "s",
         ge=0,
         le=10.0,
