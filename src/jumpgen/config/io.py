@@ -15,10 +15,10 @@ from jumpgen.errors import ConfigError
 MAX_PLANNED_SAMPLES = 200_000
 """Upper limit of `planned_samples`: about 7 s of whole-body resolution on two cores."""
 MAX_PHYSICS_STEPS = 650_000
-"""Upper limit of `physics_steps`: 600 000 steps took about 10 s of MuJoCo stepping on two cores (15 s with the
-recording of `MAX_PLANNED_SAMPLES` rows); with the SLIP integration (at most about 10 s at
-the bounds of `slip`) one plan + simulate run stays well under a minute. It admits the
-finest timestep, 1e-5 s, with every duration at its default."""
+"""Upper limit of `physics_steps` (600 000 steps took about 10 s of MuJoCo stepping on two
+cores, 15 s with the recording of `MAX_PLANNED_SAMPLES` rows); with the SLIP integration (at
+most about 10 s at the bounds of `slip`) one plan + simulate run stays well under a minute.
+It admits the finest timestep, 1e-5 s, with every duration at its default."""
 
 
 def _kind_of(f: dataclasses.Field[Any]) -> type:
