@@ -10,7 +10,6 @@ import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.robot import Robot
-from jumpgen.wholebody.layout import ROLE_NAMES
 from jumpgen.wholebody.sagittal import SagittalMap, build_sagittal_map
 
 
@@ -56,21 +55,12 @@ class WholeBodyProblem:
     joint_weights: tuple[float, ...]
 
 
-def role_joints(robot: Robot) -> dict[str, tuple[str, ...]]:
-    """Role → its joint names (both sides; one joint when both sides name the same)."""
-    out: dict[str, tuple[str, ...]] = {}
-    for role in ROLE_NAMES:
-        pair = robot.spec.roles[role]
-        out[role] = (pair.left,) if pair.left == pair.right else (pair.left, pair.right)
-    return out
-
-
 def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
     """Set up the resolution of ``robot`` starting from its stance with the initial arm pose."""
     model = robot.pin_model
     shoulder0, elbow0 = cfg.arm.shoulder_keyframes_rad[0], cfg.arm.elbow_keyframes_rad[0]
     q0 = robot.stance_q(shoulder0, elbow0)
-    smap = build_sagittal_map(model, role_joints(robot), q0)
+    smap = build_sagittal_map(model, dict(robot.role_joint_names), q0)
     toe_id = model.getFrameId(robot.spec.sites["toe"].left)
     heel_id = model.getFrameId(robot.spec.sites["heel"].left)
     data = model.createData()
@@ -91,17 +81,9 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
         joint_names=names,
         joint_q_idx=tuple(model.joints[j].idx_q for j in range(2, model.njoints)),
         joint_v_idx=tuple(model.joints[j].idx_v for j in range(2, model.njoints)),
-        velocity_limits_rad_s=np.array([robot.spec.velocity_limit(n) for n in names]),
-        role_rate_limit_rad_s=np.array(
-            [min(robot.spec.velocity_limit(n) for n in js) for js in role_joints(robot).values()]
-        ),
-        role_range_rad=_role_ranges(model, smap),
+        velocity_limits_rad_s=robot.velocity_limits_rad_s,
+        role_rate_limit_rad_s=robot.role_velocity_limits_rad_s,
+        role_range_rad=robot.role_ranges_rad,
         damping_com=cfg.wholebody.damping,
         joint_weights=tuple(cfg.wholebody.joint_weights),
     )
-
-
-def _role_ranges(model: pin.Model, smap: SagittalMap) -> np.ndarray:
-    """(6, 2) intersection of the ranges of each role's joints [rad]."""
-    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
-    return np.array([(max(lo[i] for i in ix), min(hi[i] for i in ix)) for ix in smap.role_q_idx])
