@@ -24,7 +24,18 @@ def test_zmp_at_toe_during_tiptoe(refs_all):
         ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300, endpoint=False)
         x, z = r.com_x.sample(ts), r.com_z.sample(ts)
         zmp = zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
-        assert np.max(np.abs(zmp - (body.toe_x_m - 0.01))) < 1e-6
+        margin = JumpgenConfig().tiptoe.zmp_margin_m  # 0: on the toe line
+        assert np.max(np.abs(zmp - (body.toe_x_m - margin))) < 1e-6
+
+
+def test_zmp_margin_is_kept_on_the_tiptoe(body):
+    cfg = dataclasses.replace(JumpgenConfig(), tiptoe=TiptoeParams(zmp_margin_m=0.01))
+    r = plan_references(body, cfg, Scenario.NO_SWING)
+    tl = r.timeline
+    ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300, endpoint=False)
+    x, z = r.com_x.sample(ts), r.com_z.sample(ts)
+    zmp = zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
+    assert np.max(np.abs(zmp - (body.toe_x_m - 0.01))) < 1e-6
 
 
 def test_momentum_integral_consistent(refs_all):

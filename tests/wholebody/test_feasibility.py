@@ -84,3 +84,10 @@ def test_a_wrench_error_with_a_good_cop_is_friction() -> None:
     dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)), error)
     report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
     assert [(v.kind, v.time_s, v.worst) for v in report.violations] == [("friction", 0.01, 40.0)]
+
+
+def test_a_centre_of_pressure_a_hair_off_the_toe_line_is_met() -> None:
+    """0.1 mm behind the toe under 1000 N is a 0.1 N·m moment: within the wrench tolerance."""
+    cop = np.full(N, TOE_X - 1e-4)
+    dyn = _dynamics(cop, np.full(N, 1000.0), np.zeros(N, bool), np.zeros((N, 1)))
+    assert check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams()).feasible

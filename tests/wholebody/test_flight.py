@@ -85,9 +85,10 @@ def test_take_off_where_the_floor_stops_pushing(robot: Robot, trajectory: JointT
     dt = float(trajectory.t[1] - trajectory.t[0])
     f_z = robot.mass_kg * (np.diff(com[:, 2], 2) / dt**2 + G)
     assert f_z.min() > -1.0  # the floor never pulls on the ground
-    # It leaves the ground at the last sample before the force reaches zero (it falls by up to
-    # ~50 N per 1 ms sample there).
-    assert f_z[-1] < 0.1 * robot.mass_kg * G
+    # It leaves the ground at the last sample before the resolved motion's force reaches zero:
+    # the end of the push, with a small part of its peak left (the Arm Swing's knee reaches its
+    # rate bound there, and the force drops to zero within a sample).
+    assert 0.0 <= f_z[-1] < 0.1 * f_z.max()
 
 
 def test_the_spring_rule_keeps_the_planned_take_off(robot: Robot) -> None:

@@ -45,8 +45,9 @@ class TiptoeParams:
         0.3, "share of the motion (start to take-off) spent on the tiptoe", "-", gt=0, lt=1
     )
     zmp_margin_m: float = param(
-        0.01,
-        "ZMP kept this far behind the toe contact point, inside the support",
+        0.0,
+        "on the tiptoe the planned ZMP is this far behind the toe contact point (0: on the "
+        "toe line, the only place the toe spheres alone can hold it, as the paper plans)",
         "m",
         ge=0,
         le=0.1,

@@ -5,7 +5,9 @@ Every ground sample is checked (`check_dynamics`):
 * ``pull``: the motion asks for a negative vertical ground force (the floor would have to pull;
   e.g. decelerating the COM on the ground faster than gravity);
 * ``cop``: the centre of pressure the motion asks for lies outside the loaded contact points,
-  or, with the heels down, closer than ``feasibility.cop_margin_m`` to the heel or the toe;
+  or, with the heels down, closer than ``feasibility.cop_margin_m`` to the heel or the toe, by
+  more than the wrench tolerance allows (``F_z`` × distance above
+  ``feasibility.wrench_tolerance_n``);
 * ``friction``: the contact forces cannot meet the wrench within the friction pyramids
   although the vertical force and the centre of pressure could be;
 * ``torque``: a joint torque beyond its limit (the model's actuator force range), on the
@@ -153,7 +155,9 @@ def check_dynamics(
     error = np.linalg.norm(dyn.wrench_error, axis=1)
     outside = cop_outside_m(dyn, params.cop_margin_m)
     pull = ground & (fz < 0.0)
-    cop = ground & ~pull & (outside > 1e-9)
+    # A centre of pressure off its span by d costs the moment F_z d: within the wrench
+    # tolerance it is met (the toe line on the tiptoe is held to a fraction of a millimetre).
+    cop = ground & ~pull & (outside * np.maximum(fz, 0.0) > params.wrench_tolerance_n)
     friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
     found = [
         _violation("pull", "contacts", t, pull, fz, 0.0, worst_is_min=True),
