@@ -157,7 +157,8 @@ def check_dynamics(
     pull = ground & (fz < 0.0)
     # A centre of pressure off its span by d costs the moment F_z d: within the wrench
     # tolerance it is met (the toe line on the tiptoe is held to a fraction of a millimetre).
-    cop = ground & ~pull & (outside * np.maximum(fz, 0.0) > params.wrench_tolerance_n)
+    moment_off = np.maximum(outside, 0.0) * np.maximum(fz, 0.0)  # unchecked samples: -inf → 0
+    cop = ground & ~pull & (moment_off > params.wrench_tolerance_n)
     friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
     found = [
         _violation("pull", "contacts", t, pull, fz, 0.0, worst_is_min=True),
