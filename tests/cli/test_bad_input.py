@@ -91,6 +91,13 @@ def _one_text_cell(data: bytes) -> bytes:
     return b"\n".join(lines)
 
 
+def _foreign_results(s: Path) -> None:
+    """A copy of real results' files in a folder jumpgen did not write (no marker)."""
+    for p in (s / "res").iterdir():
+        if p.is_file() and p.name != MARKER:
+            shutil.copy(p, s / "u")
+
+
 def _cfg(text: str) -> Callable[[Path], None]:
     return _write("c.toml", text)
 
@@ -200,7 +207,8 @@ CASES = [
     Case("mjcf-error", f"{PLAN} --robot my/robot.toml --out o", "compact.xml", _mjcf_break),
     # report of a results folder
     Case("report-missing", "report nope", "nope"),
-    Case("report-not-results", "report u", "summary.json"),
+    Case("report-not-results", "report u", ".jumpgen-results"),
+    Case("report-foreign-results", "report u", ".jumpgen-results", _foreign_results),
     Case("report-binary-csv", "report res", "sim.csv", _sim_csv(lambda b: bytes(range(256)) * 40)),
     Case("report-text-cell", "report res", "sim.csv", _sim_csv(_one_text_cell)),
     Case("report-read-only", "report res", "res", _chmod("res", 0o555), unprivileged=True),

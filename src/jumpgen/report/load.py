@@ -18,6 +18,7 @@ from jumpgen.report.palette import PHASES
 from jumpgen.report.paper_tables import scenario_metrics
 from jumpgen.results import (
     BASE_COLUMNS,
+    MARKER,
     PLAN_JSON,
     REFERENCES_CSV,
     SIM_CSV,
@@ -26,6 +27,7 @@ from jumpgen.results import (
     CsvSchema,
     number_or_none,
     read_csv,
+    written_by_jumpgen,
 )
 from jumpgen.results.schema import joint_columns
 from jumpgen.robot import RobotSpec, load_spec
@@ -264,11 +266,17 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
 
     Raises:
         ResultsError: The folder or the file is missing, the file is malformed, or (with
-            `writable`) the report's outputs cannot be written.
+            `writable`) jumpgen did not write the folder (no `MARKER`: the report never
+            overwrites others' files) or the report's outputs cannot be written.
     """
     try:
         if not folder.is_dir():
             raise ResultsError(f"results folder {folder}: not found ({WRITER})")
+        if writable and not written_by_jumpgen(folder):
+            raise ResultsError(
+                f"results folder {folder}: has no {MARKER} file, so jumpgen did not write it; "
+                "the report writes only into folders jumpgen wrote (re-run the experiment)"
+            )
         if writable:
             check_writable(folder)
     except OSError as exc:
