@@ -27,10 +27,10 @@ import numpy.typing as npt
 import pinocchio as pin
 from scipy.optimize import nnls
 
+from jumpgen.planning.slip import GRAVITY_M_S2
 from jumpgen.robot import Robot
 
 FloatArray = npt.NDArray[np.float64]
-GRAVITY_M_S2 = 9.81
 FORCE_REGULARISATION = 1e-6
 """Weight of ``‖λ‖²`` against the wrench error [(N or N·m)²/N²]: shares the load between the
 points without measurably changing a feasible wrench (its error stays below 1e-3 N)."""
@@ -93,11 +93,13 @@ def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
     m = robot.mj_model
     floor = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g]]
     floor_mu = max((float(m.geom_friction[g, 0]) for g in floor), default=0.0)
-    frames = {robot.spec.sites[key].left: ids[0] for key, ids in robot.site_frame_ids.items()} | {
-        robot.spec.sites[key].right: ids[1] for key, ids in robot.site_frame_ids.items()
-    }
+    side = {"left": 0, "right": 1}
     return tuple(
-        ContactPoint(s.site, frames[s.site], max(float(m.geom_friction[s.geom_id, 0]), floor_mu))
+        ContactPoint(
+            s.site,
+            robot.site_frame_ids[s.key][side[s.side]],
+            max(float(m.geom_friction[s.geom_id, 0]), floor_mu),
+        )
         for s in robot.contact_spheres
     )
 
@@ -208,7 +210,6 @@ def plan_dynamics(
     data = model.createData()
     points = contact_points(robot)
     mu = np.array([p.friction for p in points])
-    mass = float(pin.computeTotalMass(model))
     n = len(t)
     forces = np.zeros((n, len(points), 3))
     where = np.zeros((n, len(points), 3))
@@ -218,7 +219,7 @@ def plan_dynamics(
     torques = np.zeros((n, model.nv - 6))
     base = np.zeros((n, 6))
     radius = robot.contact_radius_m
-    gravity_n = np.array([0.0, 0.0, mass * GRAVITY_M_S2])
+    gravity_n = np.array([0.0, 0.0, robot.mass_kg * GRAVITY_M_S2])
     for k in range(n):
         qk, vk, ak = q[k], v[k], a[k]
         dh = pin.computeCentroidalMomentumTimeVariation(model, data, qk, vk, ak)
@@ -226,7 +227,7 @@ def plan_dynamics(
         wrench = np.concatenate((dh.linear + gravity_n, dh.angular))
         pin.updateFramePlacements(model, data)
         rel = np.array([data.oMf[p.frame_id].translation - com for p in points])
-        rel[:, 2] -= robot.contact_radius_m  # the sphere's lowest point, on the floor
+        rel[:, 2] -= radius  # the sphere's lowest point, on the floor
         f, err = split_wrench(wrench, rel, mu, loaded[k])
         tau = pin.rnea(model, data, qk, vk, ak).copy()
         pin.computeJointJacobians(model, data, qk)

@@ -23,12 +23,10 @@ import numpy as np
 import pinocchio as pin
 
 from jumpgen.planning.flight_joints import JointFlight, JointLimits, joint_flight, sample_flights
+from jumpgen.planning.slip import GRAVITY_M_S2 as G
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES
 from jumpgen.wholebody.sagittal import SagittalMap
-
-#: Standard gravity [m/s²].
-G = 9.81
 
 
 @dataclass(frozen=True)
@@ -83,7 +81,7 @@ def takeoff_state(
     v = smap.v_full_many(s[None], ds[None])[0]
     data = model.createData()
     h = pin.computeCentroidalMomentum(model, data, q, v)
-    mass = float(data.mass[0]) if data.mass[0] > 0 else float(pin.computeTotalMass(model))
+    mass = float(pin.computeTotalMass(model))
     com = data.com[0][[0, 2]].copy()
     return TakeoffState(s, ds, dds, com, h.linear[[0, 2]] / mass, float(h.angular[1]))
 

@@ -58,7 +58,7 @@ def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joi
     )
     n = len(rs.t)
     if cfg.wholebody.takeoff_rule == "ground_force":
-        n = takeoff_samples(ground, rs, float(pin.computeTotalMass(problem.model)))
+        n = takeoff_samples(ground, rs, robot.mass_kg)
     if n < len(rs.t):
         logger.info(
             "%s: the floor stops pushing at t = %.3f s, %.3f s before the planned take-off",
