@@ -27,7 +27,7 @@ def _target(args: argparse.Namespace, robot: Robot) -> OutputTarget:
     """The checked ``--out`` folder: the robot files and the config in use are protected."""
     from jumpgen.results import check_output
 
-    protected = [robot.spec.spec_path, robot.spec.mjcf_path]
+    protected = list(robot.spec.files)
     if getattr(args, "config", None):
         protected.append(Path(args.config))
     return check_output(args.out, force=args.force, protected=protected)

@@ -33,7 +33,7 @@ def _target(out: OutputTarget | str | Path, robot: Robot) -> OutputTarget:
     """`out` checked by the output-folder rule, the robot's files protected."""
     if isinstance(out, OutputTarget):
         return out
-    return check_output(out, protected=(robot.spec.spec_path, robot.spec.mjcf_path))
+    return check_output(out, protected=robot.spec.files)
 
 
 def run_command(

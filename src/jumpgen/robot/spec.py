@@ -85,6 +85,11 @@ class RobotSpec:
         """Return the velocity limit of a joint [rad/s]."""
         return self.velocity_rad_s.get(joint, self.velocity_default_rad_s)
 
+    @property
+    def files(self) -> tuple[Path, Path]:
+        """The files this robot is loaded from (spec, MJCF): never to be overwritten by a run."""
+        return (self.spec_path, self.mjcf_path)
+
     def role_joints(self, role: str) -> tuple[str, ...]:
         """The distinct joints a pitch role drives: one (a central joint) or left and right."""
         pair = self.roles[role]
