@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from types import SimpleNamespace
 from typing import Any
 
@@ -164,3 +165,36 @@ def test_when_nothing_can_be_planned_the_calibration_fails(
     monkeypatch.setattr(cal, "run_scenario", _fake(curve, []))
     with pytest.raises(CalibrationError, match="not reachable"):
         cal.calibrate(None, _cfg(400.0), Scenario.NO_SWING)  # type: ignore[arg-type]
+
+
+def test_a_smooth_curve_is_calibrated_from_the_configured_value_in_few_runs(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # convex and rising, like the simulated knee peak against the stroke; the configured
+    # stroke (0.05) is below the root, the upper end (0.12) fails, so one inward step is taken
+    def curve(x: float) -> tuple[float, SimStatus]:
+        if x > 0.11:
+            return math.nan, SimStatus.FELL
+        return 100.0 + 5e5 * (x - 0.03) ** 2, SimStatus.JUMPED
+
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(curve, calls))
+    out = cal.calibrate(None, _cfg(400.0, tol=0.02), Scenario.NO_SWING)  # type: ignore[arg-type]
+    root = 0.03 + math.sqrt(300.0 / 5e5)  # 0.05449: knee = 400 W
+    assert abs(out.record.knee_peak_w - 400.0) <= 8.0
+    assert out.record.value == pytest.approx(root, abs=0.02 * 400.0 / (1e6 * (root - 0.03)))
+    assert calls[:3] == pytest.approx([0.05, 0.12, 0.1025])
+    assert len(calls) <= 6  # the 9-point scan alone would take 9
+
+
+def test_a_start_without_a_crossing_falls_back_to_the_scan(monkeypatch: pytest.MonkeyPatch) -> None:
+    # falls from 2000 W to 100 W just above the configured value, rises again to 800 W:
+    # start (0.05, 2000 W) and the low end (0.02, 2000 W) are on the same side
+    def curve(x: float) -> tuple[float, SimStatus]:
+        return (2000.0 if x <= 0.055 else 100.0 + 1e4 * (x - 0.055)), SimStatus.JUMPED
+
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(curve, calls))
+    out = cal.calibrate(None, _cfg(400.0), Scenario.NO_SWING)  # type: ignore[arg-type]
+    assert out.record.value == pytest.approx(0.085, abs=1e-3)
+    assert calls[:2] == pytest.approx([0.05, 0.02])

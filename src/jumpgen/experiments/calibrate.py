@@ -7,12 +7,17 @@ until the *simulated* knee peak power (``metrics.peak_power_w["knee"]``, ground 
 side) is within ``cfg.calibration.tolerance`` of
 ``cfg.calibration.knee_power_target_w``:
 
-1. The bracket ``cfg.calibration.bracket`` is scanned on a coarse grid from the low end (the
-   first value within tolerance ends the search). Values whose plan fails (`PlanError`,
-   `WholeBodyError`: e.g. no take-off at a small amplitude, a leg that unloads while still
-   sinking at a large one) or whose simulation does not end in ``jumped`` count as failed
-   evaluations and are skipped.
-2. Each sub-bracket where knee peak minus target changes sign between two successful
+1. From the configured value (clipped into the bracket ``cfg.calibration.bracket``): it is
+   evaluated, then the bracket end on the other side of the target (or, where that end fails,
+   the first of `INWARD_STEPS` points toward the configured value that succeeds). A sign change
+   between the two is refined with `scipy.optimize.brentq` (below); a knee peak that rises
+   smoothly with the stroke is so calibrated in a handful of simulations.
+2. Otherwise the bracket is scanned on a coarse grid from the low end (the first value within
+   tolerance ends the search), reusing every evaluation already made. Values whose plan fails
+   (`PlanError`, `WholeBodyError`: e.g. no take-off at a small amplitude, a leg that unloads
+   while still sinking at a large one) or whose simulation does not end in ``jumped`` count
+   as failed evaluations and are skipped.
+3. Each sub-bracket where knee peak minus target changes sign between two successful
    neighbours (smallest jump of the knee peak first) is refined with `scipy.optimize.brentq`;
    the search stops as soon as an evaluation is within tolerance. A failed evaluation inside a
    sub-bracket triggers one finer scan of that sub-bracket. With
@@ -21,7 +26,7 @@ side) is within ``cfg.calibration.tolerance`` of
    plan the robot cannot execute (e.g. the knee straightening at 50 rad/s into the
    straight-knee singularity just before take-off) is not a calibration. A sub-bracket that
    refines to a discontinuity (root outside the tolerance) is given up for the next one.
-3. No sign change, or none that refines to a value within tolerance, raise `CalibrationError`.
+4. No sign change, or none that refines to a value within tolerance, raise `CalibrationError`.
 
 Every scenario is calibrated on its own knee peak, including Add Swing: its plan is the No
 Swing plan with the arm swing added, so its knee peak differs from No Swing's at the same
@@ -58,6 +63,8 @@ logger = logging.getLogger(__name__)
 
 SCAN_POINTS = 9
 """Grid points of the coarse scan of the bracket (and of a refining scan)."""
+INWARD_STEPS = 3
+"""Points tried between a failing bracket end and the configured value (step 1)."""
 XTOL_REL = 1e-4
 """Absolute brentq tolerance on the parameter, as a share of the bracket width."""
 
@@ -186,7 +193,7 @@ def calibrate(
     ev_of = _Evaluator(robot, cfg, scenario, progress)
     message = ""
     try:
-        found = _search(ev_of, lo, hi, depth=0)
+        found = _anchored(ev_of, lo, hi) or _search(ev_of, lo, hi, depth=0)
     except CalibrationError as exc:
         closest = _closest(ev_of)
         if p.if_unreached == "error":
@@ -249,6 +256,34 @@ def _nearest_simulated(ev_of: _Evaluator) -> _Evaluation | None:
     configured = ev_of.parameter.value_in(ev_of.cfg)
     simulated = [e for e in ev_of.cache.values() if e.run is not None]
     return min(simulated, key=lambda e: abs(e.value - configured)) if simulated else None
+
+
+def _anchored(ev_of: _Evaluator, lo: float, hi: float) -> _Evaluation | None:
+    """Brentq between the configured value and the bracket end across the target (step 1).
+
+    Returns:
+        An evaluation within tolerance, or None when this start does not find one (the scan
+        of `_search` follows, with every evaluation made here cached).
+    """
+    start = ev_of(min(max(ev_of.parameter.value_in(ev_of.cfg), lo), hi))
+    if ev_of.meets(start):
+        return start
+    if not start.ok:
+        return None
+    end = hi if start.knee_w < ev_of.target else lo
+    for k in range(INWARD_STEPS + 1):
+        x = end + (start.value - end) * k / (INWARD_STEPS + 1)
+        if x == start.value:
+            return None
+        other = ev_of(x)
+        if ev_of.meets(other):
+            return other
+        if other.ok:
+            if (other.knee_w - ev_of.target) * (start.knee_w - ev_of.target) >= 0:
+                return None  # the target is not between them: the scan decides
+            a, b = sorted((start, other), key=lambda e: e.value)
+            return _refine(ev_of, a, b, depth=1)  # depth 1: no scan inside, `_search` follows
+    return None
 
 
 def _search(ev_of: _Evaluator, lo: float, hi: float, depth: int) -> _Evaluation:
