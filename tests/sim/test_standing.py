@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from jumpgen.robot import Robot
+from jumpgen.robot.freejoint import pin_to_mj_qpos
 from jumpgen.sim import SimResult, SimStatus
 
 G = 9.81
@@ -42,3 +44,17 @@ def test_standing_zmp_between_heel_and_toe(standing: SimResult) -> None:
     assert np.max(np.abs(zmp - tb["com_x"])) < 0.02
     assert standing.metrics.zmp_in_support
     assert standing.metrics.tiptoe_fraction == 0.0
+
+
+def test_foot_contacts_have_the_documented_mixed_solref(robot: Robot) -> None:
+    """docs/simulation.md: sphere solref 0.01 and floor 0.02 mix to (0.015, 1) at every contact."""
+    m = robot.mj_model
+    d = mujoco.MjData(m)
+    d.qpos[:] = pin_to_mj_qpos(robot.stance_q(0.0, -0.3))
+    d.qpos[2] -= 0.0005  # 0.5 mm into the floor: all four spheres touch
+    mujoco.mj_forward(m, d)
+    assert d.ncon == 4
+    spheres = {s.geom_id for s in robot.contact_spheres}
+    for c in d.contact[: d.ncon]:
+        assert {int(c.geom1), int(c.geom2)} & spheres
+        np.testing.assert_allclose(c.solref, [0.015, 1.0], rtol=1e-12)
