@@ -1,4 +1,5 @@
-"""The resolved joint rates do not jump where the foot rule enters the tiptoe phase."""
+"""The resolved joint rates do not jump where the foot rule enters the tiptoe phase, and the
+planned joint accelerations do not step anywhere on the ground (issue 11, item 3)."""
 
 from __future__ import annotations
 
@@ -7,8 +8,23 @@ import itertools
 import numpy as np
 import pytest
 
-from jumpgen.experiments.pipeline import PlannedJump
+from jumpgen.config import JumpgenConfig
+from jumpgen.config.io import with_value
+from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
+from jumpgen.wholebody.trajectory import JointTrajectory
+
+#: The strokes the default run calibrates to 400 W (docs/results.md) [m]: the knee works
+#: hardest there (No Swing: it leaves the ground at 14.1 of its 15 rad/s).
+CALIBRATED_STROKE_M = {
+    Scenario.NO_SWING: 0.070018,
+    Scenario.ADD_SWING: 0.064676,
+    Scenario.ARM_SWING: 0.044679,
+}
+#: The take-off transition (the last ground samples) is checked with the flight
+#: (tests/wholebody/test_flight.py) [s].
+TAKEOFF_EXCLUDED_S = 0.020
 
 
 @pytest.mark.parametrize("scenario", list(Scenario))
@@ -39,3 +55,56 @@ def test_foot_rule_switches_once_per_mode(
     entered = [modes[0]] + [m for a, m in itertools.pairwise(modes) if m != a]
     assert entered == ["flat", "ankle_limit", "free", "tiptoe"]
     assert np.abs(np.diff(tr.state_rate[:n, 3:], axis=0)).max() < 0.2
+
+
+@pytest.fixture(scope="module")
+def calibrated_jumps(robot: Robot, cfg: JumpgenConfig) -> dict[Scenario, PlannedJump]:
+    """The three scenarios at their calibrated strokes."""
+    return {
+        sc: plan_jump(robot, with_value(cfg, "slip.stroke_amplitude_m", stroke), sc)
+        for sc, stroke in CALIBRATED_STROKE_M.items()
+    }
+
+
+def _ground_acceleration_steps(tr: JointTrajectory, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per ground sample and joint: |Δa| between consecutive samples of the trajectory's ``a``
+    and of the second difference of ``q`` [rad/s² per sample], stance to take-off without
+    its last `TAKEOFF_EXCLUDED_S`."""
+    n = int(np.count_nonzero(tr.phase != "flight")) - round(TAKEOFF_EXCLUDED_S / dt)
+    da = np.abs(np.diff(tr.a[:n, 6:], axis=0))
+    q = tr.q[: n + 1, 7:]  # Δ²q at sample k needs q[k + 1]
+    ddq = np.diff(q, 2, axis=0) / dt**2
+    return da, np.abs(np.diff(ddq, axis=0))
+
+
+@pytest.mark.parametrize("stroke", ["default", "calibrated"])
+@pytest.mark.parametrize("scenario", list(Scenario), ids=lambda s: s.key)
+def test_planned_accelerations_do_not_step_on_the_ground(
+    jumps: dict[Scenario, PlannedJump],
+    calibrated_jumps: dict[Scenario, PlannedJump],
+    cfg: JumpgenConfig,
+    scenario: Scenario,
+    stroke: str,
+) -> None:
+    """No joint's planned acceleration changes by more than 10 rad/s² between consecutive
+    1 ms samples on the ground (the stance to 20 ms before take-off), in the trajectory's
+    ``a`` (central differences of ``v``) and in the second difference of ``q``.
+
+    The bound is the flight's jerk limit (``wholebody.flight_jerk_limit_rad_s3`` = 10⁴
+    rad/s³, 10 rad/s² per sample), so ground and flight are held to the same smoothness.
+    What a smooth motion of this plan gives (measured on these six plans): at most 5.1
+    rad/s² per sample in ``a`` (6.3 in ``Δ²q``), where the planned quintics start with their
+    largest jerk (the tiptoe transition at the ankle: 3.9-4.8; the arm keyframes at the
+    shoulder: 2.8) and while the heel raise of the ankle-limit rule ramps in over its entry
+    band (4.7-5.1 at the Arm Swing knee). Before the rounded entry band the knee acceleration
+    stepped by 51-77 rad/s² per sample (65-150 in ``Δ²q``) where the ankle-limit rule
+    switched on (flat → ankle_limit), and the ankle's by 13 at the No Swing tiptoe start (the
+    target started at zero acceleration while the free foot was accelerating).
+    """
+    tr = (jumps if stroke == "default" else calibrated_jumps)[scenario].trajectory
+    limit = cfg.wholebody.flight_jerk_limit_rad_s3 / cfg.wholebody.rate_hz
+    da, dddq = _ground_acceleration_steps(tr, 1.0 / cfg.wholebody.rate_hz)
+    k, j = np.unravel_index(int(np.argmax(da)), da.shape)
+    where = f"{tr.joint_names[j]} at {tr.t[k + 1]:.3f} s ({tr.foot_mode[k + 1]})"
+    assert da.max() < limit, f"|Δa| {da.max():.1f} rad/s² per sample, {where}"
+    assert dddq.max() < limit, f"|Δ(Δ²q)| {dddq.max():.1f} rad/s² per sample"

@@ -111,9 +111,18 @@ class FootParams:
         ge=0,
         le=0.5,
     )
+    ankle_entry_band_rad: float = param(
+        0.03,
+        "the ankle-limit heel raise ramps in over this band centred on the threshold (the "
+        "raise is a C1 function of the ankle, so the planned accelerations do not step; "
+        "0: the paper's switch at the threshold)",
+        "rad",
+        ge=0,
+        le=0.2,
+    )
     ankle_release_band_rad: float = param(
         0.03,
-        "above the threshold, the ankle-limit hold fades out over this band (0: switch at once)",
+        "beyond the entry band, the ankle-limit hold fades out over this band (0: switch at once)",
         "rad",
         ge=0,
         le=0.3,

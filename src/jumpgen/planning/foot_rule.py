@@ -9,23 +9,34 @@ Branches in priority order (the first that applies wins):
    starts from that pitch instead: ``φ0 + (φ_tip - φ0) s(t)`` with ``s`` the planned quintic
    normalised to [0, 1], so the foot is never pushed back down (no jump in the target).
    When the foot was already rotating at the tiptoe start (free heel rising), its rate
-   ``ω0`` is blended out over the tiptoe phase, ``+ ω0 T h(τ)`` with the quintic Hermite
-   ``h(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵`` (``h = h'' = 0`` at both ends, ``h'(0) = 1``, ``h'(1) = 0``),
-   so the target rate is continuous at the tiptoe start as well and the end state is the plan's.
+   ``ω0`` and acceleration ``α0`` are blended out over the tiptoe phase,
+   ``+ ω0 T h1(τ) + α0 T² h2(τ)`` with the quintic Hermite bases
+   ``h1(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵`` (``h1'(0) = 1``) and ``h2(τ) = τ² (1 - τ)³ / 2``
+   (``h2''(0) = 1``), both zero with their first two derivatives at take-off and otherwise
+   zero at the start, so the target pitch, rate and acceleration are continuous at the
+   tiptoe start and the end state is the plan's.
 3. ``"ankle_limit"``: the ankle is dorsiflexed beyond the threshold
-   ``limit + foot.ankle_threshold_margin_rad`` (dorsiflexion is negative); target pitch =
-   current foot pitch + the excess ``threshold - ankle``, i.e. raise the heel by the excess;
-   rate 0.
+   ``limit + foot.ankle_threshold_margin_rad`` (dorsiflexion is negative), by the excess
+   ``x = threshold - ankle``; target pitch = current foot pitch + ``r(x)``, rate 0, i.e.
+   raise the heel by the excess. ``r`` is the paper's ``max(0, x)`` rounded over the entry
+   band ``b = foot.ankle_entry_band_rad`` centred on the threshold,
+   ``r(x) = (x + b/2)² / (2b)`` for ``|x| < b/2`` (``r = x`` beyond it, ``r ≥ max(0, x)``),
+   so the branch starts at ``x = -b/2`` with zero heel raise and zero slope: the commanded
+   heel rate ``foot_gain · r(x)`` is C¹ in time and the planned accelerations do not step.
+   With ``b = 0`` this is the paper's switch at the threshold (the knee acceleration then
+   jumped by ≈ 120 rad/s² within 2 ms).
 4. ``"parallel"``: the heel is lower than the toe by more than the contact tolerance (it would
    sink into the ground): keep the foot parallel to the ground, target pitch 0, rate 0.
 5. ``"flat"``: heel on the ground (within the contact tolerance) before the tiptoe: pitch 0,
    rate 0.
 6. ``"ankle_limit"`` released gradually: heel up and the ankle less than
-   ``foot.ankle_release_band_rad`` above the threshold: hold the current pitch (rate 0) with
-   weight ``w = (threshold + band - ankle) / band``, 1 at the threshold, 0 at the band's end.
-   Without the band the rule switched between "ankle_limit" and "free" every few steps at
-   the lowest point of the sinking (the free solution lowers the heel, the ankle crosses the
-   threshold, the rule raises it again), with joint-rate jumps up to 0.9 rad/s per step.
+   ``foot.ankle_release_band_rad`` beyond the entry band: hold the current pitch (rate 0)
+   with weight ``w = 3u² - 2u³``, ``u = (x + b/2 + band) / band``: 1 at the entry band's
+   end, 0 at the release band's end, with zero slope at both (a linear fade stepped the
+   accelerations at both ends). Without the band the rule switched between "ankle_limit" and
+   "free" every few steps at the lowest point of the sinking (the free solution lowers the
+   heel, the ankle crosses the threshold, the rule raises it again), with joint-rate jumps
+   up to 0.9 rad/s per step.
 7. ``"free"`` otherwise (heel up, ankle within range): no control, pitch and rate NaN.
 """
 
@@ -55,6 +66,8 @@ class FootState(NamedTuple):
         tiptoe_start_rate_rad_s: Foot pitch rate when the tiptoe phase began [rad/s].
         tiptoe_elapsed_s: Time since the tiptoe start [s].
         tiptoe_duration_s: Tiptoe start to take-off [s] (0: no rate blend).
+        tiptoe_start_acc_rad_s2: Foot pitch acceleration when the tiptoe phase began
+            [rad/s²].
     """
 
     phase: str
@@ -69,6 +82,7 @@ class FootState(NamedTuple):
     tiptoe_start_rate_rad_s: float = 0.0
     tiptoe_elapsed_s: float = 0.0
     tiptoe_duration_s: float = 0.0
+    tiptoe_start_acc_rad_s2: float = 0.0
 
 
 class FootTarget(NamedTuple):
@@ -93,19 +107,46 @@ class FootTarget(NamedTuple):
         return self.mode != "free"
 
 
-def rate_blend(rate0: float, elapsed_s: float, duration_s: float) -> tuple[float, float]:
-    """Pitch offset [rad] and rate [rad/s] that start at rate ``rate0`` and fade out.
+def rate_blend(
+    rate0: float, elapsed_s: float, duration_s: float, acc0: float = 0.0
+) -> tuple[float, float]:
+    """Pitch offset [rad] and rate [rad/s] that start at ``rate0`` and ``acc0``, then fade out.
 
-    ``rate0 T h(τ)`` and ``rate0 h'(τ)`` with ``τ = elapsed / T`` clipped to [0, 1] and the
-    quintic Hermite ``h(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵``: offset 0 at both ends, rate ``rate0`` at
-    the start and 0 at the end, zero acceleration at both ends. (0, 0) when ``T <= 0``.
+    ``rate0 T h1(τ) + acc0 T² h2(τ)`` and its time derivative ``rate0 h1'(τ) + acc0 T h2'(τ)``
+    with ``τ = elapsed / T`` clipped to [0, 1] and the quintic Hermite bases
+    ``h1(τ) = τ - 6τ³ + 8τ⁴ - 3τ⁵``, ``h2(τ) = τ² (1 - τ)³ / 2``: offset 0 at both ends, rate
+    ``rate0`` and acceleration ``acc0`` [rad/s²] at the start, rate and acceleration 0 at the
+    end. (0, 0) when ``T <= 0``.
     """
     if duration_s <= 0.0:
         return 0.0, 0.0
     tau = min(max(elapsed_s / duration_s, 0.0), 1.0)
-    h = tau * (1.0 + tau * tau * (-6.0 + tau * (8.0 - 3.0 * tau)))
-    dh = 1.0 + tau * tau * (-18.0 + tau * (32.0 - 15.0 * tau))
-    return rate0 * duration_s * h, rate0 * dh
+    h1 = tau * (1.0 + tau * tau * (-6.0 + tau * (8.0 - 3.0 * tau)))
+    dh1 = 1.0 + tau * tau * (-18.0 + tau * (32.0 - 15.0 * tau))
+    if acc0 == 0.0:
+        return rate0 * duration_s * h1, rate0 * dh1
+    one = 1.0 - tau
+    h2 = 0.5 * tau * tau * one * one * one
+    dh2 = tau * one * one * (1.0 - 2.5 * tau)
+    return (
+        duration_s * (rate0 * h1 + acc0 * duration_s * h2),
+        rate0 * dh1 + acc0 * duration_s * dh2,
+    )
+
+
+def excess_ramp(excess_rad: float, band_rad: float) -> float:
+    """``max(0, x)`` rounded over ``|x| < b/2`` [rad]: ``(x + b/2)² / (2b)`` there (C¹).
+
+    The heel raise of the ankle-limit rule for the excess ``x`` beyond the threshold and the
+    entry band ``b``; exactly ``max(0, x)`` when ``b <= 0`` or ``|x| >= b/2``.
+    """
+    half = 0.5 * band_rad
+    if excess_rad >= half:
+        return excess_rad
+    if excess_rad <= -half:
+        return 0.0
+    e = excess_rad + half
+    return e * e / (2.0 * band_rad)
 
 
 def _tiptoe_target(state: FootState) -> FootTarget:
@@ -117,7 +158,10 @@ def _tiptoe_target(state: FootState) -> FootTarget:
         scale = (tip - phi0) / tip
         pitch, rate = phi0 + scale * state.planned_pitch_rad, scale * state.planned_rate_rad_s
     d_pitch, d_rate = rate_blend(
-        state.tiptoe_start_rate_rad_s, state.tiptoe_elapsed_s, state.tiptoe_duration_s
+        state.tiptoe_start_rate_rad_s,
+        state.tiptoe_elapsed_s,
+        state.tiptoe_duration_s,
+        state.tiptoe_start_acc_rad_s2,
     )
     return FootTarget("tiptoe", pitch + d_pitch, rate + d_rate)
 
@@ -127,7 +171,7 @@ def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: flo
 
     Args:
         state: Current foot/ankle state and the planned tiptoe pitch and rate.
-        params: Threshold margin [rad] and heel contact tolerance [m].
+        params: Threshold margin, entry and release bands [rad], heel contact tolerance [m].
         ankle_lower_limit_rad: Ankle dorsiflexion limit (the lower joint limit) [rad].
 
     Returns:
@@ -138,16 +182,18 @@ def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: flo
     if state.phase == "tiptoe":
         return _tiptoe_target(state)
     threshold = ankle_lower_limit_rad + params.ankle_threshold_margin_rad
-    if state.ankle_pitch_rad < threshold:
-        excess = threshold - state.ankle_pitch_rad
-        return FootTarget("ankle_limit", state.foot_pitch_rad + excess, 0.0)
+    excess = threshold - state.ankle_pitch_rad
+    half_entry = 0.5 * params.ankle_entry_band_rad
+    if excess > -half_entry:
+        raise_rad = excess_ramp(excess, params.ankle_entry_band_rad)
+        return FootTarget("ankle_limit", state.foot_pitch_rad + raise_rad, 0.0)
     tol = params.heel_contact_tolerance_m
     if state.heel_height_m + tol < state.toe_height_m:
         return FootTarget("parallel", 0.0, 0.0)
     if state.heel_height_m <= tol:
         return FootTarget("flat", 0.0, 0.0)
     band = params.ankle_release_band_rad
-    if band > 0.0 and state.ankle_pitch_rad < threshold + band:
-        w = (threshold + band - state.ankle_pitch_rad) / band
-        return FootTarget("ankle_limit", state.foot_pitch_rad, 0.0, w)
+    if band > 0.0 and excess > -half_entry - band:
+        u = (excess + half_entry + band) / band
+        return FootTarget("ankle_limit", state.foot_pitch_rad, 0.0, u * u * (3.0 - 2.0 * u))
     return FootTarget("free", math.nan, math.nan)

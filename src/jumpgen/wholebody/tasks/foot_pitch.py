@@ -30,15 +30,18 @@ class TiptoeStart(NamedTuple):
 
     Attributes:
         pitch_rad: Foot pitch [rad].
-        rate_rad_s: Foot pitch rate of the step before [rad/s].
+        rate_rad_s: Foot pitch rate of the two steps before, extrapolated to the first tiptoe
+            step [rad/s].
         time_s: Time of the first tiptoe sample [s].
         duration_s: From it to the last ground sample (take-off) [s].
+        acc_rad_s2: Foot pitch acceleration of the two steps before [rad/s²].
     """
 
     pitch_rad: float = 0.0
     rate_rad_s: float = 0.0
     time_s: float = 0.0
     duration_s: float = 0.0
+    acc_rad_s2: float = 0.0
 
 
 BEFORE_TIPTOE = TiptoeStart()
@@ -112,6 +115,7 @@ class FootPitchTask(Task):
         )
         self._t = refs.t.tolist()
         self._start = BEFORE_TIPTOE  # until the first tiptoe sample
+        self._rate_two_before: np.ndarray | None = None  # ṡ of step k - 2 at step k
         self.last_error = FootPitchError(self._error_rad, self._rate_target)
 
     @classmethod
@@ -148,6 +152,7 @@ class FootPitchTask(Task):
                 start.rate_rad_s,
                 t - start.time_s,
                 start.duration_s,
+                start.acc_rad_s2,
             )
         )
         tgt = foot_target(state, self._foot, self._dorsiflexion_limit_rad)
@@ -157,15 +162,26 @@ class FootPitchTask(Task):
             self._error_rad[0], weight = -lag, tgt.weight
         else:
             self._rate_target[0] = self._error_rad[0] = weight = 0.0
+        self._rate_two_before = kin.state_rate_before  # a new array every step (the solve's)
         last = self.last_error  # its arrays are this task's buffers: new only on a change
         if weight != last.weight or tgt.mode != last.mode:
             self.last_error = FootPitchError(self._error_rad, self._rate_target, weight, tgt.mode)
         return self.last_error
 
     def _start_tiptoe(self, kin: SagittalKinematics, k: int) -> TiptoeStart:
-        """Foot pitch and rate at the first tiptoe sample ``k`` (rate of step ``k - 1``)."""
-        rate0 = float(self._row @ kin.state_rate_before) if k else 0.0
+        """Foot pitch, rate and acceleration at the first tiptoe sample ``k``.
+
+        The rate and acceleration come from the rates of steps ``k - 2`` and ``k - 1``; the
+        rate is extrapolated by one step, so the foot keeps the acceleration it had while free
+        (the tiptoe target then continues the free motion in pitch, rate and acceleration).
+        """
         t0 = self._t[k]
+        rate1 = float(self._row @ kin.state_rate_before) if k else 0.0
+        before = self._rate_two_before
+        acc0 = 0.0
+        if k >= 2 and before is not None and before is not kin.state_rate_before:
+            acc0 = (rate1 - float(self._row @ before)) / (t0 - self._t[k - 1])
+        rate0 = rate1 + acc0 * (t0 - self._t[k - 1]) if k else 0.0
         s = kin.state
         pitch = float(s[BASE_PITCH] + s[HIP] + s[KNEE] + s[ANKLE])
-        return TiptoeStart(pitch, rate0, t0, self._t[-1] - t0)
+        return TiptoeStart(pitch, rate0, t0, self._t[-1] - t0, acc0)
