@@ -77,27 +77,47 @@ class TiptoeParams:
 class ArmParams:
     """Arm swing by quintic splines through three keyframes (§II-D).
 
-    Keyframes are (initial posture, lowest point of the swing, top of the swing).
+    Keyframes are (initial posture, lowest point of the swing, top of the swing). The defaults
+    are our choice (the paper gives no values): a backswing with the elbow straightening, then
+    a forward-up swing during the push in which the elbow flexes, sized so that the Arm Swing's
+    simulated shoulder and elbow peaks come near the paper's Table II (350 W, 200 W) within the
+    robot's velocity and torque limits (docs/method.md, §II-D).
     """
 
     shoulder_keyframes_rad: tuple[float, float, float] = param(
-        (0.0, 0.6, -2.0),
-        "shoulder pitch at the initial, lowest and top keyframes",
+        (0.0, 0.6, -1.8),
+        "shoulder pitch at the initial, lowest and top keyframes (+ swings the arm back: "
+        "hanging, 0.6 rad behind, 1.8 rad forward-up)",
         "rad",
         length=3,
         ge=-math.pi,
         le=math.pi,
     )
     elbow_keyframes_rad: tuple[float, float, float] = param(
-        (-0.3, -0.2, -0.5),
-        "elbow pitch at the initial, lowest and top keyframes",
+        (-0.3, -0.05, -2.1),
+        "elbow pitch at the initial, lowest and top keyframes (- flexes: nearly straight at "
+        "the back of the swing, flexed 2.1 rad at the top)",
         "rad",
         length=3,
         ge=-math.pi,
         le=math.pi,
     )
-    low_time_s: float = param(0.25, "time of the lowest point of the swing", "s", ge=0.01, le=10.0)
-    top_time_s: float = param(0.65, "time of the top of the swing", "s", ge=0.01, le=10.0)
+    low_time_s: float = param(
+        0.25,
+        "time of the lowest point of the swing, from the start of the jump proper (the "
+        "upswing starts late in the sinking)",
+        "s",
+        ge=0.01,
+        le=10.0,
+    )
+    top_time_s: float = param(
+        0.6,
+        "time of the top of the swing, from the start of the jump proper (about the planned "
+        "take-off: the upswing spans the push)",
+        "s",
+        ge=0.01,
+        le=10.0,
+    )
 
 
 @dataclass(frozen=True)
