@@ -58,3 +58,33 @@ def test_sampling_many_joints() -> None:
     assert pos.shape == vel.shape == acc.shape == (3, 3)
     np.testing.assert_allclose(pos[0], [0.1, -0.2, 0.3])
     np.testing.assert_allclose(pos[-1], 0.0, atol=1e-12)  # held at the target after its end
+
+
+def test_the_stop_keeps_the_power_cap_on_the_sampled_quintic() -> None:
+    # |rate × acceleration| ≤ P / I: 2000 rad²/s³ from 10 rad/s, far from the range ends.
+    capped = JointLimits(15.0, 400.0, (-2.5, 2.5), np.inf, 2000.0)
+    f = joint_flight(0.0, 0.0, 10.0, 0.0, 0.0, capped)
+    assert f.within_limits
+    ts = np.linspace(0.0, f.duration_s, 20001)
+    _, v, a = f.sample(ts)
+    assert np.max(np.abs(v * a)) <= 2000.0 * 1.01  # checked on 101 samples per part
+    free = joint_flight(0.0, 0.0, 10.0, 0.0, 0.0, LIMITS)
+    assert f.stop.t_end - f.stop.t_start > free.stop.t_end - free.stop.t_start  # gentler
+
+
+def test_the_move_keeps_the_power_cap_in_closed_form() -> None:
+    # rest to rest over h = 1 rad: |v a| peaks at 6.6943 h² / T³ (REST_TO_REST_POWER)
+    f = joint_flight(0.0, 0.0, 0.0, 0.0, 1.0, JointLimits(100.0, 1e6, power_rad2_s3=50.0))
+    duration = f.move.t_end - f.move.t_start
+    assert duration == pytest.approx(np.cbrt(6.694268727483557 / 50.0), rel=1e-9)
+    _, v, a = f.sample(np.linspace(0.0, duration, 200001))
+    assert np.max(np.abs(v * a)) == pytest.approx(50.0, rel=1e-4)
+
+
+def test_the_stop_keeps_the_jerk_limit_on_the_sampled_quintic() -> None:
+    limits = JointLimits(15.0, 400.0, (-2.5, 2.5), 5000.0)
+    f = joint_flight(0.0, 0.0, 5.0, 20.0, 0.0, limits)
+    assert f.within_limits
+    ts = np.linspace(0.0, f.stop.t_end, 20001)
+    jerk = np.diff(f.sample(ts)[2]) / np.diff(ts)
+    assert np.max(np.abs(jerk)) <= 5000.0 * 1.01

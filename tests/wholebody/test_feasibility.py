@@ -6,6 +6,9 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import FeasibilityParams
+from jumpgen.experiments.pipeline import PlannedJump
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
 from jumpgen.wholebody.contact_dynamics import PlannedDynamics
 from jumpgen.wholebody.feasibility import check_dynamics, cop_outside_m
 
@@ -91,3 +94,41 @@ def test_a_centre_of_pressure_a_hair_off_the_toe_line_is_met() -> None:
     cop = np.full(N, TOE_X - 1e-4)
     dyn = _dynamics(cop, np.full(N, 1000.0), np.zeros(N, bool), np.zeros((N, 1)))
     assert check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams()).feasible
+
+
+def test_flight_power_and_clearance_are_reported_from_the_plan(
+    robot: Robot, jumps: dict[Scenario, PlannedJump]
+) -> None:
+    """Recomputed here from the plan's torques, rates and contact heights (independent loop)."""
+    import pinocchio as pin
+
+    planned = jumps[Scenario.NO_SWING]
+    traj, dyn = planned.trajectory, planned.dynamics
+    flight = np.asarray(traj.phase) == "flight"
+    k_to = int(np.flatnonzero(~flight)[-1])
+    power = np.abs(dyn.joint_torques_nm * traj.v[:, 6:])
+    found = {(v.kind, v.where): v for v in planned.feasibility.violations}
+    for j, name in enumerate(robot.joint_names):
+        mirror = {"l_": "r_", "r_": "l_"}.get(name[:2], "") + name[2:]
+        cols = [j] + ([robot.joint_names.index(mirror)] if mirror in robot.joint_names else [])
+        cap = max(float(power[:k_to, c].max()) for c in cols)  # ground, without take-off
+        over = float(power[flight, j].max()) > cap * (1 + 1e-6) + 1e-9
+        assert over == (("flight_power", name) in found)
+        if over:
+            assert found["flight_power", name].limit == pytest.approx(cap, rel=1e-12)
+    # contact heights from Pinocchio's frames (sphere centre minus the radius)
+    model, data = robot.pin_model, robot.pin_model.createData()
+    vz = traj.takeoff_com_velocity_mps[1]
+    airborne = np.flatnonzero(flight & (traj.t <= traj.takeoff_time_s + 2 * vz / 9.81))
+    frames = [
+        robot.site_frame_ids[s.key][0 if s.side == "left" else 1] for s in robot.contact_spheres
+    ]
+
+    def heights(k: int) -> np.ndarray:
+        pin.framesForwardKinematics(model, data, traj.q[k])
+        return np.array([data.oMf[f].translation[2] for f in frames])
+
+    z0 = heights(k_to)
+    lowest = np.min([heights(int(k)) - z0 for k in airborne], axis=0)
+    for i, s in enumerate(robot.contact_spheres):
+        assert (lowest[i] < -1e-4) == (("clearance", s.site) in found)

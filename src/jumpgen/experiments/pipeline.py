@@ -51,7 +51,10 @@ def planned_dynamics(
     on_ground = np.asarray(traj.phase) != "flight"
     loaded = contact_schedule(robot, traj.q, on_ground, cfg.foot.heel_contact_tolerance_m)
     dyn = plan_dynamics(robot, traj.t, traj.q, traj.v, traj.a, loaded)
-    return dyn, check_dynamics(dyn, robot.joint_names, robot.torque_limits_nm, cfg.feasibility)
+    feasibility = check_dynamics(
+        dyn, robot.joint_names, robot.torque_limits_nm, cfg.feasibility, traj
+    )
+    return dyn, feasibility
 
 
 def _log_infeasibility(scenario: Scenario, feasibility: DynamicFeasibility) -> None:

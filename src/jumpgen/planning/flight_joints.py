@@ -3,10 +3,15 @@
 After take-off a joint is first brought to rest: a quintic from its take-off angle, rate and
 acceleration to rest at ``q_stop = q_to + v_to T_1 / 2`` (the distance of a uniform
 deceleration over ``T_1``), with the shortest ``T_1`` on a geometric grid (`DURATION_GRID_S`)
-that keeps the acceleration and the jerk within their limits, the rate within
-``max(|v_to|, limit)`` and the angle within the joint's range. Then a rest-to-rest quintic
+that keeps the acceleration, the jerk and the power within their limits, the rate within
+``max(|v_to|, limit)`` and the angle within the joint's range. The power cap is a cap on
+``|rate × acceleration|`` [rad²/s³]: a joint's power over its effective inertia, ``P / I``
+(``|τ ω| = I |q̈ q̇|`` for a joint driving its inertia alone). Then a rest-to-rest quintic
 takes it to the target posture (the start of the landing), again with the shortest duration
-within the rate, acceleration and jerk limits.
+within the rate, acceleration, jerk and power limits.
+
+These motions are the flight's reference; `jumpgen.wholebody.flight` tracks them under the
+coupled torque, power and clearance limits of the whole floating body.
 A joint that cannot be stopped so (it leaves the ground too fast, too close to its range) gets
 the gentlest stop that keeps its range and rate (its hard limits) and is reported
 (``within_limits`` False), never clipped.
@@ -26,6 +31,9 @@ DURATION_GRID_S = np.geomspace(0.01, 1.0, 80)
 """Durations tried for each part of a joint's flight motion, shortest first [s]."""
 CHECK_SAMPLES = 101
 """Samples per part at which the limits are checked."""
+REST_TO_REST_POWER = 6.694268727483557
+"""Largest |rate × acceleration| of a rest-to-rest quintic of height h and duration T, over
+h² / T³ (``max |30 s²(1−s)² · 60 s(1−s)(1−2s)|`` over s in [0, 1], numerically)."""
 
 
 @dataclass(frozen=True)
@@ -38,12 +46,15 @@ class JointLimits:
         range_rad: (lower, upper) angle range [rad].
         jerk_rad_s3: Jerk limit [rad/s³] (keeps the acceleration from stepping between
             samples).
+        power_rad2_s3: Cap on |rate × acceleration| [rad²/s³]: the power cap over the
+            joint's effective inertia, ``P / I``.
     """
 
     rate_rad_s: float
     acceleration_rad_s2: float
     range_rad: tuple[float, float] = (-np.inf, np.inf)
     jerk_rad_s3: float = np.inf
+    power_rad2_s3: float = np.inf
 
 
 @dataclass(frozen=True)
@@ -80,7 +91,8 @@ class JointFlight:
         )
 
 
-def _peaks(seg: QuinticSegment) -> tuple[float, float, float, float, float]:
+def _peaks(seg: QuinticSegment) -> tuple[float, float, float, float, float, float]:
+    """Peak |rate|, |acceleration|, min and max angle, peak |jerk| and |rate × acceleration|."""
     ts = np.linspace(seg.t_start, seg.t_end, CHECK_SAMPLES)
     s = seg.sample(ts)
     jerk = np.polynomial.polynomial.polyval(ts - seg.t_start, seg.derivative_coeffs(3))
@@ -90,6 +102,7 @@ def _peaks(seg: QuinticSegment) -> tuple[float, float, float, float, float]:
         float(s.pos.min()),
         float(s.pos.max()),
         float(np.max(np.abs(jerk))),
+        float(np.max(np.abs(s.vel * s.acc))),
     )
 
 
@@ -98,13 +111,15 @@ def _stop(
 ) -> tuple[QuinticSegment, bool]:
     """The stop, and whether it keeps every limit.
 
-    The shortest duration that keeps the range, the rate, the acceleration and the jerk;
+    The shortest duration that keeps the range, the rate, the acceleration, the jerk and the
+    power cap;
     where none does, the gentlest (longest) one that keeps the range and the rate (the
     joint's hard limits), else the gentlest that keeps the range. Longer stops are gentler
     but go farther, so the grid is bisected: first for the longest stop within the range,
     then, below it, for the shortest that keeps the other limits.
     """
     rate_cap = max(abs(rate), limits.rate_rad_s) * (1 + 1e-9)
+    power_cap = max(abs(rate * acc), limits.power_rad2_s3) * (1 + 1e-9)  # from where it is
     lo, hi = limits.range_rad
 
     def segment(i: int) -> QuinticSegment:
@@ -112,15 +127,16 @@ def _stop(
         return QuinticSegment(t0, t0 + d, pos, rate, acc, pos + 0.5 * rate * d, 0.0, 0.0)
 
     def in_range(i: int) -> bool:
-        _, _, q_min, q_max, _ = _peaks(segment(i))
+        _, _, q_min, q_max, _, _ = _peaks(segment(i))
         return q_min >= min(lo, pos) and q_max <= max(hi, pos)
 
     def gentle(i: int) -> bool:
-        peak_v, peak_a, _, _, peak_j = _peaks(segment(i))
+        peak_v, peak_a, _, _, peak_j, peak_p = _peaks(segment(i))
         return (
             peak_v <= rate_cap
             and peak_a <= limits.acceleration_rad_s2
-            and (peak_j <= limits.jerk_rad_s3)
+            and peak_j <= limits.jerk_rad_s3
+            and peak_p <= power_cap
         )
 
     last = _last_true(in_range, len(DURATION_GRID_S))
@@ -158,12 +174,14 @@ def _first_true(predicate: Callable[[int], bool], n: int) -> int:
 
 
 def _move(t0: float, start: float, target: float, limits: JointLimits) -> QuinticSegment:
-    # Rest to rest: peak rate 1.875 h/T, acceleration 5.7735 h/T², jerk 60 h/T³ (closed form).
+    # Rest to rest: peak rate 1.875 h/T, acceleration 5.7735 h/T², jerk 60 h/T³ (closed form),
+    # |rate × acceleration| REST_TO_REST_POWER h²/T³.
     h = abs(target - start)
     duration = max(
         1.875 * h / limits.rate_rad_s,
         float(np.sqrt(5.7735 * h / limits.acceleration_rad_s2)),
         float(np.cbrt(60.0 * h / limits.jerk_rad_s3)),
+        float(np.cbrt(REST_TO_REST_POWER * h**2 / limits.power_rad2_s3)),
         float(DURATION_GRID_S[0]),
     )
     return rest_to_rest(t0, t0 + duration, start, target)
@@ -186,7 +204,7 @@ def joint_flight(
         acceleration: Acceleration at take-off [rad/s²] (the motion starts from it, so the
             acceleration is continuous at take-off).
         target: Target angle, reached at rest [rad].
-        limits: The joint's rate, acceleration and range limits.
+        limits: The joint's rate, acceleration, jerk, power and range limits.
 
     Returns:
         The motion; ``within_limits`` is False when the stop cannot keep the limits.
@@ -194,8 +212,8 @@ def joint_flight(
     stop, ok = _stop(t_takeoff, pos, rate, acceleration, limits)
     q_stop = float(stop.pos(stop.t_end))
     move = _move(stop.t_end, q_stop, target, limits)
-    v1, a1, _, _, _ = _peaks(stop)
-    v2, a2, _, _, _ = _peaks(move)
+    v1, a1, _, _, _, _ = _peaks(stop)
+    v2, a2, _, _, _, _ = _peaks(move)
     return JointFlight(stop, move, max(v1, v2), max(a1, a2), ok)
 
 

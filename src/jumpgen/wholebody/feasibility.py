@@ -13,6 +13,18 @@ Every ground sample is checked (`check_dynamics`):
 * ``torque``: a joint torque beyond its limit (the model's actuator force range), on the
   ground or in flight.
 
+Given the trajectory, the flight part (the samples with no loaded contact after the last
+loaded one) is checked too:
+
+* ``flight_power``: a joint's power ``|τ ω|`` in flight above its ground-phase peak (the
+  larger of its own and its mirror joint's, ``l_`` ↔ ``r_``);
+* ``clearance``: a foot contact sphere's lowest point below its take-off height (by more than
+  `CLEARANCE_TOLERANCE_M`) while the ballistic COM is above its take-off height
+  (`ballistic_until_s`): the foot would strike the floor again before the landing.
+
+The ground-phase peaks leave out the take-off sample (its finite-difference acceleration
+reaches into the flight), as the planner's power caps do.
+
 Each kind is reported once per joint or once for the contacts: first time, total time and the
 worst value, so a plan "says where and why" it cannot be done.
 """
@@ -26,12 +38,18 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.config.params import FeasibilityParams
+from jumpgen.planning.slip import GRAVITY_M_S2
 from jumpgen.wholebody.contact_dynamics import PlannedDynamics
+from jumpgen.wholebody.trajectory import JointTrajectory
 
 FloatArray = npt.NDArray[np.float64]
 COP_MIN_FORCE_SHARE = 0.05
 """The centre of pressure is checked where the vertical force is at least this share of its
 largest value in the motion."""
+CLEARANCE_TOLERANCE_M = 1e-4
+"""A contact point counts as back on the floor this far below its take-off height [m]."""
+POWER_TOLERANCE = 1e-6
+"""Relative excess of a flight power over its ground peak that counts as met [-]."""
 
 
 @dataclass(frozen=True)
@@ -39,14 +57,18 @@ class DynamicViolation:
     """One way the plan cannot be realised.
 
     Attributes:
-        kind: ``pull``, ``cop``, ``friction`` or ``torque``.
-        where: The joint (torque) or ``contacts``.
+        kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power`` or ``clearance``.
+        where: The joint (torque, flight_power), the contact point (clearance) or
+            ``contacts``.
         time_s: First time it happens [s].
         duration_s: Total time it happens [s].
         worst: The worst value: the most negative vertical force [N] (pull), the farthest
             distance of the centre of pressure outside the allowed span [m] (cop), the largest
-            wrench error [N] (friction), the largest |torque| [N·m] (torque).
-        limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit).
+            wrench error [N] (friction), the largest |torque| [N·m] (torque), the largest
+            flight power [W] (flight_power), the deepest point below the take-off height [m]
+            (clearance, negative).
+        limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit,
+            the ground-phase peak power [W], 0 m).
     """
 
     kind: str
@@ -132,11 +154,76 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
     return out
 
 
+def mirrored_max(names: tuple[str, ...], values: FloatArray) -> FloatArray:
+    """Per joint, the larger of its value and its mirror joint's (``l_x`` ↔ ``r_x``)."""
+    index = {n: i for i, n in enumerate(names)}
+    out = np.asarray(values, dtype=float).copy()
+    for i, n in enumerate(names):
+        side = {"l_": "r_", "r_": "l_"}.get(n[:2])
+        j = index.get(side + n[2:]) if side else None
+        if j is not None:
+            out[i] = max(out[i], float(values[j]))
+    return out
+
+
+def flight_samples(loaded: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    """(n,) the samples after the last one with a loaded contact (the flight part)."""
+    ground = np.flatnonzero(loaded.any(axis=1))
+    out = np.zeros(len(loaded), dtype=bool)
+    if ground.size:
+        out[ground[-1] + 1 :] = True
+    return out
+
+
+def ballistic_until_s(traj: JointTrajectory) -> float:
+    """When the ballistic COM is back at its take-off height: ``t_to + 2 ż_to / g`` [s]."""
+    vz = max(float(traj.takeoff_com_velocity_mps[1]), 0.0)
+    return float(traj.takeoff_time_s) + 2.0 * vz / GRAVITY_M_S2
+
+
+def ground_power_peaks_w(
+    torques_nm: FloatArray,
+    joint_rates_rad_s: FloatArray,
+    ground: npt.NDArray[np.bool_],
+    joint_names: tuple[str, ...],
+) -> FloatArray:
+    """(n_joints,) each joint's largest |τ ω| on the ground but its last sample, larger side [W]."""
+    idx = np.flatnonzero(ground)[:-1]
+    power = np.abs(torques_nm[idx] * joint_rates_rad_s[idx])
+    own = power.max(axis=0) if len(power) else np.zeros(len(joint_names))
+    return mirrored_max(joint_names, own)
+
+
+def _flight_violations(
+    dyn: PlannedDynamics, joint_names: tuple[str, ...], traj: JointTrajectory
+) -> list[DynamicViolation | None]:
+    flight = flight_samples(dyn.loaded)
+    if not flight.any():
+        return []
+    t = dyn.t
+    rates = traj.v[:, 6:]
+    found: list[DynamicViolation | None] = []
+    caps = ground_power_peaks_w(dyn.joint_torques_nm, rates, ~flight, joint_names)
+    power = np.abs(dyn.joint_torques_nm * rates)
+    for j, name in enumerate(joint_names):
+        over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + 1e-9)
+        found.append(_violation("flight_power", name, t, over, power[:, j], float(caps[j])))
+    k_to = int(np.flatnonzero(~flight)[-1])
+    z = dyn.contact_points_world_m[:, :, 2]
+    below = z - z[k_to]
+    airborne = flight & (t <= ballistic_until_s(traj))
+    for i, name in enumerate(dyn.point_names):
+        low = airborne & (below[:, i] < -CLEARANCE_TOLERANCE_M)
+        found.append(_violation("clearance", name, t, low, below[:, i], 0.0, worst_is_min=True))
+    return found
+
+
 def check_dynamics(
     dyn: PlannedDynamics,
     joint_names: tuple[str, ...],
     torque_limits_nm: FloatArray,
     params: FeasibilityParams,
+    trajectory: JointTrajectory | None = None,
 ) -> DynamicFeasibility:
     """Check the inverse dynamics of a plan against the floor and the joints' torque limits.
 
@@ -145,6 +232,8 @@ def check_dynamics(
         joint_names: The joints, in the columns' order of ``dyn.joint_torques_nm``.
         torque_limits_nm: Their torque limits [N·m].
         params: Margins and tolerances.
+        trajectory: The planned joint trajectory (same samples, joints in the same order);
+            given, the flight part is checked too (``flight_power``, ``clearance``).
 
     Returns:
         The violations, the largest torque ratio and the smallest flat-foot CoP margin.
@@ -173,6 +262,8 @@ def check_dynamics(
                 "torque", name, t, over, np.abs(dyn.joint_torques_nm[:, j]), torque_limits_nm[j]
             )
         )
+    if trajectory is not None:
+        found.extend(_flight_violations(dyn, joint_names, trajectory))
     heel_down = ground & dyn.loaded[:, 2:].any(axis=1)
     flat_margin = params.cop_margin_m - outside[heel_down] if heel_down.any() else np.array([])
     return DynamicFeasibility(
