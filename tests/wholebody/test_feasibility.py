@@ -112,7 +112,7 @@ def test_flight_power_and_clearance_are_reported_from_the_plan(
         mirror = {"l_": "r_", "r_": "l_"}.get(name[:2], "") + name[2:]
         cols = [j] + ([robot.joint_names.index(mirror)] if mirror in robot.joint_names else [])
         cap = max(float(power[:k_to, c].max()) for c in cols)  # ground, without take-off
-        over = float(power[flight, j].max()) > cap * (1 + 1e-6) + 1e-9
+        over = float(power[flight, j].max()) > cap * (1 + 1e-6) + 1.0  # 1 W: noise of a held joint
         assert over == (("flight_power", name) in found)
         if over:
             assert found["flight_power", name].limit == pytest.approx(cap, rel=1e-12)

@@ -50,6 +50,8 @@ CLEARANCE_TOLERANCE_M = 1e-4
 """A contact point counts as back on the floor this far below its take-off height [m]."""
 POWER_TOLERANCE = 1e-6
 """Relative excess of a flight power over its ground peak that counts as met [-]."""
+POWER_TOLERANCE_W = 1.0
+"""Absolute excess that counts as met [W] (a held joint's ground peak is ~1e-5 W of noise)."""
 
 
 @dataclass(frozen=True)
@@ -206,7 +208,7 @@ def _flight_violations(
     caps = ground_power_peaks_w(dyn.joint_torques_nm, rates, ~flight, joint_names)
     power = np.abs(dyn.joint_torques_nm * rates)
     for j, name in enumerate(joint_names):
-        over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + 1e-9)
+        over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + POWER_TOLERANCE_W)
         found.append(_violation("flight_power", name, t, over, power[:, j], float(caps[j])))
     k_to = int(np.flatnonzero(~flight)[-1])
     z = dyn.contact_points_world_m[:, :, 2]
