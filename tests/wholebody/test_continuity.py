@@ -92,14 +92,15 @@ def test_planned_accelerations_do_not_step_on_the_ground(
 
     The bound is the flight's jerk limit (``wholebody.flight_jerk_limit_rad_s3`` = 10⁴
     rad/s³, 10 rad/s² per sample), so ground and flight are held to the same smoothness.
-    What a smooth motion of this plan gives (measured on these six plans): at most 5.1
+    What a smooth motion of this plan gives (measured on these six plans): at most 5.4
     rad/s² per sample in ``a`` (6.3 in ``Δ²q``), where the planned quintics start with their
     largest jerk (the tiptoe transition at the ankle: 3.9-4.8; the arm keyframes at the
     shoulder: 2.8) and while the heel raise of the ankle-limit rule ramps in over its entry
-    band (4.7-5.1 at the Arm Swing knee). Before the rounded entry band the knee acceleration
-    stepped by 51-77 rad/s² per sample (65-150 in ``Δ²q``) where the ankle-limit rule
-    switched on (flat → ankle_limit), and the ankle's by 13 at the No Swing tiptoe start (the
-    target started at zero acceleration while the free foot was accelerating).
+    band (4.7-5.4 at the Arm Swing knee, with the arm keyframes of either default). Before
+    the rounded entry band the knee acceleration stepped by 51-77 rad/s² per sample (65-150
+    in ``Δ²q``) where the ankle-limit rule switched on (flat → ankle_limit), and the ankle's
+    by 13 at the No Swing tiptoe start (the target started at zero acceleration while the
+    free foot was accelerating).
     """
     tr = (jumps if stroke == "default" else calibrated_jumps)[scenario].trajectory
     limit = cfg.wholebody.flight_jerk_limit_rad_s3 / cfg.wholebody.rate_hz
