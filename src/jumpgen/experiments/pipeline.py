@@ -52,7 +52,12 @@ def planned_dynamics(
     loaded = contact_schedule(robot, traj.q, on_ground, cfg.foot.heel_contact_tolerance_m)
     dyn = plan_dynamics(robot, traj.t, traj.q, traj.v, traj.a, loaded)
     feasibility = check_dynamics(
-        dyn, robot.joint_names, robot.torque_limits_nm, cfg.feasibility, traj
+        dyn,
+        robot.joint_names,
+        robot.torque_limits_nm,
+        cfg.feasibility,
+        traj,
+        tuple(robot.role_joint_names.values()),
     )
     return dyn, feasibility
 

@@ -123,8 +123,6 @@ def rate_blend(
     tau = min(max(elapsed_s / duration_s, 0.0), 1.0)
     h1 = tau * (1.0 + tau * tau * (-6.0 + tau * (8.0 - 3.0 * tau)))
     dh1 = 1.0 + tau * tau * (-18.0 + tau * (32.0 - 15.0 * tau))
-    if acc0 == 0.0:
-        return rate0 * duration_s * h1, rate0 * dh1
     one = 1.0 - tau
     h2 = 0.5 * tau * tau * one * one * one
     dh2 = tau * one * one * (1.0 - 2.5 * tau)

@@ -17,7 +17,7 @@ Given the trajectory, the flight part (the samples with no loaded contact after 
 loaded one) is checked too:
 
 * ``flight_power``: a joint's power ``|τ ω|`` in flight above its ground-phase peak (the
-  larger of its own and its mirror joint's, ``l_`` ↔ ``r_``);
+  larger of its role's left and right joints, as the simulated peaks are taken);
 * ``clearance``: a foot contact sphere's lowest point below its take-off height (by more than
   `CLEARANCE_TOLERANCE_M`) while the ballistic COM is above its take-off height
   (`ballistic_until_s`): the foot would strike the floor again before the landing.
@@ -31,6 +31,7 @@ worst value, so a plan "says where and why" it cannot be done.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -156,15 +157,19 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
     return out
 
 
-def mirrored_max(names: tuple[str, ...], values: FloatArray) -> FloatArray:
-    """Per joint, the larger of its value and its mirror joint's (``l_x`` ↔ ``r_x``)."""
+def group_max(
+    names: tuple[str, ...], values: FloatArray, groups: Sequence[tuple[str, ...]]
+) -> FloatArray:
+    """Per joint, the largest value in its group (a role's left and right joints).
+
+    Joints in no group keep their own value.
+    """
     index = {n: i for i, n in enumerate(names)}
     out = np.asarray(values, dtype=float).copy()
-    for i, n in enumerate(names):
-        side = {"l_": "r_", "r_": "l_"}.get(n[:2])
-        j = index.get(side + n[2:]) if side else None
-        if j is not None:
-            out[i] = max(out[i], float(values[j]))
+    for group in groups:
+        members = [index[n] for n in group if n in index]
+        if members:
+            out[members] = out[members].max()
     return out
 
 
@@ -188,16 +193,23 @@ def ground_power_peaks_w(
     joint_rates_rad_s: FloatArray,
     ground: npt.NDArray[np.bool_],
     joint_names: tuple[str, ...],
+    joint_groups: Sequence[tuple[str, ...]],
 ) -> FloatArray:
-    """(n_joints,) each joint's largest |τ ω| on the ground but its last sample, larger side [W]."""
+    """(n_joints,) each joint's largest |τ ω| on the ground but its last sample [W].
+
+    The larger side: a joint of a group (a role's left and right joints) gets the group's peak.
+    """
     idx = np.flatnonzero(ground)[:-1]
     power = np.abs(torques_nm[idx] * joint_rates_rad_s[idx])
     own = power.max(axis=0) if len(power) else np.zeros(len(joint_names))
-    return mirrored_max(joint_names, own)
+    return group_max(joint_names, own, joint_groups)
 
 
 def _flight_violations(
-    dyn: PlannedDynamics, joint_names: tuple[str, ...], traj: JointTrajectory
+    dyn: PlannedDynamics,
+    joint_names: tuple[str, ...],
+    traj: JointTrajectory,
+    joint_groups: Sequence[tuple[str, ...]],
 ) -> list[DynamicViolation | None]:
     flight = flight_samples(dyn.loaded)
     if not flight.any():
@@ -205,7 +217,7 @@ def _flight_violations(
     t = dyn.t
     rates = traj.v[:, 6:]
     found: list[DynamicViolation | None] = []
-    caps = ground_power_peaks_w(dyn.joint_torques_nm, rates, ~flight, joint_names)
+    caps = ground_power_peaks_w(dyn.joint_torques_nm, rates, ~flight, joint_names, joint_groups)
     power = np.abs(dyn.joint_torques_nm * rates)
     for j, name in enumerate(joint_names):
         over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + POWER_TOLERANCE_W)
@@ -226,6 +238,7 @@ def check_dynamics(
     torque_limits_nm: FloatArray,
     params: FeasibilityParams,
     trajectory: JointTrajectory | None = None,
+    joint_groups: Sequence[tuple[str, ...]] = (),
 ) -> DynamicFeasibility:
     """Check the inverse dynamics of a plan against the floor and the joints' torque limits.
 
@@ -236,6 +249,8 @@ def check_dynamics(
         params: Margins and tolerances.
         trajectory: The planned joint trajectory (same samples, joints in the same order);
             given, the flight part is checked too (``flight_power``, ``clearance``).
+        joint_groups: Joints whose ground-phase power peaks are shared in the flight check
+            (each role's left and right joints, `Robot.role_joint_names`).
 
     Returns:
         The violations, the largest torque ratio and the smallest flat-foot CoP margin.
@@ -265,7 +280,7 @@ def check_dynamics(
             )
         )
     if trajectory is not None:
-        found.extend(_flight_violations(dyn, joint_names, trajectory))
+        found.extend(_flight_violations(dyn, joint_names, trajectory, joint_groups))
     heel_down = ground & dyn.loaded[:, 2:].any(axis=1)
     flat_margin = params.cop_margin_m - outside[heel_down] if heel_down.any() else np.array([])
     return DynamicFeasibility(
