@@ -57,11 +57,79 @@ def test_momentum_zero_at_start(refs_all):
     for r in refs.values():
         assert abs(r.L_y.pos(0.0)) < 1e-12 and abs(r.L_y.vel(0.0)) < 1e-12
         assert abs(r.L_y.acc(0.0)) < 1e-12
-        assert abs(r.L_y.pos(r.timeline.t_tiptoe)) < 1e-12
+
+
+def _quintic(**kw):
+    return dataclasses.replace(
+        JumpgenConfig(), tiptoe=TiptoeParams(momentum_profile="quintic", **kw)
+    )
+
+
+def test_quintic_profile_is_zero_at_the_tiptoe_start(body):
+    r = plan_references(body, _quintic(), Scenario.NO_SWING)
+    assert abs(r.L_y.pos(r.timeline.t_tiptoe)) < 1e-12
+
+
+def _zmp_x(body, r, ts):
+    x, z = r.com_x.sample(ts), r.com_z.sample(ts)
+    return zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
+
+
+@pytest.fixture(scope="module")
+def ramp_refs():
+    from planning.conftest import make_body
+
+    body = make_body()
+    cfg = dataclasses.replace(JumpgenConfig(), tiptoe=TiptoeParams(momentum_profile="zmp_ramp"))
+    return {s: plan_references(body, cfg, s) for s in Scenario}
+
+
+def test_zmp_ramp_moves_the_zmp_from_the_com_to_the_toe(body, ramp_refs):
+    """Eq. 3 inverted on the ramp's plan: Z_x = C_x + σ(s) d, σ the quintic smoothstep."""
+    for r in ramp_refs.values():
+        tl = r.timeline
+        ts = np.linspace(tl.t_jump + 1e-3, tl.t_tiptoe, 400)
+        s = (ts - tl.t_jump) / (tl.t_tiptoe - tl.t_jump)
+        sigma = 10 * s**3 - 15 * s**4 + 6 * s**5  # closed form, written out here
+        cx = r.com_x.pos(ts)
+        d = r.zmp_x_m - r.com_x.pos(tl.t_tiptoe)
+        np.testing.assert_allclose(_zmp_x(body, r, ts), cx + sigma * d, atol=1e-9)
+        assert np.all(np.diff(r.L_y.pos(ts)) < 0)  # the floor pushes, the toe is ahead
+
+
+def test_zmp_ramp_momentum_is_the_integral_of_its_rate(ramp_refs):
+    """L_y against scipy's adaptive quadrature of L̇_y; L̇, L̈ against finite differences,
+    and C² at the tiptoe start (the ramp's end)."""
+    from scipy.integrate import quad
+
+    r = ramp_refs[Scenario.ARM_SWING]
+    tt = r.timeline.t_tiptoe
+    for f in (r.L_y.pos, r.L_y.vel, r.L_y.acc):
+        assert abs(f(tt - 1e-10) - f(tt + 1e-10)) < 1e-5
+    t0, t1 = r.timeline.t_jump, r.timeline.t_takeoff
+    rng = np.random.default_rng(3)
+    for t in rng.uniform(t0, t1, 8):
+        ref, _ = quad(lambda u: float(r.L_y.vel(u)), t0, t, epsabs=1e-12, limit=200)
+        assert abs(float(r.L_y.pos(t)) - ref) < 1e-6  # the SLIP ODE tolerance
+        h = 1e-6
+        fd = (r.L_y.pos(t + h) - r.L_y.pos(t - h)) / (2 * h)
+        assert abs(fd - r.L_y.vel(t)) < 1e-5 * max(1.0, abs(r.L_y.vel(t)))
+        fd2 = (r.L_y.vel(t + h) - r.L_y.vel(t - h)) / (2 * h)
+        assert abs(fd2 - r.L_y.acc(t)) < 1e-4 * max(1.0, abs(r.L_y.acc(t)))
+
+
+def test_takeoff_anchor_needs_the_quintic_profile():
+    from jumpgen.config.io import config_from_dict
+
+    with pytest.raises(ConfigError) as err:
+        config_from_dict({"tiptoe": {"momentum_anchor": "takeoff", "momentum_profile": "zmp_ramp"}})
+    assert err.value.key == "tiptoe.momentum_anchor"
+    cfg = config_from_dict({"tiptoe": {"momentum_anchor": "takeoff"}})
+    assert cfg.tiptoe.momentum_profile == "quintic"
 
 
 def test_takeoff_anchor_gives_zero_at_takeoff(body):
-    cfg = dataclasses.replace(JumpgenConfig(), tiptoe=TiptoeParams(momentum_anchor="takeoff"))
+    cfg = _quintic(momentum_anchor="takeoff")
     r = plan_references(body, cfg, Scenario.NO_SWING)
     assert abs(r.L_y.pos(r.timeline.t_takeoff)) < 1e-9
 

@@ -22,6 +22,8 @@ CALIBRATED_STROKE_M = {
     Scenario.ADD_SWING: 0.064676,
     Scenario.ARM_SWING: 0.044679,
 }
+#: The largest acceleration step allowed between consecutive 1 ms ground samples [rad/s²].
+GROUND_STEP_RAD_S2 = 10.0
 #: The take-off transition (the last ground samples) is checked with the flight
 #: (tests/wholebody/test_flight.py) [s].
 TAKEOFF_EXCLUDED_S = 0.020
@@ -90,20 +92,20 @@ def test_planned_accelerations_do_not_step_on_the_ground(
     1 ms samples on the ground (the stance to 20 ms before take-off), in the trajectory's
     ``a`` (central differences of ``v``) and in the second difference of ``q``.
 
-    The bound is the flight's jerk limit (``wholebody.flight_jerk_limit_rad_s3`` = 10⁴
-    rad/s³, 10 rad/s² per sample), so ground and flight are held to the same smoothness.
-    What a smooth motion of this plan gives (measured on these six plans): at most 5.4
-    rad/s² per sample in ``a`` (6.3 in ``Δ²q``), where the planned quintics start with their
-    largest jerk (the tiptoe transition at the ankle: 3.9-4.8; the arm keyframes at the
-    shoulder: 2.8) and while the heel raise of the ankle-limit rule ramps in over its entry
-    band (4.7-5.4 at the Arm Swing knee, with the arm keyframes of either default). Before
-    the rounded entry band the knee acceleration stepped by 51-77 rad/s² per sample (65-150
-    in ``Δ²q``) where the ankle-limit rule switched on (flat → ankle_limit), and the ankle's
-    by 13 at the No Swing tiptoe start (the target started at zero acceleration while the
-    free foot was accelerating).
+    The bound (`GROUND_STEP_RAD_S2`) is the flight's default jerk limit
+    (``wholebody.flight_jerk_limit_rad_s3`` = 10⁴ rad/s³, 10 rad/s² per sample), so ground
+    and flight are held to the same smoothness. What a smooth motion of this plan gives
+    (measured on these six plans): at most 5.4 rad/s² per sample in ``a`` (6.3 in ``Δ²q``),
+    where the planned quintics start with their largest jerk (the tiptoe transition at the
+    ankle: 3.9-4.8; the arm keyframes at the shoulder: 2.8) and while the heel raise of the
+    ankle-limit rule ramps in over its entry band (4.7-5.4 at the Arm Swing knee). Before the
+    rounded entry band the knee acceleration stepped by 51-77 rad/s² per sample (65-150 in
+    ``Δ²q``) where the ankle-limit rule switched on (flat → ankle_limit), and the ankle's by
+    13 at the No Swing tiptoe start (the target started at zero acceleration while the free
+    foot was accelerating).
     """
     tr = (jumps if stroke == "default" else calibrated_jumps)[scenario].trajectory
-    limit = cfg.wholebody.flight_jerk_limit_rad_s3 / cfg.wholebody.rate_hz
+    limit = GROUND_STEP_RAD_S2
     da, dddq = _ground_acceleration_steps(tr, 1.0 / cfg.wholebody.rate_hz)
     k, j = np.unravel_index(int(np.argmax(da)), da.shape)
     where = f"{tr.joint_names[j]} at {tr.t[k + 1]:.3f} s ({tr.foot_mode[k + 1]})"

@@ -175,6 +175,13 @@ def _check_cross_fields(cfg: JumpgenConfig) -> None:
                 gain,
                 f"at most wholebody.rate_hz = {wb.rate_hz:g} [1/s] (gain × dt ≤ 1)",
             )
+    if cfg.tiptoe.momentum_anchor != "tiptoe_start" and cfg.tiptoe.momentum_profile != "quintic":
+        raise ConfigError(
+            "tiptoe.momentum_anchor",
+            cfg.tiptoe.momentum_anchor,
+            "'tiptoe_start' unless tiptoe.momentum_profile = 'quintic' (the ZMP ramp starts "
+            "from rest and only the quintic can be anchored at take-off)",
+        )
     lo, hi = cfg.calibration.bracket
     if not lo < hi:
         raise ConfigError(

@@ -64,10 +64,18 @@ class TiptoeParams:
         ge=0,
         le=10.0,
     )
+    momentum_profile: str = param(
+        "quintic",
+        "the angular momentum before the tiptoe: the ZMP moves from under the COM to the "
+        "toe by a smoothstep over the jump and L_y follows from Eq. 3 (zmp_ramp), or a "
+        "quintic in L_y from rest to the tiptoe values, the ZMP free on the way (quintic)",
+        "-",
+        choices=("zmp_ramp", "quintic"),
+    )
     momentum_anchor: str = param(
         "tiptoe_start",
-        "where the planned angular momentum L_y is zero besides t = 0: at the "
-        "tiptoe start, or at take-off (no rotation in flight)",
+        "with the quintic profile, where the planned angular momentum L_y is zero besides "
+        "t = 0: at the tiptoe start, or at take-off (no rotation in flight)",
         "-",
         choices=("tiptoe_start", "takeoff"),
     )
@@ -142,7 +150,9 @@ class FootParams:
     )
     ankle_release_band_rad: float = param(
         0.03,
-        "beyond the entry band, the ankle-limit hold fades out over this band (0: switch at once)",
+        "beyond the entry band, the ankle-limit hold fades out over this band (0: switch at "
+        "once; with the zmp_ramp momentum profile the ankle leaves it at up to 6 rad/s, and "
+        "0.2 keeps the accelerations from stepping)",
         "rad",
         ge=0,
         le=0.3,

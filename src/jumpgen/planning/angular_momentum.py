@@ -11,10 +11,18 @@ The paper's Eq. 3 is about the world origin (with the Z_y → Z_x typo corrected
 ``Lᴼ = L + C × P`` and ``d/dt (C × P) = C × Ṗ``.
 
 Plan: on the tiptoe ``Z = (toe_x - margin, 0)`` and the COM x is held (``Ṗ_x = 0``), so
-``L_y(t) = L_tip - m d (g (t - t_tip) + ż(t) - ż(t_tip))`` with ``d = Z_x - C_x``. Before the
-tiptoe a quintic runs from ``(L, L̇, L̈) = 0`` at t = 0 to the tiptoe-side values at ``t_tip``
-(``L̈ = -m z⃛ d``). ``L_tip`` is 0 ("tiptoe_start") or chosen so that ``L(t_takeoff) = 0``
-("takeoff", no rotation in flight).
+``L_y(t) = L_tip - m d (g (t - t_tip) + ż(t) - ż(t_tip))`` with ``d = Z_x - C_x``. The paper
+gives only the tiptoe part; before it, two bridges from rest at t = 0 (our interpretation):
+
+* `ZmpRampMomentum` (``tiptoe.momentum_profile = "zmp_ramp"``): the ZMP itself
+  moves from under the COM to the toe by a C² smoothstep ``σ(t)`` over ``[0, t_tip]``, and
+  ``L̇_y = -m (g + z̈) σ d`` is Eq. 3 all along, so the planned ZMP never leaves the segment
+  between the COM and the toe, and ``L_y`` falls monotonically (while the floor pushes).
+* `MomentumTrajectory` (``"quintic"``, the default): a quintic in ``L_y`` runs from
+  ``(L, L̇, L̈) = 0`` at t = 0 to the tiptoe-side values at ``t_tip`` (``L̈ = -m z⃛ d``). ``L_tip`` is 0
+  ("tiptoe_start") or chosen so that ``L(t_takeoff) = 0`` ("takeoff", no rotation in flight).
+  The quintic ignores the ZMP on the way: on the built-in robot it swings ``L_y`` up to
+  +4.4 kg·m²/s in the sinking and moves the ZMP 0.3 m outside the foot.
 """
 
 from __future__ import annotations
@@ -91,4 +99,81 @@ class MomentumTrajectory(ClampedTrajectory):
         tip = t >= self._tt
         if np.any(tip):
             out[tip] = self._tiptoe(t[tip], order)
+        return out
+
+
+GAUSS_NODES = 48
+"""Gauss-Legendre nodes of the ramp's momentum integral (exact to ~1e-12 on the SLIP)."""
+
+
+def smoothstep(s: FloatArray, order: int = 0) -> FloatArray:
+    """The C² smoothstep ``10 s³ - 15 s⁴ + 6 s⁵`` on [0, 1], clamped outside.
+
+    With `order` 1 or 2: its derivative of that order with respect to ``s``.
+    """
+    s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+    if order == 0:
+        return np.asarray(s**3 * (10.0 - 15.0 * s + 6.0 * s**2))
+    if order == 1:
+        return np.asarray(30.0 * s**2 * (1.0 - s) ** 2)
+    return np.asarray(60.0 * s * (1.0 - s) * (1.0 - 2.0 * s))
+
+
+class ZmpRampMomentum(ClampedTrajectory):
+    """Planned centroidal ``L_y`` [kg·m²/s] whose ZMP moves from the COM to the toe, then stays.
+
+    ``Z_x(t) = C_x + σ(t) d`` with ``σ`` the smoothstep over ``[0, t_tiptoe]`` (1 after it),
+    the COM x held; Eq. 3 then gives ``L̇_y = -m (g + z̈) σ d`` and ``L_y(t)`` is its integral
+    from 0 (Gauss-Legendre during the ramp, the closed form of `MomentumTrajectory` after
+    it). ``L_y``, ``L̇_y`` and ``L̈_y`` are continuous at ``t_tiptoe`` because ``σ' = σ'' = 0``
+    there.
+
+    Args:
+        mass_kg: Total mass [kg].
+        com_z: Planned COM height (with jerk) [m].
+        zmp_minus_com_x: ``d = Z_x - C_x`` on the tiptoe [m] (COM x held).
+        t_tiptoe: Tiptoe start [s], in (0, t_takeoff): the end of the ramp.
+    """
+
+    def __init__(
+        self, mass_kg: float, com_z: SlipComTrajectory, zmp_minus_com_x: float, t_tiptoe: float
+    ) -> None:
+        self._m, self._z, self._d, self._tt = mass_kg, com_z, zmp_minus_com_x, t_tiptoe
+        self.t_start, self.t_end = 0.0, com_z.t_end
+        self._nodes, self._weights = np.polynomial.legendre.leggauss(GAUSS_NODES)
+        self._L_tip = float(self._ramp_integral(np.array([t_tiptoe]))[0])
+
+    def zmp_share(self, t: FloatArray, order: int = 0) -> FloatArray:
+        """``σ(t)``: how far the ZMP has moved from the COM to the toe (0 to 1).
+
+        With `order` 1 or 2: its time derivative of that order [1/s, 1/s²].
+        """
+        s = np.asarray(t, dtype=float) / self._tt
+        inside = (s > 0.0) & (s < 1.0)
+        if order == 0:
+            return smoothstep(s)
+        return np.where(inside, smoothstep(s, order) / self._tt**order, 0.0)
+
+    def _force_per_mass(self, t: FloatArray) -> FloatArray:
+        return GRAVITY_M_S2 + np.asarray(self._z.acc(t))
+
+    def _ramp_integral(self, t: FloatArray) -> FloatArray:
+        end = np.clip(t, 0.0, self._tt)
+        half = 0.5 * end
+        nodes = half[:, None] * (self._nodes[None, :] + 1.0)
+        f = self.zmp_share(nodes) * self._force_per_mass(nodes.ravel()).reshape(nodes.shape)
+        return -self._m * self._d * half * (f @ self._weights)
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        if order == 1:
+            return -self._m * self._d * self.zmp_share(t) * self._force_per_mass(t)
+        if order == 2:
+            dsigma = self.zmp_share(t, 1) * self._force_per_mass(t)
+            return -self._m * self._d * (dsigma + self.zmp_share(t) * self._z.jerk(t))
+        out = self._ramp_integral(t)
+        after = t > self._tt
+        if not np.any(after):
+            return out
+        dv = self._z.vel(t[after]) - self._z.vel(self._tt)
+        out[after] = self._L_tip - self._m * self._d * (GRAVITY_M_S2 * (t[after] - self._tt) + dv)
         return out

@@ -9,7 +9,12 @@ from typing import cast
 import numpy as np
 
 from jumpgen.config.params import JumpgenConfig
-from jumpgen.planning.angular_momentum import Anchor, MomentumTrajectory, zmp_x_from_momentum
+from jumpgen.planning.angular_momentum import (
+    Anchor,
+    MomentumTrajectory,
+    ZmpRampMomentum,
+    zmp_x_from_momentum,
+)
 from jumpgen.planning.arm import ArmReference, arm_fixed, arm_swing
 from jumpgen.planning.body import ArmHeightTrajectory, PlanningBody
 from jumpgen.planning.com_forward import com_forward
@@ -98,6 +103,19 @@ def _window(t_end: float, *trajs: Trajectory) -> list[Trajectory]:
     return [WindowedTrajectory(tr, 0.0, t_end) for tr in trajs]
 
 
+def _momentum(
+    body: PlanningBody, cfg: JumpgenConfig, slip: SlipSolution, d_m: float, t_tiptoe: float
+) -> Trajectory:
+    """The planned ``L_y`` of the jump proper, by ``tiptoe.momentum_profile``.
+
+    On the tiptoe (from ``t_tiptoe`` [s]) the ZMP is ``d_m`` [m] ahead of the COM.
+    """
+    if cfg.tiptoe.momentum_profile == "zmp_ramp":
+        return ZmpRampMomentum(body.mass_kg, slip.trajectory, d_m, t_tiptoe)
+    anchor = cast(Anchor, cfg.tiptoe.momentum_anchor)
+    return MomentumTrajectory(body.mass_kg, slip.trajectory, d_m, t_tiptoe, anchor)
+
+
 def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) -> References:
     """Plan COM, angular momentum, arm and foot references of a scenario.
 
@@ -123,13 +141,7 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
     arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, slip.t_takeoff)
     zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
     com_x = com_forward(body, cfg.tiptoe, d if d > 0 else tl.t_tiptoe)
-    L_jump = MomentumTrajectory(
-        body.mass_kg,
-        slip.trajectory,
-        zmp_x - com_x.pos(tl.t_tiptoe),
-        tl.t_tiptoe - d,
-        cast(Anchor, cfg.tiptoe.momentum_anchor),
-    )
+    L_jump = _momentum(body, cfg, slip, zmp_x - com_x.pos(tl.t_tiptoe), tl.t_tiptoe - d)
     foot = PiecewiseQuintic((0.0, tl.t_tiptoe, tl.t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
     com_z, L_y, sh_d, el_d = (
         DelayedTrajectory(tr, d) for tr in (slip.trajectory, L_jump, arms.shoulder, arms.elbow)
