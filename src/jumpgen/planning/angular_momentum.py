@@ -31,7 +31,7 @@ from typing import Literal
 
 import numpy as np
 
-from jumpgen.planning.quintic import QuinticSegment
+from jumpgen.planning.quintic import QuinticSegment, rest_to_rest
 from jumpgen.planning.slip import GRAVITY_M_S2, SlipComTrajectory
 from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
 
@@ -106,27 +106,14 @@ GAUSS_NODES = 48
 """Gauss-Legendre nodes of the ramp's momentum integral (exact to ~1e-12 on the SLIP)."""
 
 
-def smoothstep(s: FloatArray, order: int = 0) -> FloatArray:
-    """The C² smoothstep ``10 s³ - 15 s⁴ + 6 s⁵`` on [0, 1], clamped outside.
-
-    With `order` 1 or 2: its derivative of that order with respect to ``s``.
-    """
-    s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
-    if order == 0:
-        return np.asarray(s**3 * (10.0 - 15.0 * s + 6.0 * s**2))
-    if order == 1:
-        return np.asarray(30.0 * s**2 * (1.0 - s) ** 2)
-    return np.asarray(60.0 * s * (1.0 - s) * (1.0 - 2.0 * s))
-
-
 class ZmpRampMomentum(ClampedTrajectory):
     """Planned centroidal ``L_y`` [kg·m²/s] whose ZMP moves from the COM to the toe, then stays.
 
-    ``Z_x(t) = C_x + σ(t) d`` with ``σ`` the smoothstep over ``[0, t_tiptoe]`` (1 after it),
-    the COM x held; Eq. 3 then gives ``L̇_y = -m (g + z̈) σ d`` and ``L_y(t)`` is its integral
-    from 0 (Gauss-Legendre during the ramp, the closed form of `MomentumTrajectory` after
-    it). ``L_y``, ``L̇_y`` and ``L̈_y`` are continuous at ``t_tiptoe`` because ``σ' = σ'' = 0``
-    there.
+    ``Z_x(t) = C_x + σ(t) d`` with ``σ`` the rest-to-rest quintic (smoothstep) from 0 to 1
+    over ``[0, t_tiptoe]`` (1 after it), the COM x held; Eq. 3 then gives
+    ``L̇_y = -m (g + z̈) σ d`` and ``L_y(t)`` is its integral from 0 (Gauss-Legendre during
+    the ramp, the closed form of `MomentumTrajectory` after it). ``L_y``, ``L̇_y`` and
+    ``L̈_y`` are continuous at ``t_tiptoe`` because ``σ' = σ'' = 0`` there.
 
     Args:
         mass_kg: Total mass [kg].
@@ -140,6 +127,7 @@ class ZmpRampMomentum(ClampedTrajectory):
     ) -> None:
         self._m, self._z, self._d, self._tt = mass_kg, com_z, zmp_minus_com_x, t_tiptoe
         self.t_start, self.t_end = 0.0, com_z.t_end
+        self._sigma = rest_to_rest(0.0, t_tiptoe, 0.0, 1.0)  # 10s³ - 15s⁴ + 6s⁵
         self._nodes, self._weights = np.polynomial.legendre.leggauss(GAUSS_NODES)
         self._L_tip = float(self._ramp_integral(np.array([t_tiptoe]))[0])
 
@@ -148,11 +136,8 @@ class ZmpRampMomentum(ClampedTrajectory):
 
         With `order` 1 or 2: its time derivative of that order [1/s, 1/s²].
         """
-        s = np.asarray(t, dtype=float) / self._tt
-        inside = (s > 0.0) & (s < 1.0)
-        if order == 0:
-            return smoothstep(s)
-        return np.where(inside, smoothstep(s, order) / self._tt**order, 0.0)
+        f = (self._sigma.pos, self._sigma.vel, self._sigma.acc)[order]
+        return np.asarray(f(np.asarray(t, dtype=float)))
 
     def _force_per_mass(self, t: FloatArray) -> FloatArray:
         return GRAVITY_M_S2 + np.asarray(self._z.acc(t))
@@ -170,8 +155,10 @@ class ZmpRampMomentum(ClampedTrajectory):
         if order == 2:
             dsigma = self.zmp_share(t, 1) * self._force_per_mass(t)
             return -self._m * self._d * (dsigma + self.zmp_share(t) * self._z.jerk(t))
-        out = self._ramp_integral(t)
         after = t > self._tt
+        out = np.full(t.shape, self._L_tip)
+        if not np.all(after):
+            out[~after] = self._ramp_integral(t[~after])
         if not np.any(after):
             return out
         dv = self._z.vel(t[after]) - self._z.vel(self._tt)
