@@ -56,8 +56,43 @@ def _asset_files(mjcf: Path) -> list[PurePosixPath]:
     return files
 
 
+def _toml_str(value: str) -> str:
+    return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
+    """An MJCF spec for a URDF spec's converted model: its sites, stance and velocity limits.
+
+    The copy names the converted MJCF (checked against Pinocchio's model of the URDF when it
+    was made) and writes the URDF's velocity limits out, since an MJCF carries none.
+    """
+    lines = [
+        f"# Copy of {spec.spec_path} (URDF {spec.urdf_path}), converted by jumpgen",
+        f"name = {_toml_str(spec.name)}",
+        f"mjcf = {_toml_str(mjcf_name)}",
+        "[roles]",
+        *(
+            f"{k} = {{ left = {_toml_str(p.left)}, right = {_toml_str(p.right)} }}"
+            for k, p in spec.roles.items()
+        ),
+        "[sites]",
+        *(
+            f"{k} = {{ left = {_toml_str(p.left)}, right = {_toml_str(p.right)} }}"
+            for k, p in spec.sites.items()
+        ),
+        "[stance]",
+        *(f"{k} = {v!r}" for k, v in spec.stance.items()),
+        "[limits.velocity_rad_s]",
+        f"default = {spec.velocity_default_rad_s!r}",
+        *(f"{k} = {v!r}" for k, v in {**spec.velocity_model_rad_s, **spec.velocity_rad_s}.items()),
+    ]
+    return "\n".join(lines) + "\n"
+
+
 def _spec_text(spec: RobotSpec, mjcf_name: str) -> str:
     """The spec's text, with its ``mjcf`` key pointing at `mjcf_name` beside it."""
+    if spec.urdf_path is not None:
+        return _converted_spec_text(spec, mjcf_name)
     text = spec.spec_path.read_text(encoding="utf-8")
     if tomllib.loads(text).get("mjcf") == mjcf_name:
         return text

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -13,6 +14,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
+from scipy.optimize import brentq
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.contacts import ContactSphere, contact_spheres
@@ -174,8 +176,12 @@ def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
 
 def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     # The MJCF <freejoint> becomes a JointModelFreeFlyer; passing a root joint would add a
-    # second one on top of it, so the one-argument form is the right call.
-    model = pin.buildModelFromMJCF(str(spec.mjcf_path))
+    # second one on top of it, so the one-argument form is the right call. A URDF has no
+    # base joint: Pinocchio adds the free flyer, and loads the maker's file itself.
+    if spec.urdf_path is not None:
+        model = pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer())
+    else:
+        model = pin.buildModelFromMJCF(str(spec.mjcf_path))
     if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
         raise RobotSpecError(
             f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
@@ -221,10 +227,17 @@ def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ..
 
 
 def robot_from_spec(spec: RobotSpec) -> Robot:
-    """Build a `Robot` from a validated spec (both models from `spec.mjcf_path`)."""
+    """Build a `Robot` from a validated spec.
+
+    Both models come from `spec.mjcf_path`, or, for a URDF spec, Pinocchio from the URDF and
+    MuJoCo from its conversion, checked to agree (`check_same_dynamics`); a URDF spec's
+    ``stance.ankle = "flat"`` is solved here (`flat_ankle_rad`).
+    """
     mj_model = _load_mujoco(spec)
     joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
     pin_model = _load_pinocchio(spec, joints)
+    if spec.urdf_path is not None:
+        check_same_dynamics(spec, pin_model, mj_model)
     site_ids = {
         key: (
             _site_frame(pin_model, mj_model, spec.sites[key].left),
@@ -256,6 +269,8 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
             [[ranges[list(idx), 0].max(), ranges[list(idx), 1].min()] for idx in indices]
         ),
     )
+    if spec.urdf_path is not None:
+        robot = _with_flat_stance(robot)
     logger.info(
         "loaded robot %s: %d joints, %.3f kg from %s",
         spec.name,
@@ -263,6 +278,121 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         robot.mass_kg,
         spec.mjcf_path,
     )
+    return robot
+
+
+DYNAMICS_TOL = 1e-9
+"""Largest difference allowed between the MuJoCo and Pinocchio models of one URDF [SI]."""
+FLAT_TOL_M = 1e-6
+"""Soles count as flat when toe and heel points differ in height by at most this [m]."""
+
+
+def check_same_dynamics(
+    spec: RobotSpec, pin_model: pin.Model, mj_model: mujoco.MjModel, samples: int = 5
+) -> None:
+    """Raise unless MuJoCo's model of the URDF has Pinocchio's mass, COM and momentum matrix.
+
+    Compared at the neutral posture and at `samples` seeded random joint configurations:
+    total mass, whole-body COM and the centroidal momentum matrix's columns (MuJoCo's from
+    finite differences would be loose, so it is built from MuJoCo's body inertias: the
+    spatial momentum about the COM of unit joint rates, ``mj_subtreeVel``-free, via
+    ``mj_jac`` per body).
+    """
+    pin_data = pin_model.createData()
+    mj_data = mujoco.MjData(mj_model)
+    rng = np.random.default_rng(0)
+    lo, hi = pin_model.lowerPositionLimit[BASE_NQ:], pin_model.upperPositionLimit[BASE_NQ:]
+    lo, hi = np.where(np.isfinite(lo), lo, -1.0), np.where(np.isfinite(hi), hi, 1.0)
+    mass_pin = float(pin.computeTotalMass(pin_model))
+    mass_mj = float(np.sum(mj_model.body_mass))
+    worst = abs(mass_pin - mass_mj)
+    what = "mass"
+    for k in range(samples + 1):
+        q = pin.neutral(pin_model)
+        q[:3] = rng.uniform(-0.5, 0.5, 3) if k else 0.0
+        if k:
+            q[BASE_NQ:] = rng.uniform(lo, hi)
+        com_pin = pin.centerOfMass(pin_model, pin_data, q)
+        A_pin = pin.computeCentroidalMap(pin_model, pin_data, q)
+        mj_data.qpos[:] = pin_to_mj_qpos(q)
+        mujoco.mj_forward(mj_model, mj_data)
+        com_mj = mj_data.subtree_com[0].copy()
+        A_mj = _mj_centroidal_map(mj_model, mj_data, com_mj)
+        for name, err in (
+            ("COM", com_pin - com_mj),
+            ("centroidal momentum matrix", A_pin[:, 6:] - A_mj[:, 6:]),
+        ):
+            e = float(np.max(np.abs(err)))
+            if e > worst:
+                worst, what = e, name
+    if worst > DYNAMICS_TOL:
+        raise RobotSpecError(
+            f"robot spec {spec.spec_path}: MuJoCo's model of {spec.urdf_path} differs from "
+            f"Pinocchio's ({what}: {worst:.3g} > {DYNAMICS_TOL:g})"
+        )
+
+
+def _mj_centroidal_map(model: mujoco.MjModel, data: mujoco.MjData, com: FloatArray) -> FloatArray:
+    """(6, nv) centroidal momentum matrix (linear; angular about `com`) from MuJoCo's bodies."""
+    A = np.zeros((6, model.nv))
+    jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    for b in range(1, model.nbody):
+        m = float(model.body_mass[b])
+        if m == 0.0:
+            continue
+        c = data.xipos[b]
+        mujoco.mj_jac(model, data, jacp, jacr, c, b)
+        R = data.ximat[b].reshape(3, 3)
+        inertia = R @ np.diag(model.body_inertia[b]) @ R.T
+        A[:3] += m * jacp
+        A[3:] += m * np.cross(c - com, jacp.T).T + inertia @ jacr
+    return A
+
+
+def _sole_tilt_m(robot: Robot, ankle_rad: float, side: int) -> float:
+    """Toe minus heel height [m] of one foot in the stance with the given ankle pitch."""
+    st = dict(robot.spec.stance, ankle=ankle_rad)
+    roles = np.array([0.0, 0.0, st["trunk"], st["hip"], st["knee"], st["ankle"]])
+    q = pin.neutral(robot.pin_model)
+    q[BASE_NQ:] = apply_roles(np.zeros(robot.dof), roles, robot.role_indices)
+    pts = robot.contact_points_world(q)
+    return float(pts[side, 2] - pts[2 + side, 2])
+
+
+def flat_ankle_rad(robot: Robot) -> float:
+    """The ankle pitch [rad] at which the stance's toe and heel points are at one height.
+
+    Raises:
+        RobotSpecError: No ankle angle within the ankle's range makes the left sole flat.
+    """
+    lo, hi = robot.role_ranges_rad[ROLES.index("ankle")]
+    grid = np.linspace(lo, hi, 41)
+    f = np.array([_sole_tilt_m(robot, a, 0) for a in grid])
+    sign = np.flatnonzero(np.sign(f[:-1]) != np.sign(f[1:]))
+    if sign.size == 0:
+        raise RobotSpecError(
+            f'robot spec {robot.spec.spec_path}: stance.ankle = "flat": no ankle pitch in '
+            f"[{lo:.3f}, {hi:.3f}] rad levels the sole with hip {robot.spec.stance['hip']:g}, "
+            f"knee {robot.spec.stance['knee']:g} rad"
+        )
+    i = int(sign[np.argmin(np.abs(grid[sign]))])
+    return float(brentq(lambda a: _sole_tilt_m(robot, a, 0), grid[i], grid[i + 1], xtol=1e-12))
+
+
+def _with_flat_stance(robot: Robot) -> Robot:
+    """`robot` with a URDF spec's stance ankle solved (if asked) and its soles checked flat."""
+    spec = robot.spec
+    if spec.stance_flat_ankle:
+        stance = MappingProxyType(dict(spec.stance, ankle=flat_ankle_rad(robot)))
+        spec = dataclasses.replace(spec, stance=stance)
+        robot = dataclasses.replace(robot, spec=spec)
+    for side, name in ((0, "left"), (1, "right")):
+        tilt = _sole_tilt_m(robot, spec.stance["ankle"], side)
+        if abs(tilt) > FLAT_TOL_M:
+            raise RobotSpecError(
+                f"robot spec {spec.spec_path}: in the stance the {name} toe is {tilt:+.4f} m "
+                'above the heel; set stance.ankle = "flat" to solve the ankle for flat soles'
+            )
     return robot
 
 

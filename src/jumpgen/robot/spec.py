@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import math
 import tomllib
+import xml.etree.ElementTree as ET
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -34,14 +35,16 @@ from typing import Any
 import mujoco
 
 from jumpgen.errors import RobotSpecError
+from jumpgen.robot.packages import installed_package_roots, resolve_package_url
+from jumpgen.robot.urdf_import import ContactPoint, converted_mjcf
 
 ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 """The six sagittal pitch roles of the paper, in the order of every 6-vector of role values."""
 
 SITES: tuple[str, ...] = ("toe", "heel")
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
-TOP_TABLES: tuple[str, ...] = ("roles", "sites", "stance", "limits")
-TOP_KEYS: tuple[str, ...] = ("name", "mjcf", *TOP_TABLES)
+TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
+TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
 LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s",)
 SIDES: tuple[str, ...] = ("left", "right")
@@ -70,6 +73,12 @@ class RobotSpec:
         stance: ``"trunk"``, ``"hip"``, ``"knee"``, ``"ankle"`` -> stance pitch angle [rad].
         velocity_default_rad_s: Velocity limit of every joint not overridden [rad/s].
         velocity_rad_s: Per-joint velocity limit overrides [rad/s].
+        urdf_path: The maker's URDF when the spec names one (``mjcf_path`` is then its
+            converted, cached MJCF), else None.
+        velocity_model_rad_s: Velocity limits the URDF gives per joint [rad/s] (used where
+            the spec sets none).
+        stance_flat_ankle: The spec's ``stance.ankle = "flat"``: the ankle is solved so that
+            toe and heel points are at one height (``stance["ankle"]`` holds 0 until then).
     """
 
     name: str
@@ -80,15 +89,21 @@ class RobotSpec:
     stance: Mapping[str, float]
     velocity_default_rad_s: float
     velocity_rad_s: Mapping[str, float]
+    urdf_path: Path | None = None
+    velocity_model_rad_s: Mapping[str, float] = field(default_factory=dict)
+    stance_flat_ankle: bool = False
 
     def velocity_limit(self, joint: str) -> float:
-        """Return the velocity limit of a joint [rad/s]."""
-        return self.velocity_rad_s.get(joint, self.velocity_default_rad_s)
+        """Return the velocity limit of a joint [rad/s]: spec override, model, spec default."""
+        if joint in self.velocity_rad_s:
+            return self.velocity_rad_s[joint]
+        return self.velocity_model_rad_s.get(joint, self.velocity_default_rad_s)
 
     @property
-    def files(self) -> tuple[Path, Path]:
-        """The files this robot is loaded from (spec, MJCF): never to be overwritten by a run."""
-        return (self.spec_path, self.mjcf_path)
+    def files(self) -> tuple[Path, ...]:
+        """The files this robot is loaded from (spec, MJCF[, URDF]): never overwritten by a run."""
+        extra = () if self.urdf_path is None else (self.urdf_path,)
+        return (self.spec_path, self.mjcf_path, *extra)
 
     def role_joints(self, role: str) -> tuple[str, ...]:
         """The distinct joints a pitch role drives: one (a central joint) or left and right."""
@@ -222,18 +237,28 @@ def _check_names(
                 )
 
 
-def _stance(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
+def _stance(path: Path, data: Mapping[str, Any], urdf: bool) -> tuple[dict[str, float], bool]:
+    """The stance angles [rad], and whether the ankle is to be solved for flat soles.
+
+    An MJCF spec's soles are flat when ``hip + knee + ankle = 0`` (its pitch axes are parallel
+    and its zero posture stands flat); a URDF spec may set ``ankle = "flat"`` instead, and its
+    flatness is checked on the model (`jumpgen.robot.model`), joint origins may be rotated.
+    """
     table = _table(path, data, "stance")
     _reject_unknown(path, table, STANCE_KEYS, "stance")
     stance = {}
+    flat = urdf and table.get("ankle") == "flat"
     for key in STANCE_KEYS:
         if key not in table:
             raise _fail(path, f"missing stance.{key} [rad]")
+        if key == "ankle" and flat:
+            stance[key] = 0.0
+            continue
         stance[key] = _number(path, table[key], f"stance.{key}")
     foot = stance["hip"] + stance["knee"] + stance["ankle"]
-    if abs(foot) > FLAT_SOLE_TOL_RAD:
+    if not urdf and abs(foot) > FLAT_SOLE_TOL_RAD:
         raise _fail(path, f"stance hip + knee + ankle = {foot:g} rad; it must be 0 (flat soles)")
-    return stance
+    return stance, flat
 
 
 def _velocities(
@@ -286,24 +311,104 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     data = _read_toml(p)
     _reject_unknown(p, data, TOP_KEYS, "")
     name = _string(p, data, "name", "")
-    mjcf_name = _string(p, data, "mjcf", "")
-    try:
-        mjcf = (p.parent / mjcf_name).resolve()
-    except (OSError, RuntimeError) as exc:
-        raise _fail(p, f"mjcf = {mjcf_name!r} cannot be resolved ({exc})") from None
+    if ("urdf" in data) == ("mjcf" in data):
+        raise _fail(p, 'give exactly one of mjcf = "..." and urdf = "..."')
+    urdf: Path | None = None
+    velocity_model: dict[str, float] = {}
+    if "urdf" in data:
+        urdf, mjcf, sites = _urdf_model(p, data)
+        velocity_model = urdf_velocity_limits(urdf)
+    else:
+        mjcf_name = _string(p, data, "mjcf", "")
+        try:
+            mjcf = (p.parent / mjcf_name).resolve()
+        except (OSError, RuntimeError) as exc:
+            raise _fail(p, f"mjcf = {mjcf_name!r} cannot be resolved ({exc})") from None
+        sites = _pairs(p, data, "sites", SITES)
     joints, site_names = _mjcf_names(p, mjcf)
     roles = _pairs(p, data, "roles", ROLES)
-    sites = _pairs(p, data, "sites", SITES)
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
     default, per_joint = _velocities(p, data, joints)
+    stance, flat = _stance(p, data, urdf is not None)
     return RobotSpec(
         name=name,
         spec_path=p,
         mjcf_path=mjcf,
         roles=MappingProxyType(roles),
         sites=MappingProxyType(sites),
-        stance=MappingProxyType(_stance(p, data)),
+        stance=MappingProxyType(stance),
         velocity_default_rad_s=default,
         velocity_rad_s=MappingProxyType(per_joint),
+        urdf_path=urdf,
+        velocity_model_rad_s=MappingProxyType(velocity_model),
+        stance_flat_ankle=flat,
     )
+
+
+def urdf_velocity_limits(urdf: Path) -> dict[str, float]:
+    """Joint name -> the URDF's ``<limit velocity>`` [rad/s] (joints that give one > 0)."""
+    out = {}
+    for joint in ET.parse(urdf).getroot().iter("joint"):
+        limit = joint.find("limit")
+        value = None if limit is None else limit.get("velocity")
+        if value is not None and float(value) > 0:
+            out[joint.get("name", "")] = float(value)
+    return out
+
+
+def _package_roots(path: Path, data: Mapping[str, Any]) -> list[Path]:
+    roots = data.get("package_roots", [])
+    if not isinstance(roots, list) or not all(isinstance(r, str) for r in roots):
+        raise _fail(path, "package_roots must be a list of folder names")
+    out = []
+    for r in roots:
+        folder = (path.parent / r).resolve()
+        if not folder.is_dir():
+            raise _fail(path, f"package_roots entry {r!r}: folder {folder} not found")
+        out.append(folder)
+    return [*out, *installed_package_roots()]
+
+
+def _contact_points(path: Path, data: Mapping[str, Any]) -> tuple[list[ContactPoint], float]:
+    table = _table(path, data, "contacts")
+    _reject_unknown(path, table, ("radius_m", *SITES), "contacts")
+    radius = _number(path, table.get("radius_m"), "contacts.radius_m")
+    if not 0 < radius < 0.1:
+        raise _fail(path, f"contacts.radius_m = {radius:g} must be in (0, 0.1) m")
+    points = []
+    for key in SITES:
+        entry = table.get(key)
+        if not isinstance(entry, dict):
+            raise _fail(
+                path,
+                f'missing contacts.{key} = {{ left = "...", right = "...", point_m = [x, y, z] }}',
+            )
+        _reject_unknown(path, entry, (*SIDES, "point_m"), f"contacts.{key}")
+        xyz = entry.get("point_m")
+        if not isinstance(xyz, list) or len(xyz) != 3:
+            raise _fail(
+                path, f"contacts.{key}.point_m must be [x, y, z] in the foot link frame [m]"
+            )
+        x, y, z = (_number(path, v, f"contacts.{key}.point_m") for v in xyz)
+        for side, sign in (("left", 1.0), ("right", -1.0)):
+            link = _string(path, entry, side, f"contacts.{key}.")
+            points.append(ContactPoint(key, side, link, (x, sign * y, z)))
+    return points, radius
+
+
+def _urdf_model(path: Path, data: Mapping[str, Any]) -> tuple[Path, Path, dict[str, SidePair]]:
+    """The URDF, its converted MJCF and the contact sites of a ``urdf = ...`` spec."""
+    roots = _package_roots(path, data)
+    name = _string(path, data, "urdf", "")
+    urdf = resolve_package_url(name, roots, f"robot spec {path}: urdf")
+    urdf = urdf if urdf.is_absolute() else (path.parent / urdf).resolve()
+    if not urdf.is_file():
+        raise _fail(path, f"urdf = {name!r}: file not found")
+    points, radius = _contact_points(path, data)
+    try:
+        mjcf = converted_mjcf(urdf, roots, points, radius)
+    except RobotSpecError as exc:
+        raise _fail(path, str(exc)) from None
+    sites = {key: SidePair(*(p.site for p in points if p.key == key)) for key in SITES}
+    return urdf, mjcf, sites
