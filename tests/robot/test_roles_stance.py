@@ -101,7 +101,17 @@ def test_limits_and_height(robot: Robot) -> None:
 
 def test_robot_info(robot: Robot) -> None:
     info = robot_info(robot)
-    assert set(info) == {"name", "mass_kg", "height_m", "dof", "mjcf_path", "joints"}
+    assert set(info) == {
+        "name",
+        "mass_kg",
+        "height_m",
+        "dof",
+        "mjcf_path",
+        "urdf_path",
+        "stance_rad",
+        "joints",
+    }
+    assert info["urdf_path"] is None and info["stance_rad"]["knee"] == 0.75
     assert info["dof"] == len(info["joints"]) == 22
     assert info["joints"][3] == {
         "name": "l_knee",

@@ -35,6 +35,8 @@ def robot_info(robot: Robot) -> dict[str, Any]:
         "height_m": robot.standing_height_m,
         "dof": robot.dof,
         "mjcf_path": str(robot.mjcf_path),
+        "urdf_path": None if robot.spec.urdf_path is None else str(robot.spec.urdf_path),
+        "stance_rad": dict(robot.spec.stance),
         "joints": joints,
     }
 
@@ -45,13 +47,19 @@ def format_robot_info(info: dict[str, Any]) -> str:
         f"robot {info['name']}: {info['dof']} joints, mass {info['mass_kg']:.2f} kg, "
         f"standing height {info['height_m']:.3f} m",
         f"MJCF {info['mjcf_path']}",
+        *([f"URDF {info['urdf_path']}"] if info.get("urdf_path") else []),
+        "stance [rad]: "
+        + ", ".join(f"{k} {v:+.4f}" for k, v in info.get("stance_rad", {}).items()),
         "",
-        f"{'joint':<18} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}",
     ]
+    w = max([18, *(len(j["name"]) for j in info["joints"])])
+    lines.append(
+        f"{'joint':<{w}} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}"
+    )
     for j in info["joints"]:
         lo, hi = j["range_rad"]
         lines.append(
-            f"{j['name']:<18} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
+            f"{j['name']:<{w}} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
             f"{j['torque_limit_nm']:>13.0f} {j['velocity_limit_rad_s']:>17.1f}"
         )
     return "\n".join(lines)
