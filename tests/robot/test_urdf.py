@@ -60,7 +60,7 @@ def test_g1_as_the_maker_gives_it(g1: Robot) -> None:
 
 
 def test_mujoco_and_pinocchio_are_one_model(g1: Robot) -> None:
-    """Centroidal momentum matrix at random configurations: Pinocchio (URDF) vs MuJoCo bodies."""
+    """Centroidal momentum at random states: Pinocchio (URDF) vs MuJoCo's ``mj_subtreeVel``."""
     data, mj = g1.pin_model.createData(), mujoco.MjData(g1.mj_model)
     rng = np.random.default_rng(7)
     for _ in range(5):
@@ -68,25 +68,11 @@ def test_mujoco_and_pinocchio_are_one_model(g1: Robot) -> None:
         q[BASE_NQ:] = rng.uniform(g1.joint_ranges_rad[:, 0], g1.joint_ranges_rad[:, 1])
         v = rng.normal(size=g1.pin_model.nv)
         h_pin = pin.computeCentroidalMomentum(g1.pin_model, data, q, v)
-        mj.qpos[:] = pin_to_mj_qpos(q)
+        mj.qpos[:], mj.qvel[:] = pin_to_mj_qpos(q), _pin_to_mj_qvel(q, v)
         mujoco.mj_forward(g1.mj_model, mj)
-        com = mj.subtree_com[0]
-        # MuJoCo's momentum of the same motion, body by body (linear, angular about the COM)
-        jacp, jacr = np.zeros((3, g1.mj_model.nv)), np.zeros((3, g1.mj_model.nv))
-        v_mj = _pin_to_mj_qvel(q, v)
-        lin, ang = np.zeros(3), np.zeros(3)
-        for b in range(1, g1.mj_model.nbody):
-            mujoco.mj_jac(g1.mj_model, mj, jacp, jacr, mj.xipos[b], b)
-            m = g1.mj_model.body_mass[b]
-            R = mj.ximat[b].reshape(3, 3)
-            vel, omega = jacp @ v_mj, jacr @ v_mj
-            lin += m * vel
-            ang += (
-                m * np.cross(mj.xipos[b] - com, vel)
-                + R @ np.diag(g1.mj_model.body_inertia[b]) @ R.T @ omega
-            )
-        assert np.allclose(h_pin.linear, lin, atol=1e-9)
-        assert np.allclose(h_pin.angular, ang, atol=1e-9)
+        mujoco.mj_subtreeVel(g1.mj_model, mj)
+        assert np.allclose(h_pin.linear, g1.mass_kg * mj.subtree_linvel[0], atol=1e-9)
+        assert np.allclose(h_pin.angular, mj.subtree_angmom[0], atol=1e-9)
 
 
 def _pin_to_mj_qvel(q: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -293,10 +293,8 @@ def check_same_dynamics(
     """Raise unless MuJoCo's model of the URDF has Pinocchio's mass, COM and momentum matrix.
 
     Compared at the neutral posture and at `samples` seeded random joint configurations:
-    total mass, whole-body COM and the centroidal momentum matrix's columns (MuJoCo's from
-    finite differences would be loose, so it is built from MuJoCo's body inertias: the
-    spatial momentum about the COM of unit joint rates, ``mj_subtreeVel``-free, via
-    ``mj_jac`` per body).
+    total mass, whole-body COM and the joint columns of the centroidal momentum matrix
+    (MuJoCo's built body by body from its inertias and ``mj_jac``, `_mj_centroidal_map`).
     """
     pin_data = pin_model.createData()
     mj_data = mujoco.MjData(mj_model)
