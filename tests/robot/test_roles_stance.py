@@ -107,11 +107,24 @@ def test_robot_info(robot: Robot) -> None:
         "height_m",
         "dof",
         "mjcf_path",
+        "source_path",
         "urdf_path",
         "stance_rad",
+        "stance_com",
+        "roles",
+        "contacts",
         "joints",
     }
     assert info["urdf_path"] is None and info["stance_rad"]["knee"] == 0.75
+    # the spec's comment: the stance trunk puts the COM over the heel-toe midpoint
+    # (arms at shoulder 0, elbow -0.3; info takes elbow 0, which moves it by < 3 % of the foot)
+    assert info["stance_com"]["com_over_foot"] == pytest.approx(0.5, abs=0.03)
+    assert [r["role"] for r in info["roles"]] == list(ROLES)
+    assert info["roles"][ROLES.index("knee")]["torque_limit_nm"] == 300.0
+    toe = info["contacts"][0]
+    assert toe["point"] == "toe_left" and toe["link"] == "l_foot"
+    assert toe["point_link_m"] == pytest.approx([0.16, 0.0, -0.0463])
+    assert toe["point_world_m"][2] == pytest.approx(robot.contact_radius_m, abs=1e-12)
     assert info["dof"] == len(info["joints"]) == 22
     assert info["joints"][3] == {
         "name": "l_knee",

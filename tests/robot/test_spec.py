@@ -49,7 +49,6 @@ def test_copy_loads(tmp_path: Path) -> None:
         (('elbow = { left = "l_elbow", right = "r_elbow" }\n', ""), "roles.elbow"),
         (("[stance]", "[stance"), "not valid TOML"),
         (('mjcf = "wathlete.xml"', 'mjcf = "nope.xml"'), "nope.xml"),
-        (("knee = 0.75", "knee = 0.8"), "flat soles"),
         (("knee = 0.75", ""), "stance.knee"),
         (("{ default = 15.0 }", "{ default = 15.0, l_kne = 3.0 }"), "l_kne"),
         (("{ default = 15.0 }", "{ default = -1.0 }"), "velocity_rad_s.default"),

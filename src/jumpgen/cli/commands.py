@@ -44,7 +44,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     if args.json:
         sys.stdout.write(json.dumps(info, indent=2) + "\n")
     else:
-        Console().print(format_robot_info(info), markup=False, highlight=False)
+        Console().print(format_robot_info(info), markup=False, highlight=False, soft_wrap=True)
     return 0
 
 

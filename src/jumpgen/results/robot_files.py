@@ -61,13 +61,13 @@ def _toml_str(value: str) -> str:
 
 
 def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
-    """An MJCF spec for a URDF spec's converted model: its sites, stance and velocity limits.
+    """An MJCF spec for a converted maker's model: its sites, stance and limits.
 
-    The copy names the converted MJCF (checked against Pinocchio's model of the URDF when it
-    was made) and writes the URDF's velocity limits out, since an MJCF carries none.
+    The copy names the converted MJCF (checked against Pinocchio's model of the maker's file
+    when it was made) and writes the URDF's velocity limits out, since an MJCF carries none.
     """
     lines = [
-        f"# Copy of {spec.spec_path} (URDF {spec.urdf_path}), converted by jumpgen",
+        f"# Copy of {spec.spec_path} ({spec.source_path}), converted by jumpgen",
         f"name = {_toml_str(spec.name)}",
         f"mjcf = {_toml_str(mjcf_name)}",
         "[roles]",
@@ -85,13 +85,15 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
         "[limits.velocity_rad_s]",
         f"default = {spec.velocity_default_rad_s!r}",
         *(f"{k} = {v!r}" for k, v in {**spec.velocity_model_rad_s, **spec.velocity_rad_s}.items()),
+        *(["[limits.torque_nm]"] if spec.torque_nm else []),
+        *(f"{k} = {v!r}" for k, v in spec.torque_nm.items()),
     ]
     return "\n".join(lines) + "\n"
 
 
 def _spec_text(spec: RobotSpec, mjcf_name: str) -> str:
     """The spec's text, with its ``mjcf`` key pointing at `mjcf_name` beside it."""
-    if spec.urdf_path is not None:
+    if spec.source_path is not None:
         return _converted_spec_text(spec, mjcf_name)
     text = spec.spec_path.read_text(encoding="utf-8")
     if tomllib.loads(text).get("mjcf") == mjcf_name:

@@ -1,20 +1,18 @@
-"""Data and human view of ``jumpgen robot info``."""
+"""Data and human view of ``jumpgen robot info``: what jumpgen will use of a robot."""
 
 from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+import pinocchio as pin
+
 from jumpgen.robot.model import Robot
+from jumpgen.robot.spec import ROLES
 
 
-def robot_info(robot: Robot) -> dict[str, Any]:
-    """Return the robot summary as plain JSON-able data.
-
-    Returns:
-        A dict with keys ``name, mass_kg, height_m, dof, mjcf_path, joints``; each joint is
-        ``{name, range_rad: [lo, hi], torque_limit_nm, velocity_limit_rad_s}``.
-    """
-    joints = [
+def _joints(robot: Robot) -> list[dict[str, Any]]:
+    return [
         {
             "name": name,
             "range_rad": [float(lo), float(hi)],
@@ -29,37 +27,128 @@ def robot_info(robot: Robot) -> dict[str, Any]:
             strict=True,
         )
     ]
+
+
+def _roles(robot: Robot) -> list[dict[str, Any]]:
+    """Per pitch role: its joints and the limits the method plans with (the strictest side)."""
+    out = []
+    for k, role in enumerate(ROLES):
+        names = robot.role_joint_names[role]
+        lo, hi = robot.role_ranges_rad[k]
+        out.append(
+            {
+                "role": role,
+                "joints": list(names),
+                "range_rad": [float(lo), float(hi)],
+                "torque_limit_nm": min(
+                    float(robot.torque_limits_nm[robot.joint_index(n)]) for n in names
+                ),
+                "velocity_limit_rad_s": float(robot.role_velocity_limits_rad_s[k]),
+            }
+        )
+    return out
+
+
+def _contacts(robot: Robot, q: np.ndarray) -> list[dict[str, Any]]:
+    """Each contact sphere: its link, centre in the link frame and in the world in the stance."""
+    model = robot.mj_model
+    world = robot.contact_points_world(q)  # l_toe, r_toe, l_heel, r_heel: SPHERE_ORDER
+    return [
+        {
+            "point": f"{s.key}_{s.side}",
+            "link": model.body(int(model.site_bodyid[s.site_id])).name,
+            "point_link_m": [float(v) for v in model.site_pos[s.site_id]],
+            "point_world_m": [float(v) for v in world[k]],
+            "radius_m": s.radius_m,
+        }
+        for k, s in enumerate(robot.contact_spheres)
+    ]
+
+
+def _stance_com(robot: Robot, q: np.ndarray) -> dict[str, float]:
+    """The stance COM [m] and where it stands over the foot (0 heel point, 1 toe point)."""
+    com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
+    pts = robot.contact_points_world(q)
+    toe_x, heel_x = float(pts[:2, 0].mean()), float(pts[2:, 0].mean())
+    return {
+        "com_x_m": float(com[0]),
+        "com_y_m": float(com[1]),
+        "com_z_m": float(com[2]),
+        "toe_x_m": toe_x,
+        "heel_x_m": heel_x,
+        "com_over_foot": (float(com[0]) - heel_x) / (toe_x - heel_x),
+    }
+
+
+def robot_info(robot: Robot) -> dict[str, Any]:
+    """Return the robot summary as plain JSON-able data.
+
+    The stance is taken with both arms at 0 rad (shoulder and elbow).
+
+    Returns:
+        A dict with keys ``name, mass_kg, height_m, dof, mjcf_path, source_path, urdf_path,
+        stance_rad, stance_com, roles, contacts, joints``; each joint is
+        ``{name, range_rad: [lo, hi], torque_limit_nm, velocity_limit_rad_s}``.
+    """
+    q = robot.stance_q(0.0, 0.0)
+    source = robot.spec.source_path
     return {
         "name": robot.name,
         "mass_kg": robot.mass_kg,
         "height_m": robot.standing_height_m,
         "dof": robot.dof,
         "mjcf_path": str(robot.mjcf_path),
+        "source_path": None if source is None else str(source),
         "urdf_path": None if robot.spec.urdf_path is None else str(robot.spec.urdf_path),
         "stance_rad": dict(robot.spec.stance),
-        "joints": joints,
+        "stance_com": _stance_com(robot, q),
+        "roles": _roles(robot),
+        "contacts": _contacts(robot, q),
+        "joints": _joints(robot),
     }
+
+
+def _vec(values: list[float]) -> str:
+    return "[" + ", ".join(f"{v:+.4f}" for v in values) + "]"
 
 
 def format_robot_info(info: dict[str, Any]) -> str:
     """Render `robot_info` output as a plain-text table for the terminal."""
+    com = info["stance_com"]
     lines = [
         f"robot {info['name']}: {info['dof']} joints, mass {info['mass_kg']:.2f} kg, "
         f"standing height {info['height_m']:.3f} m",
         f"MJCF {info['mjcf_path']}",
-        *([f"URDF {info['urdf_path']}"] if info.get("urdf_path") else []),
-        "stance [rad]: "
-        + ", ".join(f"{k} {v:+.4f}" for k, v in info.get("stance_rad", {}).items()),
+        *([f"from {info['source_path']}"] if info.get("source_path") else []),
+        "stance [rad]: " + ", ".join(f"{k} {v:+.4f}" for k, v in info["stance_rad"].items()),
+        f"stance COM (arms at 0): x {com['com_x_m']:+.4f}, z {com['com_z_m']:.4f} m; "
+        f"{com['com_over_foot'] * 100:.0f} % of the way from heel "
+        f"({com['heel_x_m']:+.4f} m) to toe ({com['toe_x_m']:+.4f} m)",
         "",
+        f"{'role':<9} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}  joints",
     ]
+    for r in info["roles"]:
+        lo, hi = r["range_rad"]
+        lines.append(
+            f"{r['role']:<9} {f'[{lo:+.2f}, {hi:+.2f}]':>17} {r['torque_limit_nm']:>13.1f} "
+            f"{r['velocity_limit_rad_s']:>17.1f}  {', '.join(r['joints'])}"
+        )
+    lines += ["", f"{'contact':<11} {'link':<24} {'in the link [m]':>27} {'stance world [m]':>27}"]
+    for c in info["contacts"]:
+        lines.append(
+            f"{c['point']:<11} {c['link']:<24} {_vec(c['point_link_m']):>27} "
+            f"{_vec(c['point_world_m']):>27}"
+        )
+    lines.append(f"contact sphere radius {info['contacts'][0]['radius_m']} m")
     w = max([18, *(len(j["name"]) for j in info["joints"])])
-    lines.append(
-        f"{'joint':<{w}} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}"
-    )
+    lines += [
+        "",
+        f"{'joint':<{w}} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}",
+    ]
     for j in info["joints"]:
         lo, hi = j["range_rad"]
         lines.append(
             f"{j['name']:<{w}} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
-            f"{j['torque_limit_nm']:>13.0f} {j['velocity_limit_rad_s']:>17.1f}"
+            f"{j['torque_limit_nm']:>13.1f} {j['velocity_limit_rad_s']:>17.1f}"
         )
     return "\n".join(lines)

@@ -176,12 +176,24 @@ def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
 
 def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     # The MJCF <freejoint> becomes a JointModelFreeFlyer; passing a root joint would add a
-    # second one on top of it, so the one-argument form is the right call. A URDF has no
-    # base joint: Pinocchio adds the free flyer, and loads the maker's file itself.
-    if spec.urdf_path is not None:
-        model = pin.buildModelFromUrdf(str(spec.urdf_path), pin.JointModelFreeFlyer())
-    else:
-        model = pin.buildModelFromMJCF(str(spec.mjcf_path))
+    # second one on top of it, so the one-argument form is the right call. A URDF (or a
+    # maker's MJCF without a free joint) has no base joint: Pinocchio adds the free flyer.
+    # A maker's model is loaded from the maker's file itself, not from its conversion.
+    source = spec.source_path
+    try:
+        if source is not None and source.suffix.lower() == ".urdf":
+            model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer())
+        else:
+            model = pin.buildModelFromMJCF(str(source or spec.mjcf_path))
+            if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
+                model = pin.buildModelFromMJCFAndRootJoint(
+                    str(source), pin.JointModelFreeFlyer(), "root"
+                )
+    except (RuntimeError, ValueError) as exc:
+        raise RobotSpecError(
+            f"robot spec {spec.spec_path}: Pinocchio cannot load {source or spec.mjcf_path}: "
+            f"{str(exc).strip()}"
+        ) from None
     if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
         raise RobotSpecError(
             f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
@@ -212,10 +224,14 @@ def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> in
 
 
 def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
+    """Per joint, the servo's force range bound [N·m]; the spec's overrides set it first."""
     limits = np.full(len(joints), np.inf)
     for a in range(model.nu):
         jid = int(model.actuator_trnid[a, 0])
         name = model.joint(jid).name
+        if name in spec.torque_nm:  # the simulation uses this very model: one limit
+            model.actuator_forcelimited[a] = 1
+            model.actuator_forcerange[a] = (-spec.torque_nm[name], spec.torque_nm[name])
         if name in joints and model.actuator_forcelimited[a]:
             limits[joints.index(name)] = float(np.max(np.abs(model.actuator_forcerange[a])))
     missing = [n for n, t in zip(joints, limits, strict=True) if not np.isfinite(t)]
@@ -236,7 +252,7 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     mj_model = _load_mujoco(spec)
     joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
     pin_model = _load_pinocchio(spec, joints)
-    if spec.urdf_path is not None:
+    if spec.source_path is not None:
         check_same_dynamics(spec, pin_model, mj_model)
     site_ids = {
         key: (
@@ -269,8 +285,8 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
             [[ranges[list(idx), 0].max(), ranges[list(idx), 1].min()] for idx in indices]
         ),
     )
-    if spec.urdf_path is not None:
-        robot = _with_flat_stance(robot)
+    check_contacts_on_feet(robot)
+    robot = _with_flat_stance(robot)
     logger.info(
         "loaded robot %s: %d joints, %.3f kg from %s",
         spec.name,
@@ -325,7 +341,7 @@ def check_same_dynamics(
                 worst, what = e, name
     if worst > DYNAMICS_TOL:
         raise RobotSpecError(
-            f"robot spec {spec.spec_path}: MuJoCo's model of {spec.urdf_path} differs from "
+            f"robot spec {spec.spec_path}: MuJoCo's model of {spec.source_path} differs from "
             f"Pinocchio's ({what}: {worst:.3g} > {DYNAMICS_TOL:g})"
         )
 
@@ -377,8 +393,64 @@ def flat_ankle_rad(robot: Robot) -> float:
     return float(brentq(lambda a: _sole_tilt_m(robot, a, 0), grid[i], grid[i + 1], xtol=1e-12))
 
 
+FOOT_MARGIN_M = 0.02
+"""A contact point may lie this far outside its foot link's geometry box [m]."""
+
+
+def foot_box_m(model: mujoco.MjModel, body: int, skip: set[int]) -> FloatArray | None:
+    """(2, 3) lower and upper corner of a body's geoms' bounding box in the body frame [m].
+
+    Every geom of the body (visual or colliding) but those in `skip` counts, by the corners of
+    its MuJoCo bounding box (``geom_aabb``); None when the body has no other geom.
+    """
+    corners = []
+    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != body or g in skip:
+            continue
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, model.geom_quat[g])
+        local = centre + signs * half
+        corners.append(model.geom_pos[g] + local @ R.reshape(3, 3).T)
+    if not corners:
+        return None
+    pts = np.vstack(corners)
+    return np.array([pts.min(axis=0), pts.max(axis=0)])
+
+
+def check_contacts_on_feet(robot: Robot) -> None:
+    """Raise when a toe/heel point lies outside its foot link's geometry (`FOOT_MARGIN_M`).
+
+    A point given in the wrong frame or unit (millimetres, the shank's frame) lands away from
+    the foot; the foot's geometry box is the independent evidence of where the foot is.
+    """
+    model = robot.mj_model
+    spheres = {s.geom_id for s in robot.contact_spheres}
+    section = "contacts" if robot.spec.source_path is not None else "sites"
+    for sphere in robot.contact_spheres:
+        body = int(model.site_bodyid[sphere.site_id])
+        box = foot_box_m(model, body, spheres)
+        if box is None:
+            logger.debug("foot body %s has no geometry to check contacts against", body)
+            continue
+        point = model.site_pos[sphere.site_id]
+        outside = float(np.max(np.maximum(box[0] - point, point - box[1])))
+        if outside > FOOT_MARGIN_M:
+            ranges = ", ".join(
+                f"{axis} [{lo:+.3f}, {hi:+.3f}]"
+                for axis, lo, hi in zip("xyz", box[0], box[1], strict=True)
+            )
+            raise RobotSpecError(
+                f"robot spec {robot.spec.spec_path}: {section}.{sphere.key}.{sphere.side} point "
+                f"{np.round(point, 4).tolist()} m lies {outside:.3f} m outside link "
+                f"{model.body(body).name!r} (its geometry spans {ranges} m in the link frame; "
+                f"allowed {FOOT_MARGIN_M} m)"
+            )
+
+
 def _with_flat_stance(robot: Robot) -> Robot:
-    """`robot` with a URDF spec's stance ankle solved (if asked) and its soles checked flat."""
+    """`robot` with the stance ankle solved (if the spec asks) and its soles checked flat."""
     spec = robot.spec
     if spec.stance_flat_ankle:
         stance = MappingProxyType(dict(spec.stance, ankle=flat_ankle_rad(robot)))

@@ -1,24 +1,28 @@
-"""Robot spec: the TOML beside the MJCF naming the pitch roles, contact sites and stance.
+"""Robot spec: the TOML beside a robot's model naming the pitch roles, contacts and stance.
 
 A spec file looks like ``data/wathlete/robot.toml``::
 
     name = "wathlete"
-    mjcf = "wathlete.xml"            # relative to the spec file
+    mjcf = "wathlete.xml"            # relative to the spec file; or urdf = "package://..."
     [roles]                          # the six sagittal pitch roles, per side
-    knee = { left = "l_knee", right = "r_knee" }   # ... shoulder, elbow, trunk, hip, ankle
-    [sites]
+    knee = { left = "l_knee", right = "r_knee" }   # ... shoulder, elbow, trunk, hip, knee, ankle
+    [sites]                          # an MJCF written for jumpgen: its contact-sphere sites
     toe = { left = "l_toe", right = "r_toe" }
     heel = { left = "l_heel", right = "r_heel" }
-    [stance]                         # rad; hip + knee + ankle = 0 (soles flat)
+    [stance]                         # rad; ankle may be "flat" (solved for flat soles)
     trunk = 0.18
     hip = -0.2
     knee = 0.45
     ankle = -0.25
     [limits]
     velocity_rad_s = { default = 15.0 }   # plus optional per-joint overrides
+    torque_nm = { l_knee = 200.0 }        # optional per-joint overrides of the model's
 
-Keys and tables other than these (e.g. a misspelt ``[limit]``) are rejected, like unknown
-keys of a configuration; every error is one line naming the file.
+A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
+instead of ``[sites]``: toe and heel points in the foot link's frame, from which the converted
+model gets its contact spheres (`jumpgen.robot.model_import`). Keys and tables other than
+these (e.g. a misspelt ``[limit]``) are rejected, like unknown keys of a configuration; every
+error is one line naming the file.
 """
 
 from __future__ import annotations
@@ -35,8 +39,8 @@ from typing import Any
 import mujoco
 
 from jumpgen.errors import RobotSpecError
+from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
-from jumpgen.robot.urdf_import import ContactPoint, converted_mjcf
 
 ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 """The six sagittal pitch roles of the paper, in the order of every 6-vector of role values."""
@@ -46,10 +50,9 @@ STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
 TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
-LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s",)
+LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm")
 SIDES: tuple[str, ...] = ("left", "right")
 BUILTIN_SPEC = Path(__file__).resolve().parent / "data" / "wathlete" / "robot.toml"
-FLAT_SOLE_TOL_RAD = 1e-6
 
 
 @dataclass(frozen=True)
@@ -62,23 +65,25 @@ class SidePair:
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """What jumpgen needs to know about a robot beyond its MJCF.
+    """What jumpgen needs to know about a robot beyond its model file.
 
     Attributes:
         name: Robot name.
         spec_path: The spec TOML file (absolute).
-        mjcf_path: The MJCF file (absolute).
+        mjcf_path: The MJCF file MuJoCo simulates (absolute): the spec's own, or the
+            converted, cached model of `source_path`.
         roles: Role name (see `ROLES`) -> joints on the left and right.
         sites: ``"toe"`` / ``"heel"`` -> contact-sphere centre sites on the left and right.
         stance: ``"trunk"``, ``"hip"``, ``"knee"``, ``"ankle"`` -> stance pitch angle [rad].
         velocity_default_rad_s: Velocity limit of every joint not overridden [rad/s].
         velocity_rad_s: Per-joint velocity limit overrides [rad/s].
-        urdf_path: The maker's URDF when the spec names one (``mjcf_path`` is then its
-            converted, cached MJCF), else None.
+        source_path: The maker's URDF or MJCF when the spec gives ``[contacts]``
+            (``mjcf_path`` is then its conversion; Pinocchio loads this file), else None.
         velocity_model_rad_s: Velocity limits the URDF gives per joint [rad/s] (used where
             the spec sets none).
         stance_flat_ankle: The spec's ``stance.ankle = "flat"``: the ankle is solved so that
             toe and heel points are at one height (``stance["ankle"]`` holds 0 until then).
+        torque_nm: Per-joint torque limit overrides [N·m] (the servos' force range).
     """
 
     name: str
@@ -89,9 +94,16 @@ class RobotSpec:
     stance: Mapping[str, float]
     velocity_default_rad_s: float
     velocity_rad_s: Mapping[str, float]
-    urdf_path: Path | None = None
+    source_path: Path | None = None
     velocity_model_rad_s: Mapping[str, float] = field(default_factory=dict)
     stance_flat_ankle: bool = False
+    torque_nm: Mapping[str, float] = field(default_factory=dict)
+
+    @property
+    def urdf_path(self) -> Path | None:
+        """The maker's URDF, when the model comes from one."""
+        src = self.source_path
+        return src if src is not None and src.suffix.lower() == ".urdf" else None
 
     def velocity_limit(self, joint: str) -> float:
         """Return the velocity limit of a joint [rad/s]: spec override, model, spec default."""
@@ -101,8 +113,8 @@ class RobotSpec:
 
     @property
     def files(self) -> tuple[Path, ...]:
-        """The files this robot is loaded from (spec, MJCF[, URDF]): never overwritten by a run."""
-        extra = () if self.urdf_path is None else (self.urdf_path,)
+        """The files the robot loads from (spec, MJCF[, source]): never overwritten by a run."""
+        extra = () if self.source_path is None else (self.source_path,)
         return (self.spec_path, self.mjcf_path, *extra)
 
     def role_joints(self, role: str) -> tuple[str, ...]:
@@ -237,17 +249,16 @@ def _check_names(
                 )
 
 
-def _stance(path: Path, data: Mapping[str, Any], urdf: bool) -> tuple[dict[str, float], bool]:
+def _stance(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, float], bool]:
     """The stance angles [rad], and whether the ankle is to be solved for flat soles.
 
-    An MJCF spec's soles are flat when ``hip + knee + ankle = 0`` (its pitch axes are parallel
-    and its zero posture stands flat); a URDF spec may set ``ankle = "flat"`` instead, and its
-    flatness is checked on the model (`jumpgen.robot.model`), joint origins may be rotated.
+    Flat soles are checked on the model (`jumpgen.robot.model`), not by an angle rule: joint
+    origins may be rotated, so ``hip + knee + ankle = 0`` need not level the foot.
     """
     table = _table(path, data, "stance")
     _reject_unknown(path, table, STANCE_KEYS, "stance")
     stance = {}
-    flat = urdf and table.get("ankle") == "flat"
+    flat = table.get("ankle") == "flat"
     for key in STANCE_KEYS:
         if key not in table:
             raise _fail(path, f"missing stance.{key} [rad]")
@@ -255,54 +266,62 @@ def _stance(path: Path, data: Mapping[str, Any], urdf: bool) -> tuple[dict[str, 
             stance[key] = 0.0
             continue
         stance[key] = _number(path, table[key], f"stance.{key}")
-    foot = stance["hip"] + stance["knee"] + stance["ankle"]
-    if not urdf and abs(foot) > FLAT_SOLE_TOL_RAD:
-        raise _fail(path, f"stance hip + knee + ankle = {foot:g} rad; it must be 0 (flat soles)")
     return stance, flat
 
 
-def _velocities(
+def _joint_table(
+    path: Path, limits: Mapping[str, Any], key: str, joints: list[str] | None, default: bool = False
+) -> dict[str, float]:
+    """``limits.<key>``: joint -> a positive number (``default`` too, if allowed).
+
+    `joints` None skips the name check (before the model that has the names exists).
+    """
+    table = limits.get(key, {})
+    if not isinstance(table, dict):
+        raise _fail(path, f"limits.{key} must be a table {{ joint = value, ... }}")
+    out = {}
+    for name, value in table.items():
+        named = name != "default" or not default
+        if named and joints is not None and name not in joints:
+            raise _fail(
+                path,
+                f"limits.{key}.{name} names joint {name!r}, which the model does not "
+                f"have; joints: {', '.join(joints)}",
+            )
+        out[name] = _number(path, value, f"limits.{key}.{name}")
+        if out[name] <= 0:
+            raise _fail(path, f"limits.{key}.{name} = {out[name]:g} must be > 0")
+    return out
+
+
+def _limits(
     path: Path, data: Mapping[str, Any], joints: list[str]
-) -> tuple[float, dict[str, float]]:
+) -> tuple[float, dict[str, float], dict[str, float]]:
+    """Velocity default and overrides [rad/s], torque overrides [N·m] of ``[limits]``."""
     limits = data.get("limits", {})
     if not isinstance(limits, dict):
         raise _fail(path, "limits must be a table [limits]")
     _reject_unknown(path, limits, LIMIT_KEYS, "limits")
-    table = limits.get("velocity_rad_s", {})
-    if not isinstance(table, dict):
-        raise _fail(path, "limits.velocity_rad_s must be a table { default = ..., joint = ... }")
-    default = _number(path, table.get("default", 15.0), "limits.velocity_rad_s.default")
-    per_joint = {}
-    for key, value in table.items():
-        if key == "default":
-            continue
-        if key not in joints:
-            raise _fail(
-                path,
-                f"limits.velocity_rad_s.{key} names joint {key!r}, which the "
-                f"MJCF does not have; joints: {', '.join(joints)}",
-            )
-        per_joint[key] = _number(path, value, f"limits.velocity_rad_s.{key}")
-    for key, value in [("default", default), *per_joint.items()]:
-        if value <= 0:
-            raise _fail(path, f"limits.velocity_rad_s.{key} = {value:g} must be > 0")
-    return default, per_joint
+    velocity = _joint_table(path, limits, "velocity_rad_s", joints, default=True)
+    default = velocity.pop("default", 15.0)
+    return default, velocity, _joint_table(path, limits, "torque_nm", joints, default=False)
 
 
 def load_spec(path: str | Path | None = None) -> RobotSpec:
-    """Load and validate a robot spec TOML against its MJCF.
+    """Load and validate a robot spec TOML against its model.
 
     Args:
         path: The spec file; ``None`` loads the built-in WATHLETE-class humanoid.
 
     Returns:
-        The validated spec, with absolute paths.
+        The validated spec, with absolute paths; a maker's model (a ``urdf``, or an ``mjcf``
+        with ``[contacts]``) is converted (or found in the cache) here.
 
     Raises:
         RobotSpecError: The file is missing, unreadable or not TOML, a key is missing or
-            unknown (a misspelt table too), the MJCF is unreadable or does not compile, or a
-            role, site or limit names a joint or site that the MJCF lacks (one line naming
-            it and the file).
+            unknown (a misspelt table too), the model is unreadable or does not compile, or a
+            role, site, link or limit names a joint, site or link that the model lacks (one
+            line naming it and the file).
     """
     try:
         p = Path(path).resolve() if path is not None else BUILTIN_SPEC
@@ -313,24 +332,29 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     name = _string(p, data, "name", "")
     if ("urdf" in data) == ("mjcf" in data):
         raise _fail(p, 'give exactly one of mjcf = "..." and urdf = "..."')
-    urdf: Path | None = None
+    if "urdf" in data and "sites" in data:
+        raise _fail(p, "a URDF has no sites: give the toe and heel points as [contacts]")
+    if ("sites" in data) == ("contacts" in data) and "mjcf" in data:
+        raise _fail(
+            p,
+            "give exactly one of [sites] (sites of an MJCF written for jumpgen) and "
+            "[contacts] (points in the foot links of a maker's model)",
+        )
+    source: Path | None = None
     velocity_model: dict[str, float] = {}
-    if "urdf" in data:
-        urdf, mjcf, sites = _urdf_model(p, data)
-        velocity_model = urdf_velocity_limits(urdf)
+    if "contacts" in data:
+        source, mjcf, sites = _converted_model(p, data)
+        if source.suffix.lower() == ".urdf":
+            velocity_model = urdf_velocity_limits(source)
     else:
-        mjcf_name = _string(p, data, "mjcf", "")
-        try:
-            mjcf = (p.parent / mjcf_name).resolve()
-        except (OSError, RuntimeError) as exc:
-            raise _fail(p, f"mjcf = {mjcf_name!r} cannot be resolved ({exc})") from None
+        mjcf = _model_path(p, data, "mjcf")
         sites = _pairs(p, data, "sites", SITES)
     joints, site_names = _mjcf_names(p, mjcf)
     roles = _pairs(p, data, "roles", ROLES)
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
-    default, per_joint = _velocities(p, data, joints)
-    stance, flat = _stance(p, data, urdf is not None)
+    default, per_joint, torque = _limits(p, data, joints)
+    stance, flat = _stance(p, data)
     return RobotSpec(
         name=name,
         spec_path=p,
@@ -340,10 +364,20 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         stance=MappingProxyType(stance),
         velocity_default_rad_s=default,
         velocity_rad_s=MappingProxyType(per_joint),
-        urdf_path=urdf,
+        source_path=source,
         velocity_model_rad_s=MappingProxyType(velocity_model),
         stance_flat_ankle=flat,
+        torque_nm=MappingProxyType(torque),
     )
+
+
+def _model_path(path: Path, data: Mapping[str, Any], key: str) -> Path:
+    """The file of a ``mjcf = "..."`` key, relative to the spec."""
+    name = _string(path, data, key, "")
+    try:
+        return (path.parent / name).resolve()
+    except (OSError, RuntimeError) as exc:
+        raise _fail(path, f"{key} = {name!r} cannot be resolved ({exc})") from None
 
 
 def urdf_velocity_limits(urdf: Path) -> dict[str, float]:
@@ -397,18 +431,31 @@ def _contact_points(path: Path, data: Mapping[str, Any]) -> tuple[list[ContactPo
     return points, radius
 
 
-def _urdf_model(path: Path, data: Mapping[str, Any]) -> tuple[Path, Path, dict[str, SidePair]]:
-    """The URDF, its converted MJCF and the contact sites of a ``urdf = ...`` spec."""
+def _source(path: Path, data: Mapping[str, Any], roots: list[Path]) -> Path:
+    """The maker's file of a converted spec: ``urdf`` (``package://`` resolved) or ``mjcf``."""
+    key = "urdf" if "urdf" in data else "mjcf"
+    name = _string(path, data, key, "")
+    if key == "urdf":
+        source = resolve_package_url(name, roots, f"robot spec {path}: urdf")
+        source = source if source.is_absolute() else (path.parent / source).resolve()
+    else:
+        source = _model_path(path, data, key)
+    if not source.is_file():
+        raise _fail(path, f"{key} = {name!r}: file not found")
+    return source
+
+
+def _converted_model(path: Path, data: Mapping[str, Any]) -> tuple[Path, Path, dict[str, SidePair]]:
+    """The maker's file, its converted MJCF and the contact sites of a ``[contacts]`` spec."""
     roots = _package_roots(path, data)
-    name = _string(path, data, "urdf", "")
-    urdf = resolve_package_url(name, roots, f"robot spec {path}: urdf")
-    urdf = urdf if urdf.is_absolute() else (path.parent / urdf).resolve()
-    if not urdf.is_file():
-        raise _fail(path, f"urdf = {name!r}: file not found")
+    source = _source(path, data, roots)
     points, radius = _contact_points(path, data)
+    limits = data.get("limits", {})
+    torque = _joint_table(path, limits, "torque_nm", None) if isinstance(limits, dict) else {}
+    req = ConversionRequest(source, tuple(roots), tuple(points), radius, torque)
     try:
-        mjcf = converted_mjcf(urdf, roots, points, radius)
+        mjcf = converted_mjcf(req)
     except RobotSpecError as exc:
         raise _fail(path, str(exc)) from None
     sites = {key: SidePair(*(p.site for p in points if p.key == key)) for key in SITES}
-    return urdf, mjcf, sites
+    return source, mjcf, sites
