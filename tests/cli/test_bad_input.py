@@ -21,6 +21,7 @@ from jumpgen.results import MARKER
 from unprivileged import shared_folder, unprivileged
 
 COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact"
+G1_SPEC = Path(__file__).resolve().parents[2] / "robots" / "g1" / "robot.toml"
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,18 @@ def _spec_edit(old: str, new: str) -> Callable[[Path], None]:
         text = spec.read_text(encoding="utf-8")
         assert old in text
         spec.write_text(text.replace(old, new), encoding="utf-8")
+
+    return setup
+
+
+def _g1_edit(old: str, new: str) -> Callable[[Path], None]:
+    """The G1's spec (a maker's URDF) in ``g1/robot.toml``, with one edit."""
+
+    def setup(s: Path) -> None:
+        text = G1_SPEC.read_text(encoding="utf-8")
+        assert old in text
+        (s / "g1").mkdir()
+        (s / "g1" / "robot.toml").write_text(text.replace(old, new), encoding="utf-8")
 
     return setup
 
@@ -205,6 +218,36 @@ CASES = [
         _spec_edit("[limits]", "[limit]"),
     ),
     Case("mjcf-error", f"{PLAN} --robot my/robot.toml --out o", "compact.xml", _mjcf_break),
+    Case(
+        "urdf-unknown-link",
+        "robot info --robot g1/robot.toml",
+        "contacts.toe.left names link 'left_foot'",
+        _g1_edit('toe = { left = "left_ankle_roll_link"', 'toe = { left = "left_foot"'),
+    ),
+    Case(
+        "urdf-contact-outside-foot",
+        "robot info --robot g1/robot.toml",
+        "contacts.heel.left point [-0.5, 0.0, -0.03] m lies 0.434 m outside link",
+        _g1_edit("point_m = [-0.05, 0.0, -0.03]", "point_m = [-0.5, 0.0, -0.03]"),
+    ),
+    Case(
+        "urdf-missing-package-root",
+        f"{PLAN} --robot g1/robot.toml --out o",
+        "no package root holds package 'g1_robots'",
+        _g1_edit("package://example-robot-data/robots/", "package://g1_robots/"),
+    ),
+    Case(
+        "urdf-package-root-not-a-folder",
+        "robot info --robot g1/robot.toml",
+        "package_roots entry 'ros_ws/src'",
+        _g1_edit('name = "g1"', 'name = "g1"\npackage_roots = ["ros_ws/src"]'),
+    ),
+    Case(
+        "urdf-torque-unknown-joint",
+        "robot info --robot g1/robot.toml",
+        "limits.torque_nm.left_knee names joint 'left_knee'",
+        _g1_edit('ankle = "flat"', 'ankle = "flat"\n[limits]\ntorque_nm = { left_knee = 90.0 }'),
+    ),
     # report of a results folder
     Case("report-missing", "report nope", "nope"),
     Case("report-not-results", "report u", ".jumpgen-results"),
@@ -241,9 +284,16 @@ def saved_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.fixture(scope="module")
+def model_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Converted makers' models, outside the sandbox (whose every file is compared)."""
+    return tmp_path_factory.mktemp("model-cache")
+
+
 @pytest.fixture
-def sandbox(saved_run: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+def sandbox(saved_run: Path, model_cache: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     """A folder every user may enter: a user's folder, a robot, saved results, a link."""
+    monkeypatch.setenv("JUMPGEN_CACHE", str(model_cache))
     with shared_folder("jumpgen-bad-input-") as s:
         yield _fill(s, saved_run, monkeypatch)
 

@@ -15,7 +15,7 @@ import pinocchio as pin
 import pytest
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot import load_robot, pin_to_mj_qpos
+from jumpgen.robot import load_robot, pin_to_mj_qpos, pin_to_mj_qvel
 from jumpgen.robot.model import BASE_NQ, Robot, check_same_dynamics
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
 from jumpgen.robot.spec import load_spec
@@ -68,19 +68,11 @@ def test_mujoco_and_pinocchio_are_one_model(g1: Robot) -> None:
         q[BASE_NQ:] = rng.uniform(g1.joint_ranges_rad[:, 0], g1.joint_ranges_rad[:, 1])
         v = rng.normal(size=g1.pin_model.nv)
         h_pin = pin.computeCentroidalMomentum(g1.pin_model, data, q, v)
-        mj.qpos[:], mj.qvel[:] = pin_to_mj_qpos(q), _pin_to_mj_qvel(q, v)
+        mj.qpos[:], mj.qvel[:] = pin_to_mj_qpos(q), pin_to_mj_qvel(q, v)
         mujoco.mj_forward(g1.mj_model, mj)
         mujoco.mj_subtreeVel(g1.mj_model, mj)
         assert np.allclose(h_pin.linear, g1.mass_kg * mj.subtree_linvel[0], atol=1e-9)
         assert np.allclose(h_pin.angular, mj.subtree_angmom[0], atol=1e-9)
-
-
-def _pin_to_mj_qvel(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Pinocchio's local base velocity -> MuJoCo's (world linear, local angular)."""
-    R = pin.Quaternion(q[6], *q[3:6]).toRotationMatrix()
-    out = v.copy()
-    out[:3] = R @ v[:3]
-    return out
 
 
 def test_contact_points_in_the_foot_frame(g1: Robot) -> None:

@@ -170,7 +170,10 @@ def _urdf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
 
 
 def _mjcf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
-    """MuJoCo's model of the MJCF, its mesh and texture files copied flat to ``folder``."""
+    """MuJoCo's model of the MJCF, its mesh and texture files copied flat to ``folder``.
+
+    The model then compiles from ``folder`` (``modelfiledir``), as the written file will.
+    """
     try:
         spec = mujoco.MjSpec.from_file(str(req.source))
     except ValueError as exc:
@@ -188,6 +191,7 @@ def _mjcf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
                 raise RobotSpecError(f"MJCF {req.source}: asset file not found: {asset.file}")
             asset.file = _copy_asset(path.resolve(), folder, req.source)
     spec.meshdir = spec.texturedir = MESH_DIR
+    spec.modelfiledir = str(folder)
     return spec
 
 
