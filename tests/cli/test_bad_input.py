@@ -248,6 +248,13 @@ CASES = [
         "limits.torque_nm.left_knee names joint 'left_knee'",
         _g1_edit('ankle = "flat"', 'ankle = "flat"\n[limits]\ntorque_nm = { left_knee = 90.0 }'),
     ),
+    Case(
+        "init-out-exists",
+        "robot init my/compact.xml --out u/thesis.txt",
+        "u/thesis.txt exists; it is never replaced unless --force",
+    ),
+    Case("init-not-a-model", "robot init u/thesis.txt --out r.toml", "allowed: .urdf, .xml"),
+    Case("init-model-missing", "robot init my/nope.urdf --out r.toml", "my/nope.urdf"),
     # report of a results folder
     Case("report-missing", "report nope", "nope"),
     Case("report-not-results", "report u", ".jumpgen-results"),

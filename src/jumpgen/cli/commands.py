@@ -34,9 +34,11 @@ def _target(args: argparse.Namespace, robot: Robot) -> OutputTarget:
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
-    """`jumpgen robot info [--robot PATH] [--json]`."""
+    """`jumpgen robot info [--robot PATH] [--json]` and `jumpgen robot init MODEL --out F`."""
     from rich.console import Console
 
+    if args.robot_command == "init":
+        return _robot_init(args)
     from jumpgen.robot import load_robot
     from jumpgen.robot.info import format_robot_info, robot_info
 
@@ -45,6 +47,34 @@ def cmd_robot(args: argparse.Namespace) -> int:
         sys.stdout.write(json.dumps(info, indent=2) + "\n")
     else:
         Console().print(format_robot_info(info), markup=False, highlight=False, soft_wrap=True)
+    return 0
+
+
+def _robot_init(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from jumpgen.errors import RobotSpecError
+    from jumpgen.robot.draft import draft_spec, write_draft
+
+    if not 0.0 <= args.knee <= 2.0:
+        raise RobotSpecError(f"robot init: --knee = {args.knee:g} rad; allowed: 0 to 2 rad")
+    console = Console(stderr=True)
+    with console.status(f"drafting a spec for {args.model}"):
+        draft = draft_spec(args.model, args.out, args.package_root, args.knee)
+    path = write_draft(draft, args.out, args.package_root, force=args.force)
+    st = draft.stance_rad
+    console.print(
+        f"wrote {path}: roles "
+        + ", ".join(f"{r.role} {r.left}" for r in draft.roles)
+        + f"; feet {draft.feet.left} / {draft.feet.right}, toe {list(draft.feet.toe_m)} m, "
+        f"heel {list(draft.feet.heel_m)} m, radius {draft.feet.radius_m} m; stance hip "
+        f"{st['hip']:+.4f}, knee {st['knee']:+.4f}, ankle {st['ankle']:+.4f} rad (COM "
+        f"{draft.com_over_foot * 100:.0f} % from heel to toe). Check it: jumpgen robot info "
+        f"--robot {args.out}",
+        markup=False,
+        highlight=False,
+        soft_wrap=True,
+    )
     return 0
 
 

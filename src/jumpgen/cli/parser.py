@@ -36,6 +36,27 @@ def build_parser() -> argparse.ArgumentParser:
     info = rsub.add_parser("info", help="name, mass, height, DOF and joints of a robot")
     _add_robot(info)
     info.add_argument("--json", action="store_true", help="print one JSON object")
+    init = rsub.add_parser(
+        "init", help="draft a robot spec (roles, feet, stance) from a maker's URDF or MJCF"
+    )
+    init.add_argument("model", metavar="MODEL", help="the maker's .urdf or MJCF (or package://)")
+    init.add_argument("--out", required=True, metavar="FILE", help="the spec TOML to write")
+    init.add_argument(
+        "--package-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder holding packages that package:// paths name (repeatable; an "
+        "installed example-robot-data is found by itself)",
+    )
+    init.add_argument(
+        "--knee",
+        type=float,
+        default=0.75,
+        metavar="RAD",
+        help="stance knee bend [rad] in the knee's flexion direction (default 0.75)",
+    )
+    init.add_argument("--force", action="store_true", help="replace an existing --out file")
 
     plan = sub.add_parser("plan", help="task-space references and joint trajectory")
     _add_common(plan)

@@ -328,11 +328,25 @@ def _add_servos(spec: mujoco.MjSpec, req: ConversionRequest) -> None:
         act.forcerange = [-limits[name], limits[name]]
 
 
-def _build(req: ConversionRequest, folder: Path) -> None:
+def maker_spec(source: Path, roots: Sequence[Path], folder: Path) -> mujoco.MjSpec:
+    """MuJoCo's model of a maker's URDF or MJCF as it comes, with a free base.
+
+    Its meshes and textures are copied flat into ``folder/meshes`` (the model compiles from
+    there); nothing else is added.
+
+    Raises:
+        RobotSpecError: A mesh is missing or MuJoCo cannot compile the model.
+    """
+    req = ConversionRequest(Path(source), tuple(roots), (), 0.0)
     spec = _urdf_spec(req, folder) if req.is_urdf else _mjcf_spec(req, folder)
+    _ensure_free_base(spec)
+    return spec
+
+
+def _build(req: ConversionRequest, folder: Path) -> None:
+    spec = maker_spec(req.source, req.roots, folder)
     kind = "URDF" if req.is_urdf else "MJCF"
     try:
-        _ensure_free_base(spec)
         _add_servos(spec, req)
     except ValueError as exc:
         raise RobotSpecError(f"{kind} {req.source} does not compile: {str(exc).strip()}") from None

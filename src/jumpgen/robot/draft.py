@@ -1,0 +1,501 @@
+"""``jumpgen robot init``: a first robot spec drafted from a maker's URDF or MJCF.
+
+The draft is a guess for the user to check, written as commented TOML:
+
+* **roles**: per side, the hinge joint whose name carries the role's words (``knee``;
+  ``hip`` + ``pitch``, ...) and whose axis at the zero posture is closest to the world's
+  pitch axis y; a central trunk joint (``waist``/``torso``/``trunk`` + ``pitch``);
+* **feet**: the lowest body below the ankle pitch joint;
+* **toe and heel points**: from the foot's colliding geometry (every geom of the foot when
+  none collides): the front and back of its extent along the world's x at the zero posture,
+  on the sole, half-way across, one sphere radius inside (the radius of the foot's own
+  collision spheres when it has them);
+* **stance**: the knee bent by ``knee_rad`` in its flexion direction (the longer side of its
+  range), the trunk at 0, the ankle solved for flat soles (``"flat"``) and the hip solved so
+  that the whole-body COM stands over the middle of the foot.
+
+The draft is then loaded like any spec (conversion, Pinocchio check, flat soles), so a draft
+that is written is one that loads.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import os
+import re
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+from scipy.optimize import brentq
+
+from jumpgen.errors import RobotSpecError
+from jumpgen.robot.model import Robot, flat_ankle_rad, robot_from_spec
+from jumpgen.robot.model_import import maker_spec
+from jumpgen.robot.packages import installed_package_roots, resolve_package_url
+from jumpgen.robot.spec import ROLES, load_spec
+
+logger = logging.getLogger(__name__)
+
+FloatArray = npt.NDArray[np.float64]
+
+ROLE_WORDS: dict[str, tuple[tuple[str, ...], ...]] = {
+    "shoulder": (("shoulder", "pitch"), ("shoulder",)),
+    "elbow": (("elbow",),),
+    "trunk": (("waist", "pitch"), ("torso", "pitch"), ("trunk", "pitch"), ("chest", "pitch")),
+    "hip": (("hip", "pitch"), ("hip",)),
+    "knee": (("knee",),),
+    "ankle": (("ankle", "pitch"), ("ankle",)),
+}
+"""Per role, the name word sets tried in order (every word of a set must be in the name)."""
+PITCH_AXIS_MIN = 0.9
+"""A pitch joint's axis at the zero posture has ``|axis · y| >=`` this."""
+DEFAULT_RADIUS_M = 0.01
+MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
+DEFAULT_KNEE_RAD = 0.75
+
+
+@dataclass(frozen=True)
+class RoleGuess:
+    """The joints guessed for one pitch role.
+
+    Attributes:
+        role: The role (see `ROLES`).
+        left: Left (or central) joint name.
+        right: Right (or central) joint name.
+        axis_y: The smallest ``|axis · y|`` of the two at the zero posture.
+    """
+
+    role: str
+    left: str
+    right: str
+    axis_y: float
+
+
+@dataclass(frozen=True)
+class FootGuess:
+    """The foot links and the toe/heel points in them.
+
+    Attributes:
+        left: Left foot link (body) name.
+        right: Right foot link name.
+        toe_m: Toe sphere centre in the left foot link frame [m].
+        heel_m: Heel sphere centre in the left foot link frame [m].
+        radius_m: Contact sphere radius [m].
+        source: What the points were taken from (for the comment).
+    """
+
+    left: str
+    right: str
+    toe_m: tuple[float, float, float]
+    heel_m: tuple[float, float, float]
+    radius_m: float
+    source: str
+
+
+@dataclass(frozen=True)
+class Draft:
+    """A drafted spec: its text and what it was drafted from.
+
+    Attributes:
+        text: The TOML text.
+        roles: The guessed roles.
+        feet: The guessed feet and contact points.
+        stance_rad: trunk, hip, knee, ankle of the solved stance [rad].
+        com_over_foot: Where the stance COM stands, 0 heel, 1 toe.
+    """
+
+    text: str
+    roles: tuple[RoleGuess, ...]
+    feet: FootGuess
+    stance_rad: dict[str, float]
+    com_over_foot: float
+
+
+def _side(name: str) -> str | None:
+    low = name.lower()
+    for side, short in (("left", "l"), ("right", "r")):
+        if side in low or re.search(rf"(^|[_\-.]){short}([_\-.]|$)", low):
+            return side
+    return None
+
+
+def _hinges(model: mujoco.MjModel) -> list[int]:
+    return [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+
+
+def _axis_y(data: mujoco.MjData, j: int) -> float:
+    return abs(float(data.xaxis[j, 1]))
+
+
+def guess_roles(model: mujoco.MjModel) -> tuple[RoleGuess, ...]:
+    """The six pitch roles from joint names and axes (zero posture).
+
+    Raises:
+        RobotSpecError: No joint fits a role (naming the role and the joints seen).
+    """
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    hinges = _hinges(model)
+    out = []
+    for role in ROLES:
+        pair = _role_pair(model, data, hinges, role)
+        if pair is None:
+            names = ", ".join(model.joint(j).name for j in hinges)
+            raise RobotSpecError(
+                f"robot init: no joint looks like the {role} pitch (name words "
+                f"{' / '.join('+'.join(w) for w in ROLE_WORDS[role])}, axis along y); "
+                f"joints: {names}"
+            )
+        out.append(pair)
+    return tuple(out)
+
+
+def _role_pair(
+    model: mujoco.MjModel, data: mujoco.MjData, hinges: list[int], role: str
+) -> RoleGuess | None:
+    for words in ROLE_WORDS[role]:
+        found = [j for j in hinges if all(w in model.joint(j).name.lower() for w in words)]
+        by_side: dict[str | None, list[int]] = {}
+        for j in found:
+            by_side.setdefault(_side(model.joint(j).name), []).append(j)
+        best = {s: max(js, key=lambda j: _axis_y(data, j)) for s, js in by_side.items()}
+        if role == "trunk" and None in best:
+            j = best[None]
+            return RoleGuess(role, model.joint(j).name, model.joint(j).name, _axis_y(data, j))
+        if "left" in best and "right" in best:
+            left, right = best["left"], best["right"]
+            axis = min(_axis_y(data, left), _axis_y(data, right))
+            if axis >= PITCH_AXIS_MIN:
+                return RoleGuess(role, model.joint(left).name, model.joint(right).name, axis)
+    return None
+
+
+def _subtree(model: mujoco.MjModel, body: int) -> list[int]:
+    return [b for b in range(model.nbody) if _is_below(model, b, body)]
+
+
+def _is_below(model: mujoco.MjModel, b: int, top: int) -> bool:
+    while b > 0:
+        if b == top:
+            return True
+        b = int(model.body_parentid[b])
+    return False
+
+
+def _geoms_of(model: mujoco.MjModel, body: int) -> list[int]:
+    own = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body]
+    colliding = [g for g in own if model.geom_contype[g] or model.geom_conaffinity[g]]
+    return colliding or own
+
+
+def _lowest_body(model: mujoco.MjModel, data: mujoco.MjData, top: int) -> int:
+    """The body below `top` (or `top`) whose geometry reaches lowest at the zero posture."""
+    best, best_z = top, np.inf
+    for b in _subtree(model, top):
+        for g in _geoms_of(model, b):
+            z = float(data.geom_xpos[g, 2]) - float(model.geom_rbound[g])
+            if z < best_z:
+                best, best_z = b, z
+    return best
+
+
+def _surface_points_world(
+    model: mujoco.MjModel, data: mujoco.MjData, geoms: Sequence[int]
+) -> FloatArray:
+    """Points bounding the geoms' surfaces in the world: sphere extremes and box corners."""
+    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+    pts = []
+    for g in geoms:
+        R = data.geom_xmat[g].reshape(3, 3)
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
+            r = float(model.geom_size[g, 0])
+            pts.append(data.geom_xpos[g] + r * np.vstack([np.eye(3), -np.eye(3)]))
+            continue
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        pts.append(data.geom_xpos[g] + (centre + signs * half) @ R.T)
+    return np.vstack(pts)
+
+
+def guess_feet(model: mujoco.MjModel, ankle: RoleGuess) -> FootGuess:
+    """The feet below the ankle joints and their toe/heel points (see the module text).
+
+    Raises:
+        RobotSpecError: The foot has no geometry.
+    """
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    feet = []
+    for name in (ankle.left, ankle.right):
+        top = int(model.jnt_bodyid[model.joint(name).id])
+        feet.append(_lowest_body(model, data, top))
+    foot = feet[0]
+    geoms = _geoms_of(model, foot)
+    if not geoms:
+        raise RobotSpecError(
+            f"robot init: foot {model.body(foot).name!r} has no geometry to place toe and heel"
+        )
+    colliding = all(model.geom_contype[g] or model.geom_conaffinity[g] for g in geoms)
+    radii = {
+        round(float(model.geom_size[g, 0]), 9)
+        for g in geoms
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+    }
+    spheres_only = all(model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE for g in geoms)
+    radius = radii.pop() if spheres_only and len(radii) == 1 else DEFAULT_RADIUS_M
+    pts = _surface_points_world(model, data, geoms)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    y_mid, z = 0.5 * (lo[1] + hi[1]), lo[2] + radius
+    R, p = data.xmat[foot].reshape(3, 3), data.xpos[foot]
+
+    def in_link(x: float) -> tuple[float, float, float]:
+        local = R.T @ (np.array([x, y_mid, z]) - p)
+        a, b, c = (round(float(v), 6) + 0.0 for v in local)  # + 0.0: no "-0.0"
+        return (a, b, c)
+
+    what = "collision" if colliding else "visual (the foot has no colliding geom)"
+    return FootGuess(
+        model.body(foot).name,
+        model.body(feet[1]).name,
+        in_link(hi[0] - radius),
+        in_link(lo[0] + radius),
+        radius,
+        f"{len(geoms)} {what} geom(s) of {model.body(foot).name}",
+    )
+
+
+def _knee_flexion_sign(model: mujoco.MjModel, knee: str) -> float:
+    lo, hi = model.jnt_range[model.joint(knee).id]
+    return 1.0 if abs(hi) >= abs(lo) else -1.0
+
+
+def _com_over_foot(robot: Robot) -> float:
+    q = robot.stance_q(0.0, 0.0)
+    com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
+    pts = robot.contact_points_world(q)
+    toe, heel = float(pts[:2, 0].mean()), float(pts[2:, 0].mean())
+    return (float(com[0]) - heel) / (toe - heel)
+
+
+def _with_stance(robot: Robot, hip: float, knee: float) -> Robot:
+    """`robot` with the stance hip and knee set and the ankle solved flat."""
+    stance = dict(robot.spec.stance, hip=hip, knee=knee)
+    spec = dataclasses.replace(robot.spec, stance=MappingProxyType(stance))
+    robot = dataclasses.replace(robot, spec=spec)
+    stance["ankle"] = flat_ankle_rad(robot)
+    return dataclasses.replace(
+        robot, spec=dataclasses.replace(spec, stance=MappingProxyType(stance))
+    )
+
+
+def solve_stance_hip(robot: Robot, knee: float) -> float:
+    """The hip pitch [rad] that puts the stance COM over the middle of the foot.
+
+    The ankle is re-solved flat at every hip angle; of the hip angles that do it within the
+    hip's range (|hip| <= 1.5 rad), the one nearest 0.
+
+    Raises:
+        RobotSpecError: No hip angle does.
+    """
+    lo, hi = robot.role_ranges_rad[ROLES.index("hip")]
+    lo, hi = max(lo, -1.5), min(hi, 1.5)
+
+    def f(hip: float) -> float:
+        try:
+            return _com_over_foot(_with_stance(robot, hip, knee)) - 0.5
+        except RobotSpecError:  # no flat ankle at this hip angle
+            return np.nan
+
+    grid = np.linspace(lo, hi, 61)
+    vals = np.array([f(h) for h in grid])
+    roots = []
+    for i in range(len(grid) - 1):
+        a, b = vals[i], vals[i + 1]
+        if np.isfinite(a) and np.isfinite(b) and np.sign(a) != np.sign(b):
+            roots.append(float(brentq(f, grid[i], grid[i + 1], xtol=1e-10)))
+    if not roots:
+        raise RobotSpecError(
+            "robot init: no hip pitch in its range puts the COM over the middle of the foot "
+            f"with the knee at {knee:g} rad"
+        )
+    return min(roots, key=abs)
+
+
+def _model_key(model_path: Path, out: Path, roots: Sequence[Path]) -> str:
+    """How the spec names the model: ``package://`` inside a package root, else relative."""
+    resolved = model_path.resolve()
+    for root in roots:
+        if resolved.is_relative_to(root):
+            return f"package://{resolved.relative_to(root).as_posix()}"
+    relative = Path(os.path.relpath(resolved, out.parent.resolve()))
+    return (relative if relative.parts.count("..") <= 2 else resolved).as_posix()
+
+
+def _toml_text(
+    name: str,
+    key: str,
+    model_name: str,
+    roles: Sequence[RoleGuess],
+    feet: FootGuess,
+    stance: dict[str, float],
+    com_over_foot: float,
+) -> str:
+    kind = "urdf" if key == "urdf" else "mjcf"
+
+    def vec(v: tuple[float, float, float]) -> str:
+        return "[" + ", ".join(repr(float(x) + 0.0) for x in v) + "]"
+
+    lines = [
+        f"# Robot spec drafted by `jumpgen robot init` from {model_name}.",
+        "# Every value below is a guess: check it (`jumpgen robot info --robot <this file>`).",
+        f'name = "{name}"',
+        f'{kind} = "{model_name}"',
+        "",
+        "# The six sagittal pitch roles of the paper, per side: guessed from the joint names,",
+        "# the joint whose axis is closest to the pitch axis (y) at the zero posture.",
+        "# Joints outside these roles are held at their zero posture.",
+        "[roles]",
+    ]
+    for r in roles:
+        lines.append(
+            f'{r.role} = {{ left = "{r.left}", right = "{r.right}" }}  # |axis.y| {r.axis_y:.2f}'
+        )
+    mirrored = "the right foot's y mirrored"
+    lines += [
+        "",
+        f"# Toe and heel sphere centres in the foot link frame [m] ({mirrored}),",
+        f"# from {feet.source}:",
+        "# its front and back along x, on the sole, half-way across.",
+        "[contacts]",
+        f"radius_m = {feet.radius_m!r}",
+        f'toe = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.toe_m)} }}',
+        f'heel = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.heel_m)} }}',
+        "",
+        "# Standing posture [rad]: the knee bent, the hip solved so that the COM stands",
+        f"# over the middle of the foot ({com_over_foot * 100:.1f} % from heel to toe, arms at 0),",
+        f'# the ankle solved for flat soles ("flat": {stance["ankle"]:+.4f} rad here).',
+        "[stance]",
+        f"trunk = {stance['trunk']!r}",
+        f"hip = {round(stance['hip'], 6)!r}",
+        f"knee = {stance['knee']!r}",
+        'ankle = "flat"',
+        "",
+        "# Limits come from the model (URDF effort/velocity, MJCF actuatorfrcrange or the",
+        "# actuators); override them here, e.g.",
+        "# [limits]",
+        "# velocity_rad_s = { default = 15.0 }",
+        f"# torque_nm = {{ {roles[ROLES.index('knee')].left} = 100.0 }}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def draft_spec(
+    model_path: str | Path,
+    out: str | Path,
+    package_roots: Sequence[str | Path] = (),
+    knee_rad: float = DEFAULT_KNEE_RAD,
+) -> Draft:
+    """Draft a robot spec for a maker's URDF or MJCF (see the module text) and prove it loads.
+
+    Args:
+        model_path: The maker's ``.urdf`` or MJCF file (or a ``package://`` URL).
+        out: Where the spec will be written (model paths are written relative to it).
+        package_roots: Folders holding the packages ``package://`` paths name.
+        knee_rad: Knee bend of the stance [rad], in the knee's flexion direction.
+
+    Returns:
+        The draft; nothing is written (see `write_draft`).
+
+    Raises:
+        RobotSpecError: The model does not load, a role or the feet cannot be guessed, or
+            the drafted spec does not load.
+    """
+    out = Path(out).absolute()
+    roots = [Path(r).resolve() for r in package_roots] + list(installed_package_roots())
+    source = resolve_package_url(str(model_path), roots, "robot init: MODEL")
+    source = source.resolve()
+    if not source.is_file():
+        raise RobotSpecError(f"robot init: MODEL {model_path}: file not found")
+    if source.suffix.lower() not in MODEL_SUFFIXES:
+        raise RobotSpecError(
+            f"robot init: MODEL {model_path}: a {source.suffix or 'suffix-less'} file; "
+            f"allowed: {', '.join(MODEL_SUFFIXES)} (a URDF or an MJCF)"
+        )
+    with tempfile.TemporaryDirectory(prefix="jumpgen-init-") as tmp:
+        try:
+            model = maker_spec(source, roots, Path(tmp)).compile()
+        except ValueError as exc:
+            raise RobotSpecError(f"robot init: {source} does not compile: {exc}") from None
+    roles = guess_roles(model)
+    feet = guess_feet(model, roles[ROLES.index("ankle")])
+    knee = _knee_flexion_sign(model, roles[ROLES.index("knee")].left) * abs(knee_rad)
+    key = "urdf" if source.suffix.lower() == ".urdf" else "mjcf"
+    name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)
+    model_name = _model_key(source, out, roots)
+    straight = {"trunk": 0.0, "hip": 0.0, "knee": 0.0, "ankle": 0.0}
+    robot = _load_text(
+        _toml_text(name, key, model_name, roles, feet, straight, 0.5), out, package_roots
+    )
+    robot = _with_stance(robot, solve_stance_hip(robot, knee), knee)
+    stance = dict(robot.spec.stance)
+    over = _com_over_foot(robot)
+    text = _toml_text(name, key, model_name, roles, feet, stance, over)
+    _load_text(text, out, package_roots)  # the final text loads as written
+    return Draft(text, roles, feet, stance, over)
+
+
+def _with_roots(text: str, out: Path, package_roots: Sequence[str | Path]) -> str:
+    if not package_roots:
+        return text
+    rel = [Path(os.path.relpath(Path(r).resolve(), out.parent)).as_posix() for r in package_roots]
+    listed = ", ".join(f'"{r}"' for r in rel)
+    return text.replace("\n\n# The six", f"\npackage_roots = [{listed}]\n\n# The six", 1)
+
+
+def _load_text(text: str, out: Path, package_roots: Sequence[str | Path]) -> Robot:
+    """Load a drafted spec text as if it were `out` (written beside it, then removed)."""
+    fd, tmp = tempfile.mkstemp(prefix=".jumpgen-draft-", suffix=".toml", dir=out.parent)
+    path = Path(tmp)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(_with_roots(text, out, package_roots))
+        return robot_from_spec(load_spec(path))
+    finally:
+        path.unlink(missing_ok=True)
+
+
+def write_draft(
+    draft: Draft, out: str | Path, package_roots: Sequence[str | Path] = (), force: bool = False
+) -> Path:
+    """Write a draft to `out` (atomically); an existing file is replaced only with `force`.
+
+    Raises:
+        RobotSpecError: `out` exists (without `force`), is a folder, or cannot be written.
+    """
+    path = Path(out).absolute()
+    if path.is_dir():
+        raise RobotSpecError(f"robot init: --out {out} is a folder; give a .toml file name")
+    if path.exists() and not force:
+        raise RobotSpecError(
+            f"robot init: --out {out} exists; it is never replaced unless --force is given"
+        )
+    text = _with_roots(draft.text, path, package_roots)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".jumpgen-draft-", suffix=".toml", dir=path.parent)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        Path(tmp).replace(path)
+    except OSError as exc:
+        raise RobotSpecError(f"robot init: cannot write {out} ({exc.strerror})") from None
+    logger.info("wrote robot spec draft %s", path)
+    return path
+
+
+__all__ = ["Draft", "FootGuess", "RoleGuess", "draft_spec", "write_draft"]

@@ -1,0 +1,129 @@
+"""``jumpgen robot init``: specs drafted from the model alone, checked against hand-written ones.
+
+The G1 (a maker's URDF), the built-in robot and the compact test robot (jumpgen MJCFs with
+sites) each have a spec written by hand; the draft must find the same roles, the same toe
+and heel points (the G1's collision spheres, the others' contact sites), a stance whose COM
+stands over the middle of the foot with flat soles, and load as written.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from jumpgen.cli.main import main
+from jumpgen.errors import RobotSpecError
+from jumpgen.robot import BUILTIN_SPEC, ROLES, load_robot
+from jumpgen.robot.draft import Draft, draft_spec, write_draft
+from jumpgen.robot.spec import load_spec
+
+ROOT = Path(__file__).resolve().parents[2]
+G1_SPEC = ROOT / "robots" / "g1" / "robot.toml"
+G1_URL = "package://example-robot-data/robots/g1_description/urdf/g1_29dof_rev_1_0.urdf"
+COMPACT = ROOT / "tests" / "data" / "compact"
+
+
+@pytest.fixture(autouse=True, scope="module")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    mp = pytest.MonkeyPatch()
+    folder = tmp_path_factory.mktemp("cache")
+    mp.setenv("JUMPGEN_CACHE", str(folder))
+    yield folder
+    mp.undo()
+
+
+@pytest.fixture(scope="module")
+def g1_draft(tmp_path_factory: pytest.TempPathFactory) -> tuple[Draft, Path]:
+    out = tmp_path_factory.mktemp("g1") / "robot.toml"
+    return draft_spec(G1_URL, out), out
+
+
+def _check_against(draft: Draft, hand: Path) -> None:
+    spec = load_spec(hand)
+    assert [(r.role, r.left, r.right) for r in draft.roles] == [
+        (role, spec.roles[role].left, spec.roles[role].right) for role in ROLES
+    ]
+    robot = load_robot(hand)
+    model = robot.mj_model
+    for sphere in robot.contact_spheres:
+        if sphere.side != "left":
+            continue
+        drafted = draft.feet.toe_m if sphere.key == "toe" else draft.feet.heel_m
+        assert model.body(int(model.site_bodyid[sphere.site_id])).name == draft.feet.left
+        assert drafted == pytest.approx(model.site_pos[sphere.site_id], abs=1e-6)
+    assert draft.feet.radius_m == pytest.approx(robot.contact_radius_m, abs=1e-12)
+
+
+def _check_stance(draft: Draft, out: Path) -> None:
+    """The written draft loads; soles flat; the COM over the middle of the foot."""
+    out.write_text(draft.text, encoding="utf-8")
+    robot = load_robot(out)
+    q = robot.stance_q(0.0, 0.0)
+    pts = robot.contact_points_world(q)
+    assert pts[:, 2] == pytest.approx(np.full(4, robot.contact_radius_m), abs=1e-9)
+    com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
+    middle = 0.5 * (pts[:2, 0].mean() + pts[2:, 0].mean())
+    assert com[0] == pytest.approx(middle, abs=1e-6)
+    assert draft.com_over_foot == pytest.approx(0.5, abs=1e-6)
+    assert robot.spec.stance["knee"] == pytest.approx(0.75)
+
+
+def test_g1_draft_is_the_hand_written_spec(g1_draft: tuple[Draft, Path]) -> None:
+    draft, out = g1_draft
+    _check_against(draft, G1_SPEC)
+    assert f'urdf = "{G1_URL}"' in draft.text  # inside the wheel: named by package
+    _check_stance(draft, out)
+
+
+@pytest.mark.parametrize(
+    ("model", "hand"),
+    [
+        (BUILTIN_SPEC.parent / "wathlete.xml", BUILTIN_SPEC),
+        (COMPACT / "compact.xml", COMPACT / "robot.toml"),
+    ],
+    ids=["builtin", "compact"],
+)
+def test_mjcf_drafts_find_the_sites(tmp_path: Path, model: Path, hand: Path) -> None:
+    draft = draft_spec(model, tmp_path / "robot.toml")
+    _check_against(draft, hand)
+    _check_stance(draft, tmp_path / "robot.toml")
+
+
+def test_unguessable_role_names_it(tmp_path: Path) -> None:
+    xml = (BUILTIN_SPEC.parent / "wathlete.xml").read_text(encoding="utf-8")
+    (tmp_path / "w.xml").write_text(xml.replace('"l_knee"', '"l_j4"'), encoding="utf-8")
+    with pytest.raises(RobotSpecError, match="no joint looks like the knee pitch"):
+        draft_spec(tmp_path / "w.xml", tmp_path / "robot.toml")
+
+
+def test_write_never_replaces_without_force(g1_draft: tuple[Draft, Path], tmp_path: Path) -> None:
+    draft, _ = g1_draft
+    out = tmp_path / "mine.toml"
+    out.write_text("# my own spec\n", encoding="utf-8")
+    with pytest.raises(RobotSpecError, match="never replaced unless --force"):
+        write_draft(draft, out)
+    assert out.read_text(encoding="utf-8") == "# my own spec\n"
+    write_draft(draft, out, force=True)
+    assert out.read_text(encoding="utf-8") == draft.text
+    assert [p.name for p in tmp_path.iterdir()] == ["mine.toml"]  # no temporary left
+
+
+def test_cli_init_writes_a_spec_that_loads(tmp_path: Path) -> None:
+    shutil.copy(BUILTIN_SPEC.parent / "wathlete.xml", tmp_path / "w.xml")
+    out = tmp_path / "specs" / "w.toml"
+    out.parent.mkdir()
+    assert main(["robot", "init", str(tmp_path / "w.xml"), "--out", str(out)]) == 0
+    assert 'mjcf = "../w.xml"' in out.read_text(encoding="utf-8")  # relative to the spec
+    assert load_robot(out).dof == 22
+
+
+def test_cli_init_bad_knee(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["robot", "init", G1_URL, "--out", str(tmp_path / "x.toml"), "--knee", "3"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--knee = 3 rad; allowed: 0 to 2 rad" in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "x.toml").exists()
