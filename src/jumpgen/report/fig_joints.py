@@ -11,6 +11,7 @@ from jumpgen.report.plotting import (
     FONT_SIZE,
     all_spans,
     figure_legend,
+    lacking_role_panel,
     new_figure,
     phase_handles,
     scenario_handles,
@@ -36,6 +37,9 @@ def joint_figure(res: Results, keys: list[str], title: str) -> Figure:
     """
     fig, axes = new_figure(2, 3, 10.0, 5.6)
     for ax, (role, label) in zip(axes, ROLE_LABELS.items(), strict=True):
+        if role not in res.spec.roles:
+            lacking_role_panel(ax, label)
+            continue
         joint = role_joint(res, role)
         shade_phases(ax, res.scenarios[keys[0]].phase_spans)
         for key in keys:

@@ -12,7 +12,13 @@ from matplotlib.figure import Figure
 from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import ROLE_LABELS, scenario_colour, scenario_label
 from jumpgen.report.paper_tables import PAPER_PEAK_POWER_W
-from jumpgen.report.plotting import FONT_SIZE, figure_legend, new_figure, scenario_handles
+from jumpgen.report.plotting import (
+    FONT_SIZE,
+    figure_legend,
+    lacking_role_panel,
+    new_figure,
+    scenario_handles,
+)
 from jumpgen.results import number_or_none
 from jumpgen.results.schema import joint_columns
 
@@ -73,6 +79,9 @@ def power_figure(res: Results) -> Figure:
     """|τ q̇| per pitch role for every scenario, with the summary's ground-phase peaks."""
     fig, axes = new_figure(2, 3, 10.0, 5.4, legend_rows=1)
     for ax, (role, label) in zip(axes, ROLE_LABELS.items(), strict=True):
+        if role not in res.spec.roles:
+            lacking_role_panel(ax, label)
+            continue
         for key, s in res.scenarios.items():
             power = role_power(res, s, role)
             ax.plot(s.sim["t"], power, color=scenario_colour(key), linewidth=1.2)

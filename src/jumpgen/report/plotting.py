@@ -132,6 +132,22 @@ def figure_legend(fig: Figure, handles: list, ncol: int | None = None) -> None:
     )
 
 
+def lacking_role_panel(ax: Axes, label: str) -> None:
+    """The panel of a pitch role the robot lacks: says so instead of drawing a zero line."""
+    ax.text(
+        0.5,
+        0.5,
+        f"this robot has no {label.lower()} pitch joint",
+        transform=ax.transAxes,
+        ha="center",
+        va="center",
+        fontsize=FONT_SIZE,
+    )
+    ax.set_title(label, fontsize=FONT_SIZE + 1)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
 def save(fig: Figure, path: Path) -> Path:
     """Write a figure as PNG and return the path."""
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -40,7 +40,7 @@ from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model import Robot, flat_ankle_rad, robot_from_spec
 from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
-from jumpgen.robot.spec import ROLES, load_spec
+from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, load_spec
 
 logger = logging.getLogger(__name__)
 
@@ -138,8 +138,10 @@ def _axis_y(data: mujoco.MjData, j: int) -> float:
 def guess_roles(model: mujoco.MjModel) -> tuple[RoleGuess, ...]:
     """The six pitch roles from joint names and axes (zero posture).
 
+    An optional role (the trunk) that no joint fits is left out: the robot lacks it.
+
     Raises:
-        RobotSpecError: No joint fits a role (naming the role and the joints seen).
+        RobotSpecError: No joint fits a required role (naming the role and the joints seen).
     """
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
@@ -147,6 +149,9 @@ def guess_roles(model: mujoco.MjModel) -> tuple[RoleGuess, ...]:
     out = []
     for role in ROLES:
         pair = _role_pair(model, data, hinges, role)
+        if pair is None and role in OPTIONAL_ROLES:
+            logger.info("robot init: no %s pitch joint; the role is left out", role)
+            continue
         if pair is None:
             names = ", ".join(model.joint(j).name for j in hinges)
             raise RobotSpecError(
@@ -176,6 +181,11 @@ def _role_pair(
             if axis >= PITCH_AXIS_MIN:
                 return RoleGuess(role, model.joint(left).name, model.joint(right).name, axis)
     return None
+
+
+def role_guess(roles: Sequence[RoleGuess], role: str) -> RoleGuess:
+    """The guess of one (present) role."""
+    return next(r for r in roles if r.role == role)
 
 
 def _subtree(model: mujoco.MjModel, body: int) -> list[int]:
@@ -367,6 +377,8 @@ def _toml_text(
         lines.append(
             f'{r.role} = {{ left = "{r.left}", right = "{r.right}" }}  # |axis.y| {r.axis_y:.2f}'
         )
+    for role in sorted(set(ROLES) - {r.role for r in roles}):
+        lines.append(f"# {role}: no joint looks like one; left out (the robot lacks it)")
     mirrored = "the right foot's y mirrored"
     lines += [
         "",
@@ -382,7 +394,7 @@ def _toml_text(
         f"# over the middle of the foot ({com_over_foot * 100:.1f} % from heel to toe, arms at 0),",
         f'# the ankle solved for flat soles ("flat": {stance["ankle"]:+.4f} rad here).',
         "[stance]",
-        f"trunk = {stance['trunk']!r}",
+        *([f"trunk = {stance['trunk']!r}"] if any(r.role == "trunk" for r in roles) else []),
         f"hip = {round(stance['hip'], 6)!r}",
         f"knee = {stance['knee']!r}",
         'ankle = "flat"',
@@ -391,7 +403,7 @@ def _toml_text(
         "# actuators); override them here, e.g.",
         "# [limits]",
         "# velocity_rad_s = { default = 15.0 }",
-        f"# torque_nm = {{ {roles[ROLES.index('knee')].left} = 100.0 }}",
+        f"# torque_nm = {{ {role_guess(roles, 'knee').left} = 100.0 }}",
     ]
     return "\n".join(lines) + "\n"
 
@@ -434,8 +446,8 @@ def draft_spec(
         except ValueError as exc:
             raise RobotSpecError(f"robot init: {source} does not compile: {exc}") from None
     roles = guess_roles(model)
-    feet = guess_feet(model, roles[ROLES.index("ankle")])
-    knee = _knee_flexion_sign(model, roles[ROLES.index("knee")].left) * abs(knee_rad)
+    feet = guess_feet(model, role_guess(roles, "ankle"))
+    knee = _knee_flexion_sign(model, role_guess(roles, "knee").left) * abs(knee_rad)
     key = "urdf" if source.suffix.lower() == ".urdf" else "mjcf"
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)
     model_name = _model_key(source, out, roots)

@@ -30,10 +30,24 @@ def _joints(robot: Robot) -> list[dict[str, Any]]:
 
 
 def _roles(robot: Robot) -> list[dict[str, Any]]:
-    """Per pitch role: its joints and the limits the method plans with (the strictest side)."""
-    out = []
+    """Per pitch role: its joints and the limits the method plans with (the strictest side).
+
+    A role the robot lacks has no joints and None for its limits.
+    """
+    out: list[dict[str, Any]] = []
     for k, role in enumerate(ROLES):
         names = robot.role_joint_names[role]
+        if not names:
+            out.append(
+                {
+                    "role": role,
+                    "joints": [],
+                    "range_rad": None,
+                    "torque_limit_nm": None,
+                    "velocity_limit_rad_s": None,
+                }
+            )
+            continue
         lo, hi = robot.role_ranges_rad[k]
         out.append(
             {
@@ -128,6 +142,9 @@ def format_robot_info(info: dict[str, Any]) -> str:
         f"{'role':<9} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}  joints",
     ]
     for r in info["roles"]:
+        if not r["joints"]:
+            lines.append(f"{r['role']:<9} none: the robot has no {r['role']} pitch joint")
+            continue
         lo, hi = r["range_rad"]
         lines.append(
             f"{r['role']:<9} {f'[{lo:+.2f}, {hi:+.2f}]':>17} {r['torque_limit_nm']:>13.1f} "

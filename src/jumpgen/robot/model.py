@@ -280,9 +280,16 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         role_indices=indices,
         role_matrix=role_matrix(indices, len(joints)),
         role_joint_names=MappingProxyType({role: spec.role_joints(role) for role in ROLES}),
-        role_velocity_limits_rad_s=np.array([velocities[list(idx)].min() for idx in indices]),
+        role_velocity_limits_rad_s=np.array(
+            [velocities[list(idx)].min() if idx else np.inf for idx in indices]
+        ),
         role_ranges_rad=np.array(
-            [[ranges[list(idx), 0].max(), ranges[list(idx), 1].min()] for idx in indices]
+            [
+                [ranges[list(idx), 0].max(), ranges[list(idx), 1].min()]
+                if idx
+                else [-np.inf, np.inf]
+                for idx in indices
+            ]
         ),
     )
     check_contacts_on_feet(robot)

@@ -29,13 +29,16 @@ def role_joint_indices(
         joint_names: The actuated joint names in model order.
 
     Returns:
-        One tuple per role: two indices, or one when left and right are the same joint.
+        One tuple per role: two indices, one when left and right are the same joint, none
+        for a role the robot lacks.
     """
     index = {n: i for i, n in enumerate(joint_names)}
-    out = []
+    out: list[tuple[int, ...]] = []
     for role in ROLES:
-        pair = roles[role]
-        out.append(tuple(dict.fromkeys((index[pair.left], index[pair.right]))))
+        pair = roles.get(role)  # None: an optional role the robot lacks (no joints)
+        out.append(
+            () if pair is None else tuple(dict.fromkeys((index[pair.left], index[pair.right])))
+        )
     return tuple(out)
 
 

@@ -45,6 +45,16 @@ from jumpgen.robot.packages import installed_package_roots, resolve_package_url
 ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 """The six sagittal pitch roles of the paper, in the order of every 6-vector of role values."""
 
+OPTIONAL_ROLES: tuple[str, ...] = ("trunk",)
+"""Roles a robot may lack: without a trunk pitch the torso moves with the pelvis."""
+ROLE_NEEDED_FOR: dict[str, str] = {
+    "shoulder": "the arm swing (Add Swing, Arm Swing) and the arms' share of the momentum",
+    "elbow": "the arm swing splines (shoulder and elbow keyframes, Fig. 4)",
+    "hip": "the leg that carries the COM height (Eqs. 1-2) and the COM Jacobian (Eq. 4)",
+    "knee": "the leg that carries the COM height (Eqs. 1-2) and the 400 W power cap",
+    "ankle": "the heel raise onto the tiptoe and the foot posture rules",
+}
+"""Why the method cannot do without each required role (the error message says so)."""
 SITES: tuple[str, ...] = ("toe", "heel")
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
 TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
@@ -118,9 +128,12 @@ class RobotSpec:
         return (self.spec_path, self.mjcf_path, *extra)
 
     def role_joints(self, role: str) -> tuple[str, ...]:
-        """The distinct joints a pitch role drives: one (a central joint) or left and right."""
-        pair = self.roles[role]
-        return tuple(dict.fromkeys((pair.left, pair.right)))
+        """The distinct joints a pitch role drives (none for a role the robot lacks).
+
+        One for a central joint, left and right otherwise; see `OPTIONAL_ROLES`.
+        """
+        pair = self.roles.get(role)
+        return () if pair is None else tuple(dict.fromkeys((pair.left, pair.right)))
 
     @property
     def pitch_joints(self) -> tuple[str, ...]:
@@ -214,6 +227,24 @@ def _pairs(
     return out
 
 
+def _roles(path: Path, data: Mapping[str, Any]) -> dict[str, SidePair]:
+    """The ``[roles]`` table: every role but the `OPTIONAL_ROLES` is required."""
+    table = _table(path, data, "roles")
+    for role in ROLES:
+        if role not in table and role not in OPTIONAL_ROLES:
+            raise _fail(
+                path,
+                f'missing roles.{role} = {{ left = "...", right = "..." }}: the method cannot '
+                f"do without the {role} pitch ({ROLE_NEEDED_FOR[role]}); only "
+                f"{', '.join(OPTIONAL_ROLES)} may be left out",
+            )
+    present = tuple(r for r in ROLES if r in table or r not in OPTIONAL_ROLES)
+    extra = sorted(set(table) - set(ROLES))
+    if extra:
+        raise _fail(path, f"unknown roles {extra}; known: {', '.join(ROLES)}")
+    return _pairs(path, data, "roles", present)
+
+
 def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
     try:  # MuJoCo's own messages for a folder or an unreadable file are vaguer
         if not mjcf.is_file():
@@ -259,7 +290,11 @@ def _stance(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, float], bool
     _reject_unknown(path, table, STANCE_KEYS, "stance")
     stance = {}
     flat = table.get("ankle") == "flat"
+    roles = data.get("roles", {})
     for key in STANCE_KEYS:
+        if key not in table and key in OPTIONAL_ROLES and key not in roles:
+            stance[key] = 0.0  # a role the robot lacks: no joint takes the angle
+            continue
         if key not in table:
             raise _fail(path, f"missing stance.{key} [rad]")
         if key == "ankle" and flat:
@@ -350,7 +385,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         mjcf = _model_path(p, data, "mjcf")
         sites = _pairs(p, data, "sites", SITES)
     joints, site_names = _mjcf_names(p, mjcf)
-    roles = _pairs(p, data, "roles", ROLES)
+    roles = _roles(p, data)
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
     default, per_joint, torque = _limits(p, data, joints)

@@ -125,9 +125,15 @@ def joint_power(table: Mapping[str, FloatArray], joint: str) -> FloatArray:
 def peak_powers(
     table: Mapping[str, FloatArray], roles: Mapping[str, tuple[str, str]], rows: slice
 ) -> dict[str, float]:
-    """Return role -> max over `rows` of |τ q̇|, the larger of left and right [W]."""
+    """Return role -> max over `rows` of |τ q̇|, the larger of left and right [W].
+
+    A role the robot lacks (absent from `roles`) has no joint and no power: NaN.
+    """
     out = {}
     for role in ROLES:
+        if role not in roles:
+            out[role] = NAN
+            continue
         left, right = roles[role]
         p = np.maximum(joint_power(table, left)[rows], joint_power(table, right)[rows])
         out[role] = float(p.max()) if p.size else NAN

@@ -129,7 +129,10 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         role: (act_of_joint[pair.left], act_of_joint[pair.right])
         for role, pair in robot.spec.roles.items()
     }
-    trunk_joint = model.joint(robot.spec.roles["trunk"].left).id
+    # the trunk tilt: the body the trunk pitch joint moves, or the base itself on a robot
+    # without one (its torso is rigid with the pelvis)
+    trunk = robot.spec.roles.get("trunk")
+    trunk_body = int(model.jnt_bodyid[0 if trunk is None else model.joint(trunk.left).id])
     return SimModel(
         model=model,
         joint_names=names,
@@ -145,6 +148,6 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         is_ground_geom=np.asarray(model.geom_bodyid == 0),
         radius_m=robot.contact_radius_m,
         root_body=int(model.jnt_bodyid[0]),
-        trunk_body=int(model.jnt_bodyid[trunk_joint]),
+        trunk_body=trunk_body,
         role_actuators=roles,
     )

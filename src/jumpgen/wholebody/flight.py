@@ -93,7 +93,8 @@ def role_acceleration_limits(
     mass = pin.crba(model, model.createData(), q_takeoff)
     out = np.empty(N_ROLES)
     for r, q_idx in enumerate(smap.role_q_idx):
-        inertia = max(float(mass[i - 1, i - 1]) for i in q_idx)  # v index = q index - 1
+        # v index = q index - 1; a role the robot lacks has no joint (and no inertia)
+        inertia = max((float(mass[i - 1, i - 1]) for i in q_idx), default=1.0)
         out[r] = limits.torque_share * limits.torque_limit_nm[r] / inertia
     return out
 

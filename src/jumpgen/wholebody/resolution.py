@@ -139,7 +139,10 @@ def flight_limits(robot: Robot, cfg: JumpgenConfig) -> FlightLimits:
     )
     torque = np.array(
         [
-            min(robot.torque_limits_nm[robot.joint_index(n)] for n in robot.role_joint_names[r])
+            min(
+                (robot.torque_limits_nm[robot.joint_index(n)] for n in robot.role_joint_names[r]),
+                default=np.inf,
+            )
             for r in ROLES
         ]
     )

@@ -78,7 +78,7 @@ class SagittalMap:
     def state_from_q(self, q: np.ndarray) -> np.ndarray:
         """Reduced state of a full configuration (the base pitch from its quaternion)."""
         pitch = 2.0 * np.arctan2(q[4], q[6])
-        roles = [q[idx[0]] for idx in self.role_q_idx]
+        roles = [q[idx[0]] if idx else 0.0 for idx in self.role_q_idx]  # () : role lacking
         return np.array([q[0], q[2], pitch, *roles])
 
 
