@@ -34,3 +34,13 @@ def shared_dir() -> Iterator[Path]:
     """A folder an unprivileged user may enter (see `unprivileged`)."""
     with shared_folder("jumpgen-test-") as folder:
         yield folder
+
+
+@pytest.fixture(scope="module")
+def model_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """A fresh cache of converted makers' models for one test module (``$JUMPGEN_CACHE``)."""
+    mp = pytest.MonkeyPatch()
+    folder = tmp_path_factory.mktemp("model-cache")
+    mp.setenv("JUMPGEN_CACHE", str(folder))
+    yield folder
+    mp.undo()

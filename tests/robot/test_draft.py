@@ -9,7 +9,6 @@ stands over the middle of the foot with flat soles, and load as written.
 from __future__ import annotations
 
 import shutil
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -28,13 +27,7 @@ G1_URL = "package://example-robot-data/robots/g1_description/urdf/g1_29dof_rev_1
 COMPACT = ROOT / "tests" / "data" / "compact"
 
 
-@pytest.fixture(autouse=True, scope="module")
-def cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    mp = pytest.MonkeyPatch()
-    folder = tmp_path_factory.mktemp("cache")
-    mp.setenv("JUMPGEN_CACHE", str(folder))
-    yield folder
-    mp.undo()
+pytestmark = pytest.mark.usefixtures("model_cache")
 
 
 @pytest.fixture(scope="module")
@@ -127,3 +120,12 @@ def test_cli_init_bad_knee(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     err = capsys.readouterr().err
     assert code == 2 and "--knee = 3 rad; allowed: 0 to 2 rad" in err and len(err.splitlines()) == 1
     assert not (tmp_path / "x.toml").exists()
+
+
+def test_balanced_hip_needs_a_flat_ankle(g1_draft: tuple[Draft, Path], tmp_path: Path) -> None:
+    draft, _ = g1_draft
+    assert 'hip = "com_over_foot"' in draft.text and 'ankle = "flat"' in draft.text
+    out = tmp_path / "robot.toml"
+    out.write_text(draft.text.replace('ankle = "flat"', "ankle = -0.4"), encoding="utf-8")
+    with pytest.raises(RobotSpecError, match=r'needs stance\.ankle = "flat"'):
+        load_spec(out)

@@ -10,7 +10,6 @@ of its sites, must be the built-in robot.
 from __future__ import annotations
 
 import shutil
-from collections.abc import Iterator
 from pathlib import Path
 
 import mujoco
@@ -28,13 +27,7 @@ G1_SPEC = Path(__file__).resolve().parents[2] / "robots" / "g1" / "robot.toml"
 G1_PACKAGE = "package://example-robot-data/robots/g1_description/"
 
 
-@pytest.fixture(autouse=True, scope="module")
-def cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    mp = pytest.MonkeyPatch()
-    folder = tmp_path_factory.mktemp("cache")
-    mp.setenv("JUMPGEN_CACHE", str(folder))
-    yield folder
-    mp.undo()
+pytestmark = pytest.mark.usefixtures("model_cache")
 
 
 def _write_g1_mjcf(folder: Path) -> Path:

@@ -16,7 +16,8 @@ import pytest
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot import load_robot, pin_to_mj_qpos, pin_to_mj_qvel
-from jumpgen.robot.model import BASE_NQ, Robot, check_same_dynamics
+from jumpgen.robot.checks import check_same_dynamics
+from jumpgen.robot.model import BASE_NQ, Robot
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
 from jumpgen.robot.spec import load_spec
 

@@ -3,7 +3,8 @@
 from jumpgen.robot.contacts import SPHERE_ORDER, ContactSphere, contact_spheres
 from jumpgen.robot.freejoint import mj_to_pin_q, mj_to_pin_v, pin_to_mj_qpos, pin_to_mj_qvel
 from jumpgen.robot.info import format_robot_info, robot_info
-from jumpgen.robot.model import Robot, load_robot, robot_from_spec
+from jumpgen.robot.loading import load_robot, robot_from_spec
+from jumpgen.robot.model import Robot
 from jumpgen.robot.roles import apply_roles, role_joint_indices, role_matrix
 from jumpgen.robot.spec import BUILTIN_SPEC, ROLES, RobotSpec, SidePair, load_spec
 

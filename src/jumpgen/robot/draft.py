@@ -11,8 +11,9 @@ The draft is a guess for the user to check, written as commented TOML:
   on the sole, half-way across, one sphere radius inside (the radius of the foot's own
   collision spheres when it has them);
 * **stance**: the knee bent by ``knee_rad`` in its flexion direction (the longer side of its
-  range), the trunk at 0, the ankle solved for flat soles (``"flat"``) and the hip solved so
-  that the whole-body COM stands over the middle of the foot.
+  range), the trunk at 0, ``ankle = "flat"`` and ``hip = "com_over_foot"``: solved on every
+  load (`jumpgen.robot.stance`) for flat soles and the whole-body COM over the middle of the
+  foot.
 
 The draft is then loaded like any spec (conversion, Pinocchio check, flat soles), so a draft
 that is written is one that loads.
@@ -20,27 +21,26 @@ that is written is one that loads.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
+import math
 import os
 import re
 import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from types import MappingProxyType
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
-import pinocchio as pin
-from scipy.optimize import brentq
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot.model import Robot, flat_ankle_rad, robot_from_spec
+from jumpgen.robot.loading import robot_from_spec
+from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
 from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, load_spec
+from jumpgen.robot.stance import com_over_foot
 
 logger = logging.getLogger(__name__)
 
@@ -286,58 +286,6 @@ def _knee_flexion_sign(model: mujoco.MjModel, knee: str) -> float:
     return 1.0 if abs(hi) >= abs(lo) else -1.0
 
 
-def _com_over_foot(robot: Robot) -> float:
-    q = robot.stance_q(0.0, 0.0)
-    com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
-    pts = robot.contact_points_world(q)
-    toe, heel = float(pts[:2, 0].mean()), float(pts[2:, 0].mean())
-    return (float(com[0]) - heel) / (toe - heel)
-
-
-def _with_stance(robot: Robot, hip: float, knee: float) -> Robot:
-    """`robot` with the stance hip and knee set and the ankle solved flat."""
-    stance = dict(robot.spec.stance, hip=hip, knee=knee)
-    spec = dataclasses.replace(robot.spec, stance=MappingProxyType(stance))
-    robot = dataclasses.replace(robot, spec=spec)
-    stance["ankle"] = flat_ankle_rad(robot)
-    return dataclasses.replace(
-        robot, spec=dataclasses.replace(spec, stance=MappingProxyType(stance))
-    )
-
-
-def solve_stance_hip(robot: Robot, knee: float) -> float:
-    """The hip pitch [rad] that puts the stance COM over the middle of the foot.
-
-    The ankle is re-solved flat at every hip angle; of the hip angles that do it within the
-    hip's range (|hip| <= 1.5 rad), the one nearest 0.
-
-    Raises:
-        RobotSpecError: No hip angle does.
-    """
-    lo, hi = robot.role_ranges_rad[ROLES.index("hip")]
-    lo, hi = max(lo, -1.5), min(hi, 1.5)
-
-    def f(hip: float) -> float:
-        try:
-            return _com_over_foot(_with_stance(robot, hip, knee)) - 0.5
-        except RobotSpecError:  # no flat ankle at this hip angle
-            return np.nan
-
-    grid = np.linspace(lo, hi, 61)
-    vals = np.array([f(h) for h in grid])
-    roots = []
-    for i in range(len(grid) - 1):
-        a, b = vals[i], vals[i + 1]
-        if np.isfinite(a) and np.isfinite(b) and np.sign(a) != np.sign(b):
-            roots.append(float(brentq(f, grid[i], grid[i + 1], xtol=1e-10)))
-    if not roots:
-        raise RobotSpecError(
-            "robot init: no hip pitch in its range puts the COM over the middle of the foot "
-            f"with the knee at {knee:g} rad"
-        )
-    return min(roots, key=abs)
-
-
 def _model_key(model_path: Path, out: Path, roots: Sequence[Path]) -> str:
     """How the spec names the model: ``package://`` inside a package root, else relative."""
     resolved = model_path.resolve()
@@ -390,12 +338,13 @@ def _toml_text(
         f'toe = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.toe_m)} }}',
         f'heel = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.heel_m)} }}',
         "",
-        "# Standing posture [rad]: the knee bent, the hip solved so that the COM stands",
-        f"# over the middle of the foot ({com_over_foot * 100:.1f} % from heel to toe, arms at 0),",
-        f'# the ankle solved for flat soles ("flat": {stance["ankle"]:+.4f} rad here).',
+        "# Standing posture [rad]: the knee bent; solved on every load, the hip so that the",
+        "# COM stands over the middle of the foot (arms at 0) and the ankle for flat soles:",
+        f"# here hip {stance['hip']:+.6f}, ankle {stance['ankle']:+.6f} rad, the COM at "
+        f"{com_over_foot * 100:.1f} % from heel to toe. Numbers in their place fix them.",
         "[stance]",
         *([f"trunk = {stance['trunk']!r}"] if any(r.role == "trunk" for r in roles) else []),
-        f"hip = {round(stance['hip'], 6)!r}",
+        'hip = "com_over_foot"',
         f"knee = {stance['knee']!r}",
         'ankle = "flat"',
         "",
@@ -451,13 +400,10 @@ def draft_spec(
     key = "urdf" if source.suffix.lower() == ".urdf" else "mjcf"
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)
     model_name = _model_key(source, out, roots)
-    straight = {"trunk": 0.0, "hip": 0.0, "knee": 0.0, "ankle": 0.0}
-    robot = _load_text(
-        _toml_text(name, key, model_name, roles, feet, straight, 0.5), out, package_roots
-    )
-    robot = _with_stance(robot, solve_stance_hip(robot, knee), knee)
-    stance = dict(robot.spec.stance)
-    over = _com_over_foot(robot)
+    unsolved = {"trunk": 0.0, "hip": math.nan, "knee": knee, "ankle": math.nan}
+    text = _toml_text(name, key, model_name, roles, feet, unsolved, math.nan)
+    robot = _load_text(text, out, package_roots)  # solves the stance
+    stance, over = dict(robot.spec.stance), com_over_foot(robot)
     text = _toml_text(name, key, model_name, roles, feet, stance, over)
     _load_text(text, out, package_roots)  # the final text loads as written
     return Draft(text, roles, feet, stance, over)

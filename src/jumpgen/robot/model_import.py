@@ -9,7 +9,7 @@ per joint in place of the maker's actuators. The servo's force range is the spec
 else the model's own joint limit (URDF ``effort``, MJCF ``actuatorfrcrange``), else the
 maker's actuator (``forcerange``, or a motor's ``ctrlrange`` times its gear). Every other
 geom is visual only. The result and its meshes are written to a cache folder keyed by the
-source text and the additions, so the conversion runs once per robot; `jumpgen.robot.model`
+source text and the additions, so the conversion runs once per robot; `jumpgen.robot.checks`
 checks that the MuJoCo model agrees with Pinocchio's model of the maker's file itself.
 """
 

@@ -94,6 +94,8 @@ class RobotSpec:
         stance_flat_ankle: The spec's ``stance.ankle = "flat"``: the ankle is solved so that
             toe and heel points are at one height (``stance["ankle"]`` holds 0 until then).
         torque_nm: Per-joint torque limit overrides [N·m] (the servos' force range).
+        stance_balanced_hip: The spec's ``stance.hip = "com_over_foot"``: the hip is solved
+            so that the stance COM stands over the middle of the foot.
     """
 
     name: str
@@ -108,6 +110,7 @@ class RobotSpec:
     velocity_model_rad_s: Mapping[str, float] = field(default_factory=dict)
     stance_flat_ankle: bool = False
     torque_nm: Mapping[str, float] = field(default_factory=dict)
+    stance_balanced_hip: bool = False
 
     @property
     def urdf_path(self) -> Path | None:
@@ -280,16 +283,21 @@ def _check_names(
                 )
 
 
-def _stance(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, float], bool]:
-    """The stance angles [rad], and whether the ankle is to be solved for flat soles.
+def _stance(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, float], bool, bool]:
+    """The stance angles [rad], and whether the ankle and the hip are to be solved.
 
-    Flat soles are checked on the model (`jumpgen.robot.model`), not by an angle rule: joint
-    origins may be rotated, so ``hip + knee + ankle = 0`` need not level the foot.
+    ``ankle = "flat"`` asks for flat soles, ``hip = "com_over_foot"`` (with a flat ankle) for
+    the COM over the middle of the foot (`jumpgen.robot.stance`). Flat soles are checked on
+    the model, not by an angle rule: joint origins may be rotated, so
+    ``hip + knee + ankle = 0`` need not level the foot.
     """
     table = _table(path, data, "stance")
     _reject_unknown(path, table, STANCE_KEYS, "stance")
     stance = {}
     flat = table.get("ankle") == "flat"
+    balanced = table.get("hip") == "com_over_foot"
+    if balanced and not flat:
+        raise _fail(path, 'stance.hip = "com_over_foot" needs stance.ankle = "flat"')
     roles = data.get("roles", {})
     for key in STANCE_KEYS:
         if key not in table and key in OPTIONAL_ROLES and key not in roles:
@@ -297,11 +305,11 @@ def _stance(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, float], bool
             continue
         if key not in table:
             raise _fail(path, f"missing stance.{key} [rad]")
-        if key == "ankle" and flat:
-            stance[key] = 0.0
+        if (key == "ankle" and flat) or (key == "hip" and balanced):
+            stance[key] = 0.0  # solved on the model
             continue
         stance[key] = _number(path, table[key], f"stance.{key}")
-    return stance, flat
+    return stance, flat, balanced
 
 
 def _joint_table(
@@ -389,7 +397,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
     default, per_joint, torque = _limits(p, data, joints)
-    stance, flat = _stance(p, data)
+    stance, flat, balanced = _stance(p, data)
     return RobotSpec(
         name=name,
         spec_path=p,
@@ -403,6 +411,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         velocity_model_rad_s=MappingProxyType(velocity_model),
         stance_flat_ankle=flat,
         torque_nm=MappingProxyType(torque),
+        stance_balanced_hip=balanced,
     )
 
 

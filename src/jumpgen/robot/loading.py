@@ -1,0 +1,178 @@
+"""Loading a robot: its spec, MuJoCo's and Pinocchio's models of it, checked and solved."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from jumpgen.errors import RobotSpecError
+from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
+from jumpgen.robot.contacts import contact_spheres
+from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
+from jumpgen.robot.roles import role_joint_indices, role_matrix
+from jumpgen.robot.spec import ROLES, SITES, RobotSpec, load_spec
+from jumpgen.robot.stance import solved_stance
+
+logger = logging.getLogger(__name__)
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
+    try:
+        model = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
+    except ValueError as exc:
+        raise RobotSpecError(f"MJCF {spec.mjcf_path}: {str(exc).strip()}") from None
+    if model.njnt == 0 or model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: the base body needs a <freejoint/> as the first joint"
+        )
+    return model
+
+
+def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
+    # The MJCF <freejoint> becomes a JointModelFreeFlyer; passing a root joint would add a
+    # second one on top of it, so the one-argument form is the right call. A URDF (or a
+    # maker's MJCF without a free joint) has no base joint: Pinocchio adds the free flyer.
+    # A maker's model is loaded from the maker's file itself, not from its conversion.
+    source = spec.source_path
+    try:
+        if source is not None and source.suffix.lower() == ".urdf":
+            model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer())
+        else:
+            model = pin.buildModelFromMJCF(str(source or spec.mjcf_path))
+            if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
+                model = pin.buildModelFromMJCFAndRootJoint(
+                    str(source), pin.JointModelFreeFlyer(), "root"
+                )
+    except (RuntimeError, ValueError) as exc:
+        raise RobotSpecError(
+            f"robot spec {spec.spec_path}: Pinocchio cannot load {source or spec.mjcf_path}: "
+            f"{str(exc).strip()}"
+        ) from None
+    if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
+            f"nv={model.nv}; expected a free flyer plus {len(joint_names)} "
+            "one-DOF joints"
+        )
+    pin_names = tuple(model.names[2:])
+    if pin_names != joint_names:
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: Pinocchio joint order {pin_names} "
+            f"differs from MuJoCo's {joint_names}"
+        )
+    return model
+
+
+def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> int:
+    """Return the Pinocchio frame id of an MJCF site, adding the frame if the parser did not."""
+    if pin_model.existFrame(site):
+        return int(pin_model.getFrameId(site))
+    sid = mj_model.site(site).id
+    body = mj_model.body(int(mj_model.site_bodyid[sid])).name
+    parent = pin_model.frames[pin_model.getFrameId(body)]
+    placement = parent.placement * pin.SE3(np.eye(3), mj_model.site_pos[sid].copy())
+    logger.debug("adding Pinocchio frame for site %s on body %s", site, body)
+    return int(
+        pin_model.addFrame(pin.Frame(site, parent.parentJoint, placement, pin.FrameType.OP_FRAME))
+    )
+
+
+def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
+    """Per joint, the servo's force range bound [N·m]; the spec's overrides set it first."""
+    limits = np.full(len(joints), np.inf)
+    for a in range(model.nu):
+        jid = int(model.actuator_trnid[a, 0])
+        name = model.joint(jid).name
+        if name in spec.torque_nm:  # the simulation uses this very model: one limit
+            model.actuator_forcelimited[a] = 1
+            model.actuator_forcerange[a] = (-spec.torque_nm[name], spec.torque_nm[name])
+        if name in joints and model.actuator_forcelimited[a]:
+            limits[joints.index(name)] = float(np.max(np.abs(model.actuator_forcerange[a])))
+    missing = [n for n, t in zip(joints, limits, strict=True) if not np.isfinite(t)]
+    if missing:
+        raise RobotSpecError(
+            f"MJCF {spec.mjcf_path}: joints without a force-limited actuator: {', '.join(missing)}"
+        )
+    return limits
+
+
+def robot_from_spec(spec: RobotSpec) -> Robot:
+    """Build a `Robot` from a validated spec.
+
+    Both models come from `spec.mjcf_path`, or, for a URDF spec, Pinocchio from the URDF and
+    MuJoCo from its conversion, checked to agree (`check_same_dynamics`); a URDF spec's
+    stance asked for by the spec is solved here (`jumpgen.robot.stance.solved_stance`).
+    """
+    mj_model = _load_mujoco(spec)
+    joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
+    pin_model = _load_pinocchio(spec, joints)
+    if spec.source_path is not None:
+        check_same_dynamics(spec, pin_model, mj_model)
+    site_ids = {
+        key: (
+            _site_frame(pin_model, mj_model, spec.sites[key].left),
+            _site_frame(pin_model, mj_model, spec.sites[key].right),
+        )
+        for key in SITES
+    }
+    indices = role_joint_indices(spec.roles, joints)
+    ranges = np.array(mj_model.jnt_range[1:], dtype=float)
+    velocities = np.array([spec.velocity_limit(n) for n in joints])
+    spheres = contact_spheres(spec, mj_model)
+    robot = Robot(
+        spec=spec,
+        mj_model=mj_model,
+        pin_model=pin_model,
+        joint_names=joints,
+        joint_ranges_rad=ranges,
+        torque_limits_nm=_torque_limits(spec, mj_model, joints),
+        velocity_limits_rad_s=velocities,
+        mass_kg=float(pin.computeTotalMass(pin_model)),
+        contact_spheres=spheres,
+        contact_radius_m=spheres[0].radius_m,
+        site_frame_ids=MappingProxyType(site_ids),
+        role_indices=indices,
+        role_matrix=role_matrix(indices, len(joints)),
+        role_joint_names=MappingProxyType({role: spec.role_joints(role) for role in ROLES}),
+        role_velocity_limits_rad_s=np.array(
+            [velocities[list(idx)].min() if idx else np.inf for idx in indices]
+        ),
+        role_ranges_rad=np.array(
+            [
+                [ranges[list(idx), 0].max(), ranges[list(idx), 1].min()]
+                if idx
+                else [-np.inf, np.inf]
+                for idx in indices
+            ]
+        ),
+    )
+    check_contacts_on_feet(robot)
+    robot = solved_stance(robot)
+    logger.info(
+        "loaded robot %s: %d joints, %.3f kg from %s",
+        spec.name,
+        robot.dof,
+        robot.mass_kg,
+        spec.mjcf_path,
+    )
+    return robot
+
+
+def load_robot(path: str | Path | None = None) -> Robot:
+    """Load a robot from its spec TOML; ``None`` loads the built-in WATHLETE-class humanoid.
+
+    Raises:
+        RobotSpecError: The spec or its MJCF is missing, malformed or inconsistent.
+    """
+    return robot_from_spec(load_spec(path))
+
+
+__all__ = ["load_robot", "robot_from_spec"]
