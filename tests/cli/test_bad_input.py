@@ -22,6 +22,7 @@ from unprivileged import shared_folder, unprivileged
 
 COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact"
 G1_SPEC = Path(__file__).resolve().parents[2] / "robots" / "g1" / "robot.toml"
+G1_CONFIG_LINE = 'config = "../../configs/g1.toml"\n'  # relative: not valid in a copy
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,7 @@ def _g1_edit(old: str, new: str) -> Callable[[Path], None]:
     """The G1's spec (a maker's URDF) in ``g1/robot.toml``, with one edit."""
 
     def setup(s: Path) -> None:
-        text = G1_SPEC.read_text(encoding="utf-8")
+        text = G1_SPEC.read_text(encoding="utf-8").replace(G1_CONFIG_LINE, "")
         assert old in text
         (s / "g1").mkdir()
         (s / "g1" / "robot.toml").write_text(text.replace(old, new), encoding="utf-8")

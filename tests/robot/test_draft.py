@@ -8,7 +8,9 @@ stands over the middle of the foot with flat soles, and load as written.
 
 from __future__ import annotations
 
+import json
 import shutil
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -129,3 +131,30 @@ def test_balanced_hip_needs_a_flat_ankle(g1_draft: tuple[Draft, Path], tmp_path:
     out.write_text(draft.text.replace('ankle = "flat"', "ankle = -0.4"), encoding="utf-8")
     with pytest.raises(RobotSpecError, match=r'needs stance\.ankle = "flat"'):
         load_spec(out)
+
+
+def test_a_robots_own_config_is_used_without_config(tmp_path: Path) -> None:
+    """robots/g1 names configs/g1.toml: ``plan`` without ``--config`` uses it, and says so."""
+    out = tmp_path / "plan"
+    argv = ["plan", "--robot", str(G1_SPEC), "--scenario", "no-swing", "--out", str(out)]
+    assert main(argv) == 0
+    saved = json.loads((out / "plan.json").read_text(encoding="utf-8"))["config"]
+    assert saved["slip"]["stiffness_n_per_m"] == 3112.0
+    assert saved["calibration"]["knee_power_target_w"] == 222.0
+    assert "config" not in tomllib.loads((out / "robot" / "robot.toml").read_text("utf-8"))
+
+
+def test_config_key_of_an_mjcf_spec_is_not_copied(tmp_path: Path) -> None:
+    shutil.copy(BUILTIN_SPEC.parent / "wathlete.xml", tmp_path)
+    (tmp_path / "mine.toml").write_text("[slip]\nstiffness_n_per_m = 6000.0\n", encoding="utf-8")
+    text = BUILTIN_SPEC.read_text(encoding="utf-8").replace(
+        'mjcf = "wathlete.xml"', 'mjcf = "wathlete.xml"\nconfig = "mine.toml"'
+    )
+    (tmp_path / "robot.toml").write_text(text, encoding="utf-8")
+    assert load_spec(tmp_path / "robot.toml").config_path == tmp_path / "mine.toml"
+    out = tmp_path / "plan"
+    argv = ["plan", "--robot", str(tmp_path / "robot.toml"), "--scenario", "no-swing"]
+    assert main([*argv, "--out", str(out)]) == 0
+    plan = json.loads((out / "plan.json").read_text(encoding="utf-8"))
+    assert plan["config"]["slip"]["stiffness_n_per_m"] == 6000.0
+    assert load_spec(out / "robot" / "robot.toml").config_path is None

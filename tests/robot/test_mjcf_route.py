@@ -24,6 +24,7 @@ from jumpgen.robot.model_import import full_precision_xml
 from jumpgen.robot.packages import installed_package_roots
 
 G1_SPEC = Path(__file__).resolve().parents[2] / "robots" / "g1" / "robot.toml"
+G1_CONFIG_LINE = 'config = "../../configs/g1.toml"\n'  # relative: not valid in a copy
 G1_PACKAGE = "package://example-robot-data/robots/g1_description/"
 
 
@@ -54,7 +55,7 @@ def _g1_mjcf_spec(folder: Path, extra: str = "", xml_edit: tuple[str, str] | Non
         assert xml_edit[0] in text
         mjcf.write_text(text.replace(*xml_edit), encoding="utf-8")
     urdf = f'urdf = "{G1_PACKAGE}urdf/g1_29dof_rev_1_0.urdf"'
-    text = G1_SPEC.read_text(encoding="utf-8")
+    text = G1_SPEC.read_text(encoding="utf-8").replace(G1_CONFIG_LINE, "")
     assert urdf in text
     text = text.replace(urdf, 'mjcf = "g1.xml"') + extra
     path = folder / "robot.toml"

@@ -109,6 +109,7 @@ def test_robot_info(robot: Robot) -> None:
         "mjcf_path",
         "source_path",
         "urdf_path",
+        "config_path",
         "stance_rad",
         "stance_com",
         "roles",

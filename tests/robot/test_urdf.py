@@ -22,6 +22,7 @@ from jumpgen.robot.packages import installed_package_roots, resolve_package_url
 from jumpgen.robot.spec import load_spec
 
 G1_SPEC = Path(__file__).resolve().parents[2] / "robots" / "g1" / "robot.toml"
+G1_CONFIG_LINE = 'config = "../../configs/g1.toml"\n'  # relative: not valid in a copy
 G1_URL = "package://example-robot-data/robots/g1_description/urdf/g1_29dof_rev_1_0.urdf"
 
 
@@ -123,7 +124,7 @@ def test_a_changed_model_is_caught(g1: Robot) -> None:
 
 
 def _edited(tmp_path: Path, old: str, new: str) -> Path:
-    text = G1_SPEC.read_text(encoding="utf-8")
+    text = G1_SPEC.read_text(encoding="utf-8").replace(G1_CONFIG_LINE, "")
     assert old in text
     path = tmp_path / "robot.toml"
     path.write_text(text.replace(old, new), encoding="utf-8")

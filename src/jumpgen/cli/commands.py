@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from jumpgen.errors import ResultsError
+
+logger = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
     from jumpgen.results import OutputTarget
@@ -17,10 +20,15 @@ if TYPE_CHECKING:
 
 
 def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The robot and the configuration: ``--config``, else the robot's own, else defaults."""
     from jumpgen.config import load_config
     from jumpgen.robot import load_robot
 
-    return load_robot(args.robot), load_config(getattr(args, "config", None))
+    robot = load_robot(args.robot)
+    if getattr(args, "config", None) is None and robot.spec.config_path is not None:
+        args.config = str(robot.spec.config_path)
+        logger.warning("using the robot's configuration %s (no --config given)", args.config)
+    return robot, load_config(getattr(args, "config", None))
 
 
 def _target(args: argparse.Namespace, robot: Robot) -> OutputTarget:

@@ -26,6 +26,7 @@ _ASSET_DIR_OF_TAG = {
     "hfield": "meshdir",
     "texture": "texturedir",
 }
+_CONFIG_KEY = re.compile(r"""^config\s*=\s*("(?:[^"\\]|\\.)*"|'[^']*')\s*$""", re.MULTILINE)
 _MJCF_KEY = re.compile(r"""^(mjcf\s*=\s*)("(?:[^"\\]|\\.)*"|'[^']*')""", re.MULTILINE)
 
 
@@ -92,10 +93,13 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
 
 
 def _spec_text(spec: RobotSpec, mjcf_name: str) -> str:
-    """The spec's text, with its ``mjcf`` key pointing at `mjcf_name` beside it."""
+    """The spec's text, with its ``mjcf`` key pointing at `mjcf_name` beside it.
+
+    A ``config`` key is dropped: the configuration in use is saved beside the results.
+    """
     if spec.source_path is not None:
         return _converted_spec_text(spec, mjcf_name)
-    text = spec.spec_path.read_text(encoding="utf-8")
+    text = _CONFIG_KEY.sub("", spec.spec_path.read_text(encoding="utf-8"))
     if tomllib.loads(text).get("mjcf") == mjcf_name:
         return text
     quoted = '"' + mjcf_name.replace("\\", "\\\\").replace('"', '\\"') + '"'

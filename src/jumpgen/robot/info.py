@@ -101,7 +101,7 @@ def robot_info(robot: Robot) -> dict[str, Any]:
 
     Returns:
         A dict with keys ``name, mass_kg, height_m, dof, mjcf_path, source_path, urdf_path,
-        stance_rad, stance_com, roles, contacts, joints``; each joint is
+        config_path, stance_rad, stance_com, roles, contacts, joints``; each joint is
         ``{name, range_rad: [lo, hi], torque_limit_nm, velocity_limit_rad_s}``.
     """
     q = robot.stance_q(0.0, 0.0)
@@ -114,6 +114,7 @@ def robot_info(robot: Robot) -> dict[str, Any]:
         "mjcf_path": str(robot.mjcf_path),
         "source_path": None if source is None else str(source),
         "urdf_path": None if robot.spec.urdf_path is None else str(robot.spec.urdf_path),
+        "config_path": None if robot.spec.config_path is None else str(robot.spec.config_path),
         "stance_rad": dict(robot.spec.stance),
         "stance_com": _stance_com(robot, q),
         "roles": _roles(robot),
@@ -134,6 +135,11 @@ def format_robot_info(info: dict[str, Any]) -> str:
         f"standing height {info['height_m']:.3f} m",
         f"MJCF {info['mjcf_path']}",
         *([f"from {info['source_path']}"] if info.get("source_path") else []),
+        *(
+            [f"config {info['config_path']} (used without --config)"]
+            if info.get("config_path")
+            else []
+        ),
         "stance [rad]: " + ", ".join(f"{k} {v:+.4f}" for k, v in info["stance_rad"].items()),
         f"stance COM (arms at 0): x {com['com_x_m']:+.4f}, z {com['com_z_m']:.4f} m; "
         f"{com['com_over_foot'] * 100:.0f} % of the way from heel "

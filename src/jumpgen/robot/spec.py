@@ -58,7 +58,7 @@ ROLE_NEEDED_FOR: dict[str, str] = {
 SITES: tuple[str, ...] = ("toe", "heel")
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
 TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
-TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", *TOP_TABLES)
+TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
 LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm")
 SIDES: tuple[str, ...] = ("left", "right")
@@ -96,6 +96,8 @@ class RobotSpec:
         torque_nm: Per-joint torque limit overrides [N·m] (the servos' force range).
         stance_balanced_hip: The spec's ``stance.hip = "com_over_foot"``: the hip is solved
             so that the stance COM stands over the middle of the foot.
+        config_path: The robot's own configuration (the spec's ``config``), used by the
+            commands when no ``--config`` is given (e.g. the experiment scaled to its mass).
     """
 
     name: str
@@ -111,6 +113,7 @@ class RobotSpec:
     stance_flat_ankle: bool = False
     torque_nm: Mapping[str, float] = field(default_factory=dict)
     stance_balanced_hip: bool = False
+    config_path: Path | None = None
 
     @property
     def urdf_path(self) -> Path | None:
@@ -412,7 +415,18 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         stance_flat_ankle=flat,
         torque_nm=MappingProxyType(torque),
         stance_balanced_hip=balanced,
+        config_path=_config_path(p, data),
     )
+
+
+def _config_path(path: Path, data: Mapping[str, Any]) -> Path | None:
+    """The spec's ``config = "..."`` (relative to the spec), checked to exist."""
+    if "config" not in data:
+        return None
+    config = _model_path(path, data, "config")
+    if not config.is_file():
+        raise _fail(path, f"config = {data['config']!r}: file not found")
+    return config
 
 
 def _model_path(path: Path, data: Mapping[str, Any], key: str) -> Path:
