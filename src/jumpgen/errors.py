@@ -51,3 +51,7 @@ class ResultsError(JumpgenError):
 
 class OutputDirError(JumpgenError):
     """An output folder is refused (it holds others' files, is in use, read-only, ...)."""
+
+
+class StudyError(JumpgenError):
+    """A study file (``jumpgen sweep``) is missing, malformed or names unknown keys."""

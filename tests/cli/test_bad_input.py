@@ -256,6 +256,26 @@ CASES = [
     ),
     Case("init-not-a-model", "robot init u/thesis.txt --out r.toml", "allowed: .urdf, .xml"),
     Case("init-model-missing", "robot init my/nope.urdf --out r.toml", "my/nope.urdf"),
+    # sweeps
+    Case("sweep-study-missing", "sweep nope.toml --out o", "nope.toml"),
+    Case(
+        "sweep-bad-key",
+        "sweep s.toml --out o",
+        "slip.stiffnes_n_per_m",
+        _write("s.toml", '[grid]\n"slip.stiffnes_n_per_m" = [1.0]\n'),
+    ),
+    Case(
+        "sweep-into-a-users-folder",
+        "sweep s.toml --out u",
+        "holds files that jumpgen did not write",
+        _write("s.toml", '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'),
+    ),
+    Case(
+        "sweep-no-workers",
+        "sweep s.toml --out o --workers 0",
+        "--workers = 0",
+        _write("s.toml", '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'),
+    ),
     # report of a results folder
     Case("report-missing", "report nope", "nope"),
     Case("report-not-results", "report u", ".jumpgen-results"),

@@ -22,6 +22,7 @@ def _cmd_config(args: argparse.Namespace) -> int:
 
 def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     from jumpgen.cli import commands
+    from jumpgen.cli.sweep_command import cmd_sweep
 
     return {
         "config": _cmd_config,
@@ -30,6 +31,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
         "run": commands.cmd_run,
         "reproduce": commands.cmd_reproduce,
         "report": commands.cmd_report,
+        "sweep": cmd_sweep,
     }
 
 

@@ -76,6 +76,30 @@ def build_parser() -> argparse.ArgumentParser:
     _add_common(rep)
     rep.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
 
+    sweep = sub.add_parser("sweep", help="a design study: many points on a Dask cluster")
+    sweep.add_argument("study", metavar="STUDY", help="study TOML (keys and values to sweep)")
+    sweep.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="output folder (sweep.parquet, rows/); the same --out resumes a killed sweep",
+    )
+    sweep.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="a running Dask scheduler (tcp://host:8786); default: a local cluster here",
+    )
+    sweep.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="local worker processes"
+    )
+    sweep.add_argument(
+        "--keep-points", action="store_true", help="also write each run's result folder"
+    )
+    sweep.add_argument(
+        "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
+    )
+
     report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
     report.add_argument("dir", help="a results folder written by reproduce or run")
     return p

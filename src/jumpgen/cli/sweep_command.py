@@ -1,0 +1,78 @@
+"""The `jumpgen sweep` command: a study on a Dask cluster, a progress bar, a closing line."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+
+@contextmanager
+def sweep_progress(label: str) -> Iterator[Callable[[int, int, int], None]]:
+    """A progress bar on stderr: runs done of all, failed, estimated time left."""
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("failed {task.fields[failed]}"),
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+    ) as bar:
+        task = bar.add_task(label, total=None, failed=0)
+
+        def update(done: int, failed: int, total: int) -> None:
+            bar.update(task, completed=done, total=total, failed=failed)
+
+        yield update
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """`jumpgen sweep STUDY --out DIR [--scheduler ADDR] [--workers N] [--keep-points]`."""
+    import dask
+    from rich.console import Console
+
+    from jumpgen.errors import StudyError
+    from jumpgen.experiments.study import BUILTIN, load_study
+    from jumpgen.experiments.sweep import run_sweep
+    from jumpgen.results import check_output
+    from jumpgen.robot import load_spec
+
+    if args.workers is not None and args.workers < 1:
+        raise StudyError(f"--workers = {args.workers}: allowed: 1 or more worker processes")
+    # the cluster's own INFO lines (workers starting and closing) would bury the progress bar
+    dask.config.set({"logging": {"distributed": "error"}})
+    study = load_study(args.study)
+    protected = [study.path]
+    for robot in dict.fromkeys(p.robot for p in study.points):
+        if robot != BUILTIN:
+            protected.extend(load_spec(robot).files)
+    target = check_output(args.out, force=args.force, protected=protected)
+    where = args.scheduler or f"a local cluster of {args.workers or 'one worker per core'}"
+    console = Console(stderr=True)
+    console.print(
+        f"{study.name}: {len(study.points)} points x {len(study.scenarios)} scenarios "
+        f"= {study.n_runs} runs on {where}",
+        highlight=False,
+    )
+    with sweep_progress(study.name) as progress:
+        outcome = run_sweep(study, target, args.scheduler, args.workers, args.keep_points, progress)
+    console.print(
+        f"{study.name}: {len(outcome.rows)} rows ({outcome.ran} run now, {outcome.reused} "
+        f"reused, {outcome.failed} failed) in {outcome.seconds:.1f} s -> "
+        f"{Path(args.out) / 'sweep.parquet'}",
+        highlight=False,
+    )
+    return 0

@@ -1,0 +1,218 @@
+"""A design study: the configuration keys to vary, their values, the scenarios and robots.
+
+A study file (``jumpgen sweep STUDY.toml``) looks like ``studies/arm_gain.toml``::
+
+    name = "arm-gain"
+    scenarios = ["no-swing", "add-swing", "arm-swing"]   # default: all three
+    calibrate = true                  # adjust each point to its knee power target first
+    robots = ["builtin"]              # "builtin" or robot spec paths (relative to this file)
+    config = "../configs/base.toml"   # optional base configuration (relative to this file)
+    [grid]                            # every combination of these values is one point
+    "calibration.knee_power_target_w" = [150.0, 400.0, 800.0]
+    "slip.stiffness_n_per_m" = { start = 3000.0, stop = 9000.0, num = 4 }
+
+Keys and units are those of ``jumpgen config``. Every point's configuration is validated when
+the study is loaded, so a bad value is one line naming the key before any work starts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from jumpgen.config import config_from_dict, config_to_dict, load_config
+from jumpgen.errors import ConfigError, StudyError
+from jumpgen.planning.scenarios import Scenario, parse_scenario
+
+BUILTIN = "builtin"
+"""The robot name that means the built-in robot."""
+TOP_KEYS = ("name", "scenarios", "calibrate", "robots", "config", "grid")
+RANGE_KEYS = ("start", "stop", "num")
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One point of a study: a robot and the values of the swept keys.
+
+    Attributes:
+        index: Position in the study's order (robots, then the grid, last key fastest).
+        robot: Robot spec path (absolute), or `BUILTIN`.
+        values: Swept key -> value, in the study's key order.
+        config: The point's whole configuration (base plus values), as a nested dict.
+    """
+
+    index: int
+    robot: str
+    values: tuple[tuple[str, Any], ...]
+    config: Mapping[str, Mapping[str, Any]]
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validated study.
+
+    Attributes:
+        name: Study name.
+        path: The study file (absolute).
+        scenarios: The scenarios run at every point.
+        calibrate: Whether each run is calibrated to its knee power target first.
+        keys: The swept configuration keys, in order.
+        points: Every point, in order.
+        text: The study file's text (saved with the results).
+    """
+
+    name: str
+    path: Path
+    scenarios: tuple[Scenario, ...]
+    calibrate: bool
+    keys: tuple[str, ...]
+    points: tuple[SweepPoint, ...]
+    text: str
+
+    @property
+    def n_runs(self) -> int:
+        """Points times scenarios: the rows of a complete table."""
+        return len(self.points) * len(self.scenarios)
+
+
+def run_id(study: Study, point: SweepPoint, scenario: Scenario) -> str:
+    """The identity of one run (point and scenario): the same work has the same id."""
+    what = [point.robot, point.config, scenario.key, study.calibrate]
+    return hashlib.sha256(json.dumps(what, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _fail(path: Path, msg: str) -> StudyError:
+    return StudyError(f"study {path}: {msg}")
+
+
+def _read(path: Path) -> tuple[str, dict[str, Any]]:
+    try:
+        if not path.is_file():
+            raise _fail(path, "file not found")
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise _fail(path, f"not a UTF-8 text file ({exc.reason})") from None
+    except OSError as exc:
+        raise _fail(path, f"cannot be read ({exc.strerror})") from None
+    try:
+        return text, tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise _fail(path, f"not valid TOML ({' '.join(str(exc).split())})") from None
+
+
+def _axis_values(path: Path, key: str, value: Any) -> list[Any]:
+    """The values of one swept key: a list, or ``{start, stop, num}`` (evenly spaced)."""
+    if isinstance(value, list):
+        if not value:
+            raise _fail(path, f"grid.{key} = []: give at least one value")
+        return value
+    if isinstance(value, dict) and set(value) == set(RANGE_KEYS):
+        start, stop, num = (value[k] for k in RANGE_KEYS)
+        numbers = all(isinstance(x, int | float) and not isinstance(x, bool) for x in (start, stop))
+        if not numbers or not isinstance(num, int) or isinstance(num, bool) or num < 1:
+            raise _fail(path, f"grid.{key} = {value!r}: start and stop numbers, num >= 1")
+        if num == 1:
+            return [float(start)]
+        return [float(start) + (float(stop) - float(start)) * i / (num - 1) for i in range(num)]
+    raise _fail(
+        path, f"grid.{key} = {value!r}: a list of values or {{ start = a, stop = b, num = n }}"
+    )
+
+
+def _grid(path: Path, table: Any, prefix: str = "") -> dict[str, list[Any]]:
+    """Dotted key -> values (``[grid]`` may use dotted or quoted keys)."""
+    if not isinstance(table, dict):
+        raise _fail(path, "grid must be a table [grid]")
+    out: dict[str, list[Any]] = {}
+    for key, value in table.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, dict) and not set(value) <= set(RANGE_KEYS):
+            out.update(_grid(path, value, dotted + "."))
+        else:
+            out[dotted] = _axis_values(path, dotted, value)
+    return out
+
+
+def _with_value(config: dict[str, dict[str, Any]], key: str, value: Any) -> None:
+    section, _, name = key.partition(".")
+    if not name or section not in config or name not in config[section]:
+        raise ConfigError(key, value, "a configuration key as `jumpgen config` prints it")
+    config[section][name] = value
+
+
+def _robots(path: Path, data: Mapping[str, Any]) -> list[str]:
+    robots = data.get("robots", [BUILTIN])
+    if not isinstance(robots, list) or not robots or not all(isinstance(r, str) for r in robots):
+        raise _fail(path, 'robots must be a list like ["builtin", "robots/g1/robot.toml"]')
+    out = []
+    for r in robots:
+        if r == BUILTIN:
+            out.append(BUILTIN)
+            continue
+        spec = (path.parent / r).resolve()
+        if not spec.is_file():
+            raise _fail(path, f"robots entry {r!r}: file {spec} not found")
+        out.append(str(spec))
+    return out
+
+
+def _scenarios(path: Path, data: Mapping[str, Any]) -> tuple[Scenario, ...]:
+    names = data.get("scenarios", [s.cli_name for s in Scenario])
+    if not isinstance(names, list) or not names:
+        raise _fail(path, 'scenarios must be a list like ["no-swing", "arm-swing"]')
+    try:
+        return tuple(dict.fromkeys(parse_scenario(str(n)) for n in names))
+    except ConfigError as exc:
+        raise _fail(path, f"scenarios: {exc}") from None
+
+
+def _base_config(path: Path, data: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    base = data.get("config")
+    if base is None:
+        return config_to_dict(load_config(None))
+    if not isinstance(base, str):
+        raise _fail(path, "config must be a file name")
+    try:
+        return config_to_dict(load_config(path.parent / base))
+    except ConfigError as exc:
+        raise _fail(path, f"config = {base!r}: {exc}") from None
+
+
+def load_study(path: str | Path) -> Study:
+    """Load and validate a study file; every point's configuration is built and checked.
+
+    Raises:
+        StudyError: The file is missing or malformed, or a point's configuration is invalid
+            (one line naming the key and the value).
+    """
+    p = Path(path).resolve()
+    text, data = _read(p)
+    unknown = sorted(set(data) - set(TOP_KEYS))
+    if unknown:
+        raise _fail(p, f"unknown keys {unknown}; known: {', '.join(TOP_KEYS)}")
+    name = data.get("name", p.stem)
+    calibrate = data.get("calibrate", True)
+    if not isinstance(name, str) or not isinstance(calibrate, bool):
+        raise _fail(p, "name must be a string and calibrate true or false")
+    grid = _grid(p, data.get("grid", {}))
+    base = _base_config(p, data)
+    keys = tuple(grid)
+    points: list[SweepPoint] = []
+    for robot in _robots(p, data):
+        for combo in itertools.product(*(grid[k] for k in keys)):
+            config = json.loads(json.dumps(base))
+            values = tuple(zip(keys, combo, strict=True))
+            try:
+                for key, value in values:
+                    _with_value(config, key, value)
+                config = config_to_dict(config_from_dict(config))
+            except ConfigError as exc:
+                raise _fail(p, f"point {dict(values)}: {exc}") from None
+            points.append(SweepPoint(len(points), robot, values, config))
+    return Study(name, p, _scenarios(p, data), calibrate, keys, tuple(points), text)

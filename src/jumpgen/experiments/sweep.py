@@ -1,0 +1,345 @@
+"""``jumpgen sweep``: every point of a study run on a Dask cluster, resumable, one tidy table.
+
+Each run (a point and a scenario) is one Dask task (`run_task`): plan, calibrate if the study
+says so, simulate, summarise. A run that fails is a row with ``status = "failed"`` and the
+error, never a crashed sweep. Rows are written one file each, as they arrive, into a work
+folder beside the output (``.NAME.jumpgen-sweep``); a killed sweep leaves it behind, and the
+next sweep with the same ``--out`` reuses every row whose run id it still needs (and the rows
+of a finished sweep already in ``NAME``). Only when every run has a row is the output written
+whole and swapped into place (`jumpgen.results.atomic_dir`), like every jumpgen output.
+
+The cluster is a `distributed.LocalCluster` on this machine (one single-threaded worker
+process per core) unless a scheduler address is given (``dask scheduler`` and ``dask worker``
+processes elsewhere, with jumpgen installed and the robot files at the same paths).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from jumpgen.config import config_from_dict
+from jumpgen.errors import JumpgenError, ResultsError
+from jumpgen.experiments.calibrate import calibrate
+from jumpgen.experiments.reproduce import versions
+from jumpgen.experiments.scenario_run import run_scenario, scenario_summary, write_scenario
+from jumpgen.experiments.study import BUILTIN, Study, run_id
+from jumpgen.planning.scenarios import parse_scenario
+from jumpgen.results import MARKER, OutputTarget, atomic_dir, write_json
+from jumpgen.results.sweep_table import SWEEP_JSON, SWEEP_PARQUET, flatten, write_sweep_table
+from jumpgen.robot import Robot, load_robot
+
+logger = logging.getLogger(__name__)
+
+ROWS_DIR = "rows"
+POINTS_DIR = "points"
+STUDY_TOML = "study.toml"
+SECONDS = "_seconds"
+"""Row entry with the run's wall time [s]: kept in sweep.json, not in the table."""
+
+SweepProgress = Callable[[int, int, int], None]
+"""Called with (runs done, of which failed, runs in all) after every run."""
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    """One run of a sweep, as sent to a worker (plain, picklable data).
+
+    Attributes:
+        run_id: The run's identity (`jumpgen.experiments.study.run_id`).
+        point: The point's index in the study.
+        robot: Robot spec path, or ``"builtin"``.
+        scenario: Scenario key.
+        values: The swept key -> value pairs of the point.
+        config: The whole configuration, as a nested dict.
+        calibrate: Whether the run is calibrated to its knee power target first.
+        points_dir: Where to write the run's own result folder (None: not kept).
+    """
+
+    run_id: str
+    point: int
+    robot: str
+    scenario: str
+    values: tuple[tuple[str, Any], ...]
+    config: dict[str, dict[str, Any]]
+    calibrate: bool
+    points_dir: str | None = None
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """What a sweep did.
+
+    Attributes:
+        rows: Every run's row, in table order.
+        ran: Runs computed by this sweep.
+        reused: Runs whose rows an earlier (killed or finished) sweep had written.
+        failed: Rows with status ``failed``.
+        seconds: Wall time of this sweep [s].
+        workers: Worker processes of the cluster.
+    """
+
+    rows: list[dict[str, Any]]
+    ran: int
+    reused: int
+    failed: int
+    seconds: float
+    workers: int
+
+
+def tasks_of(study: Study, points_dir: Path | None = None) -> list[SweepTask]:
+    """Every run of the study, in table order (points, then scenarios)."""
+    return [
+        SweepTask(
+            run_id(study, point, scenario),
+            point.index,
+            point.robot,
+            scenario.key,
+            point.values,
+            {k: dict(v) for k, v in point.config.items()},
+            study.calibrate,
+            None if points_dir is None else str(points_dir),
+        )
+        for point in study.points
+        for scenario in study.scenarios
+    ]
+
+
+def _worker_robot(spec: str) -> Robot:
+    """The robot, loaded once per Dask worker process (kept on the worker object)."""
+    path = None if spec == BUILTIN else spec
+    try:
+        from distributed import get_worker
+
+        worker = get_worker()
+    except (ImportError, ValueError):  # not on a worker: run directly
+        return load_robot(path)
+    robots = worker.__dict__.setdefault("jumpgen_robots", {})
+    if spec not in robots:
+        robots[spec] = load_robot(path)
+    return robots[spec]  # type: ignore[no-any-return]
+
+
+def _base_row(task: SweepTask, robot_name: str) -> dict[str, Any]:
+    return {
+        "point": task.point,
+        "run_id": task.run_id,
+        "robot": robot_name,
+        "scenario": task.scenario,
+        "calibrate": task.calibrate,
+        **dict(task.values),
+    }
+
+
+def run_task(task: SweepTask) -> dict[str, Any]:
+    """Run one point and scenario; return its table row. Never raises: a failure is a row."""
+    t0 = time.perf_counter()
+    row = _base_row(task, Path(task.robot).parent.name if task.robot != BUILTIN else BUILTIN)
+    try:
+        robot = _worker_robot(task.robot)
+        row["robot"] = robot.name
+        cfg = config_from_dict(task.config)
+        scenario = parse_scenario(task.scenario)
+        if task.calibrate:
+            run = calibrate(robot, cfg, scenario).run
+        else:
+            run = run_scenario(robot, cfg, scenario)
+        summary = scenario_summary(run)
+        if task.points_dir is not None:
+            write_scenario(Path(task.points_dir) / task.run_id, run)
+        row["status"], row["message"] = summary.pop("status"), summary.pop("status_reason")
+        row.update(flatten(summary))
+    except Exception as exc:
+        kind = "" if isinstance(exc, JumpgenError) else f"{type(exc).__name__}: "
+        row["status"], row["message"] = "failed", kind + " ".join(str(exc).split())
+        logger.info("run %s failed: %s", task.run_id, row["message"])
+    row[SECONDS] = time.perf_counter() - t0
+    return row
+
+
+def work_folder(target: OutputTarget) -> Path:
+    """The folder a sweep for `target` writes its rows into until it is complete."""
+    return target.path.parent / f".{target.path.name}.jumpgen-sweep"
+
+
+def _write_row(rows_dir: Path, row: dict[str, Any]) -> None:
+    """Write one row file atomically (a kill never leaves half a row)."""
+    fd, tmp = tempfile.mkstemp(prefix=".row-", suffix=".json", dir=rows_dir)
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        json.dump(row, f)
+    Path(tmp).replace(rows_dir / f"{row['run_id']}.json")
+
+
+def _read_row(path: Path) -> dict[str, Any] | None:
+    try:
+        row = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return row if isinstance(row, dict) and "run_id" in row else None
+
+
+def _prepare_work(target: OutputTarget) -> Path:
+    """The work folder, with the rows of a finished sweep in `target` copied in."""
+    work = work_folder(target)
+    (work / ROWS_DIR).mkdir(parents=True, exist_ok=True)
+    (work / MARKER).touch()
+    done = target.path / ROWS_DIR
+    if done.is_dir() and (target.path / MARKER).is_file():
+        for row_file in done.glob("*.json"):
+            if not (work / ROWS_DIR / row_file.name).exists():
+                shutil.copyfile(row_file, work / ROWS_DIR / row_file.name)
+    return work
+
+
+@contextlib.contextmanager
+def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
+    """A Dask client: of the scheduler at `scheduler`, else of a new `LocalCluster`."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise JumpgenError(
+                f"--scheduler {scheduler}: no Dask scheduler answers there ({exc})"
+            ) from None
+        with client:
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(
+        n_workers=n,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+    with cluster, Client(cluster) as client:
+        yield client
+
+
+def _compute(
+    client: Any,
+    todo: list[SweepTask],
+    rows_dir: Path,
+    progress: SweepProgress | None,
+    done: int,
+    failed: int,
+    total: int,
+) -> int:
+    """Run the tasks on the cluster, writing each row as it arrives; return the failures."""
+    from distributed import as_completed
+
+    futures = client.map(run_task, todo, key=[f"jumpgen-run-{t.run_id}" for t in todo])
+    task_of = {f.key: t for f, t in zip(futures, todo, strict=True)}
+    for future in as_completed(futures):
+        try:
+            row = future.result()
+        except Exception as exc:
+            task = task_of[future.key]
+            row = _base_row(task, task.robot)
+            row["status"], row["message"] = "failed", f"{type(exc).__name__}: {exc}"
+            row[SECONDS] = float("nan")
+        _write_row(rows_dir, row)
+        done += 1
+        failed += row["status"] == "failed"
+        if progress is not None:
+            progress(done, failed, total)
+    return failed
+
+
+def run_sweep(
+    study: Study,
+    target: OutputTarget,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    keep_points: bool = False,
+    progress: SweepProgress | None = None,
+) -> SweepOutcome:
+    """Run every run of the study not yet done, then write the output folder whole.
+
+    Args:
+        study: The study.
+        target: The checked output folder.
+        scheduler: Address of a running Dask scheduler (None: a LocalCluster here).
+        workers: LocalCluster worker processes (None: one per core).
+        keep_points: Also write each run's own result folder (``points/<run_id>``).
+        progress: Called after every run.
+
+    Returns:
+        What the sweep did; the table is ``target/sweep.parquet``.
+
+    Raises:
+        JumpgenError: The scheduler cannot be reached or the output cannot be written.
+    """
+    t0 = time.perf_counter()
+    work = _prepare_work(target)
+    rows_dir = work / ROWS_DIR
+    points_dir = work / POINTS_DIR if keep_points else None
+    if points_dir is not None:
+        points_dir.mkdir(exist_ok=True)
+    tasks = tasks_of(study, points_dir)
+    todo = [t for t in tasks if _read_row(rows_dir / f"{t.run_id}.json") is None]
+    reused = len(tasks) - len(todo)
+    if progress is not None:
+        progress(reused, 0, len(tasks))
+    n_workers = 0
+    if todo:
+        with dask_client(scheduler, workers) as client:
+            n_workers = len(client.scheduler_info()["workers"])
+            _compute(client, todo, rows_dir, progress, reused, 0, len(tasks))
+    rows = [_read_row(rows_dir / f"{t.run_id}.json") for t in tasks]
+    if any(r is None for r in rows):
+        raise ResultsError(f"sweep: rows missing in {rows_dir} after every run finished")
+    complete = [r for r in rows if r is not None]
+    outcome = SweepOutcome(
+        complete,
+        len(todo),
+        reused,
+        sum(r["status"] == "failed" for r in complete),
+        time.perf_counter() - t0,
+        n_workers,
+    )
+    _write_output(study, target, work, outcome, keep_points)
+    return outcome
+
+
+def _write_output(
+    study: Study, target: OutputTarget, work: Path, outcome: SweepOutcome, keep_points: bool
+) -> None:
+    table_rows = [{k: v for k, v in r.items() if k != SECONDS} for r in outcome.rows]
+    with atomic_dir(target) as tmp:
+        write_sweep_table(tmp / SWEEP_PARQUET, table_rows, study.keys)
+        shutil.copytree(work / ROWS_DIR, tmp / ROWS_DIR)
+        if keep_points and (work / POINTS_DIR).is_dir():
+            shutil.copytree(work / POINTS_DIR, tmp / POINTS_DIR)
+        (tmp / STUDY_TOML).write_text(study.text, encoding="utf-8")
+        write_json(
+            tmp / SWEEP_JSON,
+            {
+                "study": study.name,
+                "study_file": str(study.path),
+                "keys": list(study.keys),
+                "scenarios": [s.key for s in study.scenarios],
+                "calibrate": study.calibrate,
+                "points": len(study.points),
+                "runs": len(outcome.rows),
+                "failed": outcome.failed,
+                "ran": outcome.ran,
+                "reused": outcome.reused,
+                "workers": outcome.workers,
+                "wall_time_s": outcome.seconds,
+                "run_seconds": {r["run_id"]: r.get(SECONDS) for r in outcome.rows},
+                "versions": versions(),
+            },
+        )
+    shutil.rmtree(work, ignore_errors=True)

@@ -1,0 +1,172 @@
+"""``jumpgen sweep`` on real Dask clusters: a LocalCluster, and a scheduler with two workers
+started as separate processes on 127.0.0.1, give the same table; a killed sweep resumes.
+
+The study is small (6 points x 2 scenarios, uncalibrated) and includes points that cannot be
+planned (a 1 mm stroke): their rows say so. One row is checked against the same run done
+directly, so the sweep adds nothing to the numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from jumpgen.cli.main import main
+from jumpgen.config import config_from_dict
+from jumpgen.experiments.scenario_run import run_scenario
+from jumpgen.experiments.study import load_study
+from jumpgen.experiments.sweep import ROWS_DIR, work_folder
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.results import check_output
+from jumpgen.results.sweep_table import SWEEP_PARQUET, read_sweep_table
+from jumpgen.robot import Robot
+
+pytestmark = pytest.mark.slow
+
+STUDY = """name = "small"
+scenarios = ["no-swing", "arm-swing"]
+calibrate = false
+[grid]
+"slip.stroke_amplitude_m" = [0.001, 0.05, 0.06]
+"slip.stiffness_n_per_m" = [4000.0, 8000.0]
+"""
+BIN = Path(sys.executable).parent
+
+
+@pytest.fixture(scope="module")
+def study_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("study") / "small.toml"
+    path.write_text(STUDY, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def local_table(study_file: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("local") / "sweep"
+    assert main(["sweep", str(study_file), "--out", str(out), "--workers", "2"]) == 0
+    return out / SWEEP_PARQUET
+
+
+def test_local_cluster_table(local_table: Path, study_file: Path, robot: Robot) -> None:
+    rows = read_sweep_table(local_table)
+    assert len(rows) == 12
+    assert [(r["point"], r["scenario"]) for r in rows] == [
+        (p, s) for p in range(6) for s in ("no_swing", "arm_swing")
+    ]
+    failed = [r for r in rows if r["status"] == "failed"]
+    assert {r["slip.stroke_amplitude_m"] for r in failed} == {0.001}
+    assert all("take-off" in r["message"] and r["jump_height_m"] is None for r in failed)
+    assert len(failed) == 4
+    # one row against the same run done directly
+    study = load_study(study_file)
+    point = study.points[5]
+    direct = run_scenario(robot, config_from_dict(dict(point.config)), Scenario.ARM_SWING)
+    row = rows[11]
+    assert row["status"] == direct.sim.status.value
+    assert row["jump_height_m"] == direct.sim.metrics.jump_height_m
+    assert row["peak_power_w.knee"] == direct.sim.metrics.peak_power_w["knee"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture
+def dask_cluster() -> Iterator[str]:
+    """A ``dask scheduler`` and two ``dask worker`` processes on 127.0.0.1; stopped after."""
+    from distributed import Client
+
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    common = {"env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    procs = [
+        subprocess.Popen(
+            [
+                str(BIN / "dask"),
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                str(port),
+                "--no-dashboard",
+            ],
+            **common,
+        )
+    ]
+    try:
+        with Client(address, timeout="30s") as client:
+            for _ in range(2):
+                procs.append(
+                    subprocess.Popen(
+                        [
+                            str(BIN / "dask"),
+                            "worker",
+                            address,
+                            "--nthreads",
+                            "1",
+                            "--host",
+                            "127.0.0.1",
+                            "--no-dashboard",
+                        ],
+                        **common,
+                    )
+                )
+            client.wait_for_workers(2, timeout=60)
+        yield address
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def test_scheduler_and_two_workers_give_the_same_table(
+    dask_cluster: str, study_file: Path, local_table: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "remote"
+    assert main(["sweep", str(study_file), "--out", str(out), "--scheduler", dask_cluster]) == 0
+    assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
+
+
+def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: Path) -> None:
+    out = tmp_path / "resumed"
+    rows = work_folder(check_output(str(out))) / ROWS_DIR
+    proc = subprocess.Popen(
+        [str(BIN / "jumpgen"), "sweep", str(study_file), "--out", str(out), "--workers", "1"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list(rows.glob("*.json"))) < 4:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done_before = {p.name for p in rows.glob("*.json")}
+    assert 4 <= len(done_before) < 12, "the sweep finished before it could be killed"
+    assert not out.exists()  # nothing swapped in: the output is written whole or not at all
+    before = {p.name: p.read_text(encoding="utf-8") for p in rows.glob("*.json")}
+    assert main(["sweep", str(study_file), "--out", str(out), "--workers", "2"]) == 0
+    assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
+    # the rows done before the kill are kept as they were (their wall times too): not rerun
+    for name, text in before.items():
+        assert (out / ROWS_DIR / name).read_text(encoding="utf-8") == text
+    info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
+    assert info["reused"] == len(done_before) and info["ran"] == 12 - len(done_before)
+    assert not work_folder(check_output(str(out))).exists()
