@@ -29,6 +29,7 @@ test: lint
 bench: install
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python benchmarks/bench_wholebody.py --json
+	$(BIN)/python benchmarks/bench_sweep.py --json
 
 clean:
 	rm -rf $(VENV) .mypy_cache .ruff_cache .pytest_cache

@@ -170,3 +170,23 @@ def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: P
     info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
     assert info["reused"] == len(done_before) and info["ran"] == 12 - len(done_before)
     assert not work_folder(check_output(str(out))).exists()
+
+
+def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
+    """``jumpgen report`` on a sweep: one figure per swept key; the ratios from the rows."""
+    import shutil
+
+    from jumpgen.report.sweep_figures import load_sweep, points
+
+    folder = tmp_path / "drawn"
+    shutil.copytree(local_table.parent, folder)
+    assert main(["report", str(folder)]) == 0
+    drawn = sorted(p.name for p in (folder / "figures").glob("*.png"))
+    assert drawn == ["sweep_slip_stiffness_n_per_m.png", "sweep_slip_stroke_amplitude_m.png"]
+    rows = read_sweep_table(local_table)
+    entries = points(load_sweep(folder))
+    for entry, no, arm in zip(entries, rows[0::2], rows[1::2], strict=True):
+        if no["status"] == "jumped" and arm["status"] == "jumped":
+            assert entry["ratio"]["arm_swing"] == arm["jump_height_m"] / no["jump_height_m"]
+        else:
+            assert entry["ratio"]["arm_swing"] != entry["ratio"]["arm_swing"]  # NaN

@@ -157,8 +157,12 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    """`jumpgen report DIR`: tables, figures and report.html from saved results only."""
+    """`jumpgen report DIR`: tables, figures and report.html from saved results only.
+
+    A ``jumpgen sweep`` folder gets its sweep figures (`jumpgen.report.sweep_figures`).
+    """
     from jumpgen.report import write_report
+    from jumpgen.report.sweep_figures import is_sweep, write_sweep_report
     from jumpgen.results import recover
 
     folder = Path(args.dir)
@@ -166,5 +170,9 @@ def cmd_report(args: argparse.Namespace) -> int:
         recover(folder.absolute())
     except OSError as exc:
         raise ResultsError(f"{folder}: cannot clean up after an earlier run ({exc})") from None
+    if is_sweep(folder):
+        for path in write_sweep_report(folder):
+            sys.stderr.write(f"{path}\n")
+        return 0
     write_report(folder)
     return 0

@@ -4,9 +4,9 @@ Columns, in order: the run's identity (``point``, ``run_id``, ``robot``, ``scena
 ``calibrate``), the swept keys (named as in ``jumpgen config``), ``status`` and ``message``,
 then every entry of the scenario's summary.json, nested keys joined by dots
 (``peak_power_w.knee``, ``calibration.value``). A failed run has ``status = "failed"``, the
-error as its message and nulls elsewhere. Integers are int64, other numbers float64, flags bool, the rest text
-(lists as JSON). Wall-clock times are not in the table (they differ between identical runs);
-the sweep's sidecar JSON holds them.
+error as its message and nulls elsewhere. Integers are int64, other numbers float64, flags
+bool, the rest text (lists as JSON). Wall-clock times are not in the table (they differ
+between identical runs); the sweep's sidecar JSON holds them.
 """
 
 from __future__ import annotations
