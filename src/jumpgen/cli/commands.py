@@ -162,6 +162,7 @@ def cmd_report(args: argparse.Namespace) -> int:
     A ``jumpgen sweep`` folder gets its sweep figures (`jumpgen.report.sweep_figures`).
     """
     from jumpgen.report import write_report
+    from jumpgen.report.optimise_figure import is_optimisation, write_optimise_figure
     from jumpgen.report.sweep_figures import is_sweep, write_sweep_report
     from jumpgen.results import recover
 
@@ -175,4 +176,6 @@ def cmd_report(args: argparse.Namespace) -> int:
             sys.stderr.write(f"{path}\n")
         return 0
     write_report(folder)
+    if is_optimisation(folder):
+        write_optimise_figure(folder)
     return 0

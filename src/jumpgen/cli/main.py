@@ -22,6 +22,7 @@ def _cmd_config(args: argparse.Namespace) -> int:
 
 def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     from jumpgen.cli import commands
+    from jumpgen.cli.optimise_command import cmd_optimise
     from jumpgen.cli.sweep_command import cmd_sweep
 
     return {
@@ -32,6 +33,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
         "reproduce": commands.cmd_reproduce,
         "report": commands.cmd_report,
         "sweep": cmd_sweep,
+        "optimise": cmd_optimise,
     }
 
 

@@ -100,6 +100,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
     )
 
+    opt = sub.add_parser("optimise", help="the highest jump within power caps (on Dask)")
+    opt.add_argument("problem", metavar="PROBLEM", help="problem TOML (parameters, bounds, caps)")
+    opt.add_argument("--out", required=True, metavar="DIR", help="output folder (the best point)")
+    opt.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a Dask scheduler")
+    opt.add_argument("--workers", type=int, default=None, metavar="N", help="local workers")
+    opt.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
+    opt.add_argument(
+        "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
+    )
+
     report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
     report.add_argument("dir", help="a results folder written by reproduce or run")
     return p

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from jumpgen.config import config_from_dict, config_to_dict, load_config
+from jumpgen.config import config_from_dict, config_to_dict, load_config, with_value
 from jumpgen.errors import ConfigError, StudyError
 from jumpgen.planning.scenarios import Scenario, parse_scenario
 
@@ -139,13 +139,6 @@ def _grid(path: Path, table: Any, prefix: str = "") -> dict[str, list[Any]]:
     return out
 
 
-def _with_value(config: dict[str, dict[str, Any]], key: str, value: Any) -> None:
-    section, _, name = key.partition(".")
-    if not name or section not in config or name not in config[section]:
-        raise ConfigError(key, value, "a configuration key as `jumpgen config` prints it")
-    config[section][name] = value
-
-
 def _robots(path: Path, data: Mapping[str, Any]) -> list[str]:
     robots = data.get("robots", [BUILTIN])
     if not isinstance(robots, list) or not robots or not all(isinstance(r, str) for r in robots):
@@ -206,12 +199,12 @@ def load_study(path: str | Path) -> Study:
     points: list[SweepPoint] = []
     for robot in _robots(p, data):
         for combo in itertools.product(*(grid[k] for k in keys)):
-            config = json.loads(json.dumps(base))
             values = tuple(zip(keys, combo, strict=True))
             try:
+                cfg = config_from_dict(json.loads(json.dumps(base)))
                 for key, value in values:
-                    _with_value(config, key, value)
-                config = config_to_dict(config_from_dict(config))
+                    cfg = with_value(cfg, key, value)
+                config = config_to_dict(cfg)
             except ConfigError as exc:
                 raise _fail(p, f"point {dict(values)}: {exc}") from None
             points.append(SweepPoint(len(points), robot, values, config))

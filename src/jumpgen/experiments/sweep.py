@@ -114,7 +114,7 @@ def tasks_of(study: Study, points_dir: Path | None = None) -> list[SweepTask]:
     ]
 
 
-def _worker_robot(spec: str) -> Robot:
+def worker_robot(spec: str) -> Robot:
     """The robot, loaded once per Dask worker process (kept on the worker object)."""
     path = None if spec == BUILTIN else spec
     try:
@@ -145,7 +145,7 @@ def run_task(task: SweepTask) -> dict[str, Any]:
     t0 = time.perf_counter()
     row = _base_row(task, Path(task.robot).parent.name if task.robot != BUILTIN else BUILTIN)
     try:
-        robot = _worker_robot(task.robot)
+        robot = worker_robot(task.robot)
         row["robot"] = robot.name
         cfg = config_from_dict(task.config)
         scenario = parse_scenario(task.scenario)

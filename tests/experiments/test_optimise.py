@@ -1,0 +1,89 @@
+"""``jumpgen optimise``: the objective is the simulated jump within the caps, the search runs
+on a Dask cluster, and the best point is written as a results folder that says what it found."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from jumpgen.cli.main import main
+from jumpgen.errors import StudyError
+from jumpgen.experiments.optimise import INVALID, evaluate, load_problem, optimise
+from jumpgen.experiments.scenario_run import run_scenario
+from jumpgen.results.sweep_table import read_sweep_table
+from jumpgen.robot import Robot
+
+PROBLEM = """name = "small"
+scenario = "arm-swing"
+plan_checks = ["torque"]
+[parameters]
+"arm.top_time_s" = [0.45, 0.75]
+"slip.stroke_amplitude_m" = [0.04, 0.07]
+[caps.peak_power_w]
+knee = 400.0
+[optimiser]
+maxiter = 1
+popsize = 2
+seed = 3
+"""
+
+
+def _problem(tmp_path: Path, text: str = PROBLEM) -> Path:
+    path = tmp_path / "problem.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_valid_candidate_scores_minus_its_jump(tmp_path: Path, robot: Robot) -> None:
+    problem = load_problem(_problem(tmp_path))
+    x = (0.55, 0.04)
+    direct = run_scenario(robot, problem.config_at(x), problem.scenario)
+    ev = evaluate(problem, robot, x)
+    assert direct.sim.metrics.peak_power_w["knee"] <= 400.0  # this candidate is within the cap
+    assert ev.objective == -direct.sim.metrics.jump_height_m and ev.reason == ""
+
+
+def test_a_broken_cap_is_worse_than_any_jump(tmp_path: Path, robot: Robot) -> None:
+    text = PROBLEM.replace("knee = 400.0", "knee = 50.0")
+    problem = load_problem(_problem(tmp_path, text))
+    ev = evaluate(problem, robot, (0.55, 0.04))
+    knee = ev.peak_power_w["knee"]
+    assert ev.objective == pytest.approx(INVALID + knee / 50.0 - 1.0, abs=1e-12)
+    assert "knee" in ev.reason and "over its 50 W cap" in ev.reason
+
+
+@pytest.mark.parametrize(
+    ("edit", "needle"),
+    [
+        (('"arm.top_time_s" = [0.45, 0.75]', '"arm.top_time_s" = [0.75, 0.45]'), "lower < upper"),
+        (('"arm.top_time_s"', '"arm.top_tme_s"'), "arm.top_tme_s"),
+        (("knee = 400.0", "toe = 400.0"), "caps.peak_power_w.toe: not a role"),
+        (('plan_checks = ["torque"]', 'plan_checks = ["torques"]'), "plan_checks"),
+        (("maxiter = 1", "maxiter = -1"), "optimiser.maxiter"),
+    ],
+)
+def test_bad_problems_are_one_line(tmp_path: Path, edit: tuple[str, str], needle: str) -> None:
+    with pytest.raises(StudyError) as err:
+        load_problem(_problem(tmp_path, PROBLEM.replace(*edit)))
+    assert needle in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.slow
+def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path) -> None:
+    path = _problem(tmp_path)
+    problem = load_problem(path)
+    outcome = optimise(problem, workers=2)
+    h = outcome.history
+    # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
+    assert len(h.objective) == (1 + 1) * max(5, 2 * 2)
+    assert outcome.best.objective == min(h.objective)  # the best, evaluated again, is the same
+    out = tmp_path / "out"
+    assert main(["optimise", str(path), "--out", str(out), "--no-report", "--workers", "2"]) == 0
+    info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert info["best"]["jump_height_m"] == summary["scenarios"]["arm_swing"]["jump_height_m"]
+    assert info["best"]["values"] == dict(zip(problem.keys, outcome.best_x, strict=True))
+    assert info["evaluations"] == len(read_sweep_table(out / "optimise_history.parquet")) == 10
+    assert "jump_height_m" in info["baseline"] and (out / "figures/optimise_history.png").is_file()
