@@ -46,9 +46,11 @@ def write_optimise_figure(folder: Path) -> Path:
     ax.plot(xs, valid, "o", ms=3, color="#1f77b4", label="valid candidate")
     ax.plot(invalid, [0.0] * len(invalid), "x", ms=3, color="#d62728", label="invalid (at 0)")
     ax.plot(xs, best_so_far, color="k", linewidth=1.4, label="best so far")
-    base = info.get("baseline", {}).get("jump_height_m")
+    baseline = info.get("baseline", {})
+    base = baseline.get("jump_height_m")
     if base is not None:
-        ax.axhline(base, color="#ff7f0e", linestyle="--", label="hand-set, same caps")
+        invalid = "" if baseline.get("valid") else f" - invalid: {baseline.get('reason', '')}"
+        ax.axhline(base, color="#ff7f0e", linestyle="--", label=f"hand-set, same caps{invalid}")
     ax.set_xlabel("evaluation", fontsize=FONT_SIZE)
     ax.set_ylabel("jump height [m]", fontsize=FONT_SIZE)
     ax.set_title(f"optimise {info.get('problem', '')}: {info.get('scenario', '')}", fontsize=11)
