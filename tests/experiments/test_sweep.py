@@ -1,7 +1,7 @@
 """``jumpgen sweep`` on real Dask clusters: a LocalCluster, and a scheduler with two workers
 started as separate processes on 127.0.0.1, give the same table; a killed sweep resumes.
 
-The study is small (6 points x 2 scenarios, uncalibrated) and includes points that cannot be
+The study is small (8 points x 2 scenarios, uncalibrated) and includes points that cannot be
 planned (a 1 mm stroke): their rows say so. One row is checked against the same run done
 directly, so the sweep adds nothing to the numbers.
 """
@@ -37,7 +37,7 @@ STUDY = """name = "small"
 scenarios = ["no-swing", "arm-swing"]
 calibrate = false
 [grid]
-"slip.stroke_amplitude_m" = [0.001, 0.05, 0.06]
+"slip.stroke_amplitude_m" = [0.001, 0.05, 0.06, 0.07]
 "slip.stiffness_n_per_m" = [4000.0, 8000.0]
 """
 BIN = Path(sys.executable).parent
@@ -59,9 +59,9 @@ def local_table(study_file: Path, tmp_path_factory: pytest.TempPathFactory) -> P
 
 def test_local_cluster_table(local_table: Path, study_file: Path, robot: Robot) -> None:
     rows = read_sweep_table(local_table)
-    assert len(rows) == 12
+    assert len(rows) == 16
     assert [(r["point"], r["scenario"]) for r in rows] == [
-        (p, s) for p in range(6) for s in ("no_swing", "arm_swing")
+        (p, s) for p in range(8) for s in ("no_swing", "arm_swing")
     ]
     failed = [r for r in rows if r["status"] == "failed"]
     assert {r["slip.stroke_amplitude_m"] for r in failed} == {0.001}
@@ -71,7 +71,7 @@ def test_local_cluster_table(local_table: Path, study_file: Path, robot: Robot) 
     study = load_study(study_file)
     point = study.points[5]
     direct = run_scenario(robot, config_from_dict(dict(point.config)), Scenario.ARM_SWING)
-    row = rows[11]
+    row = rows[11]  # point 5: stroke 0.06 m, 8000 N/m; Arm Swing
     assert row["status"] == direct.sim.status.value
     assert row["jump_height_m"] == direct.sim.metrics.jump_height_m
     assert row["peak_power_w.knee"] == direct.sim.metrics.peak_power_w["knee"]
@@ -159,7 +159,7 @@ def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: P
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     done_before = {p.name for p in rows.glob("*.json")}
-    assert 4 <= len(done_before) < 12, "the sweep finished before it could be killed"
+    assert 4 <= len(done_before) < 16, "the sweep finished before it could be killed"
     assert not out.exists()  # nothing swapped in: the output is written whole or not at all
     before = {p.name: p.read_text(encoding="utf-8") for p in rows.glob("*.json")}
     assert main(["sweep", str(study_file), "--out", str(out), "--workers", "2"]) == 0
@@ -168,7 +168,7 @@ def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: P
     for name, text in before.items():
         assert (out / ROWS_DIR / name).read_text(encoding="utf-8") == text
     info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
-    assert info["reused"] == len(done_before) and info["ran"] == 12 - len(done_before)
+    assert info["reused"] == len(done_before) and info["ran"] == 16 - len(done_before)
     assert not work_folder(check_output(str(out))).exists()
 
 

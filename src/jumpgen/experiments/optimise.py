@@ -26,7 +26,6 @@ at a time (``updating="deferred"``), so the search is the same on one worker or 
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,6 +35,7 @@ import numpy as np
 from scipy.optimize import differential_evolution
 
 from jumpgen.config import JumpgenConfig, config_from_dict, config_to_dict, with_value
+from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, JumpgenError, StudyError
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.planning.scenarios import Scenario, parse_scenario
@@ -143,13 +143,7 @@ def load_problem(path: str | Path) -> OptimiseProblem:
         StudyError: The file is missing or malformed, or a key or bound is invalid.
     """
     p = Path(path).resolve()
-    try:
-        text = p.read_text(encoding="utf-8")
-        data = tomllib.loads(text)
-    except (OSError, UnicodeDecodeError) as exc:
-        raise _fail(p, f"cannot be read ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise _fail(p, f"not valid TOML ({' '.join(str(exc).split())})") from None
+    text, data = read_toml(p, lambda reason: _fail(p, reason))
     known = ("name", "scenario", "plan_checks", "parameters", "caps", "optimiser")
     unknown = sorted(set(data) - {*known, "robot", "config"})
     if unknown:

@@ -20,13 +20,13 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from jumpgen.config import config_from_dict, config_to_dict, load_config, with_value
+from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, StudyError
 from jumpgen.planning.scenarios import Scenario, parse_scenario
 
@@ -89,21 +89,6 @@ def run_id(study: Study, point: SweepPoint, scenario: Scenario) -> str:
 
 def _fail(path: Path, msg: str) -> StudyError:
     return StudyError(f"study {path}: {msg}")
-
-
-def _read(path: Path) -> tuple[str, dict[str, Any]]:
-    try:
-        if not path.is_file():
-            raise _fail(path, "file not found")
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise _fail(path, f"not a UTF-8 text file ({exc.reason})") from None
-    except OSError as exc:
-        raise _fail(path, f"cannot be read ({exc.strerror})") from None
-    try:
-        return text, tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise _fail(path, f"not valid TOML ({' '.join(str(exc).split())})") from None
 
 
 def _axis_values(path: Path, key: str, value: Any) -> list[Any]:
@@ -185,7 +170,7 @@ def load_study(path: str | Path) -> Study:
             (one line naming the key and the value).
     """
     p = Path(path).resolve()
-    text, data = _read(p)
+    text, data = read_toml(p, lambda reason: _fail(p, reason))
     unknown = sorted(set(data) - set(TOP_KEYS))
     if unknown:
         raise _fail(p, f"unknown keys {unknown}; known: {', '.join(TOP_KEYS)}")

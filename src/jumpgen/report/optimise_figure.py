@@ -49,8 +49,8 @@ def write_optimise_figure(folder: Path) -> Path:
     baseline = info.get("baseline", {})
     base = baseline.get("jump_height_m")
     if base is not None:
-        invalid = "" if baseline.get("valid") else f" - invalid: {baseline.get('reason', '')}"
-        ax.axhline(base, color="#ff7f0e", linestyle="--", label=f"hand-set, same caps{invalid}")
+        note = "" if baseline.get("valid") else f" - invalid: {baseline.get('reason', '')}"
+        ax.axhline(base, color="#ff7f0e", linestyle="--", label=f"hand-set, same caps{note}")
     ax.set_xlabel("evaluation", fontsize=FONT_SIZE)
     ax.set_ylabel("jump height [m]", fontsize=FONT_SIZE)
     ax.set_title(f"optimise {info.get('problem', '')}: {info.get('scenario', '')}", fontsize=11)

@@ -28,7 +28,6 @@ error is one line naming the file.
 from __future__ import annotations
 
 import math
-import tomllib
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -38,6 +37,7 @@ from typing import Any
 
 import mujoco
 
+from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
 from jumpgen.robot.packages import installed_package_roots, resolve_package_url
@@ -165,18 +165,7 @@ def _os_reason(exc: OSError) -> str:
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
-    try:  # is_file() too raises on a path under an unreadable folder
-        if not path.is_file():
-            raise _fail(path, "file not found")
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise _fail(path, f"not a UTF-8 text file ({exc.reason})") from None
-    except OSError as exc:
-        raise _fail(path, f"cannot be read ({_os_reason(exc)})") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise _fail(path, f"not valid TOML ({exc})") from None
+    return read_toml(path, lambda reason: _fail(path, reason))[1]
 
 
 def _reject_unknown(
