@@ -7,7 +7,8 @@ process, each into a fresh temporary folder:
   with one and with two worker processes.
 
 Prints one JSON object with those times and
-- ``runs_per_min_1`` / ``runs_per_min_2`` and ``scaling`` = sweep_1_s / sweep_2_s
+- ``runs_per_min_1`` / ``runs_per_min_2`` (a run is a point and a scenario),
+  ``points_per_min_1`` / ``points_per_min_2``, and ``scaling`` = sweep_1_s / sweep_2_s
   (2.0 would be perfect on two cores);
 - ``overhead_per_run_s`` = (sweep_1_s - direct_s) / runs: what the cluster, the row files
   and the table add per run on one worker (cluster start-up included).
@@ -63,7 +64,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         study = Path(tmp) / "bench.toml"
         study.write_text(STUDY, encoding="utf-8")
-        runs = len(tasks_of(load_study(study)))
+        loaded = load_study(study)
+        runs, points = len(tasks_of(loaded)), len(loaded.points)
         direct, one, two = [], [], []
         for k in range(args.repeats):
             folder = Path(tmp) / f"r{k}"
@@ -74,11 +76,14 @@ def main() -> None:
     d, s1, s2 = (statistics.median(x) for x in (direct, one, two))
     result = {
         "runs": runs,
+        "points": points,
         "direct_s": round(d, 3),
         "sweep_1_s": round(s1, 3),
         "sweep_2_s": round(s2, 3),
         "runs_per_min_1": round(60 * runs / s1, 1),
         "runs_per_min_2": round(60 * runs / s2, 1),
+        "points_per_min_1": round(60 * points / s1, 1),
+        "points_per_min_2": round(60 * points / s2, 1),
         "scaling": round(s1 / s2, 2),
         "overhead_per_run_s": round((s1 - d) / runs, 3),
     }

@@ -261,3 +261,24 @@ def test_a_stiff_spring_fails_with_a_line_naming_the_stiffness(stiffness: float)
     message = str(err.value)
     assert f"slip.stiffness_n_per_m = {stiffness:g} N/m" in message
     assert "soften the spring" in message and "\n" not in message
+
+
+def test_with_value_sets_one_element_of_a_list() -> None:
+    """``key[i]``: the element i of a list-valued key (optimise and sweep vary those too)."""
+    from jumpgen.config import default_config, with_value
+    from jumpgen.errors import ConfigError
+
+    base = default_config()
+    cfg = with_value(base, "wholebody.joint_weights[2]", 5.0)
+    assert cfg.wholebody.joint_weights == (1.0, 1.0, 5.0, 1.0, 1.0, 1.0)
+    cfg = with_value(base, "arm.shoulder_keyframes_rad[0]", -0.1)
+    assert cfg.arm.shoulder_keyframes_rad == (-0.1, *base.arm.shoulder_keyframes_rad[1:])
+    for key, needle in [
+        ("wholebody.joint_weights[6]", "length 6"),
+        ("slip.stiffness_n_per_m[0]", "not a list"),
+        ("wholebody.joint_weights[2]x", "known dotted key"),
+    ]:
+        with pytest.raises(ConfigError, match=needle):
+            with_value(base, key, 1.0)
+    with pytest.raises(ConfigError, match="joint_weights"):
+        with_value(base, "wholebody.joint_weights[1]", -1.0)  # the element is validated too

@@ -190,3 +190,17 @@ def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
             assert entry["ratio"]["arm_swing"] == arm["jump_height_m"] / no["jump_height_m"]
         else:
             assert entry["ratio"]["arm_swing"] != entry["ratio"]["arm_swing"]  # NaN
+
+
+def test_keep_points_writes_each_runs_folder(tmp_path: Path) -> None:
+    study = tmp_path / "one.toml"
+    study.write_text(
+        'scenarios = ["no-swing"]\ncalibrate = false\n[grid]\n"slip.stroke_amplitude_m" = [0.05]\n',
+        encoding="utf-8",
+    )
+    out = tmp_path / "kept"
+    argv = ["sweep", str(study), "--out", str(out), "--workers", "1", "--keep-points"]
+    assert main(argv) == 0
+    (row,) = read_sweep_table(out / SWEEP_PARQUET)
+    kept = out / "points" / row["run_id"]
+    assert kept.is_dir() and any(kept.rglob("sim.csv")) and any(kept.rglob("plan.json"))

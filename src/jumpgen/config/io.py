@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -298,15 +299,26 @@ def with_value(cfg: JumpgenConfig, key: str, value: Any) -> JumpgenConfig:
 
     Args:
         cfg: The configuration to start from.
-        key: Dotted key, e.g. ``"slip.stroke_amplitude_m"``.
+        key: Dotted key, e.g. ``"slip.stroke_amplitude_m"``, or one element of a list-valued
+            key, e.g. ``"wholebody.joint_weights[2]"`` (0-based).
         value: The new value.
 
     Raises:
-        ConfigError: The key is unknown or the value is not allowed.
+        ConfigError: The key is unknown, the index outside the list, or the value not allowed.
     """
     data = config_to_dict(cfg)
     section, _, name = key.partition(".")
+    indexed = re.fullmatch(r"(\w+)\[(\d+)\]", name)
+    if indexed is not None:
+        name = indexed.group(1)
     if section not in data or name not in data[section]:
         raise ConfigError(key, value, "a known dotted key such as slip.stroke_amplitude_m")
-    data[section][name] = value
+    if indexed is None:
+        data[section][name] = value
+        return config_from_dict(data)
+    values, index = data[section][name], int(indexed.group(2))
+    if not isinstance(values, list) or index >= len(values):
+        size = len(values) if isinstance(values, list) else "not a list"
+        raise ConfigError(key, value, f"an index into {section}.{name} (length {size})")
+    data[section][name] = [*values[:index], value, *values[index + 1 :]]
     return config_from_dict(data)
