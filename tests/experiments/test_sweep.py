@@ -173,7 +173,7 @@ def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: P
 
 
 def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
-    """``jumpgen report`` on a sweep: one figure per swept key; the ratios from the rows."""
+    """``jumpgen report`` on a sweep: two figures per swept key; the ratios from the rows."""
     import shutil
 
     from jumpgen.report.sweep_figures import load_sweep, points
@@ -182,7 +182,12 @@ def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
     shutil.copytree(local_table.parent, folder)
     assert main(["report", str(folder)]) == 0
     drawn = sorted(p.name for p in (folder / "figures").glob("*.png"))
-    assert drawn == ["sweep_slip_stiffness_n_per_m.png", "sweep_slip_stroke_amplitude_m.png"]
+    assert drawn == [
+        "sweep_metrics_slip_stiffness_n_per_m.png",
+        "sweep_metrics_slip_stroke_amplitude_m.png",
+        "sweep_slip_stiffness_n_per_m.png",
+        "sweep_slip_stroke_amplitude_m.png",
+    ]
     rows = read_sweep_table(local_table)
     entries = points(load_sweep(folder))
     for entry, no, arm in zip(entries, rows[0::2], rows[1::2], strict=True):
