@@ -22,6 +22,7 @@ def _cmd_config(args: argparse.Namespace) -> int:
 
 def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     from jumpgen.cli import commands
+    from jumpgen.cli.export_command import cmd_export
     from jumpgen.cli.optimise_command import cmd_optimise
     from jumpgen.cli.sweep_command import cmd_sweep
 
@@ -34,6 +35,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
         "report": commands.cmd_report,
         "sweep": cmd_sweep,
         "optimise": cmd_optimise,
+        "export": cmd_export,
     }
 
 

@@ -110,6 +110,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
     )
 
+    exp = sub.add_parser("export", help="a scenario's plan for a joint-level controller")
+    exp.add_argument("dir", help="a results folder written by reproduce or run")
+    exp.add_argument("--scenario", required=True, choices=SCENARIO_CHOICES)
+    exp.add_argument("--rate", type=float, required=True, metavar="HZ", help="controller rate")
+    exp.add_argument("--format", choices=("csv", "npz"), default="csv")
+    exp.add_argument(
+        "--out", default=None, metavar="FILE", help="default: DIR/<scenario>/controller_<rate>hz"
+    )
+    exp.add_argument("--force", action="store_true", help="replace an existing export file")
+
     report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
     report.add_argument("dir", help="a results folder written by reproduce or run")
     return p

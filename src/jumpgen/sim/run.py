@@ -15,13 +15,13 @@ from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.sim.events import Monitor, Sample
 from jumpgen.sim.measured_columns import build_table
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
+from jumpgen.sim.motion import ServoMotion
 from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
-from jumpgen.wholebody.trajectory import JointTrajectory
 
 logger = logging.getLogger(__name__)
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
@@ -47,7 +47,7 @@ def _unstable(data: mujoco.MjData, max_speed: float) -> str | None:
     return None
 
 
-def initial_state(sm: SimModel, traj: JointTrajectory) -> tuple[np.ndarray, np.ndarray]:
+def initial_state(sm: SimModel, traj: ServoMotion) -> tuple[np.ndarray, np.ndarray]:
     """Return the MuJoCo qpos of the trajectory's first sample and the servo hold targets."""
     qpos = pin_to_mj_qpos(np.asarray(traj.q[0], dtype=float))
     if qpos.shape != (sm.model.nq,):
@@ -63,7 +63,7 @@ def settle(sm: SimModel, data: mujoco.MjData, hold: np.ndarray, duration_s: floa
         mujoco.mj_step(sm.model, data)
 
 
-def record_stride(traj: JointTrajectory, timestep_s: float) -> int:
+def record_stride(traj: ServoMotion, timestep_s: float) -> int:
     """Physics steps per trajectory sample (the table is recorded at the trajectory's rate)."""
     dt_traj = float(traj.t[1] - traj.t[0])
     return max(1, round(dt_traj / timestep_s))
@@ -133,7 +133,7 @@ def _standing_com_z(sm: SimModel, data: mujoco.MjData) -> float:
 
 def simulate(
     robot: Robot,
-    traj: JointTrajectory,
+    traj: ServoMotion,
     cfg: JumpgenConfig,
     push: Push | None = None,
     feedforward_nm: np.ndarray | None = None,
@@ -148,7 +148,8 @@ def simulate(
 
     Args:
         robot: The robot (its MuJoCo model is copied, not changed).
-        traj: The joint trajectory (Pinocchio conventions), e.g. from `resolve_wholebody`.
+        traj: The joint motion (Pinocchio conventions): a `resolve_wholebody` trajectory or
+            any `ServoMotion` (e.g. a replayed controller export).
         cfg: Configuration; ``cfg.sim`` holds the timestep, gains and status thresholds.
         push: Optional external force on the base during the motion (robustness tests).
         feedforward_nm: Optional joint torques of the plan (n_samples, n_joints), trajectory
@@ -182,7 +183,7 @@ def simulate(
     return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
 
 
-def _jump_start_s(traj: JointTrajectory) -> float:
+def _jump_start_s(traj: ServoMotion) -> float:
     """Motion time where the jumping motion starts: the first sample after the "shift"."""
     after = np.nonzero(np.asarray(traj.phase) != "shift")[0]
     return float(traj.t[after[0]] - traj.t[0]) if after.size else 0.0

@@ -14,14 +14,14 @@ import numpy.typing as npt
 
 from jumpgen.errors import SimulationError
 from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.sim.motion import ServoMotion
 from jumpgen.sim.setup import SimModel
-from jumpgen.wholebody.trajectory import JointTrajectory
 
 logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]
 
 
-def trajectory_columns(sm: SimModel, traj: JointTrajectory) -> tuple[list[int], list[int]]:
+def trajectory_columns(sm: SimModel, traj: ServoMotion) -> tuple[list[int], list[int]]:
     """Return, per actuator, the trajectory's q column and v column of its joint.
 
     Raises:
@@ -47,7 +47,7 @@ def interpolate_columns(t_src: FloatArray, values: FloatArray, t_dst: FloatArray
     return np.asarray(values[idx] * (1.0 - w) + values[idx + 1] * w)
 
 
-def _warn_speed(sm: SimModel, traj: JointTrajectory, peak: FloatArray) -> None:
+def _warn_speed(sm: SimModel, traj: ServoMotion, peak: FloatArray) -> None:
     """Log the joints whose planned rate exceeds the servo's velocity limit (tracked anyway)."""
     over = peak > sm.velocity_limits
     if over.any():
@@ -64,7 +64,7 @@ def _warn_speed(sm: SimModel, traj: JointTrajectory, peak: FloatArray) -> None:
 
 def servo_controls(
     sm: SimModel,
-    traj: JointTrajectory,
+    traj: ServoMotion,
     n_steps: int,
     feedforward_nm: FloatArray | None = None,
 ) -> FloatArray:
@@ -106,7 +106,7 @@ def servo_controls(
 
 
 def _feedforward(
-    sm: SimModel, traj: JointTrajectory, tau: FloatArray, t: FloatArray, t_phys: FloatArray
+    sm: SimModel, traj: ServoMotion, tau: FloatArray, t: FloatArray, t_phys: FloatArray
 ) -> FloatArray:
     """The feed-forward torques per actuator on the physics time grid [N·m]."""
     tau = np.asarray(tau, dtype=float)
