@@ -8,6 +8,7 @@ import json
 from html.parser import HTMLParser
 from pathlib import Path
 
+import imageio_ffmpeg
 import mujoco
 import numpy as np
 import pytest
@@ -40,11 +41,14 @@ class _Images(HTMLParser):
     def __init__(self) -> None:
         super().__init__()
         self.srcs: list[str | None] = []
+        self.videos: list[str | None] = []
         self.tables = 0
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         if tag == "img":
             self.srcs.append(dict(attrs).get("src"))
+        if tag == "source":
+            self.videos.append(dict(attrs).get("src"))
         if tag == "table":
             self.tables += 1
 
@@ -59,13 +63,17 @@ def _open_image(data: bytes) -> Image.Image:
 def test_files_exist_and_are_images(drawn: DrawnReport) -> None:
     figures = {p.stem for p in (drawn.folder / "figures").glob("*.png")}
     assert figures == EXPECTED_FIGURES
-    for path in [*(drawn.folder / "figures").iterdir(), *(drawn.folder / "frames").iterdir()]:
+    images = [*(drawn.folder / "figures").iterdir(), *(drawn.folder / "frames").glob("*.[pg]*")]
+    for path in images:
         img = _open_image(path.read_bytes())
         assert img.width > 100 and img.height > 100, path
     for key in ("no_swing", "add_swing", "arm_swing"):
         gif = Image.open(drawn.folder / "frames" / f"{key}.gif")
         assert gif.n_frames >= 30
         assert (drawn.folder / "frames" / f"{key}_strip.png").is_file()
+        # the MP4 beside it (imageio-ffmpeg's ffmpeg reads it back): the GIF's frames, in order
+        n_frames, _ = imageio_ffmpeg.count_frames_and_secs(drawn.folder / "frames" / f"{key}.mp4")
+        assert n_frames == gif.n_frames
 
 
 @pytest.mark.slow
@@ -77,6 +85,8 @@ def test_html_embeds_every_image(drawn: DrawnReport) -> None:
     n_files += len([p for p in (drawn.folder / "frames").iterdir() if p.suffix != ".mp4"])
     assert len(parser.srcs) == n_files
     assert parser.tables == 2
+    assert len(parser.videos) == 3  # each scenario's MP4, its GIF inside as the fallback
+    assert all(v and v.startswith("data:video/mp4;base64,") for v in parser.videos)
     for src in parser.srcs:
         assert src and src.startswith("data:image/")
         _open_image(base64.b64decode(src.split(",", 1)[1]))

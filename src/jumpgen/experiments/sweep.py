@@ -140,8 +140,29 @@ def _base_row(task: SweepTask, robot_name: str) -> dict[str, Any]:
     }
 
 
+@contextlib.contextmanager
+def _quiet_library() -> Iterator[None]:
+    """Hold back the library's warnings during a task (errors still show).
+
+    The row says what they would (calibration messages, status reasons), and hundreds of
+    workers' lines would bury the progress bar.
+    """
+    log = logging.getLogger("jumpgen")
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        log.setLevel(level)
+
+
 def run_task(task: SweepTask) -> dict[str, Any]:
     """Run one point and scenario; return its table row. Never raises: a failure is a row."""
+    with _quiet_library():
+        return _run_task(task)
+
+
+def _run_task(task: SweepTask) -> dict[str, Any]:
     t0 = time.perf_counter()
     row = _base_row(task, Path(task.robot).parent.name if task.robot != BUILTIN else BUILTIN)
     try:

@@ -198,11 +198,29 @@ def write_gif(frames: Sequence[Image.Image], path: Path, fps: int = GIF_FPS) -> 
     return path
 
 
+def ffmpeg_executable() -> str | None:
+    """The ffmpeg to run: the PATH's, else imageio-ffmpeg's bundled binary, else None."""
+    found = shutil.which("ffmpeg")
+    if found is not None:
+        return found
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    try:
+        return str(imageio_ffmpeg.get_ffmpeg_exe())
+    except RuntimeError:
+        return None
+
+
 def write_mp4(frames: Sequence[Image.Image], path: Path, fps: int = GIF_FPS) -> Path | None:
-    """Write frames as an H.264 MP4 if an ``ffmpeg`` executable exists; None otherwise."""
-    ffmpeg = shutil.which("ffmpeg")
+    """Write frames as an H.264 MP4; None when no ffmpeg can be found (then the GIF only).
+
+    The ``ffmpeg`` on the PATH, else the one the ``imageio-ffmpeg`` wheel ships.
+    """
+    ffmpeg = ffmpeg_executable()
     if ffmpeg is None:
-        logger.info("no ffmpeg found: skipping %s", path.name)
+        logger.warning("no ffmpeg found (pip install imageio-ffmpeg): %s not written", path.name)
         return None
     w, h = frames[0].size
     cmd = [

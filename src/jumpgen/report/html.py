@@ -37,11 +37,13 @@ class Media:
         path: The file.
         caption: What it shows.
         wide: Shown at its natural size in a horizontally scrolling box (filmstrips).
+        fallback: For a video, the image shown where the browser cannot play it (the GIF).
     """
 
     path: Path
     caption: str
     wide: bool = False
+    fallback: Path | None = None
 
 
 def data_uri(path: Path) -> str:
@@ -68,7 +70,14 @@ def media_html(item: Media) -> str:
     src = data_uri(item.path)
     alt = html.escape(item.caption, quote=True)
     if item.path.suffix.lower() == ".mp4":
-        body = f'<video controls loop src="{src}"></video>'
+        # a browser that cannot play the video shows the element's content: the GIF
+        inner = (
+            "" if item.fallback is None else f'<img src="{data_uri(item.fallback)}" alt="{alt}">'
+        )
+        body = (
+            f"<video controls loop autoplay muted playsinline>"
+            f'<source src="{src}" type="video/mp4">{inner}</video>'
+        )
     else:
         body = f'<img src="{src}" alt="{alt}">'
     css = ' class="wide"' if item.wide else ""

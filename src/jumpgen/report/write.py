@@ -61,7 +61,7 @@ def _notify(progress: Progress | None, message: str) -> None:
 def write_frames(
     res: Results, model: mujoco.MjModel, out_dir: Path, progress: Progress | None = None
 ) -> list[Media]:
-    """Write each scenario's filmstrip PNG, animated GIF (and MP4 if ffmpeg exists).
+    """Write each scenario's filmstrip PNG, animated GIF and MP4 (the GIF its fallback).
 
     Returns:
         The written files with captions, in report order.
@@ -76,10 +76,12 @@ def write_frames(
             strip = filmstrip(sf, renderer, out_dir / f"{key}_strip.png")
             media.append(Media(strip, f"{label}: frame by frame (paper Fig. 8).", wide=True))
             frames = animation_frames(sf, renderer)
-            media.append(Media(write_gif(frames, out_dir / f"{key}.gif"), f"{label}: animation."))
+            gif = write_gif(frames, out_dir / f"{key}.gif")
             mp4 = write_mp4(frames, out_dir / f"{key}.mp4")
-            if mp4 is not None:
-                media.append(Media(mp4, f"{label}: video."))
+            if mp4 is None:
+                media.append(Media(gif, f"{label}: animation."))
+            else:
+                media.append(Media(mp4, f"{label}: animation.", fallback=gif))
     return media
 
 
