@@ -57,8 +57,8 @@ def test_schedule_and_limits(saved: Path, robot: Robot) -> None:
     i = robot.joint_index("l_knee")
     assert knee == {
         "range_rad": list(robot.joint_ranges_rad[i]),
-        "velocity_rad_s": robot.velocity_limits_rad_s[i],
-        "torque_nm": robot.torque_limits_nm[i],
+        "velocity_limit_rad_s": robot.velocity_limits_rad_s[i],
+        "torque_limit_nm": robot.torque_limits_nm[i],
     }
     plan = read_csv(saved / "arm_swing" / "trajectory.csv")
     for k, site in enumerate(track.contact_points):

@@ -33,6 +33,7 @@ from jumpgen.results.csvfile import read_csv
 from jumpgen.results.robot_files import saved_spec_path
 from jumpgen.results.schema import REFERENCES_CSV, TRAJECTORY_CSV, site_force_columns
 from jumpgen.robot import load_robot
+from jumpgen.robot.info import joint_limits
 
 FloatArray = npt.NDArray[np.float64]
 FORMATS = ("csv", "npz")
@@ -100,23 +101,11 @@ def _phases(refs: Mapping[str, Any], t_src: FloatArray) -> npt.NDArray[np.str_]:
 
 
 def _limits(folder: Path) -> dict[str, dict[str, Any]]:
+    """The robot copy's name, mass and per-joint limits (as ``jumpgen robot info`` gives)."""
     robot = load_robot(saved_spec_path(folder))
     return {
         "robot": {"name": robot.name, "mass_kg": robot.mass_kg},
-        "joints": {
-            name: {
-                "range_rad": [float(lo), float(hi)],
-                "velocity_rad_s": float(vel),
-                "torque_nm": float(tau),
-            }
-            for name, (lo, hi), vel, tau in zip(
-                robot.joint_names,
-                robot.joint_ranges_rad,
-                robot.velocity_limits_rad_s,
-                robot.torque_limits_nm,
-                strict=True,
-            )
-        },
+        "joints": {j.pop("name"): j for j in joint_limits(robot)},
     }
 
 

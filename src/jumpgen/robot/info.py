@@ -11,7 +11,11 @@ from jumpgen.robot.model import Robot
 from jumpgen.robot.spec import ROLES
 
 
-def _joints(robot: Robot) -> list[dict[str, Any]]:
+def joint_limits(robot: Robot) -> list[dict[str, Any]]:
+    """The limits jumpgen plans and simulates with, per joint in the model's order.
+
+    Each: ``name``, ``range_rad`` [lo, hi], ``torque_limit_nm``, ``velocity_limit_rad_s``.
+    """
     return [
         {
             "name": name,
@@ -119,7 +123,7 @@ def robot_info(robot: Robot) -> dict[str, Any]:
         "stance_com": _stance_com(robot, q),
         "roles": _roles(robot),
         "contacts": _contacts(robot, q),
-        "joints": _joints(robot),
+        "joints": joint_limits(robot),
     }
 
 
