@@ -25,6 +25,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     from jumpgen.cli.export_command import cmd_export
     from jumpgen.cli.optimise_command import cmd_optimise
     from jumpgen.cli.sweep_command import cmd_sweep
+    from jumpgen.cli.view_command import cmd_view
 
     return {
         "config": _cmd_config,
@@ -36,6 +37,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
         "sweep": cmd_sweep,
         "optimise": cmd_optimise,
         "export": cmd_export,
+        "view": cmd_view,
     }
 
 
