@@ -17,6 +17,7 @@ import pytest
 from PIL import Image
 
 from jumpgen.cli.main import main
+from jumpgen.errors import ResultsError
 from jumpgen.report.viewer import JumpViewer, motions_of
 
 BROWSER = shutil.which("chromium-headless-shell")
@@ -94,3 +95,24 @@ def test_bad_folder_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert main(["view", str(tmp_path / "mine"), "--port", "0"]) == 2
     err = capsys.readouterr().err
     assert "not a jumpgen results folder" in err and len(err.splitlines()) == 1
+
+
+def test_two_folders_two_robots(saved: Path, tmp_path: Path) -> None:
+    """The robot menu switches between folders: only the chosen robot's frames are shown."""
+    compact = Path(__file__).resolve().parents[1] / "data" / "compact" / "robot.toml"
+    other = tmp_path / "compact"
+    argv = ["run", "--robot", str(compact), "--scenario", "no-swing", "--no-report"]
+    assert main([*argv, "--out", str(other)]) == 0
+    viewer = JumpViewer([saved, other], port=0, start_s=0.5)
+    try:
+        names = [r.name for r in viewer.results]
+        assert names[0].startswith("wathlete") and names[1].startswith("compact")
+        viewer.show_robot(names[1])
+        assert viewer.key == "no_swing" and tuple(viewer.choice.options) == ("no_swing",)
+        hidden = [f.visible for fr in viewer.results[0].frames.values() for f in fr.values()]
+        shown = [f.visible for f in viewer.results[1].frames["sim"].values()]
+        assert not any(hidden) and all(shown)
+        with pytest.raises(ResultsError, match="no results 'atlas'"):
+            viewer.show_robot("atlas")
+    finally:
+        viewer.stop()

@@ -121,7 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--force", action="store_true", help="replace an existing export file")
 
     view = sub.add_parser("view", help="the plan and the simulation in a browser (3D)")
-    view.add_argument("dir", help="a results folder written by reproduce or run")
+    view.add_argument(
+        "dirs", nargs="+", metavar="DIR", help="results folders (one robot menu entry each)"
+    )
     view.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback only)")
     view.add_argument("--port", type=int, default=8080, help="port (0: any free one)")
     view.add_argument("--scenario", default=None, choices=SCENARIO_CHOICES)

@@ -8,7 +8,7 @@ import time
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    """`jumpgen view DIR [--host H] [--port P] [--scenario S] [--time T]`."""
+    """`jumpgen view DIR [DIR ...] [--host H] [--port P] [--scenario S] [--time T]`."""
     from pathlib import Path
 
     from jumpgen.errors import ResultsError
@@ -16,11 +16,12 @@ def cmd_view(args: argparse.Namespace) -> int:
     from jumpgen.report.viewer import LOOPBACK, JumpViewer
     from jumpgen.results import written_by_jumpgen
 
-    folder = Path(args.dir)
-    if not folder.is_dir() or not written_by_jumpgen(folder):
-        raise ResultsError(f"{folder}: not a jumpgen results folder (no .jumpgen-results file)")
+    folders = [Path(d) for d in args.dirs]
+    for folder in folders:
+        if not folder.is_dir() or not written_by_jumpgen(folder):
+            raise ResultsError(f"{folder}: not a jumpgen results folder (no .jumpgen-results file)")
     key = None if args.scenario is None else parse_scenario(args.scenario).key
-    viewer = JumpViewer(folder, args.host, args.port, key, args.time)
+    viewer = JumpViewer(folders, args.host, args.port, key, args.time)
     where = (
         "loopback only; --host opens it to a network"
         if args.host == LOOPBACK

@@ -159,11 +159,43 @@ def visible_geoms(model: mujoco.MjModel) -> list[int]:
     return [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and model.geom_group[g] < 3]
 
 
+@dataclass
+class ViewedResults:
+    """One results folder in the viewer: its robot model, motions and scene frames.
+
+    Attributes:
+        name: Shown in the robot menu (robot name and folder).
+        model: The robot's MuJoCo model (from the folder's robot copy).
+        data: Its data, for the forward kinematics of the shown poses.
+        sites: The contact spheres' sites.
+        motions: Scenario key -> its motions.
+        frames: ``"sim"`` / ``"plan"`` -> body id -> the scene frame the body's meshes hang on.
+    """
+
+    name: str
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    sites: tuple[str, ...]
+    motions: dict[str, ScenarioMotion]
+    frames: dict[str, dict[int, Any]]
+
+
+def _viewed(folder: Path) -> ViewedResults:
+    res: Results = load_results(Path(folder), writable=False)
+    if not res.scenarios:
+        raise ResultsError(f"{folder}: no scenario with a recorded simulation to view")
+    model = robot_from_spec(res.spec).mj_model
+    sites = contact_sites(res)
+    motions = {k: scenario_motion(model, s, sites) for k, s in res.scenarios.items()}
+    name = f"{res.spec.name} ({Path(folder).name})"
+    return ViewedResults(name, model, mujoco.MjData(model), sites, motions, {})
+
+
 class JumpViewer:
-    """A viser server showing one results folder.
+    """A viser server showing one or more results folders (one robot menu entry each).
 
     Args:
-        folder: A results folder written by ``reproduce`` or ``run``.
+        folders: Results folders written by ``reproduce`` or ``run`` (one, or a list).
         host: Address to bind (default loopback only).
         port: Port (0: any free one).
         scenario: Scenario key to show first (default: the first).
@@ -172,7 +204,7 @@ class JumpViewer:
 
     def __init__(
         self,
-        folder: Path,
+        folders: Path | Sequence[Path],
         host: str = LOOPBACK,
         port: int = 8080,
         scenario: str | None = None,
@@ -180,59 +212,63 @@ class JumpViewer:
     ) -> None:
         import viser
 
-        res: Results = load_results(Path(folder), writable=False)
-        if not res.scenarios:
-            raise ResultsError(f"{folder}: no scenario with a recorded simulation to view")
-        self.model = robot_from_spec(res.spec).mj_model
-        self.data = mujoco.MjData(self.model)
-        self.sites = contact_sites(res)
-        self.motions = {
-            k: scenario_motion(self.model, s, self.sites) for k, s in res.scenarios.items()
-        }
-        self.key = scenario if scenario in self.motions else next(iter(self.motions))
+        paths = [folders] if isinstance(folders, str | Path) else list(folders)
+        self.results = [_viewed(Path(f)) for f in paths]
+        self.current = 0
+        motions = self.results[0].motions
+        self.key = scenario if scenario in motions else next(iter(motions))
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.host, self.port = host, int(self.server.get_port())
         self._playing = False
         self._stop = threading.Event()
+        self._com_key: tuple[int, str] | None = None
         self._build_scene()
         self._build_gui(start_s)
         self.set_time(start_s)
         self._thread = threading.Thread(target=self._play_loop, daemon=True)
         self._thread.start()
 
+    @property
+    def shown(self) -> ViewedResults:
+        """The results folder shown now."""
+        return self.results[self.current]
+
+    @property
+    def motions(self) -> dict[str, ScenarioMotion]:
+        """The shown folder's scenarios."""
+        return self.shown.motions
+
     # the scene -----------------------------------------------------------------------------
     def _build_scene(self) -> None:
-        scene, model = self.server.scene, self.model
+        scene = self.server.scene
         scene.set_up_direction("+z")
         # the paper's side view: from the robot's right, at hip height
         self.server.initial_camera.position = (0.4, -3.2, 1.1)
         self.server.initial_camera.look_at = (0.0, 0.0, 0.85)
         scene.add_grid("/floor", width=6.0, height=6.0, plane="xy", cell_size=0.25)
-        self.frames: dict[str, dict[int, Any]] = {"sim": {}, "plan": {}}
-        for layer, opacity in (("sim", 1.0), ("plan", GHOST_OPACITY)):
-            for g in visible_geoms(model):
-                mesh = _geom_mesh(model, g)
-                if mesh is None:
-                    continue
-                b = int(model.geom_bodyid[g])
-                if b not in self.frames[layer]:
-                    self.frames[layer][b] = scene.add_frame(f"/{layer}/b{b}", show_axes=False)
-                rgba = (
-                    model.geom_rgba[g]
-                    if model.geom_matid[g] < 0
-                    else model.mat_rgba[model.geom_matid[g]]
-                )
-                scene.add_mesh_simple(
-                    f"/{layer}/b{b}/g{g}",
-                    vertices=np.asarray(mesh.vertices, dtype=np.float32),
-                    faces=np.asarray(mesh.faces, dtype=np.uint32),
-                    color=np.round(255 * rgba[:3]).astype(np.uint8),
-                    opacity=opacity,
-                    position=tuple(model.geom_pos[g]),
-                    wxyz=tuple(model.geom_quat[g]),
-                )
-        self.arrows: Any = None
-        self.com_path: Any = None
+        for i, viewed in enumerate(self.results):
+            model = viewed.model
+            viewed.frames = {"sim": {}, "plan": {}}
+            for layer, opacity in (("sim", 1.0), ("plan", GHOST_OPACITY)):
+                for g in visible_geoms(model):
+                    mesh = _geom_mesh(model, g)
+                    if mesh is None:
+                        continue
+                    b = int(model.geom_bodyid[g])
+                    frames = viewed.frames[layer]
+                    if b not in frames:
+                        frames[b] = scene.add_frame(f"/r{i}/{layer}/b{b}", show_axes=False)
+                    mat = int(model.geom_matid[g])
+                    rgba = model.geom_rgba[g] if mat < 0 else model.mat_rgba[mat]
+                    scene.add_mesh_simple(
+                        f"/r{i}/{layer}/b{b}/g{g}",
+                        vertices=np.asarray(mesh.vertices, dtype=np.float32),
+                        faces=np.asarray(mesh.faces, dtype=np.uint32),
+                        color=np.round(255 * rgba[:3]).astype(np.uint8),
+                        opacity=opacity,
+                        position=tuple(model.geom_pos[g]),
+                        wxyz=tuple(model.geom_quat[g]),
+                    )
 
     def _build_gui(self, start_s: float) -> None:
         gui = self.server.gui
@@ -244,16 +280,31 @@ class JumpViewer:
         )
         self.play = gui.add_checkbox("play", initial_value=False)
         self.speed = gui.add_dropdown("speed", SPEEDS, initial_value="0.25")
+        self.robot_choice = gui.add_dropdown(
+            "robot", tuple(r.name for r in self.results), initial_value=self.shown.name
+        )
         self.choice = gui.add_dropdown("scenario", tuple(self.motions), initial_value=self.key)
         self.layout = gui.add_dropdown(
             "plan ghost", ("overlaid", "beside", "hidden"), initial_value="overlaid"
         )
         self.slider.on_update(lambda _: self.set_time(self.slider.value))
         self.play.on_update(lambda _: setattr(self, "_playing", bool(self.play.value)))
+        self.robot_choice.on_update(lambda _: self.show_robot(str(self.robot_choice.value)))
         self.choice.on_update(lambda _: self.show(str(self.choice.value)))
         self.layout.on_update(lambda _: self.set_time(self.slider.value))
 
     # updates ------------------------------------------------------------------------------
+    def show_robot(self, name: str) -> None:
+        """Switch to another results folder (its robot and its scenarios)."""
+        names = [r.name for r in self.results]
+        if name not in names:
+            raise ResultsError(f"no results {name!r} here; shown: {', '.join(names)}")
+        self.current = names.index(name)
+        self.choice.options = tuple(self.motions)
+        key = self.key if self.key in self.motions else next(iter(self.motions))
+        self.choice.value = key  # type: ignore[misc]
+        self.show(key)
+
     def show(self, key: str) -> None:
         """Switch to another scenario (its time axis, path and numbers)."""
         if key not in self.motions:
@@ -263,9 +314,10 @@ class JumpViewer:
         self.set_time(min(float(self.slider.value), self.motions[key].duration_s))
 
     def _body_poses(self, qpos: FloatArray) -> tuple[FloatArray, FloatArray]:
-        self.data.qpos[:] = qpos
-        mujoco.mj_kinematics(self.model, self.data)
-        return self.data.xpos.copy(), self.data.xquat.copy()
+        model, data = self.shown.model, self.shown.data
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(model, data)
+        return data.xpos.copy(), data.xquat.copy()
 
     def set_time(self, t: float) -> None:
         """Show both motions at time `t` [s] (each at its last sample at or before `t`)."""
@@ -273,41 +325,49 @@ class JumpViewer:
         i = int(np.clip(np.searchsorted(m.t_sim, t, side="right") - 1, 0, len(m.t_sim) - 1))
         j = int(np.clip(np.searchsorted(m.t_plan, t, side="right") - 1, 0, len(m.t_plan) - 1))
         shift = {"overlaid": 0.0, "beside": BESIDE_Y_M}.get(str(self.layout.value))
+        for k, viewed in enumerate(self.results):
+            if k != self.current:
+                for frames in viewed.frames.values():
+                    for frame in frames.values():
+                        frame.visible = False
         for layer, qpos, dy in (("sim", m.qpos_sim[i], 0.0), ("plan", m.qpos_plan[j], shift)):
             pos, quat = self._body_poses(qpos)
-            for b, frame in self.frames[layer].items():
+            for b, frame in self.shown.frames[layer].items():
                 frame.visible = dy is not None
                 frame.position = tuple(pos[b] + np.array([0.0, dy or 0.0, 0.0]))
                 frame.wxyz = tuple(quat[b])
         self._draw_forces(m, i)
-        self.numbers.content = f"**{scenario_label(m.key)}**  \n" + "  \n".join(m.numbers)
+        self.numbers.content = f"**{self.shown.name}: {scenario_label(m.key)}**  \n" + "  \n".join(
+            m.numbers
+        )
         self.phase_text.content = f"t = {t:.3f} s, phase: **{m.phase_at(t)}**"
 
     def _draw_forces(self, m: ScenarioMotion, i: int) -> None:
-        ids = [self.model.site(s).id for s in self.sites]
+        model = self.shown.model
+        ids = [model.site(s).id for s in self.shown.sites]
         self._body_poses(m.qpos_sim[i])
-        start = np.array([self.data.site_xpos[k] for k in ids])
+        start = np.array([self.shown.data.site_xpos[k] for k in ids])
         start[:, 2] = 0.0
         force = m.grf_n[i]
         end = start + FORCE_M_PER_N * np.column_stack([force[:, 0], 0 * force[:, 0], force[:, 1]])
         segments = np.stack([start, end], axis=1).astype(np.float32)
-        self.arrows = self.server.scene.add_line_segments(
+        self.server.scene.add_line_segments(
             "/forces",
             points=segments,
             colors=np.array([220, 30, 30], dtype=np.uint8),
             thickness=4.0,
             thickness_units="screen",
         )
-        if self.com_path is None or getattr(self, "_com_key", None) != m.key:
+        if self._com_key != (self.current, m.key):
             path = m.com_m[:: max(1, len(m.com_m) // 400)].astype(np.float32)
-            self.com_path = self.server.scene.add_spline_catmull_rom(
+            self.server.scene.add_spline_catmull_rom(
                 "/com_path",
                 points=path,
                 color=(30, 90, 220),
                 thickness=2.0,
                 thickness_units="screen",
             )
-            self._com_key = m.key
+            self._com_key = (self.current, m.key)
 
     def _play_loop(self) -> None:
         last = time.monotonic()
