@@ -29,9 +29,14 @@ from scipy.interpolate import CubicSpline, PchipInterpolator
 from scipy.spatial.transform import Rotation, Slerp
 
 from jumpgen.errors import ResultsError
-from jumpgen.results.csvfile import read_csv
+from jumpgen.results.csvfile import read_csv, write_csv
 from jumpgen.results.robot_files import saved_spec_path
-from jumpgen.results.schema import REFERENCES_CSV, TRAJECTORY_CSV, site_force_columns
+from jumpgen.results.schema import (
+    CONTROLLER_CSV,
+    REFERENCES_CSV,
+    TRAJECTORY_CSV,
+    site_force_columns,
+)
 from jumpgen.robot import load_robot
 from jumpgen.robot.info import joint_limits
 
@@ -179,6 +184,7 @@ def export_track(folder: Path, scenario: str, rate_hz: float) -> ControllerTrack
 
 
 def _csv_columns(track: ControllerTrack) -> dict[str, Any]:
+    """The `CONTROLLER_CSV` columns of a track, in the schema's order."""
     cols: dict[str, Any] = {"t": track.t}
     for k, c in enumerate("xyz"):
         cols[f"base_{c}"] = track.base_pos_m[:, k]
@@ -193,7 +199,7 @@ def _csv_columns(track: ControllerTrack) -> dict[str, Any]:
         for j, name in enumerate(track.joint_names):
             cols[f"{kind}:{name}"] = values[:, j]
     for k, site in enumerate(track.contact_points):
-        cols[f"contact:{site}"] = track.contact[:, k].astype(int)
+        cols[f"contact:{site}"] = track.contact[:, k].astype(float)
     cols["phase"] = track.phase
     return cols
 
@@ -225,13 +231,7 @@ def write_track(track: ControllerTrack, path: Path, fmt: str) -> list[Path]:
                 meta=np.asarray(json.dumps(track.meta)),
             )
             return [path]
-        cols = _csv_columns(track)
-        names = list(cols)
-        rows = zip(*(cols[c] for c in names), strict=True)
-        with path.open("w", encoding="utf-8") as f:
-            f.write(",".join(names) + "\n")
-            for row in rows:
-                f.write(",".join(v if isinstance(v, str) else repr(float(v)) for v in row) + "\n")
+        write_csv(path, CONTROLLER_CSV, _csv_columns(track))
         side = path.with_name(path.name + ".json")
         side.write_text(json.dumps(track.meta, indent=2) + "\n", encoding="utf-8")
         return [path, side]
@@ -264,12 +264,9 @@ def read_track(path: Path) -> ControllerTrack:
                     meta=json.loads(str(z["meta"])),
                 )
         meta = json.loads(path.with_name(path.name + ".json").read_text(encoding="utf-8"))
-        lines = path.read_text(encoding="utf-8").splitlines()
     except (OSError, ValueError, KeyError) as exc:
         raise ResultsError(f"{path}: not a readable controller export ({exc})") from None
-    names = lines[0].split(",")
-    cells = [line.split(",") for line in lines[1:]]
-    col = {name: [row[k] for row in cells] for k, name in enumerate(names)}
+    col = read_csv(path, CONTROLLER_CSV.text_columns)
 
     def num(name: str) -> FloatArray:
         return np.asarray(col[name], dtype=float)

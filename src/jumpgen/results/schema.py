@@ -173,5 +173,21 @@ SIM_CSV = CsvSchema(
 )
 """What MuJoCo measured (built by ``jumpgen.sim.measured_columns.build_table``)."""
 
+CONTROLLER_CSV = CsvSchema(
+    "controller.csv",
+    (
+        _group(("t", "s"), *_BASE),
+        _group((f"q:{JOINT}", "rad")),
+        _group((f"v:{JOINT}", "rad/s")),
+        _group((f"a:{JOINT}", "rad/s²")),
+        _group((f"tau:{JOINT}", "N·m")),
+        _group((f"contact:{SITE}", "–")),
+        ColumnGroup((Column("phase", "–", text=True),)),
+    ),
+    digits=17,
+)
+"""A plan at a controller's rate (``jumpgen export``; 17 digits: doubles round-trip exactly).
+Not a file of every scenario folder, so not in `CSV_FILES`."""
+
 CSV_FILES = (REFERENCES_CSV, TRAJECTORY_CSV, SIM_CSV)
 """The CSV files of every scenario folder."""
