@@ -271,6 +271,15 @@ CASES = [
         _write("s.toml", '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'),
     ),
     Case(
+        "sweep-work-folder-not-ours",
+        "sweep s.toml --out o",
+        "was not written by jumpgen",
+        lambda s: (
+            _write("s.toml", '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n')(s),
+            _write(".o.jumpgen-sweep/notes.txt", "mine")(s),
+        ),
+    ),
+    Case(
         "sweep-no-workers",
         "sweep s.toml --out o --workers 0",
         "--workers = 0",

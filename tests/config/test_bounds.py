@@ -282,3 +282,12 @@ def test_with_value_sets_one_element_of_a_list() -> None:
             with_value(base, key, 1.0)
     with pytest.raises(ConfigError, match="joint_weights"):
         with_value(base, "wholebody.joint_weights[1]", -1.0)  # the element is validated too
+
+
+def test_config_value_reads_what_with_value_sets() -> None:
+    from jumpgen.config import config_value, default_config, with_value
+
+    cfg = with_value(default_config(), "wholebody.joint_weights[2]", 4.0)
+    assert config_value(cfg, "wholebody.joint_weights[2]") == 4.0
+    assert config_value(cfg, "wholebody.joint_weights") == [1.0, 1.0, 4.0, 1.0, 1.0, 1.0]
+    assert config_value(cfg, "slip.stiffness_n_per_m") == cfg.slip.stiffness_n_per_m

@@ -9,16 +9,24 @@ import tempfile
 from pathlib import Path
 
 
+def results_folder(given: str) -> Path:
+    """A folder jumpgen wrote, else the one-line error ``jumpgen report`` gives too."""
+    from jumpgen.errors import ResultsError
+    from jumpgen.results import MARKER, written_by_jumpgen
+
+    folder = Path(given)
+    if not folder.is_dir() or not written_by_jumpgen(folder):
+        raise ResultsError(f"{folder}: not a jumpgen results folder (no {MARKER} file)")
+    return folder
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     """`jumpgen export DIR --scenario S --rate HZ --format csv|npz [--out FILE] [--force]`."""
     from jumpgen.errors import ResultsError
     from jumpgen.planning.scenarios import parse_scenario
-    from jumpgen.results import written_by_jumpgen
     from jumpgen.results.controller_export import export_track, write_track
 
-    folder = Path(args.dir)
-    if not folder.is_dir() or not written_by_jumpgen(folder):
-        raise ResultsError(f"{folder}: not a jumpgen results folder (no .jumpgen-results file)")
+    folder = results_folder(args.dir)
     scenario = parse_scenario(args.scenario).key
     rate = f"{args.rate:g}".replace(".", "p")
     out = Path(args.out) if args.out else folder / scenario / f"controller_{rate}hz.{args.format}"

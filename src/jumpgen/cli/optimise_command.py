@@ -8,12 +8,11 @@ import math
 
 def cmd_optimise(args: argparse.Namespace) -> int:
     """`jumpgen optimise PROBLEM --out DIR [--scheduler ADDR] [--workers N] [--no-report]`."""
-    import dask
     from rich.console import Console
 
     from jumpgen.cli.experiment_commands import finish
     from jumpgen.cli.progress import print_summary, progress_display
-    from jumpgen.errors import StudyError
+    from jumpgen.cli.sweep_command import cluster_options
     from jumpgen.experiments.optimise import (
         baseline,
         load_problem,
@@ -25,9 +24,7 @@ def cmd_optimise(args: argparse.Namespace) -> int:
     from jumpgen.results import atomic_dir, check_output
     from jumpgen.robot import load_robot
 
-    if args.workers is not None and args.workers < 1:
-        raise StudyError(f"--workers = {args.workers}: allowed: 1 or more worker processes")
-    dask.config.set({"logging": {"distributed": "error"}})
+    cluster_options(args)
     problem = load_problem(args.problem)
     robot = load_robot(problem.robot)
     target = check_output(args.out, force=args.force, protected=[problem.path, *robot.spec.files])

@@ -8,6 +8,18 @@ from contextlib import contextmanager
 from pathlib import Path
 
 
+def cluster_options(args: argparse.Namespace) -> None:
+    """Check ``--workers`` and keep the cluster's own INFO lines off the terminal."""
+    import dask
+
+    from jumpgen.errors import StudyError
+
+    if args.workers is not None and args.workers < 1:
+        raise StudyError(f"--workers = {args.workers}: allowed: 1 or more worker processes")
+    # workers starting and closing would bury the progress bar
+    dask.config.set({"logging": {"distributed": "error"}})
+
+
 @contextmanager
 def sweep_progress(label: str) -> Iterator[Callable[[int, int, int], None]]:
     """A progress bar on stderr: runs done of all, failed, estimated time left."""
@@ -41,25 +53,21 @@ def sweep_progress(label: str) -> Iterator[Callable[[int, int, int], None]]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """`jumpgen sweep STUDY --out DIR [--scheduler ADDR] [--workers N] [--keep-points]`."""
-    import dask
     from rich.console import Console
 
-    from jumpgen.errors import StudyError
     from jumpgen.experiments.study import BUILTIN, load_study
-    from jumpgen.experiments.sweep import run_sweep
+    from jumpgen.experiments.sweep import check_work_folder, run_sweep
     from jumpgen.results import check_output
     from jumpgen.robot import load_spec
 
-    if args.workers is not None and args.workers < 1:
-        raise StudyError(f"--workers = {args.workers}: allowed: 1 or more worker processes")
-    # the cluster's own INFO lines (workers starting and closing) would bury the progress bar
-    dask.config.set({"logging": {"distributed": "error"}})
+    cluster_options(args)
     study = load_study(args.study)
     protected = [study.path]
     for robot in dict.fromkeys(p.robot for p in study.points):
         if robot != BUILTIN:
             protected.extend(load_spec(robot).files)
     target = check_output(args.out, force=args.force, protected=protected)
+    check_work_folder(target)
     where = args.scheduler or f"a local cluster of {args.workers or 'one worker per core'}"
     console = Console(stderr=True)
     console.print(

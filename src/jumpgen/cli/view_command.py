@@ -9,17 +9,11 @@ import time
 
 def cmd_view(args: argparse.Namespace) -> int:
     """`jumpgen view DIR [DIR ...] [--host H] [--port P] [--scenario S] [--time T]`."""
-    from pathlib import Path
-
-    from jumpgen.errors import ResultsError
+    from jumpgen.cli.export_command import results_folder
     from jumpgen.planning.scenarios import parse_scenario
     from jumpgen.report.viewer import LOOPBACK, JumpViewer
-    from jumpgen.results import written_by_jumpgen
 
-    folders = [Path(d) for d in args.dirs]
-    for folder in folders:
-        if not folder.is_dir() or not written_by_jumpgen(folder):
-            raise ResultsError(f"{folder}: not a jumpgen results folder (no .jumpgen-results file)")
+    folders = [results_folder(d) for d in args.dirs]
     key = None if args.scenario is None else parse_scenario(args.scenario).key
     viewer = JumpViewer(folders, args.host, args.port, key, args.time)
     where = (

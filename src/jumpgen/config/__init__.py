@@ -4,6 +4,7 @@ from jumpgen.config.fields import ParamInfo, param
 from jumpgen.config.io import (
     config_from_dict,
     config_to_dict,
+    config_value,
     dump_config,
     load_config,
     with_value,
@@ -34,6 +35,7 @@ __all__ = [
     "WholeBodyParams",
     "config_from_dict",
     "config_to_dict",
+    "config_value",
     "default_config",
     "dump_config",
     "load_config",

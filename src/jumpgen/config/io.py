@@ -6,6 +6,7 @@ import dataclasses
 import math
 import re
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -294,6 +295,36 @@ def dump_config(cfg: JumpgenConfig) -> str:
     return "\n".join(lines)
 
 
+def _parse_key(
+    data: Mapping[str, Mapping[str, Any]], key: str, value: Any
+) -> tuple[str, str, re.Match[str] | None]:
+    """Section, name and (for ``name[i]``) the index match of a dotted key."""
+    section, _, name = key.partition(".")
+    indexed = re.fullmatch(r"(\w+)\[(\d+)\]", name)
+    if indexed is not None:
+        name = indexed.group(1)
+    if section not in data or name not in data[section]:
+        raise ConfigError(key, value, "a known dotted key such as slip.stroke_amplitude_m")
+    return section, name, indexed
+
+
+def config_value(cfg: JumpgenConfig, key: str) -> Any:
+    """The value of a dotted key (or of one element, ``name[i]``), as `with_value` sets it.
+
+    Raises:
+        ConfigError: The key is unknown or the index outside the list.
+    """
+    data = config_to_dict(cfg)
+    section, name, indexed = _parse_key(data, key, None)
+    values = data[section][name]
+    if indexed is None:
+        return values
+    index = int(indexed.group(2))
+    if not isinstance(values, list) or index >= len(values):
+        raise ConfigError(key, None, f"an index into {section}.{name}")
+    return values[index]
+
+
 def with_value(cfg: JumpgenConfig, key: str, value: Any) -> JumpgenConfig:
     """Return a copy of the configuration with one dotted key replaced, validated.
 
@@ -307,12 +338,7 @@ def with_value(cfg: JumpgenConfig, key: str, value: Any) -> JumpgenConfig:
         ConfigError: The key is unknown, the index outside the list, or the value not allowed.
     """
     data = config_to_dict(cfg)
-    section, _, name = key.partition(".")
-    indexed = re.fullmatch(r"(\w+)\[(\d+)\]", name)
-    if indexed is not None:
-        name = indexed.group(1)
-    if section not in data or name not in data[section]:
-        raise ConfigError(key, value, "a known dotted key such as slip.stroke_amplitude_m")
+    section, name, indexed = _parse_key(data, key, value)
     if indexed is None:
         data[section][name] = value
         return config_from_dict(data)

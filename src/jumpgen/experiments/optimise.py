@@ -34,7 +34,14 @@ from typing import Any
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from jumpgen.config import JumpgenConfig, config_from_dict, config_to_dict, with_value
+from jumpgen.config import (
+    JumpgenConfig,
+    config_from_dict,
+    config_to_dict,
+    config_value,
+    load_config,
+    with_value,
+)
 from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, JumpgenError, StudyError
 from jumpgen.experiments.scenario_run import run_scenario
@@ -150,8 +157,6 @@ def load_problem(path: str | Path) -> OptimiseProblem:
         raise _fail(p, f"unknown keys {unknown}; known: {', '.join((*known, 'robot', 'config'))}")
     try:
         scenario = parse_scenario(str(data.get("scenario", "arm-swing")))
-        from jumpgen.config import load_config
-
         base_cfg = load_config(p.parent / data["config"] if "config" in data else None)
     except ConfigError as exc:
         raise _fail(p, str(exc)) from None
@@ -325,10 +330,6 @@ def optimise(
     return OptimiseOutcome(best_x, evaluate(problem, robot, best_x), history, str(result.message))
 
 
-HISTORY_PARQUET = "optimise_history.parquet"
-OPTIMISE_JSON = "optimise.json"
-
-
 def baseline(problem: OptimiseProblem, robot: Robot) -> dict[str, Any]:
     """The paper's hand-set motion at the same caps: the base configuration, calibrated.
 
@@ -345,7 +346,7 @@ def baseline(problem: OptimiseProblem, robot: Robot) -> dict[str, Any]:
     except JumpgenError as exc:
         return {"jump_height_m": None, "valid": False, "reason": " ".join(str(exc).split())}
     stroke = run.cfg.slip.stroke_amplitude_m
-    x = [float(config_to_dict(run.cfg)[k.split(".")[0]][k.split(".")[1]]) for k in problem.keys]
+    x = [float(config_value(run.cfg, k)) for k in problem.keys]
     ev = evaluate(problem, robot, x)
     return {
         "values": dict(zip(problem.keys, x, strict=True)),
@@ -362,7 +363,7 @@ def write_optimise_files(
 ) -> None:
     """The history table, its plot and ``optimise.json`` into a results folder."""
     from jumpgen.results import write_json
-    from jumpgen.results.sweep_table import write_sweep_table
+    from jumpgen.results.sweep_table import HISTORY_PARQUET, OPTIMISE_JSON, write_sweep_table
 
     h = outcome.history
     rows = [

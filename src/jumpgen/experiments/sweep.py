@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.config import config_from_dict
-from jumpgen.errors import JumpgenError, ResultsError
+from jumpgen.errors import JumpgenError, OutputDirError, ResultsError
 from jumpgen.experiments.calibrate import calibrate
 from jumpgen.experiments.reproduce import versions
 from jumpgen.experiments.scenario_run import run_scenario, scenario_summary, write_scenario
@@ -129,11 +129,12 @@ def worker_robot(spec: str) -> Robot:
     return robots[spec]  # type: ignore[no-any-return]
 
 
-def _base_row(task: SweepTask, robot_name: str) -> dict[str, Any]:
+def _base_row(task: SweepTask) -> dict[str, Any]:
+    """The identity columns of a run's row (``robot``: the spec's folder until it loads)."""
     return {
         "point": task.point,
         "run_id": task.run_id,
-        "robot": robot_name,
+        "robot": task.robot if task.robot == BUILTIN else Path(task.robot).parent.name,
         "scenario": task.scenario,
         "calibrate": task.calibrate,
         **dict(task.values),
@@ -164,7 +165,7 @@ def run_task(task: SweepTask) -> dict[str, Any]:
 
 def _run_task(task: SweepTask) -> dict[str, Any]:
     t0 = time.perf_counter()
-    row = _base_row(task, Path(task.robot).parent.name if task.robot != BUILTIN else BUILTIN)
+    row = _base_row(task)
     try:
         robot = worker_robot(task.robot)
         row["robot"] = robot.name
@@ -208,9 +209,25 @@ def _read_row(path: Path) -> dict[str, Any] | None:
     return row if isinstance(row, dict) and "run_id" in row else None
 
 
+def check_work_folder(target: OutputTarget) -> Path:
+    """The sweep's work folder for `target`, checked to be absent or jumpgen's own.
+
+    Raises:
+        OutputDirError: A folder of that name exists that jumpgen did not write (it is never
+            written into, nor removed at the end).
+    """
+    work = work_folder(target)
+    if work.exists() and not (work / MARKER).is_file():
+        raise OutputDirError(
+            f"--out {target.given}: {work} exists and was not written by jumpgen "
+            f"(no {MARKER} file); move it away to run this sweep"
+        )
+    return work
+
+
 def _prepare_work(target: OutputTarget) -> Path:
     """The work folder, with the rows of a finished sweep in `target` copied in."""
-    work = work_folder(target)
+    work = check_work_folder(target)
     (work / ROWS_DIR).mkdir(parents=True, exist_ok=True)
     (work / MARKER).touch()
     done = target.path / ROWS_DIR
@@ -255,10 +272,10 @@ def _compute(
     rows_dir: Path,
     progress: SweepProgress | None,
     done: int,
-    failed: int,
     total: int,
-) -> int:
-    """Run the tasks on the cluster, writing each row as it arrives; return the failures."""
+) -> None:
+    """Run the tasks on the cluster, writing each row as it arrives."""
+    failed = 0
     from distributed import as_completed
 
     futures = client.map(run_task, todo, key=[f"jumpgen-run-{t.run_id}" for t in todo])
@@ -268,7 +285,7 @@ def _compute(
             row = future.result()
         except Exception as exc:
             task = task_of[future.key]
-            row = _base_row(task, task.robot)
+            row = _base_row(task)
             row["status"], row["message"] = "failed", f"{type(exc).__name__}: {exc}"
             row[SECONDS] = float("nan")
         _write_row(rows_dir, row)
@@ -276,7 +293,6 @@ def _compute(
         failed += row["status"] == "failed"
         if progress is not None:
             progress(done, failed, total)
-    return failed
 
 
 def run_sweep(
@@ -318,7 +334,7 @@ def run_sweep(
     if todo:
         with dask_client(scheduler, workers) as client:
             n_workers = len(client.scheduler_info()["workers"])
-            _compute(client, todo, rows_dir, progress, reused, 0, len(tasks))
+            _compute(client, todo, rows_dir, progress, reused, len(tasks))
     rows = [_read_row(rows_dir / f"{t.run_id}.json") for t in tasks]
     if any(r is None for r in rows):
         raise ResultsError(f"sweep: rows missing in {rows_dir} after every run finished")

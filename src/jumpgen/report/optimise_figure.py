@@ -8,10 +8,7 @@ from pathlib import Path
 
 from jumpgen.errors import ResultsError
 from jumpgen.report.plotting import FONT_SIZE, new_figure, save
-from jumpgen.results.sweep_table import read_sweep_table
-
-OPTIMISE_JSON = "optimise.json"
-HISTORY_PARQUET = "optimise_history.parquet"
+from jumpgen.results.sweep_table import HISTORY_PARQUET, OPTIMISE_JSON, read_sweep_table
 
 
 def is_optimisation(folder: Path) -> bool:

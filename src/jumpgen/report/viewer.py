@@ -336,16 +336,17 @@ class JumpViewer:
                 frame.visible = dy is not None
                 frame.position = tuple(pos[b] + np.array([0.0, dy or 0.0, 0.0]))
                 frame.wxyz = tuple(quat[b])
-        self._draw_forces(m, i)
+            if layer == "sim":  # the data holds the simulated pose now
+                self._draw_forces(m, i)
         self.numbers.content = f"**{self.shown.name}: {scenario_label(m.key)}**  \n" + "  \n".join(
             m.numbers
         )
         self.phase_text.content = f"t = {t:.3f} s, phase: **{m.phase_at(t)}**"
 
     def _draw_forces(self, m: ScenarioMotion, i: int) -> None:
+        """The force arrows of sample `i` (the shown data at its simulated pose) and the path."""
         model = self.shown.model
         ids = [model.site(s).id for s in self.shown.sites]
-        self._body_poses(m.qpos_sim[i])
         start = np.array([self.shown.data.site_xpos[k] for k in ids])
         start[:, 2] = 0.0
         force = m.grf_n[i]
@@ -393,6 +394,4 @@ def contact_sites(res: Results) -> tuple[str, ...]:
 
 def motions_of(folder: Path) -> Mapping[str, ScenarioMotion]:
     """The viewer's motions of a results folder (no server; for checks and tests)."""
-    res = load_results(Path(folder), writable=False)
-    model = robot_from_spec(res.spec).mj_model
-    return {k: scenario_motion(model, s, contact_sites(res)) for k, s in res.scenarios.items()}
+    return _viewed(Path(folder)).motions

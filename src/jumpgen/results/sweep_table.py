@@ -21,6 +21,10 @@ from jumpgen.errors import ResultsError
 
 SWEEP_PARQUET = "sweep.parquet"
 SWEEP_JSON = "sweep.json"
+OPTIMISE_JSON = "optimise.json"
+"""``jumpgen optimise``'s description of its search (beside the best point's results)."""
+HISTORY_PARQUET = "optimise_history.parquet"
+"""``jumpgen optimise``'s every candidate, in this module's table format."""
 IDENTITY = ("point", "run_id", "robot", "scenario", "calibrate")
 OUTCOME = ("status", "message")
 

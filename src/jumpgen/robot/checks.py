@@ -91,6 +91,15 @@ FOOT_MARGIN_M = 0.02
 """A contact point may lie this far outside its foot link's geometry box [m]."""
 
 
+_BOX_SIGNS = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
+
+
+def geom_box_corners(model: mujoco.MjModel, g: int) -> FloatArray:
+    """(8, 3) corners of a geom's MuJoCo bounding box (``geom_aabb``) in the geom frame [m]."""
+    centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+    return np.asarray(centre + _BOX_SIGNS * half)
+
+
 def foot_box_m(model: mujoco.MjModel, body: int, skip: set[int]) -> FloatArray | None:
     """(2, 3) lower and upper corner of a body's geoms' bounding box in the body frame [m].
 
@@ -98,15 +107,12 @@ def foot_box_m(model: mujoco.MjModel, body: int, skip: set[int]) -> FloatArray |
     its MuJoCo bounding box (``geom_aabb``); None when the body has no other geom.
     """
     corners = []
-    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
     for g in range(model.ngeom):
         if model.geom_bodyid[g] != body or g in skip:
             continue
-        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
         R = np.zeros(9)
         mujoco.mju_quat2Mat(R, model.geom_quat[g])
-        local = centre + signs * half
-        corners.append(model.geom_pos[g] + local @ R.reshape(3, 3).T)
+        corners.append(model.geom_pos[g] + geom_box_corners(model, g) @ R.reshape(3, 3).T)
     if not corners:
         return None
     pts = np.vstack(corners)

@@ -35,10 +35,11 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import RobotSpecError
+from jumpgen.robot.checks import geom_box_corners
 from jumpgen.robot.loading import robot_from_spec
 from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
-from jumpgen.robot.packages import installed_package_roots, resolve_package_url
+from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
 from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, load_spec
 from jumpgen.robot.stance import com_over_foot
 
@@ -221,7 +222,6 @@ def _surface_points_world(
     model: mujoco.MjModel, data: mujoco.MjData, geoms: Sequence[int]
 ) -> FloatArray:
     """Points bounding the geoms' surfaces in the world: sphere extremes and box corners."""
-    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
     pts = []
     for g in geoms:
         R = data.geom_xmat[g].reshape(3, 3)
@@ -229,8 +229,7 @@ def _surface_points_world(
             r = float(model.geom_size[g, 0])
             pts.append(data.geom_xpos[g] + r * np.vstack([np.eye(3), -np.eye(3)]))
             continue
-        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
-        pts.append(data.geom_xpos[g] + (centre + signs * half) @ R.T)
+        pts.append(data.geom_xpos[g] + geom_box_corners(model, g) @ R.T)
     return np.vstack(pts)
 
 
@@ -397,7 +396,7 @@ def draft_spec(
     roles = guess_roles(model)
     feet = guess_feet(model, role_guess(roles, "ankle"))
     knee = _knee_flexion_sign(model, role_guess(roles, "knee").left) * abs(knee_rad)
-    key = "urdf" if source.suffix.lower() == ".urdf" else "mjcf"
+    key = "urdf" if is_urdf(source) else "mjcf"
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)
     model_name = _model_key(source, out, roots)
     unsolved = {"trunk": 0.0, "hip": math.nan, "knee": knee, "ankle": math.nan}

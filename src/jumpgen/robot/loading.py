@@ -15,6 +15,7 @@ from jumpgen.errors import RobotSpecError
 from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
 from jumpgen.robot.contacts import contact_spheres
 from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
+from jumpgen.robot.packages import is_urdf
 from jumpgen.robot.roles import role_joint_indices, role_matrix
 from jumpgen.robot.spec import ROLES, SITES, RobotSpec, load_spec
 from jumpgen.robot.stance import solved_stance
@@ -43,7 +44,7 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     # A maker's model is loaded from the maker's file itself, not from its conversion.
     source = spec.source_path
     try:
-        if source is not None and source.suffix.lower() == ".urdf":
+        if source is not None and is_urdf(source):
             model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer())
         else:
             model = pin.buildModelFromMJCF(str(source or spec.mjcf_path))

@@ -29,7 +29,7 @@ import mujoco
 import numpy as np
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot.packages import resolve_package_url
+from jumpgen.robot.packages import is_urdf, resolve_package_url
 
 CONVERTER_VERSION = "5"
 """Bumped whenever the conversion changes, so that stale cached models are not reused."""
@@ -85,7 +85,7 @@ class ConversionRequest:
     @property
     def is_urdf(self) -> bool:
         """Whether the source is a URDF (else an MJCF)."""
-        return self.source.suffix.lower() == ".urdf"
+        return is_urdf(self.source)
 
     def key(self) -> str:
         """Cache key: the converter version, the source text and every addition."""

@@ -19,6 +19,11 @@ PACKAGE_URL = re.compile(r"package://([^/\"']+)/([^\"'\s]*)")
 EXAMPLE_ROBOT_DATA = "example-robot-data"
 
 
+def is_urdf(path: Path) -> bool:
+    """Whether a model file is a URDF (by its name: ``.urdf``); any other is an MJCF."""
+    return path.suffix.lower() == ".urdf"
+
+
 def installed_package_roots() -> tuple[Path, ...]:
     """Share folders of installed robot-description wheels (``example-robot-data``), if any."""
     try:

@@ -40,7 +40,7 @@ import mujoco
 from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
-from jumpgen.robot.packages import installed_package_roots, resolve_package_url
+from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
 
 ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
 """The six sagittal pitch roles of the paper, in the order of every 6-vector of role values."""
@@ -119,7 +119,7 @@ class RobotSpec:
     def urdf_path(self) -> Path | None:
         """The maker's URDF, when the model comes from one."""
         src = self.source_path
-        return src if src is not None and src.suffix.lower() == ".urdf" else None
+        return src if src is not None and is_urdf(src) else None
 
     def velocity_limit(self, joint: str) -> float:
         """Return the velocity limit of a joint [rad/s]: spec override, model, spec default."""
@@ -379,7 +379,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     velocity_model: dict[str, float] = {}
     if "contacts" in data:
         source, mjcf, sites = _converted_model(p, data)
-        if source.suffix.lower() == ".urdf":
+        if is_urdf(source):
             velocity_model = urdf_velocity_limits(source)
     else:
         mjcf = _model_path(p, data, "mjcf")
