@@ -18,9 +18,10 @@ import pinocchio as pin
 import pytest
 
 from jumpgen.cli.main import main
-from jumpgen.errors import RobotSpecError
+from jumpgen.errors import OutputDirError, RobotSpecError
+from jumpgen.results.outfile import check_out_file, write_text_file
 from jumpgen.robot import BUILTIN_SPEC, ROLES, load_robot
-from jumpgen.robot.draft import Draft, draft_spec, write_draft
+from jumpgen.robot.draft import Draft, draft_file_text, draft_spec
 from jumpgen.robot.spec import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -100,10 +101,10 @@ def test_write_never_replaces_without_force(g1_draft: tuple[Draft, Path], tmp_pa
     draft, _ = g1_draft
     out = tmp_path / "mine.toml"
     out.write_text("# my own spec\n", encoding="utf-8")
-    with pytest.raises(RobotSpecError, match="never replaced unless --force"):
-        write_draft(draft, out)
+    with pytest.raises(OutputDirError, match="never replaced unless --force"):
+        check_out_file(out)
     assert out.read_text(encoding="utf-8") == "# my own spec\n"
-    write_draft(draft, out, force=True)
+    write_text_file(check_out_file(out, force=True), draft_file_text(draft, out))
     assert out.read_text(encoding="utf-8") == draft.text
     assert [p.name for p in tmp_path.iterdir()] == ["mine.toml"]  # no temporary left
 

@@ -62,14 +62,17 @@ def _robot_init(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from jumpgen.errors import RobotSpecError
-    from jumpgen.robot.draft import draft_spec, write_draft
+    from jumpgen.results.outfile import check_out_file, write_text_file
+    from jumpgen.robot.draft import draft_file_text, draft_spec
 
     if not 0.0 <= args.knee <= 2.0:
         raise RobotSpecError(f"robot init: --knee = {args.knee:g} rad; allowed: 0 to 2 rad")
+    model = [] if "://" in args.model else [Path(args.model)]
+    target = check_out_file(args.out, force=args.force, protected=model)
     console = Console(stderr=True)
     with console.status(f"drafting a spec for {args.model}"):
-        draft = draft_spec(args.model, args.out, args.package_root, args.knee)
-    path = write_draft(draft, args.out, args.package_root, force=args.force)
+        draft = draft_spec(args.model, target.path, args.package_root, args.knee)
+    path = write_text_file(target, draft_file_text(draft, target.path, args.package_root))
     st = draft.stance_rad
     console.print(
         f"wrote {path}: roles "

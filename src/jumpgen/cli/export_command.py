@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import os
+import math
 import sys
-import tempfile
 from pathlib import Path
 
 
@@ -21,27 +20,52 @@ def results_folder(given: str) -> Path:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    """`jumpgen export DIR --scenario S --rate HZ --format csv|npz [--out FILE] [--force]`."""
+    """`jumpgen export DIR --scenario S --rate HZ [--format F] [--out FILE] [flags]`.
+
+    Flags: ``--force``, ``--upsample``, ``--allow-infeasible`` (docs/results-format.md).
+    """
     from jumpgen.errors import ResultsError
     from jumpgen.planning.scenarios import parse_scenario
-    from jumpgen.results.controller_export import export_track, write_track
+    from jumpgen.results.controller_export import (
+        RATE_ALLOWED,
+        export_track,
+        sidecar_of,
+        write_track,
+    )
+    from jumpgen.results.outfile import check_out_file
 
     folder = results_folder(args.dir)
     scenario = parse_scenario(args.scenario).key
+    if not (folder / scenario / "trajectory.csv").is_file():
+        there = sorted(p.parent.name for p in folder.glob("*/trajectory.csv"))
+        raise ResultsError(
+            f"{folder} holds no {scenario} plan (no {scenario}/trajectory.csv); it holds: "
+            f"{', '.join(there) or 'none'}"
+        )
+    if not math.isfinite(args.rate) or args.rate <= 0:
+        raise ResultsError(f"--rate = {args.rate:g}: allowed: {RATE_ALLOWED}")
     rate = f"{args.rate:g}".replace(".", "p")
-    out = Path(args.out) if args.out else folder / scenario / f"controller_{rate}hz.{args.format}"
-    written = [out, out.with_name(out.name + ".json")] if args.format == "csv" else [out]
-    existing = [p for p in written if p.exists()]
-    if existing and not args.force:
-        raise ResultsError(f"--out {existing[0]} exists; it is replaced only with --force")
-    track = export_track(folder, scenario, args.rate)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix=".jumpgen-export-", dir=out.parent) as tmp:
-        files = write_track(track, Path(tmp) / out.name, args.format)
-        for f in files:  # each file complete before it takes its name
-            os.replace(f, out.parent / f.name)
+    out = (
+        args.out
+        if args.out is not None
+        else str(folder / scenario / f"controller_{rate}hz.{args.format}")
+    )
+    target = check_out_file(out, force=args.force)
+    if args.format == "csv":
+        side = sidecar_of(target)
+        check_out_file(side.given, force=args.force)
+    track = export_track(
+        folder,
+        scenario,
+        args.rate,
+        allow_infeasible=args.allow_infeasible,
+        upsample=args.upsample,
+    )
+    files = write_track(track, target, args.format)
+    verdict = track.meta["verdict"]
+    state = "feasible plan" if verdict["feasible"] else "INFEASIBLE plan (--allow-infeasible)"
     sys.stderr.write(
         f"{scenario}: {len(track.t)} samples at {args.rate:g} Hz, {len(track.joint_names)} "
-        f"joints -> {', '.join(str(out.parent / f.name) for f in files)}\n"
+        f"joints, {state} -> {', '.join(str(f) for f in files)}\n"
     )
     return 0

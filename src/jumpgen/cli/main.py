@@ -24,6 +24,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
     from jumpgen.cli import commands
     from jumpgen.cli.export_command import cmd_export
     from jumpgen.cli.optimise_command import cmd_optimise
+    from jumpgen.cli.replay_command import cmd_replay
     from jumpgen.cli.sweep_command import cmd_sweep
     from jumpgen.cli.view_command import cmd_view
 
@@ -37,6 +38,7 @@ def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
         "sweep": cmd_sweep,
         "optimise": cmd_optimise,
         "export": cmd_export,
+        "replay": cmd_replay,
         "view": cmd_view,
     }
 

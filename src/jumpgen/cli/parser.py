@@ -113,12 +113,59 @@ def build_parser() -> argparse.ArgumentParser:
     exp = sub.add_parser("export", help="a scenario's plan for a joint-level controller")
     exp.add_argument("dir", help="a results folder written by reproduce or run")
     exp.add_argument("--scenario", required=True, choices=SCENARIO_CHOICES)
-    exp.add_argument("--rate", type=float, required=True, metavar="HZ", help="controller rate")
+    exp.add_argument(
+        "--rate",
+        type=float,
+        required=True,
+        metavar="HZ",
+        help="controller rate [Hz], at most the plan's own (see --upsample)",
+    )
     exp.add_argument("--format", choices=("csv", "npz"), default="csv")
     exp.add_argument(
-        "--out", default=None, metavar="FILE", help="default: DIR/<scenario>/controller_<rate>hz"
+        "--out",
+        default=None,
+        metavar="FILE",
+        help="default: DIR/<scenario>/controller_<rate>hz.<format> (never a file the results "
+        "folder holds, a folder, a device or a link)",
     )
     exp.add_argument("--force", action="store_true", help="replace an existing export file")
+    exp.add_argument(
+        "--upsample",
+        action="store_true",
+        help="allow a rate above the plan's own (samples between the plan's are the spline's)",
+    )
+    exp.add_argument(
+        "--allow-infeasible",
+        action="store_true",
+        help="export a plan whose dynamics verdict (plan.json) is infeasible; the file says so",
+    )
+
+    rpl = sub.add_parser(
+        "replay", help="simulate a controller export through the servos that verified the plan"
+    )
+    rpl.add_argument("export", metavar="EXPORT", help="a jumpgen export file (.csv or .npz)")
+    rpl.add_argument(
+        "--robot",
+        default=None,
+        metavar="PATH",
+        help="robot spec TOML (default: the robot copy of the results folder the export is in "
+        "or came from)",
+    )
+    rpl.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="configuration TOML, servo gains included (default: the export's results "
+        "folder's, with the export's servo gains)",
+    )
+    rpl.add_argument(
+        "--out", default=None, metavar="DIR", help="also write summary.json and sim.csv here"
+    )
+    rpl.add_argument(
+        "--force",
+        action="store_true",
+        help="replace a non-empty --out folder that jumpgen did not write",
+    )
 
     view = sub.add_parser("view", help="the plan and the simulation in a browser (3D)")
     view.add_argument(

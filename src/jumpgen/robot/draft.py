@@ -417,42 +417,41 @@ def _with_roots(text: str, out: Path, package_roots: Sequence[str | Path]) -> st
 
 
 def _load_text(text: str, out: Path, package_roots: Sequence[str | Path]) -> Robot:
-    """Load a drafted spec text as if it were `out` (written beside it, then removed)."""
-    fd, tmp = tempfile.mkstemp(prefix=".jumpgen-draft-", suffix=".toml", dir=out.parent)
+    """Load a drafted spec text as if it were `out` (written beside it, then removed).
+
+    Raises:
+        RobotSpecError: The text does not load, or cannot be written beside `out`; the
+            message names `out`, never the temporary file.
+    """
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.jumpgen-tmp-", dir=out.parent)
+    except OSError as exc:
+        raise RobotSpecError(
+            f"robot init: --out {out}: cannot write there ({exc.strerror})"
+        ) from None
     path = Path(tmp)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(_with_roots(text, out, package_roots))
         return robot_from_spec(load_spec(path))
+    except RobotSpecError as exc:
+        raise RobotSpecError(str(exc).replace(str(path), str(out))) from None
+    except OSError as exc:
+        raise RobotSpecError(
+            f"robot init: --out {out}: cannot write there ({exc.strerror})"
+        ) from None
     finally:
         path.unlink(missing_ok=True)
 
 
-def write_draft(
-    draft: Draft, out: str | Path, package_roots: Sequence[str | Path] = (), force: bool = False
-) -> Path:
-    """Write a draft to `out` (atomically); an existing file is replaced only with `force`.
+def draft_file_text(draft: Draft, out: str | Path, package_roots: Sequence[str | Path] = ()) -> str:
+    """The text of the spec file `out` for a draft (its package roots relative to `out`).
 
-    Raises:
-        RobotSpecError: `out` exists (without `force`), is a folder, or cannot be written.
+    Writing it is the caller's (``jumpgen robot init`` writes it with the single-file rule
+    of `jumpgen.results.outfile`: never the model itself, a results folder's file, a device
+    or a link, an existing file only with ``--force``, atomically).
     """
-    path = Path(out).absolute()
-    if path.is_dir():
-        raise RobotSpecError(f"robot init: --out {out} is a folder; give a .toml file name")
-    if path.exists() and not force:
-        raise RobotSpecError(
-            f"robot init: --out {out} exists; it is never replaced unless --force is given"
-        )
-    text = _with_roots(draft.text, path, package_roots)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".jumpgen-draft-", suffix=".toml", dir=path.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        Path(tmp).replace(path)
-    except OSError as exc:
-        raise RobotSpecError(f"robot init: cannot write {out} ({exc.strerror})") from None
-    logger.info("wrote robot spec draft %s", path)
-    return path
+    return _with_roots(draft.text, Path(out).absolute(), package_roots)
 
 
-__all__ = ["Draft", "FootGuess", "RoleGuess", "draft_spec", "write_draft"]
+__all__ = ["Draft", "FootGuess", "RoleGuess", "draft_file_text", "draft_spec"]
