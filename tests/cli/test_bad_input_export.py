@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -23,7 +24,7 @@ EXPORT = "export res --scenario no-swing --allow-infeasible"
 BUDGET = "budget of 5,000,000 values"
 
 
-def exported(rel: str, *extra: str) -> object:
+def exported(rel: str, *extra: str) -> Callable[[Path], None]:
     """A real export of the sandbox's results, written to `rel` (then edited by `extra`)."""
 
     def setup(s: Path) -> None:
@@ -33,9 +34,9 @@ def exported(rel: str, *extra: str) -> object:
     return setup
 
 
-def sidecar_edit(rel: str, key: str, value: object) -> object:
+def sidecar_edit(rel: str, key: str, value: object) -> Callable[[Path], None]:
     def setup(s: Path) -> None:
-        exported(rel)(s)  # type: ignore[operator]
+        exported(rel)(s)
         side = s / (rel + ".json")
         meta = json.loads(side.read_text(encoding="utf-8"))
         meta[key] = value
@@ -65,6 +66,19 @@ CASES = [
     ),
     Case("rate-above-plan", f"{EXPORT} --rate 1001", "above the plan's own rate of 1000 Hz"),
     Case("rate-text", f"{EXPORT} --rate fast", "--rate: invalid float value: 'fast'"),
+    Case("rate-1e308", f"{EXPORT} --rate 1e308 --upsample", BUDGET),
+    Case(
+        "replay-sidecar-broken",
+        "replay u/c.csv",
+        "no valid 'rate_hz'",
+        sidecar_edit("u/c.csv", "rate_hz", "fast"),
+    ),
+    Case(
+        "replay-sidecar-not-json",
+        "replay u/c.csv",
+        "not a readable controller export",
+        lambda s: (exported("u/c.csv")(s), (s / "u" / "c.csv.json").write_text("{")),
+    ),
     # the verdict
     Case(
         "infeasible-torques",
@@ -163,43 +177,43 @@ CASES = [
         "replay-old-format",
         "replay u/c.csv",
         "format version 1",
-        sidecar_edit("u/c.csv", "format_version", 1),  # type: ignore[arg-type]
+        sidecar_edit("u/c.csv", "format_version", 1),
     ),
     Case(
         "replay-robot-unknown",
         "replay u/c.csv",
         "pass --robot SPEC",
-        sidecar_edit("u/c.csv", "source", "/nonexistent/res"),  # type: ignore[arg-type]
+        sidecar_edit("u/c.csv", "source", "/nonexistent/res"),
     ),
     Case(
         "replay-robot-missing",
         "replay u/c.csv --robot nope.toml",
         "nope.toml",
-        exported("u/c.csv"),  # type: ignore[arg-type]
+        exported("u/c.csv"),
     ),
     Case(
         "replay-other-robot",
         "replay u/c.csv --robot my/robot.toml",
         "are not robot",
-        exported("u/c.csv"),  # type: ignore[arg-type]
+        exported("u/c.csv"),
     ),
     Case(
         "replay-out-user-folder",
         "replay res/no_swing/c.csv --out u",
         "did not write",
-        exported("res/no_swing/c.csv"),  # type: ignore[arg-type]
+        exported("res/no_swing/c.csv"),
     ),
     Case(
         "replay-out-holds-the-export",
         "replay res/no_swing/c.csv --out res --force",
         "which this run uses",
-        exported("res/no_swing/c.csv"),  # type: ignore[arg-type]
+        exported("res/no_swing/c.csv"),
     ),
     Case(
         "replay-config-missing",
         "replay u/c.csv --config nope.toml",
         "nope.toml",
-        exported("u/c.csv"),  # type: ignore[arg-type]
+        exported("u/c.csv"),
     ),
 ]
 

@@ -243,7 +243,7 @@ def test_the_doc_lists_the_controller_columns() -> None:
     assert documented == [(c.name, c.unit) for c in CONTROLLER_CSV.columns]
 
 
-@pytest.mark.parametrize("rate", [1e300, 1e9, 1e7, float("nan"), float("inf"), 0.0, -1.0])
+@pytest.mark.parametrize("rate", [1e308, 1e300, 1e9, 1e7, float("nan"), float("inf"), 0.0, -1.0])
 def test_bad_rates_are_refused_before_any_work(saved: Path, rate: float) -> None:
     with pytest.raises(ResultsError, match=f"{MAX_VALUES:,} values"):
         export_track(saved, SCENARIO, rate, allow_infeasible=True, upsample=True)
@@ -322,7 +322,6 @@ def test_single_file_rule(tmp_path: Path, saved: Path) -> None:
     assert check_out_file(tmp_path / "f", force=True).path == tmp_path / "f"
 
 
-@pytest.mark.slow
 def test_replay_cli_matches_the_library(
     saved: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -355,7 +354,6 @@ def test_replay_cli_matches_the_library(
     assert summary["tracking"]["joint_rms_error_rad"] < 0.02
 
 
-@pytest.mark.slow
 def test_replay_finds_the_robot_of_the_results_folder(
     saved: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -265,14 +265,15 @@ def check_rate(
         raise ResultsError(f"--rate = {rate_hz:g}: allowed: {RATE_ALLOWED}")
     duration = float(t_src[-1] - t_src[0])
     cols = _columns(n_joints, n_points)
-    samples = math.floor(duration * rate_hz + 1e-9) + 1
-    if samples * cols > MAX_VALUES:
+    span = duration * rate_hz  # may be inf (1e308 Hz): compared as a float, never allocated
+    if not span * cols <= MAX_VALUES:
         most = (MAX_VALUES // cols - 1) / duration
         raise ResultsError(
-            f"--rate = {rate_hz:g} Hz: {float(samples):.3g} samples x {cols} columns over the "
+            f"--rate = {rate_hz:g} Hz: {span + 1:.3g} samples x {cols} columns over the "
             f"{duration:.3f} s plan exceed the export's budget of {MAX_VALUES:,} values "
             f"(about 0.5 GB); allowed: up to {most:.0f} Hz"
         )
+    samples = math.floor(span + 1e-9) + 1
     own = plan_rate_hz(t_src)
     if rate_hz > own * (1 + RATE_TOLERANCE) and not upsample:
         raise ResultsError(
@@ -627,6 +628,26 @@ def _is_zip(path: Path) -> bool:
         return fh.read(4) == b"PK\x03\x04"
 
 
+META_TYPES: dict[str, type | tuple[type, ...]] = {
+    "rate_hz": (int, float),
+    "scenario": str,
+    "joint_names": list,
+    "contact_points": list,
+    "servo": dict,
+    "verdict": dict,
+    "robot": dict,
+}
+"""Sidecar entries a reader relies on, with their JSON types."""
+
+
+def _check_meta(path: Path, meta: dict[str, Any]) -> None:
+    for key, kind in META_TYPES.items():
+        if not isinstance(meta.get(key), kind) or isinstance(meta.get(key), bool):
+            raise ResultsError(
+                f"{path}: the export's metadata has no valid {key!r} (got {meta.get(key)!r})"
+            )
+
+
 def _check_version(path: Path, meta: Any) -> None:
     if not isinstance(meta, dict) or meta.get("format_version") != EXPORT_VERSION:
         got = meta.get("format_version") if isinstance(meta, dict) else None
@@ -634,6 +655,7 @@ def _check_version(path: Path, meta: Any) -> None:
             f"{path}: controller export format version {got!r}; this jumpgen reads version "
             f"{EXPORT_VERSION} (export it again)"
         )
+    _check_meta(path, meta)
 
 
 def _read_npz(path: Path) -> ControllerTrack:
