@@ -371,7 +371,7 @@ def draft_spec(
         knee_rad: Knee bend of the stance [rad], in the knee's flexion direction.
 
     Returns:
-        The draft; nothing is written (see `write_draft`).
+        The draft; nothing is written (see `draft_file_text`).
 
     Raises:
         RobotSpecError: The model does not load, a role or the feet cannot be guessed, or
