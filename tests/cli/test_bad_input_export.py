@@ -163,6 +163,11 @@ CASES = [
     Case("init-out-dev-full", "robot init my/compact.xml --out /dev/full --force", "device"),
     Case("init-out-folder", "robot init my/compact.xml --out u --force", "is a folder"),
     Case("init-out-no-folder", "robot init my/compact.xml --out nope/r.toml", "does not exist"),
+    Case(  # the draft is loaded beside --out: the message names --out, not the temporary file
+        "init-draft-fails-names-out",
+        "robot init my/compact.xml --out u/r.toml --knee 2",
+        "u/r.toml: stance.hip",
+    ),
     # replay
     Case("replay-missing", "replay nope.csv", "nope.csv: file not found"),
     Case("replay-folder", "replay u", "a folder, not a controller export"),

@@ -231,10 +231,11 @@ def broken_limits(verdict: Mapping[str, Any]) -> str:
     for kind, items in by_kind.items():
         worst = max(items, key=lambda v: abs(float(v["worst"]) - float(v["limit"])))
         unit = VIOLATION_UNITS.get(kind, "")
-        where = ", ".join(str(v["where"]) for v in items)
-        if len(items) > 3:
+        where = str(worst["where"])
+        if len(items) > 1:
             what = "points" if kind == "clearance" else "joints"
-            where = f"{len(items)} {what}, worst {worst['where']}"
+            names = ", ".join(str(v["where"]) for v in items)
+            where = f"{names if len(items) <= 3 else f'{len(items)} {what}'}, worst {where}"
         sign = "<" if float(worst["worst"]) < float(worst["limit"]) else ">"
         parts.append(
             f"{kind} ({where}: {float(worst['worst']):.4g} {unit} {sign} "
@@ -245,7 +246,7 @@ def broken_limits(verdict: Mapping[str, Any]) -> str:
 
 def plan_rate_hz(t_src: FloatArray) -> float:
     """The plan's own sample rate [Hz] (its median sample spacing)."""
-    return float(1.0 / np.median(np.diff(t_src)))
+    return round(float(1.0 / np.median(np.diff(t_src))), 6)
 
 
 def _columns(n_joints: int, n_points: int) -> int:
