@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import stat
 from collections.abc import Callable
 from pathlib import Path
@@ -19,6 +20,7 @@ import pytest
 from badinput import Case, check_case, write
 
 from jumpgen.cli.main import main
+from jumpgen.results import MARKER
 
 EXPORT = "export res --scenario no-swing --allow-infeasible"
 BUDGET = "budget of 5,000,000 values"
@@ -84,6 +86,15 @@ CASES = [
         "infeasible-torques",
         "export res --scenario no-swing --rate 100",
         "no_swing's plan is infeasible (plan.json): cop",
+    ),
+    Case(  # the layout `jumpgen plan --out pf` writes: the plan's files at the top
+        "plan-folder",
+        "export pf --scenario no-swing --rate 100",
+        "is a `jumpgen plan` folder",
+        lambda s: (
+            shutil.copytree(s / "res" / "no_swing", s / "pf"),
+            shutil.copy(s / "res" / MARKER, s / "pf"),
+        ),
     ),
     Case("no-results-folder", "export u --scenario no-swing --rate 100", "not a jumpgen results"),
     Case(

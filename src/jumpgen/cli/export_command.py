@@ -37,6 +37,12 @@ def cmd_export(args: argparse.Namespace) -> int:
     folder = results_folder(args.dir)
     scenario = parse_scenario(args.scenario).key
     if not (folder / scenario / "trajectory.csv").is_file():
+        if (folder / "trajectory.csv").is_file():
+            raise ResultsError(
+                f"{folder} is a `jumpgen plan` folder: its plan was never simulated, so there "
+                "are no verified servo gains to export; export a `jumpgen run` or `reproduce` "
+                "folder"
+            )
         there = sorted(p.parent.name for p in folder.glob("*/trajectory.csv"))
         raise ResultsError(
             f"{folder} holds no {scenario} plan (no {scenario}/trajectory.csv); it holds: "
