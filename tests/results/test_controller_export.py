@@ -275,8 +275,11 @@ def test_cli_export_never_replaces_without_force(
     err = capsys.readouterr().err
     assert "exists; it is never replaced unless --force" in err and len(err.splitlines()) == 1
     assert out.stat().st_mtime_ns == stamp
-    # an export inside the results folder may be replaced; the folder's own files never
+    # an export inside the results folder may be replaced (CSV or NPZ); its own files never
     assert main([*argv, "--force"]) == 0
+    npz = [*argv, "--format", "npz"]
+    assert main(npz) == 0 and main(npz) == 2 and main([*npz, "--force"]) == 0
+    assert (saved / SCENARIO / "controller_200hz.npz").is_file()
     for own in ("trajectory.csv", "plan.json", "../config.toml", "../robot/robot.toml"):
         before = (saved / SCENARIO / own).read_bytes()
         assert main([*argv, "--force", "--out", str(saved / SCENARIO / own)]) == 2

@@ -31,6 +31,8 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from jumpgen.errors import OutputDirError
 from jumpgen.results.outdir import MARKER
 
@@ -117,12 +119,11 @@ def is_export_file(path: Path) -> bool:
     """
     try:
         if zipfile.is_zipfile(path):
-            with zipfile.ZipFile(path) as z, z.open("meta.npy") as f:
-                raw = f.read(_SNIFF_MAX_BYTES)
-            start = raw.find(b"{")
-            return start >= 0 and is_export_metadata(
-                raw[start : raw.rfind(b"}") + 1].decode("utf-8", "replace")
-            )
+            with zipfile.ZipFile(path) as z:
+                if z.getinfo("meta.npy").file_size > _SNIFF_MAX_BYTES:
+                    return False
+            with np.load(path, allow_pickle=False) as npz:
+                return is_export_metadata(str(npz["meta"]))
         side = path if path.suffix == ".json" else path.with_name(path.name + ".json")
         if not side.is_file() or side.stat().st_size > _SNIFF_MAX_BYTES:
             return False
@@ -131,7 +132,7 @@ def is_export_file(path: Path) -> bool:
                 if f.read(7) != b"t,base_":
                     return False
         return is_export_metadata(side.read_text(encoding="utf-8", errors="replace"))
-    except (OSError, KeyError, zipfile.BadZipFile):
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return False
 
 
