@@ -3,8 +3,8 @@
 
 Each case runs the real command in a sandbox (``res/``: a No Swing results folder, whose
 plan is infeasible) and must exit 2 after one line naming the bad input, with every file of
-the sandbox as it was. Rates are refused before anything is allocated (`--rate 1e9` and
-`1e300` run as child processes, which must exit within the harness's time: a guard).
+the sandbox as it was. Rates are refused before anything is allocated (`--rate 1e9` runs as
+a child process, which must exit within the harness's time: a guard).
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ CASES = [
             f"rate-{name}",
             f"{EXPORT} --rate {value} --upsample",
             BUDGET,
-            child=value in ("1e9", "1e300"),  # would allocate 22 GB and more: a guard
+            child=value == "1e9",  # grew to 22.7 GB before: a guard against a hang
         )
         for name, value in (
             ("1e300", "1e300"),

@@ -6,9 +6,8 @@ from __future__ import annotations
 
 import json
 import re
+import resource
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -287,23 +286,23 @@ def test_cli_export_never_replaces_without_force(
         assert (saved / SCENARIO / own).read_bytes() == before
 
 
-def test_a_write_error_names_the_users_file(saved: Path, tmp_path: Path) -> None:
+def test_a_write_error_names_the_users_file(
+    saved: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """A file-size limit (as on a full disk): one line naming --out, no temporary left."""
     out = tmp_path / "c.csv"
-    code = (
-        "import resource, sys; resource.setrlimit(resource.RLIMIT_FSIZE, (100000, 100000)); "
-        "from jumpgen.cli.main import main; sys.exit(main())"
-    )
     argv = ["export", str(saved), "--scenario", "arm-swing", "--rate", "1000"]
-    proc = subprocess.run(
-        [sys.executable, "-c", code, *argv, "--allow-infeasible", "--out", str(out)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert proc.returncode == 2, proc.stderr
-    assert proc.stderr.count("\n") == 1 and f"--out {out}: cannot write it" in proc.stderr
-    assert "jumpgen-tmp" not in proc.stderr and list(tmp_path.iterdir()) == []
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    capsys.readouterr()
+    resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, hard))  # Python ignores SIGXFSZ
+    try:
+        code = main([*argv, "--allow-infeasible", "--out", str(out)])
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and f"--out {out}: cannot write it (File too large)" in err
+    assert "jumpgen-tmp" not in err and list(tmp_path.iterdir()) == []
 
 
 def test_single_file_rule(tmp_path: Path, saved: Path) -> None:
