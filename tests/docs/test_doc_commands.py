@@ -1,0 +1,319 @@
+"""Every shell command written in README.md and docs/*.md runs as written (`doc_commands`).
+
+The commands are extracted from the files, so a command is tested the day it is written:
+
+* a bare ``jumpgen <sub-command>`` in prose names a sub-command that exists;
+* a synopsis (with ``DIR``-style placeholders) parses: its sub-command and every option exist,
+  with a value where the option takes one;
+* every other command runs in one sandbox folder (copies of ``robots/``, ``configs/`` and
+  ``studies/``, its own ``HOME`` and model cache), producers before consumers: a command
+  that reads ``results/`` runs after the documented command that writes it, and a command
+  whose input no documented command writes fails. Each must exit 0.
+
+Three kinds of command run with one change, said here and in the failure message:
+
+* ``make run`` runs its recipe (``jumpgen reproduce --out results``, read from the Makefile);
+  ``make test`` is the command running this test, and is only checked to exist.
+* ``jumpgen sweep`` and ``jumpgen optimise`` on the shipped studies would run 72 calibrated
+  simulations or a 15-generation search (12 min and more on 2 cores): they run with
+  ``--dry-run``, which loads and checks the study (every point's configuration, the robots,
+  the output folder, the scheduler address) and counts its runs, writing nothing. Their
+  computations are tested on small studies in tests/experiments. A documented ``jumpgen
+  report`` of a sweep folder reads a real sweep of one point written here.
+* ``jumpgen view`` is a server: it must print its address and serve the page (HTTP 200),
+  and then stop on SIGINT; it runs with ``--port 0`` when the command names no port, so a
+  busy port 8080 on the machine does not fail the test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shlex
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+from doc_commands import METAVAR, ROOT, DocCommand, all_commands
+
+from jumpgen.cli.parser import build_parser
+
+COMMANDS = all_commands()
+RUNS = [c for c in COMMANDS if c.kind == "run"]
+HEAVY = ("sweep", "optimise")
+"""Sub-commands run with ``--dry-run`` (see the module docstring)."""
+GUARD_S = 900.0
+"""A command still running by then hangs (a guard against a hung child, never a speed claim)."""
+VIEW_GUARD_S = 120.0
+ONE_POINT_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5600.0]\nscenarios = ["no-swing"]\n'
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one command did: its exit code and what it printed on stderr."""
+
+    command: str
+    code: int
+    stderr: str
+
+
+def _make_recipe(target: str) -> str:
+    """The jumpgen command of a Makefile target (``$(BIN)/`` and ``$(OUT)`` resolved)."""
+    make = (ROOT / "Makefile").read_text(encoding="utf-8")
+    out = re.search(r"^OUT \?= (\S+)$", make, flags=re.M)
+    recipe = re.search(rf"^{target}:.*\n\t(.*)$", make, flags=re.M)
+    assert out and recipe, f"Makefile has no {target} target with a recipe"
+    return recipe.group(1).replace("$(BIN)/", "").replace("$(OUT)", out.group(1))
+
+
+def _as_run(c: DocCommand) -> str:
+    """The command line that the sandbox runs for `c` (see the module docstring)."""
+    if c.text == "make run":
+        return _make_recipe("run")
+    words = c.words()
+    if words[1] in HEAVY:
+        return c.runnable + " --dry-run"
+    if words[1] == "view" and "--port" not in words:
+        return c.runnable + " --port 0"
+    return c.runnable
+
+
+def _key(line: str) -> str:
+    """Commands that differ only in a trailing ``/`` of a folder are one command."""
+    return " ".join(w.rstrip("/") for w in shlex.split(line))
+
+
+def _outputs(line: str) -> set[str]:
+    words = shlex.split(line)
+    outs = {words[i + 1] for i, w in enumerate(words[:-1]) if w in ("--out", ">")}
+    if "--dry-run" in words:
+        return set()
+    return {o.rstrip("/") for o in outs}
+
+
+def _inputs(line: str, sandbox: Path) -> set[str]:
+    """Path-like words of `line` that are not in the sandbox and not its own outputs."""
+    words = shlex.split(line)
+    found = set()
+    for i, w in enumerate(words[2:], start=2):
+        if w.startswith("-") or words[i - 1] in ("--out", ">") or "://" in w:
+            continue
+        if ("/" in w or w.endswith((".toml", ".urdf", ".xml"))) and not (sandbox / w).exists():
+            found.add(w.rstrip("/"))
+    return found - _outputs(line)
+
+
+def _ordered(lines: list[str], sandbox: Path) -> list[str]:
+    """`lines` with every producer before its consumers (doc order otherwise)."""
+    producers = {out: line for line in lines for out in _outputs(line)}
+    done: list[str] = []
+
+    def visit(line: str, stack: tuple[str, ...]) -> None:
+        if line in done:
+            return
+        assert line not in stack, f"commands depend on each other in a circle: {stack}"
+        for need in sorted(_inputs(line, sandbox)):
+            if need in producers:
+                visit(producers[need], (*stack, line))
+        done.append(line)
+
+    for line in lines:
+        visit(line, ())
+    return done
+
+
+def _sandbox(root: Path) -> Path:
+    for folder in ("robots", "configs", "studies"):
+        shutil.copytree(ROOT / folder, root / folder)
+    (root / "home").mkdir()
+    return root
+
+
+def _env(sandbox: Path) -> dict[str, str]:
+    bin_dir = str(Path(sys.executable).parent)
+    return {
+        **os.environ,
+        "HOME": str(sandbox / "home"),
+        "JUMPGEN_CACHE": str(sandbox / "home" / "cache"),
+        "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
+        "PATH": bin_dir + os.pathsep + os.environ.get("PATH", ""),
+    }
+
+
+def _run_shell(line: str, sandbox: Path) -> Outcome:
+    proc = subprocess.run(
+        ["bash", "-c", line],
+        cwd=sandbox,
+        env=_env(sandbox),
+        capture_output=True,
+        text=True,
+        timeout=GUARD_S,
+    )
+    return Outcome(line, proc.returncode, proc.stderr)
+
+
+def _run_view(line: str, sandbox: Path) -> Outcome:
+    """Start the viewer, fetch its page, stop it with SIGINT; the outcome of all three."""
+    proc = subprocess.Popen(
+        ["bash", "-c", "exec " + line],
+        cwd=sandbox,
+        env=_env(sandbox),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    assert proc.stderr is not None
+    lines: list[str] = []
+    try:
+        deadline = time.monotonic() + VIEW_GUARD_S
+        url = None
+        while url is None and time.monotonic() < deadline:
+            text = proc.stderr.readline()
+            if not text:
+                break
+            lines.append(text)
+            found = re.search(r"http://\S+?(?=[\s;,)]|$)", text)
+            url = found.group(0) if found else None
+        if url is None:
+            return Outcome(line, proc.poll() or -1, "".join(lines) + "(no address printed)")
+        local = re.sub(r"//(0\.0\.0\.0|\[::\])", "//127.0.0.1", url)
+        with urllib.request.urlopen(local, timeout=30) as page:
+            status = page.status
+        proc.send_signal(signal.SIGINT)
+        _, rest = proc.communicate(timeout=60)
+        lines.append(rest)
+        code = 0 if status == 200 and proc.returncode in (0, 130) else 1
+        return Outcome(line, code, "".join(lines) + f"(page status {status})")
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+
+
+def _one_point_sweep(sandbox: Path, out: str) -> None:
+    """A real sweep folder of one point under the name a documented `report` reads."""
+    study = sandbox / "home" / "one_point.toml"
+    study.write_text(ONE_POINT_STUDY, encoding="utf-8")
+    outcome = _run_shell(f"jumpgen sweep {study} --out {out} --workers 1", sandbox)
+    assert outcome.code == 0, outcome.stderr
+
+
+@pytest.fixture(scope="module")
+def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[str, Outcome]]:
+    """Every runnable documented command, run once in one sandbox: outcome by command key."""
+    sandbox = _sandbox(tmp_path_factory.mktemp("doc-commands"))
+    lines = list(dict.fromkeys(_as_run(c) for c in RUNS))
+    by_key = {_key(line): line for line in lines}
+    outcomes: dict[str, Outcome] = {}
+    sweep_outputs = {
+        out
+        for line in lines
+        if shlex.split(line)[1] == "sweep"
+        for out in _outputs(line.replace(" --dry-run", ""))
+    }
+    for line in _ordered(list(by_key.values()), sandbox):
+        words = shlex.split(line)
+        if words[1] == "report" and words[2].rstrip("/") in sweep_outputs:
+            _one_point_sweep(sandbox, words[2])
+        run = _run_view if words[1] == "view" else _run_shell
+        outcomes[_key(line)] = run(line, sandbox)
+    yield outcomes
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", RUNS, ids=[c.id for c in RUNS])
+def test_documented_command_runs(command: DocCommand, doc_runs: dict[str, Outcome]) -> None:
+    if command.text == "make test":
+        assert "make test" in (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+        return
+    outcome = doc_runs[_key(_as_run(command))]
+    assert outcome.code == 0, (
+        f"{command.id}: `{command.text}` (run as `{outcome.command}`) exited "
+        f"{outcome.code}:\n{outcome.stderr[-3000:]}"
+    )
+
+
+def _subcommands() -> dict[str, object]:
+    parser = build_parser()
+    action = next(a for a in parser._actions if a.dest == "command")
+    return dict(action.choices)  # type: ignore[arg-type]
+
+
+NAMES = [c for c in COMMANDS if c.kind == "name"]
+
+
+@pytest.mark.parametrize("command", NAMES, ids=[c.id for c in NAMES])
+def test_named_subcommand_exists(command: DocCommand) -> None:
+    words = command.text.split()
+    subs = _subcommands()
+    assert words[1] in subs, f"{command.id}: `{command.text}`: no such sub-command"
+    if len(words) == 3:
+        robot = subs["robot"]
+        action = next(a for a in robot._actions if a.dest == "robot_command")  # type: ignore[attr-defined]
+        assert words[2] in action.choices, f"{command.id}: `{command.text}`: no such command"
+
+
+SYNOPSES = [c for c in COMMANDS if c.kind == "synopsis"]
+
+
+def _subparser(words: list[str]) -> argparse.ArgumentParser:
+    """The parser of the sub-command that `words` (without ``jumpgen``) name."""
+    parser: argparse.ArgumentParser = build_parser()
+    for w in words:
+        subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        if not subs or w not in subs[0].choices:
+            return parser
+        parser = subs[0].choices[w]
+    return parser
+
+
+def _filled(text: str) -> list[str]:
+    """A synopsis with every option given: each placeholder an allowed value of its option."""
+    words = []
+    for w in text.replace("[", " ").replace("]", " ").split()[1:]:
+        if w != "...":
+            words.append(w.split("|")[0])
+    actions = {o: a for a in _subparser(words)._actions for o in a.option_strings}
+    for i, w in enumerate(words[1:], start=1):
+        action = actions.get(words[i - 1])
+        if action is None or not METAVAR.match(w):
+            continue
+        if action.choices:
+            words[i] = str(next(iter(action.choices)))
+        elif action.type in (int, float):
+            words[i] = "1"
+    return words
+
+
+@pytest.mark.parametrize("command", SYNOPSES, ids=[c.id for c in SYNOPSES])
+def test_synopsis_parses(command: DocCommand, capsys: pytest.CaptureFixture[str]) -> None:
+    try:
+        build_parser().parse_args(_filled(command.text))
+    except SystemExit:
+        pytest.fail(f"{command.id}: `{command.text}` does not parse: {capsys.readouterr().err}")
+
+
+@pytest.mark.parametrize("command", RUNS, ids=[c.id for c in RUNS])
+def test_runnable_command_parses_with_its_options(
+    command: DocCommand, capsys: pytest.CaptureFixture[str]
+) -> None:
+    if command.text.startswith("make "):
+        target = command.text.split()[1]
+        make = (ROOT / "Makefile").read_text(encoding="utf-8")
+        assert re.search(rf"^{target}:", make, flags=re.M), f"no make target {target}"
+        return
+    words = shlex.split(command.with_options)
+    words = words[: words.index(">")] if ">" in words else words
+    try:
+        build_parser().parse_args(words[1:])
+    except SystemExit:
+        pytest.fail(f"{command.id}: `{command.text}` does not parse: {capsys.readouterr().err}")
