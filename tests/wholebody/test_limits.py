@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from scipy.optimize import minimize
+from qpsolvers import solve_qp
 
 from jumpgen.config import JumpgenConfig, with_value
 from jumpgen.experiments.pipeline import plan_jump
@@ -38,30 +38,25 @@ def _solve_within(kkt: KKTSolver, lo: np.ndarray, hi: np.ndarray) -> StepSolutio
 
 
 def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """The bounded minimum-norm problem solved by SLSQP on the full 9-vector."""
+    """The bounded minimum-norm problem on the full 9-vector, solved by DAQP (via qpsolvers).
+
+    cost 0.5 x_R' W x_R + 0.5 sum_soft (A x - b)^2 / D, with the hard rows as equalities and
+    the role rates in [lo, hi]: a convex QP in the standard form 0.5 x' P x + q' x.
+    """
     D = row_damping(kkt)
     soft = D > 0
     assert not soft[HARD_ROWS].any() and soft[HARD_ROWS.stop :].all()
-
     W = np.asarray(kkt.joint_weights)
-
-    def cost(x: np.ndarray) -> float:
-        r = A[soft] @ x - b[soft]
-        return 0.5 * float(x[ROLES] @ (W * x[ROLES])) + 0.5 * float(np.sum(r**2 / D[soft]))
-
-    hard = {"type": "eq", "fun": lambda x: A[~soft] @ x - b[~soft], "jac": lambda x: A[~soft]}
-    bounds = [(None, None)] * 3 + list(zip(lo, hi, strict=True))
-    x0 = np.concatenate((np.zeros(3), np.clip(np.zeros(N_ROLES), lo, hi)))
-    res = minimize(
-        cost,
-        x0,
-        method="SLSQP",
-        bounds=bounds,
-        constraints=[hard],
-        options={"ftol": 1e-14, "maxiter": 500},
-    )
-    assert res.success, res.message
-    return np.asarray(res.x)
+    As, bs = A[soft], b[soft]
+    P = As.T @ (As / D[soft][:, None])
+    roles = np.arange(A.shape[1])[ROLES]
+    P[roles, roles] += W
+    q = -As.T @ (bs / D[soft])
+    lb = np.concatenate((np.full(3, -1e9), lo))
+    ub = np.concatenate((np.full(3, 1e9), hi))
+    x = solve_qp(P, q, A=A[~soft], b=b[~soft], lb=lb, ub=ub, solver="daqp")
+    assert x is not None, "DAQP found no solution"
+    return np.asarray(x)
 
 
 def _loaded(kkt: KKTSolver, kin: SagittalKinematics, s: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -75,7 +70,7 @@ def _loaded(kkt: KKTSolver, kin: SagittalKinematics, s: np.ndarray, b: np.ndarra
 def test_bounded_step_equals_qp_solution(
     problem: WholeBodyProblem, setup: TaskSetup, seed: int
 ) -> None:
-    """Bounds met, toe and L_y rows exact, and the QP optimum (SLSQP) reproduced."""
+    """Bounds met, toe and L_y rows exact, and the QP optimum (DAQP) reproduced."""
     rng = np.random.default_rng(seed)
     kkt = make_solver(setup, 1e-2, 1e-1)
     s = problem.s0 + rng.normal(0.0, 0.1, N_STATE)
