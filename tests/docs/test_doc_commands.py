@@ -28,6 +28,7 @@ Three kinds of command run with one change, said here and in the failure message
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shlex
@@ -54,6 +55,14 @@ GUARD_S = 900.0
 """A command still running by then hangs (a guard against a hung child, never a speed claim)."""
 VIEW_GUARD_S = 120.0
 ONE_POINT_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5600.0]\nscenarios = ["no-swing"]\n'
+
+
+@dataclass(frozen=True)
+class DocRuns:
+    """The sandbox the documented commands ran in, and each one's outcome by command key."""
+
+    sandbox: Path
+    outcomes: dict[str, Outcome]
 
 
 @dataclass(frozen=True)
@@ -208,7 +217,7 @@ def _one_point_sweep(sandbox: Path, out: str) -> None:
 
 
 @pytest.fixture(scope="module")
-def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[str, Outcome]]:
+def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[DocRuns]:
     """Every runnable documented command, run once in one sandbox: outcome by command key."""
     sandbox = _sandbox(tmp_path_factory.mktemp("doc-commands"))
     lines = list(dict.fromkeys(_as_run(c) for c in RUNS))
@@ -226,20 +235,46 @@ def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[str, Out
             _one_point_sweep(sandbox, words[2])
         run = _run_view if words[1] == "view" else _run_shell
         outcomes[_key(line)] = run(line, sandbox)
-    yield outcomes
+    yield DocRuns(sandbox, outcomes)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("command", RUNS, ids=[c.id for c in RUNS])
-def test_documented_command_runs(command: DocCommand, doc_runs: dict[str, Outcome]) -> None:
+def test_documented_command_runs(command: DocCommand, doc_runs: DocRuns) -> None:
     if command.text == "make test":
         assert "make test" in (ROOT / ".ci" / "run").read_text(encoding="utf-8")
         return
-    outcome = doc_runs[_key(_as_run(command))]
+    outcome = doc_runs.outcomes[_key(_as_run(command))]
     assert outcome.code == 0, (
         f"{command.id}: `{command.text}` (run as `{outcome.command}`) exited "
         f"{outcome.code}:\n{outcome.stderr[-3000:]}"
     )
+
+
+RESULTS_TABLE_ROWS = {
+    "jump height (apex COM − standing COM) [m]": lambda s: f"{s['jump_height_m']:.3f}",
+    "knee peak [W] (target 400 ± 2 %)": lambda s: f"{s['peak_power_w']['knee']:.0f}",
+    "calibrated `slip.stroke_amplitude_m` [m] (simulations)": lambda s: (
+        f"{s['calibration']['value']:.4f} ({s['calibration']['iterations']})"
+    ),
+    "sink depth [m]": lambda s: f"{s['sink_depth_m']:.3f}",
+    "tiptoe fraction of the jumping motion (planned 0.30)": lambda s: f"{s['tiptoe_fraction']:.2f}",
+}
+"""Rows of docs/results.md's first table and how `summary.json` of `make run` gives them."""
+
+
+@pytest.mark.slow
+def test_results_doc_quotes_the_run_it_names(doc_runs: DocRuns) -> None:
+    """docs/results.md's first table is `make run`'s summary.json (the run the doc names)."""
+    text = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
+    assert "`make run` (= `jumpgen reproduce --out results`)" in text
+    summary = json.loads((doc_runs.sandbox / "results" / "summary.json").read_text())
+    scenarios = [summary["scenarios"][k] for k in ("no_swing", "add_swing", "arm_swing")]
+    for label, cell in RESULTS_TABLE_ROWS.items():
+        row = re.search(rf"^\| {re.escape(label)} \|(.*)\|$", text, flags=re.M)
+        assert row, f"docs/results.md has no row '{label}'"
+        quoted = [c.strip() for c in row.group(1).split("|")]
+        assert quoted == [cell(s) for s in scenarios], f"docs/results.md row '{label}'"
 
 
 def _subcommands() -> dict[str, object]:
