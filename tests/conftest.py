@@ -44,3 +44,19 @@ def model_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     mp.setenv("JUMPGEN_CACHE", str(folder))
     yield folder
     mp.undo()
+
+
+@pytest.fixture(scope="session")
+def dask_scheduler() -> Iterator[str]:
+    """The address of one Dask LocalCluster (2 single-threaded worker processes, loopback),
+    shared by every test that sweeps or optimises on a cluster: started once per session."""
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        yield str(cluster.scheduler_address)

@@ -1,6 +1,8 @@
 """``jumpgen sweep`` on real Dask clusters: a LocalCluster, and a scheduler with two workers
 started as separate processes on 127.0.0.1, give the same table; a killed sweep resumes.
 
+The sweeps run on the session's LocalCluster (`dask_scheduler`), except the resumed one's
+first, killed, half and the one that starts a LocalCluster of its own (`--workers 1`).
 The study is small (8 points x 2 scenarios, uncalibrated) and includes points that cannot be
 planned (a 1 mm stroke): their rows say so. One row is checked against the same run done
 directly, so the sweep adds nothing to the numbers.
@@ -9,6 +11,7 @@ directly, so the sweep adds nothing to the numbers.
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import socket
@@ -23,12 +26,12 @@ import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.config import config_from_dict
-from jumpgen.experiments.scenario_run import run_scenario
+from jumpgen.experiments.scenario_run import run_scenario, scenario_summary
 from jumpgen.experiments.study import load_study
 from jumpgen.experiments.sweep import ROWS_DIR, work_folder
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import check_output
-from jumpgen.results.sweep_table import SWEEP_PARQUET, read_sweep_table
+from jumpgen.results.sweep_table import SWEEP_PARQUET, flatten, read_sweep_table
 from jumpgen.robot import Robot
 
 pytestmark = pytest.mark.slow
@@ -51,9 +54,12 @@ def study_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def local_table(study_file: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+def local_table(
+    study_file: Path, tmp_path_factory: pytest.TempPathFactory, dask_scheduler: str
+) -> Path:
+    """The study on the session's LocalCluster."""
     out = tmp_path_factory.mktemp("local") / "sweep"
-    assert main(["sweep", str(study_file), "--out", str(out), "--workers", "2"]) == 0
+    assert main(["sweep", str(study_file), "--out", str(out), "--scheduler", dask_scheduler]) == 0
     return out / SWEEP_PARQUET
 
 
@@ -144,7 +150,9 @@ def test_scheduler_and_two_workers_give_the_same_table(
     assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
 
 
-def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: Path) -> None:
+def test_a_killed_sweep_resumes(
+    study_file: Path, local_table: Path, tmp_path: Path, dask_scheduler: str
+) -> None:
     out = tmp_path / "resumed"
     rows = work_folder(check_output(str(out))) / ROWS_DIR
     proc = subprocess.Popen(
@@ -162,7 +170,7 @@ def test_a_killed_sweep_resumes(study_file: Path, local_table: Path, tmp_path: P
     assert 4 <= len(done_before) < 16, "the sweep finished before it could be killed"
     assert not out.exists()  # nothing swapped in: the output is written whole or not at all
     before = {p.name: p.read_text(encoding="utf-8") for p in rows.glob("*.json")}
-    assert main(["sweep", str(study_file), "--out", str(out), "--workers", "2"]) == 0
+    assert main(["sweep", str(study_file), "--out", str(out), "--scheduler", dask_scheduler]) == 0
     assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
     # the rows done before the kill are kept as they were (their wall times too): not rerun
     for name, text in before.items():
@@ -209,3 +217,60 @@ def test_keep_points_writes_each_runs_folder(tmp_path: Path) -> None:
     (row,) = read_sweep_table(out / SWEEP_PARQUET)
     kept = out / "points" / row["run_id"]
     assert kept.is_dir() and any(kept.rglob("sim.csv")) and any(kept.rglob("plan.json"))
+
+
+DEDUP = """name = "dedup"
+scenarios = ["no-swing", "arm-swing"]
+calibrate = false
+[grid]
+"arm.top_time_s" = [0.55, 0.65]
+"""
+
+
+def _same_cell(cell: object, value: object) -> bool:
+    """A table cell against the summary's value (the table stores non-finite numbers as null)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return cell is None
+    if isinstance(value, list):
+        return cell == json.dumps(value)
+    return cell == value
+
+
+def test_each_distinct_run_is_computed_once(
+    tmp_path: Path, robot: Robot, dask_scheduler: str
+) -> None:
+    """No Swing reads no ``arm.top_time_s``: one No Swing run for two points, both rows there.
+
+    The shared row equals the same run done directly at its own point, entry by entry; a
+    second sweep into the same folder with one more point computes only its Arm Swing.
+    """
+    study_path = tmp_path / "dedup.toml"
+    study_path.write_text(DEDUP, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["sweep", str(study_path), "--out", str(out), "--scheduler", dask_scheduler]) == 0
+    info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
+    assert (info["ran"], info["shared"], info["reused"]) == (3, 1, 0)
+    rows = pq.read_table(out / SWEEP_PARQUET).to_pylist()
+    assert [(r["point"], r["scenario"]) for r in rows] == [
+        (0, "no_swing"),
+        (0, "arm_swing"),
+        (1, "no_swing"),
+        (1, "arm_swing"),
+    ]
+    assert [r["shared_with"] for r in rows] == [None, None, rows[0]["run_id"], None]
+    assert rows[2]["run_id"] != rows[0]["run_id"] and rows[2]["arm.top_time_s"] == 0.65
+    assert rows[1]["jump_height_m"] != rows[3]["jump_height_m"]  # Arm Swing does read it
+    study = load_study(study_path)
+    direct = run_scenario(robot, config_from_dict(dict(study.points[1].config)), Scenario.NO_SWING)
+    summary = scenario_summary(direct)
+    assert rows[2]["status"] == summary.pop("status")
+    assert rows[2]["message"] == summary.pop("status_reason")
+    flat = flatten(summary)
+    assert flat and all(_same_cell(rows[2][k], v) for k, v in flat.items())
+
+    study_path.write_text(DEDUP.replace("0.65]", "0.65, 0.75]"), encoding="utf-8")
+    assert main(["sweep", str(study_path), "--out", str(out), "--scheduler", dask_scheduler]) == 0
+    info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
+    assert (info["ran"], info["shared"], info["reused"]) == (1, 1, 4)
+    rows = pq.read_table(out / SWEEP_PARQUET).to_pylist()
+    assert rows[4]["shared_with"] == rows[0]["run_id"] and rows[5]["shared_with"] is None

@@ -78,8 +78,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with sweep_progress(study.name) as progress:
         outcome = run_sweep(study, target, args.scheduler, args.workers, args.keep_points, progress)
     console.print(
-        f"{study.name}: {len(outcome.rows)} rows ({outcome.ran} run now, {outcome.reused} "
-        f"reused, {outcome.failed} failed) in {outcome.seconds:.1f} s -> "
+        f"{study.name}: {len(outcome.rows)} rows ({outcome.ran} run now, {outcome.shared} "
+        f"shared with an identical run, {outcome.reused} reused, {outcome.failed} failed) in {outcome.seconds:.1f} s -> "
         f"{Path(args.out) / 'sweep.parquet'}",
         highlight=False,
     )

@@ -19,12 +19,19 @@ def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
     The take-off is the joint trajectory's (where the floor stops pushing, with the default
     ``wholebody.takeoff_rule``); the spring model's own unloading time is kept beside it.
     """
+    return {
+        "scenario": planned.scenario.key,
+        "config": config_to_dict(cfg),
+        **plan_outcome(planned),
+    }
+
+
+def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
+    """`plan_summary` without the configuration: what the plan gives (reads no setting)."""
     tl = planned.references.timeline
     traj = planned.trajectory
     vx, vz = traj.takeoff_com_velocity_mps
     return {
-        "scenario": planned.scenario.key,
-        "config": config_to_dict(cfg),
         "phase_times_s": {
             "start": tl.t_start,
             "lowest": tl.t_lowest,

@@ -13,7 +13,7 @@ import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
-from jumpgen.experiments.save import plan_summary, write_plan
+from jumpgen.experiments.save import plan_outcome, write_plan
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import SIM_CSV, write_csv
 from jumpgen.robot import Robot
@@ -118,7 +118,7 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
         ``calibration`` (or None), ``planned`` (take-off time,
         vertical take-off velocity and jump height of the plan) and ``residuals``.
     """
-    plan = plan_summary(run.planned, run.cfg)
+    plan = plan_outcome(run.planned)
     out = run.sim.metrics.to_dict()
     out["status_reason"] = run.sim.reason
     out["calibration"] = None if run.calibration is None else run.calibration.to_dict()

@@ -2,11 +2,23 @@
 
 Each run (a point and a scenario) is one Dask task (`run_task`): plan, calibrate if the study
 says so, simulate, summarise. A run that fails is a row with ``status = "failed"`` and the
-error, never a crashed sweep. Rows are written one file each, as they arrive, into a work
-folder beside the output (``.NAME.jumpgen-sweep``); a killed sweep leaves it behind, and the
-next sweep with the same ``--out`` reuses every row whose run id it still needs (and the rows
-of a finished sweep already in ``NAME``). Only when every run has a row is the output written
-whole and swapped into place (`jumpgen.results.atomic_dir`), like every jumpgen output.
+error, never a crashed sweep.
+
+Each distinct run is computed once. A task records the configuration keys its run read
+(`jumpgen.experiments.run_inputs`, kept in its row file as ``_inputs``); a point whose
+configuration agrees with a computed run on those keys (same robot, scenario and calibration
+flag) would compute the same run, so it gets a copy of that row with its own identity and
+``shared_with`` naming the computed run (No Swing does not read ``arm.top_time_s``: a sweep of
+it computes No Swing once). Until a run of a kind (robot, scenario, flag) has finished, one is
+computed to learn what such runs read; then one task is sent per distinct value of those keys,
+and each point is checked again against the run that finishes (a run whose reads differ, for
+another branch taken, is computed itself).
+
+Rows are written one file each, as they arrive, into a work folder beside the output
+(``.NAME.jumpgen-sweep``); a killed sweep leaves it behind, and the next sweep with the same
+``--out`` reuses every row whose run id it still needs (and the rows of a finished sweep already
+in ``NAME``). Only when every run has a row is the output written whole and swapped into place
+(`jumpgen.results.atomic_dir`), like every jumpgen output.
 
 The cluster is a `distributed.LocalCluster` on this machine (one single-threaded worker
 process per core) unless a scheduler address is given (``dask scheduler`` and ``dask worker``
@@ -31,6 +43,7 @@ from jumpgen.config import config_from_dict
 from jumpgen.errors import JumpgenError, OutputDirError, ResultsError
 from jumpgen.experiments.calibrate import calibrate
 from jumpgen.experiments.reproduce import versions
+from jumpgen.experiments.run_inputs import input_values, same_inputs, traced_config
 from jumpgen.experiments.scenario_run import run_scenario, scenario_summary, write_scenario
 from jumpgen.experiments.study import BUILTIN, Study, run_id
 from jumpgen.planning.scenarios import parse_scenario
@@ -45,6 +58,11 @@ POINTS_DIR = "points"
 STUDY_TOML = "study.toml"
 SECONDS = "_seconds"
 """Row entry with the run's wall time [s]: kept in sweep.json, not in the table."""
+INPUTS = "_inputs"
+"""Row entry with ``{key: value}`` of every configuration key the run read: in rows/ only."""
+SHARED = "shared_with"
+"""Column: the run id whose computed run this row shares (null: computed for this row)."""
+PRIVATE = (SECONDS, INPUTS)
 
 SweepProgress = Callable[[int, int, int], None]
 """Called with (runs done, of which failed, runs in all) after every run."""
@@ -82,6 +100,7 @@ class SweepOutcome:
     Attributes:
         rows: Every run's row, in table order.
         ran: Runs computed by this sweep.
+        shared: Rows this sweep copied from a run that computes the same (``shared_with``).
         reused: Runs whose rows an earlier (killed or finished) sweep had written.
         failed: Rows with status ``failed``.
         seconds: Wall time of this sweep [s].
@@ -90,6 +109,7 @@ class SweepOutcome:
 
     rows: list[dict[str, Any]]
     ran: int
+    shared: int
     reused: int
     failed: int
     seconds: float
@@ -166,26 +186,109 @@ def run_task(task: SweepTask) -> dict[str, Any]:
 def _run_task(task: SweepTask) -> dict[str, Any]:
     t0 = time.perf_counter()
     row = _base_row(task)
+    row[SHARED] = None
+    cfg, trace = traced_config(config_from_dict(task.config))
     try:
         robot = worker_robot(task.robot)
         row["robot"] = robot.name
-        cfg = config_from_dict(task.config)
         scenario = parse_scenario(task.scenario)
         if task.calibrate:
             run = calibrate(robot, cfg, scenario).run
         else:
             run = run_scenario(robot, cfg, scenario)
         summary = scenario_summary(run)
-        if task.points_dir is not None:
-            write_scenario(Path(task.points_dir) / task.run_id, run)
+        with trace.paused():
+            if task.points_dir is not None:
+                write_scenario(Path(task.points_dir) / task.run_id, run)
         row["status"], row["message"] = summary.pop("status"), summary.pop("status_reason")
         row.update(flatten(summary))
     except Exception as exc:
         kind = "" if isinstance(exc, JumpgenError) else f"{type(exc).__name__}: "
         row["status"], row["message"] = "failed", kind + " ".join(str(exc).split())
         logger.info("run %s failed: %s", task.run_id, row["message"])
+    row[INPUTS] = input_values(task.config, trace.keys)
     row[SECONDS] = time.perf_counter() - t0
     return row
+
+
+Kind = tuple[str, str, bool]
+"""Runs that can share: (robot, scenario, calibration flag)."""
+
+
+def kind_of(task: SweepTask) -> Kind:
+    """The kind of a run: only runs of one kind can be the same run."""
+    return (task.robot, task.scenario, task.calibrate)
+
+
+def _config_key(name: str, config: dict[str, dict[str, Any]]) -> bool:
+    section, _, field = name.partition(".")
+    return field.split("[")[0] in config.get(section, {})
+
+
+def shared_row(task: SweepTask, source: dict[str, Any]) -> dict[str, Any]:
+    """`source`'s row (a computed run) as the row of `task`, which would compute the same.
+
+    The identity and swept values are `task`'s; ``shared_with`` names the computed run.
+    """
+    row = _base_row(task)
+    skip = {*row, *PRIVATE, SHARED}
+    row["robot"] = source.get("robot", row["robot"])
+    row.update(
+        {k: v for k, v in source.items() if k not in skip and not _config_key(k, task.config)}
+    )
+    row[SHARED] = source.get(SHARED) or source["run_id"]
+    row[INPUTS] = source[INPUTS]
+    row[SECONDS] = 0.0
+    return row
+
+
+@dataclass
+class _Kinds:
+    """What is known of each kind of run: computed rows, the keys they read, tasks running."""
+
+    computed: dict[Kind, list[dict[str, Any]]]
+    keys: dict[Kind, set[str]]
+    running: dict[Kind, list[SweepTask]]
+
+    def learn(self, task: SweepTask, row: dict[str, Any]) -> None:
+        """Keep a finished row (when it says what it read) as a source of shared rows."""
+        if isinstance(row.get(INPUTS), dict):
+            self.computed.setdefault(kind_of(task), []).append(row)
+            self.keys.setdefault(kind_of(task), set()).update(row[INPUTS])
+
+    def source_for(self, task: SweepTask) -> dict[str, Any] | None:
+        """A finished row that `task` would compute again, if any."""
+        for row in self.computed.get(kind_of(task), []):
+            if same_inputs(task.config, row[INPUTS]):
+                return row
+        return None
+
+    def needs_run(self, task: SweepTask) -> bool:
+        """Whether `task` must be sent: no running task of its kind is expected to match it."""
+        kind = kind_of(task)
+        running = self.running.get(kind, [])
+        if kind not in self.keys:  # what this kind reads is not known yet: one at a time
+            return not running
+        keys = self.keys[kind]
+        mine = input_values(task.config, keys)
+        return not any(same_inputs(r.config, mine) for r in running)
+
+
+def _distinct(
+    kinds: _Kinds, pending: list[SweepTask], write: Callable[[dict[str, Any]], None]
+) -> list[SweepTask]:
+    """Write the shared rows now known; return the tasks to send, removed from `pending`."""
+    send = []
+    for task in list(pending):
+        source = kinds.source_for(task)
+        if source is not None:
+            pending.remove(task)
+            write(shared_row(task, source))
+        elif kinds.needs_run(task):
+            pending.remove(task)
+            kinds.running.setdefault(kind_of(task), []).append(task)
+            send.append(task)
+    return send
 
 
 def work_folder(target: OutputTarget) -> Path:
@@ -267,32 +370,45 @@ def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
 
 
 def _compute(
-    client: Any,
-    todo: list[SweepTask],
-    rows_dir: Path,
-    progress: SweepProgress | None,
-    done: int,
-    total: int,
-) -> None:
-    """Run the tasks on the cluster, writing each row as it arrives."""
-    failed = 0
+    kinds: _Kinds,
+    pending: list[SweepTask],
+    client_of: Callable[[], Any],
+    write: Callable[[dict[str, Any]], None],
+) -> int:
+    """Compute each distinct pending run on the cluster, sharing rows as runs finish.
+
+    Returns:
+        The worker processes of the cluster (0: none was needed).
+    """
+    send = _distinct(kinds, pending, write)
+    if not send:
+        return 0
     from distributed import as_completed
 
-    futures = client.map(run_task, todo, key=[f"jumpgen-run-{t.run_id}" for t in todo])
-    task_of = {f.key: t for f, t in zip(futures, todo, strict=True)}
-    for future in as_completed(futures):
+    client = client_of()
+    task_of: dict[str, SweepTask] = {}
+
+    def submit(tasks: list[SweepTask]) -> list[Any]:
+        futures = [client.submit(run_task, t, key=f"jumpgen-run-{t.run_id}") for t in tasks]
+        task_of.update({f.key: t for f, t in zip(futures, tasks, strict=True)})
+        return futures
+
+    done = as_completed(submit(send))
+    for future in done:
+        task = task_of[future.key]
         try:
             row = future.result()
         except Exception as exc:
-            task = task_of[future.key]
             row = _base_row(task)
+            row[SHARED] = None
             row["status"], row["message"] = "failed", f"{type(exc).__name__}: {exc}"
             row[SECONDS] = float("nan")
-        _write_row(rows_dir, row)
-        done += 1
-        failed += row["status"] == "failed"
-        if progress is not None:
-            progress(done, failed, total)
+        kinds.running[kind_of(task)].remove(task)
+        write(row)
+        kinds.learn(task, row)
+        for f in submit(_distinct(kinds, pending, write)):
+            done.add(f)
+    return len(client.scheduler_info()["workers"])
 
 
 def run_sweep(
@@ -326,22 +442,41 @@ def run_sweep(
     if points_dir is not None:
         points_dir.mkdir(exist_ok=True)
     tasks = tasks_of(study, points_dir)
-    todo = [t for t in tasks if _read_row(rows_dir / f"{t.run_id}.json") is None]
-    reused = len(tasks) - len(todo)
+    kinds = _Kinds({}, {}, {})
+    pending = []
+    for t in tasks:
+        row = _read_row(rows_dir / f"{t.run_id}.json")
+        if row is None:
+            pending.append(t)
+        else:
+            kinds.learn(t, row)
+    reused = len(tasks) - len(pending)
+    count = {"done": reused, "failed": 0, "ran": 0, "shared": 0}
     if progress is not None:
         progress(reused, 0, len(tasks))
-    n_workers = 0
-    if todo:
-        with dask_client(scheduler, workers) as client:
-            n_workers = len(client.scheduler_info()["workers"])
-            _compute(client, todo, rows_dir, progress, reused, len(tasks))
+
+    def write(row: dict[str, Any]) -> None:
+        _write_row(rows_dir, row)
+        count["done"] += 1
+        count["failed"] += row["status"] == "failed"
+        count["shared" if row.get(SHARED) else "ran"] += 1
+        if progress is not None:
+            progress(count["done"], count["failed"], len(tasks))
+
+    with contextlib.ExitStack() as stack:
+
+        def client_of() -> Any:
+            return stack.enter_context(dask_client(scheduler, workers))
+
+        n_workers = _compute(kinds, pending, client_of, write)
     rows = [_read_row(rows_dir / f"{t.run_id}.json") for t in tasks]
     if any(r is None for r in rows):
         raise ResultsError(f"sweep: rows missing in {rows_dir} after every run finished")
     complete = [r for r in rows if r is not None]
     outcome = SweepOutcome(
         complete,
-        len(todo),
+        count["ran"],
+        count["shared"],
         reused,
         sum(r["status"] == "failed" for r in complete),
         time.perf_counter() - t0,
@@ -354,7 +489,7 @@ def run_sweep(
 def _write_output(
     study: Study, target: OutputTarget, work: Path, outcome: SweepOutcome, keep_points: bool
 ) -> None:
-    table_rows = [{k: v for k, v in r.items() if k != SECONDS} for r in outcome.rows]
+    table_rows = [{k: v for k, v in r.items() if k not in PRIVATE} for r in outcome.rows]
     with atomic_dir(target) as tmp:
         write_sweep_table(tmp / SWEEP_PARQUET, table_rows, study.keys)
         shutil.copytree(work / ROWS_DIR, tmp / ROWS_DIR)
@@ -373,6 +508,7 @@ def _write_output(
                 "runs": len(outcome.rows),
                 "failed": outcome.failed,
                 "ran": outcome.ran,
+                "shared": outcome.shared,
                 "reused": outcome.reused,
                 "workers": outcome.workers,
                 "wall_time_s": outcome.seconds,

@@ -74,11 +74,15 @@ def arm_swing(params: ArmParams, body: PlanningBody) -> ArmReference:
 def arm_fixed(params: ArmParams, body: PlanningBody, t_end: float) -> ArmReference:
     """Arms held at the initial keyframe on ``[0, t_end]`` (No Swing).
 
+    Only the initial keyframes are read (and checked): the rest of the swing plays no part.
+
     Raises:
         ConfigError: The initial keyframe is outside the joint range.
     """
-    check_arm_keyframes(params, body)
+    shoulder, elbow = params.shoulder_keyframes_rad[0], params.elbow_keyframes_rad[0]
+    _check_range("arm.shoulder_keyframes_rad[0]", (shoulder,), body.shoulder_range_rad)
+    _check_range("arm.elbow_keyframes_rad[0]", (elbow,), body.elbow_range_rad)
     return ArmReference(
-        ConstantTrajectory(params.shoulder_keyframes_rad[0], 0.0, t_end),
-        ConstantTrajectory(params.elbow_keyframes_rad[0], 0.0, t_end),
+        ConstantTrajectory(shoulder, 0.0, t_end),
+        ConstantTrajectory(elbow, 0.0, t_end),
     )

@@ -91,10 +91,10 @@ class References:
 
 
 def _slip_for(
-    body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario, swing: ArmReference
+    body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario, swing: ArmReference | None
 ) -> SlipSolution:
     arm = None
-    if scenario.arm_in_slip:
+    if scenario.arm_in_slip and swing is not None:
         arm = ArmLoad(body.arm.mass_kg, ArmHeightTrajectory(body.arm, swing.shoulder, swing.elbow))
     return solve_slip(body.mass_kg, body.com_z_m, cfg.slip, arm)
 
@@ -134,11 +134,12 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
         ConfigError: An arm keyframe is outside the joint range.
         PlanError: No take-off is reached.
     """
-    swing = arm_swing(cfg.arm, body)
+    # No Swing reads only the initial keyframes: its run does not depend on the swing's
+    swing = arm_swing(cfg.arm, body) if scenario.swings_arms else None
     slip = _slip_for(body, cfg, scenario, swing)
     d = cfg.tiptoe.com_shift_s  # the jump proper starts after the preparatory COM shift
     tl = make_timeline(slip.t_lowest + d, slip.t_takeoff + d, cfg.tiptoe.fraction, d)
-    arms = swing if scenario.swings_arms else arm_fixed(cfg.arm, body, slip.t_takeoff)
+    arms = swing if swing is not None else arm_fixed(cfg.arm, body, slip.t_takeoff)
     zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
     com_x = com_forward(body, cfg.tiptoe, d if d > 0 else tl.t_tiptoe)
     L_jump = _momentum(body, cfg, slip, zmp_x - com_x.pos(tl.t_tiptoe), tl.t_tiptoe - d)

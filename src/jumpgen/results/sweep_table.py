@@ -1,12 +1,13 @@
 """The tidy table of a sweep: one row per point and scenario, written as Parquet.
 
-Columns, in order: the run's identity (``point``, ``run_id``, ``robot``, ``scenario``,
-``calibrate``), the swept keys (named as in ``jumpgen config``), ``status`` and ``message``,
-then every entry of the scenario's summary.json, nested keys joined by dots
-(``peak_power_w.knee``, ``calibration.value``). A failed run has ``status = "failed"``, the
-error as its message and nulls elsewhere. Integers are int64, other numbers float64, flags
-bool, the rest text (lists as JSON). Wall-clock times are not in the table (they differ
-between identical runs); the sweep's sidecar JSON holds them.
+Columns, in order: the run's identity (``point``, ``run_id``, ``shared_with``, ``robot``,
+``scenario``, ``calibrate``; ``shared_with`` is null for a run computed for its row, else the
+run id of the computed run whose row it shares), the swept keys (named as in ``jumpgen
+config``), ``status`` and ``message``, then every entry of the scenario's summary.json, nested
+keys joined by dots (``peak_power_w.knee``, ``calibration.value``). A failed run has ``status =
+"failed"``, the error as its message and nulls elsewhere. Integers are int64, other numbers
+float64, flags bool, the rest text (lists as JSON). Wall-clock times are not in the table (they
+differ between identical runs); the sweep's sidecar JSON holds them.
 """
 
 from __future__ import annotations
@@ -25,8 +26,10 @@ OPTIMISE_JSON = "optimise.json"
 """``jumpgen optimise``'s description of its search (beside the best point's results)."""
 HISTORY_PARQUET = "optimise_history.parquet"
 """``jumpgen optimise``'s every candidate, in this module's table format."""
-IDENTITY = ("point", "run_id", "robot", "scenario", "calibrate")
+IDENTITY = ("point", "run_id", "shared_with", "robot", "scenario", "calibrate")
 OUTCOME = ("status", "message")
+TEXT = ("run_id", "shared_with", "robot", "scenario", "status", "message")
+"""Columns that are text even when every cell is null."""
 
 
 def flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -84,7 +87,7 @@ def write_sweep_table(path: Path, rows: Sequence[Mapping[str, Any]], keys: Seque
     arrays = {}
     for name in columns:
         values = [row.get(name) for row in rows]
-        kind = _kind(values)
+        kind = "text" if name in TEXT else _kind(values)
         typ = {"float": pa.float64(), "int": pa.int64(), "bool": pa.bool_(), "text": pa.string()}[
             kind
         ]
