@@ -58,6 +58,9 @@ def test_run_ids_name_the_work(tmp_path: Path) -> None:
     assert run_id(a, a.points[0], arm) != run_id(a, a.points[0], Scenario.NO_SWING)
 
 
+GRID = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'
+
+
 @pytest.mark.parametrize(
     ("text", "needle"),
     [
@@ -65,9 +68,12 @@ def test_run_ids_name_the_work(tmp_path: Path) -> None:
         ('[grid]\n"slip.stiffness_n_per_m" = [-5.0]\n', "slip.stiffness_n_per_m = -5.0"),
         ('[grid]\n"slip.stiffness_n_per_m" = []\n', "give at least one value"),
         ('[grid]\n"slip.stiffness_n_per_m" = { start = 1.0, stop = 2.0 }\n', "num"),
-        ('scenarios = ["moon-jump"]\n', "moon-jump"),
+        ('scenarios = ["moon-jump"]\n' + GRID, "moon-jump"),
         ('robots = ["nowhere/robot.toml"]\n', "robots entry 'nowhere/robot.toml'"),
-        ('config = "missing.toml"\n', "missing.toml"),
+        ('config = "missing.toml"\n' + GRID, "missing.toml"),
+        ("", "no [grid]: give at least one key to sweep"),
+        ('[grid]\n"slip.stiffness_n_per_m" = { start = 1.0, stop = 2.0, num = 10001 }\n', "10000"),
+        (GRID + "[grid.slip]\nstiffness_n_per_m = [1.0]\n", "is given twice"),
         ("calibrate = 1\n", "calibrate true or false"),
         ("[grids]\n", "unknown keys ['grids']"),
         ("grid = [", "not valid TOML"),

@@ -181,7 +181,8 @@ def test_a_killed_sweep_resumes(
 
 
 def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
-    """``jumpgen report`` on a sweep: two figures per swept key; the ratios from the rows."""
+    """``jumpgen report`` on a sweep: two figures per swept key and report.html with them and
+    every row; the ratios from the rows."""
     import shutil
 
     from jumpgen.report.sweep_figures import load_sweep, points
@@ -197,6 +198,9 @@ def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
         "sweep_slip_stroke_amplitude_m.png",
     ]
     rows = read_sweep_table(local_table)
+    page = (folder / "report.html").read_text(encoding="utf-8")
+    assert page.count("<tr><td>") == len(rows) == 16
+    assert page.count('<img src="data:image/png;base64,') == 4
     entries = points(load_sweep(folder))
     for entry, no, arm in zip(entries, rows[0::2], rows[1::2], strict=True):
         if no["status"] == "jumped" and arm["status"] == "jumped":

@@ -12,7 +12,7 @@ def cmd_optimise(args: argparse.Namespace) -> int:
 
     from jumpgen.cli.experiment_commands import finish
     from jumpgen.cli.progress import print_summary, progress_display
-    from jumpgen.cli.sweep_command import cluster_options
+    from jumpgen.cli.sweep_command import cluster_options, reach_scheduler
     from jumpgen.experiments.optimise import (
         baseline,
         load_problem,
@@ -20,7 +20,6 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         write_optimise_files,
     )
     from jumpgen.experiments.reproduce import run_one
-    from jumpgen.report.optimise_figure import write_optimise_figure
     from jumpgen.results import atomic_dir, check_output
     from jumpgen.robot import load_robot
 
@@ -28,6 +27,7 @@ def cmd_optimise(args: argparse.Namespace) -> int:
     problem = load_problem(args.problem)
     robot = load_robot(problem.robot)
     target = check_output(args.out, force=args.force, protected=[problem.path, *robot.spec.files])
+    reach_scheduler(args)
     console = Console(stderr=True)
     opt = problem.optimiser
     budget = (opt["maxiter"] + 1) * max(5, opt["popsize"] * len(problem.keys))
@@ -45,6 +45,8 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         outcome = optimise(problem, args.scheduler, args.workers, on_generation)
         progress("the hand-set motion at the same caps")
         base = baseline(problem, robot)
+        from jumpgen.report.optimise_figure import write_optimise_figure  # matplotlib: late
+
         with atomic_dir(target) as tmp:
             progress("the best point's results")
             summary = run_one(

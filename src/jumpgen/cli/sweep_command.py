@@ -9,15 +9,33 @@ from pathlib import Path
 
 
 def cluster_options(args: argparse.Namespace) -> None:
-    """Check ``--workers`` and keep the cluster's own INFO lines off the terminal."""
+    """Check ``--scheduler`` and ``--workers`` before any work; quiet the cluster's logs.
+
+    Used by sweep and optimise alike; the cluster's INFO lines stay off the terminal.
+
+    Raises:
+        StudyError: An option is not allowed (`jumpgen.experiments.sweep.check_cluster`).
+    """
     import dask
 
-    from jumpgen.errors import StudyError
+    from jumpgen.experiments.sweep import check_cluster
 
-    if args.workers is not None and args.workers < 1:
-        raise StudyError(f"--workers = {args.workers}: allowed: 1 or more worker processes")
+    check_cluster(args.scheduler, args.workers)
     # workers starting and closing would bury the progress bar
     dask.config.set({"logging": {"distributed": "error"}})
+
+
+def reach_scheduler(args: argparse.Namespace) -> None:
+    """With ``--scheduler``: check that a Dask scheduler answers there (seconds, one line).
+
+    Raises:
+        StudyError: Nothing answers, or not a Dask scheduler
+            (`jumpgen.experiments.sweep.probe_scheduler`).
+    """
+    from jumpgen.experiments.sweep import probe_scheduler
+
+    if args.scheduler is not None:
+        probe_scheduler(args.scheduler)
 
 
 @contextmanager
@@ -68,6 +86,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             protected.extend(load_spec(robot).files)
     target = check_output(args.out, force=args.force, protected=protected)
     check_work_folder(target)
+    reach_scheduler(args)
     where = args.scheduler or f"a local cluster of {args.workers or 'one worker per core'}"
     console = Console(stderr=True)
     console.print(
@@ -79,7 +98,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         outcome = run_sweep(study, target, args.scheduler, args.workers, args.keep_points, progress)
     console.print(
         f"{study.name}: {len(outcome.rows)} rows ({outcome.ran} run now, {outcome.shared} "
-        f"shared with an identical run, {outcome.reused} reused, {outcome.failed} failed) in {outcome.seconds:.1f} s -> "
+        f"shared with an identical run, {outcome.reused} reused, {outcome.failed} failed) "
+        f"in {outcome.seconds:.1f} s -> "
         f"{Path(args.out) / 'sweep.parquet'}",
         highlight=False,
     )

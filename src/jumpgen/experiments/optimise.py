@@ -42,6 +42,7 @@ from jumpgen.config import (
     load_config,
     with_value,
 )
+from jumpgen.config.io import check_value
 from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, JumpgenError, StudyError
 from jumpgen.experiments.scenario_run import run_scenario
@@ -53,6 +54,19 @@ PLAN_CHECKS = ("pull", "cop", "friction", "torque", "flight_power", "clearance")
 INVALID = 1.0
 """Objective of an invalid candidate, plus how far it is off (every valid one is < 0)."""
 OPTIMISER_KEYS = ("maxiter", "popsize", "seed", "tol")
+OPTIMISER_BOUNDS: dict[str, tuple[float, float]] = {
+    "maxiter": (0, 1000),
+    "popsize": (1, 100),
+    "seed": (0, 2**32 - 1),
+    "tol": (0.0, 1.0),
+}
+"""Allowed ranges of the optimiser's settings (``seed``: numpy's; ``tol``: scipy's relative
+tolerance on the population's spread, 0 to stop only at ``maxiter``)."""
+MAX_CAP_W = 1e5
+"""Largest power cap [W] (the bound of ``calibration.knee_power_target_w``)."""
+MAX_EVALUATIONS = 20_000
+"""Most candidates a problem may ask for (`evaluation_budget`), checked when it loads: each
+is a plan and a simulation, a second or more."""
 
 
 @dataclass(frozen=True)
@@ -118,9 +132,19 @@ def _caps(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
     for role, value in caps.items():
         if role not in ROLES:
             raise _fail(path, f"caps.peak_power_w.{role}: not a role; roles: {', '.join(ROLES)}")
-        if not isinstance(value, int | float) or isinstance(value, bool) or value <= 0:
-            raise _fail(path, f"caps.peak_power_w.{role} = {value!r}: a power > 0 [W]")
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not number or not math.isfinite(value) or not 0 < value <= MAX_CAP_W:
+            raise _fail(
+                path,
+                f"caps.peak_power_w.{role} = {value!r}: allowed: a power > 0 and at most "
+                f"{MAX_CAP_W:g} [W]",
+            )
         out[role] = float(value)
+    if "knee" in out:  # the baseline is calibrated to it: an allowed target, checked now
+        try:
+            check_value("calibration.knee_power_target_w", out["knee"])
+        except ConfigError as exc:
+            raise _fail(path, f"caps.peak_power_w.knee: {exc}") from None
     return out
 
 
@@ -137,10 +161,28 @@ def _optimiser(path: Path, data: Mapping[str, Any]) -> dict[str, Any]:
     if unknown:
         raise _fail(path, f"unknown optimiser keys {unknown}; known: {', '.join(OPTIMISER_KEYS)}")
     out = {"maxiter": 10, "popsize": 6, "seed": 0, "tol": 0.01, **table}
-    for key in ("maxiter", "popsize", "seed"):
-        if not isinstance(out[key], int) or isinstance(out[key], bool) or out[key] < 0:
-            raise _fail(path, f"optimiser.{key} = {out[key]!r}: a whole number >= 0")
+    for key, (lo, hi) in OPTIMISER_BOUNDS.items():
+        value = out[key]
+        whole = isinstance(value, int) and not isinstance(value, bool)
+        if key == "tol":
+            ok = isinstance(value, int | float) and not isinstance(value, bool)
+            ok = ok and math.isfinite(value) and lo <= value <= hi
+            what = f"a number from {lo:g} to {hi:g}"
+        else:
+            ok = whole and lo <= value <= hi
+            what = f"a whole number from {lo} to {hi}"
+        if not ok:
+            raise _fail(path, f"optimiser.{key} = {value!r}: allowed: {what}")
     return out
+
+
+def evaluation_budget(optimiser: Mapping[str, Any], n_keys: int) -> int:
+    """The most candidates the search evaluates.
+
+    That is (maxiter + 1) generations of scipy's population, ``max(5, popsize x parameters)``
+    members each.
+    """
+    return (int(optimiser["maxiter"]) + 1) * max(5, int(optimiser["popsize"]) * n_keys)
 
 
 def load_problem(path: str | Path) -> OptimiseProblem:
@@ -175,6 +217,14 @@ def load_problem(path: str | Path) -> OptimiseProblem:
         robot=None if robot is None else str((p.parent / robot).resolve()),
         text=text,
     )
+    budget = evaluation_budget(problem.optimiser, len(problem.keys))
+    if budget > MAX_EVALUATIONS:
+        raise _fail(
+            p,
+            f"optimiser: maxiter = {problem.optimiser['maxiter']} and popsize = "
+            f"{problem.optimiser['popsize']} with {len(problem.keys)} parameters ask for "
+            f"{budget} evaluations: allowed: at most {MAX_EVALUATIONS}",
+        )
     for corner in (tuple(b[0] for b in problem.bounds), tuple(b[1] for b in problem.bounds)):
         try:
             problem.config_at(corner)

@@ -12,7 +12,9 @@ A study file (``jumpgen sweep STUDY.toml``) looks like ``studies/arm_gain.toml``
     "slip.stiffness_n_per_m" = { start = 3000.0, stop = 9000.0, num = 4 }
 
 Keys and units are those of ``jumpgen config``. Every point's configuration is validated when
-the study is loaded, so a bad value is one line naming the key before any work starts.
+the study is loaded, so a bad value is one line naming the key before any work starts. A study
+names at least one swept key, each key once, and has at most `MAX_POINTS` points (counted
+before any point is built).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +37,10 @@ BUILTIN = "builtin"
 """The robot name that means the built-in robot."""
 TOP_KEYS = ("name", "scenarios", "calibrate", "robots", "config", "grid")
 RANGE_KEYS = ("start", "stop", "num")
+MAX_POINTS = 10_000
+"""Most points a study may have (robots x grid values): checked before any point is built.
+Each point is validated when the study loads (about a millisecond each) and is one run per
+scenario, a second or more each: beyond this, split the study."""
 
 
 @dataclass(frozen=True)
@@ -99,9 +106,17 @@ def _axis_values(path: Path, key: str, value: Any) -> list[Any]:
         return value
     if isinstance(value, dict) and set(value) == set(RANGE_KEYS):
         start, stop, num = (value[k] for k in RANGE_KEYS)
-        numbers = all(isinstance(x, int | float) and not isinstance(x, bool) for x in (start, stop))
-        if not numbers or not isinstance(num, int) or isinstance(num, bool) or num < 1:
-            raise _fail(path, f"grid.{key} = {value!r}: start and stop numbers, num >= 1")
+        numbers = all(
+            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+            for x in (start, stop)
+        )
+        whole = isinstance(num, int) and not isinstance(num, bool)
+        if not numbers or not whole or not 1 <= num <= MAX_POINTS:
+            raise _fail(
+                path,
+                f"grid.{key} = {value!r}: allowed: finite start and stop numbers and a whole "
+                f"num from 1 to {MAX_POINTS} (the most points of a study)",
+            )
         if num == 1:
             return [float(start)]
         return [float(start) + (float(stop) - float(start)) * i / (num - 1) for i in range(num)]
@@ -118,10 +133,36 @@ def _grid(path: Path, table: Any, prefix: str = "") -> dict[str, list[Any]]:
     for key, value in table.items():
         dotted = f"{prefix}{key}"
         if isinstance(value, dict) and not set(value) <= set(RANGE_KEYS):
-            out.update(_grid(path, value, dotted + "."))
+            inner = _grid(path, value, dotted + ".")
         else:
-            out[dotted] = _axis_values(path, dotted, value)
+            inner = {dotted: _axis_values(path, dotted, value)}
+        for name, values in inner.items():
+            if name in out:
+                raise _fail(
+                    path,
+                    f"grid.{name} is given twice (as a dotted key and in a table); give it once",
+                )
+            out[name] = values
     return out
+
+
+def _count_points(path: Path, grid: Mapping[str, list[Any]], robots: int) -> int:
+    """The number of points, refused above `MAX_POINTS` before any is built."""
+    if not grid:
+        raise _fail(
+            path,
+            'no [grid]: give at least one key to sweep, e.g. [grid] "slip.stiffness_n_per_m" '
+            "= [4000.0, 8000.0] (jumpgen run runs a single configuration)",
+        )
+    n = robots * math.prod(len(v) for v in grid.values())
+    if n > MAX_POINTS:
+        sizes = " x ".join(str(len(v)) for v in grid.values())
+        raise _fail(
+            path,
+            f"{n} points ({sizes} values x {robots} robot(s)): allowed: at most {MAX_POINTS} "
+            "points per study; split it into smaller studies",
+        )
+    return n
 
 
 def _robots(path: Path, data: Mapping[str, Any]) -> list[str]:
@@ -179,14 +220,17 @@ def load_study(path: str | Path) -> Study:
     if not isinstance(name, str) or not isinstance(calibrate, bool):
         raise _fail(p, "name must be a string and calibrate true or false")
     grid = _grid(p, data.get("grid", {}))
+    robots = _robots(p, data)
+    _count_points(p, grid, len(robots))
     base = _base_config(p, data)
     keys = tuple(grid)
+    base_cfg = config_from_dict(json.loads(json.dumps(base)))
     points: list[SweepPoint] = []
-    for robot in _robots(p, data):
+    for robot in robots:
         for combo in itertools.product(*(grid[k] for k in keys)):
             values = tuple(zip(keys, combo, strict=True))
             try:
-                cfg = config_from_dict(json.loads(json.dumps(base)))
+                cfg = base_cfg
                 for key, value in values:
                     cfg = with_value(cfg, key, value)
                 config = config_to_dict(cfg)

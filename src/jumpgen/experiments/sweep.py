@@ -32,6 +32,7 @@ import json
 import logging
 import os
 import shutil
+import socket
 import tempfile
 import time
 from collections.abc import Callable, Iterator
@@ -40,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.config import config_from_dict
-from jumpgen.errors import JumpgenError, OutputDirError, ResultsError
+from jumpgen.errors import JumpgenError, OutputDirError, ResultsError, StudyError
 from jumpgen.experiments.calibrate import calibrate
 from jumpgen.experiments.reproduce import versions
 from jumpgen.experiments.run_inputs import input_values, same_inputs, traced_config
@@ -341,22 +342,149 @@ def _prepare_work(target: OutputTarget) -> Path:
     return work
 
 
+SCHEMES = ("tcp", "tls", "ws", "wss")
+"""Address schemes of a Dask scheduler in another process (``inproc://`` is one process only)."""
+CONNECT_TIMEOUT_S = 5.0
+"""How long a scheduler has to answer (connect and identify itself) [s]."""
+
+
+def local_cores() -> int:
+    """The cores this process may run on (its CPU affinity, else the machine's count)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def check_cluster(scheduler: str | None, workers: int | None) -> None:
+    """Check the cluster options before any work: one line naming the option when wrong.
+
+    Args:
+        scheduler: ``[tcp|tls|ws|wss]://HOST:PORT`` of a running scheduler (``HOST:PORT``
+            means ``tcp://``), or None for a LocalCluster here.
+        workers: LocalCluster worker processes, 1 to the cores of this machine (None: one per
+            core); only without `scheduler`.
+
+    Raises:
+        StudyError: Either option is not allowed.
+    """
+    if workers is not None:
+        if scheduler is not None:
+            raise StudyError(
+                f"--workers = {workers} with --scheduler: --workers sizes the local cluster "
+                "only; the scheduler's cluster runs its own workers (give one or the other)"
+            )
+        cores = local_cores()
+        if not 1 <= workers <= cores:
+            raise StudyError(
+                f"--workers = {workers}: allowed: 1 to {cores} worker processes (the cores of "
+                "this machine: more only slow every run down); for more, start a Dask "
+                "cluster and give --scheduler"
+            )
+    if scheduler is not None:
+        scheduler_host_port(scheduler)
+
+
+def scheduler_host_port(address: str) -> tuple[str, int]:
+    """The host and port of a scheduler address, checked.
+
+    Raises:
+        StudyError: Not ``[tcp|tls|ws|wss]://HOST:PORT`` with a port from 1 to 65535.
+    """
+    allowed = "allowed: tcp://HOST:PORT of a running dask scheduler (or tls://, ws://, wss://)"
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEMES:
+        raise StudyError(f"--scheduler {address!r}: {scheme}:// is not supported; {allowed}")
+    host, colon, port = rest.rpartition(":")
+    host = host[1:-1] if host.startswith("[") and host.endswith("]") else host
+    if not colon or not host or not port.isdigit() or not _host_ok(host):
+        raise StudyError(f"--scheduler {address!r}: not HOST:PORT; {allowed}")
+    if not 1 <= int(port) <= 65535:
+        raise StudyError(f"--scheduler {address!r}: invalid port {port}: allowed: 1 to 65535")
+    return host, int(port)
+
+
+def _host_ok(host: str) -> bool:
+    return all(c.isalnum() or c in ".-_:" for c in host) and "://" not in host
+
+
+def probe_scheduler(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """Check that a Dask scheduler answers at `address` within `timeout_s` [s].
+
+    Connects, asks the server who it is (Dask's ``identity`` message) and closes: a closed
+    port, a server that is not Dask (an HTTP server never answers the message) or a Dask
+    worker are each one line, in seconds, not a hang.
+
+    Raises:
+        StudyError: Nothing answers, or what answers is not a Dask scheduler.
+    """
+    import asyncio
+
+    host, port = scheduler_host_port(address)
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except OSError as exc:
+        timed_out = isinstance(exc, TimeoutError)
+        reason = f"no answer within {timeout_s:g} s" if timed_out else (exc.strerror or str(exc))
+        raise StudyError(
+            f"--scheduler {address}: nothing answers at {host}:{port} ({reason.lower()}); "
+            "is `dask scheduler` running there?"
+        ) from None
+    if address.startswith(("tls://", "wss://")):
+        return  # needs the cluster's certificates: the client's own connection checks it
+    tcp = address if "://" in address else f"tcp://{address}"
+
+    async def identity() -> Any:
+        from distributed.comm.core import connect
+
+        comm = await connect(tcp, timeout=timeout_s)
+        try:
+            await comm.write({"op": "identity"})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    try:
+        reply = asyncio.run(asyncio.wait_for(identity(), timeout_s))
+    except Exception as exc:  # the server is not Dask: a timeout, a closed or garbled comm
+        what = "no answer" if isinstance(exc, TimeoutError) else type(exc).__name__
+        raise StudyError(
+            f"--scheduler {address}: the server at {host}:{port} is not a Dask scheduler "
+            f"({what} to Dask's handshake within {timeout_s:g} s)"
+        ) from None
+    kind = reply.get("type") if isinstance(reply, dict) else None
+    if kind != "Scheduler":
+        raise StudyError(
+            f"--scheduler {address}: the server at {host}:{port} is a Dask {kind or 'peer'}, "
+            "not a scheduler; give the scheduler's address (tcp://HOST:8786)"
+        )
+
+
 @contextlib.contextmanager
 def dask_client(scheduler: str | None, workers: int | None) -> Iterator[Any]:
-    """A Dask client: of the scheduler at `scheduler`, else of a new `LocalCluster`."""
+    """A Dask client: of the scheduler at `scheduler`, else of a new `LocalCluster`.
+
+    Raises:
+        StudyError: The options are not allowed (`check_cluster`), or no Dask scheduler
+            answers at `scheduler` (`probe_scheduler`).
+    """
     from distributed import Client, LocalCluster
 
+    check_cluster(scheduler, workers)
     if scheduler is not None:
+        probe_scheduler(scheduler)
         try:
-            client = Client(scheduler, timeout="10s")
+            client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S:g}s")
         except (OSError, TimeoutError) as exc:
-            raise JumpgenError(
+            raise StudyError(
                 f"--scheduler {scheduler}: no Dask scheduler answers there ({exc})"
             ) from None
         with client:
             yield client
         return
-    n = workers or os.cpu_count() or 1
+    n = workers or local_cores()
     cluster = LocalCluster(  # on loopback only; its HTTP server on any free port
         n_workers=n,
         threads_per_worker=1,
@@ -436,6 +564,9 @@ def run_sweep(
         JumpgenError: The scheduler cannot be reached or the output cannot be written.
     """
     t0 = time.perf_counter()
+    check_cluster(scheduler, workers)
+    if scheduler is not None:  # before the work folder: a wrong address changes nothing
+        probe_scheduler(scheduler)
     work = _prepare_work(target)
     rows_dir = work / ROWS_DIR
     points_dir = work / POINTS_DIR if keep_points else None
