@@ -278,3 +278,37 @@ def test_each_distinct_run_is_computed_once(
     assert (info["ran"], info["shared"], info["reused"]) == (1, 1, 4)
     rows = pq.read_table(out / SWEEP_PARQUET).to_pylist()
     assert rows[4]["shared_with"] == rows[0]["run_id"] and rows[5]["shared_with"] is None
+
+
+DOCS = Path(__file__).resolve().parents[2] / "docs" / "sweeps.md"
+NO_PANDAS = """import importlib.abc, sys
+class NoPandas(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name.split(".")[0] == "pandas":
+            raise ModuleNotFoundError(f"No module named {name!r} (blocked by the test)")
+sys.meta_path.insert(0, NoPandas())
+"""
+"""Run first: every import of pandas fails, as where it is not installed."""
+
+
+def test_the_documented_way_to_read_the_table_needs_no_pandas(local_table: Path) -> None:
+    """docs/sweeps.md's "Reading the table" block, run on a real table with pandas blocked,
+    prints what the row files (JSON, written apart from the table) say."""
+    text = DOCS.read_text(encoding="utf-8").split("## Reading the table", 1)[1]
+    block = text.split("```python\n", 1)[1].split("```", 1)[0]
+    assert '"results-arm-gain/sweep.parquet"' in block
+    code = NO_PANDAS + block.replace("results-arm-gain/sweep.parquet", str(local_table))
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    rows = [
+        json.loads(p.read_text(encoding="utf-8"))
+        for p in (local_table.parent / ROWS_DIR).glob("*.json")
+    ]
+    jumped = [r for r in rows if r["status"] == "jumped"]
+    best = max(jumped, key=lambda r: r["jump_height_m"])
+    assert out == (
+        f"{len(rows)} rows, {len(jumped)} jumped; highest: point {best['point']}, "
+        f"{best['scenario']}, {best['jump_height_m']:.3f} m\n"
+    )
+    assert len(rows) == 16

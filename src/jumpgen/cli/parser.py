@@ -88,10 +88,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--scheduler",
         default=None,
         metavar="ADDRESS",
-        help="a running Dask scheduler (tcp://host:8786); default: a local cluster here",
+        help="a running Dask scheduler (tcp://host:8786), checked to answer within 5 s; "
+        "default: a local cluster here",
     )
     sweep.add_argument(
-        "--workers", type=int, default=None, metavar="N", help="local worker processes"
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="local worker processes, 1 to the cores of this machine (default: one per core)",
     )
     sweep.add_argument(
         "--keep-points", action="store_true", help="also write each run's result folder"
@@ -103,8 +108,19 @@ def build_parser() -> argparse.ArgumentParser:
     opt = sub.add_parser("optimise", help="the highest jump within power caps (on Dask)")
     opt.add_argument("problem", metavar="PROBLEM", help="problem TOML (parameters, bounds, caps)")
     opt.add_argument("--out", required=True, metavar="DIR", help="output folder (the best point)")
-    opt.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a Dask scheduler")
-    opt.add_argument("--workers", type=int, default=None, metavar="N", help="local workers")
+    opt.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="a running Dask scheduler (tcp://host:8786); default: a local cluster here",
+    )
+    opt.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="local worker processes, 1 to the cores of this machine (default: one per core)",
+    )
     opt.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
     opt.add_argument(
         "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
