@@ -71,16 +71,17 @@ def test_bad_problems_are_one_line(tmp_path: Path, edit: tuple[str, str], needle
 
 
 @pytest.mark.slow
-def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path) -> None:
+def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path, dask_scheduler: str) -> None:
     path = _problem(tmp_path)
     problem = load_problem(path)
-    outcome = optimise(problem, workers=2)
+    outcome = optimise(problem, scheduler=dask_scheduler)
     h = outcome.history
     # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
     assert len(h.objective) == (1 + 1) * max(5, 2 * 2)
     assert outcome.best.objective == min(h.objective)  # the best, evaluated again, is the same
     out = tmp_path / "out"
-    assert main(["optimise", str(path), "--out", str(out), "--no-report", "--workers", "2"]) == 0
+    argv = ["optimise", str(path), "--out", str(out), "--no-report"]
+    assert main([*argv, "--scheduler", dask_scheduler]) == 0
     info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert info["best"]["jump_height_m"] == summary["scenarios"]["arm_swing"]["jump_height_m"]
