@@ -177,3 +177,27 @@ def test_once_filter_passes_each_distinct_message_once() -> None:
 
     assert [f.filter(rec("a")), f.filter(rec("a")), f.filter(rec("b"))] == [True, False, True]
     assert f.filter(rec("a", logging.ERROR))  # another level is another message
+
+
+STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0, 6000.0]\n'
+
+
+def test_sweep_dry_run_counts_the_runs_and_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.toml").write_text(STUDY, encoding="utf-8")
+    before = sorted(tmp_path.rglob("*"))
+    code, _, err = _run(capsys, "sweep", "s.toml", "--out", "o", "--workers", "1", "--dry-run")
+    assert code == 0, err
+    assert "2 points x 3 scenarios = 6 runs" in " ".join(err.split())
+    assert sorted(tmp_path.rglob("*")) == before
+
+
+def test_sweep_dry_run_still_refuses_a_bad_study(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.toml").write_text(STUDY.replace("5000.0", "-5.0"), encoding="utf-8")
+    code, _, err = _run(capsys, "sweep", "s.toml", "--out", "o", "--dry-run")
+    assert code == 2 and "slip.stiffness_n_per_m" in err and len(err.strip().splitlines()) == 1

@@ -101,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument(
         "--keep-points", action="store_true", help="also write each run's result folder"
     )
+    _add_dry_run(sweep, "runs")
     sweep.add_argument(
         "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
     )
@@ -195,6 +196,15 @@ def build_parser() -> argparse.ArgumentParser:
     report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
     report.add_argument("dir", help="a results folder written by reproduce or run")
     return p
+
+
+def _add_dry_run(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument(
+        "--dry-run",
+        action="store_true",
+        help=f"check every input (the file, each point's configuration, the robots, --out, the "
+        f"cluster options) and count the {what}; compute and write nothing",
+    )
 
 
 def _add_robot(p: argparse.ArgumentParser) -> None:

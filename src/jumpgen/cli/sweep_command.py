@@ -93,7 +93,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         f"{study.name}: {len(study.points)} points x {len(study.scenarios)} scenarios "
         f"= {study.n_runs} runs on {where}",
         highlight=False,
+        soft_wrap=True,
     )
+    if args.dry_run:
+        console.print(
+            f"{study.name}: dry run: the study, its points, robots, the output folder "
+            f"{args.out} and the cluster options are valid; nothing was computed or written",
+            highlight=False,
+            soft_wrap=True,
+        )
+        return 0
     with sweep_progress(study.name) as progress:
         outcome = run_sweep(study, target, args.scheduler, args.workers, args.keep_points, progress)
     console.print(
