@@ -15,7 +15,14 @@ from jumpgen.results import BASE_COLUMNS, MARKER, SIM_CSV, TRAJECTORY_CSV
 from jumpgen.results.csvfile import header_items
 from jumpgen.robot import Robot
 
-SUMMARY_KEYS = {"robot", "knee_power_target_w", "wall_time_s", "versions", "config", "scenarios"}
+SUMMARY_KEYS = {
+    "robot",
+    "knee_power_target_w",
+    "experiment_wall_time_s",
+    "versions",
+    "config",
+    "scenarios",
+}
 SCENARIO_KEYS = {
     "status",
     "jump_height_m",
@@ -55,7 +62,12 @@ def test_run_command_writes_the_results_schema(robot: Robot, tmp_path: Path) -> 
     sc = summary["scenarios"]["no_swing"]
     assert set(sc) >= SCENARIO_KEYS
     assert sc["calibration"] is None
-    assert set(sc["planned"]) == {"takeoff_time_s", "takeoff_velocity_mps", "jump_height_m"}
+    assert set(sc["planned"]) == {
+        "takeoff_time_s",
+        "takeoff_velocity_mps",
+        "takeoff_velocity_x_mps",
+        "jump_height_m",
+    }
     assert (out / "config.toml").is_file() and (out / "tables.md").is_file()
     folder = out / "no_swing"
     for name in ("references.csv", "trajectory.csv", "plan.json", "sim.csv"):

@@ -116,7 +116,7 @@ def _normalise(key: str) -> str:
     key = re.sub(r"^scenarios\.[^.]+\.", "scenarios.<scenario>.", key)
     key = re.sub(r"\.(peak_power(?:_flight)?_w)\.[^.]+$", r".\1.<role>", key)
     key = re.sub(r"^versions\.[^.]+$", "versions.<package>", key)
-    return re.sub(r"^(scenarios\.<scenario>\.residuals)\..+$", r"\1.*", key)
+    return re.sub(r"^(scenarios\.<scenario>\.(?:residuals|dynamics))\..+$", r"\1.*", key)
 
 
 def _violations() -> dict[str, Any]:
@@ -142,6 +142,7 @@ def test_every_summary_key_is_documented(folder: Path) -> None:
     # The residuals of summary.json are those of plan.json (documented there).
     plan = json.loads((folder / "no_swing" / "plan.json").read_text(encoding="utf-8"))
     assert entry["residuals"] == plan["residuals"]
+    assert entry["dynamics"] == plan["dynamics"]
 
 
 def test_every_plan_key_is_documented(folder: Path) -> None:

@@ -9,10 +9,10 @@ from typing import Any
 
 import pytest
 
-from jumpgen.config import default_config, with_value
+from jumpgen.config import config_from_dict, default_config, with_value
 from jumpgen.errors import CalibrationError, ConfigError, PlanError
 from jumpgen.experiments import calibrate as cal
-from jumpgen.experiments.scenario_run import ScenarioRun
+from jumpgen.experiments.scenario_run import CalibrationStep, ScenarioRun
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.sim import SimStatus
 from jumpgen.wholebody.trajectory import SpeedViolation
@@ -129,7 +129,7 @@ def test_plans_over_the_speed_limit_are_skipped(monkeypatch: pytest.MonkeyPatch)
     rec = out.record
     assert not rec.reached and rec.value <= 0.06
     assert "plans over the joint limits at" in rec.message
-    allowed = with_value(_cfg(523.0), "calibration.feasible_plans_only", False)
+    allowed = with_value(_cfg(523.0), "calibration.within_joint_limits_only", False)
     calls.clear()
     monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls, speeding_above=0.06))
     assert cal.calibrate(None, allowed, Scenario.NO_SWING).record.reached  # type: ignore[arg-type]
@@ -198,3 +198,37 @@ def test_a_start_without_a_crossing_falls_back_to_the_scan(monkeypatch: pytest.M
     out = cal.calibrate(None, _cfg(400.0), Scenario.NO_SWING)  # type: ignore[arg-type]
     assert out.record.value == pytest.approx(0.085, abs=1e-3)
     assert calls[:2] == pytest.approx([0.05, 0.02])
+
+
+def test_progress_reports_each_run_with_its_value_and_knee(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every evaluation is one `CalibrationStep`, numbered 1..iterations, with its numbers."""
+    calls: list[float] = []
+    monkeypatch.setattr(cal, "run_scenario", _fake(_curve, calls))
+    events: list[Any] = []
+    out = cal.calibrate(None, _cfg(523.0), Scenario.NO_SWING, events.append)  # type: ignore[arg-type]
+    steps = [e for e in events if isinstance(e, CalibrationStep)]
+    assert [s.iteration for s in steps] == list(range(1, out.record.iterations + 1))
+    assert [s.value for s in steps] == calls  # one step per plan + simulate, in order
+    for s in steps:
+        assert s.scenario == "no_swing" and s.parameter == KEY and s.unit == "m"
+        assert s.target_w == 523.0
+        if s.value < 0.04:
+            assert s.outcome == "no plan" and math.isnan(s.knee_peak_w)
+        elif s.value > 0.11:
+            assert s.outcome == "fell" and s.knee_peak_w == 5000.0
+        else:
+            assert s.outcome == "jumped"
+            assert s.knee_peak_w == pytest.approx(1e4 * (s.value - 0.03), rel=1e-12)
+    last = steps[-1]
+    assert last.value == out.record.value and last.knee_peak_w == out.record.knee_peak_w
+    assert f"run {last.iteration}: {KEY} = {last.value:.5g} m: jumped" in str(last)
+
+
+def test_the_old_key_name_is_refused_naming_the_new_one() -> None:
+    with pytest.raises(ConfigError) as err:
+        with_value(default_config(), "calibration.feasible_plans_only", False)
+    assert "calibration.within_joint_limits_only" in str(err.value)
+    with pytest.raises(ConfigError) as err:
+        config_from_dict({"calibration": {"feasible_plans_only": True}})
+    assert "renamed calibration.within_joint_limits_only" in str(err.value)
+    assert "\n" not in str(err.value)

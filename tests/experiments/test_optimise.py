@@ -87,3 +87,42 @@ def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path) -> None:
     assert info["best"]["values"] == dict(zip(problem.keys, outcome.best_x, strict=True))
     assert info["evaluations"] == len(read_sweep_table(out / "optimise_history.parquet")) == 10
     assert "jump_height_m" in info["baseline"] and (out / "figures/optimise_history.png").is_file()
+
+
+NOTHING_VALID = """name = "none"
+scenario = "no-swing"
+config = "loose.toml"
+plan_checks = ["torque"]
+[parameters]
+"slip.stroke_amplitude_m" = [0.05, 0.07]
+[optimiser]
+maxiter = 0
+popsize = 1
+seed = 1
+"""
+
+
+@pytest.mark.slow
+def test_a_search_with_no_valid_point_says_so_and_writes_no_results(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Every No Swing plan breaks the waist torque limit: nothing is valid, and nothing is
+    presented as the best point."""
+    path = _problem(tmp_path, NOTHING_VALID)
+    # the hand-set baseline calibrated in one run (any knee peak within 50 % of the target)
+    (tmp_path / "loose.toml").write_text("[calibration]\ntolerance = 0.5\n", encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["optimise", str(path), "--out", str(out), "--workers", "1"]) == 0
+    err = " ".join(capsys.readouterr().err.split())
+    info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))
+    rows = read_sweep_table(out / "optimise_history.parquet")
+    n = len(rows)
+    assert n == info["evaluations"] == 5  # scipy's floor of 5 members, one generation
+    assert all(r["objective"] >= INVALID for r in rows)
+    assert info["found"] is False and info["best"] is None and info["valid_evaluations"] == 0
+    assert info["broken_most"]["plan torque check"] == n
+    assert f"no evaluation met the caps and checks: 0 valid of {n} evaluations" in err
+    assert f"plan torque check ({n} of {n})" in err and "best:" not in err
+    assert (out / "figures" / "optimise_history.png").is_file()
+    assert not (out / "summary.json").exists() and not (out / "no_swing").exists()
+    assert main(["report", str(out)]) == 0  # the search alone is redrawn

@@ -277,7 +277,7 @@ def write_results(
             "source_spec_path": str(robot.spec.spec_path),
         },
         "knee_power_target_w": 400.0,
-        "wall_time_s": 1.0,
+        "experiment_wall_time_s": 1.0,
         "versions": {
             "jumpgen": "0.1.0",
             "python": "3.x",

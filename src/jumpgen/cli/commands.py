@@ -115,22 +115,25 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"{len(res.joint_limit_violations)} joint-range and "
         f"{len(res.joint_speed_violations)} joint-speed violation(s) -> {Path(args.out)}"
     )
-    console.print(_dynamics_line(planned.feasibility))
+    for line in dynamics_lines(planned.feasibility):
+        console.print(line, markup=False, highlight=False, soft_wrap=True)
     return 0
 
 
-def _dynamics_line(feasibility: DynamicFeasibility) -> str:
-    """One line on the plan's contact and torque feasibility (plan.json ``dynamics``)."""
+def dynamics_lines(feasibility: DynamicFeasibility) -> list[str]:
+    """The plan's contact and torque verdict (plan.json ``dynamics``), as printed.
+
+    A headline, then one line per violation with its time and both bounds in units.
+    """
+    from jumpgen.report.verdict import violation_line
+
     if feasibility.feasible:
-        return (
+        return [
             f"dynamics: feasible (largest torque {feasibility.torque_ratio_max:.0%} of its limit)"
-        )
-    parts = [
-        f"{v.kind} at {v.where} from {v.time_s:.3f} s for {v.duration_s:.3f} s "
-        f"(worst {v.worst:.4g}, allowed {v.limit:.4g})"
-        for v in feasibility.violations
-    ]
-    return "dynamics: infeasible: " + "; ".join(parts)
+        ]
+    n = len(feasibility.violations)
+    head = f"dynamics: infeasible, {n} violation{'s' if n != 1 else ''}:"
+    return [head, *(f"  - {violation_line(v.to_dict())}" for v in feasibility.violations)]
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -174,6 +177,9 @@ def cmd_report(args: argparse.Namespace) -> int:
     if is_sweep(folder):
         for path in write_sweep_report(folder):
             sys.stderr.write(f"{path}\n")
+        return 0
+    if is_optimisation(folder) and not (folder / "summary.json").exists():
+        write_optimise_figure(folder)  # a search without a valid point: no results to draw
         return 0
     write_report(folder)
     if is_optimisation(folder):

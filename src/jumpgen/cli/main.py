@@ -92,6 +92,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         0 on success, 2 on any `JumpgenError` or operating-system error (one line on stderr),
         130 on Ctrl-C and 143 on SIGTERM (after the temporary output is removed).
     """
+    from jumpgen.cli.progress import start_command_clock
+
+    start_command_clock()
     args = build_parser().parse_args(argv)
     _setup_logging()
     previous = signal.signal(signal.SIGTERM, _raise_terminated)

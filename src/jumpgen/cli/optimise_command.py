@@ -3,23 +3,29 @@
 from __future__ import annotations
 
 import argparse
-import math
 
 
 def cmd_optimise(args: argparse.Namespace) -> int:
-    """`jumpgen optimise PROBLEM --out DIR [--scheduler ADDR] [--workers N] [--no-report]`."""
+    """`jumpgen optimise PROBLEM --out DIR [--scheduler ADDR] [--workers N] [--no-report]`.
+
+    With a valid candidate, DIR is the best point's results folder with the search beside it;
+    without one, DIR holds the search only (history, optimise.json, its figure) and the
+    command says what broke most.
+    """
     from rich.console import Console
 
     from jumpgen.cli.experiment_commands import finish
-    from jumpgen.cli.progress import print_summary, progress_display
+    from jumpgen.cli.progress import command_elapsed_s, print_summary, search_display
     from jumpgen.cli.sweep_command import cluster_options
     from jumpgen.experiments.optimise import (
         baseline,
+        evaluation_budget,
         load_problem,
         optimise,
         write_optimise_files,
     )
     from jumpgen.experiments.reproduce import run_one
+    from jumpgen.report.durations import format_duration
     from jumpgen.report.optimise_figure import write_optimise_figure
     from jumpgen.results import atomic_dir, check_output
     from jumpgen.robot import load_robot
@@ -29,38 +35,46 @@ def cmd_optimise(args: argparse.Namespace) -> int:
     robot = load_robot(problem.robot)
     target = check_output(args.out, force=args.force, protected=[problem.path, *robot.spec.files])
     console = Console(stderr=True)
-    opt = problem.optimiser
-    budget = (opt["maxiter"] + 1) * max(5, opt["popsize"] * len(problem.keys))
+    budget = evaluation_budget(problem)
     console.print(
         f"{problem.name}: {problem.scenario.cli_name}, {len(problem.keys)} parameters, "
         f"at most {budget} evaluations",
         highlight=False,
     )
-    with progress_display(f"optimise {problem.name}") as progress:
-
-        def on_generation(n: int, best: float) -> None:
-            shown = "none valid yet" if math.isnan(best) else f"best {best:.3f} m"
-            progress(f"{n} evaluations, {shown}")
-
-        outcome = optimise(problem, args.scheduler, args.workers, on_generation)
+    with search_display(f"optimise {problem.name}", budget) as progress:
+        outcome = optimise(problem, args.scheduler, args.workers, progress)
         progress("the hand-set motion at the same caps")
         base = baseline(problem, robot)
+        summary = None
         with atomic_dir(target) as tmp:
-            progress("the best point's results")
-            summary = run_one(
-                robot, problem.config_at(outcome.best_x), problem.scenario, tmp, False
-            )
+            if outcome.found:
+                progress("the best point's results")
+                summary = run_one(
+                    robot, problem.config_at(outcome.best_x), problem.scenario, tmp, False
+                )
             write_optimise_files(tmp, problem, outcome, base)
-            finish(tmp, not args.no_report, progress)
+            if summary is not None:
+                finish(tmp, not args.no_report, progress)
             write_optimise_figure(tmp)
-    print_summary(summary, target.path)
-    best = outcome.best
-    console.print(
-        f"best: {best.jump_height_m:.3f} m ({'valid' if best.objective < 0 else best.reason}) at "
-        + ", ".join(f"{k} = {v:.4g}" for k, v in zip(problem.keys, outcome.best_x, strict=True))
-        + "; hand-set at the same caps: "
-        + ("-" if base["jump_height_m"] is None else f"{base['jump_height_m']:.3f} m")
-        + ("" if base["valid"] else f" ({base['reason']})"),
-        highlight=False,
+    if summary is not None:
+        print_summary(summary, target.path, timing=False)
+    hand_set = ("-" if base["jump_height_m"] is None else f"{base['jump_height_m']:.3f} m") + (
+        "" if base["valid"] else f" ({base['reason']})"
     )
+    if outcome.found:
+        console.print(
+            f"best: {outcome.best.jump_height_m:.3f} m (valid) at "
+            + ", ".join(f"{k} = {v:.4g}" for k, v in zip(problem.keys, outcome.best_x, strict=True))
+            + f"; hand-set at the same caps: {hand_set}",
+            highlight=False,
+        )
+    else:
+        console.print(
+            f"{problem.name}: {outcome.nothing_valid()}. Wrote the search only (history, "
+            f"optimise.json, figure) to {target.path}: no results folder, as there is no best "
+            f"point; hand-set at the same caps: {hand_set}",
+            highlight=False,
+            soft_wrap=True,
+        )
+    console.print(f"wall time of the command {format_duration(command_elapsed_s())}")
     return 0

@@ -1,19 +1,61 @@
-"""What the `run` and `reproduce` commands show on stderr: a live progress line, a summary table."""
+"""What the commands show on stderr: live progress, the command's wall time, a summary table.
+
+The library reports through callbacks (`jumpgen.experiments.scenario_run.ProgressFn`: a line
+or a `CalibrationStep`; `jumpgen.experiments.optimise.SearchProgress`); this module draws
+them with rich. The summary table's headline comes from `jumpgen.report.verdict`, the same
+words as tables.md, report.html and the viewer.
+"""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-SUMMARY_COLUMNS = ("scenario", "status", "jump height [m]", "knee peak [W]", "calibration")
+if TYPE_CHECKING:
+    from jumpgen.experiments.scenario_run import ProgressEvent
+
+SUMMARY_COLUMNS = (
+    "scenario",
+    "status",
+    "broken limits",
+    "jump height [m]",
+    "knee peak [W]",
+    "calibration",
+)
 """Columns of the closing summary table."""
+
+_clock: dict[str, float] = {"start": time.perf_counter()}
+
+
+def start_command_clock() -> None:
+    """Mark the start of the command (`jumpgen.cli.main.main` calls it first)."""
+    _clock["start"] = time.perf_counter()
+
+
+def command_elapsed_s() -> float:
+    """Wall time since the command started [s] (since this module was imported, if unmarked)."""
+    return time.perf_counter() - _clock["start"]
+
+
+def event_line(event: ProgressEvent) -> tuple[str, str]:
+    """(row, text) of one progress event: calibration steps get one row per scenario."""
+    from jumpgen.experiments.scenario_run import CalibrationStep
+
+    if isinstance(event, CalibrationStep):
+        return f"calibration {event.scenario}", str(event)
+    return "", str(event)
 
 
 @contextmanager
-def progress_display(label: str) -> Iterator[Callable[[str], None]]:
-    """Show a transient spinner line on stderr; yield the ``progress(message)`` callback.
+def progress_display(label: str) -> Iterator[Callable[[ProgressEvent], None]]:
+    """Show live progress lines on stderr; yield the ``progress(event)`` callback.
+
+    One line for the current step; each scenario being calibrated gets a line of its own
+    with its latest run (run number, parameter value, outcome, knee peak against the
+    target). Drawn only on a terminal (nothing is left behind in a log).
 
     Args:
         label: Shown before every message, e.g. ``reproduce``.
@@ -28,10 +70,58 @@ def progress_display(label: str) -> Iterator[Callable[[str], None]]:
         console=Console(stderr=True),
         transient=True,
     ) as bar:
-        task = bar.add_task(label, total=None)
+        rows = {"": bar.add_task(label, total=None)}
 
-        def update(message: str) -> None:
-            bar.update(task, description=f"{label}: {message}")
+        def update(event: ProgressEvent) -> None:
+            row, text = event_line(event)
+            if row not in rows:
+                rows[row] = bar.add_task(row, total=None)
+            bar.update(rows[row], description=f"{label}: {text}")
+
+        yield update
+
+
+@contextmanager
+def search_display(label: str, budget: int) -> Iterator[Callable[[Any], None]]:
+    """A progress bar of an optimisation: evaluations of the budget, generation, best, time left.
+
+    Args:
+        label: Shown first, e.g. ``optimise small``.
+        budget: The most evaluations the search makes.
+
+    Yields:
+        ``update(SearchProgress)`` for each finished generation, and ``update(str)`` for
+        the steps after the search.
+    """
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from jumpgen.experiments.optimise import SearchProgress
+
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    ) as bar:
+        task = bar.add_task(f"{label}: starting the cluster", total=budget)
+
+        def update(event: Any) -> None:
+            if isinstance(event, SearchProgress):
+                bar.update(task, completed=event.evaluations, description=f"{label}: {event}")
+            else:
+                bar.update(task, description=f"{label}: {event}")
 
         yield update
 
@@ -40,33 +130,75 @@ def _fmt(x: Any, spec: str) -> str:
     return "-" if x is None else format(x, spec)
 
 
-def summary_rows(summary: Mapping[str, Any]) -> list[tuple[str, str, str, str, str]]:
-    """One row per scenario of a summary: status, jump height, knee peak, calibration."""
-    rows = []
+def summary_rows(
+    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+) -> list[tuple[str, ...]]:
+    """One row per scenario: status and broken limits, jump height, knee peak, calibration.
+
+    Args:
+        summary: ``summary.json``.
+        plans: Scenario key -> its ``plan.json`` (the plan's verdict; else the summary's copy).
+    """
+    from jumpgen.report.verdict import summary_verdicts
+
+    verdicts = summary_verdicts(summary, plans)
+    rows: list[tuple[str, ...]] = []
     for key, s in summary["scenarios"].items():
         cal = s["calibration"]
+        v = verdicts[key]
+        calibration = "-"
+        if cal is not None:
+            reached = "reached" if cal.get("reached", True) else "not reached"
+            calibration = (
+                f"{cal['parameter']} = {cal['value']:.5g} ({cal['iterations']} runs, {reached})"
+            )
         rows.append(
             (
                 key,
-                s["status"],
+                v.headline,
+                v.limits_text(sep="\n"),
                 _fmt(s["jump_height_m"], ".3f"),
                 _fmt(s["peak_power_w"].get("knee"), ".0f"),
-                "-"
-                if cal is None
-                else f"{cal['parameter']} = {cal['value']:.5g} ({cal['iterations']} runs)",
+                calibration,
             )
         )
     return rows
 
 
-def print_summary(summary: Mapping[str, Any], out: Path) -> None:
-    """Print one row per scenario (status, jump height, knee peak, calibration) to stderr."""
+def timing_line(summary: Mapping[str, Any], command_s: float) -> str:
+    """Which time is which: the whole command's, then the experiment's (in the library)."""
+    from jumpgen.report.durations import format_duration
+    from jumpgen.report.html import experiment_time_s
+
+    return (
+        f"wall time of the command {format_duration(command_s)} (of which planning, "
+        f"simulation and calibration {format_duration(experiment_time_s(summary))})"
+    )
+
+
+def print_summary(summary: Mapping[str, Any], out: Path, timing: bool = True) -> None:
+    """Print the summary table (one row per scenario, every broken limit) and the timing line.
+
+    The plans' verdicts are read from ``out/<scenario>/plan.json`` (the folder in place).
+
+    Args:
+        summary: ``summary.json``.
+        out: The results folder.
+        timing: Also print `timing_line` (the command prints its own otherwise).
+    """
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
-    table = Table(title=f"{out} ({summary['wall_time_s']:.1f} s)")
+    from jumpgen.report.verdict import read_plans
+
+    plans = read_plans(out, list(summary["scenarios"]))
+    table = Table(title=str(out))
     for col in SUMMARY_COLUMNS:
         table.add_column(col)
-    for row in summary_rows(summary):
-        table.add_row(*row)
-    Console(stderr=True).print(table)
+    for row in summary_rows(summary, plans):
+        table.add_row(*(Text(cell) for cell in row))
+    console = Console(stderr=True)
+    console.print(table)
+    if timing:
+        console.print(timing_line(summary, command_elapsed_s()), highlight=False)

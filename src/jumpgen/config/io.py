@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.config.fields import ParamInfo, info_of
-from jumpgen.config.params import JumpgenConfig
+from jumpgen.config.params import RENAMED_KEYS, JumpgenConfig
 from jumpgen.errors import ConfigError
 
 MAX_PLANNED_SAMPLES = 200_000
@@ -67,6 +67,17 @@ def _check_value(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
     return _check_scalar(key, value, info, kind)
 
 
+def _renamed(key: str, value: Any) -> None:
+    """Refuse an old key (`RENAMED_KEYS`) in one line naming the new one.
+
+    Raises:
+        ConfigError: `key` was renamed.
+    """
+    if key in RENAMED_KEYS:
+        new, why = RENAMED_KEYS[key]
+        raise ConfigError(key, value, f"renamed {new} ({why}); use {new}")
+
+
 def _field_of(key: str) -> dataclasses.Field[Any] | None:
     """The dataclass field of a dotted key such as ``"slip.stiffness_n_per_m"``, if any."""
     section, _, name = key.partition(".")
@@ -89,6 +100,7 @@ def check_value(key: str, value: Any) -> Any:
     Raises:
         ConfigError: The key is unknown or the value is not allowed for it.
     """
+    _renamed(key, value)
     f = _field_of(key)
     if f is None:
         raise ConfigError(key, value, "a known dotted key such as slip.stroke_amplitude_m")
@@ -100,6 +112,7 @@ def _build_section(name: str, cls: type, table: Any) -> Any:
         raise ConfigError(name, table, "a table of parameters")
     fields = {f.name: f for f in dataclasses.fields(cls)}
     for key in table:
+        _renamed(f"{name}.{key}", table[key])
         if key not in fields:
             raise ConfigError(
                 f"{name}.{key}", table[key], "an unknown key; known keys: " + ", ".join(fields)
@@ -299,6 +312,7 @@ def _parse_key(
     data: Mapping[str, Mapping[str, Any]], key: str, value: Any
 ) -> tuple[str, str, re.Match[str] | None]:
     """Section, name and (for ``name[i]``) the index match of a dotted key."""
+    _renamed(key, value)
     section, _, name = key.partition(".")
     indexed = re.fullmatch(r"(\w+)\[(\d+)\]", name)
     if indexed is not None:

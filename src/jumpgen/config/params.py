@@ -338,10 +338,11 @@ class CalibrationParams:
         choices=("closest", "error"),
     )
     max_iterations: int = param(30, "root-finder iteration limit", "-", ge=1, le=200)
-    feasible_plans_only: bool = param(
+    within_joint_limits_only: bool = param(
         True,
         "skip parameter values whose plan leaves a joint range or exceeds a joint velocity "
-        "limit (as failed evaluations)",
+        "limit (as failed evaluations); the plan's dynamics verdict (torque, CoP, friction, "
+        "flight power: plan.json dynamics.feasible) is not checked here",
         "-",
     )
 
@@ -380,6 +381,15 @@ class JumpgenConfig:
     sim: SimParams = SimParams()
     calibration: CalibrationParams = CalibrationParams()
     feasibility: FeasibilityParams = FeasibilityParams()
+
+
+RENAMED_KEYS: dict[str, tuple[str, str]] = {
+    "calibration.feasible_plans_only": (
+        "calibration.within_joint_limits_only",
+        "it checks the joint ranges and velocity limits only, not the plan's dynamics verdict",
+    ),
+}
+"""Old dotted key -> (its new name, why it was renamed): an old key is refused, naming the new."""
 
 
 def default_config() -> JumpgenConfig:

@@ -21,11 +21,14 @@ side) is within ``cfg.calibration.tolerance`` of
    neighbours (smallest jump of the knee peak first) is refined with `scipy.optimize.brentq`;
    the search stops as soon as an evaluation is within tolerance. A failed evaluation inside a
    sub-bracket triggers one finer scan of that sub-bracket. With
-   ``cfg.calibration.feasible_plans_only`` (default), a value whose plan leaves a joint range
-   or exceeds a joint velocity limit also counts as failed: a knee peak reached only by a
-   plan the robot cannot execute (e.g. the knee straightening at 50 rad/s into the
-   straight-knee singularity just before take-off) is not a calibration. A sub-bracket that
-   refines to a discontinuity (root outside the tolerance) is given up for the next one.
+   ``cfg.calibration.within_joint_limits_only`` (default), a value whose plan leaves a joint
+   range or exceeds a joint velocity limit also counts as failed: a knee peak reached only by
+   a plan the robot cannot execute (e.g. the knee straightening at 50 rad/s into the
+   straight-knee singularity just before take-off) is not a calibration. This checks the
+   joint limits only, not the plan's dynamics verdict (plan.json ``dynamics.feasible``:
+   torques, centre of pressure, friction, flight power), which the summary reports. A
+   sub-bracket that refines to a discontinuity (root outside the tolerance) is given up for
+   the next one.
 4. No sign change, or none that refines to a value within tolerance, raise `CalibrationError`.
 
 Every scenario is calibrated on its own knee peak, including Add Swing: its plan is the No
@@ -50,6 +53,7 @@ from jumpgen.errors import CalibrationError, PlanError, WholeBodyError
 from jumpgen.experiments.calibration_parameter import CalibrationParameter, parameter_of
 from jumpgen.experiments.scenario_run import (
     CalibrationRecord,
+    CalibrationStep,
     ProgressFn,
     ScenarioRun,
     notify,
@@ -128,24 +132,38 @@ class _Evaluator:
             self.cache[x] = self._evaluate(x)
         return self.cache[x]
 
+    def _step(self, x: float, outcome: str, knee_w: float = math.nan) -> None:
+        """Report one evaluation (the cache does not hold it yet: it is number len + 1)."""
+        notify(
+            self.progress,
+            CalibrationStep(
+                self.scenario.key,
+                len(self.cache) + 1,
+                self.key,
+                self.parameter.unit,
+                x,
+                outcome,
+                knee_w,
+                self.target,
+            ),
+        )
+
     def _evaluate(self, x: float) -> _Evaluation:
         cfg = self.parameter.apply(self.cfg, x)
         try:
             run = run_scenario(self.robot, cfg, self.scenario)
         except (PlanError, WholeBodyError) as exc:
-            notify(self.progress, f"{self.scenario.key}: {self.key} = {x:.5g}: no plan")
+            self._step(x, "no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)
             return _Evaluation(x, None, math.nan, f"{type(exc).__name__}: {exc}")
-        infeasible = _infeasibility(run) if self.cfg.calibration.feasible_plans_only else ""
+        limits_only = self.cfg.calibration.within_joint_limits_only
+        infeasible = _infeasibility(run) if limits_only else ""
         if infeasible:
-            notify(self.progress, f"{self.scenario.key}: {self.key} = {x:.5g}: {infeasible}")
+            self._step(x, infeasible)
             return _Evaluation(x, None, math.nan, infeasible)
         knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
         status = run.sim.status
-        notify(
-            self.progress,
-            f"{self.scenario.key}: {self.key} = {x:.5g}: {status.value}, knee {knee:.0f} W",
-        )
+        self._step(x, status.value, knee)
         if status is not SimStatus.JUMPED:
             return _Evaluation(x, run, math.nan, f"{status.value}: {run.sim.reason}")
         return _Evaluation(x, run, knee, "")
@@ -175,7 +193,8 @@ def calibrate(
         cfg: Configuration; ``cfg.calibration`` holds the target, tolerance, parameter,
             bracket and iteration limit.
         scenario: The scenario to calibrate.
-        progress: Called with one line per plan + simulate evaluation.
+        progress: Called with a `CalibrationStep` per plan + simulate evaluation (its
+            ``iteration`` counts 1, 2, ... up to the record's ``iterations``).
 
     Returns:
         The calibrated configuration, its run and the calibration record.
@@ -227,17 +246,21 @@ def calibrate(
     return Calibrated(run.cfg, run, record)
 
 
+OVER_JOINT_LIMITS = "plan outside the joint limits"
+"""How an evaluation skipped by ``calibration.within_joint_limits_only`` begins its reason."""
+
+
 def _infeasibility(run: ScenarioRun) -> str:
-    """Why the plan of ``run`` is infeasible (joint range or velocity limit), "" when it is not."""
+    """Why the plan of ``run`` breaks a joint range or velocity limit, "" when it does not."""
     res = run.planned.trajectory.residuals
     if res.joint_limit_violations:
         v = res.joint_limit_violations[0]
-        return f"infeasible plan: {v.joint} leaves its range at t = {v.time_s:.3f} s"
+        return f"{OVER_JOINT_LIMITS}: {v.joint} leaves its range at t = {v.time_s:.3f} s"
     if res.joint_speed_violations:
         w = max(res.joint_speed_violations, key=lambda w: w.rate_rad_s / w.limit_rad_s)
         return (
-            f"infeasible plan: {w.joint} at {w.rate_rad_s:.1f} rad/s "
-            f"(limit {w.limit_rad_s:.1f}) at t = {w.time_s:.3f} s"
+            f"{OVER_JOINT_LIMITS}: {w.joint} at {w.rate_rad_s:.1f} rad/s "
+            f"(limit {w.limit_rad_s:.1f} rad/s) at t = {w.time_s:.3f} s"
         )
     return ""
 
@@ -357,8 +380,9 @@ def _unreached_message(ev_of: _Evaluator, lo: float, hi: float, why: str) -> str
     unit = ev_of.parameter.unit
     evs = sorted(ev_of.cache.values(), key=lambda e: e.value)
     knees = [e.knee_w for e in evs if e.ok]
-    failed = [f"{e.value:.4g}" for e in evs if not e.ok and not e.failure.startswith("infeas")]
-    infeasible = [f"{e.value:.4g}" for e in evs if e.failure.startswith("infeasible")]
+    over = OVER_JOINT_LIMITS
+    failed = [f"{e.value:.4g}" for e in evs if not e.ok and not e.failure.startswith(over)]
+    infeasible = [f"{e.value:.4g}" for e in evs if e.failure.startswith(over)]
     peaks = (
         f"simulated knee peaks {min(knees):.0f}-{max(knees):.0f} W" if knees else "no value jumped"
     )

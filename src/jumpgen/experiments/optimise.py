@@ -26,6 +26,7 @@ at a time (``updating="deferred"``), so the search is the same on one worker or 
 from __future__ import annotations
 
 import math
+from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -193,6 +194,8 @@ class Evaluation:
         peak_power_w: Role -> simulated ground-phase peak [W].
         status: The simulation status, or ``failed``.
         reason: Why the candidate is invalid ("" when valid).
+        broken: What it broke, one short name each: ``knee cap``, ``plan torque check``,
+            ``fell`` (the simulation's status), ``no plan`` (empty when valid).
     """
 
     objective: float
@@ -200,6 +203,7 @@ class Evaluation:
     peak_power_w: Mapping[str, float] = field(default_factory=dict)
     status: str = ""
     reason: str = ""
+    broken: tuple[str, ...] = ()
 
 
 def evaluate(problem: OptimiseProblem, robot: Robot, x: Sequence[float]) -> Evaluation:
@@ -207,32 +211,54 @@ def evaluate(problem: OptimiseProblem, robot: Robot, x: Sequence[float]) -> Eval
     try:
         run = run_scenario(robot, problem.config_at(x), problem.scenario)
     except JumpgenError as exc:
-        return Evaluation(INVALID + 1.0, math.nan, {}, "failed", " ".join(str(exc).split()))
+        reason = " ".join(str(exc).split())
+        return Evaluation(INVALID + 1.0, math.nan, {}, "failed", reason, ("no plan",))
     sim, feas = run.sim, run.planned.feasibility
     height = sim.metrics.jump_height_m
     peaks = dict(sim.metrics.peak_power_w)
     over = {r: peaks[r] / cap - 1.0 for r, cap in problem.caps_w.items() if peaks[r] > cap}
     reasons = [f"{r} {peaks[r]:.0f} W over its {problem.caps_w[r]:.0f} W cap" for r in over]
-    broken = sorted({v.kind for v in feas.violations if v.kind in problem.plan_checks})
-    if broken:
-        reasons.append(f"plan fails its {', '.join(broken)} check(s)")
+    kinds = sorted({v.kind for v in feas.violations if v.kind in problem.plan_checks})
+    if kinds:
+        reasons.append(f"plan fails its {', '.join(kinds)} check(s)")
     if not sim.jumped:
         reasons.append(f"{sim.status.value}: {sim.reason}")
+    broken = (
+        *(f"{r} cap" for r in over),
+        *(f"plan {k} check" for k in kinds),
+        *(() if sim.jumped else (sim.status.value,)),
+    )
     if reasons:
         off = sum(over.values()) + (0.0 if sim.jumped else 1.0)
-        return Evaluation(INVALID + off, height, peaks, sim.status.value, "; ".join(reasons))
+        return Evaluation(
+            INVALID + off, height, peaks, sim.status.value, "; ".join(reasons), broken
+        )
     return Evaluation(-height, height, peaks, sim.status.value, "")
 
 
 @dataclass(frozen=True)
 class Objective:
-    """The picklable objective sent to the workers: ``f(x) -> objective``."""
+    """The picklable objective given to the optimiser: ``f(x) -> objective``."""
 
     problem: OptimiseProblem
 
     def __call__(self, x: Sequence[float]) -> float:
         """The objective of one candidate (on a worker: its robot loaded once)."""
-        return evaluate(self.problem, _robot(self.problem.robot), x).objective
+        return Scorer(self.problem)(x).objective
+
+
+@dataclass(frozen=True)
+class Scorer:
+    """The picklable scoring sent to the workers: ``f(x) -> Evaluation``.
+
+    `Objective` returns its objective; the evaluation also says why a candidate is invalid.
+    """
+
+    problem: OptimiseProblem
+
+    def __call__(self, x: Sequence[float]) -> Evaluation:
+        """The evaluation of one candidate (on a worker: its robot loaded once)."""
+        return evaluate(self.problem, _robot(self.problem.robot), x)
 
 
 def _robot(spec: str | None) -> Robot:
@@ -242,6 +268,45 @@ def _robot(spec: str | None) -> Robot:
     return worker_robot(spec or BUILTIN)
 
 
+@dataclass(frozen=True)
+class SearchProgress:
+    """Where a search is, reported after each generation.
+
+    Attributes:
+        generation: The generation just finished (0: the initial population).
+        evaluations: Candidates evaluated so far.
+        budget: The most evaluations the search makes (it may stop earlier, on ``tol``).
+        valid: How many of them met the caps and checks.
+        best_height_m: The best valid jump so far [m] (NaN: none valid yet).
+    """
+
+    generation: int
+    evaluations: int
+    budget: int
+    valid: int
+    best_height_m: float
+
+    def __str__(self) -> str:
+        best = (
+            "none valid yet"
+            if math.isnan(self.best_height_m)
+            else (f"best {self.best_height_m:.3f} m")
+        )
+        return (
+            f"generation {self.generation}, {self.evaluations} of at most {self.budget} "
+            f"evaluations ({self.valid} valid), {best}"
+        )
+
+
+def evaluation_budget(problem: OptimiseProblem) -> int:
+    """The most candidates the search evaluates.
+
+    (maxiter + 1) generations of max(5, popsize x parameters) (scipy's floor of 5).
+    """
+    opt = problem.optimiser
+    return int((opt["maxiter"] + 1) * max(5, opt["popsize"] * len(problem.keys)))
+
+
 @dataclass
 class History:
     """Every candidate evaluated, in order, with its generation (filled on the driver)."""
@@ -249,26 +314,52 @@ class History:
     x: list[tuple[float, ...]] = field(default_factory=list)
     objective: list[float] = field(default_factory=list)
     generation: list[int] = field(default_factory=list)
-    on_generation: Callable[[int, float], None] | None = None
-    """Called after each generation with (evaluations so far, best valid height or NaN)."""
+    broken: list[tuple[str, ...]] = field(default_factory=list)
+    """What each candidate broke (`Evaluation.broken`; empty: valid)."""
+    budget: int = 0
+    on_generation: Callable[[SearchProgress], None] | None = None
+    """Called after each generation with where the search is."""
 
     def best_height_m(self) -> float:
         """The best valid candidate's jump height so far [m] (NaN: none valid yet)."""
         valid = [-f for f in self.objective if f < 0]
         return max(valid) if valid else math.nan
 
-    def mapper(self, client: Any) -> Callable[[Callable[[Any], float], Iterable[Any]], list[float]]:
-        """A ``map(f, xs)`` for differential evolution: one generation on the cluster."""
+    @property
+    def valid(self) -> int:
+        """How many candidates met the caps and checks."""
+        return sum(f < 0 for f in self.objective)
+
+    def broken_most(self) -> list[tuple[str, int]]:
+        """What the candidates broke, most often first: (name, how many candidates)."""
+        counts = Counter(name for names in self.broken for name in dict.fromkeys(names))
+        return counts.most_common()
+
+    def mapper(
+        self, client: Any, problem: OptimiseProblem
+    ) -> Callable[[Callable[[Any], float], Iterable[Any]], list[float]]:
+        """A ``map(f, xs)`` for differential evolution: one generation on the cluster.
+
+        Each candidate is scored by `Scorer` (the evaluation `f` = `Objective` takes the
+        objective of), so the history keeps why each invalid one is invalid.
+        """
+        scorer = Scorer(problem)
 
         def run(fn: Callable[[Any], float], xs: Iterable[Any]) -> list[float]:
             batch = [tuple(float(v) for v in x) for x in xs]
-            values = [float(v) for v in client.gather(client.map(fn, batch, pure=False))]
+            evs: list[Evaluation] = client.gather(client.map(scorer, batch, pure=False))
+            values = [float(ev.objective) for ev in evs]
             gen = (self.generation[-1] + 1) if self.generation else 0
             self.x.extend(batch)
             self.objective.extend(values)
             self.generation.extend([gen] * len(batch))
+            self.broken.extend(ev.broken for ev in evs)
             if self.on_generation is not None:
-                self.on_generation(len(self.objective), self.best_height_m())
+                self.on_generation(
+                    SearchProgress(
+                        gen, len(self.objective), self.budget, self.valid, self.best_height_m()
+                    )
+                )
             return values
 
         return run
@@ -279,7 +370,8 @@ class OptimiseOutcome:
     """The result of a search.
 
     Attributes:
-        best_x: The best candidate's values, in `OptimiseProblem.keys` order.
+        best_x: The best candidate's values, in `OptimiseProblem.keys` order (the least
+            invalid one when none is valid).
         best: Its evaluation (re-run on the driver).
         history: Every candidate.
         message: The optimiser's message.
@@ -290,12 +382,29 @@ class OptimiseOutcome:
     history: History
     message: str
 
+    @property
+    def found(self) -> bool:
+        """Whether any candidate met the caps and checks (then `best` is valid)."""
+        return self.best.objective < 0
+
+    def nothing_valid(self) -> str:
+        """The plain sentence for a search without a valid candidate ("" when there is one)."""
+        if self.found:
+            return ""
+        h = self.history
+        n = len(h.objective)
+        broken = ", ".join(f"{name} ({k} of {n})" for name, k in h.broken_most()[:4])
+        return (
+            f"no evaluation met the caps and checks: 0 valid of {n} evaluations; "
+            f"broken most: {broken or 'nothing recorded'}"
+        )
+
 
 def optimise(
     problem: OptimiseProblem,
     scheduler: str | None = None,
     workers: int | None = None,
-    on_generation: Callable[[int, float], None] | None = None,
+    on_generation: Callable[[SearchProgress], None] | None = None,
 ) -> OptimiseOutcome:
     """Run differential evolution on the cluster; re-evaluate the best candidate here.
 
@@ -303,14 +412,14 @@ def optimise(
         problem: The problem.
         scheduler: A running Dask scheduler's address (None: a LocalCluster here).
         workers: LocalCluster worker processes (None: one per core).
-        on_generation: Called after each generation (evaluations, best height [m]).
+        on_generation: Called after each generation with a `SearchProgress`.
 
     Raises:
         JumpgenError: The scheduler cannot be reached.
     """
     from jumpgen.experiments.sweep import dask_client
 
-    history = History(on_generation=on_generation)
+    history = History(budget=evaluation_budget(problem), on_generation=on_generation)
     opt = problem.optimiser
     with dask_client(scheduler, workers) as client:
         result = differential_evolution(
@@ -322,12 +431,16 @@ def optimise(
             tol=opt["tol"],
             polish=False,
             updating="deferred",
-            workers=history.mapper(client),
+            workers=history.mapper(client, problem),
         )
     i = int(np.argmin(history.objective))
     best_x = history.x[i]
+    message = str(result.message)
+    if history.objective[i] >= 0:  # nothing valid: no best point to evaluate again
+        least = Evaluation(history.objective[i], math.nan, broken=history.broken[i])
+        return OptimiseOutcome(best_x, least, history, message)
     robot = load_robot(problem.robot)
-    return OptimiseOutcome(best_x, evaluate(problem, robot, best_x), history, str(result.message))
+    return OptimiseOutcome(best_x, evaluate(problem, robot, best_x), history, message)
 
 
 def baseline(problem: OptimiseProblem, robot: Robot) -> dict[str, Any]:
@@ -361,7 +474,11 @@ def baseline(problem: OptimiseProblem, robot: Robot) -> dict[str, Any]:
 def write_optimise_files(
     folder: Path, problem: OptimiseProblem, outcome: OptimiseOutcome, base: Mapping[str, Any]
 ) -> None:
-    """The history table, its plot and ``optimise.json`` into a results folder."""
+    """The history table, ``optimise.json`` and ``optimise.toml`` into a folder.
+
+    Without a valid candidate, ``optimise.json`` has ``"found": false`` and ``"best": null``
+    (and the folder holds no results of a point).
+    """
     from jumpgen.results import write_json
     from jumpgen.results.sweep_table import HISTORY_PARQUET, OPTIMISE_JSON, write_sweep_table
 
@@ -375,6 +492,7 @@ def write_optimise_files(
         }
         for i, (x, f, g) in enumerate(zip(h.x, h.objective, h.generation, strict=True))
     ]
+    n_valid = sum(r["objective"] < 0 for r in rows)
     write_sweep_table(folder / HISTORY_PARQUET, rows, ())
     best = outcome.best
     write_json(
@@ -389,9 +507,13 @@ def write_optimise_files(
             "plan_checks": list(problem.plan_checks),
             "optimiser": dict(problem.optimiser),
             "evaluations": len(rows),
-            "valid_evaluations": sum(r["objective"] < 0 for r in rows),
+            "valid_evaluations": n_valid,
+            "broken_most": dict(h.broken_most()),
+            "found": outcome.found,
             "message": outcome.message,
-            "best": {
+            "best": None
+            if not outcome.found
+            else {
                 "values": dict(zip(problem.keys, outcome.best_x, strict=True)),
                 "jump_height_m": best.jump_height_m,
                 "peak_power_w": dict(best.peak_power_w),

@@ -56,7 +56,16 @@ def versions() -> dict[str, str]:
 def summary_dict(
     robot: Robot, cfg: JumpgenConfig, scenarios: dict[str, Any], wall_time_s: float
 ) -> dict[str, Any]:
-    """The content of summary.json (docs/results-format.md)."""
+    """The content of summary.json (docs/results-format.md).
+
+    Args:
+        robot: The robot.
+        cfg: The configuration.
+        scenarios: Scenario key -> its entry.
+        wall_time_s: Wall time of the experiment in the library (planning, simulation and
+            calibration of every scenario; not the command's loading, tables or report)
+            [s], saved as ``experiment_wall_time_s``.
+    """
     return {
         "robot": {
             "name": robot.name,
@@ -66,7 +75,7 @@ def summary_dict(
             "source_spec_path": str(robot.spec.spec_path),
         },
         "knee_power_target_w": cfg.calibration.knee_power_target_w,
-        "wall_time_s": wall_time_s,
+        "experiment_wall_time_s": wall_time_s,
         "versions": versions(),
         "config": config_to_dict(cfg),
         "scenarios": scenarios,

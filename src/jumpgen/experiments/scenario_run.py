@@ -22,8 +22,44 @@ from jumpgen.sim.tracking import PlannedMotion, Tracking, tracking
 
 logger = logging.getLogger(__name__)
 
-ProgressFn = Callable[[str], None]
-"""Progress callback: receives one short line per step (shown by the command layer)."""
+
+@dataclass(frozen=True)
+class CalibrationStep:
+    """One plan + simulate evaluation of a calibration, as it is reported.
+
+    Attributes:
+        scenario: The scenario key.
+        iteration: 1 for the first evaluation, counting every value tried.
+        parameter: The dotted key adjusted, e.g. ``slip.stroke_amplitude_m``.
+        unit: Its unit, e.g. ``m``.
+        value: The value tried.
+        outcome: The simulation status (``jumped``, ``fell``, ...), ``no plan``, or why the
+            plan was skipped (``outside the joint limits: ...``).
+        knee_peak_w: Simulated knee peak power [W] (NaN: not simulated).
+        target_w: The knee power target [W].
+    """
+
+    scenario: str
+    iteration: int
+    parameter: str
+    unit: str
+    value: float
+    outcome: str
+    knee_peak_w: float
+    target_w: float
+
+    def __str__(self) -> str:
+        knee = "" if math.isnan(self.knee_peak_w) else f", knee {self.knee_peak_w:.0f} W"
+        return (
+            f"{self.scenario}: run {self.iteration}: {self.parameter} = {self.value:.5g} "
+            f"{self.unit}: {self.outcome}{knee} (target {self.target_w:.0f} W)"
+        )
+
+
+ProgressEvent = str | CalibrationStep
+"""What a progress callback receives: a short line, or a calibration step."""
+ProgressFn = Callable[[ProgressEvent], None]
+"""Progress callback: receives one event per step (drawn by the command layer)."""
 
 
 @dataclass(frozen=True)
@@ -78,9 +114,9 @@ class ScenarioRun:
     calibration: CalibrationRecord | None = None
 
 
-def notify(progress: ProgressFn | None, message: str) -> None:
+def notify(progress: ProgressFn | None, message: ProgressEvent) -> None:
     """Log `message` and pass it to `progress` when given."""
-    logger.info(message)
+    logger.info("%s", message)
     if progress is not None:
         progress(message)
 
@@ -116,7 +152,8 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     Returns:
         ``sim.metrics.to_dict()`` plus ``status_reason`` (why the simulation ended so),
         ``calibration`` (or None), ``planned`` (take-off time,
-        vertical take-off velocity and jump height of the plan) and ``residuals``.
+        vertical and horizontal take-off velocity and jump height of the plan),
+        ``residuals``, ``dynamics`` (the plan's verdict, as plan.json) and ``tracking``.
     """
     plan = plan_summary(run.planned, run.cfg)
     out = run.sim.metrics.to_dict()
@@ -125,9 +162,11 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     out["planned"] = {
         "takeoff_time_s": plan["takeoff_time_s"],
         "takeoff_velocity_mps": plan["takeoff_velocity_mps"]["z"],
+        "takeoff_velocity_x_mps": plan["takeoff_velocity_mps"]["x"],
         "jump_height_m": plan["planned_jump_height_m"],
     }
     out["residuals"] = plan["residuals"]
+    out["dynamics"] = plan["dynamics"]
     out["tracking"] = scenario_tracking(run).to_dict()
     return out
 

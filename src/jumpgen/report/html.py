@@ -10,7 +10,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from jumpgen.report.durations import format_duration
+from jumpgen.report.palette import scenario_label
 from jumpgen.report.paper_tables import Table
+from jumpgen.report.verdict import summary_verdicts
+from jumpgen.results import number_or_none
 
 MIME = {".png": "image/png", ".gif": "image/gif", ".mp4": "video/mp4"}
 STYLE = """
@@ -26,6 +30,8 @@ figure.wide { overflow-x: auto; }
 figure.wide img { max-width: none; }
 figcaption { font-size: 0.9em; color: #555; }
 pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
+.verdict li { margin: 0.3em 0; }
+.broken { color: #a00; }
 """
 
 
@@ -52,11 +58,16 @@ def data_uri(path: Path) -> str:
     return f"data:{mime};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
 
 
+def _cell(text: str) -> str:
+    """A cell's text, escaped; its newlines become line breaks."""
+    return "<br>".join(html.escape(line) for line in text.split("\n"))
+
+
 def table_html(table: Table) -> str:
     """Return one table (same cells as its markdown) with its heading and notes."""
     head = "".join(f"<th>{html.escape(h)}</th>" for h in table.headers)
     body = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in table.rows
+        "<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in row) + "</tr>" for row in table.rows
     )
     notes = "".join(f"<li>{html.escape(n)}</li>" for n in table.notes)
     return (
@@ -100,12 +111,39 @@ def _header(summary: Mapping[str, Any]) -> str:
         f"mass {robot.get('mass_kg', '?')} kg",
         f"{robot.get('dof', '?')} DOF",
         f"knee power target {summary.get('knee_power_target_w', '?')} W",
-        f"wall time {summary.get('wall_time_s', '?')} s",
+        f"experiment wall time {format_duration(experiment_time_s(summary))}",
     ]
     return (
         "<h1>jumpgen report</h1>\n<p>Whole-body vertical jumping with arm swing, recoil "
         f"sinking and tiptoe: {html.escape(', '.join(map(str, facts)))}.</p>\n"
     )
+
+
+def experiment_time_s(summary: Mapping[str, Any]) -> float | None:
+    """The library's wall time of the experiment [s], None when not saved.
+
+    ``experiment_wall_time_s`` (older folders: ``wall_time_s``).
+    """
+    for key in ("experiment_wall_time_s", "wall_time_s"):
+        value = number_or_none(summary.get(key))
+        if value is not None:
+            return value
+    return None
+
+
+def verdict_html(
+    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+) -> str:
+    """The report's first section: each scenario's status with every limit it broke."""
+    items = []
+    for key, v in summary_verdicts(summary, plans).items():
+        limits = "".join(f'<li class="broken">{html.escape(t)}</li>' for t in v.limits)
+        items.append(
+            f"<li><b>{html.escape(scenario_label(key))}</b>: {html.escape(v.headline)}"
+            + (f"<ul>{limits}</ul>" if limits else "")
+            + "</li>"
+        )
+    return '<h2>What happened</h2>\n<ul class="verdict">' + "".join(items) + "</ul>\n"
 
 
 def report_html(
@@ -114,6 +152,7 @@ def report_html(
     figures: Sequence[Media],
     frames: Sequence[Media],
     notes: Sequence[str] = (),
+    plans: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> str:
     """Return the whole report page.
 
@@ -123,11 +162,13 @@ def report_html(
         figures: The plots, in order.
         frames: Filmstrips, animations and videos, in order.
         notes: Sentences shown above the figures (e.g. scenarios that could not be drawn).
+        plans: Scenario key -> its ``plan.json`` (the verdict reads the plan's dynamics).
     """
     parts = [
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">',
         f"<title>jumpgen report</title><style>{STYLE}</style></head><body>\n",
         _header(summary),
+        verdict_html(summary, plans),
         *(table_html(t) for t in tables),
         "<h2>Figures</h2>\n",
         *(f'<p class="note">{html.escape(n)}</p>\n' for n in notes),

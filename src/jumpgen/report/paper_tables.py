@@ -12,6 +12,7 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.config.fields import info_of
 from jumpgen.errors import ResultsError
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
+from jumpgen.report.verdict import Verdict, summary_verdicts
 from jumpgen.results import number_or_none
 
 PAPER_PEAK_POWER_W: dict[str, dict[str, float | None]] = {
@@ -40,7 +41,7 @@ class Table:
     Attributes:
         title: Heading of the table.
         headers: Column headers (with units).
-        rows: Cells, already formatted as text.
+        rows: Cells, already formatted as text (a newline in a cell is a line break).
         notes: Sentences shown under the table.
     """
 
@@ -72,9 +73,9 @@ def text(x: Any) -> str:
 
 
 TABLE_ONE_ROWS: tuple[tuple[str, str, Formatter], ...] = (
-    ("Status", "status", text),
     ("Jump height [m]", "jump_height_m", number(3)),
     ("Take-off velocity [m/s]", "takeoff_velocity_mps", number(3)),
+    ("Take-off horizontal velocity [m/s]", "takeoff_velocity_x_mps", number(3)),
     ("Take-off time [s]", "takeoff_time_s", number(3)),
     ("Flight time [s]", "flight_time_s", number(3)),
     ("Sink depth [m]", "sink_depth_m", number(3)),
@@ -83,8 +84,9 @@ TABLE_ONE_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Heel penetration [mm]", "heel_penetration_m", number(1, 1000.0)),
     ("ZMP in support [–]", "zmp_in_support", text),
     ("Take-off pitch rate [rad/s]", "takeoff_pitch_rate_rad_s", number(3)),
+    ("Largest base pitch rate [rad/s]", "peak_pitch_rate_rad_s", number(3)),
 )
-"""Table I: row label (with unit), summary key, formatter."""
+"""Table I: row label (with unit), summary key, formatter (after the status rows)."""
 
 CALIBRATION_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Calibration parameter", "parameter", text),
@@ -98,6 +100,7 @@ the parameter and its configured value)."""
 PLANNED_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Planned jump height [m]", "jump_height_m", number(3)),
     ("Planned take-off velocity [m/s]", "takeoff_velocity_mps", number(3)),
+    ("Planned take-off horizontal velocity [m/s]", "takeoff_velocity_x_mps", number(3)),
 )
 
 
@@ -134,12 +137,40 @@ def _sub(metrics: Mapping[str, Any], key: str) -> Mapping[str, Any]:
     return value if isinstance(value, Mapping) else {}
 
 
-def table_one(summary: Mapping[str, Any]) -> Table:
-    """Return Table I: the motion figures of each scenario side by side, with the verdict."""
+def _servo_cell(metrics: Mapping[str, Any]) -> str:
+    tr = _sub(metrics, "tracking")
+    ratio = number_or_none(tr.get("torque_ratio_max"))
+    if ratio is None:
+        return DASH
+    return f"{ratio * 100:.0f} % ({tr.get('torque_ratio_joint') or '?'})"
+
+
+def verdict_rows(verdicts: Mapping[str, Verdict]) -> list[list[str]]:
+    """The first rows of Table I: the status with its qualifiers, then every broken limit."""
+    return [
+        ["Status", *(v.headline for v in verdicts.values())],
+        ["Broken limits", *(v.limits_text(sep="\n") for v in verdicts.values())],
+    ]
+
+
+def table_one(
+    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+) -> Table:
+    """Return Table I: the motion figures of each scenario side by side, with the verdict.
+
+    Args:
+        summary: ``summary.json``.
+        plans: Scenario key -> its ``plan.json`` (the plan's dynamics verdict is read from
+            there when given, else from the summary's copy).
+    """
     scen = scenario_metrics(summary)
-    rows = [
+    verdicts = summary_verdicts(summary, plans)
+    verdicts = {key: verdicts[key] for key in scen}
+    rows = verdict_rows(verdicts)
+    rows += [
         [label, *(fmt(m.get(key)) for m in scen.values())] for label, key, fmt in TABLE_ONE_ROWS
     ]
+    rows.append(["Largest simulated torque / limit", *(_servo_cell(m) for m in scen.values())])
     rows += [
         [label, *(fmt(_sub(m, "planned").get(key)) for m in scen.values())]
         for label, key, fmt in PLANNED_ROWS
@@ -148,7 +179,12 @@ def table_one(summary: Mapping[str, Any]) -> Table:
         [label, *(fmt(_sub(m, "residuals").get(key)) for m in scen.values())]
         for label, key, fmt in RESIDUAL_ROWS
     ]
-    rows.append(["Calibration", *(calibration_status(summary, m) for m in scen.values())])
+    rows.append(
+        [
+            "Calibration",
+            *(calibration_status(summary, m, verdicts[k]) for k, m in scen.items()),
+        ]
+    )
     rows += [
         [label, *(_calibration_cell(summary, m, key, fmt) for m in scen.values())]
         for label, key, fmt in CALIBRATION_ROWS
@@ -267,8 +303,14 @@ def configured_value(summary: Mapping[str, Any]) -> str:
     return with_unit(_config(summary, key), key)
 
 
-def calibration_status(summary: Mapping[str, Any], metrics: Mapping[str, Any]) -> str:
-    """What was done to one scenario: ``to 400 W, reached`` / ``not reached`` / not calibrated."""
+def calibration_status(
+    summary: Mapping[str, Any], metrics: Mapping[str, Any], verdict: Verdict | None = None
+) -> str:
+    """What was done to one scenario: ``to 400 W, reached`` / ``not reached`` / not calibrated.
+
+    With the scenario's `verdict`, a reached target is followed by what the run broke
+    (``to 400 W, reached, but plan infeasible (9 broken limits), servo saturated``).
+    """
     cal = _calibration(metrics)
     if cal is None:
         return "not calibrated"
@@ -276,6 +318,8 @@ def calibration_status(summary: Mapping[str, Any], metrics: Mapping[str, Any]) -
     reached = cal.get("reached")
     if isinstance(reached, bool):
         out += ", reached" if reached else ", not reached"
+    if verdict is not None and verdict.qualifiers:
+        out += ", but " + ", ".join(verdict.qualifiers)
     return out
 
 
@@ -336,7 +380,7 @@ def claim_notes(scen: Mapping[str, Mapping[str, Any]]) -> list[str]:
 
 
 def _md_cell(cell: str) -> str:
-    return cell.replace("|", "\\|")
+    return cell.replace("|", "\\|").replace("\n", "<br>")
 
 
 def table_markdown(table: Table) -> str:
@@ -354,20 +398,25 @@ def table_markdown(table: Table) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_tables(summary: Mapping[str, Any]) -> list[Table]:
-    """Return Table I and Table II of a summary."""
-    return [table_one(summary), table_two(summary)]
+def report_tables(
+    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+) -> list[Table]:
+    """Return Table I and Table II of a summary (`plans`: as for `table_one`)."""
+    return [table_one(summary, plans), table_two(summary)]
 
 
-def render_tables(summary: Mapping[str, Any]) -> str:
+def render_tables(
+    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+) -> str:
     """Return the markdown of ``tables.md``: Table I and Table II.
 
     Args:
         summary: The content of ``summary.json``.
+        plans: Scenario key -> its ``plan.json`` (as for `table_one`).
 
     Raises:
         ResultsError: The summary has no scenarios.
     """
     robot = _sub(summary, "robot").get("name", "robot")
     head = f"# Results tables ({robot})\n"
-    return "\n".join([head, *(table_markdown(t) for t in report_tables(summary))])
+    return "\n".join([head, *(table_markdown(t) for t in report_tables(summary, plans))])

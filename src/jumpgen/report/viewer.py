@@ -29,6 +29,7 @@ from jumpgen.errors import ResultsError
 from jumpgen.report.kinematics import qpos_rows
 from jumpgen.report.load import Results, ScenarioData, load_results
 from jumpgen.report.palette import scenario_label
+from jumpgen.report.verdict import scenario_verdict
 from jumpgen.results.schema import site_force_columns
 from jumpgen.robot import robot_from_spec
 
@@ -88,8 +89,10 @@ def _numbers(s: ScenarioData) -> tuple[str, ...]:
     m = s.metrics
     h = m.get("jump_height_m")
     peaks = m.get("peak_power_w", {}) or {}
+    verdict = scenario_verdict(m, s.plan)
     lines = [
-        f"status: {m.get('status', '-')}",
+        f"status: {verdict.headline}",
+        *(f"broken: {text}" for text in verdict.limits),
         "jump height: " + ("-" if h is None else f"{h:.3f} m"),
         "peak power [W]: "
         + ", ".join(f"{r} {v:.0f}" for r, v in peaks.items() if isinstance(v, int | float)),

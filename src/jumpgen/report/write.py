@@ -21,7 +21,8 @@ from jumpgen.report.frames import open_renderer
 from jumpgen.report.html import Media, report_html
 from jumpgen.report.load import Results, load_results, load_summary
 from jumpgen.report.palette import scenario_label
-from jumpgen.report.paper_tables import render_tables, report_tables
+from jumpgen.report.paper_tables import render_tables, report_tables, scenario_metrics
+from jumpgen.report.verdict import read_plans
 from jumpgen.robot import robot_from_spec
 
 logger = logging.getLogger(__name__)
@@ -40,7 +41,9 @@ def write_tables(folder: Path) -> Path:
     """
     folder = Path(folder)
     path = folder / "tables.md"
-    path.write_text(render_tables(load_summary(folder)), encoding="utf-8")
+    summary = load_summary(folder)
+    plans = read_plans(folder, list(scenario_metrics(summary)))
+    path.write_text(render_tables(summary, plans), encoding="utf-8")
     logger.info("wrote %s", path)
     return path
 
@@ -119,7 +122,10 @@ def write_report(folder: Path, progress: Progress | None = None) -> Path:
     ]
     _notify(progress, "writing report.html")
     path = folder / "report.html"
-    page = report_html(res.summary, report_tables(res.summary), figures, frames, notes)
+    plans = read_plans(folder, list(scenario_metrics(res.summary)))
+    page = report_html(
+        res.summary, report_tables(res.summary, plans), figures, frames, notes, plans
+    )
     path.write_text(page, encoding="utf-8")
     logger.info("wrote %s", path)
     return path

@@ -31,7 +31,11 @@ class JumpMetrics:
         apex_time_s: Sample of the highest COM in flight [s].
         flight_time_s: Ballistic flight time, 2 × (apex − take-off) [s].
         takeoff_velocity_mps: COM vertical velocity at take-off [m/s].
+        takeoff_velocity_x_mps: COM horizontal (forward, world x) velocity at take-off [m/s].
         takeoff_pitch_rate_rad_s: Base pitch rate (world y) at take-off [rad/s].
+        peak_pitch_rate_rad_s: The base pitch rate (world y) of largest magnitude over the
+            whole run, with its sign [rad/s].
+        peak_pitch_rate_time_s: When it occurs [s].
         sink_depth_m: `standing_com_z_m` minus the lowest COM z before take-off [m].
         peak_power_w: Role -> max |τ q̇| over the ground phase [0, take-off), larger side [W].
         peak_power_flight_w: The same over the flight [take-off, end] [W].
@@ -52,7 +56,10 @@ class JumpMetrics:
     apex_time_s: float
     flight_time_s: float
     takeoff_velocity_mps: float
+    takeoff_velocity_x_mps: float
     takeoff_pitch_rate_rad_s: float
+    peak_pitch_rate_rad_s: float
+    peak_pitch_rate_time_s: float
     sink_depth_m: float
     peak_power_w: Mapping[str, float]
     peak_power_flight_w: Mapping[str, float]
@@ -177,11 +184,14 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
     heel_z = np.stack([table[f"pos:{s}_z"] for s in mi.sites[2:]], axis=1)
     tiptoe = tiptoe_share(table, mi, slice(min(mi.jump_start_index, i_to), i_to))
     rise = height = clearance = apex_t = flight_t = NAN
-    to_t = to_v = to_w = NAN
+    to_t = to_v = to_vx = to_w = NAN
     if mi.takeoff_index is not None:
         to_t = float(t[i_to])
         to_v = float(table["com_vz"][i_to])
+        to_vx = float(table["com_vx"][i_to])
         to_w = float(table["base_pitch_rate"][i_to])
+    pitch_rate = table["base_pitch_rate"]
+    i_w = int(np.argmax(np.abs(pitch_rate))) if n else 0
     if mi.apex_index is not None and mi.takeoff_index is not None:
         ia = mi.apex_index
         height = float(com_z[ia]) - standing
@@ -200,7 +210,10 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
         apex_time_s=apex_t,
         flight_time_s=flight_t,
         takeoff_velocity_mps=to_v,
+        takeoff_velocity_x_mps=to_vx,
         takeoff_pitch_rate_rad_s=to_w,
+        peak_pitch_rate_rad_s=float(pitch_rate[i_w]) if n else NAN,
+        peak_pitch_rate_time_s=float(t[i_w]) if n else NAN,
         sink_depth_m=standing - float(com_z[ground].min()) if i_to > 0 else NAN,
         peak_power_w=peak_powers(table, mi.roles, ground),
         peak_power_flight_w=peak_powers(table, mi.roles, flight),
@@ -224,7 +237,10 @@ def empty_metrics(status: SimStatus) -> JumpMetrics:
         apex_time_s=NAN,
         flight_time_s=NAN,
         takeoff_velocity_mps=NAN,
+        takeoff_velocity_x_mps=NAN,
         takeoff_pitch_rate_rad_s=NAN,
+        peak_pitch_rate_rad_s=NAN,
+        peak_pitch_rate_time_s=NAN,
         sink_depth_m=NAN,
         peak_power_w=nan_roles,
         peak_power_flight_w=dict(nan_roles),
