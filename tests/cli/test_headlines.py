@@ -184,3 +184,40 @@ def test_plan_prints_one_violation_per_line_with_units(tmp_path: Path) -> None:
         assert line.startswith(f"  - {v['kind']} at {v['where']} from {v['time_s']:.3f} s")
         assert f"worst {_shown(v['worst'])} {unit}" in line
         assert f"allowed {_shown(v['limit'])} {unit}" in line
+
+
+def test_report_and_viewer_say_the_same_as_the_tables(run: Command) -> None:
+    """report.html's first section and the viewer's panel carry the same verdict."""
+    from jumpgen.report.html import verdict_html
+    from jumpgen.report.verdict import read_plans, summary_verdicts
+    from jumpgen.report.viewer import motions_of
+
+    summary = _json(run.out / "summary.json")
+    plans = read_plans(run.out, ["no_swing"])
+    verdict = summary_verdicts(summary, plans)["no_swing"]
+    assert verdict.limits and verdict.headline != "jumped"
+    section = verdict_html(summary, plans)
+    numbers = motions_of(run.out)["no_swing"].numbers
+    assert numbers[0] == f"status: {verdict.headline}"
+    for text in verdict.limits:
+        assert text.replace(">", "&gt;").replace("<", "&lt;") in section
+        assert f"broken: {text}" in numbers
+
+
+def test_progress_lines_of_a_calibration_and_a_search() -> None:
+    from jumpgen.cli.progress import event_line
+    from jumpgen.experiments.optimise import SearchProgress
+    from jumpgen.experiments.scenario_run import CalibrationStep
+
+    step = CalibrationStep(
+        "arm_swing", 3, "slip.stroke_amplitude_m", "m", 0.0672, "jumped", 399.4, 400
+    )
+    row, text = event_line(step)
+    assert row == "calibration arm_swing"
+    assert text == (
+        "arm_swing: run 3: slip.stroke_amplitude_m = 0.0672 m: jumped, knee 399 W (target 400 W)"
+    )
+    assert event_line("writing the report") == ("", "writing the report")
+    search = str(SearchProgress(1, 10, 20, 3, 0.2514))
+    assert search == "generation 1, 10 of at most 20 evaluations (3 valid), best 0.251 m"
+    assert "none valid yet" in str(SearchProgress(0, 5, 20, 0, float("nan")))
