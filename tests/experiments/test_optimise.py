@@ -10,7 +10,14 @@ import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.errors import StudyError
-from jumpgen.experiments.optimise import INVALID, evaluate, load_problem, optimise
+from jumpgen.experiments.optimise import (
+    INVALID,
+    SearchProgress,
+    evaluate,
+    evaluation_budget,
+    load_problem,
+    optimise,
+)
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.results.sweep_table import read_sweep_table
 from jumpgen.robot import Robot
@@ -72,13 +79,24 @@ def test_bad_problems_are_one_line(tmp_path: Path, edit: tuple[str, str], needle
 
 @pytest.mark.slow
 def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path) -> None:
-    path = _problem(tmp_path)
+    # a box where the Arm Swing meets the knee cap and the torque check (its four corners and
+    # centre were checked one by one): the search has a best point to write
+    text = PROBLEM.replace("[0.45, 0.75]", "[0.55, 0.62]").replace("[0.04, 0.07]", "[0.036, 0.04]")
+    path = _problem(tmp_path, text)
     problem = load_problem(path)
-    outcome = optimise(problem, workers=2)
+    events: list[SearchProgress] = []
+    outcome = optimise(problem, workers=2, on_generation=events.append)
     h = outcome.history
     # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
-    assert len(h.objective) == (1 + 1) * max(5, 2 * 2)
+    assert len(h.objective) == (1 + 1) * max(5, 2 * 2) == evaluation_budget(problem)
+    # one progress event per generation, counting what the history holds at that point
+    assert [e.generation for e in events] == sorted(set(h.generation))
+    for e in events:
+        done = [f for f, g in zip(h.objective, h.generation, strict=True) if g <= e.generation]
+        assert e.evaluations == len(done) and e.budget == len(h.objective)
+        assert e.valid == sum(f < 0 for f in done)
     assert outcome.best.objective == min(h.objective)  # the best, evaluated again, is the same
+    assert outcome.found and outcome.best.reason == ""
     out = tmp_path / "out"
     assert main(["optimise", str(path), "--out", str(out), "--no-report", "--workers", "2"]) == 0
     info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))

@@ -309,7 +309,7 @@ def calibration_status(
     """What was done to one scenario: ``to 400 W, reached`` / ``not reached`` / not calibrated.
 
     With the scenario's `verdict`, a reached target is followed by what the run broke
-    (``to 400 W, reached, but plan infeasible (9 broken limits), servo saturated``).
+    (``to 400 W, reached, but plan infeasible (9 violations), servo saturated``).
     """
     cal = _calibration(metrics)
     if cal is None:

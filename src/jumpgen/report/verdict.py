@@ -160,6 +160,7 @@ class Verdict:
         plan_checked: Whether the plan's dynamics verdict was saved (older folders lack it).
         plan_limits: Each broken limit of the plan, as text (left/right twins merged).
         plan_kinds: The kinds broken, in plan.json order, without repeats.
+        plan_violations: How many violations plan.json lists (before merging twins).
         servo_checked: Whether the simulated torques were compared with their limits.
         servo_limits: The saturated servo, as text (empty when none saturated).
         torque_ratio_max: Largest simulated |torque| / limit [-] (NaN: unknown).
@@ -169,6 +170,7 @@ class Verdict:
     plan_checked: bool
     plan_limits: tuple[str, ...]
     plan_kinds: tuple[str, ...]
+    plan_violations: int
     servo_checked: bool
     servo_limits: tuple[str, ...]
     torque_ratio_max: float = math.nan
@@ -198,8 +200,8 @@ class Verdict:
         """
         out = []
         if self.plan_limits:
-            n = len(self.plan_limits)
-            out.append(f"plan infeasible ({n} broken limit{'s' if n != 1 else ''})")
+            n = self.plan_violations
+            out.append(f"plan infeasible ({n} violation{'s' if n != 1 else ''})")
         if self.saturated:
             out.append("servo saturated")
         return tuple(out)
@@ -208,7 +210,8 @@ class Verdict:
     def headline(self) -> str:
         """The status with its qualifiers; the bare status only when nothing was broken.
 
-        E.g. ``jumped, but plan infeasible (9 broken limits), servo saturated``.
+        E.g. ``jumped, but plan infeasible (9 violations), servo saturated`` (the count is
+        plan.json's, as `jumpgen plan` prints it).
         """
         if not self.qualifiers:
             return self.status
@@ -234,13 +237,13 @@ def _mapping(x: Any) -> Mapping[str, Any]:
 
 def dynamics_verdict(
     dynamics: Mapping[str, Any] | None,
-) -> tuple[bool, tuple[str, ...], tuple[str, ...]]:
-    """(checked, broken limits as text, kinds broken) of plan.json ``dynamics``."""
+) -> tuple[bool, tuple[str, ...], tuple[str, ...], int]:
+    """(checked, broken limits as text, kinds broken, violations) of plan.json ``dynamics``."""
     if not isinstance(dynamics, Mapping) or not isinstance(dynamics.get("violations"), list):
-        return False, (), ()
+        return False, (), (), 0
     violations = [v for v in dynamics["violations"] if isinstance(v, Mapping)]
     kinds = tuple(dict.fromkeys(str(v.get("kind")) for v in violations))
-    return True, tuple(_grouped(violations)), kinds
+    return True, tuple(_grouped(violations)), kinds, len(violations)
 
 
 def servo_verdict(tracking: Mapping[str, Any] | None) -> tuple[bool, tuple[str, ...], float]:
@@ -265,10 +268,10 @@ def scenario_verdict(metrics: Mapping[str, Any], plan: Mapping[str, Any] | None 
     dynamics = _mapping(plan).get("dynamics") if plan is not None else None
     if dynamics is None:
         dynamics = metrics.get("dynamics")
-    checked, limits, kinds = dynamics_verdict(dynamics)
+    checked, limits, kinds, n = dynamics_verdict(dynamics)
     servo_checked, servo, ratio = servo_verdict(metrics.get("tracking"))
     status = str(metrics.get("status") or ("planned" if plan is not None else "–"))
-    return Verdict(status, checked, limits, kinds, servo_checked, servo, ratio)
+    return Verdict(status, checked, limits, kinds, n, servo_checked, servo, ratio)
 
 
 def read_plans(folder: Path, keys: Sequence[str]) -> dict[str, Mapping[str, Any]]:
