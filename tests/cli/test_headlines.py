@@ -67,6 +67,7 @@ def _shown(x: float) -> str:
     return f"{x:.0f}" if abs(x) >= 100 else f"{x:.3g}"
 
 
+@pytest.mark.slow
 def test_tables_name_each_violation_of_plan_json_and_the_saturation(run: Command) -> None:
     plan = _json(run.out / "no_swing" / "plan.json")
     entry = _json(run.out / "summary.json")["scenarios"]["no_swing"]
@@ -121,6 +122,7 @@ def _pitch_rate_world_y(t: np.ndarray, q: np.ndarray) -> np.ndarray:
     return np.asarray(axis_y * angle / (t[2:] - t[:-2]))
 
 
+@pytest.mark.slow
 def test_takeoff_horizontal_velocity_and_pitch_rate_match_sim_csv(run: Command) -> None:
     entry = _json(run.out / "summary.json")["scenarios"]["no_swing"]
     plan = _json(run.out / "no_swing" / "plan.json")
@@ -150,6 +152,7 @@ TIMING = re.compile(
 )
 
 
+@pytest.mark.slow
 def test_timing_line_is_the_whole_command(run: Command) -> None:
     """The printed time lies between the library's and the time measured around the call."""
     found = TIMING.search(" ".join(run.stderr.split()))
@@ -171,6 +174,7 @@ def test_durations_read_as_a_person_writes_them(seconds: float, text: str) -> No
     assert parse_duration(text) == pytest.approx(seconds, abs=30 if "h" in text.split() else 0.5)
 
 
+@pytest.mark.slow
 def test_plan_prints_one_violation_per_line_with_units(tmp_path: Path) -> None:
     cmd = _run(["plan", "--scenario", "no-swing", "--out", str(tmp_path / "plan")])
     violations = _json(cmd.out / "plan.json")["dynamics"]["violations"]
@@ -186,6 +190,7 @@ def test_plan_prints_one_violation_per_line_with_units(tmp_path: Path) -> None:
         assert f"allowed {_shown(v['limit'])} {unit}" in line
 
 
+@pytest.mark.slow
 def test_report_and_viewer_say_the_same_as_the_tables(run: Command) -> None:
     """report.html's first section and the viewer's panel carry the same verdict."""
     from jumpgen.report.html import verdict_html
