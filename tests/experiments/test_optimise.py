@@ -10,7 +10,14 @@ import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.errors import StudyError
-from jumpgen.experiments.optimise import INVALID, evaluate, load_problem, optimise
+from jumpgen.experiments.optimise import (
+    INVALID,
+    SearchProgress,
+    evaluate,
+    evaluation_budget,
+    load_problem,
+    optimise,
+)
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.results.sweep_table import read_sweep_table
 from jumpgen.robot import Robot
@@ -72,13 +79,28 @@ def test_bad_problems_are_one_line(tmp_path: Path, edit: tuple[str, str], needle
 
 @pytest.mark.slow
 def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path, dask_scheduler: str) -> None:
-    path = _problem(tmp_path)
+    # a box where the Arm Swing meets the knee cap and the torque check (its four corners and
+    # centre were checked one by one): the search has a best point to write
+    text = PROBLEM.replace("[0.45, 0.75]", "[0.55, 0.62]").replace("[0.04, 0.07]", "[0.036, 0.04]")
+    path = _problem(tmp_path, text)
     problem = load_problem(path)
-    outcome = optimise(problem, scheduler=dask_scheduler)
+    events: list[SearchProgress] = []
+    outcome = optimise(problem, scheduler=dask_scheduler, on_generation=events.append)
     h = outcome.history
     # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
-    assert len(h.objective) == (1 + 1) * max(5, 2 * 2)
+    assert (
+        len(h.objective)
+        == (1 + 1) * max(5, 2 * 2)
+        == evaluation_budget(problem.optimiser, len(problem.keys))
+    )
+    # one progress event per generation, counting what the history holds at that point
+    assert [e.generation for e in events] == sorted(set(h.generation))
+    for e in events:
+        done = [f for f, g in zip(h.objective, h.generation, strict=True) if g <= e.generation]
+        assert e.evaluations == len(done) and e.budget == len(h.objective)
+        assert e.valid == sum(f < 0 for f in done)
     assert outcome.best.objective == min(h.objective)  # the best, evaluated again, is the same
+    assert outcome.found and outcome.best.reason == ""
     out = tmp_path / "out"
     argv = ["optimise", str(path), "--out", str(out), "--no-report"]
     assert main([*argv, "--scheduler", dask_scheduler]) == 0
@@ -88,3 +110,42 @@ def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path, dask_schedul
     assert info["best"]["values"] == dict(zip(problem.keys, outcome.best_x, strict=True))
     assert info["evaluations"] == len(read_sweep_table(out / "optimise_history.parquet")) == 10
     assert "jump_height_m" in info["baseline"] and (out / "figures/optimise_history.png").is_file()
+
+
+NOTHING_VALID = """name = "none"
+scenario = "no-swing"
+config = "loose.toml"
+plan_checks = ["torque"]
+[parameters]
+"slip.stroke_amplitude_m" = [0.05, 0.07]
+[optimiser]
+maxiter = 0
+popsize = 1
+seed = 1
+"""
+
+
+@pytest.mark.slow
+def test_a_search_with_no_valid_point_says_so_and_writes_no_results(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Every No Swing plan breaks the waist torque limit: nothing is valid, and nothing is
+    presented as the best point."""
+    path = _problem(tmp_path, NOTHING_VALID)
+    # the hand-set baseline calibrated in one run (any knee peak within 50 % of the target)
+    (tmp_path / "loose.toml").write_text("[calibration]\ntolerance = 0.5\n", encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["optimise", str(path), "--out", str(out), "--workers", "1"]) == 0
+    err = " ".join(capsys.readouterr().err.split())
+    info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))
+    rows = read_sweep_table(out / "optimise_history.parquet")
+    n = len(rows)
+    assert n == info["evaluations"] == 5  # scipy's floor of 5 members, one generation
+    assert all(r["objective"] >= INVALID for r in rows)
+    assert info["found"] is False and info["best"] is None and info["valid_evaluations"] == 0
+    assert info["broken_most"]["plan torque check"] == n
+    assert f"no evaluation met the caps and checks: 0 valid of {n} evaluations" in err
+    assert f"plan torque check ({n} of {n})" in err and "best:" not in err
+    assert (out / "figures" / "optimise_history.png").is_file()
+    assert not (out / "summary.json").exists() and not (out / "no_swing").exists()
+    assert main(["report", str(out)]) == 0  # the search alone is redrawn
