@@ -201,3 +201,17 @@ def test_sweep_dry_run_still_refuses_a_bad_study(
     (tmp_path / "s.toml").write_text(STUDY.replace("5000.0", "-5.0"), encoding="utf-8")
     code, _, err = _run(capsys, "sweep", "s.toml", "--out", "o", "--dry-run")
     assert code == 2 and "slip.stiffness_n_per_m" in err and len(err.strip().splitlines()) == 1
+
+
+def test_optimise_dry_run_counts_the_evaluations_and_writes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    root = Path(__file__).resolve().parents[2]
+    monkeypatch.chdir(tmp_path)
+    before = sorted(tmp_path.rglob("*"))
+    problem = str(root / "studies" / "optimise_arm_swing.toml")
+    code, _, err = _run(capsys, "optimise", problem, "--out", "o", "--dry-run")
+    assert code == 0, err
+    text = " ".join(err.split())
+    assert "3 parameters, at most" in text and "dry run" in text
+    assert sorted(tmp_path.rglob("*")) == before

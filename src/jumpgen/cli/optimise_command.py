@@ -41,6 +41,15 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         f"at most {budget} evaluations",
         highlight=False,
     )
+    if args.dry_run:
+        console.print(
+            f"{problem.name}: dry run: the problem, its bounds, caps, checks, the robot, the "
+            f"output folder {args.out} and the cluster options are valid; nothing was "
+            "computed or written",
+            highlight=False,
+            soft_wrap=True,
+        )
+        return 0
     with search_display(f"optimise {problem.name}", budget) as progress:
         outcome = optimise(problem, args.scheduler, args.workers, progress)
         progress("the hand-set motion at the same caps")

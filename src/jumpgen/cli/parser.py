@@ -123,6 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="local worker processes, 1 to the cores of this machine (default: one per core)",
     )
     opt.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
+    _add_dry_run(opt, "evaluations")
     opt.add_argument(
         "--force", action="store_true", help="replace a non-empty folder jumpgen did not write"
     )
