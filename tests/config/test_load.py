@@ -37,11 +37,15 @@ def test_a_valid_file_loads(tmp_path: Path) -> None:
 
 
 def test_missing_file(tmp_path: Path) -> None:
-    assert "an existing TOML file" in str(_load_error(tmp_path / "nope.toml"))
+    assert "nope.toml': file not found" in str(_load_error(tmp_path / "nope.toml"))
 
 
 def test_a_folder(tmp_path: Path) -> None:
-    assert "an existing TOML file" in str(_load_error(tmp_path))
+    assert "is a folder, not a TOML file" in str(_load_error(tmp_path))
+
+
+def test_a_device() -> None:
+    assert "is a character device, not a TOML file" in str(_load_error(Path("/dev/zero")))
 
 
 def test_not_utf8(tmp_path: Path) -> None:
@@ -73,7 +77,7 @@ def test_file_in_an_unreadable_folder(shared_dir: Path) -> None:
     locked.chmod(0o000)
     with unprivileged():
         err = _load_error(locked / "c.toml")
-    assert "a readable TOML file" in str(err) or "an existing TOML file" in str(err)
+    assert "a readable TOML file (Permission denied)" in str(err)
 
 
 def test_bad_value_in_a_file_names_the_key(tmp_path: Path) -> None:

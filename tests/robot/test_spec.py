@@ -119,13 +119,13 @@ def test_spec_not_utf8(tmp_path: Path) -> None:
 
 
 def test_spec_is_a_folder(tmp_path: Path) -> None:
-    with pytest.raises(RobotSpecError, match="file not found"):
+    with pytest.raises(RobotSpecError, match="is a folder, not a robot spec"):
         load_spec(tmp_path)
 
 
 def test_mjcf_is_a_folder(tmp_path: Path) -> None:
     path = copy_spec(tmp_path, ('mjcf = "wathlete.xml"', 'mjcf = "."'))
-    with pytest.raises(RobotSpecError, match="file not found") as err:
+    with pytest.raises(RobotSpecError, match="is a folder, not an MJCF") as err:
         load_spec(path)
     assert "\n" not in str(err.value)
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from jumpgen.config.fields import ParamInfo, info_of
 from jumpgen.config.params import JumpgenConfig
+from jumpgen.config.tomlfile import not_a_file
 from jumpgen.errors import ConfigError
 
 MAX_PLANNED_SAMPLES = 200_000
@@ -231,9 +232,10 @@ def load_config(path: str | Path | None) -> JumpgenConfig:
     if path is None:
         return JumpgenConfig()
     p = Path(path)
-    try:  # is_file() too raises on a path under an unreadable folder
-        if not p.is_file():
-            raise ConfigError("--config", str(p), "an existing TOML file")
+    try:  # stat() too raises on a path under an unreadable folder
+        problem = not_a_file(p, "a TOML file")
+        if problem is not None:
+            raise ConfigError("--config", str(p), problem)
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError("--config", str(p), f"a UTF-8 text file ({exc.reason})") from None

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.config.tomlfile import what_is
 from jumpgen.errors import ResultsError, RobotSpecError
 from jumpgen.report.palette import PHASES
 from jumpgen.report.paper_tables import scenario_metrics
@@ -271,7 +272,9 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
     """
     try:
         if not folder.is_dir():
-            raise ResultsError(f"results folder {folder}: not found ({WRITER})")
+            kind = what_is(folder)
+            found = kind if kind.startswith("not found") else f"is {kind}, not a folder"
+            raise ResultsError(f"results folder {folder}: {found} ({WRITER})")
         if writable and not written_by_jumpgen(folder):
             raise ResultsError(
                 f"results folder {folder}: has no {MARKER} file, so jumpgen did not write it; "

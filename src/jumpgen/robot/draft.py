@@ -34,6 +34,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.config.tomlfile import not_a_file
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.checks import geom_box_corners
 from jumpgen.robot.loading import robot_from_spec
@@ -280,6 +281,22 @@ def guess_feet(model: mujoco.MjModel, ankle: RoleGuess) -> FootGuess:
     )
 
 
+def _check_role_ranges(model: mujoco.MjModel, roles: Sequence[RoleGuess], source: Path) -> None:
+    """Raise when a guessed pitch joint has no range in the maker's model (none to plan in)."""
+    for r in roles:
+        for name in dict.fromkeys((r.left, r.right)):
+            jid = model.joint(name).id
+            if not model.jnt_limited[jid]:
+                urdf = is_urdf(source)
+                why = "continuous in the URDF" if urdf else 'limited="false" or no range'
+                fix = "type revolute with <limit lower upper>" if urdf else "an MJCF range"
+                raise RobotSpecError(
+                    f"robot init: joint {name!r} of {source} (guessed as the {r.role} pitch) "
+                    f"has no range ({why}); the method plans every pitch joint within its "
+                    f"range: give the joint one ({fix}), then run robot init again"
+                )
+
+
 def _knee_flexion_sign(model: mujoco.MjModel, knee: str) -> float:
     lo, hi = model.jnt_range[model.joint(knee).id]
     return 1.0 if abs(hi) >= abs(lo) else -1.0
@@ -381,8 +398,12 @@ def draft_spec(
     roots = [Path(r).resolve() for r in package_roots] + list(installed_package_roots())
     source = resolve_package_url(str(model_path), roots, "robot init: MODEL")
     source = source.resolve()
-    if not source.is_file():
-        raise RobotSpecError(f"robot init: MODEL {model_path}: file not found")
+    try:
+        problem = not_a_file(source, "a URDF or MJCF file")
+    except OSError as exc:
+        problem = f"cannot be examined ({exc.strerror or exc})"
+    if problem is not None:
+        raise RobotSpecError(f"robot init: MODEL {model_path}: {problem}")
     if source.suffix.lower() not in MODEL_SUFFIXES:
         raise RobotSpecError(
             f"robot init: MODEL {model_path}: a {source.suffix or 'suffix-less'} file; "
@@ -394,6 +415,7 @@ def draft_spec(
         except ValueError as exc:
             raise RobotSpecError(f"robot init: {source} does not compile: {exc}") from None
     roles = guess_roles(model)
+    _check_role_ranges(model, roles, source)
     feet = guess_feet(model, role_guess(roles, "ankle"))
     knee = _knee_flexion_sign(model, role_guess(roles, "knee").left) * abs(knee_rad)
     key = "urdf" if is_urdf(source) else "mjcf"

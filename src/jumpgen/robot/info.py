@@ -14,12 +14,14 @@ from jumpgen.robot.spec import ROLES
 def joint_limits(robot: Robot) -> list[dict[str, Any]]:
     """The limits jumpgen plans and simulates with, per joint in the model's order.
 
-    Each: ``name``, ``range_rad`` [lo, hi], ``torque_limit_nm``, ``velocity_limit_rad_s``.
+    Each: ``name``, ``range_rad`` [lo, hi] (None for a joint without a range: MJCF
+    ``limited="false"`` or no ``range``, URDF ``continuous``), ``torque_limit_nm``,
+    ``velocity_limit_rad_s``.
     """
     return [
         {
             "name": name,
-            "range_rad": [float(lo), float(hi)],
+            "range_rad": _range(lo, hi),
             "torque_limit_nm": float(tau),
             "velocity_limit_rad_s": float(vel),
         }
@@ -31,6 +33,21 @@ def joint_limits(robot: Robot) -> list[dict[str, Any]]:
             strict=True,
         )
     ]
+
+
+def _range(lo: float, hi: float) -> list[float] | None:
+    """A joint range as JSON: [lower, upper] [rad], None when the joint is unlimited."""
+    if not (np.isfinite(lo) or np.isfinite(hi)):
+        return None
+    return [float(lo), float(hi)]
+
+
+def range_text(value: list[float] | None) -> str:
+    """A range for the terminal: ``[+0.00, +2.30]`` [rad], ``unlimited`` for None."""
+    if value is None:
+        return "unlimited"
+    lo, hi = value
+    return f"[{lo:+.2f}, {hi:+.2f}]"
 
 
 def _roles(robot: Robot) -> list[dict[str, Any]]:
@@ -155,9 +172,8 @@ def format_robot_info(info: dict[str, Any]) -> str:
         if not r["joints"]:
             lines.append(f"{r['role']:<9} none: the robot has no {r['role']} pitch joint")
             continue
-        lo, hi = r["range_rad"]
         lines.append(
-            f"{r['role']:<9} {f'[{lo:+.2f}, {hi:+.2f}]':>17} {r['torque_limit_nm']:>13.1f} "
+            f"{r['role']:<9} {range_text(r['range_rad']):>17} {r['torque_limit_nm']:>13.1f} "
             f"{r['velocity_limit_rad_s']:>17.1f}  {', '.join(r['joints'])}"
         )
     lines += ["", f"{'contact':<11} {'link':<24} {'in the link [m]':>27} {'stance world [m]':>27}"]
@@ -173,9 +189,8 @@ def format_robot_info(info: dict[str, Any]) -> str:
         f"{'joint':<{w}} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}",
     ]
     for j in info["joints"]:
-        lo, hi = j["range_rad"]
         lines.append(
-            f"{j['name']:<{w}} {f'[{lo:+.2f}, {hi:+.2f}]':>17} "
+            f"{j['name']:<{w}} {range_text(j['range_rad']):>17} "
             f"{j['torque_limit_nm']:>13.1f} {j['velocity_limit_rad_s']:>17.1f}"
         )
     return "\n".join(lines)

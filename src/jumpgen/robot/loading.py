@@ -15,6 +15,7 @@ from jumpgen.errors import RobotSpecError
 from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
 from jumpgen.robot.contacts import contact_spheres
 from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
+from jumpgen.robot.model_import import pinocchio_urdf_text
 from jumpgen.robot.packages import is_urdf
 from jumpgen.robot.roles import role_joint_indices, role_matrix
 from jumpgen.robot.spec import ROLES, SITES, RobotSpec, load_spec
@@ -45,7 +46,8 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     source = spec.source_path
     try:
         if source is not None and is_urdf(source):
-            model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer())
+            text, _continuous = pinocchio_urdf_text(source)
+            model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
         else:
             model = pin.buildModelFromMJCF(str(source or spec.mjcf_path))
             if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
@@ -58,10 +60,17 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
             f"{str(exc).strip()}"
         ) from None
     if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
+        odd = [
+            f"{model.names[j]!r} ({model.joints[j].shortname()}: {model.joints[j].nq} "
+            f"coordinates, {model.joints[j].nv} velocities)"
+            for j in range(2, model.njoints)
+            if model.joints[j].nq != 1 or model.joints[j].nv != 1
+        ]
+        what = "joints " + ", ".join(odd) if odd else f"nq={model.nq}, nv={model.nv}"
         raise RobotSpecError(
-            f"MJCF {spec.mjcf_path}: Pinocchio sees nq={model.nq}, "
-            f"nv={model.nv}; expected a free flyer plus {len(joint_names)} "
-            "one-DOF joints"
+            f"robot spec {spec.spec_path}: {source or spec.mjcf_path}: Pinocchio sees {what}; "
+            f"jumpgen needs a free base plus one-coordinate hinge joints ({len(joint_names)} "
+            "in MuJoCo's model)"
         )
     pin_names = tuple(model.names[2:])
     if pin_names != joint_names:
@@ -105,6 +114,53 @@ def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ..
     return limits
 
 
+def _joint_ranges(
+    spec: RobotSpec, mj_model: mujoco.MjModel, pin_model: pin.Model, joints: tuple[str, ...]
+) -> FloatArray:
+    """(n, 2) per joint its range [rad]: the spec's override, else the model's, else ±inf.
+
+    A joint the model leaves unlimited (MJCF ``limited="false"`` or no ``range``, URDF
+    ``continuous``) has ``[-inf, inf]``; the spec's ``limits.range_rad`` sets a range in
+    both models (MuJoCo then enforces it in the simulation), so the two agree.
+    """
+    ranges = np.tile([-np.inf, np.inf], (len(joints), 1))
+    for i, name in enumerate(joints):
+        jid = int(mj_model.joint(name).id)
+        if name in spec.range_rad:
+            mj_model.jnt_limited[jid] = 1
+            mj_model.jnt_range[jid] = spec.range_rad[name]
+        if mj_model.jnt_limited[jid]:
+            ranges[i] = mj_model.jnt_range[jid]
+    pin_model.lowerPositionLimit[BASE_NQ:] = ranges[:, 0]
+    pin_model.upperPositionLimit[BASE_NQ:] = ranges[:, 1]
+    return ranges
+
+
+def _check_role_ranges(spec: RobotSpec, joints: tuple[str, ...], ranges: FloatArray) -> None:
+    """Raise unless every joint of a pitch role has a range (the method plans within it)."""
+    for role in ROLES:
+        for name in spec.role_joints(role):
+            lo, hi = ranges[joints.index(name)]
+            if np.isfinite(lo) and np.isfinite(hi) and lo < hi:
+                continue
+            source = spec.source_path or spec.mjcf_path
+            model = (
+                "is continuous in the URDF"
+                if is_urdf(source)
+                else ('has limited="false" or no range in the MJCF')
+            )
+            why = (
+                f"has no range (it {model} {source.name})"
+                if not (np.isfinite(lo) or np.isfinite(hi))
+                else f"has the range [{lo:g}, {hi:g}] rad"
+            )
+            raise RobotSpecError(
+                f"robot spec {spec.spec_path}: joint {name!r} (the {role} pitch) {why}; the "
+                f"method plans every pitch joint within its range: give one in the spec, "
+                f"limits.range_rad = {{ {name} = [lower, upper] }} [rad]"
+            )
+
+
 def robot_from_spec(spec: RobotSpec) -> Robot:
     """Build a `Robot` from a validated spec.
 
@@ -115,6 +171,8 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     mj_model = _load_mujoco(spec)
     joints = tuple(mj_model.joint(i).name for i in range(1, mj_model.njnt))
     pin_model = _load_pinocchio(spec, joints)
+    ranges = _joint_ranges(spec, mj_model, pin_model, joints)
+    _check_role_ranges(spec, joints, ranges)
     if spec.source_path is not None:
         check_same_dynamics(spec, pin_model, mj_model)
     site_ids = {
@@ -125,7 +183,6 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         for key in SITES
     }
     indices = role_joint_indices(spec.roles, joints)
-    ranges = np.array(mj_model.jnt_range[1:], dtype=float)
     velocities = np.array([spec.velocity_limit(n) for n in joints])
     spheres = contact_spheres(spec, mj_model)
     robot = Robot(

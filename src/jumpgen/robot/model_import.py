@@ -123,6 +123,64 @@ def _urdf_mesh_files(root: ET.Element, roots: Sequence[Path], urdf: Path) -> dic
     return out
 
 
+def check_urdf_limits(root: ET.Element, urdf: Path) -> None:
+    """Raise on a revolute or prismatic joint whose ``<limit>`` has lower above upper.
+
+    MuJoCo would silently drop such a range (the joint becomes unlimited) and Pinocchio keep
+    it inverted; neither is what the maker meant.
+    """
+    for joint in root.iter("joint"):
+        limit = joint.find("limit")
+        if joint.get("type") not in ("revolute", "prismatic") or limit is None:
+            continue
+        try:
+            lo, hi = float(limit.get("lower", "0")), float(limit.get("upper", "0"))
+        except ValueError:
+            raise RobotSpecError(
+                f"URDF {urdf}: joint {joint.get('name')!r}: <limit lower={limit.get('lower')!r} "
+                f"upper={limit.get('upper')!r}> are not numbers"
+            ) from None
+        if lo > hi:
+            unit = "rad" if joint.get("type") == "revolute" else "m"
+            raise RobotSpecError(
+                f'URDF {urdf}: joint {joint.get("name")!r} has <limit lower="{lo:g}" '
+                f'upper="{hi:g}"> ({unit}): the lower limit is above the upper; swap them'
+            )
+
+
+CONTINUOUS_PLACEHOLDER_RAD = math.pi
+"""The range a ``continuous`` joint is given in Pinocchio's model only so that it is one
+revolute coordinate (not cos/sin); jumpgen replaces it by the spec's range or none."""
+
+
+def pinocchio_urdf_text(urdf: Path) -> tuple[str, tuple[str, ...]]:
+    """The URDF's text with every ``continuous`` joint made ``revolute``, and their names.
+
+    Pinocchio models a continuous joint with two coordinates (cos, sin), MuJoCo with one
+    angle; as a revolute joint both see one angle. The placeholder range
+    (`CONTINUOUS_PLACEHOLDER_RAD`) is replaced at load (`jumpgen.robot.loading`).
+
+    Raises:
+        RobotSpecError: The file is not valid XML.
+    """
+    try:
+        root = ET.parse(urdf).getroot()
+    except ET.ParseError as exc:
+        raise RobotSpecError(f"URDF {urdf}: not valid XML ({exc})") from None
+    continuous = []
+    for joint in root.iter("joint"):
+        if joint.get("type") != "continuous":
+            continue
+        continuous.append(joint.get("name", ""))
+        joint.set("type", "revolute")
+        limit = joint.find("limit")
+        if limit is None:
+            limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
+        limit.set("lower", repr(-CONTINUOUS_PLACEHOLDER_RAD))
+        limit.set("upper", repr(CONTINUOUS_PLACEHOLDER_RAD))
+    return ET.tostring(root, encoding="unicode"), tuple(continuous)
+
+
 def _copy_asset(path: Path, folder: Path, source: Path) -> str:
     """Copy an asset flat into ``folder/meshes``; return its new (base) name."""
     target = folder / MESH_DIR / path.name
@@ -141,6 +199,7 @@ def _urdf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
         raise RobotSpecError(f"URDF {req.source}: not valid XML ({exc})") from None
     if root.tag != "robot":
         raise RobotSpecError(f"URDF {req.source}: no <robot> element")
+    check_urdf_limits(root, req.source)
     files = _urdf_mesh_files(root, req.roots, req.source)
     for mesh in root.iter("mesh"):
         name = mesh.get("filename")
@@ -421,6 +480,11 @@ def converted_mjcf(req: ConversionRequest, cache: Path | None = None) -> Path:
             cannot compile the model.
     """
     kind = "urdf" if req.is_urdf else "mjcf"
+    if req.is_urdf:  # checked on every load, not only when converted
+        try:
+            check_urdf_limits(ET.parse(req.source).getroot(), req.source)
+        except ET.ParseError as exc:
+            raise RobotSpecError(f"URDF {req.source}: not valid XML ({exc})") from None
     root = (cache or cache_root()) / kind
     folder = root / f"{req.source.stem}-{req.key()}"
     if (folder / MJCF_NAME).is_file():

@@ -17,6 +17,8 @@ A spec file looks like ``data/wathlete/robot.toml``::
     [limits]
     velocity_rad_s = { default = 15.0 }   # plus optional per-joint overrides
     torque_nm = { l_knee = 200.0 }        # optional per-joint overrides of the model's
+    range_rad = { l_knee = [0.0, 2.3] }   # optional: a range for a joint the model leaves
+                                          # unlimited (or a narrower one) [rad]
 
 A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
 instead of ``[sites]``: toe and heel points in the foot link's frame, from which the converted
@@ -37,7 +39,7 @@ from typing import Any
 
 import mujoco
 
-from jumpgen.config.tomlfile import read_toml
+from jumpgen.config.tomlfile import not_a_file, read_toml
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
@@ -60,7 +62,7 @@ STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
 TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
-LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm")
+LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm", "range_rad")
 SIDES: tuple[str, ...] = ("left", "right")
 BUILTIN_SPEC = Path(__file__).resolve().parent / "data" / "wathlete" / "robot.toml"
 
@@ -98,6 +100,9 @@ class RobotSpec:
             so that the stance COM stands over the middle of the foot.
         config_path: The robot's own configuration (the spec's ``config``), used by the
             commands when no ``--config`` is given (e.g. the experiment scaled to its mass).
+        range_rad: Per-joint range overrides ``(lower, upper)`` [rad]: the range of a joint
+            the model leaves unlimited (MJCF ``limited="false"`` or no ``range``, URDF
+            ``continuous``), or a narrower one; both models get it at load.
     """
 
     name: str
@@ -114,6 +119,7 @@ class RobotSpec:
     torque_nm: Mapping[str, float] = field(default_factory=dict)
     stance_balanced_hip: bool = False
     config_path: Path | None = None
+    range_rad: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
     @property
     def urdf_path(self) -> Path | None:
@@ -165,7 +171,7 @@ def _os_reason(exc: OSError) -> str:
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
-    return read_toml(path, lambda reason: _fail(path, reason))[1]
+    return read_toml(path, lambda reason: _fail(path, reason), "a robot spec (TOML) file")[1]
 
 
 def _reject_unknown(
@@ -242,8 +248,9 @@ def _roles(path: Path, data: Mapping[str, Any]) -> dict[str, SidePair]:
 
 def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
     try:  # MuJoCo's own messages for a folder or an unreadable file are vaguer
-        if not mjcf.is_file():
-            raise _fail(path, f"mjcf = {str(mjcf)!r}: file not found")
+        problem = not_a_file(mjcf, "an MJCF (XML) file")
+        if problem is not None:
+            raise _fail(path, f"mjcf = {str(mjcf)!r}: {problem}")
         with mjcf.open("rb"):
             pass
     except OSError as exc:
@@ -329,17 +336,45 @@ def _joint_table(
     return out
 
 
+def _range_table(
+    path: Path, limits: Mapping[str, Any], joints: list[str]
+) -> dict[str, tuple[float, float]]:
+    """``limits.range_rad``: joint -> (lower, upper) [rad], two finite numbers, lower < upper."""
+    table = limits.get("range_rad", {})
+    if not isinstance(table, dict):
+        raise _fail(path, "limits.range_rad must be a table { joint = [lower, upper], ... }")
+    out = {}
+    for name, value in table.items():
+        where = f"limits.range_rad.{name}"
+        if name not in joints:
+            raise _fail(
+                path,
+                f"{where} names joint {name!r}, which the model does not have; "
+                f"joints: {', '.join(joints)}",
+            )
+        if not isinstance(value, list) or len(value) != 2:
+            raise _fail(path, f"{where} = {value!r}: give [lower, upper] [rad]")
+        lo, hi = (_number(path, v, where) for v in value)
+        if not lo < hi:
+            raise _fail(
+                path, f"{where} = [{lo:g}, {hi:g}]: the lower limit must be below the upper"
+            )
+        out[name] = (lo, hi)
+    return out
+
+
 def _limits(
     path: Path, data: Mapping[str, Any], joints: list[str]
-) -> tuple[float, dict[str, float], dict[str, float]]:
-    """Velocity default and overrides [rad/s], torque overrides [N·m] of ``[limits]``."""
+) -> tuple[float, dict[str, float], dict[str, float], dict[str, tuple[float, float]]]:
+    """Velocity default and overrides [rad/s], torque [N·m] and range [rad] overrides."""
     limits = data.get("limits", {})
     if not isinstance(limits, dict):
         raise _fail(path, "limits must be a table [limits]")
     _reject_unknown(path, limits, LIMIT_KEYS, "limits")
     velocity = _joint_table(path, limits, "velocity_rad_s", joints, default=True)
     default = velocity.pop("default", 15.0)
-    return default, velocity, _joint_table(path, limits, "torque_nm", joints, default=False)
+    torque = _joint_table(path, limits, "torque_nm", joints, default=False)
+    return default, velocity, torque, _range_table(path, limits, joints)
 
 
 def load_spec(path: str | Path | None = None) -> RobotSpec:
@@ -388,7 +423,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     roles = _roles(p, data)
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
-    default, per_joint, torque = _limits(p, data, joints)
+    default, per_joint, torque, ranges = _limits(p, data, joints)
     stance, flat, balanced = _stance(p, data)
     return RobotSpec(
         name=name,
@@ -405,6 +440,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         torque_nm=MappingProxyType(torque),
         stance_balanced_hip=balanced,
         config_path=_config_path(p, data),
+        range_rad=MappingProxyType(ranges),
     )
 
 
@@ -413,8 +449,9 @@ def _config_path(path: Path, data: Mapping[str, Any]) -> Path | None:
     if "config" not in data:
         return None
     config = _model_path(path, data, "config")
-    if not config.is_file():
-        raise _fail(path, f"config = {data['config']!r}: file not found")
+    problem = not_a_file(config, "a TOML file")
+    if problem is not None:
+        raise _fail(path, f"config = {data['config']!r}: {problem}")
     return config
 
 
@@ -487,8 +524,9 @@ def _source(path: Path, data: Mapping[str, Any], roots: list[Path]) -> Path:
         source = source if source.is_absolute() else (path.parent / source).resolve()
     else:
         source = _model_path(path, data, key)
-    if not source.is_file():
-        raise _fail(path, f"{key} = {name!r}: file not found")
+    problem = not_a_file(source, "a URDF file" if key == "urdf" else "an MJCF (XML) file")
+    if problem is not None:
+        raise _fail(path, f"{key} = {name!r}: {problem}")
     return source
 
 
