@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -43,12 +46,81 @@ def test_new_folder_gets_the_results_and_the_marker(in_tmp: Path) -> None:
 
 
 def test_jumpgen_folder_is_replaced_whole(in_tmp: Path) -> None:
-    _write(in_tmp / "out", "first")
-    (in_tmp / "out" / "stale.txt").write_text("from the first run")
+    with atomic_dir(in_tmp / "out") as tmp:
+        (tmp / "result.txt").write_text("first", encoding="utf-8")
+        (tmp / "stale.txt").write_text("only the first run writes it", encoding="utf-8")
+    assert json.loads((in_tmp / "out" / MARKER).read_text())["files"] == [
+        "result.txt",
+        "stale.txt",
+    ]
     _write(in_tmp / "out", "second")
     assert sorted(_tree(in_tmp / "out")) == [MARKER, "result.txt"]
     assert (in_tmp / "out" / "result.txt").read_text() == "second"
     assert sorted(p.name for p in in_tmp.iterdir()) == ["out"]
+
+
+def test_files_jumpgen_did_not_write_are_refused_by_name_and_kept(in_tmp: Path) -> None:
+    """A user's notes or a controller export in earlier results: not in the marker's list."""
+    _write(in_tmp / "out", "first")
+    (in_tmp / "out" / "notes.txt").write_text("mine")
+    (in_tmp / "out" / "s").mkdir()
+    (in_tmp / "out" / "s" / "controller_500hz.csv").write_text("t,q\n")
+    before = _tree(in_tmp / "out")
+    with pytest.raises(OutputDirError, match=r"notes\.txt, s/controller_500hz\.csv"):
+        _write(in_tmp / "out", "second")
+    assert _tree(in_tmp / "out") == before
+    _write(in_tmp / "out", "second", force=True)
+    assert sorted(_tree(in_tmp / "out")) == [MARKER, "result.txt"]
+
+
+@pytest.mark.parametrize("marker", ["", "{}", '{"written_by": "me"}', "\xff"])
+def test_an_invalid_marker_is_not_jumpgens(in_tmp: Path, marker: str) -> None:
+    (in_tmp / "out").mkdir()
+    (in_tmp / "out" / MARKER).write_text(marker, encoding="latin-1")
+    (in_tmp / "out" / "data.csv").write_text("1")
+    assert not written_by_jumpgen(in_tmp / "out")
+    with pytest.raises(OutputDirError, match=r"an empty or invalid \.jumpgen-results file"):
+        _write(in_tmp / "out", "x")
+    assert (in_tmp / "out" / "data.csv").read_text() == "1"
+
+
+def test_a_marker_of_an_earlier_jumpgen_lists_no_files(in_tmp: Path) -> None:
+    """Folders written before the marker listed its files are replaced as they were."""
+    (in_tmp / "out").mkdir()
+    (in_tmp / "out" / MARKER).write_text('{"written_by": "jumpgen", "version": "0.0.9"}')
+    (in_tmp / "out" / "old.txt").write_text("1")
+    _write(in_tmp / "out", "x")
+    assert sorted(_tree(in_tmp / "out")) == [MARKER, "result.txt"]
+
+
+def test_one_writer_at_a_time(in_tmp: Path) -> None:
+    """A second process naming the same folder is refused at once, naming the first."""
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from jumpgen.results import check_output; "
+            "check_output('out'); print('held', flush=True); time.sleep(60)",
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout is not None and holder.stdout.readline() == "held\n"
+        with pytest.raises(OutputDirError, match=rf"writing it now \(PID {holder.pid}: "):
+            check_output(in_tmp / "out")
+        assert sorted(p.name for p in in_tmp.iterdir()) == []
+    finally:
+        holder.kill()
+        holder.wait()
+    check_output(in_tmp / "out")  # the lock died with its holder
+    outdir.release_all()
+
+
+def test_a_file_in_the_path_is_named(in_tmp: Path) -> None:
+    (in_tmp / "afile").write_text("x")
+    with pytest.raises(OutputDirError, match=r"afile is a file, not a folder"):
+        check_output("afile/sub")
 
 
 def test_empty_folder_is_used(in_tmp: Path) -> None:

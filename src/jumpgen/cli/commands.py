@@ -6,6 +6,7 @@ import argparse
 import json
 import logging
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -135,8 +136,11 @@ def _dynamics_line(feasibility: DynamicFeasibility) -> str:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """`jumpgen run --scenario S --out DIR [--calibrate]`: plan and simulate one scenario."""
+    from jumpgen import check_gl_backend
     from jumpgen.cli.experiment_commands import run_command
 
+    if not args.no_report:
+        check_gl_backend()  # the report's frames need it: refused before any work
     robot, cfg = _load(args)
     return run_command(
         robot,
@@ -150,8 +154,11 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """`jumpgen reproduce --out DIR`: the paper's three scenarios, calibrated, with a report."""
+    from jumpgen import check_gl_backend
     from jumpgen.cli.experiment_commands import reproduce_command
 
+    if not args.no_report:
+        check_gl_backend()  # the report's frames need it: refused before any work
     robot, cfg = _load(args)
     return reproduce_command(robot, cfg, _target(args, robot), report=not args.no_report)
 
@@ -161,21 +168,41 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     A ``jumpgen sweep`` folder gets its sweep figures (`jumpgen.report.sweep_figures`).
     """
-    from jumpgen.report import write_report
-    from jumpgen.report.optimise_figure import is_optimisation, write_optimise_figure
-    from jumpgen.report.sweep_figures import is_sweep, write_sweep_report
-    from jumpgen.results import recover
+    from jumpgen import check_gl_backend
+    from jumpgen.results import recover, staged_files
+    from jumpgen.results.outdir import final_path, lock
+    from jumpgen.results.sweep_table import SWEEP_JSON
 
     folder = Path(args.dir)
+    lock(final_path(str(folder)), str(folder), "")  # no run may swap it while it is drawn
     try:
         recover(folder.absolute())
     except OSError as exc:
         raise ResultsError(f"{folder}: cannot clean up after an earlier run ({exc})") from None
-    if is_sweep(folder):
-        for path in write_sweep_report(folder):
+    if (folder / SWEEP_JSON).is_file():  # a sweep: figures only, nothing is rendered
+        from jumpgen.report.sweep_figures import write_sweep_report
+
+        paths = write_sweep_report(folder)
+        _record(folder, paths)
+        for path in paths:
             sys.stderr.write(f"{path}\n")
         return 0
-    write_report(folder)
+    check_gl_backend()  # before the report's modules are imported (matplotlib's cache)
+    from jumpgen.report import write_report
+    from jumpgen.report.load import load_summary
+    from jumpgen.report.optimise_figure import is_optimisation, write_optimise_figure
+
+    load_summary(folder)  # refused, with the reason, before anything is written
+    with staged_files(folder) as stage:
+        write_report(folder, into=stage)
     if is_optimisation(folder):
-        write_optimise_figure(folder)
+        _record(folder, [write_optimise_figure(folder)])
     return 0
+
+
+def _record(folder: Path, paths: Sequence[Path]) -> None:
+    """List the files a report command wrote into `folder` in its marker (as jumpgen's)."""
+    from jumpgen.results import record_files
+
+    top = folder.absolute()
+    record_files(folder, [Path(p).absolute().relative_to(top).as_posix() for p in paths])

@@ -85,6 +85,19 @@ def _one_line(text: str) -> str:
     return " ".join(text.split())
 
 
+def _unnamed(args: argparse.Namespace) -> str:
+    """What an operating-system error that names no file was about: the output, if any."""
+    out = getattr(args, "out", None) or getattr(args, "dir", None)
+    return f" (writing {out})" if out else ""
+
+
+def _release_output_locks() -> None:
+    """Release the output-folder locks the command took (`jumpgen.results.outdir.lock`)."""
+    outdir = sys.modules.get("jumpgen.results.outdir")
+    if outdir is not None:
+        outdir.release_all()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the `jumpgen` command; return its exit code.
 
@@ -101,7 +114,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"jumpgen {args.command}: error: {_one_line(str(exc))}\n")
         return 2
     except OSError as exc:
-        where = f": {exc.filename}" if exc.filename else ""
+        where = f": {exc.filename}" if exc.filename else _unnamed(args)
         sys.stderr.write(f"jumpgen {args.command}: error: {exc.strerror or exc}{where}\n")
         return 2
     except KeyboardInterrupt:
@@ -111,6 +124,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write("jumpgen: terminated\n")
         return 143
     finally:
+        _release_output_locks()
         signal.signal(signal.SIGTERM, previous)
 
 

@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen import check_gl_backend
 from jumpgen.errors import ResultsError
 from jumpgen.results.schema import site_force_columns
 
@@ -117,6 +118,7 @@ def open_renderer(model: mujoco.MjModel, width: int, height: int) -> Iterator[mu
     Raises:
         ResultsError: The size exceeds the model's offscreen buffer or no GL is available.
     """
+    check_gl_backend()
     try:
         _select_gl_backend()
         renderer = mujoco.Renderer(model, height, width)

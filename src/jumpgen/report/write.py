@@ -32,14 +32,14 @@ FRAME_HEIGHT_PX = 360
 """Portrait frames: the standing robot fills the height; fewer pixels render faster."""
 
 
-def write_tables(folder: Path) -> Path:
-    """Read ``folder/summary.json`` and write ``folder/tables.md``.
+def write_tables(folder: Path, into: Path | None = None) -> Path:
+    """Read ``folder/summary.json`` and write ``tables.md`` (into `into`, default `folder`).
 
     Raises:
         ResultsError: The folder or summary.json is missing or malformed.
     """
     folder = Path(folder)
-    path = folder / "tables.md"
+    path = Path(into or folder) / "tables.md"
     path.write_text(render_tables(load_summary(folder)), encoding="utf-8")
     logger.info("wrote %s", path)
     return path
@@ -85,7 +85,7 @@ def write_frames(
     return media
 
 
-def write_report(folder: Path, progress: Progress | None = None) -> Path:
+def write_report(folder: Path, progress: Progress | None = None, into: Path | None = None) -> Path:
     """Draw the whole report of a results folder from its saved files only.
 
     Writes ``tables.md``, ``figures/*.png``, ``frames/*`` and ``report.html``.
@@ -93,6 +93,8 @@ def write_report(folder: Path, progress: Progress | None = None) -> Path:
     Args:
         folder: Folder written by ``jumpgen reproduce`` or ``jumpgen run``.
         progress: Called with a short message at each step (e.g. the CLI's status line).
+        into: Where the files are written (default `folder`; ``jumpgen report`` writes into
+            a stage that then replaces them, `jumpgen.results.staged_files`).
 
     Returns:
         The path of ``report.html``.
@@ -103,22 +105,22 @@ def write_report(folder: Path, progress: Progress | None = None) -> Path:
     folder = Path(folder)
     _notify(progress, f"reading {folder}")
     res = load_results(folder)
-    write_tables(folder)
+    out = Path(into or folder)
+    write_tables(folder, out)
     model = _model(res)
     figures: list[Media] = []
     frames: list[Media] = []
     if res.scenarios:
         figures = [
-            Media(f.path, f.caption)
-            for f in write_figures(res, model, folder / "figures", progress)
+            Media(f.path, f.caption) for f in write_figures(res, model, out / "figures", progress)
         ]
-        frames = write_frames(res, model, folder / "frames", progress)
+        frames = write_frames(res, model, out / "frames", progress)
     notes = [
         f"{scenario_label(key)} is not drawn: its simulation recorded nothing ({why})."
         for key, why in res.unrecorded.items()
     ]
     _notify(progress, "writing report.html")
-    path = folder / "report.html"
+    path = out / "report.html"
     page = report_html(res.summary, report_tables(res.summary), figures, frames, notes)
     path.write_text(page, encoding="utf-8")
     logger.info("wrote %s", path)

@@ -4,9 +4,14 @@ The rule (docs/results-format.md, "The output folder"):
 
 * jumpgen writes a complete results folder into a hidden temporary sibling
   (``.NAME.jumpgen-tmp-PID-XXXX``) and only then swaps it into place;
-* an existing ``NAME`` is replaced only when it is empty or holds the marker file
-  `MARKER` that jumpgen writes into every folder it creates; anything else is refused
-  unless ``force`` is given;
+* an existing ``NAME`` is replaced only when it is empty or holds a valid marker file
+  `MARKER` (JSON, ``"written_by": "jumpgen"``) that jumpgen writes into every folder it
+  creates, and holds no file but those the marker lists as written by jumpgen (a user's
+  notes, exported controller files); anything else is refused, naming the files, unless
+  ``force`` is given;
+* one command at a time writes a given ``NAME``: `check_output` takes a lock on it (an
+  ``flock`` on a file in ``$TMPDIR/jumpgen-locks-UID``, held until the output is swapped in
+  or the command ends); a second command is refused at once, naming the first's PID;
 * never, even with ``force``: the current folder or one of its ancestors, the home folder or
   one of its ancestors, a folder holding a file in use (robot spec, MJCF, configuration), a
   symbolic link, or a read-only folder.
@@ -25,6 +30,8 @@ import ctypes
 import ctypes.util
 import datetime
 import errno
+import fcntl
+import hashlib
 import json
 import logging
 import os
@@ -45,6 +52,10 @@ MARKER = ".jumpgen-results"
 
 _TMP = "jumpgen-tmp"
 _OLD = "jumpgen-old"
+_STAGE = ".jumpgen-stage-"
+"""Prefix of the folder inside a results folder where `staged_files` writes (e.g. a report)."""
+_HELD: dict[Path, int] = {}
+"""Output folders this process holds the lock of -> the lock file's descriptor."""
 _RENAME_EXCHANGE = 2
 
 
@@ -103,20 +114,72 @@ def _can_write(folder: Path) -> bool:
     return os.access(folder, os.W_OK | os.X_OK, effective_ids=effective)
 
 
+def read_marker(folder: Path) -> dict[str, object] | None:
+    """The `MARKER` of `folder` if it is a valid one (JSON, ``"written_by": "jumpgen"``)."""
+    try:
+        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("written_by") != "jumpgen":
+        return None
+    return data
+
+
 def written_by_jumpgen(folder: Path) -> bool:
-    """Whether `folder` holds the `MARKER` file that jumpgen writes into its output folders."""
-    return (folder / MARKER).is_file()
+    """Whether `folder` holds a valid `MARKER` file (jumpgen writes one into its outputs).
+
+    An empty file, or one that is not jumpgen's JSON, does not count.
+    """
+    return (folder / MARKER).is_file() and read_marker(folder) is not None
+
+
+def _listing(folder: Path) -> list[str]:
+    """Every file below `folder` but the marker, as sorted POSIX paths relative to it."""
+    return sorted(
+        p.relative_to(folder).as_posix()
+        for p in folder.rglob("*")
+        if not p.is_dir() and p.relative_to(folder).as_posix() != MARKER
+    )
+
+
+def users_files(folder: Path) -> list[str]:
+    """Files of a jumpgen results folder that jumpgen did not write (not in its marker).
+
+    A user's notes, controller files written by ``jumpgen export``; empty for a marker of
+    an earlier jumpgen that listed no files (its folders are replaced as before).
+    """
+    marker = read_marker(folder)
+    files = None if marker is None else marker.get("files")
+    if not isinstance(files, list):
+        return []
+    ours = set(files)
+    return [f for f in _listing(folder) if f not in ours and not f.startswith(_STAGE)]
+
+
+def _shown(names: list[str], most: int = 4) -> str:
+    more = f" and {len(names) - most} more" if len(names) > most else ""
+    return ", ".join(names[:most]) + more
 
 
 def _check_replaceable(final: Path, given: str, force: bool) -> None:
     if not final.is_dir():
         raise _fail(given, "exists and is not a folder; name a folder")
-    if any(final.iterdir()) and not written_by_jumpgen(final) and not force:
-        raise _fail(
-            given,
-            f"holds files that jumpgen did not write (no {MARKER} file); name a new or empty "
-            "folder, or pass --force to replace it",
-        )
+    if not force and any(final.iterdir()):
+        if not written_by_jumpgen(final):
+            why = "no" if not (final / MARKER).exists() else "an empty or invalid"
+            raise _fail(
+                given,
+                f"holds files that jumpgen did not write ({why} {MARKER} file); name a new or "
+                "empty folder, or pass --force to replace it",
+            )
+        theirs = users_files(final)
+        if theirs:
+            raise _fail(
+                given,
+                f"holds files that jumpgen did not write: {_shown(theirs)} (not in its "
+                f"{MARKER} list); move them out, name another folder, or pass --force to "
+                "replace the folder with them",
+            )
     locked = _read_only_part(final)
     if locked is not None:
         raise _fail(given, f"{locked} is read-only; make it writable or name another folder")
@@ -143,6 +206,14 @@ def check_output(
     given = os.fspath(out)
     if not given.strip():
         raise _fail(given, "an empty path; name a folder, e.g. --out results")
+    try:
+        given.encode("utf-8")
+    except UnicodeEncodeError:
+        shown = os.fsencode(given).decode("utf-8", "backslashreplace")
+        raise OutputDirError(
+            f"--out '{shown}': the name is not valid UTF-8 (MuJoCo reads the robot's model "
+            "files by UTF-8 names); name a folder with a UTF-8 name"
+        ) from None
     final = _final_path(given)
     if final.is_symlink():
         raise _fail(given, f"is a symbolic link (to {os.readlink(final)}); name the folder itself")
@@ -160,16 +231,99 @@ def check_output(
     hit = _holds_protected(final, kept)
     if hit is not None:
         raise _fail(given, f"holds {hit}, which this run uses; name another folder")
+    parent = _existing_ancestor(final.parent)
+    if not parent.is_dir():
+        raise _fail(given, f"{parent} is a file, not a folder; name a folder")
+    lock(final, given)
     try:
         recover(final)
     except OSError as exc:
+        release(final)
         raise _fail(given, f"cannot clean up after an earlier run ({_os_reason(exc)})") from None
-    if final.exists():
-        _check_replaceable(final, given, force)
-    parent = _existing_ancestor(final.parent)
-    if not _can_write(parent):
-        raise _fail(given, f"cannot write in {parent} (permission denied)")
+    try:
+        if final.exists():
+            _check_replaceable(final, given, force)
+        if not _can_write(parent):
+            raise _fail(given, f"cannot write in {parent} (permission denied)")
+    except OutputDirError:
+        release(final)
+        raise
     return OutputTarget(final, given, force, kept)
+
+
+def _lock_file(final: Path) -> Path:
+    """The lock file of an output folder (outside it and its parent: nothing there changes)."""
+    folder = Path(tempfile.gettempdir()) / f"jumpgen-locks-{os.geteuid()}"
+    folder.mkdir(mode=0o700, exist_ok=True)
+    digest = hashlib.sha256(os.fsencode(final)).hexdigest()[:32]
+    return folder / f"{digest}.lock"
+
+
+def final_path(given: str) -> Path:
+    """The absolute output folder of a path as given (its parent resolved through links)."""
+    return _final_path(given)
+
+
+def lock(final: Path, given: str, option: str = "--out") -> None:
+    """Take the lock of output folder `final` for this process (kept until `release`).
+
+    Args:
+        final: The folder (as `final_path` gives it).
+        given: The path as the user gave it (for messages).
+        option: The option or argument that named it (for messages; ``""``: none).
+
+    Raises:
+        OutputDirError: Another process holds it (naming its PID and command), or the lock
+            file cannot be opened.
+    """
+    if final in _HELD:
+        return
+
+    def fail(why: str) -> OutputDirError:
+        return OutputDirError(f"{option} {given!r}: {why}" if option else f"{given}: {why}")
+
+    try:
+        path = _lock_file(final)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+    except OSError as exc:
+        raise fail(f"cannot take its lock ({_os_reason(exc)})") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = _lock_holder(fd)
+        os.close(fd)
+        raise fail(
+            f"another jumpgen command is writing it now ({holder}); wait until it ends or "
+            "name another folder"
+        ) from None
+    except OSError as exc:
+        os.close(fd)
+        raise fail(f"cannot take its lock ({_os_reason(exc)})") from None
+    text = json.dumps({"pid": os.getpid(), "command": " ".join(["jumpgen", *sys.argv[1:]])})
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, text.encode("utf-8", "backslashreplace"), 0)
+    _HELD[final] = fd
+
+
+def _lock_holder(fd: int) -> str:
+    try:
+        data = json.loads(os.pread(fd, 65536, 0).decode("utf-8", "replace"))
+        return f"PID {int(data['pid'])}: {data['command']}"
+    except (OSError, ValueError, KeyError, TypeError):
+        return "its PID unknown"
+
+
+def release(final: Path) -> None:
+    """Release the lock of output folder `final` if this process holds it."""
+    fd = _HELD.pop(final, None)
+    if fd is not None:
+        os.close(fd)  # closing releases the flock
+
+
+def release_all() -> None:
+    """Release every output-folder lock this process holds (the command has ended)."""
+    for final in list(_HELD):
+        release(final)
 
 
 def _existing_ancestor(p: Path) -> Path:
@@ -178,18 +332,45 @@ def _existing_ancestor(p: Path) -> Path:
     return p
 
 
-def _marker_text() -> str:
+def _marker_text(files: list[str] | None = None) -> str:
     from jumpgen import __version__
 
-    return json.dumps(
-        {
-            "written_by": "jumpgen",
-            "version": __version__,
-            "command": " ".join(["jumpgen", *sys.argv[1:]]),
-            "created_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-        },
-        indent=2,
-    )
+    data: dict[str, object] = {
+        "written_by": "jumpgen",
+        "version": __version__,
+        "command": " ".join(["jumpgen", *sys.argv[1:]]),
+        "created_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+    }
+    if files is not None:
+        data["files"] = files
+    return json.dumps(data, indent=2, ensure_ascii=False)
+
+
+def _replace_text(path: Path, text: str) -> None:
+    """Write `path` whole or not at all (a temporary sibling renamed over it)."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text + "\n")
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def record_files(folder: Path, files: Iterable[str]) -> None:
+    """Add `files` (relative to `folder`) to the marker's list of files jumpgen wrote.
+
+    Raises:
+        OSError: The marker cannot be rewritten.
+    """
+    marker = read_marker(folder) or {}
+    listed = marker.get("files")
+    if not isinstance(listed, list):
+        return  # an earlier jumpgen's marker: it lists nothing
+    marker["files"] = sorted({*listed, *files})
+    _replace_text(folder / MARKER, json.dumps(marker, indent=2, ensure_ascii=False))
 
 
 @contextlib.contextmanager
@@ -225,12 +406,82 @@ def atomic_dir(
     except OSError as exc:
         raise _fail(target.given, f"cannot create it ({_os_reason(exc)})") from None
     try:
-        yield tmp
+        try:
+            yield tmp
+            (tmp / MARKER).write_text(_marker_text(_listing(tmp)) + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise _write_error(exc, tmp, target.given) from None
         _swap_into_place(tmp, target)
     except BaseException as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         _name_the_output(exc, tmp, final)
         raise
+    finally:
+        release(final)
+
+
+def _newest_file(folder: Path) -> Path | None:
+    """The file below `folder` changed last (the one being written when a write failed)."""
+    files = [p for p in folder.rglob("*") if p.is_file() and not p.is_symlink()]
+    return max(files, key=lambda p: p.stat().st_mtime_ns, default=None)
+
+
+def _write_error(exc: OSError, tmp: Path, given: str) -> OutputDirError:
+    """One line naming the output and the file an operating-system error hit."""
+    where = Path(os.fsdecode(exc.filename)) if exc.filename else _newest_file(tmp) or tmp
+    try:
+        rel = where.relative_to(tmp).as_posix()
+    except ValueError:
+        return _fail(given, f"cannot write {where} ({exc.strerror or exc})")
+    return _fail(given, f"cannot write {rel} in it ({exc.strerror or exc}); nothing was replaced")
+
+
+@contextlib.contextmanager
+def staged_files(folder: Path) -> Iterator[Path]:
+    """Yield a fresh folder whose files replace their namesakes in `folder` on success.
+
+    For commands that add files to a results folder (``jumpgen report``): everything is
+    written into ``folder/.jumpgen-stage-PID-XXXX`` first; only when the block succeeds is
+    each file moved over its namesake (one atomic rename per file, so every file is whole:
+    the old or the new one) and listed in the marker. On any error the stage is removed and
+    `folder` is as it was; a stage left by a killed process is removed by `recover`.
+
+    Raises:
+        ResultsError: A write failed (naming the file), or the files cannot be moved in.
+    """
+    from jumpgen.errors import ResultsError
+
+    stage = Path(tempfile.mkdtemp(prefix=f"{_STAGE}{os.getpid()}-", dir=folder))
+    try:
+        try:
+            yield stage
+        except OSError as exc:
+            where = Path(os.fsdecode(exc.filename)) if exc.filename else _newest_file(stage)
+            rel = "" if where is None else _relative(where, stage)
+            raise ResultsError(
+                f"results folder {folder}: cannot write {rel or 'the report'} "
+                f"({exc.strerror or exc}); nothing was replaced"
+            ) from None
+        written = _listing(stage)
+        try:
+            for rel in written:
+                dest = folder / rel
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(stage / rel, dest)
+            record_files(folder, written)
+        except OSError as exc:
+            raise ResultsError(
+                f"results folder {folder}: cannot move the new files in ({_os_reason(exc)})"
+            ) from None
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def _relative(path: Path, folder: Path) -> str:
+    try:
+        return path.relative_to(folder).as_posix()
+    except ValueError:
+        return str(path)
 
 
 def _name_the_output(exc: BaseException, tmp: Path, final: Path) -> None:
@@ -332,6 +583,12 @@ def recover(final: Path) -> None:
         OSError: The restore or the removal failed.
     """
     debris = _debris(final)
+    if final.is_dir() and not final.is_symlink():
+        for stage in final.glob(f"{_STAGE}*"):
+            pid = stage.name[len(_STAGE) :].split("-", 1)[0]
+            if stage.is_dir() and pid.isdigit() and not _process_alive(int(pid)):
+                shutil.rmtree(stage)
+                logger.info("removed %s, left by an interrupted earlier command", stage)
     if not (final.exists() or final.is_symlink()):
         for kind, path in debris:
             if kind == _OLD:  # the newest first
