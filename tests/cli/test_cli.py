@@ -130,7 +130,7 @@ def test_failed_plan_leaves_existing_folder_untouched(
 ) -> None:
     out_dir = tmp_path / "keep"
     out_dir.mkdir()
-    (out_dir / MARKER).write_text("{}", encoding="utf-8")  # an earlier jumpgen output
+    (out_dir / MARKER).write_text('{"written_by": "jumpgen"}', encoding="utf-8")  # earlier
     (out_dir / "old.txt").write_text("precious", encoding="utf-8")
     cfg = tmp_path / "c.toml"
     cfg.write_text("[slip]\nstroke_amplitude_m = 0.001\n", encoding="utf-8")  # no take-off

@@ -75,7 +75,7 @@ def _snapshot(folder: Path) -> dict[str, bytes]:
 def test_failing_run_leaves_out_untouched(robot: Robot, tmp_path: Path) -> None:
     out = tmp_path / "out"
     (out / "no_swing").mkdir(parents=True)
-    (out / MARKER).write_text("{}\n")  # an earlier jumpgen result
+    (out / MARKER).write_text('{"written_by": "jumpgen"}\n')  # an earlier result
     (out / "summary.json").write_text('{"old": true}\n')
     (out / "no_swing" / "sim.csv").write_bytes(b"t\n0\n")
     before = _snapshot(out)

@@ -266,7 +266,7 @@ def write_results(
 ) -> Path:
     """Write a results folder of the given scenarios; returns ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / MARKER).write_text("{}\n")
+    (folder / MARKER).write_text('{"written_by": "jumpgen", "files": []}\n')
     copy_robot_files(robot.spec, folder)
     summary: dict = {
         "robot": {
