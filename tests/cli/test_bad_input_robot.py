@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 from collections.abc import Callable
@@ -165,6 +166,25 @@ CASES = [
     ),
     Case("report-on-a-file", "report u/thesis.txt", "u/thesis.txt: is a file, not a folder"),
     Case("report-on-a-device", "report /dev/zero", "is a character device, not a folder"),
+    # paths that are not UTF-8 (MuJoCo opens files by UTF-8 names)
+    Case(
+        "spec-path-not-utf8",
+        ("robot", "info", "--robot", "m\udcff/robot.toml"),
+        "m\\xff/robot.toml: the path is not valid UTF-8",
+        lambda s: shutil.copytree(s / "my", s / "m\udcff"),
+    ),
+    Case(
+        "init-model-path-not-utf8",
+        ("robot", "init", "m\udcff/compact.xml", "--out", "r.toml"),
+        "robot init: MODEL",
+        lambda s: shutil.copytree(s / "my", s / "m\udcff"),
+    ),
+    Case(
+        "report-path-not-utf8",
+        ("report", "r\udcff"),
+        "the path is not valid UTF-8",
+        lambda s: shutil.copytree(s / "res", s / "r\udcff"),
+    ),
     # MUJOCO_GL: refused where a command renders, before any work
     Case(
         "gl-bogus-run",

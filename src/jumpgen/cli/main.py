@@ -82,7 +82,9 @@ def _raise_terminated(signum: int, frame: FrameType | None) -> None:
 
 
 def _one_line(text: str) -> str:
-    return " ".join(text.split())
+    """One line; a path's undecodable bytes (surrogates) shown escaped."""
+    shown = text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    return " ".join(shown.split())
 
 
 def _unnamed(args: argparse.Namespace) -> str:
@@ -115,7 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except OSError as exc:
         where = f": {exc.filename}" if exc.filename else _unnamed(args)
-        sys.stderr.write(f"jumpgen {args.command}: error: {exc.strerror or exc}{where}\n")
+        text = _one_line(f"{exc.strerror or exc}{where}")
+        sys.stderr.write(f"jumpgen {args.command}: error: {text}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("jumpgen: interrupted\n")

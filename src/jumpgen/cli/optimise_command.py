@@ -25,6 +25,10 @@ def cmd_optimise(args: argparse.Namespace) -> int:
     from jumpgen.robot import load_robot
 
     cluster_options(args)
+    if not args.no_report:
+        from jumpgen import check_gl_backend
+
+        check_gl_backend()  # the report's frames need it: refused before the search
     problem = load_problem(args.problem)
     robot = load_robot(problem.robot)
     target = check_output(args.out, force=args.force, protected=[problem.path, *robot.spec.files])

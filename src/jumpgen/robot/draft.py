@@ -41,7 +41,7 @@ from jumpgen.robot.loading import robot_from_spec
 from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
-from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, load_spec
+from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, check_utf8_path, load_spec
 from jumpgen.robot.stance import com_over_foot
 
 logger = logging.getLogger(__name__)
@@ -404,6 +404,8 @@ def draft_spec(
         problem = f"cannot be examined ({exc.strerror or exc})"
     if problem is not None:
         raise RobotSpecError(f"robot init: MODEL {model_path}: {problem}")
+    check_utf8_path(source, "robot init: MODEL")
+    check_utf8_path(out, "robot init: --out")
     if source.suffix.lower() not in MODEL_SUFFIXES:
         raise RobotSpecError(
             f"robot init: MODEL {model_path}: a {source.suffix or 'suffix-less'} file; "

@@ -30,6 +30,7 @@ error is one line naming the file.
 from __future__ import annotations
 
 import math
+import os
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -246,7 +247,24 @@ def _roles(path: Path, data: Mapping[str, Any]) -> dict[str, SidePair]:
     return _pairs(path, data, "roles", present)
 
 
+def check_utf8_path(path: Path, what: str) -> None:
+    """Raise unless `path` is valid UTF-8: MuJoCo and Pinocchio open files by UTF-8 names.
+
+    Raises:
+        RobotSpecError: One line showing the path (undecodable bytes escaped).
+    """
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        shown = os.fsencode(path).decode("utf-8", "backslashreplace")
+        raise RobotSpecError(
+            f"{what} {shown}: the path is not valid UTF-8 (MuJoCo and Pinocchio open model "
+            "files by UTF-8 names); rename the folder or file"
+        ) from None
+
+
 def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
+    check_utf8_path(mjcf, f"robot spec {path}: MJCF")
     try:  # MuJoCo's own messages for a folder or an unreadable file are vaguer
         problem = not_a_file(mjcf, "an MJCF (XML) file")
         if problem is not None:
@@ -397,6 +415,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         p = Path(path).resolve() if path is not None else BUILTIN_SPEC
     except (OSError, RuntimeError) as exc:  # e.g. a symlink loop
         raise RobotSpecError(_one_line(f"robot spec {path}: cannot be resolved ({exc})")) from None
+    check_utf8_path(p, "robot spec")
     data = _read_toml(p)
     _reject_unknown(p, data, TOP_KEYS, "")
     name = _string(p, data, "name", "")
