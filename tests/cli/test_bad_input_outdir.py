@@ -112,7 +112,7 @@ HOLDER = textwrap.dedent(
     """
     import sys, time
     from jumpgen.results import check_output
-    check_output(sys.argv[1])
+    check_output(sys.argv[1], lock=True)
     print("held", flush=True)
     time.sleep(120)
     """

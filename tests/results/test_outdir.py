@@ -100,7 +100,7 @@ def test_one_writer_at_a_time(in_tmp: Path) -> None:
             sys.executable,
             "-c",
             "import sys, time; from jumpgen.results import check_output; "
-            "check_output('out'); print('held', flush=True); time.sleep(60)",
+            "check_output('out', lock=True); print('held', flush=True); time.sleep(60)",
         ],
         stdout=subprocess.PIPE,
         text=True,
@@ -108,12 +108,15 @@ def test_one_writer_at_a_time(in_tmp: Path) -> None:
     try:
         assert holder.stdout is not None and holder.stdout.readline() == "held\n"
         with pytest.raises(OutputDirError, match=rf"writing it now \(PID {holder.pid}: "):
-            check_output(in_tmp / "out")
+            check_output(in_tmp / "out", lock=True)
+        with pytest.raises(OutputDirError, match=rf"writing it now \(PID {holder.pid}: "):
+            _write(in_tmp / "out", "x")  # atomic_dir takes the lock too
+        check_output(in_tmp / "out")  # a check alone (no lock) is only a question
         assert sorted(p.name for p in in_tmp.iterdir()) == []
     finally:
         holder.kill()
         holder.wait()
-    check_output(in_tmp / "out")  # the lock died with its holder
+    check_output(in_tmp / "out", lock=True)  # the lock died with its holder
     outdir.release_all()
 
 

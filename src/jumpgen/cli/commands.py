@@ -39,7 +39,7 @@ def _target(args: argparse.Namespace, robot: Robot) -> OutputTarget:
     protected = list(robot.spec.files)
     if getattr(args, "config", None):
         protected.append(Path(args.config))
-    return check_output(args.out, force=args.force, protected=protected)
+    return check_output(args.out, force=args.force, protected=protected, lock=True)
 
 
 def cmd_robot(args: argparse.Namespace) -> int:
@@ -170,11 +170,11 @@ def cmd_report(args: argparse.Namespace) -> int:
     """
     from jumpgen import check_gl_backend
     from jumpgen.results import recover, staged_files
-    from jumpgen.results.outdir import final_path, lock
+    from jumpgen.results.outdir import final_path, take_lock
     from jumpgen.results.sweep_table import SWEEP_JSON
 
     folder = Path(args.dir)
-    lock(final_path(str(folder)), str(folder), "")  # no run may swap it while it is drawn
+    take_lock(final_path(str(folder)), str(folder), "")  # no run may swap it while it is drawn
     try:
         recover(folder.absolute())
     except OSError as exc:

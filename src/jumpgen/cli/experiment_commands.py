@@ -33,7 +33,7 @@ def _target(out: OutputTarget | str | Path, robot: Robot) -> OutputTarget:
     """`out` checked by the output-folder rule, the robot's files protected."""
     if isinstance(out, OutputTarget):
         return out
-    return check_output(out, protected=robot.spec.files)
+    return check_output(out, protected=robot.spec.files, lock=True)
 
 
 def run_command(

@@ -31,7 +31,9 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         check_gl_backend()  # the report's frames need it: refused before the search
     problem = load_problem(args.problem)
     robot = load_robot(problem.robot)
-    target = check_output(args.out, force=args.force, protected=[problem.path, *robot.spec.files])
+    target = check_output(
+        args.out, force=args.force, protected=[problem.path, *robot.spec.files], lock=True
+    )
     console = Console(stderr=True)
     opt = problem.optimiser
     budget = (opt["maxiter"] + 1) * max(5, opt["popsize"] * len(problem.keys))

@@ -66,7 +66,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     for robot in dict.fromkeys(p.robot for p in study.points):
         if robot != BUILTIN:
             protected.extend(load_spec(robot).files)
-    target = check_output(args.out, force=args.force, protected=protected)
+    target = check_output(args.out, force=args.force, protected=protected, lock=True)
     check_work_folder(target)
     where = args.scheduler or f"a local cluster of {args.workers or 'one worker per core'}"
     console = Console(stderr=True)

@@ -9,9 +9,10 @@ The rule (docs/results-format.md, "The output folder"):
   creates, and holds no file but those the marker lists as written by jumpgen (a user's
   notes, exported controller files); anything else is refused, naming the files, unless
   ``force`` is given;
-* one command at a time writes a given ``NAME``: `check_output` takes a lock on it (an
-  ``flock`` on a file in ``$TMPDIR/jumpgen-locks-UID``, held until the output is swapped in
-  or the command ends); a second command is refused at once, naming the first's PID;
+* one command at a time writes a given ``NAME``: `atomic_dir`, and a command's
+  `check_output` (``lock=True``, before its work), take a lock on it (an ``flock`` on a file
+  in ``$TMPDIR/jumpgen-locks-UID``, held until the output is swapped in or the command
+  ends); a second command is refused at once, naming the first's PID;
 * never, even with ``force``: the current folder or one of its ancestors, the home folder or
   one of its ancestors, a folder holding a file in use (robot spec, MJCF, configuration), a
   symbolic link, or a read-only folder.
@@ -186,7 +187,11 @@ def _check_replaceable(final: Path, given: str, force: bool) -> None:
 
 
 def check_output(
-    out: str | os.PathLike[str], *, force: bool = False, protected: Iterable[Path] = ()
+    out: str | os.PathLike[str],
+    *,
+    force: bool = False,
+    protected: Iterable[Path] = (),
+    lock: bool = False,
 ) -> OutputTarget:
     """Check that `out` may receive results, before any work is done.
 
@@ -196,6 +201,9 @@ def check_output(
         out: The output folder as given by the user.
         force: Allow replacing a non-empty folder that jumpgen did not write.
         protected: Files in use (robot spec, MJCF, configuration) that must not be replaced.
+        lock: Also take the folder's lock (`take_lock`) for this process, held until
+            `atomic_dir` has swapped the output in (or `release`); a command checks with the
+            lock, before its work, so that a second command on the folder is refused at once.
 
     Returns:
         The checked target.
@@ -234,19 +242,23 @@ def check_output(
     parent = _existing_ancestor(final.parent)
     if not parent.is_dir():
         raise _fail(given, f"{parent} is a file, not a folder; name a folder")
-    lock(final, given)
+    held = final in _HELD
+    if lock:
+        take_lock(final, given)
     try:
-        recover(final)
-    except OSError as exc:
-        release(final)
-        raise _fail(given, f"cannot clean up after an earlier run ({_os_reason(exc)})") from None
-    try:
+        try:
+            recover(final)
+        except OSError as exc:
+            raise _fail(
+                given, f"cannot clean up after an earlier run ({_os_reason(exc)})"
+            ) from None
         if final.exists():
             _check_replaceable(final, given, force)
         if not _can_write(parent):
             raise _fail(given, f"cannot write in {parent} (permission denied)")
     except OutputDirError:
-        release(final)
+        if not held:
+            release(final)
         raise
     return OutputTarget(final, given, force, kept)
 
@@ -264,7 +276,7 @@ def final_path(given: str) -> Path:
     return _final_path(given)
 
 
-def lock(final: Path, given: str, option: str = "--out") -> None:
+def take_lock(final: Path, given: str, option: str = "--out") -> None:
     """Take the lock of output folder `final` for this process (kept until `release`).
 
     Args:
@@ -396,14 +408,16 @@ def atomic_dir(
     target = (
         out
         if isinstance(out, OutputTarget)
-        else check_output(out, force=force, protected=protected)
+        else check_output(out, force=force, protected=protected, lock=True)
     )
     final = target.path
+    take_lock(final, target.given)  # held already after check_output(lock=True)
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
         tmp = _sibling(final, _TMP)
         (tmp / MARKER).write_text(_marker_text() + "\n", encoding="utf-8")
     except OSError as exc:
+        release(final)
         raise _fail(target.given, f"cannot create it ({_os_reason(exc)})") from None
     try:
         try:
