@@ -84,7 +84,22 @@ def _raise_terminated(signum: int, frame: FrameType | None) -> None:
 
 
 def _one_line(text: str) -> str:
-    return " ".join(text.split())
+    """One line; a path's undecodable bytes (surrogates) shown escaped."""
+    shown = text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    return " ".join(shown.split())
+
+
+def _unnamed(args: argparse.Namespace) -> str:
+    """What an operating-system error that names no file was about: the output, if any."""
+    out = getattr(args, "out", None) or getattr(args, "dir", None)
+    return f" (writing {out})" if out else ""
+
+
+def _release_output_locks() -> None:
+    """Release the output-folder locks the command took (`jumpgen.results.outdir.lock`)."""
+    outdir = sys.modules.get("jumpgen.results.outdir")
+    if outdir is not None:
+        outdir.release_all()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -106,8 +121,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"jumpgen {args.command}: error: {_one_line(str(exc))}\n")
         return 2
     except OSError as exc:
-        where = f": {exc.filename}" if exc.filename else ""
-        sys.stderr.write(f"jumpgen {args.command}: error: {exc.strerror or exc}{where}\n")
+        where = f": {exc.filename}" if exc.filename else _unnamed(args)
+        text = _one_line(f"{exc.strerror or exc}{where}")
+        sys.stderr.write(f"jumpgen {args.command}: error: {text}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("jumpgen: interrupted\n")
@@ -116,6 +132,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write("jumpgen: terminated\n")
         return 143
     finally:
+        _release_output_locks()
         signal.signal(signal.SIGTERM, previous)
 
 
