@@ -29,6 +29,7 @@ from jumpgen.results import (
     read_csv,
     written_by_jumpgen,
 )
+from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME
 from jumpgen.results.schema import joint_columns
 from jumpgen.robot import RobotSpec, load_spec
 
@@ -410,3 +411,59 @@ def load_results(folder: Path, writable: bool = True) -> Results:
         if s.key not in scenarios
     }
     return Results(folder, summary, spec, scenarios, unrecorded)
+
+
+@dataclass(frozen=True)
+class PlanOnly:
+    """A folder written by ``jumpgen plan``: one planned scenario, no simulation.
+
+    Attributes:
+        folder: The folder.
+        spec: The robot spec saved with the plan (``robot/robot.toml``).
+        key: Scenario key (plan.json ``scenario``).
+        plan: ``plan.json``.
+        references: ``references.csv`` columns (planned task space).
+        trajectory: ``trajectory.csv`` columns (planned joint space and dynamics).
+    """
+
+    folder: Path
+    spec: RobotSpec
+    key: str
+    plan: Mapping[str, Any]
+    references: Columns
+    trajectory: Columns
+
+
+def is_plan_only(folder: Path) -> bool:
+    """Whether `folder` holds a plan alone (``jumpgen plan``: plan.json, no summary.json)."""
+    folder = Path(folder)
+    return not _is_file(folder, SUMMARY_JSON) and _is_file(folder, PLAN_JSON)
+
+
+def load_plan_only(folder: Path) -> PlanOnly:
+    """Read a folder written by ``jumpgen plan`` (plan.json, references.csv, trajectory.csv).
+
+    Raises:
+        ResultsError: A file is missing or lacks what the viewer draws.
+    """
+    folder = Path(folder)
+    plan = _read_json(folder, PLAN_JSON)
+    _check_plan(folder, PLAN_JSON, plan)
+    key = plan.get("scenario")
+    if not isinstance(key, str) or not key:
+        raise ResultsError(f"results folder {folder}: {PLAN_JSON} names no scenario")
+    rel = Path(ROBOT_DIR, SPEC_NAME).as_posix()
+    if not _is_file(folder, rel):
+        raise ResultsError(f"results folder {folder}: {rel} (the robot spec) is missing")
+    try:
+        spec = load_spec(folder / rel)
+    except RobotSpecError as exc:
+        raise ResultsError(f"results folder {folder}: {rel}: {exc}") from None
+    joints = spec.pitch_joints
+    references = _read_columns(
+        folder, REFERENCES_CSV.file_name, REFERENCES_CSV, (*REF_COLUMNS, "phase")
+    )
+    trajectory = _read_columns(
+        folder, TRAJECTORY_CSV.file_name, TRAJECTORY_CSV, ("t", *BASE_COLUMNS, *joints)
+    )
+    return PlanOnly(folder, spec, key, plan, references, trajectory)
