@@ -122,12 +122,28 @@ def build_parser() -> argparse.ArgumentParser:
 
     view = sub.add_parser("view", help="the plan and the simulation in a browser (3D)")
     view.add_argument(
-        "dirs", nargs="+", metavar="DIR", help="results folders (one robot menu entry each)"
+        "dirs",
+        nargs="+",
+        metavar="DIR",
+        help="results folders, or a folder of `jumpgen plan` (one robot menu entry each)",
     )
-    view.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback only)")
-    view.add_argument("--port", type=int, default=8080, help="port (0: any free one)")
+    view.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="a name or address of this machine to bind (default 127.0.0.1, loopback only; "
+        "0.0.0.0: every interface)",
+    )
+    view.add_argument(
+        "--port", type=int, default=8080, help="port, 0 to 65535 (0: any free one; default 8080)"
+    )
     view.add_argument("--scenario", default=None, choices=SCENARIO_CHOICES)
-    view.add_argument("--time", type=float, default=0.0, metavar="S", help="start position [s]")
+    view.add_argument(
+        "--time",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="start position [s], from 0 to the motion's duration",
+    )
 
     report = sub.add_parser("report", help="draw tables, figures and HTML from saved results")
     report.add_argument("dir", help="a results folder written by reproduce or run")
