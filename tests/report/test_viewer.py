@@ -54,12 +54,10 @@ GUARD_S = 90.0
 """A browser step that has not finished by then hangs (a guard, never a speed claim)."""
 COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact" / "robot.toml"
 
-pytestmark = [
-    pytest.mark.slow,
-    pytest.mark.skipif(
-        BROWSER is None, reason="chromium-headless-shell not installed (.ci/run does)"
-    ),
-]
+pytestmark = pytest.mark.slow
+needs_browser = pytest.mark.skipif(
+    BROWSER is None, reason="chromium-headless-shell not installed (.ci/run does)"
+)
 
 
 def session_members(sid: int) -> list[int]:
@@ -254,6 +252,8 @@ def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
 def pictures(viewer: JumpViewer, browser: Browser) -> dict[str, np.ndarray]:
     """The page at each state the tests look at (the GUI driven from the server)."""
     names = [r.name for r in viewer.results]
+    viewer.robot_choice.value = names[0]  # type: ignore[misc]
+    viewer.slider.value = 0.3  # type: ignore[misc]
     browser.open(viewer.url + "/")
     out = {"standing": browser.picture("t = 0.300 s")}
     viewer.slider.value = 1.95  # type: ignore[misc]
@@ -311,6 +311,7 @@ def _panel_gap(img: np.ndarray) -> int:
     return int(below[0])
 
 
+@needs_browser
 def test_the_browser_draws_the_jump(
     viewer: JumpViewer, pictures: dict[str, np.ndarray], saved: Path
 ) -> None:
@@ -328,6 +329,7 @@ def test_the_browser_draws_the_jump(
     assert top_1 < top_0 - 20  # the robot is higher in the flight
 
 
+@needs_browser
 @pytest.mark.parametrize("state", ["standing", "flying", "compact"])
 def test_the_camera_frames_the_robot(pictures: dict[str, np.ndarray], state: str) -> None:
     """The robot's bounding box spans a good part of the picture's height, inside it.
@@ -349,6 +351,7 @@ def test_the_camera_distance_follows_the_height() -> None:
     assert np.isclose(2 * horizontal * np.tan(CAMERA_FOV_RAD / 2), FRAME_SPAN_PER_HEIGHT)
 
 
+@needs_browser
 def test_a_plan_alone_shows_the_planned_robot(
     viewer: JumpViewer, pictures: dict[str, np.ndarray], planned: Path
 ) -> None:
@@ -367,12 +370,14 @@ def test_a_plan_alone_shows_the_planned_robot(
     assert motion.plan_grf_n[0, :, 1].sum() == pytest.approx(weight, rel=0.02)
 
 
+@needs_browser
 def test_no_blank_gap_at_the_top_of_the_panel(pictures: dict[str, np.ndarray]) -> None:
     """Three folders (the robot menu): the panel's content starts right below its title bar."""
     for state in ("standing", "plan", "compact"):
         assert _panel_gap(pictures[state]) < 30, state
 
 
+@needs_browser
 def test_the_browser_is_gone_whatever_the_outcome(tmp_path: Path) -> None:
     """A failure inside the browser's block (as a timeout would be) still ends its processes."""
     browser = Browser(tmp_path)
@@ -391,7 +396,7 @@ def test_bad_folder_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert "not a jumpgen results folder" in err and len(err.splitlines()) == 1
 
 
-def test_two_folders_two_robots(viewer: JumpViewer, pictures: dict[str, np.ndarray]) -> None:
+def test_two_folders_two_robots(viewer: JumpViewer) -> None:
     """The robot menu switches between folders: only the chosen robot's frames are shown."""
     names = [r.name for r in viewer.results]
     assert names[0].startswith("wathlete") and names[1].endswith("plan only)")
