@@ -30,7 +30,10 @@ CHILD_GUARD_S = 120.0
 
 def export_controller(s: Path) -> None:
     """A controller file written into the saved results by the real ``jumpgen export``."""
-    assert main(["export", "res", "--scenario", "no-swing", "--rate", "500"]) == 0
+    assert (
+        main(["export", "res", "--scenario", "no-swing", "--rate", "500", "--allow-infeasible"])
+        == 0
+    )
 
 
 CASES = [
