@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +23,7 @@ import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.results import MARKER
+from processes import session_members
 from unprivileged import unprivileged
 
 COMPACT = Path(__file__).resolve().parents[1] / "data" / "compact"
@@ -163,7 +165,9 @@ def _run_in_process(
 
 
 def _run_child(case: Case, argv: list[str], sandbox: Path) -> tuple[int, str]:
-    env = {**os.environ, **dict(case.env)}
+    # matplotlib's font cache goes outside the sandbox (a cache, not the user's files)
+    mpl = os.path.join(tempfile.gettempdir(), "jumpgen-test-mplconfig")
+    env = {**os.environ, "MPLCONFIGDIR": mpl, **dict(case.env)}
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -183,24 +187,11 @@ def _run_child(case: Case, argv: list[str], sandbox: Path) -> tuple[int, str]:
         os.killpg(proc.pid, 9)
         proc.communicate()
         pytest.fail(f"{case.name}: no exit within {CHILD_GUARD_S:.0f} s (a hang)")
-    leftover = _group_members(proc.pid)
+    leftover = session_members(proc.pid)
     if leftover:
         os.killpg(proc.pid, 9)
     assert not leftover, f"{case.name}: processes left behind: {leftover}"
     return proc.returncode, err.decode("utf-8", "replace")
-
-
-def _group_members(pgid: int) -> list[int]:
-    """Live processes of the process group `pgid` (from /proc)."""
-    members = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[2]) == pgid and fields[0] != "Z":
-            members.append(int(stat.parent.name))
-    return members
 
 
 def check_case(case: Case, sandbox: Path, capsys: pytest.CaptureFixture[str]) -> None:

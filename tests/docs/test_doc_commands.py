@@ -54,7 +54,7 @@ HEAVY = ("sweep", "optimise")
 GUARD_S = 900.0
 """A command still running by then hangs (a guard against a hung child, never a speed claim)."""
 VIEW_GUARD_S = 120.0
-ONE_POINT_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5600.0]\nscenarios = ["no-swing"]\n'
+ONE_POINT_STUDY = 'scenarios = ["no-swing"]\n[grid]\n"slip.stiffness_n_per_m" = [5600.0]\n'
 
 
 @dataclass(frozen=True)
@@ -234,7 +234,11 @@ def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[DocRuns]:
         if words[1] == "report" and words[2].rstrip("/") in sweep_outputs:
             _one_point_sweep(sandbox, words[2])
         run = _run_view if words[1] == "view" else _run_shell
+        started = time.monotonic()
         outcomes[_key(line)] = run(line, sandbox)
+        if os.environ.get("JUMPGEN_DOC_TIMES"):  # where the time goes, for the benchmarks doc
+            with open(os.environ["JUMPGEN_DOC_TIMES"], "a", encoding="utf-8") as log:
+                log.write(f"{time.monotonic() - started:7.1f} s  {line}\n")
     yield DocRuns(sandbox, outcomes)
 
 

@@ -42,6 +42,7 @@ from jumpgen.report.viewer import (
     camera_view,
     motions_of,
 )
+from processes import session_members
 
 BROWSER = shutil.which("chromium-headless-shell")
 WIDTH, HEIGHT = 1000, 700
@@ -58,19 +59,6 @@ pytestmark = pytest.mark.slow
 needs_browser = pytest.mark.skipif(
     BROWSER is None, reason="chromium-headless-shell not installed (.ci/run does)"
 )
-
-
-def session_members(sid: int) -> list[int]:
-    """Live processes (not zombies) of the session or process group `sid` (from /proc)."""
-    members = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if fields[0] not in "ZX" and sid in (int(fields[2]), int(fields[3])):
-            members.append(int(stat.parent.name))
-    return members
 
 
 class Browser:

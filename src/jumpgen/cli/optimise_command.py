@@ -25,7 +25,6 @@ def cmd_optimise(args: argparse.Namespace) -> int:
         write_optimise_files,
     )
     from jumpgen.experiments.reproduce import run_one
-    from jumpgen.report.durations import format_duration
     from jumpgen.results import atomic_dir, check_output
     from jumpgen.robot import load_robot
 
@@ -93,5 +92,7 @@ def cmd_optimise(args: argparse.Namespace) -> int:
             highlight=False,
             soft_wrap=True,
         )
+    from jumpgen.report.durations import format_duration  # the report layer: matplotlib, late
+
     console.print(f"wall time of the command {format_duration(command_elapsed_s())}")
     return 0

@@ -81,6 +81,36 @@ def progress_display(label: str) -> Iterator[Callable[[ProgressEvent], None]]:
         yield update
 
 
+def counting_bar(*extra: Any, transient: bool = False) -> Any:
+    """A rich progress bar on stderr: what, the bar, done of all, `extra` columns, time left.
+
+    Args:
+        extra: More rich columns, after the count (e.g. the failed runs of a sweep).
+        transient: Remove the bar when it closes.
+    """
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        *extra,
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=transient,
+    )
+
+
 @contextmanager
 def search_display(label: str, budget: int) -> Iterator[Callable[[Any], None]]:
     """A progress bar of an optimisation: evaluations of the budget, generation, best, time left.
@@ -93,28 +123,9 @@ def search_display(label: str, budget: int) -> Iterator[Callable[[Any], None]]:
         ``update(SearchProgress)`` for each finished generation, and ``update(str)`` for
         the steps after the search.
     """
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
     from jumpgen.experiments.optimise import SearchProgress
 
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("left"),
-        TimeRemainingColumn(),
-        console=Console(stderr=True),
-        transient=True,
-    ) as bar:
+    with counting_bar(transient=True) as bar:
         task = bar.add_task(f"{label}: starting the cluster", total=budget)
 
         def update(event: Any) -> None:

@@ -41,26 +41,11 @@ def reach_scheduler(args: argparse.Namespace) -> None:
 @contextmanager
 def sweep_progress(label: str) -> Iterator[Callable[[int, int, int], None]]:
     """A progress bar on stderr: runs done of all, failed, estimated time left."""
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+    from rich.progress import TextColumn
 
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("failed {task.fields[failed]}"),
-        TimeElapsedColumn(),
-        TextColumn("left"),
-        TimeRemainingColumn(),
-        console=Console(stderr=True),
-    ) as bar:
+    from jumpgen.cli.progress import counting_bar
+
+    with counting_bar(TextColumn("failed {task.fields[failed]}")) as bar:
         task = bar.add_task(label, total=None, failed=0)
 
         def update(done: int, failed: int, total: int) -> None:

@@ -64,6 +64,7 @@ def _die_with_parent(parent_pid: int) -> None:
 def _worker(parent_pid: int, job: Job, messages: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD_SIGNALS)  # held by `_start` in the parent
     _die_with_parent(parent_pid)
 
     def progress(message: str) -> None:
@@ -75,6 +76,20 @@ def _worker(parent_pid: int, job: Job, messages: Any) -> None:
         messages.put(("error", job.key, str(exc)))
     except Exception:
         messages.put(("crash", job.key, traceback.format_exc()))
+
+
+HELD_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+"""Held back while a worker is forked: Python drops an exception raised in its at-fork
+handlers, so a Ctrl-C or SIGTERM arriving during the fork would be lost and the run go on."""
+
+
+def _start(process: BaseProcess) -> None:
+    """Start `process` with `HELD_SIGNALS` blocked; one that arrived is delivered right after."""
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, HELD_SIGNALS)
+    try:
+        process.start()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _context() -> Any:
@@ -134,7 +149,7 @@ def run_jobs(
             while waiting and len(running) < max(1, workers):
                 job = waiting.pop(0)
                 p = ctx.Process(target=_worker, args=(os.getpid(), job, messages), daemon=True)
-                p.start()
+                _start(p)
                 running[job.key] = p
             with contextlib.suppress(queue.Empty):
                 _handle(messages.get(timeout=POLL_S), results, progress)
