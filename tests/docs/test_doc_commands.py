@@ -8,7 +8,9 @@ The commands are extracted from the files, so a command is tested the day it is 
 * every other command runs in one sandbox folder (copies of ``robots/``, ``configs/`` and
   ``studies/``, its own ``HOME`` and model cache), producers before consumers: a command
   that reads ``results/`` runs after the documented command that writes it, and a command
-  whose input no documented command writes fails. Each must exit 0.
+  whose input no documented command writes fails. Each must exit 0. The commands run in this
+  process (`jumpgen.cli.main.main` with the words the shell would pass), so that forty Python
+  start-ups are not paid; the viewer runs as a child process.
 
 Three kinds of command run with one change, said here and in the failure message:
 
@@ -28,6 +30,8 @@ Three kinds of command run with one change, said here and in the failure message
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import os
 import re
@@ -38,21 +42,21 @@ import subprocess
 import sys
 import time
 import urllib.request
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import IO, Any
 
 import pytest
 from doc_commands import METAVAR, ROOT, DocCommand, all_commands
 
+from jumpgen.cli.main import main
 from jumpgen.cli.parser import build_parser
 
 COMMANDS = all_commands()
 RUNS = [c for c in COMMANDS if c.kind == "run"]
 HEAVY = ("sweep", "optimise")
 """Sub-commands run with ``--dry-run`` (see the module docstring)."""
-GUARD_S = 900.0
-"""A command still running by then hangs (a guard against a hung child, never a speed claim)."""
 VIEW_GUARD_S = 120.0
 ONE_POINT_STUDY = 'scenarios = ["no-swing"]\n[grid]\n"slip.stiffness_n_per_m" = [5600.0]\n'
 
@@ -157,16 +161,29 @@ def _env(sandbox: Path) -> dict[str, str]:
     }
 
 
-def _run_shell(line: str, sandbox: Path) -> Outcome:
-    proc = subprocess.run(
-        ["bash", "-c", line],
-        cwd=sandbox,
-        env=_env(sandbox),
-        capture_output=True,
-        text=True,
-        timeout=GUARD_S,
-    )
-    return Outcome(line, proc.returncode, proc.stderr)
+def _run_in_process(line: str, sandbox: Path) -> Outcome:
+    """`line` run by `jumpgen.cli.main.main` in this process, in the sandbox.
+
+    The same code and words as the shell would run (``shlex``), without a Python start-up per
+    command; ``> FILE`` sends standard output into FILE as the shell would.
+    """
+    words = shlex.split(line)
+    target = None
+    if ">" in words:
+        target = sandbox / words[words.index(">") + 1]
+        words = words[: words.index(">")]
+    err = io.StringIO()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(sandbox)
+        for key, value in _env(sandbox).items():
+            mp.setenv(key, value)
+        out: IO[str] = target.open("w", encoding="utf-8") if target else io.StringIO()
+        with out, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(words[1:])
+            except SystemExit as exc:  # usage errors
+                code = int(exc.code or 0)
+    return Outcome(line, code, err.getvalue())
 
 
 def _run_view(line: str, sandbox: Path) -> Outcome:
@@ -212,7 +229,7 @@ def _one_point_sweep(sandbox: Path, out: str) -> None:
     """A real sweep folder of one point under the name a documented `report` reads."""
     study = sandbox / "home" / "one_point.toml"
     study.write_text(ONE_POINT_STUDY, encoding="utf-8")
-    outcome = _run_shell(f"jumpgen sweep {study} --out {out} --workers 1", sandbox)
+    outcome = _run_in_process(f"jumpgen sweep {study} --out {out} --workers 1", sandbox)
     assert outcome.code == 0, outcome.stderr
 
 
@@ -233,7 +250,7 @@ def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[DocRuns]:
         words = shlex.split(line)
         if words[1] == "report" and words[2].rstrip("/") in sweep_outputs:
             _one_point_sweep(sandbox, words[2])
-        run = _run_view if words[1] == "view" else _run_shell
+        run = _run_view if words[1] == "view" else _run_in_process
         started = time.monotonic()
         outcomes[_key(line)] = run(line, sandbox)
         if os.environ.get("JUMPGEN_DOC_TIMES"):  # where the time goes, for the benchmarks doc
@@ -255,30 +272,88 @@ def test_documented_command_runs(command: DocCommand, doc_runs: DocRuns) -> None
     )
 
 
-RESULTS_TABLE_ROWS = {
-    "jump height (apex COM − standing COM) [m]": lambda s: f"{s['jump_height_m']:.3f}",
-    "knee peak [W] (target 400 ± 2 %)": lambda s: f"{s['peak_power_w']['knee']:.0f}",
-    "calibrated `slip.stroke_amplitude_m` [m] (simulations)": lambda s: (
-        f"{s['calibration']['value']:.4f} ({s['calibration']['iterations']})"
+def _height(s: dict[str, Any]) -> str:
+    return f"{s['jump_height_m']:.3f}"
+
+
+def _knee(s: dict[str, Any]) -> str:
+    return f"{s['peak_power_w']['knee']:.0f}"
+
+
+def _stroke(s: dict[str, Any]) -> str:
+    return f"{s['calibration']['value']:.4f} ({s['calibration']['iterations']})"
+
+
+@dataclass(frozen=True)
+class QuotedTable:
+    """A table of a doc quoting one documented run: the first rows after `anchor` named so.
+
+    Attributes:
+        doc: The markdown file, relative to the repository root.
+        anchor: Text just before the table (the command that made the run).
+        folder: The run's results folder in the sandbox.
+        rows: Row label -> the cell of a scenario's `summary.json` entry, as the doc writes it.
+    """
+
+    doc: str
+    anchor: str
+    folder: str
+    rows: dict[str, Callable[[dict[str, Any]], str]]
+
+
+QUOTED_TABLES = [
+    QuotedTable(
+        "docs/results.md",
+        "`make run` (= `jumpgen reproduce --out results`)",
+        "results",
+        {
+            "jump height (apex COM − standing COM) [m]": _height,
+            "knee peak [W] (target 400 ± 2 %)": _knee,
+            "calibrated `slip.stroke_amplitude_m` [m] (simulations)": _stroke,
+            "sink depth [m]": lambda s: f"{s['sink_depth_m']:.3f}",
+            "tiptoe fraction of the jumping motion (planned 0.30)": (
+                lambda s: f"{s['tiptoe_fraction']:.2f}"
+            ),
+        },
     ),
-    "sink depth [m]": lambda s: f"{s['sink_depth_m']:.3f}",
-    "tiptoe fraction of the jumping motion (planned 0.30)": lambda s: f"{s['tiptoe_fraction']:.2f}",
-}
-"""Rows of docs/results.md's first table and how `summary.json` of `make run` gives them."""
+    QuotedTable(
+        "docs/results.md",
+        "`jumpgen reproduce --config configs/zmp_ramp.toml --out results-zmp-ramp`",
+        "results-zmp-ramp",
+        {
+            "calibrated stroke [m] (simulations)": _stroke,
+            "knee peak [W]": _knee,
+            "jump height [m]": _height,
+        },
+    ),
+    QuotedTable(
+        "docs/robots.md",
+        "`jumpgen reproduce --robot robots/g1/robot.toml --out results-g1`",
+        "results-g1",
+        {
+            "jump height [m]": _height,
+            "knee peak [W] (target 222 ± 2 %)": _knee,
+            "calibrated stroke [m] (simulations)": _stroke,
+        },
+    ),
+]
+"""The doc tables whose numbers are checked against the run they name."""
 
 
 @pytest.mark.slow
-def test_results_doc_quotes_the_run_it_names(doc_runs: DocRuns) -> None:
-    """docs/results.md's first table is `make run`'s summary.json (the run the doc names)."""
-    text = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
-    assert "`make run` (= `jumpgen reproduce --out results`)" in text
-    summary = json.loads((doc_runs.sandbox / "results" / "summary.json").read_text())
+@pytest.mark.parametrize("table", QUOTED_TABLES, ids=[t.folder for t in QUOTED_TABLES])
+def test_docs_quote_the_run_they_name(table: QuotedTable, doc_runs: DocRuns) -> None:
+    """A table's numbers are the summary.json of the documented run it names."""
+    text = (ROOT / table.doc).read_text(encoding="utf-8")
+    assert table.anchor in text, f"{table.doc} no longer names {table.anchor}"
+    after = text[text.index(table.anchor) :]
+    summary = json.loads((doc_runs.sandbox / table.folder / "summary.json").read_text())
     scenarios = [summary["scenarios"][k] for k in ("no_swing", "add_swing", "arm_swing")]
-    for label, cell in RESULTS_TABLE_ROWS.items():
-        row = re.search(rf"^\| {re.escape(label)} \|(.*)\|$", text, flags=re.M)
-        assert row, f"docs/results.md has no row '{label}'"
-        quoted = [c.strip() for c in row.group(1).split("|")]
-        assert quoted == [cell(s) for s in scenarios], f"docs/results.md row '{label}'"
+    for label, cell in table.rows.items():
+        row = re.search(rf"^\| {re.escape(label)} \|(.*)\|$", after, flags=re.M)
+        assert row, f"{table.doc} has no row '{label}' after {table.anchor}"
+        quoted = [c.strip().split(" (not")[0] for c in row.group(1).split("|")]
+        assert quoted == [cell(s) for s in scenarios], f"{table.doc} row '{label}'"
 
 
 def _subcommands() -> dict[str, object]:

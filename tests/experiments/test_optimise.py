@@ -4,7 +4,10 @@ on a Dask cluster, and the best point is written as a results folder that says w
 from __future__ import annotations
 
 import json
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -16,7 +19,6 @@ from jumpgen.experiments.optimise import (
     evaluate,
     evaluation_budget,
     load_problem,
-    optimise,
 )
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.results.sweep_table import read_sweep_table
@@ -78,37 +80,46 @@ def test_bad_problems_are_one_line(tmp_path: Path, edit: tuple[str, str], needle
 
 
 @pytest.mark.slow
-def test_search_on_a_cluster_and_its_results_folder(tmp_path: Path, dask_scheduler: str) -> None:
+def test_search_on_a_cluster_and_its_results_folder(
+    tmp_path: Path, dask_scheduler: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """One `jumpgen optimise` on a real scheduler: its history, progress and best point."""
     # a box where the Arm Swing meets the knee cap and the torque check (its four corners and
     # centre were checked one by one): the search has a best point to write
     text = PROBLEM.replace("[0.45, 0.75]", "[0.55, 0.62]").replace("[0.04, 0.07]", "[0.036, 0.04]")
     path = _problem(tmp_path, text)
     problem = load_problem(path)
     events: list[SearchProgress] = []
-    outcome = optimise(problem, scheduler=dask_scheduler, on_generation=events.append)
-    h = outcome.history
-    # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
-    assert (
-        len(h.objective)
-        == (1 + 1) * max(5, 2 * 2)
-        == evaluation_budget(problem.optimiser, len(problem.keys))
-    )
-    # one progress event per generation, counting what the history holds at that point
-    assert [e.generation for e in events] == sorted(set(h.generation))
-    for e in events:
-        done = [f for f, g in zip(h.objective, h.generation, strict=True) if g <= e.generation]
-        assert e.evaluations == len(done) and e.budget == len(h.objective)
-        assert e.valid == sum(f < 0 for f in done)
-    assert outcome.best.objective == min(h.objective)  # the best, evaluated again, is the same
-    assert outcome.found and outcome.best.reason == ""
+
+    @contextmanager
+    def recording(label: str, budget: int) -> Iterator[Callable[[Any], None]]:
+        yield lambda e: events.append(e) if isinstance(e, SearchProgress) else None
+
+    monkeypatch.setattr("jumpgen.cli.progress.search_display", recording)
     out = tmp_path / "out"
     argv = ["optimise", str(path), "--out", str(out), "--no-report"]
     assert main([*argv, "--scheduler", dask_scheduler]) == 0
+    h = read_sweep_table(out / "optimise_history.parquet")
+    objective, generation = [r["objective"] for r in h], [r["generation"] for r in h]
+    # (maxiter + 1) generations of max(5, popsize x parameters) members (scipy's floor of 5)
+    budget = evaluation_budget(problem.optimiser, len(problem.keys))
+    assert len(objective) == (1 + 1) * max(5, 2 * 2) == budget
+    # one progress event per generation, counting what the history holds at that point
+    assert [e.generation for e in events] == sorted(set(generation))
+    for e in events:
+        done = [f for f, g in zip(objective, generation, strict=True) if g <= e.generation]
+        assert e.evaluations == len(done) and e.budget == budget
+        assert e.valid == sum(f < 0 for f in done)
     info = json.loads((out / "optimise.json").read_text(encoding="utf-8"))
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-    assert info["best"]["jump_height_m"] == summary["scenarios"]["arm_swing"]["jump_height_m"]
-    assert info["best"]["values"] == dict(zip(problem.keys, outcome.best_x, strict=True))
-    assert info["evaluations"] == len(read_sweep_table(out / "optimise_history.parquet")) == 10
+    best = info["best"]
+    assert info["found"] and best["valid"] and best["reason"] == ""
+    # the best, evaluated again, is the best of the history; its results folder, run a third
+    # time, jumps the same
+    assert -best["jump_height_m"] == min(objective)
+    assert best["jump_height_m"] == summary["scenarios"]["arm_swing"]["jump_height_m"]
+    assert set(best["values"]) == set(problem.keys)
+    assert info["evaluations"] == len(objective) == 10
     assert "jump_height_m" in info["baseline"] and (out / "figures/optimise_history.png").is_file()
 
 
