@@ -81,14 +81,21 @@ def chmod(rel: str, mode: int) -> Callable[[Path], None]:
     return lambda s: (s / rel).chmod(mode)
 
 
-def spec_edit(old: str, new: str) -> Callable[[Path], None]:
+def file_edit(rel: str, old: str, new: str) -> Callable[[Path], None]:
+    """The sandbox file `rel` with its text `old` (which must be there) replaced by `new`."""
+
     def setup(s: Path) -> None:
-        spec = s / "my" / "robot.toml"
-        text = spec.read_text(encoding="utf-8")
+        path = s / rel
+        text = path.read_text(encoding="utf-8")
         assert old in text
-        spec.write_text(text.replace(old, new), encoding="utf-8")
+        path.write_text(text.replace(old, new), encoding="utf-8")
 
     return setup
+
+
+def spec_edit(old: str, new: str) -> Callable[[Path], None]:
+    """The sandbox robot's spec (``my/robot.toml``) with one edit."""
+    return file_edit("my/robot.toml", old, new)
 
 
 def g1_edit(old: str, new: str) -> Callable[[Path], None]:

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from badinput import G1_CONFIG_LINE, G1_SPEC, Case, check_case, spec_edit
+from badinput import G1_CONFIG_LINE, G1_SPEC, Case, check_case, file_edit, spec_edit
 
 from jumpgen.cli.main import main
 from jumpgen.robot import load_robot
@@ -37,14 +37,7 @@ G1_KNEE_LIMIT = '<limit lower="-0.087267" upper="2.8798" effort="139" velocity="
 
 def mjcf_edit(old: str, new: str) -> Callable[[Path], None]:
     """The sandbox robot's MJCF (``my/compact.xml``) with one edit."""
-
-    def setup(s: Path) -> None:
-        mjcf = s / "my" / "compact.xml"
-        text = mjcf.read_text(encoding="utf-8")
-        assert old in text
-        mjcf.write_text(text.replace(old, new), encoding="utf-8")
-
-    return setup
+    return file_edit("my/compact.xml", old, new)
 
 
 def g1_urdf_edit(old: str, new: str, extra_spec: str = "") -> Callable[[Path], None]:

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from jumpgen.errors import OutputDirError
+from jumpgen.robot.spec import non_utf8_shown
 
 logger = logging.getLogger(__name__)
 
@@ -214,14 +215,12 @@ def check_output(
     given = os.fspath(out)
     if not given.strip():
         raise _fail(given, "an empty path; name a folder, e.g. --out results")
-    try:
-        given.encode("utf-8")
-    except UnicodeEncodeError:
-        shown = os.fsencode(given).decode("utf-8", "backslashreplace")
+    shown = non_utf8_shown(given)
+    if shown is not None:
         raise OutputDirError(
             f"--out '{shown}': the name is not valid UTF-8 (MuJoCo reads the robot's model "
             "files by UTF-8 names); name a folder with a UTF-8 name"
-        ) from None
+        )
     final = _final_path(given)
     if final.is_symlink():
         raise _fail(given, f"is a symbolic link (to {os.readlink(final)}); name the folder itself")

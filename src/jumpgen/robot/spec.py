@@ -247,20 +247,30 @@ def _roles(path: Path, data: Mapping[str, Any]) -> dict[str, SidePair]:
     return _pairs(path, data, "roles", present)
 
 
+def non_utf8_shown(path: str | Path) -> str | None:
+    """`path` with its undecodable bytes escaped if it is not valid UTF-8, else None.
+
+    MuJoCo and Pinocchio open files by UTF-8 names, so such a path cannot be used.
+    """
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        return os.fsencode(path).decode("utf-8", "backslashreplace")
+    return None
+
+
 def check_utf8_path(path: Path, what: str) -> None:
     """Raise unless `path` is valid UTF-8: MuJoCo and Pinocchio open files by UTF-8 names.
 
     Raises:
         RobotSpecError: One line showing the path (undecodable bytes escaped).
     """
-    try:
-        str(path).encode("utf-8")
-    except UnicodeEncodeError:
-        shown = os.fsencode(path).decode("utf-8", "backslashreplace")
+    shown = non_utf8_shown(path)
+    if shown is not None:
         raise RobotSpecError(
             f"{what} {shown}: the path is not valid UTF-8 (MuJoCo and Pinocchio open model "
             "files by UTF-8 names); rename the folder or file"
-        ) from None
+        )
 
 
 def _mjcf_names(path: Path, mjcf: Path) -> tuple[list[str], list[str]]:
