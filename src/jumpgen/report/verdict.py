@@ -8,7 +8,7 @@ Drawn from the saved files only:
 
 * the plan's dynamics verdict, ``dynamics`` of ``<scenario>/plan.json`` (also copied into the
   scenario's ``summary.json`` entry): each violation's kind, where, worst value and what was
-  allowed, with its unit (`VIOLATION_KINDS`);
+  allowed, with its unit (`VIOLATION_KINDS`, the units of `results.schema.VIOLATION_UNITS`);
 * the simulation's servo saturation, ``tracking.torque_ratio_max`` and
   ``tracking.torque_ratio_joint`` of ``summary.json``: a joint whose simulated torque reached
   `SATURATION_RATIO` of its limit asked for more than its motor gives (MuJoCo clips it).
@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.results import PLAN_JSON, number_or_none
+from jumpgen.results.schema import VIOLATION_UNITS
 
 DIGITS = 3
 """Significant digits of the values shown (whole numbers from 100 on)."""
@@ -35,8 +36,9 @@ SATURATION_RATIO = 0.999
 class ViolationKind:
     """How one kind of plan violation reads.
 
+    The unit of its worst value and limit is the schema's (`VIOLATION_UNITS`).
+
     Attributes:
-        unit: Unit of the worst value and the limit.
         template: The headline, with ``{where}`` (the joint or contact point, empty for the
             contacts as a whole), ``{worst}`` and ``{limit}`` (each with its unit), e.g.
             ``{where}torque {worst} > {limit}``.
@@ -44,7 +46,6 @@ class ViolationKind:
         worst_text: Said after the worst value in the plan printout (what it measures).
     """
 
-    unit: str
     template: str
     limit_text: str
     worst_text: str = ""
@@ -52,34 +53,30 @@ class ViolationKind:
 
 VIOLATION_KINDS: dict[str, ViolationKind] = {
     "pull": ViolationKind(
-        "N", "the floor would pull: vertical force {worst} < {limit}", "the floor cannot pull"
+        "the floor would pull: vertical force {worst} < {limit}", "the floor cannot pull"
     ),
     "cop": ViolationKind(
-        "m",
         "CoP {worst} outside its support (kept {limit} inside heel and toe)",
         "the margin the CoP keeps inside heel and toe",
         " outside the support narrowed by the margin",
     ),
     "friction": ViolationKind(
-        "N",
         "friction: contact wrench error {worst} > {limit}",
         "the wrench tolerance",
     ),
-    "torque": ViolationKind("N·m", "{where}torque {worst} > {limit}", "the joint's torque limit"),
+    "torque": ViolationKind("{where}torque {worst} > {limit}", "the joint's torque limit"),
     "flight_power": ViolationKind(
-        "W",
         "{where}flight power {worst} > {limit} (its ground peak)",
         "its role's ground-phase peak",
     ),
     "clearance": ViolationKind(
-        "m",
         "{where}below its take-off height in flight: {worst} < {limit}",
         "no foot lower than at take-off while the COM is above its take-off height",
         " from its take-off height",
     ),
 }
-"""Each kind of `jumpgen.wholebody.feasibility.DynamicViolation`: unit and wording."""
-_UNKNOWN = ViolationKind("", "{where}{kind}: worst {worst}, allowed {limit}", "allowed")
+"""Each kind of `jumpgen.wholebody.feasibility.DynamicViolation`: its wording."""
+_UNKNOWN = ViolationKind("{where}{kind}: worst {worst}, allowed {limit}", "allowed")
 
 
 def quantity(value: float | None, unit: str, digits: int = DIGITS) -> str:
@@ -113,8 +110,8 @@ def violation_text(v: Mapping[str, Any]) -> str:
     return k.template.format(
         where="" if where in ("", "contacts") else f"{where} ",
         kind=kind,
-        worst=quantity(number_or_none(v.get("worst")), k.unit),
-        limit=quantity(number_or_none(v.get("limit")), k.unit),
+        worst=quantity(number_or_none(v.get("worst")), VIOLATION_UNITS.get(kind, "")),
+        limit=quantity(number_or_none(v.get("limit")), VIOLATION_UNITS.get(kind, "")),
     )
 
 
@@ -131,9 +128,10 @@ def violation_line(v: Mapping[str, Any]) -> str:
     worst = number_or_none(v.get("worst"))
     limit = number_or_none(v.get("limit"))
     when = "" if t0 is None else f" from {t0:.3f} s for {0.0 if dt is None else dt:.3f} s"
+    unit = VIOLATION_UNITS.get(kind, "")
     return (
-        f"{kind} at {v.get('where', '?')}{when}: worst {quantity(worst, k.unit)}{k.worst_text}, "
-        f"allowed {quantity(limit, k.unit)} ({k.limit_text})"
+        f"{kind} at {v.get('where', '?')}{when}: worst {quantity(worst, unit)}{k.worst_text}, "
+        f"allowed {quantity(limit, unit)} ({k.limit_text})"
     )
 
 

@@ -50,6 +50,7 @@ from jumpgen.results.schema import (
     PLAN_JSON,
     REFERENCES_CSV,
     TRAJECTORY_CSV,
+    VIOLATION_UNITS,
     site_force_columns,
 )
 from jumpgen.robot import Robot, load_robot
@@ -71,15 +72,6 @@ RATE_TOLERANCE = 1e-6
 """A rate up to this share above the plan's own counts as the plan's rate."""
 REFERENCE_COLUMNS = ("com_x", "com_z", "com_vx", "com_vz", "L_y")
 """The references.csv columns the export carries (same names, same units)."""
-VIOLATION_UNITS = {
-    "pull": "N",
-    "cop": "m",
-    "friction": "N",
-    "torque": "N·m",
-    "flight_power": "W",
-    "clearance": "m",
-}
-"""Unit of a dynamics violation's ``worst`` and ``limit`` per kind (plan.json)."""
 SERVO_LAW = (
     "tau = kp (q_ref - q) + kd (v_ref - v) + tau_ff, the total clipped to "
     "+-torque_limit_nm; q_ref, v_ref, tau_ff linear between samples at the physics timestep"
