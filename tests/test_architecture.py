@@ -28,6 +28,7 @@ LAYERS = (
     "results",
     "planning",
     "wholebody",
+    "dynamics",
     "sim",
     "experiments",
     "report",

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from jumpgen.config import default_config
+from jumpgen.dynamics.contact_dynamics import plan_dynamics
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot
 from jumpgen.sim import simulate
-from jumpgen.wholebody.contact_dynamics import plan_dynamics
 from sim.trajectories import standing_trajectory
 
 

@@ -15,9 +15,9 @@ from jumpgen.errors import ResultsError
 logger = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
+    from jumpgen.dynamics.feasibility import DynamicFeasibility
     from jumpgen.results import OutputTarget
     from jumpgen.robot import Robot
-    from jumpgen.wholebody.feasibility import DynamicFeasibility
 
 
 def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]

@@ -51,7 +51,7 @@ from jumpgen.planning.scenarios import Scenario, parse_scenario
 from jumpgen.robot import ROLES, Robot, load_robot
 
 PLAN_CHECKS = ("pull", "cop", "friction", "torque", "flight_power", "clearance")
-"""The kinds of the plan's feasibility checks (`jumpgen.wholebody.feasibility`)."""
+"""The kinds of the plan's feasibility checks (`jumpgen.dynamics.feasibility`)."""
 INVALID = 1.0
 """Objective of an invalid candidate, plus how far it is off (every valid one is < 0)."""
 OPTIMISER_KEYS = ("maxiter", "popsize", "seed", "tol")

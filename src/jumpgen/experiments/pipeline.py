@@ -8,13 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
+from jumpgen.dynamics.contact_dynamics import PlannedDynamics, contact_schedule, plan_dynamics
+from jumpgen.dynamics.feasibility import DynamicFeasibility, check_dynamics
 from jumpgen.planning.body import PlanningBody
 from jumpgen.planning.references import References, plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.body_model import planning_body
-from jumpgen.wholebody.contact_dynamics import PlannedDynamics, contact_schedule, plan_dynamics
-from jumpgen.wholebody.feasibility import DynamicFeasibility, check_dynamics
 from jumpgen.wholebody.resolution import resolve_wholebody
 from jumpgen.wholebody.trajectory import JointTrajectory
 

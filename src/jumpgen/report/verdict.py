@@ -75,7 +75,7 @@ VIOLATION_KINDS: dict[str, ViolationKind] = {
         " from its take-off height",
     ),
 }
-"""Each kind of `jumpgen.wholebody.feasibility.DynamicViolation`: its wording."""
+"""Each kind of `jumpgen.dynamics.feasibility.DynamicViolation`: its wording."""
 _UNKNOWN = ViolationKind("{where}{kind}: worst {worst}, allowed {limit}", "allowed")
 
 

@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import FeasibilityParams
+from jumpgen.dynamics.contact_dynamics import PlannedDynamics
+from jumpgen.dynamics.feasibility import check_dynamics, cop_outside_m
 from jumpgen.experiments.pipeline import PlannedJump
-from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
-from jumpgen.wholebody.contact_dynamics import PlannedDynamics
-from jumpgen.wholebody.feasibility import check_dynamics, cop_outside_m
 
 N = 100
 T = np.arange(N) * 0.001
@@ -97,12 +96,12 @@ def test_a_centre_of_pressure_a_hair_off_the_toe_line_is_met() -> None:
 
 
 def test_flight_power_and_clearance_are_reported_from_the_plan(
-    robot: Robot, jumps: dict[Scenario, PlannedJump]
+    robot: Robot, no_swing: PlannedJump
 ) -> None:
     """Recomputed here from the plan's torques, rates and contact heights (independent loop)."""
     import pinocchio as pin
 
-    planned = jumps[Scenario.NO_SWING]
+    planned = no_swing
     traj, dyn = planned.trajectory, planned.dynamics
     flight = np.asarray(traj.phase) == "flight"
     k_to = int(np.flatnonzero(~flight)[-1])

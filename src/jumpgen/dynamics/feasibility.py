@@ -39,8 +39,8 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.config.params import FeasibilityParams
+from jumpgen.dynamics.contact_dynamics import PlannedDynamics
 from jumpgen.planning.slip import GRAVITY_M_S2
-from jumpgen.wholebody.contact_dynamics import PlannedDynamics
 from jumpgen.wholebody.trajectory import JointTrajectory
 
 FloatArray = npt.NDArray[np.float64]
