@@ -8,13 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jumpgen.dynamics.contact_dynamics import (
-    GRAVITY_M_S2,
-    contact_points,
-    plan_dynamics,
-    split_wrench,
-)
+from jumpgen.dynamics.contact_dynamics import contact_points, plan_dynamics, split_wrench
 from jumpgen.robot import Robot, pin_to_mj_qpos
+from jumpgen.vocabulary import GRAVITY_M_S2
 
 POINTS = np.array([[0.16, 0.1, -0.9], [0.16, -0.1, -0.9], [-0.04, 0.1, -0.9], [-0.04, -0.1, -0.9]])
 """Contact points relative to the COM [m]: toes 16 cm ahead, heels 4 cm behind, 0.9 m below."""

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from jumpgen.planning.slip import GRAVITY_M_S2
 from jumpgen.planning.trajectory import FloatArray
+from jumpgen.vocabulary import GRAVITY_M_S2
 
 
 def forced_oscillator(

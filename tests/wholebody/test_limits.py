@@ -15,7 +15,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.kkt import BOUND_TOL, KKTSolver, StepSolution
-from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES, TRUNK
+from jumpgen.wholebody.layout import BASE, JOINT_PART, N_ROLES, N_STATE, TRUNK
 from jumpgen.wholebody.limits import JointRangeLimit, JointVelocityLimit
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.tasks import HARD_ROWS, N_ROWS, TaskSetup
@@ -31,7 +31,7 @@ def _kinematics(p: WholeBodyProblem) -> SagittalKinematics:
 def _solve_within(kkt: KKTSolver, lo: np.ndarray, hi: np.ndarray) -> StepSolution:
     """The rows and targets written into ``kkt``, solved with the role rates in [lo, hi]."""
     x = kkt.solve()
-    r = x[ROLES]
+    r = x[JOINT_PART]
     if np.all(r <= hi + BOUND_TOL) and np.all(r >= lo - BOUND_TOL):
         return StepSolution(x)
     return kkt.solve_bounded(lo, hi)
@@ -49,7 +49,7 @@ def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.nd
     W = np.asarray(kkt.joint_weights)
     As, bs = A[soft], b[soft]
     P = As.T @ (As / D[soft][:, None])
-    roles = np.arange(A.shape[1])[ROLES]
+    roles = np.arange(A.shape[1])[JOINT_PART]
     P[roles, roles] += W
     q = -As.T @ (bs / D[soft])
     lb = np.concatenate((np.full(3, -1e9), lo))
@@ -76,7 +76,7 @@ def test_bounded_step_equals_qp_solution(
     s = problem.s0 + rng.normal(0.0, 0.1, N_STATE)
     A = _loaded(kkt, _kinematics(problem), s, rng.normal(0.0, 1.0, N_ROWS))
     b = kkt.rate_target.copy()
-    free = kkt.solve()[ROLES]
+    free = kkt.solve()[JOINT_PART]
     lo, hi = np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)
     for j in np.argsort(-np.abs(free))[:2]:  # bound the two fastest roles at half their rate
         if free[j] > 0:
@@ -85,7 +85,7 @@ def test_bounded_step_equals_qp_solution(
             lo[j] = 0.5 * free[j]
     sol = _solve_within(kkt, lo, hi)
     assert sol.bounded and len(sol.active) >= 1
-    assert np.all(sol.rates[ROLES] <= hi + 1e-9) and np.all(sol.rates[ROLES] >= lo - 1e-9)
+    assert np.all(sol.rates[JOINT_PART] <= hi + 1e-9) and np.all(sol.rates[JOINT_PART] >= lo - 1e-9)
     np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
     ref = _qp_reference(kkt, A, b, lo, hi)
     np.testing.assert_allclose(sol.rates, ref, atol=1e-4)
@@ -112,12 +112,12 @@ def test_step_beyond_a_velocity_limit_is_bounded(
     kin = _kinematics(problem)
     kin.update(problem.s0)
     k = len(setup.refs.t) - 1  # take-off: the fastest rates
-    free = make_solver(setup, 1e-6, 1e-5).step(kin, k).rates[ROLES]
+    free = make_solver(setup, 1e-6, 1e-5).step(kin, k).rates[JOINT_PART]
     vmax = 0.5 * np.abs(free) + 1e-3
     kkt = make_solver(setup, 1e-6, 1e-5, limits=(JointVelocityLimit(vmax),))
     sol = kkt.step(kin, k)
     assert sol.bounded and sol.active
-    assert np.all(np.abs(sol.rates[ROLES]) <= vmax + 1e-9)
+    assert np.all(np.abs(sol.rates[JOINT_PART]) <= vmax + 1e-9)
 
 
 def test_speed_violations_on_synthetic_rates() -> None:
@@ -169,7 +169,7 @@ def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: S
     tr = plan_jump(robot, c, scenario).trajectory
     n = int(np.searchsorted(tr.t, tr.takeoff_time_s - 1e-9))
     assert np.count_nonzero(tr.extras["bounded_roles"][:n]) > 10
-    jumps = np.abs(np.diff(tr.state_rate[:n, ROLES], axis=0))
+    jumps = np.abs(np.diff(tr.state_rate[:n, JOINT_PART], axis=0))
     assert jumps.max() < 2.5, jumps.max()
 
 
@@ -190,7 +190,7 @@ def test_joint_weights_give_the_weighted_minimum(
     A = _loaded(kkt, kin, s, b)
     lo, hi = np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)
     if bounded:
-        free = kkt.solve()[ROLES]
+        free = kkt.solve()[JOINT_PART]
         j = int(np.argmax(np.abs(free)))
         hi[j], lo[j] = (0.5, -1e3) if free[j] > 0 else (1e3, -0.5)
     sol = _solve_within(kkt, lo, hi)

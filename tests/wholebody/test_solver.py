@@ -8,7 +8,7 @@ import pytest
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.kkt import KKTSolver, RowDamping
-from jumpgen.wholebody.layout import BASE, N_STATE, ROLES
+from jumpgen.wholebody.layout import BASE, JOINT_PART, N_STATE
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.tasks import (
     GROUND_TASKS,
@@ -50,10 +50,10 @@ def test_kkt_equals_prioritised_solution(
     n_sec = N_ROWS - SECONDARY.start - (0 if foot_active else 1)
     S2, b2 = J[SECONDARY][:n_sec], b[SECONDARY][:n_sec]
     P = J[PRIMARY]
-    ref = solve_rates(P[:, BASE], P[:, ROLES], b[PRIMARY], S2, b2, sigma_eps=0.0)
+    ref = solve_rates(P[:, BASE], P[:, JOINT_PART], b[PRIMARY], S2, b2, sigma_eps=0.0)
     np.testing.assert_allclose(P @ sd, b[PRIMARY], atol=1e-9)  # every primary row met
     np.testing.assert_allclose(S2 @ sd, b2, atol=1e-9)  # and the secondary
-    np.testing.assert_allclose(sd[ROLES], ref.theta_dot, atol=1e-8)
+    np.testing.assert_allclose(sd[JOINT_PART], ref.theta_dot, atol=1e-8)
     np.testing.assert_allclose(sd[BASE], ref.base_rates, atol=1e-8)
 
 
@@ -68,7 +68,7 @@ def test_minimum_joint_rate_norm(problem: WholeBodyProblem, setup: TaskSetup) ->
     for step in (-1e-2, 1e-2):
         other = sd + step * null[0]
         np.testing.assert_allclose(A @ other, A @ sd, atol=1e-9)
-        assert np.linalg.norm(other[ROLES]) > np.linalg.norm(sd[ROLES])
+        assert np.linalg.norm(other[JOINT_PART]) > np.linalg.norm(sd[JOINT_PART])
 
 
 def test_task_rows_follow_the_task_list() -> None:

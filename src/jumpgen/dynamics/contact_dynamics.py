@@ -27,15 +27,13 @@ import numpy.typing as npt
 import pinocchio as pin
 from scipy.optimize import nnls
 
-from jumpgen.planning.slip import GRAVITY_M_S2
 from jumpgen.robot import Robot
+from jumpgen.vocabulary import GRAVITY_M_S2
 
 FloatArray = npt.NDArray[np.float64]
 FORCE_REGULARISATION = 1e-6
 """Weight of ``‖λ‖²`` against the wrench error [(N or N·m)²/N²]: shares the load between the
 points without measurably changing a feasible wrench (its error stays below 1e-3 N)."""
-WRENCH_TOLERANCE_N = 1.0
-"""A wrench error below this [N, and N·m per m] counts as met (NNLS and finite differences)."""
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ import numpy.typing as npt
 
 from jumpgen.config.params import FeasibilityParams
 from jumpgen.dynamics.contact_dynamics import PlannedDynamics
-from jumpgen.planning.slip import GRAVITY_M_S2
+from jumpgen.vocabulary import GRAVITY_M_S2, ViolationKind
 from jumpgen.wholebody.trajectory import JointTrajectory
 
 FloatArray = npt.NDArray[np.float64]
@@ -60,7 +60,8 @@ class DynamicViolation:
     """One way the plan cannot be realised.
 
     Attributes:
-        kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power`` or ``clearance``.
+        kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power`` or ``clearance``
+            (its unit, of ``worst`` and ``limit``: `ViolationKind.unit`).
         where: The joint (torque, flight_power), the contact point (clearance) or
             ``contacts``.
         time_s: First time it happens [s].
@@ -74,7 +75,7 @@ class DynamicViolation:
             the ground-phase peak power [W], 0 m).
     """
 
-    kind: str
+    kind: ViolationKind
     where: str
     time_s: float
     duration_s: float
@@ -82,8 +83,8 @@ class DynamicViolation:
     limit: float
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
-        return asdict(self)
+        """JSON-ready form (the kind as its plain string)."""
+        return {**asdict(self), "kind": str(self.kind)}
 
 
 @dataclass(frozen=True)
@@ -117,7 +118,7 @@ class DynamicFeasibility:
 
 
 def _violation(
-    kind: str,
+    kind: ViolationKind,
     where: str,
     t: FloatArray,
     mask: npt.NDArray[np.bool_],
@@ -221,14 +222,18 @@ def _flight_violations(
     power = np.abs(dyn.joint_torques_nm * rates)
     for j, name in enumerate(joint_names):
         over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + POWER_TOLERANCE_W)
-        found.append(_violation("flight_power", name, t, over, power[:, j], float(caps[j])))
+        found.append(
+            _violation(ViolationKind.FLIGHT_POWER, name, t, over, power[:, j], float(caps[j]))
+        )
     k_to = int(np.flatnonzero(~flight)[-1])
     z = dyn.contact_points_world_m[:, :, 2]
     below = z - z[k_to]
     airborne = flight & (t <= ballistic_until_s(traj))
     for i, name in enumerate(dyn.point_names):
         low = airborne & (below[:, i] < -CLEARANCE_TOLERANCE_M)
-        found.append(_violation("clearance", name, t, low, below[:, i], 0.0, worst_is_min=True))
+        found.append(
+            _violation(ViolationKind.CLEARANCE, name, t, low, below[:, i], 0.0, worst_is_min=True)
+        )
     return found
 
 
@@ -267,16 +272,23 @@ def check_dynamics(
     cop = ground & ~pull & (moment_off > params.wrench_tolerance_n)
     friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
     found = [
-        _violation("pull", "contacts", t, pull, fz, 0.0, worst_is_min=True),
-        _violation("cop", "contacts", t, cop, outside, params.cop_margin_m),
-        _violation("friction", "contacts", t, friction, error, params.wrench_tolerance_n),
+        _violation(ViolationKind.PULL, "contacts", t, pull, fz, 0.0, worst_is_min=True),
+        _violation(ViolationKind.COP, "contacts", t, cop, outside, params.cop_margin_m),
+        _violation(
+            ViolationKind.FRICTION, "contacts", t, friction, error, params.wrench_tolerance_n
+        ),
     ]
     ratio = np.abs(dyn.joint_torques_nm) / torque_limits_nm
     for j, name in enumerate(joint_names):
         over = ratio[:, j] > 1.0
         found.append(
             _violation(
-                "torque", name, t, over, np.abs(dyn.joint_torques_nm[:, j]), torque_limits_nm[j]
+                ViolationKind.TORQUE,
+                name,
+                t,
+                over,
+                np.abs(dyn.joint_torques_nm[:, j]),
+                torque_limits_nm[j],
             )
         )
     if trajectory is not None:

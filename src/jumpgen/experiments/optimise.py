@@ -49,9 +49,8 @@ from jumpgen.errors import ConfigError, JumpgenError, StudyError
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.planning.scenarios import Scenario, parse_scenario
 from jumpgen.robot import ROLES, Robot, load_robot
+from jumpgen.vocabulary import ViolationKind, violation_kind
 
-PLAN_CHECKS = ("pull", "cop", "friction", "torque", "flight_power", "clearance")
-"""The kinds of the plan's feasibility checks (`jumpgen.dynamics.feasibility`)."""
 INVALID = 1.0
 """Objective of an invalid candidate, plus how far it is off (every valid one is < 0)."""
 OPTIMISER_KEYS = ("maxiter", "popsize", "seed", "tol")
@@ -94,7 +93,7 @@ class OptimiseProblem:
     keys: tuple[str, ...]
     bounds: tuple[tuple[float, float], ...]
     caps_w: Mapping[str, float]
-    plan_checks: tuple[str, ...]
+    plan_checks: tuple[ViolationKind, ...]
     base: Mapping[str, Mapping[str, Any]]
     optimiser: Mapping[str, Any]
     robot: str | None
@@ -149,11 +148,14 @@ def _caps(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
     return out
 
 
-def _plan_checks(path: Path, data: Mapping[str, Any]) -> tuple[str, ...]:
-    checks = data.get("plan_checks", list(PLAN_CHECKS))
-    if not isinstance(checks, list) or not set(checks) <= set(PLAN_CHECKS):
-        raise _fail(path, f"plan_checks = {checks!r}: a list of {', '.join(PLAN_CHECKS)}")
-    return tuple(checks)
+def _plan_checks(path: Path, data: Mapping[str, Any]) -> tuple[ViolationKind, ...]:
+    """The plan's checks a candidate must pass (default: every `ViolationKind`)."""
+    checks = data.get("plan_checks", [str(kind) for kind in ViolationKind])
+    listed = checks if isinstance(checks, list) else [None]
+    kinds = [violation_kind(c) if isinstance(c, str) else None for c in listed]
+    if None in kinds:
+        raise _fail(path, f"plan_checks = {checks!r}: a list of {', '.join(ViolationKind)}")
+    return tuple(k for k in kinds if k is not None)
 
 
 def _optimiser(path: Path, data: Mapping[str, Any]) -> dict[str, Any]:

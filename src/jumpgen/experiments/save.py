@@ -8,9 +8,9 @@ from typing import Any
 from jumpgen.config import JumpgenConfig, config_to_dict
 from jumpgen.experiments.pipeline import PlannedJump
 from jumpgen.planning.references import references_table
-from jumpgen.planning.slip import GRAVITY_M_S2 as G
 from jumpgen.results import PLAN_JSON, REFERENCES_CSV, TRAJECTORY_CSV, write_csv, write_json
 from jumpgen.results.schema import site_force_columns
+from jumpgen.vocabulary import GRAVITY_M_S2 as G
 
 
 def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:

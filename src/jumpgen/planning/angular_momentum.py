@@ -32,8 +32,9 @@ from typing import Literal
 import numpy as np
 
 from jumpgen.planning.quintic import QuinticSegment, rest_to_rest
-from jumpgen.planning.slip import GRAVITY_M_S2, SlipComTrajectory
+from jumpgen.planning.slip import SlipComTrajectory
 from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray
+from jumpgen.vocabulary import GRAVITY_M_S2
 
 Anchor = Literal["tiptoe_start", "takeoff"]
 

@@ -5,18 +5,23 @@ from __future__ import annotations
 from enum import Enum
 
 from jumpgen.errors import ConfigError
+from jumpgen.vocabulary import ScenarioKey
 
 
 class Scenario(Enum):
-    """No Swing (arms fixed), Add Swing (No Swing plan + arm swing), Arm Swing (Eq. 2)."""
+    """No Swing (arms fixed), Add Swing (No Swing plan + arm swing), Arm Swing (Eq. 2).
 
-    NO_SWING = "no_swing"
-    ADD_SWING = "add_swing"
-    ARM_SWING = "arm_swing"
+    Each member's value is its key (`jumpgen.vocabulary.ScenarioKey`, the one definition the
+    report shares).
+    """
+
+    NO_SWING = ScenarioKey.NO_SWING
+    ADD_SWING = ScenarioKey.ADD_SWING
+    ARM_SWING = ScenarioKey.ARM_SWING
 
     @property
     def key(self) -> str:
-        """Identifier for files and tables, e.g. ``"no_swing"``."""
+        """Identifier for files and tables, e.g. ``"no_swing"`` (a `ScenarioKey`)."""
         return self.value
 
     @property

@@ -26,10 +26,10 @@ from scipy.integrate import solve_ivp
 from jumpgen.config.params import SlipParams
 from jumpgen.errors import PlanError
 from jumpgen.planning.trajectory import ClampedTrajectory, FloatArray, Trajectory
+from jumpgen.vocabulary import GRAVITY_M_S2
 
 log = logging.getLogger(__name__)
 
-GRAVITY_M_S2 = 9.81
 _RTOL, _ATOL = 1e-10, 1e-12
 
 

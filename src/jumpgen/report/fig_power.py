@@ -21,6 +21,7 @@ from jumpgen.report.plotting import (
 )
 from jumpgen.results import number_or_none
 from jumpgen.results.schema import joint_columns
+from jumpgen.vocabulary import Role, ScenarioKey
 
 
 def role_power(res: Results, s: ScenarioData, role: str) -> np.ndarray:
@@ -129,7 +130,7 @@ def bars_figure(res: Results) -> Figure:
     axes[0].set_ylabel("jump height [m]", fontsize=FONT_SIZE)
     axes[0].set_title("Jump height (apex COM − standing COM)", fontsize=FONT_SIZE + 1)
     _bars(axes[1], keys, knee, "W", 0)
-    paper_knee = PAPER_PEAK_POWER_W["knee"]["arm_swing"] or 0.0
+    paper_knee = PAPER_PEAK_POWER_W[Role.KNEE][ScenarioKey.ARM_SWING] or 0.0
     axes[1].axhline(
         paper_knee, color="black", linestyle="--", linewidth=1.0, label=f"paper {paper_knee:.0f} W"
     )

@@ -22,11 +22,15 @@ from jumpgen.report.fig_power import bars_figure, power_figure
 from jumpgen.report.load import Results
 from jumpgen.report.palette import scenario_label
 from jumpgen.report.plotting import save
+from jumpgen.vocabulary import ScenarioKey
 
 logger = logging.getLogger(__name__)
 
 Progress = Callable[[str], None]
-COMPARISONS: tuple[tuple[str, str], ...] = (("arm_swing", "no_swing"), ("arm_swing", "add_swing"))
+COMPARISONS: tuple[tuple[str, str], ...] = (
+    (ScenarioKey.ARM_SWING, ScenarioKey.NO_SWING),
+    (ScenarioKey.ARM_SWING, ScenarioKey.ADD_SWING),
+)
 
 
 @dataclass(frozen=True)

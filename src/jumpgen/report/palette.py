@@ -4,19 +4,21 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-SCENARIO_ORDER: tuple[str, ...] = ("no_swing", "add_swing", "arm_swing")
+from jumpgen.vocabulary import ROLES, SCENARIO_KEYS, ScenarioKey
+
+SCENARIO_ORDER: tuple[str, ...] = SCENARIO_KEYS
 """The paper's three scenarios in the order they are shown."""
 
 SCENARIO_LABELS: dict[str, str] = {
-    "no_swing": "No Swing",
-    "add_swing": "Add Swing",
-    "arm_swing": "Arm Swing",
+    ScenarioKey.NO_SWING: "No Swing",
+    ScenarioKey.ADD_SWING: "Add Swing",
+    ScenarioKey.ARM_SWING: "Arm Swing",
 }
 
 SCENARIO_COLOURS: dict[str, str] = {
-    "no_swing": "#7f7f7f",
-    "add_swing": "#ff7f0e",
-    "arm_swing": "#1f77b4",
+    ScenarioKey.NO_SWING: "#7f7f7f",
+    ScenarioKey.ADD_SWING: "#ff7f0e",
+    ScenarioKey.ARM_SWING: "#1f77b4",
 }
 
 PHASES: tuple[str, ...] = ("sinking", "push_off", "tiptoe", "flight")
@@ -38,14 +40,8 @@ PHASE_COLOURS: dict[str, str] = {
     "flight": "#e5e5e5",
 }
 
-ROLE_LABELS: dict[str, str] = {
-    "shoulder": "Shoulder",
-    "elbow": "Elbow",
-    "trunk": "Trunk",
-    "hip": "Hip",
-    "knee": "Knee",
-    "ankle": "Ankle",
-}
+ROLE_LABELS: dict[str, str] = {role: role.capitalize() for role in ROLES}
+"""The display name of each role (``Shoulder`` … ``Ankle``)."""
 
 FALLBACK_COLOUR = "#2ca02c"
 FALLBACK_PHASE_COLOUR = "#e0d8f0"

@@ -14,16 +14,21 @@ from jumpgen.errors import ResultsError
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
 from jumpgen.report.verdict import Verdict, summary_verdicts
 from jumpgen.results import number_or_none
+from jumpgen.vocabulary import SCENARIO_KEYS, Role, ScenarioKey
 
 PAPER_PEAK_POWER_W: dict[str, dict[str, float | None]] = {
-    "shoulder": {"no_swing": None, "add_swing": 500.0, "arm_swing": 350.0},
-    "elbow": {"no_swing": None, "add_swing": 80.0, "arm_swing": 200.0},
-    "trunk": {"no_swing": 80.0, "add_swing": 420.0, "arm_swing": 100.0},
-    "hip": {"no_swing": 120.0, "add_swing": 200.0, "arm_swing": 150.0},
-    "knee": {"no_swing": 400.0, "add_swing": 400.0, "arm_swing": 400.0},
-    "ankle": {"no_swing": 300.0, "add_swing": 250.0, "arm_swing": 300.0},
+    role: dict(zip(SCENARIO_KEYS, watts, strict=True))
+    for role, watts in (
+        (Role.SHOULDER, (None, 500.0, 350.0)),
+        (Role.ELBOW, (None, 80.0, 200.0)),
+        (Role.TRUNK, (80.0, 420.0, 100.0)),
+        (Role.HIP, (120.0, 200.0, 150.0)),
+        (Role.KNEE, (400.0, 400.0, 400.0)),
+        (Role.ANKLE, (300.0, 250.0, 300.0)),
+    )
 }
-"""Table II of the paper: maximum instantaneous output per pitch role [W] (– = None)."""
+"""Table II of the paper: maximum instantaneous output per pitch role [W] (– = None), the
+columns No Swing, Add Swing, Arm Swing (`SCENARIO_KEYS` order)."""
 
 PAPER_HEIGHT_RATIO = 4.0
 """The paper's claim: Arm Swing jumps "almost four times" as high as No Swing."""
@@ -222,7 +227,7 @@ def _height(scen: Mapping[str, Mapping[str, Any]], key: str) -> float | None:
 
 def ratio_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
     """Return the sentence comparing our Arm Swing / No Swing height ratio with the paper's."""
-    arm, no = _height(scen, "arm_swing"), _height(scen, "no_swing")
+    arm, no = _height(scen, ScenarioKey.ARM_SWING), _height(scen, ScenarioKey.NO_SWING)
     claim = 'paper: "almost four times" (≈ 4)'
     if arm is None or no is None:
         return f"Jump height ratio Arm Swing / No Swing: not available here ({claim})."
@@ -247,7 +252,7 @@ def ratio_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
 
 def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
     """Return the sentence checking the paper's 'Add Swing lower than No Swing'."""
-    add, no = _height(scen, "add_swing"), _height(scen, "no_swing")
+    add, no = _height(scen, ScenarioKey.ADD_SWING), _height(scen, ScenarioKey.NO_SWING)
     claim = "paper: Add Swing jumps lower than No Swing"
     if add is None or no is None:
         return f"Add Swing vs No Swing: not available here ({claim})."

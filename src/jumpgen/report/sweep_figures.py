@@ -36,11 +36,15 @@ from jumpgen.report.palette import ordered_scenarios, scenario_colour, scenario_
 from jumpgen.report.paper_tables import PAPER_HEIGHT_RATIO, PAPER_PEAK_POWER_W
 from jumpgen.report.plotting import DPI, FONT_SIZE, figure_legend, new_figure
 from jumpgen.results.sweep_table import IDENTITY, SWEEP_JSON, SWEEP_PARQUET, read_sweep_table
+from jumpgen.vocabulary import ScenarioKey
 
 HUMAN_ARM_GAIN = (1.1, 1.4)
 """Jump height with arm swing over without it in people: roughly 10-40 % more (Harman et al.
 1990, Lees et al. 2004, Feltner et al. 1999)."""
-RATIOS = (("arm_swing", "Arm / No Swing", "#1f77b4"), ("add_swing", "Add / No Swing", "#ff7f0e"))
+RATIOS = (
+    (ScenarioKey.ARM_SWING, "Arm / No Swing", "#1f77b4"),
+    (ScenarioKey.ADD_SWING, "Add / No Swing", "#ff7f0e"),
+)
 STYLES: tuple[Literal["-", "--", ":", "-."], ...] = ("-", "--", ":", "-.")
 MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*")
 
@@ -131,7 +135,7 @@ def points(data: SweepData) -> list[dict[str, Any]]:
         )
         entry["rows"][row["scenario"]] = row
     for entry in by_point.values():
-        base = _height(entry["rows"].get("no_swing", {}))
+        base = _height(entry["rows"].get(ScenarioKey.NO_SWING, {}))
         entry["ratio"] = {
             key: _height(entry["rows"].get(key, {})) / base if base > 0 else math.nan
             for key, _, _ in RATIOS
@@ -188,7 +192,7 @@ def _x_axis(ax: Axes, key: str, positions: Mapping[Any, float] | None) -> None:
 
 def drawn_ratios(scenarios: Sequence[str]) -> list[tuple[str, str, str]]:
     """The height ratios a sweep can draw: the scenario and No Swing both ran."""
-    return [r for r in RATIOS if r[0] in scenarios and "no_swing" in scenarios]
+    return [r for r in RATIOS if r[0] in scenarios and ScenarioKey.NO_SWING in scenarios]
 
 
 def target_drawn(data: SweepData, key: str) -> bool:

@@ -8,7 +8,7 @@ Drawn from the saved files only:
 
 * the plan's dynamics verdict, ``dynamics`` of ``<scenario>/plan.json`` (also copied into the
   scenario's ``summary.json`` entry): each violation's kind, where, worst value and what was
-  allowed, with its unit (`VIOLATION_KINDS`, the units of `results.schema.VIOLATION_UNITS`);
+  allowed, with its unit (`VIOLATION_WORDING`, the units of `jumpgen.vocabulary.ViolationKind`);
 * the simulation's servo saturation, ``tracking.torque_ratio_max`` and
   ``tracking.torque_ratio_joint`` of ``summary.json``: a joint whose simulated torque reached
   `SATURATION_RATIO` of its limit asked for more than its motor gives (MuJoCo clips it).
@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.results import PLAN_JSON, number_or_none
-from jumpgen.results.schema import VIOLATION_UNITS
+from jumpgen.vocabulary import ViolationKind, violation_kind, violation_unit
 
 DIGITS = 3
 """Significant digits of the values shown (whole numbers from 100 on)."""
@@ -33,10 +33,10 @@ SATURATION_RATIO = 0.999
 
 
 @dataclass(frozen=True)
-class ViolationKind:
+class ViolationWording:
     """How one kind of plan violation reads.
 
-    The unit of its worst value and limit is the schema's (`VIOLATION_UNITS`).
+    The unit of its worst value and limit is the kind's (`ViolationKind.unit`).
 
     Attributes:
         template: The headline, with ``{where}`` (the joint or contact point, empty for the
@@ -51,32 +51,34 @@ class ViolationKind:
     worst_text: str = ""
 
 
-VIOLATION_KINDS: dict[str, ViolationKind] = {
-    "pull": ViolationKind(
+VIOLATION_WORDING: dict[ViolationKind, ViolationWording] = {
+    ViolationKind.PULL: ViolationWording(
         "the floor would pull: vertical force {worst} < {limit}", "the floor cannot pull"
     ),
-    "cop": ViolationKind(
+    ViolationKind.COP: ViolationWording(
         "CoP {worst} outside its support (kept {limit} inside heel and toe)",
         "the margin the CoP keeps inside heel and toe",
         " outside the support narrowed by the margin",
     ),
-    "friction": ViolationKind(
+    ViolationKind.FRICTION: ViolationWording(
         "friction: contact wrench error {worst} > {limit}",
         "the wrench tolerance",
     ),
-    "torque": ViolationKind("{where}torque {worst} > {limit}", "the joint's torque limit"),
-    "flight_power": ViolationKind(
+    ViolationKind.TORQUE: ViolationWording(
+        "{where}torque {worst} > {limit}", "the joint's torque limit"
+    ),
+    ViolationKind.FLIGHT_POWER: ViolationWording(
         "{where}flight power {worst} > {limit} (its ground peak)",
         "its role's ground-phase peak",
     ),
-    "clearance": ViolationKind(
+    ViolationKind.CLEARANCE: ViolationWording(
         "{where}below its take-off height in flight: {worst} < {limit}",
         "no foot lower than at take-off while the COM is above its take-off height",
         " from its take-off height",
     ),
 }
 """Each kind of `jumpgen.dynamics.feasibility.DynamicViolation`: its wording."""
-_UNKNOWN = ViolationKind("{where}{kind}: worst {worst}, allowed {limit}", "allowed")
+_UNKNOWN = ViolationWording("{where}{kind}: worst {worst}, allowed {limit}", "allowed")
 
 
 def quantity(value: float | None, unit: str, digits: int = DIGITS) -> str:
@@ -93,9 +95,10 @@ def quantity(value: float | None, unit: str, digits: int = DIGITS) -> str:
     return f"{text} {unit}" if unit else text
 
 
-def kind_of(kind: str) -> ViolationKind:
-    """The reading of a violation kind (a generic one for an unknown kind)."""
-    return VIOLATION_KINDS.get(kind, _UNKNOWN)
+def wording_of(kind: str) -> ViolationWording:
+    """The reading of a violation kind (a generic one for a kind this version lacks)."""
+    known = violation_kind(kind)
+    return _UNKNOWN if known is None else VIOLATION_WORDING.get(known, _UNKNOWN)
 
 
 def violation_text(v: Mapping[str, Any]) -> str:
@@ -105,13 +108,13 @@ def violation_text(v: Mapping[str, Any]) -> str:
         v: One entry of plan.json ``dynamics.violations``.
     """
     kind = str(v.get("kind"))
-    k = kind_of(kind)
+    k = wording_of(kind)
     where = str(v.get("where", ""))
     return k.template.format(
         where="" if where in ("", "contacts") else f"{where} ",
         kind=kind,
-        worst=quantity(number_or_none(v.get("worst")), VIOLATION_UNITS.get(kind, "")),
-        limit=quantity(number_or_none(v.get("limit")), VIOLATION_UNITS.get(kind, "")),
+        worst=quantity(number_or_none(v.get("worst")), violation_unit(kind)),
+        limit=quantity(number_or_none(v.get("limit")), violation_unit(kind)),
     )
 
 
@@ -122,13 +125,13 @@ def violation_line(v: Mapping[str, Any]) -> str:
     (the joint's torque limit)``.
     """
     kind = str(v.get("kind"))
-    k = kind_of(kind)
+    k = wording_of(kind)
     t0 = number_or_none(v.get("time_s"))
     dt = number_or_none(v.get("duration_s"))
     worst = number_or_none(v.get("worst"))
     limit = number_or_none(v.get("limit"))
     when = "" if t0 is None else f" from {t0:.3f} s for {0.0 if dt is None else dt:.3f} s"
-    unit = VIOLATION_UNITS.get(kind, "")
+    unit = violation_unit(kind)
     return (
         f"{kind} at {v.get('where', '?')}{when}: worst {quantity(worst, unit)}{k.worst_text}, "
         f"allowed {quantity(limit, unit)} ({k.limit_text})"

@@ -50,11 +50,11 @@ from jumpgen.results.schema import (
     PLAN_JSON,
     REFERENCES_CSV,
     TRAJECTORY_CSV,
-    VIOLATION_UNITS,
     site_force_columns,
 )
 from jumpgen.robot import Robot, load_robot
 from jumpgen.robot.info import joint_limits
+from jumpgen.vocabulary import ViolationKind, violation_unit
 
 FloatArray = npt.NDArray[np.float64]
 FORMATS = ("csv", "npz")
@@ -202,7 +202,7 @@ def plan_verdict(folder: Path, scenario: str) -> dict[str, Any]:
             "torque_ratio_max": dyn.get("torque_ratio_max"),
             "cop_margin_min_m": dyn.get("cop_margin_min_m"),
             "violations": [
-                {**v, "unit": VIOLATION_UNITS.get(str(v["kind"]), "")} for v in dyn["violations"]
+                {**v, "unit": violation_unit(str(v["kind"]))} for v in dyn["violations"]
             ],
         }
     except OSError as exc:
@@ -222,10 +222,10 @@ def broken_limits(verdict: Mapping[str, Any]) -> str:
     parts = []
     for kind, items in by_kind.items():
         worst = max(items, key=lambda v: abs(float(v["worst"]) - float(v["limit"])))
-        unit = VIOLATION_UNITS.get(kind, "")
+        unit = violation_unit(kind)
         where = str(worst["where"])
         if len(items) > 1:
-            what = "points" if kind == "clearance" else "joints"
+            what = "points" if kind == ViolationKind.CLEARANCE else "joints"
             names = ", ".join(str(v["where"]) for v in items)
             where = f"{names if len(items) <= 3 else f'{len(items)} {what}'}, worst {where}"
         sign = "<" if float(worst["worst"]) < float(worst["limit"]) else ">"

@@ -202,14 +202,3 @@ Not a file of every scenario folder, so not in `CSV_FILES`."""
 
 CSV_FILES = (REFERENCES_CSV, TRAJECTORY_CSV, SIM_CSV)
 """The CSV files of every scenario folder."""
-
-
-VIOLATION_UNITS: dict[str, str] = {
-    "pull": "N",
-    "cop": "m",
-    "friction": "N",
-    "torque": "N·m",
-    "flight_power": "W",
-    "clearance": "m",
-}
-"""Unit of a plan.json ``dynamics.violations`` entry's ``worst`` and ``limit``, per kind."""

@@ -12,9 +12,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-NAN_TEXT = "nan"
-"""How a CSV cell writes an undefined number (``float("nan")`` reads it back)."""
-
 
 def format_number(x: float, digits: int) -> str:
     """A CSV cell: `x` with `digits` significant digits, ``nan`` when undefined."""

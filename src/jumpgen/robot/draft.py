@@ -43,18 +43,19 @@ from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
 from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, check_utf8_path, load_spec
 from jumpgen.robot.stance import com_over_foot
+from jumpgen.vocabulary import Role
 
 logger = logging.getLogger(__name__)
 
 FloatArray = npt.NDArray[np.float64]
 
 ROLE_WORDS: dict[str, tuple[tuple[str, ...], ...]] = {
-    "shoulder": (("shoulder", "pitch"), ("shoulder",)),
-    "elbow": (("elbow",),),
-    "trunk": (("waist", "pitch"), ("torso", "pitch"), ("trunk", "pitch"), ("chest", "pitch")),
-    "hip": (("hip", "pitch"), ("hip",)),
-    "knee": (("knee",),),
-    "ankle": (("ankle", "pitch"), ("ankle",)),
+    Role.SHOULDER: (("shoulder", "pitch"), ("shoulder",)),
+    Role.ELBOW: (("elbow",),),
+    Role.TRUNK: (("waist", "pitch"), ("torso", "pitch"), ("trunk", "pitch"), ("chest", "pitch")),
+    Role.HIP: (("hip", "pitch"), ("hip",)),
+    Role.KNEE: (("knee",),),
+    Role.ANKLE: (("ankle", "pitch"), ("ankle",)),
 }
 """Per role, the name word sets tried in order (every word of a set must be in the name)."""
 PITCH_AXIS_MIN = 0.9

@@ -44,18 +44,17 @@ from jumpgen.config.tomlfile import not_a_file, read_toml
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
+from jumpgen.vocabulary import ROLES as ROLES  # re-exported: the robot layer's role order
+from jumpgen.vocabulary import Role
 
-ROLES: tuple[str, ...] = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
-"""The six sagittal pitch roles of the paper, in the order of every 6-vector of role values."""
-
-OPTIONAL_ROLES: tuple[str, ...] = ("trunk",)
+OPTIONAL_ROLES: tuple[Role, ...] = (Role.TRUNK,)
 """Roles a robot may lack: without a trunk pitch the torso moves with the pelvis."""
-ROLE_NEEDED_FOR: dict[str, str] = {
-    "shoulder": "the arm swing (Add Swing, Arm Swing) and the arms' share of the momentum",
-    "elbow": "the arm swing splines (shoulder and elbow keyframes, Fig. 4)",
-    "hip": "the leg that carries the COM height (Eqs. 1-2) and the COM Jacobian (Eq. 4)",
-    "knee": "the leg that carries the COM height (Eqs. 1-2) and the 400 W power cap",
-    "ankle": "the heel raise onto the tiptoe and the foot posture rules",
+ROLE_NEEDED_FOR: dict[Role, str] = {
+    Role.SHOULDER: "the arm swing (Add Swing, Arm Swing) and the arms' share of the momentum",
+    Role.ELBOW: "the arm swing splines (shoulder and elbow keyframes, Fig. 4)",
+    Role.HIP: "the leg that carries the COM height (Eqs. 1-2) and the COM Jacobian (Eq. 4)",
+    Role.KNEE: "the leg that carries the COM height (Eqs. 1-2) and the 400 W power cap",
+    Role.ANKLE: "the heel raise onto the tiptoe and the foot posture rules",
 }
 """Why the method cannot do without each required role (the error message says so)."""
 SITES: tuple[str, ...] = ("toe", "heel")

@@ -136,7 +136,7 @@ def peak_powers(
 
     A role the robot lacks (absent from `roles`) has no joint and no power: NaN.
     """
-    out = {}
+    out: dict[str, float] = {}
     for role in ROLES:
         if role not in roles:
             out[role] = NAN
@@ -226,7 +226,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
 
 def empty_metrics(status: SimStatus) -> JumpMetrics:
     """Metrics of a run that recorded nothing (diverged while settling): all NaN."""
-    nan_roles = dict.fromkeys(ROLES, NAN)
+    nan_roles: dict[str, float] = dict.fromkeys(ROLES, NAN)
     return JumpMetrics(
         status=status.value,
         standing_com_z_m=NAN,

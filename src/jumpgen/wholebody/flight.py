@@ -23,9 +23,9 @@ import numpy as np
 import pinocchio as pin
 
 from jumpgen.planning.flight_joints import JointFlight, JointLimits, joint_flight, sample_flights
-from jumpgen.planning.slip import GRAVITY_M_S2 as G
+from jumpgen.vocabulary import GRAVITY_M_S2 as G
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES
+from jumpgen.wholebody.layout import BASE, JOINT_PART, N_ROLES, N_STATE
 from jumpgen.wholebody.sagittal import SagittalMap
 
 
@@ -114,8 +114,8 @@ def role_flights(
     the share of its torque limit tries again with its whole torque limit before it is
     reported.
     """
-    ds, dds = takeoff.state_rate[ROLES], takeoff.state_acceleration[ROLES]
-    s = takeoff.state[ROLES] + 0.5 * dt * ds
+    ds, dds = takeoff.state_rate[JOINT_PART], takeoff.state_acceleration[JOINT_PART]
+    s = takeoff.state[JOINT_PART] + 0.5 * dt * ds
     t_start = t_takeoff + 0.5 * dt
     out = []
     for r in range(N_ROLES):
@@ -171,7 +171,7 @@ def flight_motion(
     rates = np.empty((len(ts), N_STATE))
     s = takeoff.state + takeoff.state_rate * dt  # the base one step after take-off
     for k, t in enumerate(ts):
-        s[ROLES] = roles[k]
+        s[JOINT_PART] = roles[k]
         # The rate of a sample is the mean velocity over the step after it (Euler), so the
         # ballistic reference's mean velocity over [τ, τ + dt] is v0 - g τ (v0: the last
         # ground step's), and its position at τ is c0 + v0 τ + g τ (dt - τ) / 2.
@@ -184,8 +184,8 @@ def flight_motion(
         com = kin.com_world[[0, 2]]
         rhs = np.concatenate((dc_ref + com_gain_1_s * (c_ref - com), [takeoff.L_y]))
         rate = np.zeros(N_STATE)
-        rate[ROLES] = role_rates[k]
-        rate[BASE] = np.linalg.solve(rows[:, BASE], rhs - rows[:, ROLES] @ role_rates[k])
+        rate[JOINT_PART] = role_rates[k]
+        rate[BASE] = np.linalg.solve(rows[:, BASE], rhs - rows[:, JOINT_PART] @ role_rates[k])
         states[k], rates[k] = s, rate
         s = s + rate * dt
     return states, rates

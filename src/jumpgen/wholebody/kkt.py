@@ -37,7 +37,7 @@ from scipy.optimize import lsq_linear
 
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.layout import BASE, N_STATE, ROLES
+from jumpgen.wholebody.layout import BASE, JOINT_PART, N_STATE
 from jumpgen.wholebody.limits import Limit
 from jumpgen.wholebody.tasks import (
     GROUND_TASKS,
@@ -156,7 +156,7 @@ class KKTSolver:
         n = N_STATE
         # Fortran order: LAPACK's own layout, so dgesv copies K without transposing it
         K = np.zeros((n + n_rows, n + n_rows), order="F")
-        K[ROLES, ROLES] = np.diag(self.joint_weights)
+        K[JOINT_PART, JOINT_PART] = np.diag(self.joint_weights)
         self._K, self._rhs = K, np.zeros(n + n_rows)
         self.task_jacobian, self.rate_target = K[n:, :n], self._rhs[n:]
         # the transposed block and its source, as views made once (slicing costs per step)
@@ -291,7 +291,7 @@ class KKTSolver:
         stay exact.
         """
         x = self._bounded_lsq(lo, hi)
-        r = x[ROLES]
+        r = x[JOINT_PART]
         at = (r >= hi - ACTIVE_TOL) | (r <= lo + ACTIVE_TOL)
         return StepSolution(x, True, tuple(int(j) for j in np.nonzero(at)[0]))
 
@@ -303,9 +303,9 @@ class KKTSolver:
         hard = np.arange(self._hard.start, self._hard.stop)
         soft = np.array([i for i in range(self._hard.stop, len(A)) if A[i].any()])
         B_inv = np.linalg.inv(A[hard, BASE])
-        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, ROLES]  # base rates = c0 + C θ̇
+        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, JOINT_PART]  # base rates = c0 + C θ̇
         w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
-        G = A[soft, BASE] @ C + A[soft, ROLES]
+        G = A[soft, BASE] @ C + A[soft, JOINT_PART]
         h = rhs[soft] - A[soft, BASE] @ c0
         lhs = np.vstack((np.diag(np.sqrt(self.joint_weights)), w * G))
         rhs_ls = np.concatenate((np.zeros(len(self.joint_weights)), w[:, 0] * h))

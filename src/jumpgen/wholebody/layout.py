@@ -10,14 +10,12 @@ The rows of the step are named by their tasks: `jumpgen.wholebody.tasks.TASK_ROW
 
 from __future__ import annotations
 
+from jumpgen.vocabulary import ROLES
+
 #: Size of the reduced state: 3 base coordinates + 6 pitch roles.
 N_STATE = 9
-#: The pitch roles in state order (``s[ROLES]``); the robot spec maps each onto both sides.
-ROLE_NAMES = ("shoulder", "elbow", "trunk", "hip", "knee", "ankle")
-#: Number of pitch roles.
-N_ROLES = len(ROLE_NAMES)
-#: Index of each pitch role in the 6-vector of role angles ``s[ROLES]``.
-ROLE_INDEX = {name: i for i, name in enumerate(ROLE_NAMES)}
+#: Number of pitch roles (`jumpgen.vocabulary.ROLES`, in state order: ``s[JOINT_PART]``).
+N_ROLES = len(ROLES)
 
 #: Base x, world [m].
 BASE_X = 0
@@ -25,15 +23,13 @@ BASE_X = 0
 BASE_Z = 1
 #: Base pitch about +y [rad].
 BASE_PITCH = 2
-#: Pitch-role angles [rad], in `ROLE_NAMES` order.
+#: Pitch-role angles [rad], in `jumpgen.vocabulary.ROLES` order.
 SHOULDER, ELBOW, TRUNK, HIP, KNEE, ANKLE = range(3, N_STATE)
 
 #: The base coordinates ``[x_0, z_0, pitch_0]``.
 BASE = slice(BASE_X, BASE_PITCH + 1)
-#: The base position ``[x_0, z_0]`` [m].
-BASE_POSITION = slice(BASE_X, BASE_Z + 1)
 #: The six pitch-role angles (the joint part of ``s``) [rad].
-ROLES = slice(SHOULDER, N_STATE)
+JOINT_PART = slice(SHOULDER, N_STATE)
 #: The arm roles ``[θ_shoulder, θ_elbow]`` [rad].
 ARM = slice(SHOULDER, ELBOW + 1)
 #: Columns whose sum is the foot pitch (all pitch axes parallel, Eq. 10): base pitch, hip,

@@ -21,8 +21,8 @@ import pinocchio as pin
 from jumpgen.config import JumpgenConfig
 from jumpgen.planning.references import References
 from jumpgen.planning.scenarios import Scenario
-from jumpgen.planning.slip import GRAVITY_M_S2
 from jumpgen.robot import ROLES, Robot
+from jumpgen.vocabulary import GRAVITY_M_S2
 from jumpgen.wholebody.flight import FlightLimits
 from jumpgen.wholebody.ground_phase import GroundPhase, integrate_ground
 from jumpgen.wholebody.problem import build_problem

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, ROLE_NAMES, SHOULDER
+from jumpgen.vocabulary import ROLES
+from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, SHOULDER
 
 #: Index of the base pitch rate (angular y, base frame) in Pinocchio's free-flyer velocity.
 V_BASE_PITCH_RATE = 4
@@ -40,7 +41,7 @@ class SagittalMap:
 
     def role_v_index(self, role: str) -> int:
         """Index in ``v`` of the (left) joint of pitch role ``role``."""
-        return self.role_v_idx[ROLE_NAMES.index(role)][0]
+        return self.role_v_idx[ROLES.index(role)][0]
 
     def velocity_map(self, pitch: float) -> np.ndarray:
         """Matrix ``T`` (nv, 9) with ``v_full = T @ ṡ`` (Pinocchio base velocity is local)."""
@@ -89,11 +90,11 @@ def build_sagittal_map(
 
     Args:
         model: Pinocchio model with a free-flyer root.
-        role_joints: For each role of `ROLE_NAMES`, its joint names (one or both sides).
+        role_joints: For each role of `ROLES`, its joint names (one or both sides).
         q_template: Full configuration for every coordinate outside the reduced state.
     """
     q_idx, v_idx = [], []
-    for role in ROLE_NAMES:
+    for role in ROLES:
         jids = [model.getJointId(name) for name in role_joints[role]]
         q_idx.append(tuple(model.joints[j].idx_q for j in jids))
         v_idx.append(tuple(model.joints[j].idx_v for j in jids))

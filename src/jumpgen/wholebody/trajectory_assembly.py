@@ -17,7 +17,7 @@ from jumpgen.wholebody.flight import (
 )
 from jumpgen.wholebody.ground_phase import GroundPhase
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.layout import ARM, BASE, ROLES
+from jumpgen.wholebody.layout import ARM, BASE, JOINT_PART
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.reference_samples import ReferenceSamples
 from jumpgen.wholebody.tasks import HARD_ROWS, TASK_ROWS, AngularMomentumTask, ComTask
@@ -39,8 +39,8 @@ def com_jacobian_sigma_min(
     against the joint rates: ``J_G`` (2, 6).
     """
     J = task_jacobian
-    Jp = -np.linalg.solve(J[:, hard, BASE], J[:, hard, ROLES])
-    J_G = J[:, com, ROLES] + J[:, com, BASE] @ Jp
+    Jp = -np.linalg.solve(J[:, hard, BASE], J[:, hard, JOINT_PART])
+    J_G = J[:, com, JOINT_PART] + J[:, com, BASE] @ Jp
     # σ_min² is the smaller eigenvalue of the 2×2 Gram matrix J_G J_Gᵀ (closed form)
     G = J_G @ np.swapaxes(J_G, 1, 2)
     half_tr = 0.5 * (G[:, 0, 0] + G[:, 1, 1])

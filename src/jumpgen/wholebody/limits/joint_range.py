@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.layout import ROLES, SHOULDER
+from jumpgen.wholebody.layout import JOINT_PART, SHOULDER
 from jumpgen.wholebody.limits.limit import Limit, RateBounds
 
 
@@ -42,5 +42,5 @@ class JointRangeLimit(Limit):
 
     def compute_qp_inequalities(self, kin: SagittalKinematics) -> RateBounds:
         """``(lower - θ) / τ ≤ θ̇ ≤ (upper - θ) / τ`` per role [rad/s]."""
-        theta, tau = kin.state[ROLES], self._approach_s
+        theta, tau = kin.state[JOINT_PART], self._approach_s
         return RateBounds((self._lower - theta) / tau, (self._upper - theta) / tau)

@@ -21,7 +21,7 @@ from jumpgen.wholebody.kinematics import SagittalKinematics
 
 @dataclass(frozen=True)
 class RateBounds:
-    """Box bounds on the six pitch-role rates ``ṡ[ROLES]``.
+    """Box bounds on the six pitch-role rates ``ṡ[JOINT_PART]``.
 
     Attributes:
         lower: Lower bounds [rad/s], (6,).
