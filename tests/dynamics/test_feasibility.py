@@ -10,6 +10,7 @@ from jumpgen.dynamics.contact_dynamics import PlannedDynamics
 from jumpgen.dynamics.feasibility import check_dynamics, cop_outside_m
 from jumpgen.experiments.pipeline import PlannedJump
 from jumpgen.robot import Robot
+from jumpgen.vocabulary import ViolationKind
 
 N = 100
 T = np.arange(N) * 0.001
@@ -131,3 +132,16 @@ def test_flight_power_and_clearance_are_reported_from_the_plan(
     lowest = np.min([heights(int(k)) - z0 for k in airborne], axis=0)
     for i, s in enumerate(robot.contact_spheres):
         assert (lowest[i] < -1e-4) == (("clearance", s.site) in found)
+
+
+def test_the_plans_violations_are_typed_and_saved_as_plain_strings(
+    no_swing: PlannedJump,
+) -> None:
+    """Each kind is a `ViolationKind`; plan.json gets its plain string (``where`` stays a str)."""
+    violations = no_swing.feasibility.violations
+    assert violations, "the No Swing plan of the built-in robot has violations to type"
+    for v in violations:
+        assert isinstance(v.kind, ViolationKind) and type(v.where) is str
+        saved = v.to_dict()
+        assert type(saved["kind"]) is str and saved["kind"] == v.kind.value
+        assert list(saved) == ["kind", "where", "time_s", "duration_s", "worst", "limit"]

@@ -23,6 +23,7 @@ from jumpgen.experiments.optimise import (
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.results.sweep_table import read_sweep_table
 from jumpgen.robot import Robot
+from jumpgen.vocabulary import ViolationKind
 
 PROBLEM = """name = "small"
 scenario = "arm-swing"
@@ -63,6 +64,12 @@ def test_a_broken_cap_is_worse_than_any_jump(tmp_path: Path, robot: Robot) -> No
     assert "knee" in ev.reason and "over its 50 W cap" in ev.reason
 
 
+def test_plan_checks_are_violation_kinds_all_by_default(tmp_path: Path) -> None:
+    assert load_problem(_problem(tmp_path)).plan_checks == (ViolationKind.TORQUE,)
+    every = load_problem(_problem(tmp_path, PROBLEM.replace('plan_checks = ["torque"]\n', "")))
+    assert every.plan_checks == tuple(ViolationKind)
+
+
 @pytest.mark.parametrize(
     ("edit", "needle"),
     [
@@ -70,6 +77,8 @@ def test_a_broken_cap_is_worse_than_any_jump(tmp_path: Path, robot: Robot) -> No
         (('"arm.top_time_s"', '"arm.top_tme_s"'), "arm.top_tme_s"),
         (("knee = 400.0", "toe = 400.0"), "caps.peak_power_w.toe: not a role"),
         (('plan_checks = ["torque"]', 'plan_checks = ["torques"]'), "plan_checks"),
+        (('plan_checks = ["torque"]', 'plan_checks = "torque"'), "plan_checks"),
+        (('plan_checks = ["torque"]', "plan_checks = [1]"), "plan_checks"),
         (("maxiter = 1", "maxiter = -1"), "optimiser.maxiter"),
     ],
 )
