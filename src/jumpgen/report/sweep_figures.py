@@ -73,11 +73,6 @@ class SweepData:
     info: Mapping[str, Any]
 
 
-def is_sweep(folder: Path) -> bool:
-    """Whether a folder holds a sweep (its ``sweep.json``)."""
-    return (Path(folder) / SWEEP_JSON).is_file()
-
-
 def load_sweep(folder: Path) -> SweepData:
     """Read a sweep folder.
 

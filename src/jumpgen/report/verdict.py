@@ -160,7 +160,6 @@ class Verdict:
             without a simulation.
         plan_checked: Whether the plan's dynamics verdict was saved (older folders lack it).
         plan_limits: Each broken limit of the plan, as text (left/right twins merged).
-        plan_kinds: The kinds broken, in plan.json order, without repeats.
         plan_violations: How many violations plan.json lists (before merging twins).
         servo_checked: Whether the simulated torques were compared with their limits.
         servo_limits: The saturated servo, as text (empty when none saturated).
@@ -170,16 +169,10 @@ class Verdict:
     status: str
     plan_checked: bool
     plan_limits: tuple[str, ...]
-    plan_kinds: tuple[str, ...]
     plan_violations: int
     servo_checked: bool
     servo_limits: tuple[str, ...]
     torque_ratio_max: float = math.nan
-
-    @property
-    def plan_feasible(self) -> bool:
-        """Whether the saved plan verdict lists no violation (False when not saved)."""
-        return self.plan_checked and not self.plan_limits
 
     @property
     def saturated(self) -> bool:
@@ -238,13 +231,12 @@ def _mapping(x: Any) -> Mapping[str, Any]:
 
 def dynamics_verdict(
     dynamics: Mapping[str, Any] | None,
-) -> tuple[bool, tuple[str, ...], tuple[str, ...], int]:
-    """(checked, broken limits as text, kinds broken, violations) of plan.json ``dynamics``."""
+) -> tuple[bool, tuple[str, ...], int]:
+    """(checked, broken limits as text, violations) of plan.json ``dynamics``."""
     if not isinstance(dynamics, Mapping) or not isinstance(dynamics.get("violations"), list):
-        return False, (), (), 0
+        return False, (), 0
     violations = [v for v in dynamics["violations"] if isinstance(v, Mapping)]
-    kinds = tuple(dict.fromkeys(str(v.get("kind")) for v in violations))
-    return True, tuple(_grouped(violations)), kinds, len(violations)
+    return True, tuple(_grouped(violations)), len(violations)
 
 
 def servo_verdict(tracking: Mapping[str, Any] | None) -> tuple[bool, tuple[str, ...], float]:
@@ -269,10 +261,10 @@ def scenario_verdict(metrics: Mapping[str, Any], plan: Mapping[str, Any] | None 
     dynamics = _mapping(plan).get("dynamics") if plan is not None else None
     if dynamics is None:
         dynamics = metrics.get("dynamics")
-    checked, limits, kinds, n = dynamics_verdict(dynamics)
+    checked, limits, n = dynamics_verdict(dynamics)
     servo_checked, servo, ratio = servo_verdict(metrics.get("tracking"))
     status = str(metrics.get("status") or ("planned" if plan is not None else "–"))
-    return Verdict(status, checked, limits, kinds, n, servo_checked, servo, ratio)
+    return Verdict(status, checked, limits, n, servo_checked, servo, ratio)
 
 
 def read_plans(folder: Path, keys: Sequence[str]) -> dict[str, Mapping[str, Any]]:
