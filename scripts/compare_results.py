@@ -2,7 +2,7 @@
 
 Usage: python scripts/compare_results.py BEFORE AFTER [--tol 1e-9]
 
-Every number (and every string, list length and key) of the JSON files must agree; numbers
+Every number (and every string, list length and key of BEFORE) of the JSON files must agree; numbers
 to ``--tol``, absolute or relative to the larger magnitude. Wall-clock keys (``*wall*``,
 ``*duration*`` of the command) differ from run to run and are skipped. Exit 0 when equal,
 1 with one line per difference otherwise.
@@ -17,6 +17,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+ADDED: list[str] = []
+"""Keys only in the second folder: new outputs, listed but not counted as differences."""
 SKIPPED_KEYS = ("wall", "elapsed", "created", "version", "command_line", "out_dir", "path")
 
 
@@ -31,15 +33,21 @@ def differences(a: Any, b: Any, where: str, tol: float) -> list[str]:
         for key in sorted(set(a) | set(b)):
             if _skipped(str(key)):
                 continue
-            if key not in a or key not in b:
-                out.append(f"{where}.{key}: only in {'after' if key in b else 'before'}")
+            if key not in b:
+                out.append(f"{where}.{key}: only in before (removed)")
+            elif key not in a:
+                ADDED.append(f"{where}.{key}")
             else:
                 out += differences(a[key], b[key], f"{where}.{key}", tol)
         return out
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             return [f"{where}: length {len(a)} != {len(b)}"]
-        return [d for i, (x, y) in enumerate(zip(a, b, strict=True)) for d in differences(x, y, f"{where}[{i}]", tol)]
+        return [
+            d
+            for i, (x, y) in enumerate(zip(a, b, strict=True))
+            for d in differences(x, y, f"{where}[{i}]", tol)
+        ]
     numbers = (int, float)
     if isinstance(a, numbers) and isinstance(b, numbers) and not isinstance(a, bool):
         if math.isnan(a) and math.isnan(b):
@@ -59,13 +67,18 @@ def json_files(folder: Path) -> list[Path]:
 
 
 def main() -> int:
+    """Compare the folders of the command line; print the differences; 1 if any."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("before", type=Path)
     parser.add_argument("after", type=Path)
     parser.add_argument("--tol", type=float, default=1e-9)
     args = parser.parse_args()
     before, after = json_files(args.before), json_files(args.after)
-    diffs = [f"files: {sorted(map(str, before))} != {sorted(map(str, after))}"] if before != after else []
+    diffs = (
+        [f"files: {sorted(map(str, before))} != {sorted(map(str, after))}"]
+        if before != after
+        else []
+    )
     count = 0
     for name in before:
         if not (args.after / name).exists():
@@ -76,6 +89,8 @@ def main() -> int:
         count += 1
     for line in diffs:
         print(line)
+    for key in ADDED:
+        print(f"new key (not compared): {key}")
     print(f"{count} files compared, {len(diffs)} differences (tol {args.tol:g})")
     return 1 if diffs else 0
 
