@@ -17,8 +17,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-ADDED: list[str] = []
-"""Keys only in the second folder: new outputs, listed but not counted as differences."""
+NEW = "new key (not compared): "
+"""Prefix of a key only in the second folder: a new output, listed, not a difference."""
 SKIPPED_KEYS = ("wall", "elapsed", "created", "version", "command_line", "out_dir", "path")
 
 
@@ -36,7 +36,7 @@ def differences(a: Any, b: Any, where: str, tol: float) -> list[str]:
             if key not in b:
                 out.append(f"{where}.{key}: only in before (removed)")
             elif key not in a:
-                ADDED.append(f"{where}.{key}")
+                out.append(f"{NEW}{where}.{key}")
             else:
                 out += differences(a[key], b[key], f"{where}.{key}", tol)
         return out
@@ -89,8 +89,7 @@ def main() -> int:
         count += 1
     for line in diffs:
         print(line)
-    for key in ADDED:
-        print(f"new key (not compared): {key}")
+    diffs = [d for d in diffs if not d.startswith(NEW)]
     print(f"{count} files compared, {len(diffs)} differences (tol {args.tol:g})")
     return 1 if diffs else 0
 
