@@ -22,6 +22,7 @@ PACKAGE = "jumpgen"
 
 LAYERS = (
     "errors",
+    "vocabulary",
     "jumpgen",
     "config",
     "robot",
@@ -37,8 +38,8 @@ LAYERS = (
 the version), then the subpackages as docs/architecture.md orders them."""
 
 ONLY: dict[str, frozenset[str]] = {
-    "planning": frozenset({"errors", "jumpgen", "config"}),
-    "report": frozenset({"errors", "jumpgen", "config", "robot", "results"}),
+    "planning": frozenset({"errors", "vocabulary", "jumpgen", "config"}),
+    "report": frozenset({"errors", "vocabulary", "jumpgen", "config", "robot", "results"}),
 }
 """Layers allowed fewer imports than all layers to their left: planning is pure numerics, and
 the report draws saved files only (it never imports experiments, which never imports it)."""
@@ -198,4 +199,4 @@ def test_no_import_cycles_between_files() -> None:
 def test_docs_show_the_same_layer_order() -> None:
     text = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
     chain = next(line for line in text.splitlines() if line.startswith("`config` →"))
-    assert [name.strip(" `") for name in chain.split("→")] == list(LAYERS[2:])
+    assert [name.strip(" `") for name in chain.split("→")] == list(LAYERS[3:])

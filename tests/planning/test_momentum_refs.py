@@ -19,7 +19,7 @@ from planning.closed_forms import centroidal_momentum_rate, origin_momentum_rate
 def test_zmp_at_toe_during_tiptoe(refs_all):
     body, refs = refs_all
     for r in refs.values():
-        tl = r.timeline
+        tl = r.phase_plan
         # the ZMP is undefined at take-off itself (vertical ground force 0)
         ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300, endpoint=False)
         x, z = r.com_x.sample(ts), r.com_z.sample(ts)
@@ -31,7 +31,7 @@ def test_zmp_at_toe_during_tiptoe(refs_all):
 def test_zmp_margin_is_kept_on_the_tiptoe(body):
     cfg = dataclasses.replace(JumpgenConfig(), tiptoe=TiptoeParams(zmp_margin_m=0.01))
     r = plan_references(body, cfg, Scenario.NO_SWING)
-    tl = r.timeline
+    tl = r.phase_plan
     ts = np.linspace(tl.t_tiptoe, tl.t_takeoff, 300, endpoint=False)
     x, z = r.com_x.sample(ts), r.com_z.sample(ts)
     zmp = zmp_x_from_momentum(body.mass_kg, x.pos, z.pos, x.acc, z.acc, r.L_y.vel(ts))
@@ -41,13 +41,13 @@ def test_zmp_margin_is_kept_on_the_tiptoe(body):
 def test_momentum_integral_consistent(refs_all):
     _, refs = refs_all
     r = refs[Scenario.NO_SWING]
-    ts = np.linspace(0, r.timeline.t_takeoff, 4001)
+    ts = np.linspace(0, r.phase_plan.t_takeoff, 4001)
     L = r.L_y.pos(ts)
     integral = np.concatenate(
         [[0], np.cumsum(0.5 * np.diff(ts) * (r.L_y.vel(ts)[1:] + r.L_y.vel(ts)[:-1]))]
     )
     np.testing.assert_allclose(L, integral, atol=1e-5)
-    tt = r.timeline.t_tiptoe
+    tt = r.phase_plan.t_tiptoe
     for f in (r.L_y.pos, r.L_y.vel, r.L_y.acc):  # C² across the tiptoe start
         assert abs(f(tt - 1e-10) - f(tt + 1e-10)) < 1e-5
 
@@ -67,7 +67,7 @@ def _quintic(**kw):
 
 def test_quintic_profile_is_zero_at_the_tiptoe_start(body):
     r = plan_references(body, _quintic(), Scenario.NO_SWING)
-    assert abs(r.L_y.pos(r.timeline.t_tiptoe)) < 1e-12
+    assert abs(r.L_y.pos(r.phase_plan.t_tiptoe)) < 1e-12
 
 
 def _zmp_x(body, r, ts):
@@ -87,7 +87,7 @@ def ramp_refs():
 def test_zmp_ramp_moves_the_zmp_from_the_com_to_the_toe(body, ramp_refs):
     """Eq. 3 inverted on the ramp's plan: Z_x = C_x + σ(s) d, σ the quintic smoothstep."""
     for r in ramp_refs.values():
-        tl = r.timeline
+        tl = r.phase_plan
         ts = np.linspace(tl.t_jump + 1e-3, tl.t_tiptoe, 400)
         s = (ts - tl.t_jump) / (tl.t_tiptoe - tl.t_jump)
         sigma = 10 * s**3 - 15 * s**4 + 6 * s**5  # closed form, written out here
@@ -103,10 +103,10 @@ def test_zmp_ramp_momentum_is_the_integral_of_its_rate(ramp_refs):
     from scipy.integrate import quad
 
     r = ramp_refs[Scenario.ARM_SWING]
-    tt = r.timeline.t_tiptoe
+    tt = r.phase_plan.t_tiptoe
     for f in (r.L_y.pos, r.L_y.vel, r.L_y.acc):
         assert abs(f(tt - 1e-10) - f(tt + 1e-10)) < 1e-5
-    t0, t1 = r.timeline.t_jump, r.timeline.t_takeoff
+    t0, t1 = r.phase_plan.t_jump, r.phase_plan.t_takeoff
     rng = np.random.default_rng(3)
     for t in rng.uniform(t0, t1, 8):
         ref, _ = quad(lambda u: float(r.L_y.vel(u)), t0, t, epsabs=1e-12, limit=200)
@@ -131,7 +131,7 @@ def test_takeoff_anchor_needs_the_quintic_profile():
 def test_takeoff_anchor_gives_zero_at_takeoff(body):
     cfg = _quintic(momentum_anchor="takeoff")
     r = plan_references(body, cfg, Scenario.NO_SWING)
-    assert abs(r.L_y.pos(r.timeline.t_takeoff)) < 1e-9
+    assert abs(r.L_y.pos(r.phase_plan.t_takeoff)) < 1e-9
 
 
 def test_origin_and_centroidal_forms_agree():
@@ -182,7 +182,7 @@ def test_arm_references_per_scenario(refs_all):
     a = ArmParams()
     ns, add = refs[Scenario.NO_SWING], refs[Scenario.ADD_SWING]
     assert ns.shoulder.pos(0.3) == a.shoulder_keyframes_rad[0]
-    t_jump = add.timeline.t_jump  # keyframe times count from the start of the jump proper
+    t_jump = add.phase_plan.t_jump  # keyframe times count from the start of the jump proper
     assert abs(add.shoulder.pos(t_jump + a.low_time_s) - a.shoulder_keyframes_rad[1]) < 1e-12
     assert add.slip.t_takeoff == ns.slip.t_takeoff  # Add Swing keeps the No Swing COM
     assert refs[Scenario.ARM_SWING].slip.v_takeoff > ns.slip.v_takeoff
@@ -195,7 +195,7 @@ def test_table_columns_and_phases(refs_all):
     assert tuple(tab) == TABLE_COLUMNS
     n = tab["t"].size
     assert all(v.shape == (n,) for v in tab.values())
-    assert tab["t"][-1] == r.timeline.t_takeoff
+    assert tab["t"][-1] == r.phase_plan.t_takeoff
     assert set(tab["phase"]) == {"shift", "sinking", "push_off", "tiptoe", "flight"}
     tip = FootParams().tiptoe_pitch_rad
     assert tab["foot_pitch"][0] == 0.0 and abs(tab["foot_pitch"][-1] - tip) < 1e-12
@@ -204,7 +204,7 @@ def test_table_columns_and_phases(refs_all):
 
 def test_timeline(refs_all):
     _, refs = refs_all
-    tl = refs[Scenario.NO_SWING].timeline
+    tl = refs[Scenario.NO_SWING].phase_plan
     assert tl.phase_at(0.0) == "shift" and tl.phase_at(tl.t_takeoff) == "flight"
     assert tl.phase_at(tl.t_jump + 1e-9) == "sinking"
     assert abs((tl.t_takeoff - tl.t_tiptoe) / (tl.t_takeoff - tl.t_jump) - 0.3) < 1e-12

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from jumpgen.planning.phase_plan import JumpEvents, PhasePlan, segment
 from jumpgen.robot import ROLES, Robot, apply_roles
+from jumpgen.vocabulary import Phase
 from jumpgen.wholebody.trajectory import JointTrajectory, Residuals
 
 PIN_BASE_NQ = 7
@@ -37,12 +39,16 @@ def trajectory_from_joints(
         a=a,
         state=np.zeros((n, 9)),
         state_rate=np.zeros((n, 9)),
-        phase=np.array(["sinking"] * n),
+        phase=np.array([Phase.SINKING] * n, dtype=object),
         foot_mode=np.array(["flat"] * n),
         joint_names=robot.joint_names,
         joint_q_idx=tuple(range(PIN_BASE_NQ, PIN_BASE_NQ + robot.dof)),
         takeoff_time_s=takeoff_time_s,
         residuals=res,
+        phase_plan=PhasePlan(
+            (segment(Phase.SINKING, float(t[0]), float(t[-1]), ("toe", "heel")),),
+            JumpEvents(float(t[0]), float(t[-1]), float(t[-1]), float(t[-1])),
+        ),
     )
 
 

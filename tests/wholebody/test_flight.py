@@ -96,5 +96,5 @@ def test_the_spring_rule_keeps_the_planned_take_off(robot: Robot) -> None:
     planned = plan_jump(robot, cfg, Scenario.NO_SWING)
     dt = 1.0 / cfg.wholebody.rate_hz  # the last sample of the ground phase
     assert planned.trajectory.takeoff_time_s == pytest.approx(
-        planned.references.timeline.t_takeoff, abs=dt
+        planned.references.phase_plan.t_takeoff, abs=dt
     )

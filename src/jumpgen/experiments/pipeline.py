@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.planning.body import PlanningBody
+from jumpgen.planning.phase_plan import Pause
 from jumpgen.planning.references import References, plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
@@ -48,7 +50,7 @@ def planned_dynamics(
     robot: Robot, cfg: JumpgenConfig, traj: JointTrajectory
 ) -> tuple[PlannedDynamics, DynamicFeasibility]:
     """The inverse dynamics of a joint trajectory and its contact and torque checks."""
-    on_ground = np.asarray(traj.phase) != "flight"
+    on_ground = traj.phase_plan.on_ground(traj.phase)
     loaded = contact_schedule(robot, traj.q, on_ground, cfg.foot.heel_contact_tolerance_m)
     dyn = plan_dynamics(robot, traj.t, traj.q, traj.v, traj.a, loaded)
     feasibility = check_dynamics(
@@ -78,15 +80,20 @@ def _log_infeasibility(scenario: Scenario, feasibility: DynamicFeasibility) -> N
         )
 
 
-def plan_jump(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlannedJump:
+def plan_jump(
+    robot: Robot, cfg: JumpgenConfig, scenario: Scenario, pauses: Sequence[Pause] = ()
+) -> PlannedJump:
     """Plan one scenario: §II-B to §II-E references, then §II-F joint trajectory.
+
+    ``pauses`` are segments inserted into the phase plan where the motion is at rest
+    (`jumpgen.planning.references.plan_references`).
 
     Raises:
         ConfigError: A configuration value does not fit the robot (e.g. an arm keyframe).
         PlanError: The references cannot be planned (e.g. no take-off).
     """
     body = planning_body(robot, cfg)
-    refs = plan_references(body, cfg, scenario)
+    refs = plan_references(body, cfg, scenario, pauses)
     traj = resolve_wholebody(robot, refs, cfg)
     for v in traj.residuals.joint_limit_violations:
         logger.warning(

@@ -14,7 +14,7 @@ from jumpgen.results.schema import site_force_columns
 
 
 def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
-    """The content of plan.json: configuration, phase times, take-off, residuals, dynamics.
+    """The content of plan.json: configuration, phase times and plan, take-off, residuals, dynamics.
 
     The take-off is the joint trajectory's (where the floor stops pushing, with the default
     ``wholebody.takeoff_rule``); the spring model's own unloading time is kept beside it.
@@ -28,18 +28,19 @@ def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
 
 def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
     """`plan_summary` without the configuration: what the plan gives (reads no setting)."""
-    tl = planned.references.timeline
+    plan = planned.references.phase_plan
     traj = planned.trajectory
     vx, vz = traj.takeoff_com_velocity_mps
     return {
         "phase_times_s": {
-            "start": tl.t_start,
-            "lowest": tl.t_lowest,
-            "tiptoe": tl.t_tiptoe,
+            "start": plan.t_start,
+            "lowest": plan.t_lowest,
+            "tiptoe": plan.t_tiptoe,
             "takeoff": traj.takeoff_time_s,
         },
+        "phase_plan": traj.phase_plan.to_list(),
         "takeoff_time_s": traj.takeoff_time_s,
-        "spring_takeoff_time_s": tl.t_takeoff,
+        "spring_takeoff_time_s": plan.t_takeoff,
         "takeoff_velocity_mps": {"x": vx, "z": vz},
         "planned_jump_height_m": (
             traj.takeoff_com_world[1] - planned.body.com_z_m + max(vz, 0.0) ** 2 / (2 * G)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -14,10 +14,12 @@ import numpy as np
 from jumpgen.config import JumpgenConfig
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.experiments.save import plan_outcome, write_plan
+from jumpgen.planning.phase_plan import Pause
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import SIM_CSV, write_csv
 from jumpgen.robot import Robot
 from jumpgen.sim import SimResult, simulate
+from jumpgen.sim.run import jumping
 from jumpgen.sim.tracking import PlannedMotion, Tracking, tracking
 
 logger = logging.getLogger(__name__)
@@ -121,8 +123,12 @@ def notify(progress: ProgressFn | None, message: ProgressEvent) -> None:
         progress(message)
 
 
-def run_scenario(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> ScenarioRun:
+def run_scenario(
+    robot: Robot, cfg: JumpgenConfig, scenario: Scenario, pauses: Sequence[Pause] = ()
+) -> ScenarioRun:
     """Plan one scenario with `cfg` and simulate it.
+
+    ``pauses`` are segments inserted into the phase plan (`jumpgen.experiments.plan_jump`).
 
     A simulation that does not jump is not an error: its status is in ``run.sim.status``.
 
@@ -132,7 +138,7 @@ def run_scenario(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> Scenar
         WholeBodyError: The whole-body resolution failed.
         SimulationError: The simulation could not be set up.
     """
-    planned = plan_jump(robot, cfg, scenario)
+    planned = plan_jump(robot, cfg, scenario, pauses)
     torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
     sim = simulate(robot, planned.trajectory, cfg, feedforward_nm=torques)
     logger.info(
@@ -176,7 +182,7 @@ def planned_motion(planned: PlannedJump) -> PlannedMotion:
     traj, dyn = planned.trajectory, planned.dynamics
     joints = traj.q[:, list(traj.joint_q_idx)]
     com = np.column_stack((traj.extras["com_x"], traj.extras["com_z"]))
-    after_shift = np.asarray(traj.phase) != "shift"
+    after_shift = jumping(traj.phase)
     heel_up = after_shift & ~dyn.loaded[:, 2:].any(axis=1)
     heel_off = float(traj.t[np.flatnonzero(heel_up)[0]]) if heel_up.any() else math.nan
     return PlannedMotion(
@@ -193,7 +199,7 @@ def planned_motion(planned: PlannedJump) -> PlannedMotion:
 def scenario_tracking(run: ScenarioRun) -> Tracking:
     """The simulated motion against its plan (``tracking`` in summary.json)."""
     traj = run.planned.trajectory
-    after = np.flatnonzero(np.asarray(traj.phase) != "shift")
+    after = np.flatnonzero(jumping(traj.phase))
     jump_start = float(traj.t[after[0]]) if after.size else 0.0
     limits = dict(zip(traj.joint_names, run.planned.torque_limits_nm.tolist(), strict=True))
     return tracking(

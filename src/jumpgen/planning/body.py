@@ -66,6 +66,9 @@ class PlanningBody:
         shoulder_range_rad: Shoulder pitch (lower, upper) limits [rad].
         elbow_range_rad: Elbow pitch (lower, upper) limits [rad].
         ankle_range_rad: Ankle pitch (lower, upper) limits [rad]; lower = dorsiflexion limit.
+        contact_names: Names of the foot contact points (the same on both feet), in the
+            foot model's order.
+        tiptoe_contact_names: Those that stay on the floor on the tiptoe.
     """
 
     mass_kg: float
@@ -77,6 +80,8 @@ class PlanningBody:
     shoulder_range_rad: tuple[float, float]
     elbow_range_rad: tuple[float, float]
     ankle_range_rad: tuple[float, float]
+    contact_names: tuple[str, ...]
+    tiptoe_contact_names: tuple[str, ...]
 
 
 @dataclass(frozen=True)

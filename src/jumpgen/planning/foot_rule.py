@@ -46,6 +46,7 @@ import math
 from typing import Literal, NamedTuple
 
 from jumpgen.config.params import FootParams
+from jumpgen.vocabulary import Phase
 
 FootMode = Literal["flat", "ankle_limit", "parallel", "free", "tiptoe"]
 
@@ -54,7 +55,7 @@ class FootState(NamedTuple):
     """What the foot rule looks at, at one instant (a named tuple: it is built every step).
 
     Attributes:
-        phase: Phase name ("sinking", "push_off", "tiptoe", "flight").
+        phase: The phase (`Phase`; the rule reads the tiptoe and the flight).
         ankle_pitch_rad: Ankle pitch [rad] (dorsiflexion < 0).
         foot_pitch_rad: Current foot pitch [rad] (heel up > 0).
         heel_height_m: Heel height above its rest height [m].
@@ -175,9 +176,9 @@ def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: flo
     Returns:
         The mode and target pitch [rad] and rate [rad/s].
     """
-    if state.phase == "flight":
+    if state.phase == Phase.FLIGHT:
         return FootTarget("free", math.nan, math.nan)
-    if state.phase == "tiptoe":
+    if state.phase == Phase.TIPTOE:
         return _tiptoe_target(state)
     threshold = ankle_lower_limit_rad + params.ankle_threshold_margin_rad
     excess = threshold - state.ankle_pitch_rad

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import cast
 
 import numpy as np
 
 from jumpgen.config.params import JumpgenConfig
+from jumpgen.errors import PlanError
 from jumpgen.planning.angular_momentum import (
     Anchor,
     MomentumTrajectory,
@@ -18,18 +21,21 @@ from jumpgen.planning.angular_momentum import (
 from jumpgen.planning.arm import ArmReference, arm_fixed, arm_swing
 from jumpgen.planning.body import ArmHeightTrajectory, PlanningBody
 from jumpgen.planning.com_forward import com_forward
+from jumpgen.planning.phase_plan import ContactNames, Pause, PhasePlan, make_events, plan_phases
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.planning.slip import ArmLoad, SlipSolution, solve_slip
 from jumpgen.planning.spline import PiecewiseQuintic
-from jumpgen.planning.timeline import Timeline, make_timeline
 from jumpgen.planning.trajectory import (
     DelayedTrajectory,
     FloatArray,
+    PausedTrajectory,
     Trajectory,
     WindowedTrajectory,
 )
 
 log = logging.getLogger(__name__)
+REST_TOLERANCE = 1e-9
+"""Largest reference rate, acceleration or angular momentum where a pause may go (SI units)."""
 
 TABLE_COLUMNS = (
     "t",
@@ -64,7 +70,7 @@ class References:
 
     Attributes:
         scenario: The scenario planned.
-        timeline: Phase times [s].
+        phase_plan: The phases: segments, their contacts and the jump's event times [s].
         com_x: COM x, world [m].
         com_z: COM z, world [m].
         L_y: Centroidal angular momentum about +y [kg·m²/s].
@@ -78,7 +84,7 @@ class References:
     """
 
     scenario: Scenario
-    timeline: Timeline
+    phase_plan: PhasePlan
     com_x: Trajectory
     com_z: Trajectory
     L_y: Trajectory
@@ -116,7 +122,9 @@ def _momentum(
     return MomentumTrajectory(body.mass_kg, slip.trajectory, d_m, t_tiptoe, anchor)
 
 
-def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) -> References:
+def plan_references(
+    body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario, pauses: Sequence[Pause] = ()
+) -> References:
     """Plan COM, angular momentum, arm and foot references of a scenario.
 
     No Swing: arms fixed at the initial keyframe, Eq. 1. Add Swing: the No Swing COM and
@@ -126,31 +134,36 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
         body: Plain numbers about the robot.
         cfg: The configuration (slip, tiptoe, arm, foot sections).
         scenario: Which scenario.
+        pauses: Segments to insert into the phase plan, in order, each where the motion is at
+            rest (`PhasePlan.with_pause`): the references hold still through them.
 
     Returns:
         The references.
 
     Raises:
         ConfigError: An arm keyframe is outside the joint range.
-        PlanError: No take-off is reached.
+        PlanError: No take-off is reached, or a pause falls where the motion is not at rest.
     """
     # No Swing reads only the initial keyframes: its run does not depend on the swing's
     swing = arm_swing(cfg.arm, body) if scenario.swings_arms else None
     slip = _slip_for(body, cfg, scenario, swing)
     d = cfg.tiptoe.com_shift_s  # the jump proper starts after the preparatory COM shift
-    tl = make_timeline(slip.t_lowest + d, slip.t_takeoff + d, cfg.tiptoe.fraction, d)
+    events = make_events(slip.t_lowest + d, slip.t_takeoff + d, cfg.tiptoe.fraction, d)
+    names = ContactNames(body.contact_names, body.tiptoe_contact_names)
+    plan = plan_phases(events, names, cfg.wholebody.flight_duration_s)
+    t_tiptoe, t_takeoff = plan.t_tiptoe, plan.t_takeoff
     arms = swing if swing is not None else arm_fixed(cfg.arm, body, slip.t_takeoff)
     zmp_x = body.toe_x_m - cfg.tiptoe.zmp_margin_m
-    com_x = com_forward(body, cfg.tiptoe, d if d > 0 else tl.t_tiptoe)
-    L_jump = _momentum(body, cfg, slip, zmp_x - com_x.pos(tl.t_tiptoe), tl.t_tiptoe - d)
-    foot = PiecewiseQuintic((0.0, tl.t_tiptoe, tl.t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
+    com_x = com_forward(body, cfg.tiptoe, d if d > 0 else t_tiptoe)
+    L_jump = _momentum(body, cfg, slip, zmp_x - com_x.pos(t_tiptoe), t_tiptoe - d)
+    foot = PiecewiseQuintic((0.0, t_tiptoe, t_takeoff), (0.0, 0.0, cfg.foot.tiptoe_pitch_rad))
     com_z, L_y, sh_d, el_d = (
         DelayedTrajectory(tr, d) for tr in (slip.trajectory, L_jump, arms.shoulder, arms.elbow)
     )
-    cx, sh, el = _window(tl.t_takeoff, com_x, sh_d, el_d)
+    cx, sh, el = _window(t_takeoff, com_x, sh_d, el_d)
     refs = References(
         scenario,
-        tl,
+        plan,
         cx,
         com_z,
         L_y,
@@ -158,11 +171,51 @@ def plan_references(body: PlanningBody, cfg: JumpgenConfig, scenario: Scenario) 
         el,
         foot,
         slip,
-        TakeoffVelocity(cx.vel(tl.t_takeoff), slip.v_takeoff),
+        TakeoffVelocity(cx.vel(t_takeoff), slip.v_takeoff),
         zmp_x,
     )
+    for pause in pauses:
+        refs = paused(refs, pause)
     _warn_zmp(refs, body)
     return refs
+
+
+def paused(refs: References, pause: Pause) -> References:
+    """The references with ``pause`` inserted into their phase plan, holding still through it.
+
+    Raises:
+        PlanError: The motion is not at rest at ``pause.at_s`` (a reference moves, or the
+            angular momentum is not zero, beyond `REST_TOLERANCE`).
+    """
+    trajectories = {
+        "com_x": refs.com_x,
+        "com_z": refs.com_z,
+        "L_y": refs.L_y,
+        "shoulder": refs.shoulder,
+        "elbow": refs.elbow,
+        "foot_pitch": refs.foot_pitch,
+    }
+    for name, tr in trajectories.items():
+        s = tr.sample(np.array([pause.at_s]))
+        moving = max(abs(float(s.vel[0])), abs(float(s.acc[0])))
+        if name == "L_y":
+            moving = max(moving, abs(float(s.pos[0])))
+        if moving > REST_TOLERANCE:
+            raise PlanError(
+                f"{refs.scenario.key}: a {pause.phase} pause at t = {pause.at_s:.4f} s needs the "
+                f"motion at rest, but {name} moves there ({moving:.3g})"
+            )
+    held = {k: PausedTrajectory(tr, pause.at_s, pause.duration_s) for k, tr in trajectories.items()}
+    return dataclasses.replace(
+        refs,
+        phase_plan=refs.phase_plan.with_pause(pause),
+        com_x=held["com_x"],
+        com_z=held["com_z"],
+        L_y=held["L_y"],
+        shoulder=held["shoulder"],
+        elbow=held["elbow"],
+        foot_pitch=held["foot_pitch"],
+    )
 
 
 def planned_zmp_x(refs: References, ts: FloatArray) -> FloatArray:
@@ -173,7 +226,7 @@ def planned_zmp_x(refs: References, ts: FloatArray) -> FloatArray:
 
 
 def _warn_zmp(refs: References, body: PlanningBody) -> None:
-    ts = np.linspace(0.0, refs.timeline.t_tiptoe, 200, endpoint=False)
+    ts = np.linspace(0.0, refs.phase_plan.t_tiptoe, 200, endpoint=False)
     zmp = planned_zmp_x(refs, ts)
     lo, hi = float(zmp.min()), float(zmp.max())
     if lo < body.heel_x_m or hi > body.toe_x_m:
@@ -198,9 +251,10 @@ def references_table(refs: References, rate_hz: float) -> dict[str, np.ndarray]:
     """Columns of the references sampled at ``rate_hz`` [Hz], for CSV writing.
 
     Columns: t [s], com_x, com_z [m], com_vx, com_vz [m/s], L_y [kg·m²/s], shoulder_pitch,
-    elbow_pitch, foot_pitch [rad], phase (str). The last row is take-off (phase "flight").
+    elbow_pitch, foot_pitch [rad], phase (str). The last row is take-off (the flight
+    segment of the phase plan).
     """
-    ts = table_times(refs.timeline.t_takeoff, rate_hz)
+    ts = table_times(refs.phase_plan.t_takeoff, rate_hz)
     return {
         "t": ts,
         "com_x": refs.com_x.pos(ts),
@@ -211,5 +265,5 @@ def references_table(refs: References, rate_hz: float) -> dict[str, np.ndarray]:
         "shoulder_pitch": refs.shoulder.pos(ts),
         "elbow_pitch": refs.elbow.pos(ts),
         "foot_pitch": refs.foot_pitch.pos(ts),
-        "phase": refs.timeline.phases_at(ts),
+        "phase": refs.phase_plan.phases_at(ts),
     }

@@ -207,3 +207,33 @@ class DelayedTrajectory(ClampedTrajectory):
         tau = np.clip(np.asarray(t, dtype=float) - self.delay, self.inner.t_start, self.inner.t_end)
         s = self.inner.sample(tau)
         return s.pos, s.vel, s.acc
+
+
+class PausedTrajectory(ClampedTrajectory):
+    """Another trajectory held still for ``duration`` seconds from ``at`` on, then resumed.
+
+    ``pos(t) = inner.pos(t)`` before ``at``, ``inner.pos(at)`` during the pause (zero velocity
+    and acceleration) and ``inner.pos(t - duration)`` after it. A pause where the inner
+    trajectory moves makes its velocity jump: `jumpgen.planning.references` checks that the
+    motion is at rest there.
+
+    Args:
+        inner: The trajectory to pause.
+        at: Start of the pause [s].
+        duration: Length of the pause [s], > 0.
+    """
+
+    def __init__(self, inner: Trajectory, at: float, duration: float) -> None:
+        self.inner, self.at, self.duration = inner, float(at), float(duration)
+        self.t_start = inner.t_start
+        self.t_end = inner.t_end + self.duration if inner.t_end >= self.at else inner.t_end
+
+    def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        f = (self.inner.pos, self.inner.vel, self.inner.acc)[order]
+        t = np.asarray(t, dtype=float)
+        paused = (t >= self.at) & (t < self.at + self.duration)
+        tau = np.where(t < self.at, t, np.where(paused, self.at, t - self.duration))
+        values = np.array(f(tau), dtype=float)
+        if order > 0:
+            values[paused] = 0.0
+        return values

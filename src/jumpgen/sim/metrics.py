@@ -98,7 +98,7 @@ class MetricInputs:
         radius_m: Contact sphere radius [m].
         threshold_n: A sphere is loaded above this normal force [N].
         zmp_tolerance_m: Allowed ZMP excursion beyond the loaded points [m].
-        jump_start_index: Table row where the jumping motion starts (after the shift).
+        jump_start_index: Table row where the jumping motion starts (after the preparation phases).
         heel_lift_m: Heel height above the floor that counts as raised [m].
     """
 

@@ -20,7 +20,8 @@ class ServoMotion(Protocol):
         t: Time [s], (n,).
         q: Configurations (base x y z, quaternion x y z w, joints) [m, -, rad], (n, nq).
         v: Velocities (base twist in the local frame, joint rates), (n, nv).
-        phase: Phase name per sample (the jump starts after the ``"shift"`` samples).
+        phase: Phase per sample (`jumpgen.vocabulary.Phase` values; the jump starts after
+            the preparation phases, `PREPARATION_PHASES`).
         joint_names: Joint names in the model's order.
         joint_q_idx: Index of each joint in ``q``.
     """

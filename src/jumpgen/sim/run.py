@@ -22,6 +22,7 @@ from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
+from jumpgen.vocabulary import PREPARATION_PHASES
 
 logger = logging.getLogger(__name__)
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
@@ -183,9 +184,14 @@ def simulate(
     return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
 
 
+def jumping(phases: np.ndarray) -> np.ndarray:
+    """Per sample: whether its phase is part of the jump (not a preparation: stand, shift)."""
+    return ~np.isin(np.asarray(phases).astype(str), [str(p) for p in PREPARATION_PHASES])
+
+
 def _jump_start_s(traj: ServoMotion) -> float:
-    """Motion time where the jumping motion starts: the first sample after the "shift"."""
-    after = np.nonzero(np.asarray(traj.phase) != "shift")[0]
+    """Motion time where the jumping motion starts: the first sample after the preparation."""
+    after = np.nonzero(jumping(traj.phase))[0]
     return float(traj.t[after[0]] - traj.t[0]) if after.size else 0.0
 
 

@@ -102,7 +102,7 @@ def tracking(
         takeoff_index: Row of the simulated take-off, None when there was none.
         torque_limits_nm: Joint -> torque limit [N·m].
         threshold_n: A sphere carries load above this normal force [N].
-        jump_start_s: Heel-off is looked for from this motion time on [s] (after a shift).
+        jump_start_s: Heel-off is looked for from this motion time on [s] (after the preparation).
 
     Returns:
         The tracking figures.

@@ -9,6 +9,9 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.planning.body import ArmSegments, PlanningBody
 from jumpgen.robot import Robot
 
+TIPTOE_CONTACTS = ("toe",)
+"""The contact points that stay on the floor on the tiptoe (until the foot model names them)."""
+
 
 def _limits(model: pin.Model, joint: str) -> tuple[float, float]:
     iq = model.joints[model.getJointId(joint)].idx_q
@@ -61,4 +64,6 @@ def planning_body(robot: Robot, cfg: JumpgenConfig) -> PlanningBody:
         shoulder_range_rad=_limits(model, roles["shoulder"].left),
         elbow_range_rad=_limits(model, roles["elbow"].left),
         ankle_range_rad=_limits(model, roles["ankle"].left),
+        contact_names=tuple(dict.fromkeys(c.key for c in robot.contact_spheres)),
+        tiptoe_contact_names=TIPTOE_CONTACTS,
     )

@@ -23,7 +23,7 @@ class ReferenceSamples:
         arm_vel: Their rates [rad/s], (n, 2).
         foot_pitch: Planned foot pitch [rad], (n,).
         foot_rate: Its rate [rad/s], (n,).
-        phase: Phase name per sample.
+        phase: The phase per sample (`Phase`, from the phase plan).
     """
 
     t: np.ndarray
@@ -37,9 +37,15 @@ class ReferenceSamples:
     phase: np.ndarray
 
 
-def sample_references(refs: References, rate_hz: float, hold_arms: bool) -> ReferenceSamples:
-    """Sample the references from 0 to take-off (inclusive) every ``1 / rate_hz``."""
-    t_to = refs.timeline.t_takeoff
+def sample_references(
+    refs: References, rate_hz: float, hold_arms: bool, t_end_s: float | None = None
+) -> ReferenceSamples:
+    """Sample the references from 0 to ``t_end_s`` (inclusive) every ``1 / rate_hz``.
+
+    ``t_end_s`` [s] is the end of the ground stretch of the phase plan (the planned take-off
+    when None).
+    """
+    t_to = refs.phase_plan.t_takeoff if t_end_s is None else t_end_s
     n = math.floor(t_to * rate_hz + 1e-9) + 1
     t = np.arange(n) / rate_hz
     cx, cz = refs.com_x.sample(t), refs.com_z.sample(t)
@@ -58,5 +64,5 @@ def sample_references(refs: References, rate_hz: float, hold_arms: bool) -> Refe
         arm_vel=arm_vel,
         foot_pitch=foot.pos,
         foot_rate=foot.vel,
-        phase=refs.timeline.phases_at(t),
+        phase=refs.phase_plan.phases_at(t),
     )

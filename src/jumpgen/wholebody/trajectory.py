@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from jumpgen.planning.phase_plan import PhasePlan
+
 
 @dataclass(frozen=True)
 class LimitViolation:
@@ -130,12 +132,13 @@ class JointTrajectory:
         a: Accelerations (finite differences of v), (n, nv).
         state: Reduced sagittal state [x_0, z_0, pitch_0, 6 roles] [m, m, rad, rad], (n, 9).
         state_rate: Its time derivative, (n, 9).
-        phase: Phase name per sample ("sinking", "push_off", "tiptoe", "flight").
-        foot_mode: Foot-rule branch active per sample ("flight" after take-off).
+        phase: The phase per sample (`Phase`; ``phase_plan.phases_at(t)``).
+        foot_mode: Foot-rule branch active per sample (the phase after take-off).
         joint_names: Joint names in MJCF (= Pinocchio) order.
         joint_q_idx: Index of each joint in ``q``.
         takeoff_time_s: Planned take-off time [s].
         residuals: Errors against the references.
+        phase_plan: The phase plan as resolved: the flight from the first flight sample.
         extras: Per-sample diagnostics: ``com_x``, ``com_z``, ``sigma_min``, ``bounded_roles``
             (bit ``j`` set: pitch role ``j`` held at a rate bound) ...
         takeoff_com_world: COM (x, z) at the take-off sample [m].
@@ -154,6 +157,7 @@ class JointTrajectory:
     joint_q_idx: tuple[int, ...]
     takeoff_time_s: float
     residuals: Residuals
+    phase_plan: PhasePlan
     extras: dict[str, np.ndarray] = field(default_factory=dict)
     takeoff_com_world: tuple[float, float] = (float("nan"), float("nan"))
     takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))

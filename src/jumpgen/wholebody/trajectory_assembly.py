@@ -1,15 +1,16 @@
-"""Turn the integrated reduced states into the `JointTrajectory`: flight, residuals, limits."""
+"""Turn the resolved stretches of the phase plan into the `JointTrajectory`: residuals, limits."""
 
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
+from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.wholebody.flight import (
     FlightLimits,
-    TakeoffState,
     flight_motion,
     role_acceleration_limits,
     role_flights,
@@ -71,54 +72,106 @@ def _residuals(
     )
 
 
-def _flight(
+@dataclass(frozen=True)
+class GroundStretch:
+    """A resolved ground stretch of the phase plan.
+
+    Attributes:
+        refs: The reference samples it tracked (cut at the take-off found).
+        ground: The integrated reduced states.
+        arm_refs: Add Swing: the arm references written over the arms; else None.
+    """
+
+    refs: ReferenceSamples
+    ground: GroundPhase
+    arm_refs: ReferenceSamples | None
+
+    def states(self) -> tuple[np.ndarray, np.ndarray]:
+        """The reduced states and rates, (n, 9) each, the Add Swing arm overlay applied."""
+        states, rates = self.ground.states.copy(), self.ground.rates.copy()
+        if self.arm_refs is not None:  # Add Swing: the arm trajectory simply added
+            states[:, ARM], rates[:, ARM] = self.arm_refs.arm, self.arm_refs.arm_vel
+        return states, rates
+
+
+@dataclass(frozen=True)
+class FlightStretch:
+    """A resolved flight stretch: the samples after the take-off.
+
+    Attributes:
+        states: Reduced states, (n_f, 9).
+        rates: Their rates, (n_f, 9).
+    """
+
+    states: np.ndarray
+    rates: np.ndarray
+
+
+def flight_part(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
-    to: TakeoffState,
+    before: GroundStretch,
     limits: FlightLimits,
-    t_to: float,
     n_f: int,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The flight part: joints decelerating toward the target, base from COM and L_y."""
+) -> FlightStretch:
+    """The flight part after ``before``, ``n_f`` samples.
+
+    The joints decelerate toward the target within ``limits``, the base follows the ballistic
+    COM and the conserved L_y (`jumpgen.wholebody.flight`).
+    """
     dt = 1.0 / cfg.wholebody.rate_hz
+    states, rates = before.states()
+    to = takeoff_state(p.model, p.smap, states, rates, dt)
+    t_to = float(before.refs.t[-1])
     q_to = p.smap.q_full_many(to.state[None])[0]
     acc_limits = role_acceleration_limits(p.model, p.smap, q_to, limits)
     flights = role_flights(to, t_to, dt, limits, acc_limits)
     ts = t_to + dt * np.arange(1, n_f + 1)
     kin = SagittalKinematics(p.model, p.smap, p.toe_frame_id)
-    return flight_motion(kin, to, flights, ts, cfg.wholebody.com_gain_1_s)
+    fs, fr = flight_motion(kin, to, flights, ts, cfg.wholebody.com_gain_1_s)
+    return FlightStretch(fs, fr)
+
+
+def resolved_plan(plan: PhasePlan, t_ground_s: np.ndarray, t_end_s: float) -> PhasePlan:
+    """The phase plan as resolved: the flight from the sample after the last ground one.
+
+    The flight starts at the planned take-off, or earlier, one step after the last ground
+    sample ``t_ground_s[-1]`` [s], when the resolution left the ground before it; it ends at
+    ``t_end_s`` [s]. Its phases at the trajectory's samples are those of the trajectory.
+    """
+    dt = float(t_ground_s[1] - t_ground_s[0]) if len(t_ground_s) > 1 else 0.0
+    planned = next(s for s in plan.segments if s.kind is SegmentKind.FLIGHT)
+    t_flight = min(planned.t_start_s, float(t_ground_s[-1]) + dt)
+    return plan.with_flight_from(t_flight, t_end_s)
 
 
 def assemble_trajectory(
     p: WholeBodyProblem,
     cfg: JumpgenConfig,
-    rs: ReferenceSamples,
-    g: GroundPhase,
-    arm_refs: ReferenceSamples | None,
-    flight_limits: FlightLimits,
+    plan: PhasePlan,
+    before: GroundStretch,
+    flight: FlightStretch | None,
 ) -> JointTrajectory:
-    """Build the trajectory: Add Swing arm overlay, flight part, full q/v/a, residuals, limits.
+    """Build the trajectory: the ground stretch, the flight part, full q/v/a, residuals, limits.
 
     Args:
         p: The problem.
         cfg: The configuration.
-        rs: The reference samples of the ground phase.
-        g: The integrated ground phase.
-        arm_refs: Add Swing: the arm references written over the arms; else None.
-        flight_limits: The flight's target posture and the roles' limits.
+        plan: The planned phase plan.
+        before: The resolved ground stretch.
+        flight: The resolved flight after it, None without one.
     """
-    states, rates = g.states.copy(), g.rates.copy()
-    if arm_refs is not None:  # Add Swing: the arm trajectory simply added, no compensation
-        states[:, ARM], rates[:, ARM] = arm_refs.arm, arm_refs.arm_vel
+    rs, g = before.refs, before.ground
+    states, rates = before.states()
     sigma = com_jacobian_sigma_min(g.task_jacobian)
     residuals = _residuals(p, cfg, rs, g, rs.arm, sigma)
     dt = 1.0 / cfg.wholebody.rate_hz
-    n_f = round(cfg.wholebody.flight_duration_s / dt)
     t_to = float(rs.t[-1])
     to = takeoff_state(p.model, p.smap, states, rates, dt)
-    if n_f:
-        fs, fr = _flight(p, cfg, to, flight_limits, t_to, n_f)
-        states, rates = np.vstack((states, fs)), np.vstack((rates, fr))
+    n_f = 0
+    if flight is not None and len(flight.states):
+        n_f = len(flight.states)
+        states, rates = np.vstack((states, flight.states)), np.vstack((rates, flight.rates))
     t = np.arange(len(states)) * dt
     q = p.smap.q_full_many(states)
     v = p.smap.v_full_many(states, rates)
@@ -128,7 +181,8 @@ def assemble_trajectory(
     residuals = dataclasses.replace(
         residuals, joint_limit_violations=violations, joint_speed_violations=speeding
     )
-    flight = np.full(n_f, "flight", dtype=object)
+    phases = resolved_plan(plan, rs.t, float(t[-1]))
+    after = phases.phases_at(t_to + dt * np.arange(1, n_f + 1))
     com_world = np.vstack((g.com_world, np.full((n_f, 2), np.nan)))
     return JointTrajectory(
         t=t,
@@ -137,12 +191,13 @@ def assemble_trajectory(
         a=a,
         state=states,
         state_rate=rates,
-        phase=np.concatenate((rs.phase.astype(object), flight)),
-        foot_mode=np.concatenate((g.foot_mode, flight)),
+        phase=np.concatenate((rs.phase.astype(object), after)),
+        foot_mode=np.concatenate((g.foot_mode, after)),
         joint_names=p.joint_names,
         joint_q_idx=p.joint_q_idx,
         takeoff_time_s=t_to,
         residuals=residuals,
+        phase_plan=phases,
         takeoff_com_world=(float(to.com_world[0]), float(to.com_world[1])),
         takeoff_com_velocity_mps=(float(to.com_vel_world[0]), float(to.com_vel_world[1])),
         extras={

@@ -10,6 +10,7 @@ import numpy as np
 
 from jumpgen.config.params import FootParams
 from jumpgen.planning.foot_rule import FootState, foot_target
+from jumpgen.vocabulary import Phase
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import ANKLE, BASE_PITCH, FOOT_PITCH_CHAIN, HIP, KNEE, N_STATE
 from jumpgen.wholebody.problem import WholeBodyProblem
@@ -131,7 +132,7 @@ class FootPitchTask(Task):
     def compute_error(self, kin: SagittalKinematics, k: int) -> FootPitchError:
         """Foot-rule branch, weight (0: off), commanded pitch rate and pitch error [rad]."""
         phase, planned_pitch_rad, planned_rate_rad_s, t = self._plan[k]
-        if phase == "tiptoe" and self._start is BEFORE_TIPTOE:
+        if phase == Phase.TIPTOE and self._start is BEFORE_TIPTOE:
             self._start = self._start_tiptoe(kin, k)
         s = kin.state_list
         ankle = s[ANKLE]
