@@ -11,6 +11,7 @@ from jumpgen.planning.references import references_table
 from jumpgen.planning.slip import GRAVITY_M_S2 as G
 from jumpgen.results import PLAN_JSON, REFERENCES_CSV, TRAJECTORY_CSV, write_csv, write_json
 from jumpgen.results.schema import site_force_columns
+from jumpgen.vocabulary import Phase
 
 
 def plan_summary(planned: PlannedJump, cfg: JumpgenConfig) -> dict[str, Any]:
@@ -35,7 +36,7 @@ def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
         "phase_times_s": {
             "start": plan.t_start,
             "lowest": plan.t_lowest,
-            "tiptoe": plan.t_tiptoe,
+            str(Phase.TIPTOE): plan.t_tiptoe,  # its start
             "takeoff": traj.takeoff_time_s,
         },
         "phase_plan": traj.phase_plan.to_list(),

@@ -21,8 +21,9 @@ from jumpgen.report.frames import (
 )
 from jumpgen.report.kinematics import qpos_rows
 from jumpgen.report.load import Results, ScenarioData
-from jumpgen.report.palette import scenario_label
+from jumpgen.report.palette import phase_label, scenario_label
 from jumpgen.robot import contact_spheres
+from jumpgen.vocabulary import Phase
 
 logger = logging.getLogger(__name__)
 
@@ -49,21 +50,23 @@ def key_frames(s: ScenarioData) -> list[KeyFrame]:
     """Return 6-10 instants of a scenario: start, lowest, tiptoe, take-off, apex, between."""
     t, com_z = s.sim["t"], s.sim["com_z"]
     pt = s.phase_times
-    t0 = max(pt["sinking"], float(t[0]))
-    ground = t < pt["flight"]
-    lowest = float(t[ground][np.argmin(com_z[ground])]) if ground.any() else pt["push_off"]
+    t0 = max(s.jump_start_s, float(t[0]))
+    t_flight = pt.get(Phase.FLIGHT, pt["end"])
+    t_tiptoe = pt.get(Phase.TIPTOE, t_flight)
+    ground = t < t_flight
+    lowest = float(t[ground][np.argmin(com_z[ground])]) if ground.any() else t0
     events = [
         ("start", float(t[0])),
         ("sinking start", t0),
-        ("sinking", 0.5 * (t0 + lowest)),
+        (phase_label(Phase.SINKING), 0.5 * (t0 + lowest)),
         ("lowest", lowest),
-        ("tiptoe", pt["tiptoe"]),
-        ("push", 0.5 * (pt["tiptoe"] + pt["flight"])),
-        ("take-off", pt["flight"]),
+        (phase_label(Phase.TIPTOE), t_tiptoe),
+        ("push", 0.5 * (t_tiptoe + t_flight)),
+        ("take-off", t_flight),
     ]
     apex = s.apex_index()
     if apex is not None:
-        events += [("rising", 0.5 * (pt["flight"] + float(t[apex]))), ("apex", float(t[apex]))]
+        events += [("rising", 0.5 * (t_flight + float(t[apex]))), ("apex", float(t[apex]))]
     events.append(("end", float(t[-1])))
     frames: list[KeyFrame] = []
     for label, time in events:

@@ -20,6 +20,7 @@ from jumpgen.report.plotting import (
     scenario_handles,
     shade_phases,
 )
+from jumpgen.vocabulary import Phase
 
 ROW_HEIGHT_IN = 2.2
 
@@ -94,7 +95,8 @@ def foot_pitch_figure(res: Results) -> Figure:
             linewidth=1.2,
         )
         ax.plot(s.sim["t"], np.degrees(s.sim["foot_pitch"]), color=colour, linewidth=1.4)
-        ax.axvline(s.phase_times["tiptoe"], color=colour, linestyle=":", linewidth=1.5)
+        if Phase.TIPTOE in s.phase_times:
+            ax.axvline(s.phase_times[Phase.TIPTOE], color=colour, linestyle=":", linewidth=1.5)
         if s.takeoff_s is not None:
             ax.axvline(s.takeoff_s, color=colour, linestyle="-.", linewidth=1.0)
     ax.set_xlabel("time [s]", fontsize=FONT_SIZE)

@@ -69,8 +69,8 @@ def _peak_box(ax: Axes, res: Results, role: str) -> None:
 
 
 def _active_window(res: Results) -> tuple[float, float]:
-    """Time span from shortly before the earliest sinking to the latest end [s]."""
-    starts = [s.phase_times["sinking"] for s in res.scenarios.values()]
+    """Time span from shortly before the earliest jump start (the sinking) to the latest end [s]."""
+    starts = [s.jump_start_s for s in res.scenarios.values()]
     ends = [s.phase_times["end"] for s in res.scenarios.values()]
     return max(min(starts) - 0.1, 0.0), max(ends)
 

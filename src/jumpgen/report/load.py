@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 import os
@@ -15,7 +16,6 @@ import numpy.typing as npt
 
 from jumpgen.config.tomlfile import what_is
 from jumpgen.errors import ResultsError, RobotSpecError
-from jumpgen.report.palette import PHASES
 from jumpgen.report.paper_tables import scenario_metrics
 from jumpgen.results import (
     BASE_COLUMNS,
@@ -33,6 +33,7 @@ from jumpgen.results import (
 from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME
 from jumpgen.results.schema import joint_columns
 from jumpgen.robot import RobotSpec, load_spec
+from jumpgen.vocabulary import PREPARATION_PHASES
 
 logger = logging.getLogger(__name__)
 
@@ -55,7 +56,8 @@ SIM_COLUMNS = (
 """The sim.csv columns the report draws besides the joints' (a subset of `SIM_CSV`)."""
 REF_COLUMNS = ("t", "com_x", "com_z", "L_y", "foot_pitch")
 """The references.csv columns the report draws (a subset of `REFERENCES_CSV`)."""
-PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
+SEGMENT_KEYS = ("phase", "t_start_s", "t_end_s", "contacts", "kind")
+"""The keys of each plan.json ``phase_plan`` entry."""
 REPORT_FILES = ("tables.md", "report.html")
 """Files `jumpgen report` writes into the results folder."""
 REPORT_DIRS = ("figures", "frames")
@@ -66,32 +68,37 @@ MAX_LISTED = 5
 
 @dataclass(frozen=True)
 class PhaseSpan:
-    """One motion phase: its name (as in references.csv) and its time span [s]."""
+    """One segment of the phase plan: its phase (as in references.csv) and time span [s].
+
+    Attributes:
+        phase: The phase name.
+        start_s: Start [s].
+        end_s: End [s].
+        contacts: The contact points closed in it (empty in flight).
+    """
 
     phase: str
     start_s: float
     end_s: float
+    contacts: tuple[str, ...] = ()
+
+    @property
+    def airborne(self) -> bool:
+        """Whether no contact point is closed (a flight segment)."""
+        return not self.contacts
 
 
-def _first_time(refs: Columns, phase: str, default: float) -> float:
-    if "phase" not in refs:
-        return default
-    rows = np.flatnonzero(refs["phase"].astype(str) == phase)
-    return float(refs["t"][rows[0]]) if rows.size else default
-
-
-def _prelude_spans(refs: Columns, sinking_s: float) -> list[PhaseSpan]:
-    """Spans of the phases references.csv lists before the sinking (e.g. ``shift``)."""
-    if "phase" not in refs:
-        return []
-    t, labels = refs["t"], refs["phase"].astype(str)
-    before = t < sinking_s
-    names = list(dict.fromkeys(labels[before]))
-    spans = []
-    for name in names:
-        rows = np.flatnonzero(before & (labels == name))
-        spans.append(PhaseSpan(name, float(t[rows[0]]), float(t[min(rows[-1] + 1, len(t) - 1)])))
-    return spans
+def plan_spans(plan: Mapping[str, Any]) -> list[PhaseSpan]:
+    """The segments of plan.json ``phase_plan`` as spans, in order."""
+    return [
+        PhaseSpan(
+            str(s["phase"]),
+            float(s["t_start_s"]),
+            float(s["t_end_s"]),
+            tuple(str(c) for c in s["contacts"]),
+        )
+        for s in plan["phase_plan"]
+    ]
 
 
 @dataclass(frozen=True)
@@ -115,32 +122,42 @@ class ScenarioData:
     sim: Columns
 
     @property
-    def phase_times(self) -> dict[str, float]:
-        """Start times of the phases [s]: sinking, push_off, tiptoe, flight, and the end.
+    def phase_spans(self) -> list[PhaseSpan]:
+        """The segments of the phase plan (plan.json ``phase_plan``) as they were simulated.
 
-        From plan.json ``phase_times_s``; sinking starts at the first ``sinking`` row of
-        references.csv when a preparation phase (e.g. a COM shift) comes first; the flight
-        starts at the simulated take-off (the planned one if there was none).
+        The flight starts at the simulated take-off (the planned one if there was none): the
+        ground segments end there, and the last segment runs to the end of the simulation.
+        Empty spans are left out.
         """
-        pt = self.plan["phase_times_s"]
-        takeoff = _finite(self.metrics.get("takeoff_time_s"), float(pt["takeoff"]))
-        sinking = _first_time(self.references, "sinking", _finite(pt.get("start"), 0.0))
-        starts = [sinking, float(pt["lowest"]), float(pt["tiptoe"]), takeoff]
-        out = dict(zip(PHASES, starts, strict=True))
+        planned = plan_spans(self.plan)
+        t_plan = next((s.start_s for s in planned if s.airborne), planned[-1].end_s)
+        takeoff = _finite(self.metrics.get("takeoff_time_s"), float(t_plan))
         sim_end = float(self.sim["t"][-1]) if len(self.sim["t"]) else 0.0
-        out["end"] = max(sim_end, takeoff)
+        end = max(sim_end, takeoff)
+        spans = []
+        for s in planned:
+            lo, hi = (takeoff, end) if s.airborne else (s.start_s, min(s.end_s, takeoff))
+            spans.append(PhaseSpan(s.phase, lo, hi, s.contacts))
+        if spans:
+            spans[-1] = dataclasses.replace(spans[-1], end_s=end)
+        return [span for span in spans if span.end_s > span.start_s]
+
+    @property
+    def phase_times(self) -> dict[str, float]:
+        """Start of the first span of each phase (`phase_spans`) [s], and ``end``."""
+        spans = self.phase_spans
+        out: dict[str, float] = {}
+        for span in spans:
+            out.setdefault(span.phase, span.start_s)
+        out["end"] = spans[-1].end_s if spans else 0.0
         return out
 
     @property
-    def phase_spans(self) -> list[PhaseSpan]:
-        """The phases as time spans, preparation phases of references.csv first."""
-        times = self.phase_times
-        spans = _prelude_spans(self.references, times["sinking"])
-        bounds = [times[p] for p in PHASES] + [times["end"]]
-        spans += [
-            PhaseSpan(p, lo, hi) for p, lo, hi in zip(PHASES, bounds, bounds[1:], strict=False)
-        ]
-        return [span for span in spans if span.end_s > span.start_s]
+    def jump_start_s(self) -> float:
+        """Start of the jumping motion: the first span after the preparation phases [s]."""
+        prep = {str(p) for p in PREPARATION_PHASES}
+        spans = self.phase_spans
+        return next((s.start_s for s in spans if s.phase not in prep), spans[0].start_s)
 
     @property
     def takeoff_s(self) -> float | None:
@@ -315,12 +332,22 @@ def _read_columns(
     return cols
 
 
+def _segment_ok(s: Any) -> bool:
+    return (
+        isinstance(s, Mapping)
+        and all(k in s for k in SEGMENT_KEYS)
+        and all(_finite(s[k], None) is not None for k in ("t_start_s", "t_end_s"))
+        and isinstance(s["contacts"], list)
+    )
+
+
 def _check_plan(folder: Path, rel: str, plan: Mapping[str, Any]) -> None:
-    pt = plan.get("phase_times_s")
-    ok = isinstance(pt, Mapping) and all(_finite(pt.get(k), None) is not None for k in PHASE_KEYS)
+    segments = plan.get("phase_plan")
+    ok = isinstance(segments, list) and bool(segments) and all(map(_segment_ok, segments))
     if not ok:
         raise ResultsError(
-            f"results folder {folder}: {rel} lacks phase_times_s {{{', '.join(PHASE_KEYS)}}} [s]"
+            f"results folder {folder}: {rel} lacks phase_plan, a list of segments "
+            f"{{{', '.join(SEGMENT_KEYS)}}} (times in s)"
         )
 
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
+from jumpgen.vocabulary import Phase
+
 SCENARIO_ORDER: tuple[str, ...] = ("no_swing", "add_swing", "arm_swing")
 """The paper's three scenarios in the order they are shown."""
 
@@ -19,24 +21,23 @@ SCENARIO_COLOURS: dict[str, str] = {
     "arm_swing": "#1f77b4",
 }
 
-PHASES: tuple[str, ...] = ("sinking", "push_off", "tiptoe", "flight")
-"""Motion phases in time order (as in references.csv)."""
-
 PHASE_LABELS: dict[str, str] = {
-    "shift": "COM shift",
-    "sinking": "sinking",
-    "push_off": "push-off",
-    "tiptoe": "tiptoe",
-    "flight": "flight",
+    **{p: p.value.replace("_", "-") for p in Phase},
+    Phase.SHIFT: "COM shift",
 }
+"""The display name of every phase (keyed by `Phase`): its value, ``-`` for ``_``."""
 
 PHASE_COLOURS: dict[str, str] = {
-    "shift": "#f0ecc0",
-    "sinking": "#c6dbef",
-    "push_off": "#c7e9c0",
-    "tiptoe": "#fdd0a2",
-    "flight": "#e5e5e5",
+    Phase.STAND: "#dadaeb",
+    Phase.SHIFT: "#f0ecc0",
+    Phase.SINKING: "#c6dbef",
+    Phase.PUSH_OFF: "#c7e9c0",
+    Phase.TIPTOE: "#fdd0a2",
+    Phase.FLIGHT: "#e5e5e5",
+    Phase.LANDING: "#fcbba1",
+    Phase.STANDING: "#d9f0d3",
 }
+"""The shading colour of every phase (keyed by `Phase`)."""
 
 ROLE_LABELS: dict[str, str] = {
     "shoulder": "Shoulder",
@@ -56,8 +57,14 @@ def phase_label(phase: str) -> str:
     return PHASE_LABELS.get(phase, phase.replace("_", " "))
 
 
+def phase_order(phase: str) -> int:
+    """Position of a phase in `Phase` order (unknown phases after every known one)."""
+    known = list(Phase)
+    return known.index(Phase(phase)) if phase in known else len(known)
+
+
 def phase_colour(phase: str) -> str:
-    """Return the shading colour of a phase."""
+    """Return the shading colour of a phase (a fallback colour if unknown)."""
     return PHASE_COLOURS.get(phase, FALLBACK_PHASE_COLOUR)
 
 

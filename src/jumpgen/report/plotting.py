@@ -16,9 +16,9 @@ from matplotlib.patches import Patch
 
 from jumpgen.report.load import PhaseSpan, Results
 from jumpgen.report.palette import (
-    PHASES,
     phase_colour,
     phase_label,
+    phase_order,
     scenario_colour,
     scenario_label,
 )
@@ -102,10 +102,10 @@ def all_spans(res: Results) -> list[PhaseSpan]:
 
 
 def phase_handles(spans: Iterable[PhaseSpan] = ()) -> list[Patch]:
-    """Legend entries of the phase shading: the preparation phases in ``spans``, then the four."""
-    extra = [p for p in dict.fromkeys(s.phase for s in spans) if p not in PHASES]
+    """Legend entries of the phase shading: every phase of ``spans``, in their order."""
     return [
-        Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p)) for p in [*extra, *PHASES]
+        Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p))
+        for p in sorted(dict.fromkeys(s.phase for s in spans), key=phase_order)
     ]
 
 

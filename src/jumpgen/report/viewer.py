@@ -40,6 +40,7 @@ from jumpgen.report.load import (
     is_plan_only,
     load_plan_only,
     load_results,
+    plan_spans,
 )
 from jumpgen.report.palette import scenario_label
 from jumpgen.report.verdict import scenario_verdict
@@ -177,16 +178,9 @@ def _plan_numbers(plan: Mapping[str, Any]) -> tuple[str, ...]:
     )
 
 
-def _phases(refs: Mapping[str, Any], plan: Mapping[str, Any]) -> tuple[tuple[float, str], ...]:
-    """(start [s], name) of each planned phase: references.csv's, then the planned flight."""
-    names = np.asarray(refs["phase"]).astype(str)
-    t_ref = np.asarray(refs["t"], dtype=float)
-    starts = [0, *(k for k in range(1, len(names)) if names[k] != names[k - 1])]
-    phases = [(float(t_ref[k]), str(names[k])) for k in starts]
-    takeoff = plan.get("takeoff_time_s")
-    if isinstance(takeoff, int | float):
-        phases.append((float(takeoff), "flight"))
-    return tuple(phases)
+def _phases(plan: Mapping[str, Any]) -> tuple[tuple[float, str], ...]:
+    """(start [s], name) of each segment of the phase plan (plan.json ``phase_plan``)."""
+    return tuple((span.start_s, span.phase) for span in plan_spans(plan))
 
 
 def _forces(table: Mapping[str, Any], sites: Sequence[str]) -> FloatArray:
@@ -215,7 +209,7 @@ def scenario_motion(model: mujoco.MjModel, s: ScenarioData, sites: Sequence[str]
         qpos_plan=qpos_rows(model, s.trajectory, prefix=""),
         plan_grf_n=_forces(s.trajectory, sites),
         plan_com_m=_path(s.references),
-        phases=_phases(s.references, s.plan),
+        phases=_phases(s.plan),
         numbers=_numbers(s),
         t_sim=np.asarray(s.sim["t"], dtype=float),
         qpos_sim=qpos_rows(model, s.sim),
@@ -232,7 +226,7 @@ def plan_motion(model: mujoco.MjModel, p: PlanOnly, sites: Sequence[str]) -> Sce
         qpos_plan=qpos_rows(model, p.trajectory, prefix=""),
         plan_grf_n=_forces(p.trajectory, sites),
         plan_com_m=_path(p.references),
-        phases=_phases(p.references, p.plan),
+        phases=_phases(p.plan),
         numbers=_plan_numbers(p.plan),
     )
 

@@ -152,17 +152,21 @@ def _intervals(t: FloatArray, on: npt.NDArray[np.bool_]) -> list[list[float]]:
     return out
 
 
-def _phases(refs: Mapping[str, Any], t_src: FloatArray) -> npt.NDArray[np.str_]:
-    """The phase of every trajectory sample: the last reference sample's at or before it.
+def _phases(plan: Mapping[str, Any], t_src: FloatArray) -> npt.NDArray[np.str_]:
+    """The phase of every trajectory sample: that of the last segment starting at or before it.
 
-    The task-space references end at the spring's take-off; the joint trajectory goes on
-    through the flight, whose samples are ``flight``.
+    The segments are plan.json ``phase_plan`` (the plan as resolved, its flight included).
+
+    Raises:
+        ResultsError: plan.json holds no phase plan.
     """
-    t_ref = np.asarray(refs["t"], dtype=float)
-    names = np.asarray(refs["phase"]).astype(str)
-    k = np.searchsorted(t_ref, t_src + 1e-9, side="right") - 1
-    out = np.where(t_src > t_ref[-1] + 1e-9, "flight", names[np.clip(k, 0, len(names) - 1)])
-    return out.astype(str)
+    segments = plan.get("phase_plan")
+    if not isinstance(segments, list) or not segments:
+        raise ResultsError(f"{PLAN_JSON} holds no phase_plan (written by an older jumpgen)")
+    starts = np.array([float(s["t_start_s"]) for s in segments])
+    names = np.array([str(s["phase"]) for s in segments])
+    k = np.searchsorted(starts, t_src + 1e-9, side="right") - 1
+    return np.asarray(names[np.clip(k, 0, len(names) - 1)]).astype(str)
 
 
 def _limits(robot: Robot) -> dict[str, dict[str, Any]]:
@@ -369,7 +373,7 @@ def export_track(
         raise ResultsError(f"{folder / scenario}: trajectory.csv lacks joints {missing[:3]}")
     plan = json.loads((folder / scenario / PLAN_JSON).read_text(encoding="utf-8"))
     takeoff_s = float(plan["takeoff_time_s"])
-    phase_src = _phases(refs, t_src)
+    phase_src = _phases(plan, t_src)
     t = t_src[0] + np.arange(n) / rate_hz
     q_src = np.column_stack([traj[j] for j in joints])
     spline = CubicSpline(t_src, q_src, axis=0)
