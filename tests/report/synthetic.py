@@ -243,6 +243,12 @@ def metrics(robot: Robot, key: str, m: Motion, sim: dict[str, np.ndarray]) -> di
     }
 
 
+def _segment(phase: str, t0: float, t1: float, contacts: list[str]) -> dict:
+    """One plan.json ``phase_plan`` entry."""
+    kind = "ground" if contacts else "flight"
+    return {"phase": phase, "t_start_s": t0, "t_end_s": t1, "contacts": contacts, "kind": kind}
+
+
 def plan_json(key: str) -> dict:
     """The plan.json of one scenario."""
     return {
@@ -254,6 +260,12 @@ def plan_json(key: str) -> dict:
             "tiptoe": T_TIPTOE,
             "takeoff": T_TAKEOFF,
         },
+        "phase_plan": [
+            _segment("sinking", 0.0, T_LOWEST, ["heel", "toe"]),
+            _segment("push_off", T_LOWEST, T_TIPTOE, ["heel", "toe"]),
+            _segment("tiptoe", T_TIPTOE, T_TAKEOFF, ["toe"]),
+            _segment("flight", T_TAKEOFF, T_TAKEOFF + 0.5, []),
+        ],
         "takeoff_time_s": T_TAKEOFF,
         "takeoff_velocity_mps": {"x": 0.0, "z": 1.0},
         "planned_jump_height_m": 0.2,

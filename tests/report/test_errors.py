@@ -192,12 +192,12 @@ def test_malformed_json(results_copy: Path, rel: str, data: bytes) -> None:
     assert str(results_copy) in msg
 
 
-def test_plan_with_text_phase_times(results_copy: Path) -> None:
+def test_plan_with_text_segment_times(results_copy: Path) -> None:
     path = results_copy / "no_swing" / "plan.json"
     plan = json.loads(path.read_text())
-    plan["phase_times_s"]["takeoff"] = "late"
+    plan["phase_plan"][-1]["t_start_s"] = "late"
     path.write_text(json.dumps(plan))
-    _one_line_error(results_copy, "no_swing/plan.json lacks phase_times_s")
+    _one_line_error(results_copy, "no_swing/plan.json lacks phase_plan")
 
 
 def test_cli_prints_one_line_and_exits_2(

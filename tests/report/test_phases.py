@@ -1,16 +1,13 @@
-"""Phase spans from plan.json, references.csv and the simulated take-off; no-flight runs."""
+"""Phase spans from plan.json ``phase_plan`` and the simulated take-off; no-flight runs."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-import numpy as np
-
 from jumpgen.report import write_report
 from jumpgen.report.animation import key_frames
 from jumpgen.report.load import load_results
-from jumpgen.results import REFERENCES_CSV, read_csv, write_csv
 from jumpgen.robot import Robot
 from report.synthetic import T_LOWEST, T_TAKEOFF, T_TIPTOE, write_results
 
@@ -25,14 +22,17 @@ def test_phase_spans_of_plan_and_sim(results_dir: Path) -> None:
 
 
 def test_preparation_phase_is_shaded_first(results_copy: Path) -> None:
-    path = results_copy / "arm_swing" / "references.csv"
-    refs = read_csv(path)
-    refs["phase"][refs["t"] < 0.1] = "shift"
-    write_csv(path, REFERENCES_CSV, refs)
+    path = results_copy / "arm_swing" / "plan.json"
+    plan = json.loads(path.read_text())
+    shift = {**plan["phase_plan"][0], "phase": "shift", "t_end_s": 0.1}
+    plan["phase_plan"][0]["t_start_s"] = 0.1
+    plan["phase_plan"].insert(0, shift)
+    path.write_text(json.dumps(plan))
     s = load_results(results_copy).scenarios["arm_swing"]
     first, second = s.phase_spans[:2]
     assert first.phase == "shift" and first.start_s == 0.0
-    assert second.phase == "sinking" and np.isclose(second.start_s, 0.1, atol=0.006)
+    assert second.phase == "sinking" and second.start_s == 0.1
+    assert s.jump_start_s == 0.1
 
 
 def test_key_frames_in_order(results_dir: Path) -> None:

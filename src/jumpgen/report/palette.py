@@ -57,12 +57,6 @@ def phase_label(phase: str) -> str:
     return PHASE_LABELS.get(phase, phase.replace("_", " "))
 
 
-def phase_order(phase: str) -> int:
-    """Position of a phase in `Phase` order (unknown phases after every known one)."""
-    known = list(Phase)
-    return known.index(Phase(phase)) if phase in known else len(known)
-
-
 def phase_colour(phase: str) -> str:
     """Return the shading colour of a phase (a fallback colour if unknown)."""
     return PHASE_COLOURS.get(phase, FALLBACK_PHASE_COLOUR)

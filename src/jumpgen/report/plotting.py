@@ -18,7 +18,6 @@ from jumpgen.report.load import PhaseSpan, Results
 from jumpgen.report.palette import (
     phase_colour,
     phase_label,
-    phase_order,
     scenario_colour,
     scenario_label,
 )
@@ -102,10 +101,13 @@ def all_spans(res: Results) -> list[PhaseSpan]:
 
 
 def phase_handles(spans: Iterable[PhaseSpan] = ()) -> list[Patch]:
-    """Legend entries of the phase shading: every phase of ``spans``, in their order."""
+    """Legend entries of the phase shading: every phase of ``spans``, earliest first."""
+    first: dict[str, float] = {}
+    for s in spans:
+        first[s.phase] = min(first.get(s.phase, s.start_s), s.start_s)
     return [
         Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p))
-        for p in sorted(dict.fromkeys(s.phase for s in spans), key=phase_order)
+        for p in sorted(first, key=first.__getitem__)
     ]
 
 
