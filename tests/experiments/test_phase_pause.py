@@ -31,7 +31,8 @@ from jumpgen.report.fig_motion import com_figure
 from jumpgen.report.load import load_results
 from jumpgen.report.palette import FALLBACK_PHASE_COLOUR, phase_colour
 from jumpgen.report.plotting import all_spans, phase_handles
-from jumpgen.results import MARKER, REFERENCES_CSV, TRAJECTORY_CSV, read_csv
+from jumpgen.results import MARKER, REFERENCES_CSV, read_csv
+from jumpgen.results.controller_export import export_track
 from jumpgen.robot import Robot
 from jumpgen.vocabulary import Phase
 
@@ -73,14 +74,15 @@ def test_the_stand_is_in_plan_json_and_the_phase_columns(runs: Runs) -> None:
     assert (stand["t_start_s"], stand["t_end_s"]) == (runs.t_jump, runs.t_jump + PAUSE_S)
     assert stand["contacts"] == ["heel", "toe"] and stand["kind"] == "ground"
     assert plan["phase_plan"][2]["t_start_s"] == runs.t_jump + PAUSE_S
-    for schema in (REFERENCES_CSV, TRAJECTORY_CSV):
-        cols = read_csv(sub / schema.file_name, text_columns=schema.text_columns)
-        if "phase" not in cols:
-            continue
-        t = cols["t"][cols["phase"].astype(str) == "stand"]
-        # every sample of [t_jump, t_jump + pause) at the plan's 1 kHz, and only those
-        assert len(t) == round(PAUSE_S * 1000)
-        assert t[0] == pytest.approx(runs.t_jump) and t[-1] < runs.t_jump + PAUSE_S
+    refs = read_csv(sub / REFERENCES_CSV.file_name, text_columns=REFERENCES_CSV.text_columns)
+    t = refs["t"][refs["phase"].astype(str) == "stand"]
+    # every sample of [t_jump, t_jump + pause) at the plan's 1 kHz, and only those
+    assert len(t) == round(PAUSE_S * 1000)
+    assert t[0] == pytest.approx(runs.t_jump) and t[-1] < runs.t_jump + PAUSE_S
+    # the controller export reads its phases from the plan too (at 500 Hz)
+    track = export_track(runs.folder, SCENARIO.key, 500.0, allow_infeasible=True)
+    t = track.t[track.phase == "stand"]
+    assert len(t) == round(PAUSE_S * 500) and t[0] == pytest.approx(runs.t_jump)
 
 
 @pytest.mark.slow
