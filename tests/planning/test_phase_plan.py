@@ -91,13 +91,13 @@ def test_contacts_and_kinds_of_the_jump() -> None:
     ]
 
 
-def test_a_long_phase_name_is_not_cut() -> None:
-    # the former timeline stored phases as "<U8": "standing" fits, a ninth letter would not
-    plan = PhasePlan(
-        (segment(Phase.STANDING, 0.0, 1.0, ("toe",)),),
-        JumpEvents(0.0, 0.0, 0.0, 1.0),
-    )
-    assert plan.phases_at(np.array([0.5]))[0] == "standing"
+def test_phases_are_members_not_fixed_width_strings() -> None:
+    # the former timeline returned "<U8" strings: a longer phase name would have been cut
+    plan = plan_phases(make_events(1.5, 1.8, 0.3, 1.25), NAMES, 0.5)
+    out = plan.phases_at(np.array([0.1, 1.6, 1.9]))
+    assert out.dtype == object
+    assert [p is q for p, q in zip(out, (Phase.SHIFT, Phase.PUSH_OFF, Phase.FLIGHT), strict=True)]
+    assert all(isinstance(p, Phase) for p in out)
 
 
 def test_pause_delays_everything_after_it() -> None:

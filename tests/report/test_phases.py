@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from itertools import pairwise
 from pathlib import Path
 
 from jumpgen.report import write_report
@@ -59,3 +60,15 @@ def test_report_without_flight(robot: Robot, tmp_path: Path) -> None:
     assert "| Status | no_flight |" in tables and "| Jump height [m] | – |" in tables
     labels = [f.label for f in key_frames(load_results(folder).scenarios["no_swing"])]
     assert "apex" not in labels
+
+
+def test_spans_meet_at_the_simulated_take_off(results_copy: Path) -> None:
+    # planned flight from 0.49 s, simulated take-off at T_TAKEOFF = 0.5 s: no gap between
+    path = results_copy / "arm_swing" / "plan.json"
+    plan = json.loads(path.read_text())
+    plan["phase_plan"][-2]["t_end_s"] = plan["phase_plan"][-1]["t_start_s"] = T_TAKEOFF - 0.01
+    path.write_text(json.dumps(plan))
+    spans = load_results(results_copy).scenarios["arm_swing"].phase_spans
+    assert [s.phase for s in spans[-2:]] == ["tiptoe", "flight"]
+    assert spans[-2].end_s == spans[-1].start_s == T_TAKEOFF
+    assert all(a.end_s == b.start_s for a, b in pairwise(spans))

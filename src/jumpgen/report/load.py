@@ -126,8 +126,8 @@ class ScenarioData:
         """The segments of the phase plan (plan.json ``phase_plan``) as they were simulated.
 
         The flight starts at the simulated take-off (the planned one if there was none): the
-        ground segments end there, and the last segment runs to the end of the simulation.
-        Empty spans are left out.
+        ground segment before it ends there (earlier ones are cut there), and the last segment
+        runs to the end of the simulation. Empty spans are left out.
         """
         planned = plan_spans(self.plan)
         t_plan = next((s.start_s for s in planned if s.airborne), planned[-1].end_s)
@@ -135,8 +135,12 @@ class ScenarioData:
         sim_end = float(self.sim["t"][-1]) if len(self.sim["t"]) else 0.0
         end = max(sim_end, takeoff)
         spans = []
-        for s in planned:
-            lo, hi = (takeoff, end) if s.airborne else (s.start_s, min(s.end_s, takeoff))
+        for s, after in zip(planned, [*planned[1:], None], strict=True):
+            if s.airborne:
+                lo, hi = takeoff, end
+            else:
+                leaves = after is not None and after.airborne
+                lo, hi = s.start_s, takeoff if leaves else min(s.end_s, takeoff)
             spans.append(PhaseSpan(s.phase, lo, hi, s.contacts))
         if spans:
             spans[-1] = dataclasses.replace(spans[-1], end_s=end)
