@@ -23,7 +23,8 @@ def trajectory_from_joints(
         q0: Pinocchio configuration of the first sample (gives the base pose).
         t: Sample times [s], (n,).
         joints: Joint angles per sample [rad], (n, dof).
-        takeoff_time_s: Planned take-off (only informative here) [s].
+        takeoff_time_s: Planned take-off [s]: the phase plan's flight starts there (none when
+            it is after the last sample), so the simulation stops after the apex.
     """
     n = t.size
     q = np.tile(q0, (n, 1))
@@ -32,6 +33,7 @@ def trajectory_from_joints(
     v[:, PIN_BASE_NV:] = np.gradient(joints, t, axis=0)
     a = np.gradient(v, t, axis=0)
     res = Residuals(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+    plan = _plan(float(t[0]), float(t[-1]), takeoff_time_s)
     return JointTrajectory(
         t=t,
         q=q,
@@ -39,17 +41,23 @@ def trajectory_from_joints(
         a=a,
         state=np.zeros((n, 9)),
         state_rate=np.zeros((n, 9)),
-        phase=np.array([Phase.SINKING] * n, dtype=object),
+        phase=plan.phases_at(t),
         foot_mode=np.array(["flat"] * n),
         joint_names=robot.joint_names,
         joint_q_idx=tuple(range(PIN_BASE_NQ, PIN_BASE_NQ + robot.dof)),
         takeoff_time_s=takeoff_time_s,
         residuals=res,
-        phase_plan=PhasePlan(
-            (segment(Phase.SINKING, float(t[0]), float(t[-1]), ("toe", "heel")),),
-            JumpEvents(float(t[0]), float(t[-1]), float(t[-1]), float(t[-1])),
-        ),
+        phase_plan=plan,
     )
+
+
+def _plan(t0: float, t1: float, takeoff_s: float) -> PhasePlan:
+    """On the floor from ``t0``, in flight from ``takeoff_s`` when it is before ``t1`` [s]."""
+    t_to = min(takeoff_s, t1)
+    segments = [segment(Phase.SINKING, t0, t_to, ("toe", "heel"))]
+    if t_to < t1:
+        segments.append(segment(Phase.FLIGHT, t_to, t1, ()))
+    return PhasePlan(tuple(segments), JumpEvents(t0, t_to, t_to, t_to))
 
 
 def standing_trajectory(

@@ -36,6 +36,7 @@ class ReplayMotion:
         phase: Phase per sample.
         joint_names: Joint names (model order).
         joint_q_idx: Index of each joint in ``q``.
+        ends_in_flight: Whether no contact point carries load at the export's last sample.
     """
 
     t: np.ndarray
@@ -44,6 +45,7 @@ class ReplayMotion:
     phase: np.ndarray
     joint_names: tuple[str, ...]
     joint_q_idx: tuple[int, ...]
+    ends_in_flight: bool = True
 
 
 def _rotation_matrices(quat_wxyz: np.ndarray) -> np.ndarray:
@@ -80,7 +82,8 @@ def replay_motion(robot: Robot, track: ControllerTrack) -> ReplayMotion:
     v[:, 3:6] = np.einsum("nij,nj->ni", world_to_base, track.base_omega_rad_s)
     v[:, BASE_NV:] = track.v_rad_s
     idx = tuple(range(BASE_NQ, BASE_NQ + robot.dof))
-    return ReplayMotion(track.t, q, v, np.asarray(track.phase), robot.joint_names, idx)
+    airborne = not track.contact[-1].any() if len(track.contact) else True
+    return ReplayMotion(track.t, q, v, np.asarray(track.phase), robot.joint_names, idx, airborne)
 
 
 def replay_config(track: ControllerTrack, cfg: JumpgenConfig) -> JumpgenConfig:

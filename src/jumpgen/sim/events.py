@@ -42,7 +42,15 @@ class Monitor:
     Take-off is the first sample of a contact-free interval (total sphere normal force at or
     below the threshold) that starts with the COM rising; an interval starting with the COM
     falling (lost contact while sinking) is ignored. The apex is the last sample before the COM
-    vertical velocity turns negative in that interval.
+    vertical velocity turns negative in that interval. A motion that ends in its flight
+    (``until_apex``) stops `SimParams.apex_margin_s` after the apex; one that goes on on the
+    floor after the flight (a landing) runs to the motion's end, the fall rules still applied.
+
+    Args:
+        params: The status thresholds.
+        standing_com_z: COM height standing [m] (the fall rule's reference).
+        motion_end_s: End of the motion [s].
+        until_apex: Stop after the apex (the motion's phase plan ends with the flight).
 
     Attributes:
         status: The status once decided, else None.
@@ -51,13 +59,21 @@ class Monitor:
         apex_index: Row of the apex, None before.
     """
 
-    def __init__(self, params: SimParams, standing_com_z: float, motion_end_s: float) -> None:
+    def __init__(
+        self,
+        params: SimParams,
+        standing_com_z: float,
+        motion_end_s: float,
+        until_apex: bool = True,
+    ) -> None:
         self._p = params
+        self._until_apex = until_apex
         self.diverge_speed = params.diverge_speed
         self._min_com_z = params.fall_com_ratio * standing_com_z
         self._motion_end_s = motion_end_s
         self._stop_at_s = math.inf
         self._takeoff_t = math.nan
+        self._apex_s = math.nan
         self._last: Sample | None = None
         self.status: SimStatus | None = None
         self.reason = ""
@@ -90,7 +106,8 @@ class Monitor:
             return self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
         if self.takeoff_index is None and s.t > self._motion_end_s:
             return self._decide(SimStatus.NO_FLIGHT, "no take-off before the trajectory's end")
-        if self.takeoff_index is not None and s.t - self._takeoff_t > p.max_flight_s:
+        in_flight = self.takeoff_index is not None and (self._until_apex or self.apex_index is None)
+        if in_flight and s.t - self._takeoff_t > p.max_flight_s:
             return self._decide(SimStatus.NO_FLIGHT, "no apex within max_flight_s")
         return False
 
@@ -103,7 +120,7 @@ class Monitor:
                 self._decide(SimStatus.NO_FLIGHT, "no apex before the end of the run")
 
     def _apex_t(self) -> float:
-        return self._stop_at_s - self._p.apex_margin_s
+        return self._apex_s
 
     def _flight(self, s: Sample) -> None:
         airborne = s.normal_force_n <= self._p.contact_force_threshold_n
@@ -119,4 +136,6 @@ class Monitor:
         if s.com_vz < 0.0 and self._last is not None:
             top = self._last if self._last.com_z >= s.com_z else s
             self.apex_index = top.index
-            self._stop_at_s = top.t + self._p.apex_margin_s
+            self._apex_s = top.t
+            stop = top.t + self._p.apex_margin_s
+            self._stop_at_s = stop if self._until_apex else max(stop, self._motion_end_s)

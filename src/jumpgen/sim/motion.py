@@ -22,6 +22,7 @@ class ServoMotion(Protocol):
         v: Velocities (base twist in the local frame, joint rates), (n, nv).
         phase: Phase per sample (`jumpgen.vocabulary.Phase` values; the jump starts after
             the preparation phases, `PREPARATION_PHASES`).
+        ends_in_flight: Whether the last segment of its phase plan is a flight.
         joint_names: Joint names in the model's order.
         joint_q_idx: Index of each joint in ``q``.
     """
@@ -41,6 +42,14 @@ class ServoMotion(Protocol):
     @property
     def phase(self) -> np.ndarray:
         """Phase name per sample, (n,)."""
+
+    @property
+    def ends_in_flight(self) -> bool:
+        """Whether the motion ends in the air (its phase plan ends with a flight segment).
+
+        The simulation then stops a little after the flight's apex; a motion that goes on
+        on the floor after its flight (a landing) is simulated to its end.
+        """
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -144,7 +144,8 @@ def simulate(
     The first configuration is settled on the floor for ``cfg.sim.settle_s`` (servos holding
     it), then motion time 0 starts: the position servos track the trajectory (linearly
     interpolated to the physics step, feed-forward velocity folded into the target) until a
-    little after the flight apex, a fall, a divergence, or the end (see docs/simulation.md).
+    little after the flight apex (the motion's end when it lands: `ServoMotion.ends_in_flight`),
+    a fall, a divergence, or the end (see docs/simulation.md).
     Falls and divergences are reported in the status, never raised.
 
     Args:
@@ -173,7 +174,7 @@ def simulate(
     n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
-    monitor = Monitor(p, _standing_com_z(sm, data), motion_end)
+    monitor = Monitor(p, _standing_com_z(sm, data), motion_end, traj.ends_in_flight)
     bad = _unstable(data, p.diverge_speed)
     if bad is not None:
         monitor.diverged(0.0, bad + " while settling")

@@ -9,7 +9,8 @@ class SimStatus(StrEnum):
     """What the simulated robot did.
 
     Attributes:
-        JUMPED: Left the ground and reached the apex of the flight without falling.
+        JUMPED: Left the ground and reached the apex of the flight without falling (a motion
+            that lands after its flight: without falling until its end).
         FELL: The trunk tilted beyond `SimParams.fall_tilt_rad`, the COM dropped below
             `SimParams.fall_com_ratio` of its standing height, or something other than a
             foot sphere touched the floor (or a foot sphere touched another body).

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from jumpgen.planning.phase_plan import PhasePlan
+from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 
 
 @dataclass(frozen=True)
@@ -161,6 +161,11 @@ class JointTrajectory:
     extras: dict[str, np.ndarray] = field(default_factory=dict)
     takeoff_com_world: tuple[float, float] = (float("nan"), float("nan"))
     takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))
+
+    @property
+    def ends_in_flight(self) -> bool:
+        """Whether the last segment of the phase plan is a flight (`jumpgen.sim.ServoMotion`)."""
+        return self.phase_plan.segments[-1].kind is SegmentKind.FLIGHT
 
     def mujoco_table(self) -> dict[str, np.ndarray]:
         """Columns of `trajectory.csv`: t, base pose (world, MuJoCo order w x y z), joints."""
