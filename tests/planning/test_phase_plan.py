@@ -15,6 +15,7 @@ from jumpgen.planning.phase_plan import (
     JumpEvents,
     Pause,
     PhasePlan,
+    Segment,
     SegmentKind,
     make_events,
     plan_phases,
@@ -23,6 +24,11 @@ from jumpgen.planning.phase_plan import (
 from jumpgen.vocabulary import Phase
 
 NAMES = ContactNames(("toe", "heel"), ("toe",))
+
+
+def first(plan: PhasePlan, phase: Phase) -> Segment:
+    """The plan's first segment of ``phase``."""
+    return next(s for s in plan.segments if s.phase is phase)
 
 
 def old_rule(ts: np.ndarray, ev: JumpEvents) -> np.ndarray:
@@ -69,7 +75,7 @@ def test_planned_events_give_the_five_phases_in_order(
     assert phases[-1] is Phase.FLIGHT and plan.segments[-1].t_start_s == ev.t_takeoff
     assert list(phases) == sorted(phases, key=list(Phase).index)  # in jump order, no repeats
     assert (Phase.SHIFT in phases) == (d > 0.0)
-    assert plan.first(Phase.TIPTOE).t_start_s == ev.t_tiptoe  # type: ignore[union-attr]
+    assert first(plan, Phase.TIPTOE).t_start_s == ev.t_tiptoe
     for a, b in zip(plan.segments, plan.segments[1:], strict=False):
         assert a.t_end_s == b.t_start_s and a.t_end_s > a.t_start_s
 
@@ -111,8 +117,8 @@ def test_pause_delays_everything_after_it() -> None:
         Phase.TIPTOE,
         Phase.FLIGHT,
     )
-    stand = paused.first(Phase.STAND)
-    assert stand is not None and (stand.t_start_s, stand.t_end_s) == (1.25, 1.45)
+    stand = first(paused, Phase.STAND)
+    assert (stand.t_start_s, stand.t_end_s) == (1.25, 1.45)
     assert stand.contacts == {"toe", "heel"} and stand.kind is SegmentKind.GROUND
     assert paused.t_jump == 1.45 and math.isclose(paused.t_takeoff, 2.0)
     assert paused.t_end == pytest.approx(plan.t_end + 0.2)
@@ -134,8 +140,6 @@ def test_bad_plans_are_refused() -> None:
             plan.events,
         )
     with pytest.raises(PlanError, match="flight segment with contacts"):
-        from jumpgen.planning.phase_plan import Segment
-
         Segment(Phase.FLIGHT, 0.0, 1.0, frozenset({"toe"}), SegmentKind.FLIGHT)
 
 
@@ -144,5 +148,5 @@ def test_resolved_flight_starts_at_the_earlier_take_off() -> None:
     resolved = plan.with_flight_from(1.79, 2.2)
     assert resolved.phases[-1] is Phase.FLIGHT
     assert resolved.segments[-1].t_start_s == 1.79 and resolved.t_end == 2.2
-    assert resolved.first(Phase.TIPTOE).t_end_s == 1.79  # type: ignore[union-attr]
+    assert first(resolved, Phase.TIPTOE).t_end_s == 1.79
     assert resolved.events == plan.events

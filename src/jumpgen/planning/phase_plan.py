@@ -76,11 +76,6 @@ class Segment:
                 f"phase {self.phase}: a {self.kind} segment with contacts {sorted(self.contacts)}"
             )
 
-    @property
-    def duration_s(self) -> float:
-        """Length of the segment [s]."""
-        return self.t_end_s - self.t_start_s
-
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (an entry of plan.json ``phase_plan``)."""
         return {
@@ -223,11 +218,6 @@ class PhasePlan:
         """The phases of the segments, in order (a phase may repeat)."""
         return tuple(s.phase for s in self.segments)
 
-    @property
-    def contact_names(self) -> tuple[str, ...]:
-        """Every contact point name closed in some segment, sorted."""
-        return tuple(sorted(set().union(*(s.contacts for s in self.segments))))
-
     def index_at(self, ts: FloatArray) -> NDArray[np.intp]:
         """Index of the segment at each time of ``ts`` [s]."""
         starts = np.array([s.t_start_s for s in self.segments])
@@ -257,10 +247,6 @@ class PhasePlan:
         """Whether each of ``phases`` (per sample) is one of the plan's ground segments."""
         ground = [str(s.phase) for s in self.segments if s.kind is SegmentKind.GROUND]
         return np.isin(np.asarray(phases).astype(str), ground)
-
-    def first(self, phase: Phase) -> Segment | None:
-        """The first segment of ``phase``, None when the plan has none."""
-        return next((s for s in self.segments if s.phase is phase), None)
 
     def stretches(self) -> tuple[Stretch, ...]:
         """The segments grouped into maximal runs of one kind, in order."""
