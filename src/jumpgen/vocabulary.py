@@ -12,6 +12,8 @@ strings were; a value read back from a file (a plain string) finds its member by
   behaviour of each;
 - `ViolationKind`: every way a plan's dynamics can fail (plan.json
   ``dynamics.violations[].kind``), each with the unit of its ``worst`` and ``limit``;
+- `Phase`, `PREPARATION_PHASES`: the phases of the motion (`jumpgen.planning.phase_plan`
+  orders them into segments);
 - `GRAVITY_M_S2`: the one gravitational acceleration.
 """
 
@@ -38,6 +40,34 @@ class Role(StrEnum):
 
 ROLES: tuple[Role, ...] = tuple(Role)
 """The six roles in state order (``shoulder`` … ``ankle``)."""
+
+
+class Phase(StrEnum):
+    """A phase of the motion, in the order a jump goes through them.
+
+    Attributes:
+        STAND: Standing still on the whole sole (a pause, e.g. before the jump).
+        SHIFT: The preparatory COM shift toward the toe.
+        SINKING: The COM going down to its lowest point (SLIP compression).
+        PUSH_OFF: The COM going up from the lowest point, on the whole sole.
+        TIPTOE: The push on the tiptoe, heels raised, until take-off.
+        FLIGHT: No contact with the floor, from take-off on.
+        LANDING: Back on the floor after a flight (not planned yet).
+        STANDING: Standing after a landing (not planned yet).
+    """
+
+    STAND = "stand"
+    SHIFT = "shift"
+    SINKING = "sinking"
+    PUSH_OFF = "push_off"
+    TIPTOE = "tiptoe"
+    FLIGHT = "flight"
+    LANDING = "landing"
+    STANDING = "standing"
+
+
+PREPARATION_PHASES: frozenset[Phase] = frozenset({Phase.STAND, Phase.SHIFT})
+"""Phases before the jumping motion proper: the jump starts at the first phase not in it."""
 
 
 class ScenarioKey(StrEnum):

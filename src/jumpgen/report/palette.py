@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from jumpgen.vocabulary import ROLES, SCENARIO_KEYS, ScenarioKey
+from jumpgen.vocabulary import ROLES, SCENARIO_KEYS, Phase, ScenarioKey
 
 SCENARIO_ORDER: tuple[str, ...] = SCENARIO_KEYS
 """The paper's three scenarios in the order they are shown."""
@@ -21,24 +21,23 @@ SCENARIO_COLOURS: dict[str, str] = {
     ScenarioKey.ARM_SWING: "#1f77b4",
 }
 
-PHASES: tuple[str, ...] = ("sinking", "push_off", "tiptoe", "flight")
-"""Motion phases in time order (as in references.csv)."""
-
 PHASE_LABELS: dict[str, str] = {
-    "shift": "COM shift",
-    "sinking": "sinking",
-    "push_off": "push-off",
-    "tiptoe": "tiptoe",
-    "flight": "flight",
+    **{p: p.value.replace("_", "-") for p in Phase},
+    Phase.SHIFT: "COM shift",
 }
+"""The display name of every phase (keyed by `Phase`): its value, ``-`` for ``_``."""
 
 PHASE_COLOURS: dict[str, str] = {
-    "shift": "#f0ecc0",
-    "sinking": "#c6dbef",
-    "push_off": "#c7e9c0",
-    "tiptoe": "#fdd0a2",
-    "flight": "#e5e5e5",
+    Phase.STAND: "#dadaeb",
+    Phase.SHIFT: "#f0ecc0",
+    Phase.SINKING: "#c6dbef",
+    Phase.PUSH_OFF: "#c7e9c0",
+    Phase.TIPTOE: "#fdd0a2",
+    Phase.FLIGHT: "#e5e5e5",
+    Phase.LANDING: "#fcbba1",
+    Phase.STANDING: "#d9f0d3",
 }
+"""The shading colour of every phase (keyed by `Phase`)."""
 
 ROLE_LABELS: dict[str, str] = {role: role.capitalize() for role in ROLES}
 """The display name of each role (``Shoulder`` … ``Ankle``)."""
@@ -53,7 +52,7 @@ def phase_label(phase: str) -> str:
 
 
 def phase_colour(phase: str) -> str:
-    """Return the shading colour of a phase."""
+    """Return the shading colour of a phase (a fallback colour if unknown)."""
     return PHASE_COLOURS.get(phase, FALLBACK_PHASE_COLOUR)
 
 

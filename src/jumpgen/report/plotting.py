@@ -16,7 +16,6 @@ from matplotlib.patches import Patch
 
 from jumpgen.report.load import PhaseSpan, Results
 from jumpgen.report.palette import (
-    PHASES,
     phase_colour,
     phase_label,
     scenario_colour,
@@ -102,10 +101,13 @@ def all_spans(res: Results) -> list[PhaseSpan]:
 
 
 def phase_handles(spans: Iterable[PhaseSpan] = ()) -> list[Patch]:
-    """Legend entries of the phase shading: the preparation phases in ``spans``, then the four."""
-    extra = [p for p in dict.fromkeys(s.phase for s in spans) if p not in PHASES]
+    """Legend entries of the phase shading: every phase of ``spans``, earliest first."""
+    first: dict[str, float] = {}
+    for s in spans:
+        first[s.phase] = min(first.get(s.phase, s.start_s), s.start_s)
     return [
-        Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p)) for p in [*extra, *PHASES]
+        Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p))
+        for p in sorted(first, key=first.__getitem__)
     ]
 
 

@@ -22,6 +22,7 @@ from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
 from jumpgen.sim.status import SimStatus
+from jumpgen.vocabulary import PREPARATION_PHASES
 
 logger = logging.getLogger(__name__)
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
@@ -143,7 +144,8 @@ def simulate(
     The first configuration is settled on the floor for ``cfg.sim.settle_s`` (servos holding
     it), then motion time 0 starts: the position servos track the trajectory (linearly
     interpolated to the physics step, feed-forward velocity folded into the target) until a
-    little after the flight apex, a fall, a divergence, or the end (see docs/simulation.md).
+    little after the flight apex (the motion's end when it lands: `ServoMotion.ends_in_flight`),
+    a fall, a divergence, or the end (see docs/simulation.md).
     Falls and divergences are reported in the status, never raised.
 
     Args:
@@ -172,7 +174,7 @@ def simulate(
     n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
-    monitor = Monitor(p, _standing_com_z(sm, data), motion_end)
+    monitor = Monitor(p, _standing_com_z(sm, data), motion_end, traj.ends_in_flight)
     bad = _unstable(data, p.diverge_speed)
     if bad is not None:
         monitor.diverged(0.0, bad + " while settling")
@@ -183,9 +185,14 @@ def simulate(
     return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
 
 
+def jumping(phases: np.ndarray) -> np.ndarray:
+    """Per sample: whether its phase is part of the jump (not a preparation: stand, shift)."""
+    return ~np.isin(np.asarray(phases).astype(str), [str(p) for p in PREPARATION_PHASES])
+
+
 def _jump_start_s(traj: ServoMotion) -> float:
-    """Motion time where the jumping motion starts: the first sample after the "shift"."""
-    after = np.nonzero(np.asarray(traj.phase) != "shift")[0]
+    """Motion time where the jumping motion starts: the first sample after the preparation."""
+    after = np.nonzero(jumping(traj.phase))[0]
     return float(traj.t[after[0]] - traj.t[0]) if after.size else 0.0
 
 
