@@ -20,6 +20,8 @@ def make_body() -> PlanningBody:
         shoulder_range_rad=(-3.1, 1.0),
         elbow_range_rad=(-2.5, 0.0),
         ankle_range_rad=(-0.6, 0.8),
+        contact_names=("toe", "heel"),
+        tiptoe_names=("toe",),
     )
 
 

@@ -13,7 +13,7 @@ T = np.arange(0, 1.0005, 0.001)
 def _plan() -> PlannedMotion:
     joints = np.column_stack((np.sin(T), np.cos(T)))
     com = np.column_stack((0.01 * T, 0.9 + 0.1 * T**2))
-    return PlannedMotion(T, joints, ("a", "b"), com, 0.8, 1.5, 0.6)
+    return PlannedMotion(T, joints, ("a", "b"), com, 0.8, 1.5, 0.6, ("toe", "heel"), ("heel",))
 
 
 def _table(plan: PlannedMotion) -> dict[str, np.ndarray]:

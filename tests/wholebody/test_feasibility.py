@@ -40,6 +40,7 @@ def _dynamics(
         cop_x_m=cop_x,
         joint_torques_nm=tau,
         base_residual=np.zeros((N, 6)),
+        raised_points=np.array([False, False, True, True]),
     )
 
 

@@ -177,7 +177,7 @@ def planned_motion(planned: PlannedJump) -> PlannedMotion:
     joints = traj.q[:, list(traj.joint_q_idx)]
     com = np.column_stack((traj.extras["com_x"], traj.extras["com_z"]))
     after_shift = np.asarray(traj.phase) != "shift"
-    heel_up = after_shift & ~dyn.loaded[:, 2:].any(axis=1)
+    heel_up = after_shift & ~dyn.loaded[:, dyn.raised_points].any(axis=1)
     heel_off = float(traj.t[np.flatnonzero(heel_up)[0]]) if heel_up.any() else math.nan
     return PlannedMotion(
         t=traj.t,
@@ -187,6 +187,10 @@ def planned_motion(planned: PlannedJump) -> PlannedMotion:
         takeoff_time_s=traj.takeoff_time_s,
         takeoff_vz_mps=traj.takeoff_com_velocity_mps[1],
         heel_off_s=heel_off,
+        point_names=planned.body.contact_names,
+        raised_points=tuple(
+            n for n in planned.body.contact_names if n not in planned.body.tiptoe_names
+        ),
     )
 
 

@@ -60,12 +60,16 @@ class PlanningBody:
         mass_kg: Total mass ``m`` including the arms [kg].
         com_x_m: Standing COM x [m].
         com_z_m: Standing COM height [m].
-        toe_x_m: Toe contact point x, standing [m].
-        heel_x_m: Heel contact point x, standing [m].
+        toe_x_m: Toe contact point x, standing [m]: the tiptoe pivot (the mean of the foot's
+            points that stay down on the tiptoe).
+        heel_x_m: Heel contact point x, standing [m]: the mean of the points it raises.
         arm: Mass distribution of both arms.
         shoulder_range_rad: Shoulder pitch (lower, upper) limits [rad].
         elbow_range_rad: Elbow pitch (lower, upper) limits [rad].
         ankle_range_rad: Ankle pitch (lower, upper) limits [rad]; lower = dorsiflexion limit.
+        contact_names: The foot's contact point names (the same on both feet), in the foot
+            model's order; the phase plan closes them in the ground phases.
+        tiptoe_names: The names that stay closed on the tiptoe (the others open).
     """
 
     mass_kg: float
@@ -77,6 +81,8 @@ class PlanningBody:
     shoulder_range_rad: tuple[float, float]
     elbow_range_rad: tuple[float, float]
     ankle_range_rad: tuple[float, float]
+    contact_names: tuple[str, ...]
+    tiptoe_names: tuple[str, ...]
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from jumpgen.report.frames import (
 from jumpgen.report.kinematics import qpos_rows
 from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import scenario_label
-from jumpgen.robot import contact_spheres
+from jumpgen.robot import foot_model
 
 logger = logging.getLogger(__name__)
 
@@ -133,7 +133,7 @@ def scenario_frames(res: Results, model: mujoco.MjModel, key: str) -> ScenarioFr
         qpos_rows(model, s.sim),
         side_view(s.sim["base_x"]),
         sites,
-        contact_spheres(res.spec, model)[0].radius_m,
+        foot_model(res.spec, model).radius_m,
     )
 
 

@@ -20,6 +20,7 @@ from jumpgen.report.plotting import (
     scenario_handles,
     shade_phases,
 )
+from jumpgen.results.schema import point_force_column
 
 ROW_HEIGHT_IN = 2.2
 
@@ -108,16 +109,28 @@ def foot_pitch_figure(res: Results) -> Figure:
     return fig
 
 
+POINT_COLOURS = ("#d62728", "#9467bd", "#2ca02c", "#ff7f0e", "#8c564b", "#e377c2")
+"""Line colours of the contact points, in spec order (cycled)."""
+
+
+def _point_colour(k: int) -> str:
+    return POINT_COLOURS[k % len(POINT_COLOURS)]
+
+
 def _foot_x(res: Results, model: mujoco.MjModel, s: ScenarioData) -> tuple[np.ndarray, ...]:
-    sites = [res.spec.sites["toe"].left, res.spec.sites["heel"].left]
+    """The left foot's tiptoe points' mean x and its raised points' mean x [m]."""
+    spec = res.spec
+    sites = [pair.left for pair in spec.sites.values()]
     pos = site_positions(model, qpos_rows(model, s.sim), sites)
-    return pos[:, 0, 0], pos[:, 1, 0]
+    stays = np.array([name in spec.tiptoe_points for name in spec.sites])
+    return pos[:, stays, 0].mean(axis=1), pos[:, ~stays, 0].mean(axis=1)
 
 
-def _grf_axes(ax: Axes, s: ScenarioData) -> None:
+def _grf_axes(ax: Axes, s: ScenarioData, points: tuple[str, ...]) -> None:
     shade_phases(ax, s.phase_spans)
-    ax.plot(s.sim["t"], s.sim["grf_toe_z"], color="#d62728", linewidth=1.4, label="toe")
-    ax.plot(s.sim["t"], s.sim["grf_heel_z"], color="#9467bd", linewidth=1.4, label="heel")
+    for k, point in enumerate(points):
+        column = s.sim[point_force_column(point)]
+        ax.plot(s.sim["t"], column, color=_point_colour(k), linewidth=1.4, label=point)
     ax.set_ylabel("vertical GRF [N]", fontsize=FONT_SIZE)
     _row_title(ax, s, "ground reaction force (both feet)")
     ax.legend(fontsize=FONT_SIZE - 1, loc="upper left")
@@ -126,8 +139,8 @@ def _grf_axes(ax: Axes, s: ScenarioData) -> None:
 def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) -> None:
     shade_phases(ax, s.phase_spans)
     t = s.sim["t"]
-    ax.plot(t, toe_x, color="#d62728", linewidth=1.0, linestyle="--", label="toe x")
-    ax.plot(t, heel_x, color="#9467bd", linewidth=1.0, linestyle="--", label="heel x")
+    ax.plot(t, toe_x, color=_point_colour(0), linewidth=1.0, linestyle="--", label="tiptoe x")
+    ax.plot(t, heel_x, color=_point_colour(1), linewidth=1.0, linestyle="--", label="raised x")
     ax.plot(t, s.sim["zmp_x"], color=scenario_colour(s.key), linewidth=1.4, label="ZMP x")
     ax.set_ylabel("x [m]", fontsize=FONT_SIZE)
     _row_title(ax, s, "measured ZMP and support")
@@ -135,12 +148,15 @@ def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) 
 
 
 def grf_zmp_figure(res: Results, model: mujoco.MjModel) -> Figure:
-    """Toe and heel GRF and the measured ZMP against the toe and heel x, per scenario."""
+    """Each contact point's GRF and the measured ZMP against the foot's x, per scenario.
+
+    The foot's x: of the points that stay down on the tiptoe and of those it raises.
+    """
     keys = list(res.scenarios)
     fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys), legend_rows=1)
     for i, key in enumerate(keys):
         s = res.scenarios[key]
-        _grf_axes(axes[2 * i], s)
+        _grf_axes(axes[2 * i], s, tuple(res.spec.sites))
         _zmp_axes(axes[2 * i + 1], s, *_foot_x(res, model, s))
     for ax in axes[-2:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)

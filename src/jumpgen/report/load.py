@@ -31,7 +31,7 @@ from jumpgen.results import (
     written_by_jumpgen,
 )
 from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME
-from jumpgen.results.schema import joint_columns
+from jumpgen.results.schema import joint_columns, point_force_column
 from jumpgen.robot import RobotSpec, load_spec
 
 logger = logging.getLogger(__name__)
@@ -45,14 +45,13 @@ SIM_COLUMNS = (
     "com_z",
     *BASE_COLUMNS,
     "L_y",
-    "grf_toe_z",
-    "grf_heel_z",
     "zmp_x",
     "heel_z",
     "toe_z",
     "foot_pitch",
 )
-"""The sim.csv columns the report draws besides the joints' (a subset of `SIM_CSV`)."""
+"""The sim.csv columns the report draws besides the joints' and the contact points'
+``grf_<point>_z`` (a subset of `SIM_CSV`)."""
 REF_COLUMNS = ("t", "com_x", "com_z", "L_y", "foot_pitch")
 """The references.csv columns the report draws (a subset of `REFERENCES_CSV`)."""
 PHASE_KEYS = ("lowest", "tiptoe", "takeoff")
@@ -338,7 +337,8 @@ def load_scenario(
     joints = spec.pitch_joints
     plan = _read_json(folder, f"{key}/{PLAN_JSON}")
     _check_plan(folder, f"{key}/{PLAN_JSON}", plan)
-    sim_cols = (*SIM_COLUMNS, *(c for j in joints for c in joint_columns(j)))
+    points = tuple(point_force_column(p) for p in spec.sites)
+    sim_cols = (*SIM_COLUMNS, *points, *(c for j in joints for c in joint_columns(j)))
     return ScenarioData(
         key=key,
         metrics=metrics,

@@ -654,11 +654,12 @@ def _sample(t: FloatArray, at_s: float) -> int:
 
 
 def _spec_sites(spec: Any) -> tuple[str, ...]:
-    return tuple(getattr(spec.sites[k], s) for k in ("toe", "heel") for s in ("left", "right"))
+    """The contact spheres' sites of a spec, in the foot model's order (left, then right)."""
+    return tuple(getattr(pair, s) for pair in spec.sites.values() for s in ("left", "right"))
 
 
 def contact_sites(res: Results) -> tuple[str, ...]:
-    """The contact spheres' sites of a results folder's robot (left and right toe and heel)."""
+    """The contact spheres' sites of a results folder's robot (the foot model's order)."""
     return _spec_sites(res.spec)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from jumpgen.errors import ResultsError
-from jumpgen.results.schema import CSV_FILES, JOINT, SITE, CsvSchema
+from jumpgen.results.schema import CSV_FILES, JOINT, POINT, SITE, CsvSchema
 from jumpgen.results.values import format_number
 
 Columns = dict[str, np.ndarray]
@@ -62,7 +62,7 @@ def header_items(schema: CsvSchema, names: Sequence[str]) -> tuple[list[str], li
             k += len(templates)
         items.setdefault(placeholder, found)  # a later group must repeat the same items
     joints, sites = items.get(JOINT, []), items.get(SITE, [])
-    expected = schema.header(joints, sites)
+    expected = schema.header(joints, sites, items.get(POINT, []))
     if list(names) != expected:
         at = next(
             (i for i, (a, b) in enumerate(zip(names, expected, strict=False)) if a != b),

@@ -78,7 +78,8 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
         ),
         "[sites]",
         *(
-            f"{k} = {{ left = {_toml_str(p.left)}, right = {_toml_str(p.right)} }}"
+            f"{k} = {{ left = {_toml_str(p.left)}, right = {_toml_str(p.right)}, "
+            f"on_tiptoe = {'true' if k in spec.tiptoe_points else 'false'} }}"
             for k, p in spec.sites.items()
         ),
         "[stance]",

@@ -3,7 +3,8 @@
 The writers (experiments, `jumpgen.sim.sim_columns`), the readers (report), the check of
 docs/results-format.md and the test fixtures all take the column names, their order and
 units from here. A column name may hold one placeholder, ``<joint>`` (a joint name of the
-robot's MJCF) or ``<site>`` (a contact-sphere site of the robot spec); the columns of one
+robot's MJCF), ``<site>`` (a contact-sphere site of the robot spec) or ``<point>`` (a contact
+point name of the foot model, the same on both feet: ``grf_toe_z``); the columns of one
 `ColumnGroup` are expanded together, item by item (``q:j1, v:j1, tau:j1, q:j2, ...``).
 """
 
@@ -16,7 +17,9 @@ JOINT = "<joint>"
 """Placeholder of a joint name in a column name."""
 SITE = "<site>"
 """Placeholder of a contact-sphere site name in a column name."""
-PLACEHOLDERS = (JOINT, SITE)
+POINT = "<point>"
+"""Placeholder of a foot contact point name (`jumpgen.robot.foot`) in a column name."""
+PLACEHOLDERS = (JOINT, SITE, POINT)
 
 SUMMARY_JSON = "summary.json"
 PLAN_JSON = "plan.json"
@@ -39,13 +42,13 @@ class Column:
 
     @property
     def placeholder(self) -> str | None:
-        """``<joint>`` or ``<site>`` when the name holds one, else None."""
+        """``<joint>``, ``<site>`` or ``<point>`` when the name holds one, else None."""
         return next((p for p in PLACEHOLDERS if p in self.name), None)
 
 
 @dataclass(frozen=True)
 class ColumnGroup:
-    """Columns written together: once, or once per joint / site when they hold a placeholder.
+    """Columns written together: once, or once per joint / site / point (a placeholder).
 
     Attributes:
         columns: The columns (all with the same placeholder, or none).
@@ -57,12 +60,14 @@ class ColumnGroup:
         if len({c.placeholder for c in self.columns}) != 1:
             raise ValueError(f"mixed placeholders in {[c.name for c in self.columns]}")
 
-    def names(self, joints: Sequence[str], sites: Sequence[str]) -> list[str]:
-        """The column names with the placeholder replaced by every joint or site, in order."""
+    def names(
+        self, joints: Sequence[str], sites: Sequence[str], points: Sequence[str] = ()
+    ) -> list[str]:
+        """The column names with the placeholder replaced by every joint, site or point."""
         placeholder = self.columns[0].placeholder
         if placeholder is None:
             return [c.name for c in self.columns]
-        items = joints if placeholder == JOINT else sites
+        items = {JOINT: joints, SITE: sites, POINT: points}[placeholder]
         return [c.name.replace(placeholder, item) for item in items for c in self.columns]
 
 
@@ -94,9 +99,11 @@ class CsvSchema:
         """Names of the text columns (all others are numeric)."""
         return frozenset(c.name for c in self.columns if c.text)
 
-    def header(self, joints: Sequence[str] = (), sites: Sequence[str] = ()) -> list[str]:
-        """The column names written for a robot with these joints and contact sites."""
-        return [name for g in self.groups for name in g.names(joints, sites)]
+    def header(
+        self, joints: Sequence[str] = (), sites: Sequence[str] = (), points: Sequence[str] = ()
+    ) -> list[str]:
+        """The column names written for a robot with these joints, sites and point names."""
+        return [name for g in self.groups for name in g.names(joints, sites, points)]
 
 
 BASE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
@@ -112,6 +119,11 @@ def joint_columns(joint: str) -> tuple[str, str, str]:
 def site_force_columns(site: str) -> tuple[str, str]:
     """The x and z force columns of one contact sphere (``sim.csv``, ``trajectory.csv``)."""
     return (f"grf:{site}_x", f"grf:{site}_z")
+
+
+def point_force_column(point: str) -> str:
+    """The ``sim.csv`` column ``grf_<point>_z``: the vertical force on a point of both feet."""
+    return f"grf_{point}_z"
 
 
 def site_position_columns(site: str) -> tuple[str, str]:
@@ -163,7 +175,7 @@ SIM_CSV = CsvSchema(
                 for name, unit in zip(joint_columns(JOINT), ("rad", "rad/s", "N·m"), strict=True)
             )
         ),
-        _group(("grf_toe_z", "N"), ("grf_heel_z", "N")),
+        _group((point_force_column(POINT), "N")),
         _group(*((name, "N") for name in site_force_columns(SITE))),
         _group(("zmp_x", "m"), ("heel_z", "m"), ("toe_z", "m"), ("foot_pitch", "rad")),
         _group(*((name, "m") for name in site_position_columns(SITE))),

@@ -1,6 +1,6 @@
 """Robot layer: the spec TOML, the MuJoCo and Pinocchio models of one MJCF, the role map."""
 
-from jumpgen.robot.contacts import SPHERE_ORDER, ContactSphere, contact_spheres
+from jumpgen.robot.foot import FootContact, FootModel, foot_model
 from jumpgen.robot.freejoint import mj_to_pin_q, mj_to_pin_v, pin_to_mj_qpos, pin_to_mj_qvel
 from jumpgen.robot.info import format_robot_info, robot_info
 from jumpgen.robot.loading import load_robot, robot_from_spec
@@ -11,13 +11,13 @@ from jumpgen.robot.spec import BUILTIN_SPEC, ROLES, RobotSpec, SidePair, load_sp
 __all__ = [
     "BUILTIN_SPEC",
     "ROLES",
-    "SPHERE_ORDER",
-    "ContactSphere",
+    "FootContact",
+    "FootModel",
     "Robot",
     "RobotSpec",
     "SidePair",
     "apply_roles",
-    "contact_spheres",
+    "foot_model",
     "format_robot_info",
     "load_robot",
     "load_spec",

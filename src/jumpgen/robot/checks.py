@@ -1,7 +1,7 @@
 """Checks of a loaded robot against independent evidence.
 
 The two models of one robot must be one body (`check_same_dynamics`: Pinocchio's model of the
-maker's file against MuJoCo's conversion), and the toe and heel points must be on the feet
+maker's file against MuJoCo's conversion), and the foot contact points must be on the feet
 (`check_contacts_on_feet`: against the foot links' own geometry).
 """
 
@@ -120,15 +120,15 @@ def foot_box_m(model: mujoco.MjModel, body: int, skip: set[int]) -> FloatArray |
 
 
 def check_contacts_on_feet(robot: Robot) -> None:
-    """Raise when a toe/heel point lies outside its foot link's geometry (`FOOT_MARGIN_M`).
+    """Raise when a contact point lies outside its foot link's geometry (`FOOT_MARGIN_M`).
 
     A point given in the wrong frame or unit (millimetres, the shank's frame) lands away from
     the foot; the foot's geometry box is the independent evidence of where the foot is.
     """
     model = robot.mj_model
-    spheres = {s.geom_id for s in robot.contact_spheres}
+    spheres = {s.geom_id for s in robot.foot.points}
     section = "contacts" if robot.spec.source_path is not None else "sites"
-    for sphere in robot.contact_spheres:
+    for sphere in robot.foot.points:
         body = int(model.site_bodyid[sphere.site_id])
         box = foot_box_m(model, body, spheres)
         if box is None:
@@ -142,7 +142,7 @@ def check_contacts_on_feet(robot: Robot) -> None:
                 for axis, lo, hi in zip("xyz", box[0], box[1], strict=True)
             )
             raise RobotSpecError(
-                f"robot spec {robot.spec.spec_path}: {section}.{sphere.key}.{sphere.side} point "
+                f"robot spec {robot.spec.spec_path}: {section}.{sphere.name}.{sphere.side} point "
                 f"{np.round(point, 4).tolist()} m lies {outside:.3f} m outside link "
                 f"{model.body(body).name!r} (its geometry spans {ranges} m in the link frame; "
                 f"allowed {FOOT_MARGIN_M} m)"

@@ -346,13 +346,16 @@ def _toml_text(
     mirrored = "the right foot's y mirrored"
     lines += [
         "",
-        f"# Toe and heel sphere centres in the foot link frame [m] ({mirrored}),",
+        f"# Foot contact sphere centres in the foot link frame [m] ({mirrored}),",
         f"# from {feet.source}:",
-        "# its front and back along x, on the sole, half-way across.",
+        "# its front and back along x, on the sole, half-way across; on_tiptoe: whether the",
+        "# point stays on the floor on the tiptoe (any number of named points per foot).",
         "[contacts]",
         f"radius_m = {feet.radius_m!r}",
-        f'toe = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.toe_m)} }}',
-        f'heel = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.heel_m)} }}',
+        f'toe = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.toe_m)}, '
+        "on_tiptoe = true }",
+        f'heel = {{ left = "{feet.left}", right = "{feet.right}", point_m = {vec(feet.heel_m)}, '
+        "on_tiptoe = false }",
         "",
         "# Standing posture [rad]: the knee bent; solved on every load, the hip so that the",
         "# COM stands over the middle of the foot (arms at 0) and the ankle for flat soles:",

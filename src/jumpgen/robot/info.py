@@ -9,6 +9,7 @@ import pinocchio as pin
 
 from jumpgen.robot.model import Robot
 from jumpgen.robot.spec import ROLES
+from jumpgen.robot.stance import tiptoe_span_x_m
 
 
 def joint_limits(robot: Robot) -> list[dict[str, Any]]:
@@ -87,31 +88,34 @@ def _roles(robot: Robot) -> list[dict[str, Any]]:
 def _contacts(robot: Robot, q: np.ndarray) -> list[dict[str, Any]]:
     """Each contact sphere: its link, centre in the link frame and in the world in the stance."""
     model = robot.mj_model
-    world = robot.contact_points_world(q)  # l_toe, r_toe, l_heel, r_heel: SPHERE_ORDER
+    world = robot.contact_points_world(q)  # in the foot model's order
     return [
         {
-            "point": f"{s.key}_{s.side}",
+            "point": f"{s.name}_{s.side}",
+            "on_tiptoe": s.stays_on_tiptoe,
             "link": model.body(int(model.site_bodyid[s.site_id])).name,
             "point_link_m": [float(v) for v in model.site_pos[s.site_id]],
             "point_world_m": [float(v) for v in world[k]],
             "radius_m": s.radius_m,
         }
-        for k, s in enumerate(robot.contact_spheres)
+        for k, s in enumerate(robot.foot.points)
     ]
 
 
 def _stance_com(robot: Robot, q: np.ndarray) -> dict[str, float]:
-    """The stance COM [m] and where it stands over the foot (0 heel point, 1 toe point)."""
+    """The stance COM [m] and where it stands over the foot.
+
+    0 at the mean x of the points the tiptoe raises, 1 at the mean x of those that stay down.
+    """
     com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
-    pts = robot.contact_points_world(q)
-    toe_x, heel_x = float(pts[:2, 0].mean()), float(pts[2:, 0].mean())
+    front_x, back_x = tiptoe_span_x_m(robot, q)
     return {
         "com_x_m": float(com[0]),
         "com_y_m": float(com[1]),
         "com_z_m": float(com[2]),
-        "toe_x_m": toe_x,
-        "heel_x_m": heel_x,
-        "com_over_foot": (float(com[0]) - heel_x) / (toe_x - heel_x),
+        "tiptoe_points_x_m": front_x,
+        "raised_points_x_m": back_x,
+        "com_over_foot": (float(com[0]) - back_x) / (front_x - back_x),
     }
 
 
@@ -163,8 +167,9 @@ def format_robot_info(info: dict[str, Any]) -> str:
         ),
         "stance [rad]: " + ", ".join(f"{k} {v:+.4f}" for k, v in info["stance_rad"].items()),
         f"stance COM (arms at 0): x {com['com_x_m']:+.4f}, z {com['com_z_m']:.4f} m; "
-        f"{com['com_over_foot'] * 100:.0f} % of the way from heel "
-        f"({com['heel_x_m']:+.4f} m) to toe ({com['toe_x_m']:+.4f} m)",
+        f"{com['com_over_foot'] * 100:.0f} % of the way from the raised points "
+        f"({com['raised_points_x_m']:+.4f} m) to the tiptoe points "
+        f"({com['tiptoe_points_x_m']:+.4f} m)",
         "",
         f"{'role':<9} {'range [rad]':>17} {'torque [N·m]':>13} {'velocity [rad/s]':>17}  joints",
     ]
@@ -176,11 +181,15 @@ def format_robot_info(info: dict[str, Any]) -> str:
             f"{r['role']:<9} {range_text(r['range_rad']):>17} {r['torque_limit_nm']:>13.1f} "
             f"{r['velocity_limit_rad_s']:>17.1f}  {', '.join(r['joints'])}"
         )
-    lines += ["", f"{'contact':<11} {'link':<24} {'in the link [m]':>27} {'stance world [m]':>27}"]
+    lines += [
+        "",
+        f"{'contact':<11} {'link':<24} {'in the link [m]':>27} {'stance world [m]':>27}"
+        "  on the tiptoe",
+    ]
     for c in info["contacts"]:
         lines.append(
             f"{c['point']:<11} {c['link']:<24} {_vec(c['point_link_m']):>27} "
-            f"{_vec(c['point_world_m']):>27}"
+            f"{_vec(c['point_world_m']):>27}  {'stays' if c['on_tiptoe'] else 'raised'}"
         )
     lines.append(f"contact sphere radius {info['contacts'][0]['radius_m']} m")
     w = max([18, *(len(j["name"]) for j in info["joints"])])

@@ -13,12 +13,12 @@ import pinocchio as pin
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
-from jumpgen.robot.contacts import contact_spheres
+from jumpgen.robot.foot import FootModel, foot_model
 from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
 from jumpgen.robot.model_import import pinocchio_urdf_text
 from jumpgen.robot.packages import is_urdf
 from jumpgen.robot.roles import role_joint_indices, role_matrix
-from jumpgen.robot.spec import ROLES, SITES, RobotSpec, load_spec
+from jumpgen.robot.spec import ROLES, SIDES, RobotSpec, load_spec
 from jumpgen.robot.stance import solved_stance
 
 logger = logging.getLogger(__name__)
@@ -93,6 +93,35 @@ def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> in
     return int(
         pin_model.addFrame(pin.Frame(site, parent.parentJoint, placement, pin.FrameType.OP_FRAME))
     )
+
+
+def _pivot_frame(pin_model: pin.Model, foot: FootModel, side: str, site_ids: list[int]) -> int:
+    """The Pinocchio frame of one foot's tiptoe pivot: the mean of its tiptoe points.
+
+    With one tiptoe point it is that point's site frame itself; otherwise a frame is added at
+    the points' mean (on their common joint, in the first point's orientation).
+
+    Raises:
+        RobotSpecError: The tiptoe points of the foot are on different joints.
+    """
+    stays = [
+        f
+        for p, f in zip(foot.points, site_ids, strict=True)
+        if p.side == side and p.stays_on_tiptoe
+    ]
+    if len(stays) == 1:
+        return stays[0]
+    frames = [pin_model.frames[f] for f in stays]
+    if len({f.parentJoint for f in frames}) != 1:
+        raise RobotSpecError(
+            f"robot {pin_model.name}: the {side} foot's tiptoe points "
+            f"({', '.join(f.name for f in frames)}) are not on one link"
+        )
+    mean = np.mean([f.placement.translation for f in frames], axis=0)
+    placement = pin.SE3(frames[0].placement.rotation.copy(), mean)
+    name = f"{side}_tiptoe_pivot"
+    frame = pin.Frame(name, frames[0].parentJoint, placement, pin.FrameType.OP_FRAME)
+    return int(pin_model.addFrame(frame))
 
 
 def _torque_limits(spec: RobotSpec, model: mujoco.MjModel, joints: tuple[str, ...]) -> FloatArray:
@@ -175,16 +204,15 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     _check_role_ranges(spec, joints, ranges)
     if spec.source_path is not None:
         check_same_dynamics(spec, pin_model, mj_model)
+    foot = foot_model(spec, mj_model)
+    point_frames = [_site_frame(pin_model, mj_model, p.site) for p in foot.points]
     site_ids = {
-        key: (
-            _site_frame(pin_model, mj_model, spec.sites[key].left),
-            _site_frame(pin_model, mj_model, spec.sites[key].right),
-        )
-        for key in SITES
+        name: (point_frames[foot.index(name, "left")], point_frames[foot.index(name, "right")])
+        for name in foot.names
     }
+    pivots = tuple(_pivot_frame(pin_model, foot, side, point_frames) for side in SIDES)
     indices = role_joint_indices(spec.roles, joints)
     velocities = np.array([spec.velocity_limit(n) for n in joints])
-    spheres = contact_spheres(spec, mj_model)
     robot = Robot(
         spec=spec,
         mj_model=mj_model,
@@ -194,9 +222,11 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         torque_limits_nm=_torque_limits(spec, mj_model, joints),
         velocity_limits_rad_s=velocities,
         mass_kg=float(pin.computeTotalMass(pin_model)),
-        contact_spheres=spheres,
-        contact_radius_m=spheres[0].radius_m,
+        foot=foot,
+        contact_radius_m=foot.radius_m,
         site_frame_ids=MappingProxyType(site_ids),
+        point_frame_ids=tuple(point_frames),
+        pivot_frame_ids=(pivots[0], pivots[1]),
         role_indices=indices,
         role_matrix=role_matrix(indices, len(joints)),
         role_joint_names=MappingProxyType({role: spec.role_joints(role) for role in ROLES}),

@@ -17,7 +17,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot.contacts import ContactSphere
+from jumpgen.robot.foot import FootModel
 from jumpgen.robot.freejoint import pin_to_mj_qpos
 from jumpgen.robot.roles import apply_roles
 from jumpgen.robot.spec import RobotSpec
@@ -27,6 +27,21 @@ logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]
 BASE_NQ = 7
 BASE_NV = 6
+SIDE_INDEX = {"left": 0, "right": 1}
+"""Index of a side in the (left, right) pairs of frame ids."""
+
+
+@dataclass(frozen=True)
+class FootLine:
+    """One foot's two ends of the tiptoe, world frame [m].
+
+    Attributes:
+        pivot_world_m: (3,) the tiptoe pivot, the mean of the points that stay down.
+        raised_world_m: (3,) the mean of the points the tiptoe raises.
+    """
+
+    pivot_world_m: FloatArray
+    raised_world_m: FloatArray
 
 
 @dataclass(frozen=True)
@@ -42,9 +57,13 @@ class Robot:
         torque_limits_nm: (n,) actuator force range bound per joint [N·m].
         velocity_limits_rad_s: (n,) velocity limits from the spec [rad/s].
         mass_kg: Total mass (Pinocchio).
-        contact_spheres: The four foot contact spheres (l_toe, r_toe, l_heel, r_heel).
-        contact_radius_m: Radius of the contact spheres at the toe/heel sites [m].
-        site_frame_ids: ``"toe"`` / ``"heel"`` -> Pinocchio frame ids (left, right).
+        foot: The foot model: the named contact points of both feet, their spheres and which
+            stay on the floor on the tiptoe (`jumpgen.robot.foot`).
+        contact_radius_m: Radius of the contact spheres [m].
+        site_frame_ids: Contact point name -> Pinocchio frame ids of its sites (left, right).
+        point_frame_ids: Pinocchio frame id of every contact point, in `foot` order.
+        pivot_frame_ids: Pinocchio frame ids (left, right) of each foot's tiptoe pivot, the
+            mean of its tiptoe points (the point itself for a foot with one).
         role_indices: Per role in `ROLES` order, the joint indices it drives.
         role_matrix: (n, 6) selection matrix, ``v_joints = role_matrix @ v_roles``.
         role_joint_names: Role -> the distinct joints it drives (one, or left and right).
@@ -61,9 +80,11 @@ class Robot:
     torque_limits_nm: FloatArray
     velocity_limits_rad_s: FloatArray
     mass_kg: float
-    contact_spheres: tuple[ContactSphere, ...]
+    foot: FootModel
     contact_radius_m: float
     site_frame_ids: Mapping[str, tuple[int, int]]
+    point_frame_ids: tuple[int, ...]
+    pivot_frame_ids: tuple[int, int]
     role_indices: tuple[tuple[int, ...], ...]
     role_matrix: FloatArray
     role_joint_names: Mapping[str, tuple[str, ...]]
@@ -128,11 +149,25 @@ class Robot:
         return pin_to_mj_qpos(self.stance_q(shoulder_rad, elbow_rad))
 
     def contact_points_world(self, q: npt.ArrayLike) -> FloatArray:
-        """Return the (4, 3) world positions of l_toe, r_toe, l_heel, r_heel site frames."""
+        """Return the (n_points, 3) world positions of the contact sites, in `foot` order."""
         data = self.pin_model.createData()
         pin.framesForwardKinematics(self.pin_model, data, np.asarray(q, dtype=float))
-        ids = [*self.site_frame_ids["toe"], *self.site_frame_ids["heel"]]
-        return np.array([data.oMf[i].translation for i in ids])
+        return np.array([data.oMf[i].translation for i in self.point_frame_ids])
+
+    def foot_line_world(self, q: npt.ArrayLike, side: str = "left") -> FootLine:
+        """Return one foot's tiptoe pivot and the mean of its raised points at `q` [m].
+
+        For a foot with one point of each kind these are the two site positions themselves.
+        """
+        data = self.pin_model.createData()
+        pin.framesForwardKinematics(self.pin_model, data, np.asarray(q, dtype=float))
+        pivot = np.array(data.oMf[self.pivot_frame_ids[SIDE_INDEX[side]]].translation)
+        raised = [
+            data.oMf[f].translation
+            for p, f in zip(self.foot.points, self.point_frame_ids, strict=True)
+            if p.side == side and not p.stays_on_tiptoe
+        ]
+        return FootLine(pivot, np.mean(raised, axis=0))
 
     @cached_property
     def standing_height_m(self) -> float:
@@ -162,4 +197,4 @@ def _geom_top_z(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> float:
     return z + float(model.geom_rbound[g])
 
 
-__all__ = ["BASE_NQ", "BASE_NV", "Robot"]
+__all__ = ["BASE_NQ", "BASE_NV", "SIDE_INDEX", "FootLine", "Robot"]

@@ -4,7 +4,7 @@ MuJoCo compiles the maker's file itself (``MjSpec.from_file``; a URDF's ``packag
 are staged beside it first), and this module adds what such a file does not carry and the
 simulation needs: the free joint of the base (unless it has one), the floor (unless it has
 one), a light and the side camera, one colliding sphere (and a site of the same name) at each
-toe and heel point the spec gives in the foot link's frame, and a force-limited position servo
+contact point the spec gives in the foot link's frame, and a force-limited position servo
 per joint in place of the maker's actuators. The servo's force range is the spec's override,
 else the model's own joint limit (URDF ``effort``, MJCF ``actuatorfrcrange``), else the
 maker's actuator (``forcerange``, or a motor's ``ctrlrange`` times its gear). Every other
@@ -44,16 +44,16 @@ SERVO_KP = 3000.0
 
 @dataclass(frozen=True)
 class ContactPoint:
-    """A toe or heel contact point, in a foot link's frame.
+    """A named foot contact point (`jumpgen.robot.foot`), in a foot link's frame.
 
     Attributes:
-        key: ``"toe"`` or ``"heel"``.
+        name: The point's name (the same on both feet, e.g. ``"toe"``).
         side: ``"left"`` or ``"right"``.
         link: The URDF link (MJCF body) it is fixed to.
         point_m: (x, y, z) of the sphere centre in the link frame [m].
     """
 
-    key: str
+    name: str
     side: str
     link: str
     point_m: tuple[float, float, float]
@@ -61,7 +61,7 @@ class ContactPoint:
     @property
     def site(self) -> str:
         """Name of the site and sphere geom added for this point (e.g. ``toe_left``)."""
-        return f"{self.key}_{self.side}"
+        return f"{self.name}_{self.side}"
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,7 @@ class ConversionRequest:
     Attributes:
         source: The maker's URDF (``.urdf``) or MJCF file.
         roots: Folders holding the packages a URDF's ``package://`` paths name.
-        contacts: The four toe/heel points.
+        contacts: The foot contact points (each point left, then right).
         radius_m: Radius of the contact spheres [m].
         torque_limits_nm: Per-joint servo force range overrides [N·m].
     """
@@ -92,7 +92,7 @@ class ConversionRequest:
         h = hashlib.sha256(CONVERTER_VERSION.encode())
         h.update(self.source.read_bytes())
         added = (
-            sorted((c.key, c.side, c.link, c.point_m) for c in self.contacts),
+            sorted((c.name, c.side, c.link, c.point_m) for c in self.contacts),
             self.radius_m,
             sorted(self.torque_limits_nm.items()),
         )
@@ -311,7 +311,7 @@ def _add_contacts(spec: mujoco.MjSpec, contacts: Sequence[ContactPoint], radius_
         body = spec.body(c.link)
         if body is None:
             raise RobotSpecError(
-                f"contacts.{c.key}.{c.side} names link {c.link!r}, which the model does not have"
+                f"contacts.{c.name}.{c.side} names link {c.link!r}, which the model does not have"
             )
         body.add_site(name=c.site, pos=list(c.point_m), size=[0.005, 0.005, 0.005])
         body.add_geom(

@@ -6,9 +6,10 @@ A spec file looks like ``data/wathlete/robot.toml``::
     mjcf = "wathlete.xml"            # relative to the spec file; or urdf = "package://..."
     [roles]                          # the six sagittal pitch roles, per side
     knee = { left = "l_knee", right = "r_knee" }   # ... shoulder, elbow, trunk, hip, knee, ankle
-    [sites]                          # an MJCF written for jumpgen: its contact-sphere sites
-    toe = { left = "l_toe", right = "r_toe" }
-    heel = { left = "l_heel", right = "r_heel" }
+    [sites]                          # an MJCF written for jumpgen: its contact-sphere sites,
+    toe = { left = "l_toe", right = "r_toe" }      # any number of named points per foot;
+    heel = { left = "l_heel", right = "r_heel" }   # on_tiptoe = true/false: stays down on
+                                                   # the tiptoe (default: toe yes, heel no)
     [stance]                         # rad; ankle may be "flat" (solved for flat soles)
     trunk = 0.18
     hip = -0.2
@@ -21,8 +22,9 @@ A spec file looks like ``data/wathlete/robot.toml``::
                                           # unlimited (or a narrower one) [rad]
 
 A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
-instead of ``[sites]``: toe and heel points in the foot link's frame, from which the converted
-model gets its contact spheres (`jumpgen.robot.model_import`). Keys and tables other than
+instead of ``[sites]``: named points in the foot link's frame (any number, each with its
+``on_tiptoe``), from which the converted model gets its contact spheres
+(`jumpgen.robot.model_import`). Keys and tables other than
 these (e.g. a misspelt ``[limit]``) are rejected, like unknown keys of a configuration; every
 error is one line naming the file.
 """
@@ -31,6 +33,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -58,7 +61,13 @@ ROLE_NEEDED_FOR: dict[str, str] = {
     "ankle": "the heel raise onto the tiptoe and the foot posture rules",
 }
 """Why the method cannot do without each required role (the error message says so)."""
-SITES: tuple[str, ...] = ("toe", "heel")
+TIPTOE_DEFAULTS: Mapping[str, bool] = MappingProxyType({"toe": True, "heel": False})
+"""``on_tiptoe`` of a contact point that does not say: the paper's toe stays on the floor on the
+tiptoe, its heel is raised (today's two-point specs load unchanged); other names must say."""
+POINT_KEYS: tuple[str, ...] = ("left", "right", "on_tiptoe")
+CONTACT_POINT_KEYS: tuple[str, ...] = (*POINT_KEYS, "point_m")
+POINT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+"""A contact point name: it names CSV columns (``grf_<name>_z``) and converted sites."""
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
 TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
@@ -86,7 +95,8 @@ class RobotSpec:
         mjcf_path: The MJCF file MuJoCo simulates (absolute): the spec's own, or the
             converted, cached model of `source_path`.
         roles: Role name (see `ROLES`) -> joints on the left and right.
-        sites: ``"toe"`` / ``"heel"`` -> contact-sphere centre sites on the left and right.
+        sites: Contact point name -> its contact-sphere centre sites on the left and right,
+            in the spec's order (`jumpgen.robot.foot.FootModel` keeps it).
         stance: ``"trunk"``, ``"hip"``, ``"knee"``, ``"ankle"`` -> stance pitch angle [rad].
         velocity_default_rad_s: Velocity limit of every joint not overridden [rad/s].
         velocity_rad_s: Per-joint velocity limit overrides [rad/s].
@@ -104,6 +114,8 @@ class RobotSpec:
         range_rad: Per-joint range overrides ``(lower, upper)`` [rad]: the range of a joint
             the model leaves unlimited (MJCF ``limited="false"`` or no ``range``, URDF
             ``continuous``), or a narrower one; both models get it at load.
+        tiptoe_points: The contact point names that stay on the floor on the tiptoe (the
+            others are raised), in `sites` order.
     """
 
     name: str
@@ -121,6 +133,7 @@ class RobotSpec:
     stance_balanced_hip: bool = False
     config_path: Path | None = None
     range_rad: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    tiptoe_points: tuple[str, ...] = ()
 
     @property
     def urdf_path(self) -> Path | None:
@@ -432,7 +445,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     if ("urdf" in data) == ("mjcf" in data):
         raise _fail(p, 'give exactly one of mjcf = "..." and urdf = "..."')
     if "urdf" in data and "sites" in data:
-        raise _fail(p, "a URDF has no sites: give the toe and heel points as [contacts]")
+        raise _fail(p, "a URDF has no sites: give the foot contact points as [contacts]")
     if ("sites" in data) == ("contacts" in data) and "mjcf" in data:
         raise _fail(
             p,
@@ -442,12 +455,12 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     source: Path | None = None
     velocity_model: dict[str, float] = {}
     if "contacts" in data:
-        source, mjcf, sites = _converted_model(p, data)
+        source, mjcf, sites, tiptoe = _converted_model(p, data)
         if is_urdf(source):
             velocity_model = urdf_velocity_limits(source)
     else:
         mjcf = _model_path(p, data, "mjcf")
-        sites = _pairs(p, data, "sites", SITES)
+        sites, tiptoe = _sites(p, data)
     joints, site_names = _mjcf_names(p, mjcf)
     roles = _roles(p, data)
     _check_names(p, roles, "roles", "joint", joints)
@@ -470,6 +483,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         stance_balanced_hip=balanced,
         config_path=_config_path(p, data),
         range_rad=MappingProxyType(ranges),
+        tiptoe_points=tiptoe,
     )
 
 
@@ -517,21 +531,101 @@ def _package_roots(path: Path, data: Mapping[str, Any]) -> list[Path]:
     return [*out, *installed_package_roots()]
 
 
-def _contact_points(path: Path, data: Mapping[str, Any]) -> tuple[list[ContactPoint], float]:
+def _point_entries(
+    path: Path, table: Mapping[str, Any], section: str, keys: tuple[str, ...], form: str
+) -> dict[str, Mapping[str, Any]]:
+    """The named contact points of ``[sites]`` / ``[contacts]``, in the spec's order.
+
+    Each entry is a table of `keys`; its name names CSV columns, so it is checked to be a
+    plain identifier (`POINT_NAME`).
+    """
+    points = {k: v for k, v in table.items() if k != "radius_m" or section != "contacts"}
+    if not points:
+        raise _fail(path, f"[{section}] names no contact point; give e.g. toe = {form}")
+    for name, entry in points.items():
+        if not POINT_NAME.fullmatch(name):
+            raise _fail(
+                path,
+                f"{section} point name {name!r} must be a letter then letters, digits or _ "
+                "(it names the CSV columns of the point)",
+            )
+        if not isinstance(entry, dict):
+            raise _fail(path, f"{section}.{name} must be a table {form}")
+        _reject_unknown(path, entry, keys, f"{section}.{name}")
+    return points
+
+
+def _on_tiptoe(path: Path, entry: Mapping[str, Any], where: str, name: str) -> bool:
+    """A point's ``on_tiptoe`` (default `TIPTOE_DEFAULTS` by name)."""
+    value = entry.get("on_tiptoe", TIPTOE_DEFAULTS.get(name))
+    if value is None:
+        raise _fail(
+            path,
+            f"missing {where}.on_tiptoe: say whether the point stays on the floor on the "
+            "tiptoe (true) or is raised (false)",
+        )
+    if not isinstance(value, bool):
+        raise _fail(path, f"{where}.on_tiptoe = {value!r} must be true or false")
+    return value
+
+
+def _tiptoe_points(path: Path, section: str, on_tiptoe: Mapping[str, bool]) -> tuple[str, ...]:
+    """The names that stay down on the tiptoe; at least one stays and one is raised."""
+    stays = tuple(n for n, v in on_tiptoe.items() if v)
+    if not stays or len(stays) == len(on_tiptoe):
+        which = "none" if not stays else "every point"
+        raise _fail(
+            path,
+            f"[{section}]: {which} has on_tiptoe = true; the tiptoe keeps at least one point "
+            "of each foot on the floor (true) and raises at least one (false)",
+        )
+    return stays
+
+
+def _sites(path: Path, data: Mapping[str, Any]) -> tuple[dict[str, SidePair], tuple[str, ...]]:
+    """The ``[sites]`` table: point name -> its sites, and the names that stay on the tiptoe."""
+    form = '{ left = "...", right = "...", on_tiptoe = true }'
+    table = _table(path, data, "sites")
+    points = _point_entries(path, table, "sites", POINT_KEYS, form)
+    pairs = {
+        name: SidePair(
+            _string(path, entry, "left", f"sites.{name}."),
+            _string(path, entry, "right", f"sites.{name}."),
+        )
+        for name, entry in points.items()
+    }
+    on_tiptoe = {n: _on_tiptoe(path, e, f"sites.{n}", n) for n, e in points.items()}
+    _check_distinct_sites(path, pairs)
+    return pairs, _tiptoe_points(path, "sites", on_tiptoe)
+
+
+def _check_distinct_sites(path: Path, pairs: Mapping[str, SidePair]) -> None:
+    """Raise when one site serves two points (or both sides of one)."""
+    seen: dict[str, str] = {}
+    for name, pair in pairs.items():
+        for side in SIDES:
+            site = getattr(pair, side)
+            if site in seen:
+                raise _fail(
+                    path,
+                    f"sites.{name}.{side} names site {site!r}, already {seen[site]}: each "
+                    "contact point needs a site of its own on each foot",
+                )
+            seen[site] = f"sites.{name}.{side}"
+
+
+def _contact_points(
+    path: Path, data: Mapping[str, Any]
+) -> tuple[list[ContactPoint], float, tuple[str, ...]]:
+    """The ``[contacts]`` points (left, then right mirrored), their radius and tiptoe names."""
+    form = '{ left = "...", right = "...", point_m = [x, y, z], on_tiptoe = true }'
     table = _table(path, data, "contacts")
-    _reject_unknown(path, table, ("radius_m", *SITES), "contacts")
     radius = _number(path, table.get("radius_m"), "contacts.radius_m")
     if not 0 < radius < 0.1:
         raise _fail(path, f"contacts.radius_m = {radius:g} must be in (0, 0.1) m")
+    entries = _point_entries(path, table, "contacts", CONTACT_POINT_KEYS, form)
     points = []
-    for key in SITES:
-        entry = table.get(key)
-        if not isinstance(entry, dict):
-            raise _fail(
-                path,
-                f'missing contacts.{key} = {{ left = "...", right = "...", point_m = [x, y, z] }}',
-            )
-        _reject_unknown(path, entry, (*SIDES, "point_m"), f"contacts.{key}")
+    for key, entry in entries.items():
         xyz = entry.get("point_m")
         if not isinstance(xyz, list) or len(xyz) != 3:
             raise _fail(
@@ -541,7 +635,8 @@ def _contact_points(path: Path, data: Mapping[str, Any]) -> tuple[list[ContactPo
         for side, sign in (("left", 1.0), ("right", -1.0)):
             link = _string(path, entry, side, f"contacts.{key}.")
             points.append(ContactPoint(key, side, link, (x, sign * y, z)))
-    return points, radius
+    on_tiptoe = {n: _on_tiptoe(path, e, f"contacts.{n}", n) for n, e in entries.items()}
+    return points, radius, _tiptoe_points(path, "contacts", on_tiptoe)
 
 
 def _source(path: Path, data: Mapping[str, Any], roots: list[Path]) -> Path:
@@ -559,11 +654,13 @@ def _source(path: Path, data: Mapping[str, Any], roots: list[Path]) -> Path:
     return source
 
 
-def _converted_model(path: Path, data: Mapping[str, Any]) -> tuple[Path, Path, dict[str, SidePair]]:
-    """The maker's file, its converted MJCF and the contact sites of a ``[contacts]`` spec."""
+def _converted_model(
+    path: Path, data: Mapping[str, Any]
+) -> tuple[Path, Path, dict[str, SidePair], tuple[str, ...]]:
+    """The maker's file, its converted MJCF, its contact sites and its tiptoe point names."""
     roots = _package_roots(path, data)
     source = _source(path, data, roots)
-    points, radius = _contact_points(path, data)
+    points, radius, tiptoe = _contact_points(path, data)
     limits = data.get("limits", {})
     torque = _joint_table(path, limits, "torque_nm", None) if isinstance(limits, dict) else {}
     req = ConversionRequest(source, tuple(roots), tuple(points), radius, torque)
@@ -571,5 +668,6 @@ def _converted_model(path: Path, data: Mapping[str, Any]) -> tuple[Path, Path, d
         mjcf = converted_mjcf(req)
     except RobotSpecError as exc:
         raise _fail(path, str(exc)) from None
-    sites = {key: SidePair(*(p.site for p in points if p.key == key)) for key in SITES}
-    return source, mjcf, sites
+    names = dict.fromkeys(p.name for p in points)
+    sites = {n: SidePair(*(p.site for p in points if p.name == n)) for n in names}
+    return source, mjcf, sites, tiptoe

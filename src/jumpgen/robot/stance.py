@@ -1,8 +1,9 @@
 """The standing posture solved on the model: flat soles and the COM over the middle of the foot.
 
-A spec gives the stance as angles, or asks for them: ``ankle = "flat"`` (toe and heel points
-at one height) and ``hip = "com_over_foot"`` (the whole-body COM over the middle of the
-foot, between the heel and toe points, with the arms at 0). Either way the soles are checked
+A spec gives the stance as angles, or asks for them: ``ankle = "flat"`` (the foot's contact
+points at one height: its tiptoe points level with its raised ones) and
+``hip = "com_over_foot"`` (the whole-body COM over the middle of the foot, between its raised
+and its tiptoe points, with the arms at 0). Either way the soles are checked
 flat on the model (`solved_stance`): joint origins may be rotated, so no angle rule is used.
 """
 
@@ -18,10 +19,10 @@ from scipy.optimize import brentq
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model import BASE_NQ, Robot
 from jumpgen.robot.roles import apply_roles
-from jumpgen.robot.spec import ROLES
+from jumpgen.robot.spec import ROLES, SIDES
 
 FLAT_TOL_M = 1e-6
-"""Soles count as flat when toe and heel points differ in height by at most this [m]."""
+"""Soles count as flat when their contact points differ in height by at most this [m]."""
 HIP_SEARCH_RAD = 1.5
 """The balanced hip is searched within the hip's range and ``|hip| <=`` this [rad]."""
 
@@ -33,17 +34,31 @@ def with_stance(robot: Robot, **angles: float) -> Robot:
 
 
 def sole_tilt_m(robot: Robot, ankle_rad: float, side: int) -> float:
-    """Toe minus heel height [m] of one foot (0 left, 1 right) with the given ankle pitch."""
+    """Tiptoe minus raised points' mean height [m] of one foot (0 left, 1 right).
+
+    At the given ankle pitch; the default robot's: toe minus heel height.
+    """
     st = dict(robot.spec.stance, ankle=ankle_rad)
     roles = np.array([0.0, 0.0, st["trunk"], st["hip"], st["knee"], st["ankle"]])
     q = pin.neutral(robot.pin_model)
     q[BASE_NQ:] = apply_roles(np.zeros(robot.dof), roles, robot.role_indices)
     pts = robot.contact_points_world(q)
-    return float(pts[side, 2] - pts[2 + side, 2])
+    foot = robot.foot
+    mine = np.array([p.side == SIDES[side] for p in foot.points])
+    stays = foot.stays_on_tiptoe
+    return float(pts[mine & stays, 2].mean() - pts[mine & ~stays, 2].mean())
+
+
+def sole_spread_m(robot: Robot, side: int) -> float:
+    """Highest minus lowest contact point of one foot (0 left, 1 right) in the stance [m]."""
+    q = pin.neutral(robot.pin_model)
+    q[BASE_NQ:] = robot.stance_joints(0.0, 0.0)
+    z = robot.contact_points_world(q)[[p.side == SIDES[side] for p in robot.foot.points], 2]
+    return float(z.max() - z.min())
 
 
 def flat_ankle_rad(robot: Robot) -> float:
-    """The ankle pitch [rad] at which the stance's toe and heel points are at one height.
+    """The ankle pitch [rad] at which the stance's tiptoe and raised points are at one height.
 
     Raises:
         RobotSpecError: No ankle angle within the ankle's range makes the left sole flat.
@@ -63,12 +78,21 @@ def flat_ankle_rad(robot: Robot) -> float:
 
 
 def com_over_foot(robot: Robot) -> float:
-    """Where the stance COM (arms at 0) stands along the foot: 0 at the heel, 1 at the toe."""
+    """Where the stance COM (arms at 0) stands along the foot.
+
+    0 at the raised points' mean x (the heel), 1 at the tiptoe points' mean x (the toe).
+    """
     q = robot.stance_q(0.0, 0.0)
     com = pin.centerOfMass(robot.pin_model, robot.pin_model.createData(), q)
+    front, back = tiptoe_span_x_m(robot, q)
+    return (float(com[0]) - back) / (front - back)
+
+
+def tiptoe_span_x_m(robot: Robot, q: np.ndarray) -> tuple[float, float]:
+    """Mean x [m] of the tiptoe points and of the raised points (both feet) at `q`."""
     pts = robot.contact_points_world(q)
-    toe, heel = float(pts[:2, 0].mean()), float(pts[2:, 0].mean())
-    return (float(com[0]) - heel) / (toe - heel)
+    stays = robot.foot.stays_on_tiptoe
+    return float(pts[stays, 0].mean()), float(pts[~stays, 0].mean())
 
 
 def _flat_at(robot: Robot, hip_rad: float) -> Robot:
@@ -121,11 +145,18 @@ def solved_stance(robot: Robot) -> Robot:
         robot = _flat_at(robot, balanced_hip_rad(robot))
     elif spec.stance_flat_ankle:
         robot = with_stance(robot, ankle=flat_ankle_rad(robot))
-    for side, name in ((0, "left"), (1, "right")):
+    for side, name in enumerate(SIDES):
         tilt = sole_tilt_m(robot, robot.spec.stance["ankle"], side)
         if abs(tilt) > FLAT_TOL_M:
             raise RobotSpecError(
-                f"robot spec {spec.spec_path}: in the stance the {name} toe is {tilt:+.4f} m "
-                'above the heel; set stance.ankle = "flat" to solve the ankle for flat soles'
+                f"robot spec {spec.spec_path}: in the stance the {name} foot's tiptoe points "
+                f'are {tilt:+.4f} m above its raised points; set stance.ankle = "flat" to '
+                "solve the ankle for flat soles"
+            )
+        spread = sole_spread_m(robot, side)
+        if spread > FLAT_TOL_M:
+            raise RobotSpecError(
+                f"robot spec {spec.spec_path}: in the stance the {name} foot's contact points "
+                f"differ by {spread:.4f} m in height; a flat sole has them at one height"
             )
     return robot

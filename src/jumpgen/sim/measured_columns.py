@@ -11,6 +11,7 @@ import numpy.typing as npt
 from jumpgen.results.schema import (
     BASE_COLUMNS,
     joint_columns,
+    point_force_column,
     site_force_columns,
     site_position_columns,
 )
@@ -30,8 +31,8 @@ def zmp_x(
     ``x = (Σ x_i f_zi − Σ z_i f_xi) / Σ f_zi``.
 
     Args:
-        site_pos: (n, 4, 3) sphere centres [m].
-        force: (n, 4, 3) world forces on the spheres [N].
+        site_pos: (n, n_points, 3) sphere centres [m].
+        force: (n, n_points, 3) world forces on the spheres [N].
         radius_m: Sphere radius [m].
         threshold_n: Below this total normal force the ZMP is undefined [N].
     """
@@ -73,17 +74,19 @@ def build_table(sm: SimModel, rec: Recorder, threshold_n: float) -> dict[str, Fl
         cols[q_col] = qpos[:, sm.act_qpos[a]].copy()
         cols[v_col] = qvel[:, sm.act_dof[a]].copy()
         cols[tau_col] = tau[:, a].copy()
-    cols["grf_toe_z"] = force[:, sm.is_toe, 2].sum(axis=1)
-    cols["grf_heel_z"] = force[:, ~sm.is_toe, 2].sum(axis=1)
+    points = np.array(sm.sphere_points)
+    for point in sm.point_names:
+        cols[point_force_column(point)] = force[:, points == point, 2].sum(axis=1)
     for k, name in enumerate(sm.sphere_sites):
         fx_col, fz_col = site_force_columns(name)
         cols[fx_col], cols[fz_col] = force[:, k, 0].copy(), force[:, k, 2].copy()
     cols["zmp_x"] = zmp_x(site, force, sm.radius_m, threshold_n)
-    toe, heel = 0, 2
-    cols["heel_z"], cols["toe_z"] = site[:, heel, 2].copy(), site[:, toe, 2].copy()
-    cols["foot_pitch"] = np.arctan2(
-        site[:, heel, 2] - site[:, toe, 2], site[:, toe, 0] - site[:, heel, 0]
-    )
+    # the left foot's line of the foot rule: its tiptoe pivot and its raised points' mean
+    left = np.array([side == "left" for side in sm.sphere_sides])
+    pivot = site[:, left & sm.stays_on_tiptoe].mean(axis=1)
+    raised = site[:, left & ~sm.stays_on_tiptoe].mean(axis=1)
+    cols["heel_z"], cols["toe_z"] = raised[:, 2].copy(), pivot[:, 2].copy()
+    cols["foot_pitch"] = np.arctan2(raised[:, 2] - pivot[:, 2], pivot[:, 0] - raised[:, 0])
     for k, name in enumerate(sm.sphere_sites):
         x_col, z_col = site_position_columns(name)
         cols[x_col], cols[z_col] = site[:, k, 0].copy(), site[:, k, 2].copy()

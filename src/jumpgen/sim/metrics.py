@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.results.schema import point_force_column
 from jumpgen.robot import ROLES
 from jumpgen.sim.status import SimStatus
 
@@ -94,10 +95,13 @@ class MetricInputs:
         takeoff_index: Table row of the take-off, None without flight.
         apex_index: Table row of the apex, None when not reached.
         roles: Pitch role -> (left, right) joint name.
-        sites: Sphere site names, l_toe, r_toe, l_heel, r_heel.
+        sites: Sphere site names, in the foot model's order.
         radius_m: Contact sphere radius [m].
         threshold_n: A sphere is loaded above this normal force [N].
         zmp_tolerance_m: Allowed ZMP excursion beyond the loaded points [m].
+        raised_sites: The sites of the points the tiptoe raises (the heels).
+        tiptoe_points: The point names that stay down on the tiptoe (the toes).
+        raised_points: The point names the tiptoe raises.
         jump_start_index: Table row where the jumping motion starts (after the shift).
         heel_lift_m: Heel height above the floor that counts as raised [m].
     """
@@ -110,16 +114,30 @@ class MetricInputs:
     radius_m: float
     threshold_n: float
     zmp_tolerance_m: float
+    raised_sites: tuple[str, ...]
+    tiptoe_points: tuple[str, ...]
+    raised_points: tuple[str, ...]
     jump_start_index: int = 0
     heel_lift_m: float = 0.002
 
 
+def point_load(table: Mapping[str, FloatArray], points: tuple[str, ...]) -> FloatArray:
+    """The summed vertical force on the named contact points of both feet [N]."""
+    total = np.zeros_like(table["t"])
+    for point in points:
+        total = total + table[point_force_column(point)]
+    return total
+
+
 def tiptoe_share(table: Mapping[str, FloatArray], mi: MetricInputs, rows: slice) -> float:
-    """Share of ``rows`` with toes loaded and both heels unloaded and raised (NaN if empty)."""
-    heel_z = np.stack([table[f"pos:{s}_z"][rows] for s in mi.sites[2:]], axis=1)
+    """Share of ``rows`` on the tiptoe (NaN if empty).
+
+    The tiptoe points loaded, every raised point (both heels) unloaded and lifted.
+    """
+    heel_z = np.stack([table[f"pos:{s}_z"][rows] for s in mi.raised_sites], axis=1)
     raised = np.all(heel_z - mi.radius_m > mi.heel_lift_m, axis=1)
-    toe_load = table["grf_toe_z"][rows] > mi.threshold_n
-    heel_free = table["grf_heel_z"][rows] <= mi.threshold_n
+    toe_load = point_load(table, mi.tiptoe_points)[rows] > mi.threshold_n
+    heel_free = point_load(table, mi.raised_points)[rows] <= mi.threshold_n
     on_tiptoe = toe_load & heel_free & raised
     return float(np.mean(on_tiptoe)) if on_tiptoe.size else NAN
 
@@ -181,7 +199,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
     i_to = mi.takeoff_index if mi.takeoff_index is not None else n
     ground = slice(0, i_to)
     flight = slice(i_to, n)
-    heel_z = np.stack([table[f"pos:{s}_z"] for s in mi.sites[2:]], axis=1)
+    heel_z = np.stack([table[f"pos:{s}_z"] for s in mi.raised_sites], axis=1)
     tiptoe = tiptoe_share(table, mi, slice(min(mi.jump_start_index, i_to), i_to))
     rise = height = clearance = apex_t = flight_t = NAN
     to_t = to_v = to_vx = to_w = NAN

@@ -33,10 +33,14 @@ class SimModel:
         kp: Servo stiffness per actuator [N·m/rad], (nu,).
         kv: Servo damping per actuator [N·m·s/rad], (nu,).
         velocity_limits: Velocity limit per actuator from the robot spec [rad/s], (nu,).
-        sphere_sites: Site names of the contact spheres (`jumpgen.robot.SPHERE_ORDER`).
-        sphere_site_ids: MuJoCo site ids of the spheres, (4,).
-        is_toe: True for the toe spheres, (4,).
-        sphere_of_geom: Sphere index (0-3) of each geom, -1 for other geoms, (ngeom,).
+        sphere_sites: Site names of the contact spheres, in the foot model's order
+            (`jumpgen.robot.FootModel`).
+        sphere_site_ids: MuJoCo site ids of the spheres, (n_points,).
+        sphere_points: The contact point name of each sphere (e.g. ``"toe"``), (n_points,).
+        sphere_sides: ``"left"`` / ``"right"`` of each sphere, (n_points,).
+        stays_on_tiptoe: True for the spheres that stay on the floor on the tiptoe, (n_points,).
+        point_names: The contact point names (per foot), in spec order.
+        sphere_of_geom: Sphere index of each geom, -1 for other geoms, (ngeom,).
         is_ground_geom: True for geoms of the world body (the floor), (ngeom,).
         radius_m: Contact sphere radius [m].
         root_body: Body id of the free-joint body (its subtree is the whole robot).
@@ -53,13 +57,34 @@ class SimModel:
     velocity_limits: FloatArray
     sphere_sites: tuple[str, ...]
     sphere_site_ids: IntArray
-    is_toe: npt.NDArray[np.bool_]
+    sphere_points: tuple[str, ...]
+    sphere_sides: tuple[str, ...]
+    stays_on_tiptoe: npt.NDArray[np.bool_]
+    point_names: tuple[str, ...]
     sphere_of_geom: IntArray
     is_ground_geom: npt.NDArray[np.bool_]
     radius_m: float
     root_body: int
     trunk_body: int
     role_actuators: dict[str, tuple[int, int]]
+
+    @property
+    def tiptoe_points(self) -> tuple[str, ...]:
+        """The point names that stay on the floor on the tiptoe, in spec order."""
+        stays = {p for p, s in zip(self.sphere_points, self.stays_on_tiptoe, strict=True) if s}
+        return tuple(n for n in self.point_names if n in stays)
+
+    @property
+    def raised_points(self) -> tuple[str, ...]:
+        """The point names the tiptoe raises, in spec order."""
+        return tuple(n for n in self.point_names if n not in self.tiptoe_points)
+
+    @property
+    def raised_sites(self) -> tuple[str, ...]:
+        """The sites of the spheres the tiptoe raises, in model order."""
+        return tuple(
+            s for s, up in zip(self.sphere_sites, self.stays_on_tiptoe, strict=True) if not up
+        )
 
     @property
     def timestep_s(self) -> float:
@@ -120,7 +145,7 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
     apply_servo_gains(model, kp, kv)
     jids = model.actuator_trnid[:, 0]
     names = tuple(model.joint(int(j)).name for j in jids)
-    spheres = robot.contact_spheres  # the copied model keeps every id
+    spheres = robot.foot.points  # the copied model keeps every id
     sphere_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
     for k, sphere in enumerate(spheres):
         sphere_of_geom[sphere.geom_id] = k
@@ -143,7 +168,10 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         velocity_limits=robot.velocity_limits_rad_s[[robot.joint_index(n) for n in names]],
         sphere_sites=tuple(sphere.site for sphere in spheres),
         sphere_site_ids=np.array([sphere.site_id for sphere in spheres], dtype=np.int64),
-        is_toe=np.array([sphere.key == "toe" for sphere in spheres]),
+        sphere_points=tuple(sphere.name for sphere in spheres),
+        sphere_sides=tuple(sphere.side for sphere in spheres),
+        stays_on_tiptoe=robot.foot.stays_on_tiptoe,
+        point_names=robot.foot.names,
         sphere_of_geom=sphere_of_geom,
         is_ground_geom=np.asarray(model.geom_bodyid == 0),
         radius_m=robot.contact_radius_m,

@@ -13,6 +13,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.sim.metrics import point_load
+
 FloatArray = npt.NDArray[np.float64]
 NAN = float("nan")
 
@@ -63,6 +65,8 @@ class PlannedMotion:
         takeoff_time_s: Planned take-off [s].
         takeoff_vz_mps: Planned vertical COM velocity at take-off [m/s].
         heel_off_s: Planned first instant without heel load [s] (NaN: never).
+        point_names: The contact point names of the foot model (``grf_<point>_z`` columns).
+        raised_points: The names the tiptoe raises (the heels: their load ends at heel-off).
     """
 
     t: FloatArray
@@ -72,6 +76,8 @@ class PlannedMotion:
     takeoff_time_s: float
     takeoff_vz_mps: float
     heel_off_s: float
+    point_names: tuple[str, ...]
+    raised_points: tuple[str, ...]
 
 
 def _first(t: FloatArray, mask: npt.NDArray[np.bool_]) -> float:
@@ -121,12 +127,13 @@ def tracking(
         if f"q:{name}" in table
     ]
     sq = np.concatenate([e[ground] ** 2 for e in errors]) if errors else np.array([NAN])
-    load = table["grf_toe_z"] + table["grf_heel_z"]
+    load = point_load(table, plan.point_names)
     end = takeoff_index if takeoff_index is not None else t.size
     dt = float(np.median(np.diff(t))) if t.size > 1 else 0.0
     free = load[:end] <= threshold_n
     airborne = float(np.count_nonzero(free)) * dt
-    heel_off = _first(t, (t >= jump_start_s) & (table["grf_heel_z"] <= threshold_n))
+    raised_load = point_load(table, plan.raised_points)
+    heel_off = _first(t, (t >= jump_start_s) & (raised_load <= threshold_n))
     ratios = {
         name: float(np.max(np.abs(table[f"tau:{name}"])) / limit)
         for name, limit in torque_limits_nm.items()

@@ -38,25 +38,24 @@ def _arm_segments(robot: Robot, q: np.ndarray) -> ArmSegments:
 def planning_body(robot: Robot, cfg: JumpgenConfig) -> PlanningBody:
     """Measure the stance of ``robot`` (initial arm keyframe) for the planner.
 
-    Toe and heel x are the contact-sphere centres of the left foot (the contact points lie
-    directly below them on flat ground).
+    Toe and heel x are the left foot's tiptoe pivot and the mean of its raised points, the
+    contact-sphere centres of the foot model (the contact points lie directly below them on
+    flat ground); the contact point names go with them.
     """
     model = robot.pin_model
     q = robot.stance_q(cfg.arm.shoulder_keyframes_rad[0], cfg.arm.elbow_keyframes_rad[0])
     data = model.createData()
     com = pin.centerOfMass(model, data, q)
-    pin.framesForwardKinematics(model, data, q)
-    x_of = {
-        k: float(data.oMf[model.getFrameId(robot.spec.sites[k].left)].translation[0])
-        for k in ("toe", "heel")
-    }
+    line = robot.foot_line_world(q, "left")
     roles = robot.spec.roles
     return PlanningBody(
         mass_kg=float(pin.computeTotalMass(model)),
         com_x_m=float(com[0]),
         com_z_m=float(com[2]),
-        toe_x_m=x_of["toe"],
-        heel_x_m=x_of["heel"],
+        toe_x_m=float(line.pivot_world_m[0]),
+        heel_x_m=float(line.raised_world_m[0]),
+        contact_names=robot.foot.names,
+        tiptoe_names=robot.foot.tiptoe_names,
         arm=_arm_segments(robot, q),
         shoulder_range_rad=_limits(model, roles["shoulder"].left),
         elbow_range_rad=_limits(model, roles["elbow"].left),

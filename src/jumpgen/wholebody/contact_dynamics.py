@@ -6,8 +6,8 @@ of change of the centroidal momentum plus gravity,
     Σ f_i = ḣ_lin + m g e_z,        Σ (p_i − c) × f_i = ḣ_ang          (about the COM c)
 
 (Pinocchio's `computeCentroidalMomentumTimeVariation`). The floor can only push, within
-friction: each loaded contact point ``p_i`` (toe and heel spheres of both feet; a heel that the
-plan has raised carries nothing) gets a force in the linearised friction pyramid,
+friction: each loaded contact point ``p_i`` (every contact sphere of the foot model, both feet;
+a point that the plan has raised carries nothing) gets a force in the linearised friction pyramid,
 ``f_i = Σ_k λ_ik g_k`` with ``λ ≥ 0`` and the four edges ``g_k = (±μ, 0, 1), (0, ±μ, 1)``.
 The split is the non-negative least-squares solution of the wrench equations, with a small
 Tikhonov term that shares the load (`FORCE_REGULARISATION`). What the floor cannot provide
@@ -43,7 +43,7 @@ class ContactPoint:
     """One point contact: a foot contact sphere's lowest point on the floor.
 
     Attributes:
-        name: The site name (e.g. ``l_toe``).
+        name: The site name (e.g. ``l_toe``; the foot model's `FootContact.site`).
         frame_id: Pinocchio frame id of the sphere centre.
         friction: Coulomb friction coefficient with the floor.
     """
@@ -59,10 +59,11 @@ class PlannedDynamics:
 
     Attributes:
         t: Time [s], (n,).
-        point_names: The contact points' site names (l_toe, r_toe, l_heel, r_heel order).
-        loaded: (n, 4) whether each contact point may carry load (in `contact_points` order).
-        contact_points_world_m: (n, 4, 3) where each point touches the floor, world [m].
-        contact_forces_world_n: (n, 4, 3) force of the floor on each point, world frame [N].
+        point_names: The contact points' site names, in the foot model's order (the default
+            robot: l_toe, r_toe, l_heel, r_heel).
+        loaded: (n, n_points) whether each contact point may carry load (that order).
+        contact_points_world_m: (n, n_points, 3) where each point touches the floor, world [m].
+        contact_forces_world_n: (n, n_points, 3) force of the floor on each point, world [N].
         required_wrench: (n, 6) the centroidal wrench the motion asks for: force x, y, z [N],
             moment about the COM x, y, z [N·m].
         wrench_error: (n, 6) required minus realised wrench (0 where the floor can provide it).
@@ -71,6 +72,8 @@ class PlannedDynamics:
         joint_torques_nm: (n, n_joints) joint torques [N·m], MJCF joint order.
         base_residual: (n, 6) what the base would need besides the contact forces (the free
             flyer's rows of ``RNEA − Σ Jᵀ f``, base frame): zero where the wrench is met.
+        raised_points: (n_points,) whether the tiptoe raises each point (the foot model's
+            points that do not stay on the tiptoe: the heels of the default robot).
     """
 
     t: FloatArray
@@ -83,24 +86,20 @@ class PlannedDynamics:
     cop_x_m: FloatArray
     joint_torques_nm: FloatArray
     base_residual: FloatArray
+    raised_points: npt.NDArray[np.bool_]
 
 
 def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
-    """The four foot contacts (l_toe, r_toe, l_heel, r_heel) with their floor friction.
+    """The foot model's contact points (its order) with their floor friction.
 
     The friction of a sphere on the floor is the larger of the two geoms' (MuJoCo's default).
     """
     m = robot.mj_model
     floor = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g]]
     floor_mu = max((float(m.geom_friction[g, 0]) for g in floor), default=0.0)
-    side = {"left": 0, "right": 1}
     return tuple(
-        ContactPoint(
-            s.site,
-            robot.site_frame_ids[s.key][side[s.side]],
-            max(float(m.geom_friction[s.geom_id, 0]), floor_mu),
-        )
-        for s in robot.contact_spheres
+        ContactPoint(s.site, frame, max(float(m.geom_friction[s.geom_id, 0]), floor_mu))
+        for s, frame in zip(robot.foot.points, robot.point_frame_ids, strict=True)
     )
 
 
@@ -116,7 +115,7 @@ def contact_schedule(
         tolerance_m: A point counts as down below its standing height plus this [m].
 
     Returns:
-        (n, 4) in `contact_points` order.
+        (n, n_points) in `contact_points` order.
     """
     model = robot.pin_model
     data = model.createData()
@@ -201,7 +200,7 @@ def plan_dynamics(
         q: (n, nq) configurations.
         v: (n, nv) velocities.
         a: (n, nv) accelerations.
-        loaded: (n, 4) which contact points may carry load (all False in flight).
+        loaded: (n, n_points) which contact points may carry load (all False in flight).
 
     Returns:
         The forces, the wrench the floor could not provide, and the joint torques.
@@ -242,4 +241,7 @@ def plan_dynamics(
         cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
         base[k], torques[k] = tau[:6], tau[6:]
     names = tuple(p.name for p in points)
-    return PlannedDynamics(t, names, loaded, where, forces, required, error, cop, torques, base)
+    raised = ~robot.foot.stays_on_tiptoe
+    return PlannedDynamics(
+        t, names, loaded, where, forces, required, error, cop, torques, base, raised
+    )

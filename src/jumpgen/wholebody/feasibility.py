@@ -5,7 +5,8 @@ Every ground sample is checked (`check_dynamics`):
 * ``pull``: the motion asks for a negative vertical ground force (the floor would have to pull;
   e.g. decelerating the COM on the ground faster than gravity);
 * ``cop``: the centre of pressure the motion asks for lies outside the loaded contact points,
-  or, with the heels down, closer than ``feasibility.cop_margin_m`` to the heel or the toe, by
+  or, with a point the tiptoe raises (a heel) down, closer than ``feasibility.cop_margin_m``
+  to the rearmost or foremost loaded point, by
   more than the wrench tolerance allows (``F_z`` × distance above
   ``feasibility.wrench_tolerance_n``);
 * ``friction``: the contact forces cannot meet the wrench within the friction pyramids
@@ -136,8 +137,9 @@ def _violation(
 def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
     """How far the required centre of pressure lies outside its allowed span [m] (≤ 0 inside).
 
-    The span is the loaded points' x range; with a heel loaded (a flat foot) it is narrowed by
-    `margin_m` at both ends; on the toes alone it is the toe line itself. Where the vertical
+    The span is the loaded points' x range; with a raised point of the foot model loaded (a
+    heel: a flat foot) it is narrowed by `margin_m` at both ends; on the tiptoe points alone it
+    is their line itself. Where the vertical
     force is below `COP_MIN_FORCE_SHARE` of its largest value (just before take-off) the centre
     of pressure means little and is not checked (the wrench error still is).
     """
@@ -150,7 +152,7 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
         if not loaded.any() or not np.isfinite(dyn.cop_x_m[k]) or fz[k] < min_force:
             continue
         xs = dyn.contact_points_world_m[k, loaded, 0]
-        heel_down = bool(loaded[2:].any())
+        heel_down = bool(loaded[dyn.raised_points].any())
         lo = xs.min() + (margin_m if heel_down else 0.0)
         hi = xs.max() - (margin_m if heel_down else 0.0)
         out[k] = max(lo - dyn.cop_x_m[k], dyn.cop_x_m[k] - hi)
@@ -281,7 +283,7 @@ def check_dynamics(
         )
     if trajectory is not None:
         found.extend(_flight_violations(dyn, joint_names, trajectory, joint_groups))
-    heel_down = ground & dyn.loaded[:, 2:].any(axis=1)
+    heel_down = ground & dyn.loaded[:, dyn.raised_points].any(axis=1)
     flat_margin = params.cop_margin_m - outside[heel_down] if heel_down.any() else np.array([])
     return DynamicFeasibility(
         violations=tuple(v for v in found if v is not None),

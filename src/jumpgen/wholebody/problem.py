@@ -20,11 +20,14 @@ class WholeBodyProblem:
     Attributes:
         model: Pinocchio model.
         smap: Sagittal reduced-coordinate map.
-        toe_frame_id: Pinocchio frame id of the left toe site (the constrained contact).
+        toe_frame_id: Pinocchio frame id of the left foot's tiptoe pivot, the point the toe
+            task holds (the mean of the foot model's tiptoe points: the toe site of a foot
+            with one, `jumpgen.robot.Robot.pivot_frame_ids`).
         s0: Initial reduced state (stance) [m, m, rad, rad...].
-        toe0_world: Initial toe site position (x, z) [m].
-        toe0_z: Initial toe site height [m] (a float, for the per-step foot rule).
-        toe_heel_m: Toe-to-heel site distance [m].
+        toe0_world: Initial pivot position (x, z) [m].
+        toe0_z: Initial pivot height [m] (a float, for the per-step foot rule).
+        toe_heel_m: Sagittal (x, z) distance from the pivot to the mean of the left foot's
+            points the tiptoe raises (the toe-heel distance of the foot rule) [m].
         ankle_range_rad: Ankle pitch (lower, upper) [rad]; lower = dorsiflexion limit.
         joint_names: Joint names in Pinocchio (= MJCF) order.
         joint_q_idx: Their ``q`` indices.
@@ -61,18 +64,16 @@ def build_problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
     shoulder0, elbow0 = cfg.arm.shoulder_keyframes_rad[0], cfg.arm.elbow_keyframes_rad[0]
     q0 = robot.stance_q(shoulder0, elbow0)
     smap = build_sagittal_map(model, dict(robot.role_joint_names), q0)
-    toe_id = model.getFrameId(robot.spec.sites["toe"].left)
-    heel_id = model.getFrameId(robot.spec.sites["heel"].left)
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, q0)
-    toe, heel = data.oMf[toe_id].translation, data.oMf[heel_id].translation
+    toe_id = robot.pivot_frame_ids[0]
+    line = robot.foot_line_world(q0, "left")
+    toe, heel = line.pivot_world_m, line.raised_world_m
     ankle = model.getJointId(robot.spec.roles["ankle"].left)
     iq = model.joints[ankle].idx_q
     names = tuple(model.names[j] for j in range(2, model.njoints))
     return WholeBodyProblem(
         model=model,
         smap=smap,
-        toe_frame_id=toe_id,
+        toe_frame_id=int(toe_id),
         s0=smap.state_from_q(q0),
         toe0_world=np.array((toe[0], toe[2])),
         toe0_z=float(toe[2]),
