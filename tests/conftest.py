@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from four_point_foot import write_four_point_robot
 from jumpgen.robot import Robot, load_robot
 from unprivileged import shared_folder
 
@@ -21,6 +22,12 @@ def robot() -> Robot:
 def compact_robot() -> Robot:
     """A second, smaller humanoid with other joint names (tests/data/compact)."""
     return load_robot(Path(__file__).parent / "data" / "compact" / "robot.toml")
+
+
+@pytest.fixture(scope="session")
+def four_point_robot(tmp_path_factory: pytest.TempPathFactory) -> Robot:
+    """The built-in robot with four contact points per foot (`four_point_foot`)."""
+    return load_robot(write_four_point_robot(tmp_path_factory.mktemp("four-point")))
 
 
 @pytest.fixture(scope="session", params=["builtin", "compact"])

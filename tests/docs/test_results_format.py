@@ -97,7 +97,7 @@ def test_placeholders_cover_every_joint_and_site(robot: Robot, folder: Path) -> 
 
 
 def _sites_in_order(robot: Robot) -> list[str]:
-    return [sphere.site for sphere in robot.contact_spheres]
+    return [sphere.site for sphere in robot.foot.points]
 
 
 def _keys(data: Mapping[str, Any], prefix: str = "") -> Iterator[str]:

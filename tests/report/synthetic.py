@@ -174,7 +174,7 @@ def trajectory_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
         cols[joint] = 1.05 * m.qpos[rows, 7 + j]
         cols[f"tau:{joint}"] = 10.0 * np.sin(m.t[rows] + j)
     grf = _grf(m, robot.mass_kg)[rows]
-    sites = tuple(sphere.site for sphere in robot.contact_spheres)
+    sites = tuple(sphere.site for sphere in robot.foot.points)
     for k, site in enumerate(sites):
         cols[f"grf:{site}_x"], cols[f"grf:{site}_z"] = grf[:, k, 0], grf[:, k, 2]
     return in_schema_order(TRAJECTORY_CSV, cols, robot.joint_names, sites)

@@ -119,7 +119,7 @@ def test_contact_forces_and_positions(
     contact sites' by Pinocchio's forward kinematics of the exported pose."""
     plan = _plan(saved)
     track = at_plan_rate
-    assert track.contact_points == tuple(s.site for s in robot.contact_spheres)
+    assert track.contact_points == tuple(s.site for s in robot.foot.points)
     for k, site in enumerate(track.contact_points):
         assert np.array_equal(track.contact_force_n[:, k, 0], plan[f"grf:{site}_x"])
         assert np.array_equal(track.contact_force_n[:, k, 2], plan[f"grf:{site}_z"])

@@ -10,22 +10,27 @@ import numpy as np
 import pytest
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot import ROLES, SPHERE_ORDER, Robot, load_robot
+from jumpgen.robot import ROLES, Robot, load_robot
 
 
-def test_spheres_are_centred_on_their_sites_in_table_order(any_robot: Robot) -> None:
+def test_spheres_are_centred_on_their_sites_in_spec_order(any_robot: Robot) -> None:
     m = any_robot.mj_model
     data = mujoco.MjData(m)
     data.qpos[:] = any_robot.stance_qpos(0.0, -0.3)
     mujoco.mj_kinematics(m, data)
-    assert [(s.key, s.side) for s in any_robot.contact_spheres] == list(SPHERE_ORDER)
-    for s in any_robot.contact_spheres:
-        assert s.site == getattr(any_robot.spec.sites[s.key], s.side)
+    assert [(s.name, s.side) for s in any_robot.foot.points] == [
+        ("toe", "left"),
+        ("toe", "right"),
+        ("heel", "left"),
+        ("heel", "right"),
+    ]
+    for s in any_robot.foot.points:
+        assert s.site == getattr(any_robot.spec.sites[s.name], s.side)
         assert m.geom_type[s.geom_id] == mujoco.mjtGeom.mjGEOM_SPHERE
         np.testing.assert_allclose(data.geom_xpos[s.geom_id], data.site_xpos[s.site_id], atol=1e-12)
         assert s.radius_m == pytest.approx(m.geom_size[s.geom_id, 0], abs=1e-12)
     # The stance puts the lowest sphere on the floor: its bottom at z = 0.
-    bottoms = [data.geom_xpos[s.geom_id][2] - s.radius_m for s in any_robot.contact_spheres]
+    bottoms = [data.geom_xpos[s.geom_id][2] - s.radius_m for s in any_robot.foot.points]
     assert min(bottoms) == pytest.approx(0.0, abs=1e-9)
 
 

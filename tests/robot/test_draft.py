@@ -46,10 +46,10 @@ def _check_against(draft: Draft, hand: Path) -> None:
     ]
     robot = load_robot(hand)
     model = robot.mj_model
-    for sphere in robot.contact_spheres:
+    for sphere in robot.foot.points:
         if sphere.side != "left":
             continue
-        drafted = draft.feet.toe_m if sphere.key == "toe" else draft.feet.heel_m
+        drafted = draft.feet.toe_m if sphere.name == "toe" else draft.feet.heel_m
         assert model.body(int(model.site_bodyid[sphere.site_id])).name == draft.feet.left
         assert drafted == pytest.approx(model.site_pos[sphere.site_id], abs=1e-6)
     assert draft.feet.radius_m == pytest.approx(robot.contact_radius_m, abs=1e-12)

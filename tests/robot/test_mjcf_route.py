@@ -215,7 +215,9 @@ def test_soles_not_flat_is_caught(tmp_path: Path) -> None:
     shutil.copy(BUILTIN_SPEC.parent / "wathlete.xml", tmp_path)
     text = BUILTIN_SPEC.read_text(encoding="utf-8").replace("knee = 0.75", "knee = 0.8")
     (tmp_path / "robot.toml").write_text(text, encoding="utf-8")
-    with pytest.raises(RobotSpecError, match=r"toe is -0\.0[0-9]+ m above the heel"):
+    with pytest.raises(
+        RobotSpecError, match=r"left foot.s tiptoe points are -0\.0[0-9]+ m above its raised points"
+    ):
         load_robot(tmp_path / "robot.toml")
     flat = text.replace("ankle = -0.40", 'ankle = "flat"')
     (tmp_path / "robot.toml").write_text(flat, encoding="utf-8")

@@ -22,6 +22,9 @@ def _inputs(jump_start: int = 0) -> MetricInputs:
         radius_m=R,
         threshold_n=1.0,
         zmp_tolerance_m=0.01,
+        raised_sites=SITES[2:],
+        tiptoe_points=("toe",),
+        raised_points=("heel",),
         jump_start_index=jump_start,
         heel_lift_m=0.002,
     )

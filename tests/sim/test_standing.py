@@ -54,7 +54,7 @@ def test_foot_contacts_have_the_documented_mixed_solref(robot: Robot) -> None:
     d.qpos[2] -= 0.0005  # 0.5 mm into the floor: all four spheres touch
     mujoco.mj_forward(m, d)
     assert d.ncon == 4
-    spheres = {s.geom_id for s in robot.contact_spheres}
+    spheres = {s.geom_id for s in robot.foot.points}
     for c in d.contact[: d.ncon]:
         assert {int(c.geom1), int(c.geom2)} & spheres
         np.testing.assert_allclose(c.solref, [0.015, 1.0], rtol=1e-12)

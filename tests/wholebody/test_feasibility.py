@@ -121,9 +121,7 @@ def test_flight_power_and_clearance_are_reported_from_the_plan(
     model, data = robot.pin_model, robot.pin_model.createData()
     vz = traj.takeoff_com_velocity_mps[1]
     airborne = np.flatnonzero(flight & (traj.t <= traj.takeoff_time_s + 2 * vz / 9.81))
-    frames = [
-        robot.site_frame_ids[s.key][0 if s.side == "left" else 1] for s in robot.contact_spheres
-    ]
+    frames = [robot.site_frame_ids[s.name][0 if s.side == "left" else 1] for s in robot.foot.points]
 
     def heights(k: int) -> np.ndarray:
         pin.framesForwardKinematics(model, data, traj.q[k])
@@ -131,5 +129,5 @@ def test_flight_power_and_clearance_are_reported_from_the_plan(
 
     z0 = heights(k_to)
     lowest = np.min([heights(int(k)) - z0 for k in airborne], axis=0)
-    for i, s in enumerate(robot.contact_spheres):
+    for i, s in enumerate(robot.foot.points):
         assert (lowest[i] < -1e-4) == (("clearance", s.site) in found)

@@ -122,10 +122,11 @@ class MetricInputs:
 
 
 def point_load(table: Mapping[str, FloatArray], points: tuple[str, ...]) -> FloatArray:
-    """The summed vertical force on the named contact points of both feet [N]."""
-    total = np.zeros_like(table["t"])
-    for point in points:
-        total = total + table[point_force_column(point)]
+    """The summed vertical force on the named contact points of both feet [N] (≥ 1 name)."""
+    columns = [table[point_force_column(point)] for point in points]
+    total = np.array(columns[0], dtype=float)
+    for column in columns[1:]:
+        total = total + column
     return total
 
 
