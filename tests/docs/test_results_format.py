@@ -83,7 +83,10 @@ def test_written_csv_files_follow_the_schema(robot: Robot, folder: Path, schema:
         assert set(joints) == set(robot.joint_names)
     if any(c.placeholder == "<site>" for c in schema.columns):
         assert set(sites) == _sites(robot)
-    assert header == schema.header(joints, sites)
+    points = robot.foot.names
+    if any(c.placeholder == "<point>" for c in schema.columns):
+        assert {f"grf_{p}_z" for p in points} <= set(header)
+    assert header == schema.header(joints, sites, points)
 
 
 def test_placeholders_cover_every_joint_and_site(robot: Robot, folder: Path) -> None:

@@ -124,10 +124,14 @@ def _grf(m: Motion, mass: float) -> np.ndarray:
 
 
 def in_schema_order(
-    schema: CsvSchema, cols: dict[str, np.ndarray], joints: tuple[str, ...], sites: tuple[str, ...]
+    schema: CsvSchema,
+    cols: dict[str, np.ndarray],
+    joints: tuple[str, ...],
+    sites: tuple[str, ...],
+    points: tuple[str, ...] = (),
 ) -> dict[str, np.ndarray]:
     """`cols` in the order of the schema (KeyError when one of its columns is missing)."""
-    return {name: cols[name] for name in schema.header(joints, sites)}
+    return {name: cols[name] for name in schema.header(joints, sites, points)}
 
 
 def sim_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
@@ -157,7 +161,7 @@ def sim_table(robot: Robot, m: Motion) -> dict[str, np.ndarray]:
         cols[f"pos:{name}_x"], cols[f"pos:{name}_z"] = m.sites[:, k, 0], m.sites[:, k, 2]
     cols["trunk_pitch"] = cols["base_pitch"] = np.zeros_like(m.t)
     cols["base_pitch_rate"] = np.zeros_like(m.t)
-    return in_schema_order(SIM_CSV, cols, robot.joint_names, SPHERES)
+    return in_schema_order(SIM_CSV, cols, robot.joint_names, SPHERES, robot.foot.names)
 
 
 def _planned(t: np.ndarray) -> np.ndarray:

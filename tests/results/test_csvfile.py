@@ -25,6 +25,7 @@ from jumpgen.results.csvfile import header_items
 
 JOINTS = ("l_knee", "r_knee")
 SITES = ("l_toe", "l_heel")
+POINTS = ("toe", "heel")
 
 
 def _columns(names: list[str], n: int = 3) -> dict[str, np.ndarray]:
@@ -44,7 +45,7 @@ def test_round_trip_keeps_nan_and_text(tmp_path: Path) -> None:
 
 
 def test_significant_digits_come_from_the_schema(tmp_path: Path) -> None:
-    names = SIM_CSV.header(JOINTS, SITES)
+    names = SIM_CSV.header(JOINTS, SITES, POINTS)
     cols = _columns(names, 1)
     cols["t"] = np.array([1.0 / 3.0])
     write_csv(tmp_path / "sim.csv", SIM_CSV, cols)
@@ -53,7 +54,10 @@ def test_significant_digits_come_from_the_schema(tmp_path: Path) -> None:
 
 
 def test_header_items_recovers_joints_and_sites() -> None:
-    assert header_items(SIM_CSV, SIM_CSV.header(JOINTS, SITES)) == (list(JOINTS), list(SITES))
+    assert header_items(SIM_CSV, SIM_CSV.header(JOINTS, SITES, POINTS)) == (
+        list(JOINTS),
+        list(SITES),
+    )
     assert header_items(TRAJECTORY_CSV, TRAJECTORY_CSV.header(JOINTS)) == (list(JOINTS), [])
 
 
@@ -69,7 +73,7 @@ def test_header_items_recovers_joints_and_sites() -> None:
 def test_writer_refuses_columns_that_are_not_the_schemas(
     tmp_path: Path, change: Callable[[list[str]], list[str]]
 ) -> None:
-    names = change(SIM_CSV.header(JOINTS, SITES))
+    names = change(SIM_CSV.header(JOINTS, SITES, POINTS))
     with pytest.raises(ValueError, match=r"sim\.csv: column"):
         write_csv(tmp_path / "sim.csv", SIM_CSV, _columns(names))
     assert not (tmp_path / "sim.csv").exists()

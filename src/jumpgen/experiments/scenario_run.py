@@ -177,8 +177,8 @@ def planned_motion(planned: PlannedJump) -> PlannedMotion:
     joints = traj.q[:, list(traj.joint_q_idx)]
     com = np.column_stack((traj.extras["com_x"], traj.extras["com_z"]))
     after_shift = np.asarray(traj.phase) != "shift"
-    heel_up = after_shift & ~dyn.loaded[:, dyn.raised_points].any(axis=1)
-    heel_off = float(traj.t[np.flatnonzero(heel_up)[0]]) if heel_up.any() else math.nan
+    raised_up = after_shift & ~dyn.loaded[:, dyn.raised_points].any(axis=1)
+    heel_off = float(traj.t[np.flatnonzero(raised_up)[0]]) if raised_up.any() else math.nan
     return PlannedMotion(
         t=traj.t,
         joints_rad=joints,

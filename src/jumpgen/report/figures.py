@@ -92,7 +92,8 @@ def figure_specs(res: Results, model: mujoco.MjModel) -> list[FigureSpec]:
         ),
         FigureSpec(
             "grf_zmp",
-            "Toe and heel ground reaction forces; measured ZMP against the toe and heel positions.",
+            "Ground reaction force of each contact point; measured ZMP against the foot's "
+            "tiptoe and raised points.",
             lambda: grf_zmp_figure(res, model),
         ),
         FigureSpec(

@@ -135,11 +135,11 @@ def tiptoe_share(table: Mapping[str, FloatArray], mi: MetricInputs, rows: slice)
 
     The tiptoe points loaded, every raised point (both heels) unloaded and lifted.
     """
-    heel_z = np.stack([table[f"pos:{s}_z"][rows] for s in mi.raised_sites], axis=1)
-    raised = np.all(heel_z - mi.radius_m > mi.heel_lift_m, axis=1)
-    toe_load = point_load(table, mi.tiptoe_points)[rows] > mi.threshold_n
-    heel_free = point_load(table, mi.raised_points)[rows] <= mi.threshold_n
-    on_tiptoe = toe_load & heel_free & raised
+    raised_z = np.stack([table[f"pos:{s}_z"][rows] for s in mi.raised_sites], axis=1)
+    raised = np.all(raised_z - mi.radius_m > mi.heel_lift_m, axis=1)
+    tiptoe_load = point_load(table, mi.tiptoe_points)[rows] > mi.threshold_n
+    raised_free = point_load(table, mi.raised_points)[rows] <= mi.threshold_n
+    on_tiptoe = tiptoe_load & raised_free & raised
     return float(np.mean(on_tiptoe)) if on_tiptoe.size else NAN
 
 
@@ -200,7 +200,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
     i_to = mi.takeoff_index if mi.takeoff_index is not None else n
     ground = slice(0, i_to)
     flight = slice(i_to, n)
-    heel_z = np.stack([table[f"pos:{s}_z"] for s in mi.raised_sites], axis=1)
+    raised_z = np.stack([table[f"pos:{s}_z"] for s in mi.raised_sites], axis=1)
     tiptoe = tiptoe_share(table, mi, slice(min(mi.jump_start_index, i_to), i_to))
     rise = height = clearance = apex_t = flight_t = NAN
     to_t = to_v = to_vx = to_w = NAN
@@ -237,7 +237,7 @@ def compute_metrics(table: Mapping[str, FloatArray], mi: MetricInputs) -> JumpMe
         peak_power_w=peak_powers(table, mi.roles, ground),
         peak_power_flight_w=peak_powers(table, mi.roles, flight),
         tiptoe_fraction=tiptoe,
-        heel_penetration_m=max(0.0, float(-(heel_z - mi.radius_m).min())),
+        heel_penetration_m=max(0.0, float(-(raised_z - mi.radius_m).min())),
         zmp_in_support=zmp_inside(table, mi.sites, slice(0, n), mi.threshold_n, mi.zmp_tolerance_m),
         max_trunk_pitch_rad=float(np.max(np.abs(table["trunk_pitch"]))),
     )

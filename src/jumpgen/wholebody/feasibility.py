@@ -152,9 +152,9 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
         if not loaded.any() or not np.isfinite(dyn.cop_x_m[k]) or fz[k] < min_force:
             continue
         xs = dyn.contact_points_world_m[k, loaded, 0]
-        heel_down = bool(loaded[dyn.raised_points].any())
-        lo = xs.min() + (margin_m if heel_down else 0.0)
-        hi = xs.max() - (margin_m if heel_down else 0.0)
+        raised_down = bool(loaded[dyn.raised_points].any())
+        lo = xs.min() + (margin_m if raised_down else 0.0)
+        hi = xs.max() - (margin_m if raised_down else 0.0)
         out[k] = max(lo - dyn.cop_x_m[k], dyn.cop_x_m[k] - hi)
     return out
 
@@ -283,8 +283,8 @@ def check_dynamics(
         )
     if trajectory is not None:
         found.extend(_flight_violations(dyn, joint_names, trajectory, joint_groups))
-    heel_down = ground & dyn.loaded[:, dyn.raised_points].any(axis=1)
-    flat_margin = params.cop_margin_m - outside[heel_down] if heel_down.any() else np.array([])
+    raised_down = ground & dyn.loaded[:, dyn.raised_points].any(axis=1)
+    flat_margin = params.cop_margin_m - outside[raised_down] if raised_down.any() else np.array([])
     return DynamicFeasibility(
         violations=tuple(v for v in found if v is not None),
         torque_ratio_max=float(ratio.max()) if ratio.size else 0.0,
