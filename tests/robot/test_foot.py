@@ -27,7 +27,9 @@ def test_order_names_and_tiptoe_sets() -> None:
     assert foot.stays_on_tiptoe.tolist() == [True, True, False, False, False, False]
     assert [p.site for p in foot.of_side("right")] == ["r_ball", "r_heel", "r_arch"]
     assert foot.index("arch", "right") == 5 and foot.index("ball", "left") == 0
-    assert foot.indices(frozenset({"heel", "arch"})).tolist() == [
+    assert foot.side_mask("left").tolist() == [True, False] * 3
+    assert foot.raised_sites == ("l_heel", "r_heel", "l_arch", "r_arch")
+    assert foot.mask(frozenset({"heel", "arch"})).tolist() == [
         False,
         False,
         True,

@@ -11,10 +11,12 @@ read the points from it, in one order: for each name in spec order, left then ri
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.spec import SIDES, RobotSpec
@@ -81,12 +83,17 @@ class FootModel:
         return tuple(p.site for p in self.points)
 
     @property
+    def raised_sites(self) -> tuple[str, ...]:
+        """The sites of the points the tiptoe raises (both feet), in model order."""
+        return tuple(p.site for p in self.points if not p.stays_on_tiptoe)
+
+    @property
     def radius_m(self) -> float:
         """The radius of every contact sphere [m] (one radius, checked)."""
         return self.points[0].radius_m
 
     @property
-    def stays_on_tiptoe(self) -> np.ndarray:
+    def stays_on_tiptoe(self) -> npt.NDArray[np.bool_]:
         """(n_points,) bool: each point's `FootContact.stays_on_tiptoe`, in model order."""
         return np.array([p.stays_on_tiptoe for p in self.points], dtype=bool)
 
@@ -105,9 +112,13 @@ class FootModel:
                 return k
         raise KeyError(f"no contact point {name!r} on the {side} foot; points: {self.names}")
 
-    def indices(self, names: tuple[str, ...] | frozenset[str]) -> np.ndarray:
+    def mask(self, names: Collection[str]) -> npt.NDArray[np.bool_]:
         """(n_points,) bool: which points (both feet) carry one of `names`."""
         return np.array([p.name in names for p in self.points], dtype=bool)
+
+    def side_mask(self, side: str) -> npt.NDArray[np.bool_]:
+        """(n_points,) bool: which points are on one foot (``"left"`` / ``"right"``)."""
+        return np.array([p.side == side for p in self.points], dtype=bool)
 
 
 def _sphere_geom(spec: RobotSpec, model: mujoco.MjModel, site_id: int) -> int:

@@ -43,9 +43,7 @@ def sole_tilt_m(robot: Robot, ankle_rad: float, side: int) -> float:
     q = pin.neutral(robot.pin_model)
     q[BASE_NQ:] = apply_roles(np.zeros(robot.dof), roles, robot.role_indices)
     pts = robot.contact_points_world(q)
-    foot = robot.foot
-    mine = np.array([p.side == SIDES[side] for p in foot.points])
-    stays = foot.stays_on_tiptoe
+    mine, stays = robot.foot.side_mask(SIDES[side]), robot.foot.stays_on_tiptoe
     return float(pts[mine & stays, 2].mean() - pts[mine & ~stays, 2].mean())
 
 
@@ -53,7 +51,7 @@ def sole_spread_m(robot: Robot, side: int) -> float:
     """Highest minus lowest contact point of one foot (0 left, 1 right) in the stance [m]."""
     q = pin.neutral(robot.pin_model)
     q[BASE_NQ:] = robot.stance_joints(0.0, 0.0)
-    z = robot.contact_points_world(q)[[p.side == SIDES[side] for p in robot.foot.points], 2]
+    z = robot.contact_points_world(q)[robot.foot.side_mask(SIDES[side]), 2]
     return float(z.max() - z.min())
 
 

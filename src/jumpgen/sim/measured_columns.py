@@ -74,17 +74,16 @@ def build_table(sm: SimModel, rec: Recorder, threshold_n: float) -> dict[str, Fl
         cols[q_col] = qpos[:, sm.act_qpos[a]].copy()
         cols[v_col] = qvel[:, sm.act_dof[a]].copy()
         cols[tau_col] = tau[:, a].copy()
-    points = np.array(sm.sphere_points)
-    for point in sm.point_names:
-        cols[point_force_column(point)] = force[:, points == point, 2].sum(axis=1)
+    for point in sm.foot.names:
+        cols[point_force_column(point)] = force[:, sm.foot.mask((point,)), 2].sum(axis=1)
     for k, name in enumerate(sm.sphere_sites):
         fx_col, fz_col = site_force_columns(name)
         cols[fx_col], cols[fz_col] = force[:, k, 0].copy(), force[:, k, 2].copy()
     cols["zmp_x"] = zmp_x(site, force, sm.radius_m, threshold_n)
     # the left foot's line of the foot rule: its tiptoe pivot and its raised points' mean
-    left = np.array([side == "left" for side in sm.sphere_sides])
-    pivot = site[:, left & sm.stays_on_tiptoe].mean(axis=1)
-    raised = site[:, left & ~sm.stays_on_tiptoe].mean(axis=1)
+    left, stays = sm.foot.side_mask("left"), sm.foot.stays_on_tiptoe
+    pivot = site[:, left & stays].mean(axis=1)
+    raised = site[:, left & ~stays].mean(axis=1)
     cols["heel_z"], cols["toe_z"] = raised[:, 2].copy(), pivot[:, 2].copy()
     cols["foot_pitch"] = np.arctan2(raised[:, 2] - pivot[:, 2], pivot[:, 0] - raised[:, 0])
     for k, name in enumerate(sm.sphere_sites):

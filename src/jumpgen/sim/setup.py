@@ -15,7 +15,7 @@ import numpy.typing as npt
 
 from jumpgen.config.params import SimParams
 from jumpgen.errors import SimulationError
-from jumpgen.robot import Robot
+from jumpgen.robot import FootModel, Robot
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -36,10 +36,8 @@ class SimModel:
         sphere_sites: Site names of the contact spheres, in the foot model's order
             (`jumpgen.robot.FootModel`).
         sphere_site_ids: MuJoCo site ids of the spheres, (n_points,).
-        sphere_points: The contact point name of each sphere (e.g. ``"toe"``), (n_points,).
-        sphere_sides: ``"left"`` / ``"right"`` of each sphere, (n_points,).
-        stays_on_tiptoe: True for the spheres that stay on the floor on the tiptoe, (n_points,).
-        point_names: The contact point names (per foot), in spec order.
+        foot: The robot's foot model: each sphere's point name, side and whether it stays on
+            the floor on the tiptoe (`jumpgen.robot.FootModel`, the spheres' order).
         sphere_of_geom: Sphere index of each geom, -1 for other geoms, (ngeom,).
         is_ground_geom: True for geoms of the world body (the floor), (ngeom,).
         radius_m: Contact sphere radius [m].
@@ -57,34 +55,13 @@ class SimModel:
     velocity_limits: FloatArray
     sphere_sites: tuple[str, ...]
     sphere_site_ids: IntArray
-    sphere_points: tuple[str, ...]
-    sphere_sides: tuple[str, ...]
-    stays_on_tiptoe: npt.NDArray[np.bool_]
-    point_names: tuple[str, ...]
+    foot: FootModel
     sphere_of_geom: IntArray
     is_ground_geom: npt.NDArray[np.bool_]
     radius_m: float
     root_body: int
     trunk_body: int
     role_actuators: dict[str, tuple[int, int]]
-
-    @property
-    def tiptoe_points(self) -> tuple[str, ...]:
-        """The point names that stay on the floor on the tiptoe, in spec order."""
-        stays = {p for p, s in zip(self.sphere_points, self.stays_on_tiptoe, strict=True) if s}
-        return tuple(n for n in self.point_names if n in stays)
-
-    @property
-    def raised_points(self) -> tuple[str, ...]:
-        """The point names the tiptoe raises, in spec order."""
-        return tuple(n for n in self.point_names if n not in self.tiptoe_points)
-
-    @property
-    def raised_sites(self) -> tuple[str, ...]:
-        """The sites of the spheres the tiptoe raises, in model order."""
-        return tuple(
-            s for s, up in zip(self.sphere_sites, self.stays_on_tiptoe, strict=True) if not up
-        )
 
     @property
     def timestep_s(self) -> float:
@@ -168,10 +145,7 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         velocity_limits=robot.velocity_limits_rad_s[[robot.joint_index(n) for n in names]],
         sphere_sites=tuple(sphere.site for sphere in spheres),
         sphere_site_ids=np.array([sphere.site_id for sphere in spheres], dtype=np.int64),
-        sphere_points=tuple(sphere.name for sphere in spheres),
-        sphere_sides=tuple(sphere.side for sphere in spheres),
-        stays_on_tiptoe=robot.foot.stays_on_tiptoe,
-        point_names=robot.foot.names,
+        foot=robot.foot,
         sphere_of_geom=sphere_of_geom,
         is_ground_geom=np.asarray(model.geom_bodyid == 0),
         radius_m=robot.contact_radius_m,
