@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from four_point_foot import CORNER_Y_M, POINT_NAMES, TIPTOE_NAMES
-from jumpgen.robot import FootContact, FootModel, Robot
+from jumpgen.errors import RobotSpecError
+from jumpgen.robot import BUILTIN_SPEC, FootContact, FootModel, Robot, load_robot
 
 
 def _point(name: str, side: str, stays: bool, k: int) -> FootContact:
@@ -77,3 +80,26 @@ def test_four_points_per_foot_have_their_mean_as_the_pivot(
     four = four_point_robot.foot_line_world(q, "left")
     np.testing.assert_allclose(four.pivot_world_m, two.pivot_world_m, atol=1e-12)
     np.testing.assert_allclose(four.raised_world_m, two.raised_world_m, atol=1e-12)
+
+
+def test_tiptoe_points_on_two_links_are_one_line(tmp_path: Path) -> None:
+    """The pivot (the mean of a foot's tiptoe points) must move with one link."""
+    text = (BUILTIN_SPEC.parent / "wathlete.xml").read_text(encoding="utf-8")
+    for side in "lr":
+        joint = f'<joint name="{side}_ankle_pitch" type="hinge"'
+        assert joint in text
+        ball = (
+            f'<geom name="{side}_ball" class="contact" pos="0 0 0"/>'
+            f'<site name="{side}_ball" pos="0 0 0" size="0.005"/>'
+        )
+        text = text.replace(joint, ball + joint)
+    (tmp_path / "wathlete.xml").write_text(text, encoding="utf-8")
+    spec = BUILTIN_SPEC.read_text(encoding="utf-8").replace(
+        "[sites]\n", '[sites]\nball = { left = "l_ball", right = "r_ball", on_tiptoe = true }\n'
+    )
+    (tmp_path / "robot.toml").write_text(spec, encoding="utf-8")
+    with pytest.raises(RobotSpecError) as err:
+        load_robot(tmp_path / "robot.toml")
+    msg = str(err.value)
+    assert "the left foot's points with on_tiptoe = true (l_ball, l_toe) are on different " in msg
+    assert "\n" not in msg

@@ -95,7 +95,9 @@ def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> in
     )
 
 
-def _pivot_frame(pin_model: pin.Model, foot: FootModel, side: str, site_ids: list[int]) -> int:
+def _pivot_frame(
+    spec: RobotSpec, pin_model: pin.Model, foot: FootModel, side: str, site_ids: list[int]
+) -> int:
     """The Pinocchio frame of one foot's tiptoe pivot: the mean of its tiptoe points.
 
     With one tiptoe point it is that point's site frame itself; otherwise a frame is added at
@@ -114,8 +116,9 @@ def _pivot_frame(pin_model: pin.Model, foot: FootModel, side: str, site_ids: lis
     frames = [pin_model.frames[f] for f in stays]
     if len({f.parentJoint for f in frames}) != 1:
         raise RobotSpecError(
-            f"robot {pin_model.name}: the {side} foot's tiptoe points "
-            f"({', '.join(f.name for f in frames)}) are not on one link"
+            f"robot spec {spec.spec_path}: the {side} foot's points with on_tiptoe = true "
+            f"({', '.join(f.name for f in frames)}) are on different links; the tiptoe pivot "
+            "(their mean) must move with one link"
         )
     mean = np.mean([f.placement.translation for f in frames], axis=0)
     placement = pin.SE3(frames[0].placement.rotation.copy(), mean)
@@ -210,7 +213,7 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
         name: (point_frames[foot.index(name, "left")], point_frames[foot.index(name, "right")])
         for name in foot.names
     }
-    pivots = tuple(_pivot_frame(pin_model, foot, side, point_frames) for side in SIDES)
+    pivots = tuple(_pivot_frame(spec, pin_model, foot, side, point_frames) for side in SIDES)
     indices = role_joint_indices(spec.roles, joints)
     velocities = np.array([spec.velocity_limit(n) for n in joints])
     robot = Robot(
