@@ -21,7 +21,7 @@ def make_body() -> PlanningBody:
         elbow_range_rad=(-2.5, 0.0),
         ankle_range_rad=(-0.6, 0.8),
         contact_names=("toe", "heel"),
-        tiptoe_contact_names=("toe",),
+        tiptoe_names=("toe",),
     )
 
 

@@ -149,7 +149,7 @@ def plan_references(
     slip = _slip_for(body, cfg, scenario, swing)
     d = cfg.tiptoe.com_shift_s  # the jump proper starts after the preparatory COM shift
     events = make_events(slip.t_lowest + d, slip.t_takeoff + d, cfg.tiptoe.fraction, d)
-    names = ContactNames(body.contact_names, body.tiptoe_contact_names)
+    names = ContactNames(body.contact_names, body.tiptoe_names)
     plan = plan_phases(events, names, cfg.wholebody.flight_duration_s)
     t_tiptoe, t_takeoff = plan.t_tiptoe, plan.t_takeoff
     arms = swing if swing is not None else arm_fixed(cfg.arm, body, slip.t_takeoff)

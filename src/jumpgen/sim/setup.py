@@ -15,7 +15,7 @@ import numpy.typing as npt
 
 from jumpgen.config.params import SimParams
 from jumpgen.errors import SimulationError
-from jumpgen.robot import Robot
+from jumpgen.robot import FootModel, Robot
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -33,10 +33,12 @@ class SimModel:
         kp: Servo stiffness per actuator [N·m/rad], (nu,).
         kv: Servo damping per actuator [N·m·s/rad], (nu,).
         velocity_limits: Velocity limit per actuator from the robot spec [rad/s], (nu,).
-        sphere_sites: Site names of the contact spheres (`jumpgen.robot.SPHERE_ORDER`).
-        sphere_site_ids: MuJoCo site ids of the spheres, (4,).
-        is_toe: True for the toe spheres, (4,).
-        sphere_of_geom: Sphere index (0-3) of each geom, -1 for other geoms, (ngeom,).
+        sphere_sites: Site names of the contact spheres, in the foot model's order
+            (`jumpgen.robot.FootModel`).
+        sphere_site_ids: MuJoCo site ids of the spheres, (n_points,).
+        foot: The robot's foot model: each sphere's point name, side and whether it stays on
+            the floor on the tiptoe (`jumpgen.robot.FootModel`, the spheres' order).
+        sphere_of_geom: Sphere index of each geom, -1 for other geoms, (ngeom,).
         is_ground_geom: True for geoms of the world body (the floor), (ngeom,).
         radius_m: Contact sphere radius [m].
         root_body: Body id of the free-joint body (its subtree is the whole robot).
@@ -53,7 +55,7 @@ class SimModel:
     velocity_limits: FloatArray
     sphere_sites: tuple[str, ...]
     sphere_site_ids: IntArray
-    is_toe: npt.NDArray[np.bool_]
+    foot: FootModel
     sphere_of_geom: IntArray
     is_ground_geom: npt.NDArray[np.bool_]
     radius_m: float
@@ -120,7 +122,7 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
     apply_servo_gains(model, kp, kv)
     jids = model.actuator_trnid[:, 0]
     names = tuple(model.joint(int(j)).name for j in jids)
-    spheres = robot.contact_spheres  # the copied model keeps every id
+    spheres = robot.foot.points  # the copied model keeps every id
     sphere_of_geom = np.full(model.ngeom, -1, dtype=np.int64)
     for k, sphere in enumerate(spheres):
         sphere_of_geom[sphere.geom_id] = k
@@ -143,7 +145,7 @@ def build_sim_model(robot: Robot, params: SimParams) -> SimModel:
         velocity_limits=robot.velocity_limits_rad_s[[robot.joint_index(n) for n in names]],
         sphere_sites=tuple(sphere.site for sphere in spheres),
         sphere_site_ids=np.array([sphere.site_id for sphere in spheres], dtype=np.int64),
-        is_toe=np.array([sphere.key == "toe" for sphere in spheres]),
+        foot=robot.foot,
         sphere_of_geom=sphere_of_geom,
         is_ground_geom=np.asarray(model.geom_bodyid == 0),
         radius_m=robot.contact_radius_m,
