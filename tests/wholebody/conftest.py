@@ -1,7 +1,9 @@
 """Fixtures of the whole-body tests: the planned jumps (resolved once per session), the static
-problem, and a KKT solver whose task rows can be evaluated at any state."""
+problem, and a KKT solver of the ground tasks whose rows can be evaluated at any state."""
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -10,12 +12,12 @@ from jumpgen.config import JumpgenConfig, default_config
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
+from jumpgen.wholebody.ground_phase import TargetFeed, ground_tasks
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.kkt import KKTSolver, RowDamping
 from jumpgen.wholebody.limits import Limit
 from jumpgen.wholebody.problem import WholeBodyProblem, build_problem
-from jumpgen.wholebody.reference_samples import sample_references
-from jumpgen.wholebody.tasks import GROUND_TASKS, TaskSetup
+from jumpgen.wholebody.reference_samples import ReferenceSamples, sample_references
 
 
 @pytest.fixture(scope="session")
@@ -34,24 +36,41 @@ def problem(robot: Robot, cfg: JumpgenConfig) -> WholeBodyProblem:
 
 
 @pytest.fixture(scope="session")
-def setup(
-    problem: WholeBodyProblem, cfg: JumpgenConfig, jumps: dict[Scenario, PlannedJump]
-) -> TaskSetup:
-    """The tasks' set-up of the Arm Swing jump (every task active)."""
+def samples(cfg: JumpgenConfig, jumps: dict[Scenario, PlannedJump]) -> ReferenceSamples:
+    """The reference samples of the Arm Swing jump (every task active)."""
     refs = jumps[Scenario.ARM_SWING].references
-    return TaskSetup(problem, cfg, sample_references(refs, cfg.wholebody.rate_hz, False))
+    return sample_references(refs, cfg.wholebody.rate_hz, False)
+
+
+class Rig(NamedTuple):
+    """A KKT solver of the ground tasks and the feed of their targets (the stepper's own).
+
+    Attributes:
+        solver: The solver.
+        feed: Sets every task's target at a sample (`TargetFeed.set_targets`).
+    """
+
+    solver: KKTSolver
+    feed: TargetFeed
 
 
 def make_solver(
-    setup: TaskSetup,
+    problem: WholeBodyProblem,
+    cfg: JumpgenConfig,
+    samples: ReferenceSamples,
     damping_com: float,
     damping_secondary: float,
     joint_weights: tuple[float, ...] = (1.0,) * 6,
     limits: tuple[Limit, ...] = (),
-) -> KKTSolver:
-    """A KKT solver of the ground tasks with the given row damping."""
+) -> Rig:
+    """The ground step's tasks (`ground_tasks`) in a KKT solver with the given row damping,
+    their targets set at sample 0."""
+    tasks = ground_tasks(problem, cfg, float(samples.t[-1]))
     damping = RowDamping(damping_com, damping_secondary)
-    return KKTSolver(setup, damping, joint_weights, GROUND_TASKS, limits)
+    solver = KKTSolver(tasks.in_row_order, problem.model.nv, damping, joint_weights, limits)
+    feed = TargetFeed(tasks, samples)
+    feed.set_targets(0)
+    return Rig(solver, feed)
 
 
 def task_rows_at(solver: KKTSolver, kin: SagittalKinematics, s: np.ndarray) -> np.ndarray:
@@ -60,13 +79,13 @@ def task_rows_at(solver: KKTSolver, kin: SagittalKinematics, s: np.ndarray) -> n
     Every task is then held at weight 1 (the foot rule may have switched the foot row off).
     """
     kin.update(s)
-    solver.update(kin, 0)
+    solver.update(kin)
     for i in range(len(solver.tasks)):
         solver.set_weight(i, 1.0)
-    solver.map_jacobian(kin)
+    solver.update(kin)  # the rows of a task switched back on, mapped to ṡ
     return solver.task_jacobian.copy()
 
 
 def row_damping(solver: KKTSolver) -> np.ndarray:
     """``λ²`` of every task row (rows held at weight 1)."""
-    return np.array([solver.damping.of(t.level) for t in GROUND_TASKS for _ in range(t.dim)])
+    return np.array([solver.damping.of(t.level) for t in solver.tasks for _ in range(t.dim)])

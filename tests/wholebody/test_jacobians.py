@@ -6,11 +6,13 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from jumpgen.config import JumpgenConfig
 from jumpgen.robot import Robot, pin_to_mj_qpos, pin_to_mj_qvel
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import BASE_PITCH, N_STATE
 from jumpgen.wholebody.problem import WholeBodyProblem
-from jumpgen.wholebody.tasks import N_ROWS, TASK_ROWS, TaskSetup
+from jumpgen.wholebody.reference_samples import ReferenceSamples
+from jumpgen.wholebody.tasks import N_ROWS, TASK_ROWS
 from jumpgen.wholebody.trajectory_assembly import com_jacobian_sigma_min
 
 from .conftest import make_solver, task_rows_at
@@ -87,10 +89,10 @@ def _toe_and_com_xz(kin: SagittalKinematics, s: np.ndarray) -> np.ndarray:
 
 
 def test_reduced_rows_match_finite_differences_of_the_reduced_state(
-    problem: WholeBodyProblem, setup: TaskSetup
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples
 ) -> None:
     """Symmetric map: the toe and COM task rows equal d/ds of the full model's positions."""
-    kin, solver = _kinematics(problem), make_solver(setup, 1e-6, 1e-5)
+    kin, solver = _kinematics(problem), make_solver(problem, cfg, samples, 1e-6, 1e-5).solver
     rows = np.r_[np.arange(N_ROWS)[TASK_ROWS["toe"]], np.arange(N_ROWS)[TASK_ROWS["com"]]]
     rng = np.random.default_rng(4)
     for _ in range(3):
@@ -106,17 +108,17 @@ def test_reduced_rows_match_finite_differences_of_the_reduced_state(
 
 
 def test_reduced_momentum_row_equals_full_model_momentum(
-    robot: Robot, problem: WholeBodyProblem, setup: TaskSetup
+    robot: Robot, problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples
 ) -> None:
     """L_y row times ṡ equals Pinocchio's centroidal momentum of the mapped full velocity,
     and the foot-pitch row the toe frame's angular rate (Eq. 10)."""
-    kin, solver = _kinematics(problem), make_solver(setup, 1e-6, 1e-5)
+    kin, solver = _kinematics(problem), make_solver(problem, cfg, samples, 1e-6, 1e-5).solver
     model, data = robot.pin_model, robot.pin_model.createData()
     rng = np.random.default_rng(5)
     s, sd = problem.s0 + rng.normal(0.0, 0.2, N_STATE), rng.normal(0.0, 1.0, N_STATE)
-    J = task_rows_at(solver, kin, s)
-    q = kin.q_full(s)
-    v = kin.update_velocity_map(s[BASE_PITCH]) @ sd
+    J = task_rows_at(solver, kin, s)  # `kin` is now at s: its q and T are the step's own
+    q = kin.q.copy()
+    v = kin.velocity_map @ sd
     h = pin.computeCentroidalMomentum(model, data, q, v)
     assert abs(J[TASK_ROWS["angular_momentum"]][0] @ sd - h.angular[1]) < 1e-10
     foot = model.getFrameId(robot.spec.sites["toe"].left)
@@ -125,7 +127,7 @@ def test_reduced_momentum_row_equals_full_model_momentum(
 
 
 def test_batched_maps_equal_the_per_step_maps(problem: WholeBodyProblem) -> None:
-    """`q_full_many` / `v_full_many` give the per-step `q_full` / velocity map rows exactly."""
+    """`q_full_many` / `v_full_many` give the step's configuration and velocity map exactly."""
     p, kin = problem, _kinematics(problem)
     rng = np.random.default_rng(11)
     states = p.s0 + rng.normal(0.0, 0.3, (20, N_STATE))
@@ -133,9 +135,10 @@ def test_batched_maps_equal_the_per_step_maps(problem: WholeBodyProblem) -> None
     q = p.smap.q_full_many(states)
     v = p.smap.v_full_many(states, rates)
     for k in range(20):
-        np.testing.assert_allclose(q[k], kin.q_full(states[k]), atol=1e-15)
-        T = kin.update_velocity_map(states[k, BASE_PITCH])
-        np.testing.assert_allclose(v[k], T @ rates[k], atol=1e-14)
+        kin.update(states[k])
+        np.testing.assert_allclose(q[k], kin.q, atol=1e-15)
+        np.testing.assert_allclose(kin.velocity_map, p.smap.velocity_map(states[k, BASE_PITCH]))
+        np.testing.assert_allclose(v[k], kin.velocity_map @ rates[k], atol=1e-14)
 
 
 def test_sigma_min_closed_form_equals_svd() -> None:

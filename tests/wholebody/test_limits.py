@@ -14,11 +14,12 @@ from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.kkt import BOUND_TOL, KKTSolver, StepSolution
+from jumpgen.wholebody.kkt import BOUNDED_MIN_DAMPING, KKTSolver, StepSolution
 from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES, TRUNK
-from jumpgen.wholebody.limits import JointRangeLimit, JointVelocityLimit
+from jumpgen.wholebody.limits import Constraint, JointRangeLimit, JointVelocityLimit
 from jumpgen.wholebody.problem import WholeBodyProblem
-from jumpgen.wholebody.tasks import HARD_ROWS, N_ROWS, TaskSetup
+from jumpgen.wholebody.reference_samples import ReferenceSamples
+from jumpgen.wholebody.tasks import HARD_ROWS, N_ROWS
 from jumpgen.wholebody.violations import find_speed_violations
 
 from .conftest import make_solver, row_damping, task_rows_at
@@ -28,23 +29,31 @@ def _kinematics(p: WholeBodyProblem) -> SagittalKinematics:
     return SagittalKinematics(p.model, p.smap, p.toe_frame_id)
 
 
+def _box(lo: np.ndarray, hi: np.ndarray) -> Constraint:
+    """``lo ≤ θ̇ ≤ hi`` as rows of ṡ (the limits' own form)."""
+    return Constraint.rate_bounds(range(ROLES.start, ROLES.stop), lo, hi)
+
+
 def _solve_within(kkt: KKTSolver, lo: np.ndarray, hi: np.ndarray) -> StepSolution:
-    """The rows and targets written into ``kkt``, solved with the role rates in [lo, hi]."""
+    """The rows and targets written into ``kkt``, solved with the role rates in [lo, hi]:
+    unconstrained when the free rates are inside, else the constrained QP."""
     x = kkt.solve()
     r = x[ROLES]
-    if np.all(r <= hi + BOUND_TOL) and np.all(r >= lo - BOUND_TOL):
+    if np.all(r <= hi) and np.all(r >= lo):
         return StepSolution(x)
-    return kkt.solve_bounded(lo, hi)
+    return kkt.solve_constrained(_box(lo, hi))
 
 
 def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """The bounded minimum-norm problem on the full 9-vector, solved by DAQP (via qpsolvers).
+    """The bounded minimum-norm problem on the full 9-vector, solved by quadprog (via qpsolvers).
 
-    cost 0.5 x_R' W x_R + 0.5 sum_soft (A x - b)^2 / D, with the hard rows as equalities and
-    the role rates in [lo, hi]: a convex QP in the standard form 0.5 x' P x + q' x.
+    cost 0.5 x_R' W x_R + 0.5 sum_soft (A x - b)^2 / D, with the hard rows as equalities (not
+    eliminated, as the solver does) and the role rates in [lo, hi]: a convex QP in the standard
+    form 0.5 x' P x + q' x, with another solver (Goldfarb-Idnani) than the step's DAQP.
     """
     D = row_damping(kkt)
     soft = D > 0
+    D[soft] = np.maximum(D[soft], BOUNDED_MIN_DAMPING)  # the constrained step's floor
     assert not soft[HARD_ROWS].any() and soft[HARD_ROWS.stop :].all()
     W = np.asarray(kkt.joint_weights)
     As, bs = A[soft], b[soft]
@@ -54,8 +63,8 @@ def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.nd
     q = -As.T @ (bs / D[soft])
     lb = np.concatenate((np.full(3, -1e9), lo))
     ub = np.concatenate((np.full(3, 1e9), hi))
-    x = solve_qp(P, q, A=A[~soft], b=b[~soft], lb=lb, ub=ub, solver="daqp")
-    assert x is not None, "DAQP found no solution"
+    x = solve_qp(P, q, A=A[~soft], b=b[~soft], lb=lb, ub=ub, solver="quadprog")
+    assert x is not None, "quadprog found no solution"
     return np.asarray(x)
 
 
@@ -68,11 +77,11 @@ def _loaded(kkt: KKTSolver, kin: SagittalKinematics, s: np.ndarray, b: np.ndarra
 
 @pytest.mark.parametrize("seed", range(4))
 def test_bounded_step_equals_qp_solution(
-    problem: WholeBodyProblem, setup: TaskSetup, seed: int
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples, seed: int
 ) -> None:
-    """Bounds met, toe and L_y rows exact, and the QP optimum (DAQP) reproduced."""
+    """Bounds met, toe and L_y rows exact, and the QP optimum (quadprog) reproduced."""
     rng = np.random.default_rng(seed)
-    kkt = make_solver(setup, 1e-2, 1e-1)
+    kkt = make_solver(problem, cfg, samples, 1e-2, 1e-1).solver
     s = problem.s0 + rng.normal(0.0, 0.1, N_STATE)
     A = _loaded(kkt, _kinematics(problem), s, rng.normal(0.0, 1.0, N_ROWS))
     b = kkt.rate_target.copy()
@@ -88,36 +97,49 @@ def test_bounded_step_equals_qp_solution(
     assert np.all(sol.rates[ROLES] <= hi + 1e-9) and np.all(sol.rates[ROLES] >= lo - 1e-9)
     np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
     ref = _qp_reference(kkt, A, b, lo, hi)
-    np.testing.assert_allclose(sol.rates, ref, atol=1e-4)
+    np.testing.assert_allclose(sol.rates, ref, atol=1e-9)
 
 
 def test_step_within_wide_limits_is_the_plain_solve(
-    problem: WholeBodyProblem, setup: TaskSetup
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples
 ) -> None:
     """`KKTSolver.step` with limits that are not reached: the unbounded solution, as is."""
     wide = np.column_stack((np.full(N_ROLES, -1e3), np.full(N_ROLES, 1e3)))
     limits = (JointVelocityLimit(np.full(N_ROLES, 1e3)), JointRangeLimit(wide, 0.02))
-    kkt, plain = make_solver(setup, 1e-6, 1e-5, limits=limits), make_solver(setup, 1e-6, 1e-5)
+    kkt = make_solver(problem, cfg, samples, 1e-6, 1e-5, limits=limits)
+    plain = make_solver(problem, cfg, samples, 1e-6, 1e-5)
     kin = _kinematics(problem)
     kin.update(problem.s0)
-    sol = kkt.step(kin, 10)
+    kkt.feed.set_targets(10)
+    plain.feed.set_targets(10)
+    sol = kkt.solver.step(kin)
     assert not sol.bounded and sol.active == ()
-    np.testing.assert_array_equal(sol.rates, plain.step(kin, 10).rates)
+    np.testing.assert_array_equal(sol.rates, plain.solver.step(kin).rates)
 
 
 def test_step_beyond_a_velocity_limit_is_bounded(
-    problem: WholeBodyProblem, setup: TaskSetup
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples
 ) -> None:
-    """A velocity limit below the unbounded rates: `KKTSolver.step` holds the roles there."""
+    """A velocity limit below the unbounded rates: `KKTSolver.step` holds the roles there,
+    the hard rows exact, and the step is the QP oracle's optimum."""
     kin = _kinematics(problem)
     kin.update(problem.s0)
-    k = len(setup.refs.t) - 1  # take-off: the fastest rates
-    free = make_solver(setup, 1e-6, 1e-5).step(kin, k).rates[ROLES]
+    k = len(samples.t) - 1  # take-off: the fastest rates
+    free_rig = make_solver(problem, cfg, samples, 1e-6, 1e-5)
+    free_rig.feed.set_targets(k)
+    free = free_rig.solver.step(kin).rates[ROLES]
     vmax = 0.5 * np.abs(free) + 1e-3
-    kkt = make_solver(setup, 1e-6, 1e-5, limits=(JointVelocityLimit(vmax),))
-    sol = kkt.step(kin, k)
+    rig = make_solver(problem, cfg, samples, 1e-6, 1e-5, limits=(JointVelocityLimit(vmax),))
+    rig.feed.set_targets(k)
+    sol = rig.solver.step(kin)
     assert sol.bounded and sol.active
-    assert np.all(np.abs(sol.rates[ROLES]) <= vmax + 1e-9)
+    assert np.all(np.abs(sol.rates[ROLES]) <= vmax + 1e-12)
+    A, b = rig.solver.task_jacobian.copy(), rig.solver.rate_target.copy()
+    np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
+    at_bound = np.flatnonzero(np.abs(np.abs(sol.rates[ROLES]) - vmax) < 1e-9)
+    assert sol.active == tuple(at_bound.tolist())
+    ref = _qp_reference(rig.solver, A, b, -vmax, vmax)
+    np.testing.assert_allclose(sol.rates, ref, atol=1e-9)
 
 
 def test_speed_violations_on_synthetic_rates() -> None:
@@ -175,7 +197,7 @@ def test_bounded_rates_stay_smooth(robot: Robot, cfg: JumpgenConfig, scenario: S
 
 @pytest.mark.parametrize("bounded", [False, True])
 def test_joint_weights_give_the_weighted_minimum(
-    problem: WholeBodyProblem, setup: TaskSetup, bounded: bool
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples, bounded: bool
 ) -> None:
     """``wholebody.joint_weights``: the step minimises θ̇ᵀ W θ̇ (SLSQP on the same QP), and a
     heavier trunk moves less than with the plain minimum norm."""
@@ -183,8 +205,8 @@ def test_joint_weights_give_the_weighted_minimum(
     s = problem.s0 + np.random.default_rng(7).normal(0.0, 0.1, N_STATE)
     b = np.array([0.0, 0.0, 2.0, 0.3, -0.4, 0.5, -0.2, 0.1])
     weights = (1.0, 1.0, 20.0, 2.0, 1.0, 0.5)
-    kkt = make_solver(setup, 1e-2, 1e-1, joint_weights=weights)
-    plain_kkt = make_solver(setup, 1e-2, 1e-1)
+    kkt = make_solver(problem, cfg, samples, 1e-2, 1e-1, joint_weights=weights).solver
+    plain_kkt = make_solver(problem, cfg, samples, 1e-2, 1e-1).solver
     _loaded(plain_kkt, kin, s, b)
     plain = plain_kkt.solve()
     A = _loaded(kkt, kin, s, b)
@@ -195,7 +217,7 @@ def test_joint_weights_give_the_weighted_minimum(
         hi[j], lo[j] = (0.5, -1e3) if free[j] > 0 else (1e3, -0.5)
     sol = _solve_within(kkt, lo, hi)
     assert sol.bounded == bounded
-    np.testing.assert_allclose(sol.rates, _qp_reference(kkt, A, b, lo, hi), atol=1e-4)
+    np.testing.assert_allclose(sol.rates, _qp_reference(kkt, A, b, lo, hi), atol=1e-9)
     if not bounded:
         assert abs(sol.rates[TRUNK]) < abs(plain[TRUNK])  # the trunk moves less
     assert sol.rates[BASE].shape == (3,)

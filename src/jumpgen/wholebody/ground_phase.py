@@ -1,8 +1,10 @@
 """The ground phase of §II-F: the reduced state integrated from the stance to take-off.
 
-At every step `GroundStepper` evaluates the kinematics once (`SagittalKinematics`), lets the
-KKT solver (`KKTSolver.step`) write every task's rows and solve, and records the result; the
-integration is explicit Euler at ``wholebody.rate_hz``.
+`ground_tasks` builds the tasks from the configuration (gains, the paper's priorities) and
+`step_limits` the limits. At every step `GroundStepper` sets each task's target from the
+reference samples, evaluates the kinematics once (`SagittalKinematics`), lets the KKT solver
+(`KKTSolver.step`) write every task's rows and solve, and records the result; the integration
+is explicit Euler at ``wholebody.rate_hz``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,16 @@ from jumpgen.wholebody.layout import N_STATE
 from jumpgen.wholebody.limits import JointRangeLimit, JointVelocityLimit, Limit
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.reference_samples import ReferenceSamples
-from jumpgen.wholebody.tasks import GROUND_TASKS, N_ROWS, FootPitchTask, TaskSetup
+from jumpgen.wholebody.tasks import (
+    N_ROWS,
+    AngularMomentumTask,
+    ArmTask,
+    ComTask,
+    FootPitchTask,
+    Level,
+    Task,
+    ToeTask,
+)
 
 
 @dataclass(frozen=True)
@@ -48,8 +59,11 @@ class GroundPhase:
     com_damping: np.ndarray
 
 
-def rate_limits(p: WholeBodyProblem, cfg: JumpgenConfig) -> tuple[Limit, ...]:
-    """The limits of the step: velocity and range per role when ``joint_limits = "enforce"``."""
+def step_limits(p: WholeBodyProblem, cfg: JumpgenConfig) -> tuple[Limit, ...]:
+    """The limits of the step: velocity and range per role when ``joint_limits = "enforce"``.
+
+    A new limit is one more entry here (and its file in `jumpgen.wholebody.limits`).
+    """
     wb = cfg.wholebody
     if wb.joint_limits != "enforce":
         return ()
@@ -60,23 +74,110 @@ def rate_limits(p: WholeBodyProblem, cfg: JumpgenConfig) -> tuple[Limit, ...]:
     )
 
 
+@dataclass(frozen=True)
+class GroundTasks:
+    """The tasks of the ground step (`GROUND_TASKS` order), built from the configuration.
+
+    Attributes:
+        toe: Eq. 5.
+        angular_momentum: Eq. 4.
+        com: Eq. 7.
+        arm: Eq. 9.
+        foot_pitch: Eq. 10.
+    """
+
+    toe: ToeTask
+    angular_momentum: AngularMomentumTask
+    com: ComTask
+    arm: ArmTask
+    foot_pitch: FootPitchTask
+
+    @property
+    def in_row_order(self) -> tuple[Task, ...]:
+        """The tasks in row order (`GROUND_TASKS`), from the highest level down."""
+        return (self.toe, self.angular_momentum, self.com, self.arm, self.foot_pitch)
+
+
+def ground_tasks(p: WholeBodyProblem, cfg: JumpgenConfig, takeoff_time_s: float) -> GroundTasks:
+    """The ground step's tasks with the paper's priorities and the configured gains.
+
+    The toe task's target (its initial position) is set here; the others get theirs at every
+    step (`GroundStepper.step`).
+    """
+    wb = cfg.wholebody
+    toe = ToeTask(wb.toe_gain_1_s, level=Level.HARD)
+    toe.set_target(p.toe0_world)
+    arm_v = (p.smap.role_v_index("shoulder"), p.smap.role_v_index("elbow"))
+    return GroundTasks(
+        toe=toe,
+        angular_momentum=AngularMomentumTask(level=Level.HARD),
+        com=ComTask(wb.com_gain_1_s, level=Level.COM),
+        arm=ArmTask(arm_v, wb.arm_gain_1_s, level=Level.SECONDARY),
+        foot_pitch=FootPitchTask(
+            p, cfg.foot, takeoff_time_s, wb.foot_gain_1_s, level=Level.SECONDARY
+        ),
+    )
+
+
+class TargetFeed:
+    """Each step's task targets, from the reference samples (as plain floats, made once).
+
+    Args:
+        tasks: The tasks fed.
+        rs: References on the output grid.
+    """
+
+    def __init__(self, tasks: GroundTasks, rs: ReferenceSamples) -> None:
+        self._samples = list(
+            zip(
+                rs.L_y.tolist(),
+                rs.com.tolist(),
+                rs.com_vel.tolist(),
+                rs.arm.tolist(),
+                rs.arm_vel.tolist(),
+                rs.phase.tolist(),
+                rs.foot_pitch.tolist(),
+                rs.foot_rate.tolist(),
+                rs.t.tolist(),
+                strict=True,
+            )
+        )
+        self._set_momentum = tasks.angular_momentum.set_target
+        self._set_com, self._set_arm = tasks.com.set_target, tasks.arm.set_target
+        self._set_foot = tasks.foot_pitch.set_target
+
+    def set_targets(self, k: int) -> None:
+        """Give every task its target at sample ``k`` (the toe's is constant: set once)."""
+        L_y, com, com_vel, arm, arm_vel, phase, pitch, rate, t = self._samples[k]
+        self._set_momentum(L_y)
+        self._set_com(com, com_vel)
+        self._set_arm(arm, arm_vel)
+        self._set_foot(phase, pitch, rate, t)
+
+
 class GroundStepper:
     """One resolution step of the ground phase per call, outputs stored in preallocated arrays.
 
     Args:
         p: The static problem.
         cfg: Configuration (``wholebody`` gains, damping and limits, ``foot`` rule).
-        rs: References on the output grid.
+        rs: References on the output grid (each step's task targets).
+
+    Attributes:
+        tasks: The tasks of the step.
+        solver: Their KKT system.
     """
 
     def __init__(self, p: WholeBodyProblem, cfg: JumpgenConfig, rs: ReferenceSamples) -> None:
         n = len(rs.t)
         self.kinematics = SagittalKinematics(p.model, p.smap, p.toe_frame_id)
         damping = RowDamping.from_com(p.damping_com)
+        self.tasks = ground_tasks(p, cfg, float(rs.t[-1]))
         self.solver = KKTSolver(
-            TaskSetup(p, cfg, rs), damping, p.joint_weights, GROUND_TASKS, rate_limits(p, cfg)
+            self.tasks.in_row_order, p.model.nv, damping, p.joint_weights, step_limits(p, cfg)
         )
-        self._foot = next(t for t in self.solver.tasks if isinstance(t, FootPitchTask))
+        self._foot = self.tasks.foot_pitch
+        self._set_targets = TargetFeed(self.tasks, rs).set_targets
         self._bounded_com_damping = damping.bounded_com
         self.states, self.rates = np.empty((n, N_STATE)), np.empty((n, N_STATE))
         self.task_jacobian = np.zeros((n, N_ROWS, N_STATE))
@@ -89,9 +190,10 @@ class GroundStepper:
 
     def step(self, k: int, s: np.ndarray) -> np.ndarray:
         """Resolve the rates ṡ at sample ``k`` and state ``s`` (Eqs. 4-10) and record them."""
+        self._set_targets(k)
         kin = self.kinematics
         kin.update(s)
-        sd, bounded, active = self._solver_step(kin, k, self._task_jacobian_at[k])
+        sd, bounded, active = self._solver_step(kin, self._task_jacobian_at[k])
         if bounded:
             self.bounded[k] = sum(1 << j for j in active)
             self.com_damping[k] = self._bounded_com_damping

@@ -31,9 +31,10 @@ _T_X_Z, _T_Z_Z = 0 * N_STATE + BASE_Z, 2 * N_STATE + BASE_Z
 class SagittalKinematics:
     """Kinematics of the reduced state of the current step (owns a Pinocchio `Data`).
 
-    `update` refreshes every array in place: the Pinocchio quantities are live views into
-    its `Data` (bound once, never re-created), valid until the next `update`; only
-    `toe_jacobian` is a new array at each `update` (Pinocchio returns it so).
+    `update` refreshes every array in place (`q`, `velocity_map`, the Pinocchio quantities):
+    the Pinocchio quantities are live views into its `Data` (bound once, never re-created),
+    valid until the next `update`; only `toe_jacobian` is a new array at each `update`
+    (Pinocchio returns it so).
 
     Args:
         model: Pinocchio model (free-flyer root).
@@ -53,6 +54,8 @@ class SagittalKinematics:
         com_world: COM position (x, y, z), world [m], (3,).
         toe_world: Toe-site position (x, y, z), world [m], (3,).
         velocity_map: ``T`` (nv, 9) at the current base pitch.
+        q: Pinocchio's full configuration of the reduced state (a buffer rewritten by every
+            `update`; copy to keep it), (nq,).
     """
 
     model: pin.Model
@@ -72,7 +75,7 @@ class SagittalKinematics:
     velocity_map: np.ndarray = field(init=False)
     _q_idx: np.ndarray = field(init=False)
     _q_role: np.ndarray = field(init=False)
-    _q: np.ndarray = field(init=False)
+    q: np.ndarray = field(init=False)
     _velocity_map_flat: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
@@ -85,7 +88,7 @@ class SagittalKinematics:
         self._velocity_map_flat = self.velocity_map.reshape(-1)  # a view: T is contiguous
         self.state, self.state_rate_before = np.zeros(N_STATE), np.zeros(N_STATE)
         self.state_list = self.state.tolist()
-        self._q = self.smap.q_template.copy()  # the configuration of `update`, in place
+        self.q = self.smap.q_template.copy()  # the configuration of `update`, in place
         self.toe_jacobian = np.zeros((6, self.model.nv))
         # live views into `data` (its buffers are allocated once, in createData; Pinocchio's
         # algorithms write into them, their return values are copies)
@@ -95,29 +98,13 @@ class SagittalKinematics:
         self.toe_world = self.data.oMf[self.toe_frame_id].translation
         self.com_world = self.data.com[0]
 
-    def q_full(self, s: np.ndarray) -> np.ndarray:
-        """Full configuration of the reduced state (fast path of `SagittalMap.q_full_many`)."""
-        q = self.smap.q_template.copy()
-        q[0], q[2] = s[BASE_X], s[BASE_Z]
-        half = 0.5 * float(s[BASE_PITCH])
-        q[4], q[6] = math.sin(half), math.cos(half)
-        q[self._q_idx] = s[self._q_role]
-        return q
-
-    def update_velocity_map(self, pitch: float) -> np.ndarray:
-        """``T`` with ``v_full = T @ ṡ`` at base pitch ``pitch`` (in place; copy to keep it)."""
-        c, sn = math.cos(pitch), math.sin(pitch)
-        flat = self._velocity_map_flat
-        flat[_T_X_X], flat[_T_Z_X], flat[_T_X_Z], flat[_T_Z_Z] = c, sn, -sn, c
-        return self.velocity_map
-
     def update(self, s: np.ndarray) -> None:
         """Evaluate the Pinocchio quantities at the reduced state ``s``."""
-        model, data, q = self.model, self.data, self._q
+        model, data, q = self.model, self.data, self.q
         self.state = s
         self.state_list = sl = s.tolist()
-        # `q_full` into a buffer (only the reduced coordinates change) and
-        # `update_velocity_map`, inline: a call layer less per step
+        # the full configuration into its buffer (only the reduced coordinates change; the
+        # per-step form of `SagittalMap.q_full_many`)
         q[0], q[2] = sl[BASE_X], sl[BASE_Z]
         pitch = sl[BASE_PITCH]
         half = 0.5 * pitch
@@ -128,6 +115,7 @@ class SagittalKinematics:
         self.toe_jacobian = pin.computeFrameJacobian(
             model, data, q, self.toe_frame_id, pin.LOCAL_WORLD_ALIGNED
         )
+        # T at the base pitch (the per-step form of `SagittalMap.velocity_map`)
         c, sn = math.cos(pitch), math.sin(pitch)
         flat = self._velocity_map_flat
         flat[_T_X_X], flat[_T_Z_X], flat[_T_X_Z], flat[_T_Z_Z] = c, sn, -sn, c

@@ -23,8 +23,8 @@ V_BASE_PITCH_RATE = 4
 class SagittalMap:
     """Map between reduced sagittal coordinates and full Pinocchio ``q``/``v``.
 
-    The per-step configuration map is `SagittalKinematics.q_full` (fast path for one state);
-    `q_full_many` / `v_full_many` map a whole trajectory at once.
+    The per-step configuration map is `SagittalKinematics.update` (its `q`, fast path for one
+    state); `q_full_many` / `v_full_many` map a whole trajectory at once.
 
     Attributes:
         q_template: Full configuration supplying every coordinate not in the reduced state.

@@ -6,7 +6,10 @@ import numpy as np
 
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import ROLES, SHOULDER
-from jumpgen.wholebody.limits.limit import Limit, RateBounds
+from jumpgen.wholebody.limits.limit import Constraint, Limit
+
+#: The role columns of ṡ.
+_ROLE_COLUMNS = range(ROLES.start, ROLES.stop)
 
 
 class JointRangeLimit(Limit):
@@ -40,7 +43,9 @@ class JointRangeLimit(Limit):
                 return False
         return True
 
-    def compute_qp_inequalities(self, kin: SagittalKinematics) -> RateBounds:
-        """``(lower - θ) / τ ≤ θ̇ ≤ (upper - θ) / τ`` per role [rad/s]."""
+    def compute_qp_inequalities(self, kin: SagittalKinematics) -> Constraint:
+        """``(lower - θ) / τ ≤ θ̇ ≤ (upper - θ) / τ`` per role [rad/s], as rows of ṡ."""
         theta, tau = kin.state[ROLES], self._approach_s
-        return RateBounds((self._lower - theta) / tau, (self._upper - theta) / tau)
+        return Constraint.rate_bounds(
+            _ROLE_COLUMNS, (self._lower - theta) / tau, (self._upper - theta) / tau
+        )

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.layout import SHOULDER
-from jumpgen.wholebody.limits.limit import Limit, RateBounds
+from jumpgen.wholebody.layout import ROLES, SHOULDER
+from jumpgen.wholebody.limits.limit import Constraint, Limit
 
 
 class JointVelocityLimit(Limit):
@@ -21,7 +21,8 @@ class JointVelocityLimit(Limit):
         self._checks = [
             (SHOULDER + j, -vmax, vmax) for j, vmax in enumerate(rate_limit_rad_s.tolist())
         ]
-        self._bounds = RateBounds(-np.asarray(rate_limit_rad_s), np.asarray(rate_limit_rad_s))
+        vmax = np.asarray(rate_limit_rad_s, dtype=float)
+        self._constraint = Constraint.rate_bounds(range(ROLES.start, ROLES.stop), -vmax, vmax)
 
     def is_satisfied(self, kin: SagittalKinematics, rates: list[float]) -> bool:
         """Whether every role rate is within its velocity limit."""
@@ -31,6 +32,6 @@ class JointVelocityLimit(Limit):
                 return False
         return True
 
-    def compute_qp_inequalities(self, kin: SagittalKinematics) -> RateBounds:
-        """``[-v_max, v_max]`` per role (the same at every state)."""
-        return self._bounds
+    def compute_qp_inequalities(self, kin: SagittalKinematics) -> Constraint:
+        """``-v_max ≤ θ̇ ≤ v_max`` per role as rows of ṡ (the same at every state)."""
+        return self._constraint

@@ -1,7 +1,10 @@
 """The tasks of the whole-body ground step (§II-F), one per file, and the list of them.
 
-To add a task: write its `Task` subclass in a new file and add it to `GROUND_TASKS`. The KKT
-system, the row names (`TASK_ROWS`) and the recorded task Jacobians follow from the list.
+To add a task: write its `Task` subclass in a new file (constructor with its level, cost and
+gain; `attach`, `set_target`, `compute_jacobian`, `compute_error`), add it to `GROUND_TASKS`
+and build and feed it in `jumpgen.wholebody.ground_phase` (`ground_tasks`, `GroundStepper`).
+The KKT system, the row names (`TASK_ROWS`) and the recorded task Jacobians follow from the
+list.
 """
 
 from __future__ import annotations
@@ -16,14 +19,14 @@ from jumpgen.wholebody.tasks.task import (
     TaskBlock,
     TaskError,
     TaskJacobian,
-    TaskSetup,
     level_rows,
     row_slices,
 )
 from jumpgen.wholebody.tasks.toe import ToeTask
 
-#: The tasks of the ground step, from the highest priority level down (one line per task).
-#: The hard rows (toe, angular momentum) must make the 3×3 base block invertible (Eq. 6).
+#: The tasks of the ground step in row order, from the highest priority level down (one line
+#: per task). The hard rows (toe, angular momentum) must make the 3×3 base block invertible
+#: (Eq. 6).
 GROUND_TASKS: tuple[type[Task], ...] = (
     ToeTask,
     AngularMomentumTask,
@@ -35,8 +38,9 @@ GROUND_TASKS: tuple[type[Task], ...] = (
 TASK_ROWS = row_slices(GROUND_TASKS)
 #: Number of task rows of the ground step.
 N_ROWS = sum(t.dim for t in GROUND_TASKS)
-#: The hard rows (met exactly, eliminated through the base rates: Eq. 6).
-HARD_ROWS = level_rows(GROUND_TASKS, Level.HARD)
+#: The hard rows of the ground step (toe, angular momentum: met exactly, eliminated through the
+#: base rates, Eq. 6); `jumpgen.wholebody.ground_phase.ground_tasks` builds them at `Level.HARD`.
+HARD_ROWS = slice(TASK_ROWS[ToeTask.name].start, TASK_ROWS[AngularMomentumTask.name].stop)
 
 __all__ = [
     "GROUND_TASKS",
@@ -53,7 +57,6 @@ __all__ = [
     "TaskBlock",
     "TaskError",
     "TaskJacobian",
-    "TaskSetup",
     "ToeTask",
     "level_rows",
     "row_slices",

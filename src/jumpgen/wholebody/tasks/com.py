@@ -2,63 +2,55 @@
 
 from __future__ import annotations
 
-from typing import ClassVar, Self
+from collections.abc import Sequence
+from typing import ClassVar
 
 import numpy as np
 
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.tasks.task import (
-    Level,
-    Task,
-    TaskBlock,
-    TaskError,
-    TaskJacobian,
-    TaskSetup,
-)
+from jumpgen.wholebody.tasks.task import Level, Task, TaskBlock, TaskError, TaskJacobian
 
 
 class ComTask(Task):
     """COM velocity (x, z) [m/s]: planned velocity plus feedback on the position error.
 
     Rows x, z of `pin.jacobianCenterOfMass`; target ``ṗ_G,ref + com_gain ·
-    (p_G,ref − p_G)``. Damped (``Level.COM``) so the COM gives way near a singularity
-    (knee straight).
+    (p_G,ref − p_G)`` (the reference from `set_target`). Damped (``Level.COM``) so the COM
+    gives way near a singularity (knee straight).
 
     Args:
-        block: The task's rows in the KKT system.
-        com_world: Planned COM (x, z) per sample [m], (n, 2).
-        com_vel_world: Planned COM velocity (x, z) per sample [m/s], (n, 2).
         gain_1_s: Position feedback gain (``wholebody.com_gain_1_s``) [1/s].
+        cost: Weight of the rows (see `Task`).
+        level: Priority level (the paper's: the COM level, Eq. 7).
     """
 
     name: ClassVar[str] = "com"
     dim: ClassVar[int] = 2
-    level: ClassVar[Level] = Level.COM
 
-    def __init__(
-        self, block: TaskBlock, com_world: np.ndarray, com_vel_world: np.ndarray, gain_1_s: float
-    ) -> None:
+    def __init__(self, gain_1_s: float, cost: float = 1.0, level: Level = Level.COM) -> None:
+        super().__init__(level, cost, gain_1_s)
+        self._reference, self._feedforward = (0.0, 0.0), (0.0, 0.0)
+
+    def attach(self, block: TaskBlock) -> None:
+        """Write into ``block`` from now on."""
         self._rows, self._target = block.jacobian, block.rate_target
         self._jacobian = TaskJacobian(block.jacobian)
         self._error = TaskError(np.zeros(self.dim), block.rate_target)
-        self._reference = com_world.tolist()
-        self._gain_1_s = gain_1_s
-        self._feedforward = (com_vel_world + gain_1_s * com_world).tolist()
 
-    @classmethod
-    def build(cls, setup: TaskSetup, block: TaskBlock) -> Self:
-        """The COM task of ``setup`` (its sampled COM, ``wholebody.com_gain_1_s``)."""
-        return cls(block, setup.refs.com, setup.refs.com_vel, setup.cfg.wholebody.com_gain_1_s)
+    def set_target(self, com_world: Sequence[float], com_vel_world: Sequence[float]) -> None:
+        """The planned COM (x, z) [m] and its velocity (x, z) [m/s] of this step."""
+        (rx, rz), (vx, vz), g = com_world, com_vel_world, self.gain_1_s
+        self._reference, self._feedforward = (rx, rz), (vx + g * rx, vz + g * rz)
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """COM velocity (x, z) rows against ``v`` (`SagittalKinematics.com_jacobian_xz`)."""
         self._rows[:] = kin.com_jacobian_xz
         return self._jacobian
 
-    def compute_error(self, kin: SagittalKinematics, k: int) -> TaskError:
-        """COM position error [m] and the commanded COM velocity [m/s] at sample ``k``."""
+    def compute_error(self, kin: SagittalKinematics) -> TaskError:
+        """COM position error [m] and the commanded COM velocity [m/s]."""
         x, _, z = kin.com_world.tolist()  # plain floats: cheaper than numpy at this size
-        (rx, rz), (fx, fz), g = self._reference[k], self._feedforward[k], self._gain_1_s
+        (rx, rz), (fx, fz), g = self._reference, self._feedforward, self.gain_1_s
         err, target = self._error.error, self._target
         err[0], err[1] = x - rx, z - rz
         target[0], target[1] = fx - g * x, fz - g * z

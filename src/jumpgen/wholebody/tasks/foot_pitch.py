@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar, NamedTuple, Self
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -13,16 +13,8 @@ from jumpgen.planning.foot_rule import FootState, foot_target
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.layout import ANKLE, BASE_PITCH, FOOT_PITCH_CHAIN, HIP, KNEE, N_STATE
 from jumpgen.wholebody.problem import WholeBodyProblem
-from jumpgen.wholebody.reference_samples import ReferenceSamples
 from jumpgen.wholebody.sagittal import V_BASE_PITCH_RATE
-from jumpgen.wholebody.tasks.task import (
-    Level,
-    Task,
-    TaskBlock,
-    TaskError,
-    TaskJacobian,
-    TaskSetup,
-)
+from jumpgen.wholebody.tasks.task import Level, Task, TaskBlock, TaskError, TaskJacobian
 
 
 class TiptoeStart(NamedTuple):
@@ -63,15 +55,17 @@ class FootPitchTask(Task):
     """Foot pitch rate [rad/s] (base pitch + hip + knee + ankle: all pitch axes parallel).
 
     One row against ``v``: the base pitch rate and the left hip, knee and ankle rates.
-    Target from the foot rule plus ``wholebody.foot_gain_1_s`` × the pitch error; weight 0
-    (row off) when the rule says "free", fading in the rule's release band.
+    Target from the foot rule (fed each step by `set_target` with the planned phase, pitch,
+    rate and time) plus ``wholebody.foot_gain_1_s`` × the pitch error; weight 0 (row off)
+    when the rule says "free", fading in the rule's release band.
 
     Args:
-        block: The task's rows in the KKT system.
-        problem: The static problem (toe height, toe-heel distance, ankle range).
-        refs: The references (phase, planned foot pitch and rate, time grid).
+        problem: The static problem (toe height, toe-heel distance, ankle range, joints).
         foot: Foot-rule parameters.
+        takeoff_time_s: Time of the last ground sample (the end of the tiptoe) [s].
         gain_1_s: Pitch feedback gain (``wholebody.foot_gain_1_s``) [1/s].
+        cost: Weight of the row (see `Task`).
+        level: Priority level (the paper's: secondary, Eq. 10).
 
     Attributes:
         last_error: The error of the last `compute_error` (with its foot-rule branch).
@@ -79,60 +73,60 @@ class FootPitchTask(Task):
 
     name: ClassVar[str] = "foot_pitch"
     dim: ClassVar[int] = 1
-    level: ClassVar[Level] = Level.SECONDARY
     constant_jacobian: ClassVar[bool] = True
 
     def __init__(
         self,
-        block: TaskBlock,
         problem: WholeBodyProblem,
-        refs: ReferenceSamples,
         foot: FootParams,
+        takeoff_time_s: float,
         gain_1_s: float,
+        cost: float = 1.0,
+        level: Level = Level.SECONDARY,
     ) -> None:
-        self._jacobian = TaskJacobian(block.jacobian)
-        self._jacobian.rows[:] = 0.0
+        super().__init__(level, cost, gain_1_s)
         smap = problem.smap
-        v_chain = [V_BASE_PITCH_RATE] + [smap.role_v_index(r) for r in ("hip", "knee", "ankle")]
-        self._jacobian.rows[0, v_chain] = 1.0
-        self._rate_target = block.rate_target
+        self._v_chain = [V_BASE_PITCH_RATE] + [
+            smap.role_v_index(r) for r in ("hip", "knee", "ankle")
+        ]
         self._row = np.zeros(N_STATE)  # the same row against ṡ
         self._row[list(FOOT_PITCH_CHAIN)] = 1.0
         self._error_rad = np.zeros(1)
         self._toe0_z, self._toe_heel_m = problem.toe0_z, problem.toe_heel_m
         self._dorsiflexion_limit_rad = problem.ankle_range_rad[0]
-        self._foot, self._gain_1_s = foot, gain_1_s
+        self._foot = foot
         self._tiptoe_pitch_rad = foot.tiptoe_pitch_rad
-        # (phase, planned pitch [rad], planned rate [rad/s], time [s]) per sample, plain values
-        self._plan = list(
-            zip(
-                refs.phase.tolist(),
-                refs.foot_pitch.tolist(),
-                refs.foot_rate.tolist(),
-                refs.t.tolist(),
-                strict=True,
-            )
-        )
-        self._t = refs.t.tolist()
+        self._takeoff_time_s = takeoff_time_s
+        # (phase, planned pitch [rad], planned rate [rad/s], time [s]) of this step
+        self._plan: tuple[str, float, float, float] = ("stand", 0.0, 0.0, 0.0)
+        self._steps = 0  # set_target calls so far (the step's index + 1)
+        self._t_before = 0.0  # time of the step before [s]
         self._start = BEFORE_TIPTOE  # until the first tiptoe sample
         self._rate_two_before: np.ndarray | None = None  # ṡ of step k - 2 at step k
+
+    def attach(self, block: TaskBlock) -> None:
+        """Write into ``block`` from now on (its constant row at once)."""
+        self._jacobian = TaskJacobian(block.jacobian)
+        self._jacobian.rows[:] = 0.0
+        self._jacobian.rows[0, self._v_chain] = 1.0
+        self._rate_target = block.rate_target
         self.last_error = FootPitchError(self._error_rad, self._rate_target)
 
-    @classmethod
-    def build(cls, setup: TaskSetup, block: TaskBlock) -> Self:
-        """The foot task of ``setup`` (``foot`` rule, ``wholebody.foot_gain_1_s``)."""
-        cfg = setup.cfg
-        return cls(block, setup.problem, setup.refs, cfg.foot, cfg.wholebody.foot_gain_1_s)
+    def set_target(self, phase: str, pitch_rad: float, rate_rad_s: float, time_s: float) -> None:
+        """The planned phase, foot pitch [rad] and rate [rad/s] at the step's time [s]."""
+        self._t_before = self._plan[3]
+        self._plan = (phase, pitch_rad, rate_rad_s, time_s)
+        self._steps += 1
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """The foot pitch row (Eq. 10, constant)."""
         return self._jacobian
 
-    def compute_error(self, kin: SagittalKinematics, k: int) -> FootPitchError:
+    def compute_error(self, kin: SagittalKinematics) -> FootPitchError:
         """Foot-rule branch, weight (0: off), commanded pitch rate and pitch error [rad]."""
-        phase, planned_pitch_rad, planned_rate_rad_s, t = self._plan[k]
+        phase, planned_pitch_rad, planned_rate_rad_s, t = self._plan
         if phase == "tiptoe" and self._start is BEFORE_TIPTOE:
-            self._start = self._start_tiptoe(kin, k)
+            self._start = self._start_tiptoe(kin)
         s = kin.state_list
         ankle = s[ANKLE]
         phi = s[BASE_PITCH] + s[HIP] + s[KNEE] + ankle  # foot pitch (Eq. 10)
@@ -158,7 +152,7 @@ class FootPitchTask(Task):
         tgt = foot_target(state, self._foot, self._dorsiflexion_limit_rad)
         if tgt.controlled:
             lag = tgt.pitch_rad - phi
-            self._rate_target[0] = tgt.rate_rad_s + self._gain_1_s * lag
+            self._rate_target[0] = tgt.rate_rad_s + self.gain_1_s * lag
             self._error_rad[0], weight = -lag, tgt.weight
         else:
             self._rate_target[0] = self._error_rad[0] = weight = 0.0
@@ -168,20 +162,20 @@ class FootPitchTask(Task):
             self.last_error = FootPitchError(self._error_rad, self._rate_target, weight, tgt.mode)
         return self.last_error
 
-    def _start_tiptoe(self, kin: SagittalKinematics, k: int) -> TiptoeStart:
-        """Foot pitch, rate and acceleration at the first tiptoe sample ``k``.
+    def _start_tiptoe(self, kin: SagittalKinematics) -> TiptoeStart:
+        """Foot pitch, rate and acceleration at the first tiptoe sample (this step, ``k``).
 
         The rate and acceleration come from the rates of steps ``k - 2`` and ``k - 1``; the
         rate is extrapolated by one step, so the foot keeps the acceleration it had while free
         (the tiptoe target then continues the free motion in pitch, rate and acceleration).
         """
-        t0 = self._t[k]
+        k, t0, t_before = self._steps - 1, self._plan[3], self._t_before
         rate1 = float(self._row @ kin.state_rate_before) if k else 0.0
         before = self._rate_two_before
         acc0 = 0.0
         if k >= 2 and before is not None and before is not kin.state_rate_before:
-            acc0 = (rate1 - float(self._row @ before)) / (t0 - self._t[k - 1])
-        rate0 = rate1 + acc0 * (t0 - self._t[k - 1]) if k else 0.0
+            acc0 = (rate1 - float(self._row @ before)) / (t0 - t_before)
+        rate0 = rate1 + acc0 * (t0 - t_before) if k else 0.0
         s = kin.state
         pitch = float(s[BASE_PITCH] + s[HIP] + s[KNEE] + s[ANKLE])
-        return TiptoeStart(pitch, rate0, t0, self._t[-1] - t0, acc0)
+        return TiptoeStart(pitch, rate0, t0, self._takeoff_time_s - t0, acc0)

@@ -3,7 +3,7 @@
 A task owns rows of the constraint block of the KKT system (`jumpgen.wholebody.kkt`): its
 Jacobian against Pinocchio's full velocity ``v`` (as in pink) and its commanded rate. The
 solver maps all rows to the reduced rates ṡ at once (``J_v T``, `SagittalKinematics`).
-`KKTSolver` hands each task views into its preallocated buffers once (`TaskBlock`), so
+`KKTSolver` hands each task views into its preallocated buffers once (`Task.attach`), so
 `compute_jacobian` and `compute_error` write in place and return small containers over those
 views: a step allocates nothing, whatever the number of tasks; the views are valid until the
 next call.
@@ -15,20 +15,19 @@ import abc
 import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Self
+from typing import ClassVar
 
 import numpy as np
 
-from jumpgen.config import JumpgenConfig
+from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.kinematics import SagittalKinematics
-from jumpgen.wholebody.problem import WholeBodyProblem
-from jumpgen.wholebody.reference_samples import ReferenceSamples
 
 
 class Level(enum.Enum):
     """Priority level of a task: which damping ``λ²`` its rows get in the KKT system.
 
-    Tasks are listed from the highest level down (`jumpgen.wholebody.tasks.GROUND_TASKS`).
+    Tasks are listed from the highest level down (`jumpgen.wholebody.tasks.GROUND_TASKS`); a
+    task's level is an argument of its constructor.
     """
 
     #: Met exactly (λ² = 0); eliminated through the base rates (Eq. 6).
@@ -37,21 +36,6 @@ class Level(enum.Enum):
     COM = "com"
     #: In the null space of the COM task: damped more (``RowDamping.secondary``).
     SECONDARY = "secondary"
-
-
-@dataclass(frozen=True)
-class TaskSetup:
-    """What a task is built from.
-
-    Attributes:
-        problem: The static problem (robot facts, initial state).
-        cfg: Configuration (gains, foot rule).
-        refs: The references on the output time grid.
-    """
-
-    problem: WholeBodyProblem
-    cfg: JumpgenConfig
-    refs: ReferenceSamples
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,52 +82,61 @@ class TaskError:
 
 
 class Task(abc.ABC):
-    """Rows of the whole-body step: a Jacobian against ``v`` and a commanded rate.
+    """Rows of the whole-body step: a Jacobian against ``v`` and a commanded rate (pink's shape).
 
-    Subclasses set the class attributes and implement `build`, `compute_jacobian` and
-    `compute_error`. A task whose Jacobian does not depend on the state sets
+    A task is built with its priority, cost and gain; the ground stepper gives it its target
+    at every step (the subclass's ``set_target``, from the reference samples). `KKTSolver`
+    attaches its rows once (`attach`); then `compute_jacobian` and `compute_error` write
+    them in place. A task whose Jacobian does not depend on the state sets
     ``constant_jacobian``: the solver writes it once.
+
+    Args:
+        level: Priority level: which damping ``λ²`` its rows get (`Level`).
+        cost: Weight of its rows: their damping is divided by it (1: the level's own; the
+            hard rows are exact whatever the cost) [-].
+        gain_1_s: Feedback gain on the task's error [1/s] (0 for a task without a position).
 
     Attributes:
         name: Key of the task's rows in `jumpgen.wholebody.tasks.TASK_ROWS`.
         dim: Number of rows.
-        level: Priority level (its damping).
         constant_jacobian: Whether `compute_jacobian` is the same at every state.
+        level: As given.
+        cost: As given.
+        gain_1_s: As given.
     """
 
     name: ClassVar[str]
     dim: ClassVar[int]
-    level: ClassVar[Level]
     constant_jacobian: ClassVar[bool] = False
 
-    @classmethod
+    def __init__(self, level: Level, cost: float = 1.0, gain_1_s: float = 0.0) -> None:
+        if not cost > 0.0:
+            raise WholeBodyError(f"task {self.name}: cost must be > 0, got {cost}")
+        self.level, self.cost, self.gain_1_s = level, cost, gain_1_s
+
     @abc.abstractmethod
-    def build(cls, setup: TaskSetup, block: TaskBlock) -> Self:
-        """The task of ``setup``, writing into ``block``."""
+    def attach(self, block: TaskBlock) -> None:
+        """Write into ``block`` (the task's rows in the KKT system) from now on."""
 
     @abc.abstractmethod
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """Write the rows against ``v`` at ``kin.state`` into the task's block; return them."""
 
     @abc.abstractmethod
-    def compute_error(self, kin: SagittalKinematics, k: int) -> TaskError:
-        """Write the commanded rate at sample ``k`` into the block; return it with the error."""
+    def compute_error(self, kin: SagittalKinematics) -> TaskError:
+        """Write the commanded rate (at the current target) into the block; return the error."""
 
 
-def row_slices(task_types: Sequence[type[Task]]) -> dict[str, slice]:
-    """Rows of each task (by name) when the tasks are stacked in the order given."""
+def row_slices(tasks: Sequence[Task] | Sequence[type[Task]]) -> dict[str, slice]:
+    """Rows of each task (by name) when the tasks (or task types) are stacked in this order."""
     out, start = {}, 0
-    for task_type in task_types:
-        out[task_type.name] = slice(start, start + task_type.dim)
-        start += task_type.dim
+    for task in tasks:
+        out[task.name] = slice(start, start + task.dim)
+        start += task.dim
     return out
 
 
-def level_rows(task_types: Sequence[type[Task]], level: Level) -> slice:
+def level_rows(tasks: Sequence[Task], level: Level) -> slice:
     """The rows of the tasks at ``level`` (contiguous: tasks are listed by level)."""
-    rows = [
-        r
-        for t, r in zip(task_types, row_slices(task_types).values(), strict=True)
-        if t.level is level
-    ]
+    rows = [r for t, r in zip(tasks, row_slices(tasks).values(), strict=True) if t.level is level]
     return slice(rows[0].start, rows[-1].stop) if rows else slice(0, 0)
