@@ -26,6 +26,7 @@ from jumpgen.wholebody.tasks import (
     ArmTask,
     ComTask,
     FootPitchTask,
+    FootPlan,
     Level,
     Task,
     ToeTask,
@@ -125,34 +126,39 @@ class TargetFeed:
     Args:
         tasks: The tasks fed.
         rs: References on the output grid.
+
+    Attributes:
+        set_targets: ``set_targets(k)`` gives every task its target at sample ``k`` (the toe's
+            is constant: set once, by `ground_tasks`).
     """
 
     def __init__(self, tasks: GroundTasks, rs: ReferenceSamples) -> None:
-        self._samples = list(
+        plan = (rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), rs.t.tolist())
+        foot = map(FootPlan._make, zip(*plan, strict=True))
+        samples = list(
             zip(
                 rs.L_y.tolist(),
                 rs.com.tolist(),
                 rs.com_vel.tolist(),
                 rs.arm.tolist(),
                 rs.arm_vel.tolist(),
-                rs.phase.tolist(),
-                rs.foot_pitch.tolist(),
-                rs.foot_rate.tolist(),
-                rs.t.tolist(),
+                foot,
                 strict=True,
             )
         )
-        self._set_momentum = tasks.angular_momentum.set_target
-        self._set_com, self._set_arm = tasks.com.set_target, tasks.arm.set_target
-        self._set_foot = tasks.foot_pitch.set_target
+        set_momentum = tasks.angular_momentum.set_target
+        set_com, set_arm = tasks.com.set_target, tasks.arm.set_target
+        set_foot = tasks.foot_pitch.set_target
 
-    def set_targets(self, k: int) -> None:
-        """Give every task its target at sample ``k`` (the toe's is constant: set once)."""
-        L_y, com, com_vel, arm, arm_vel, phase, pitch, rate, t = self._samples[k]
-        self._set_momentum(L_y)
-        self._set_com(com, com_vel)
-        self._set_arm(arm, arm_vel)
-        self._set_foot(phase, pitch, rate, t)
+        def set_targets(k: int) -> None:
+            # a closure over locals: no attribute look-ups at every step
+            L_y, com, com_vel, arm, arm_vel, foot = samples[k]
+            set_momentum(L_y)
+            set_com(com, com_vel)
+            set_arm(arm, arm_vel)
+            set_foot(foot)
+
+        self.set_targets = set_targets
 
 
 class GroundStepper:
@@ -184,7 +190,11 @@ class GroundStepper:
         self._task_jacobian_at = list(self.task_jacobian)  # per-sample views, made once
         self._solver_step = self.solver.step
         self._com3, self._toe3 = np.zeros((n, 3)), np.zeros((n, 3))  # x, y, z: no slicing
-        self.foot_mode, self.foot_error = np.empty(n, dtype=object), np.zeros(n)
+        self.foot_error = np.zeros(n)
+        self._foot_mode: list[str | None] = [None] * n  # a list: cheaper to write than numpy
+        # per sample, views of its rows in the records, made once: writing into a view
+        # (``row[...] = x``) costs less than indexing the array at every step
+        self._records_at = list(zip(self.states, self.rates, self._com3, self._toe3, strict=True))
         self.bounded = np.zeros(n, dtype=np.int8)
         self.com_damping = np.full(n, damping.com)
 
@@ -198,9 +208,10 @@ class GroundStepper:
             self.bounded[k] = sum(1 << j for j in active)
             self.com_damping[k] = self._bounded_com_damping
         foot = self._foot.last_error
-        self.foot_mode[k], self.foot_error[k] = foot.mode, foot.error[0]
-        self._com3[k], self._toe3[k] = kin.com_world, kin.toe_world
-        self.states[k], self.rates[k] = s, sd
+        state, rate, com, toe = self._records_at[k]
+        self._foot_mode[k], self.foot_error[k] = foot.mode, foot.error[0]
+        com[...], toe[...] = kin.com_world, kin.toe_world
+        state[...], rate[...] = s, sd
         kin.state_rate_before = sd
         return sd
 
@@ -212,7 +223,7 @@ class GroundStepper:
             self.task_jacobian,
             self._com3[:, 0:3:2],
             self._toe3[:, 0:3:2],
-            self.foot_mode,
+            np.array(self._foot_mode, dtype=object),
             self.foot_error,
             self.bounded,
             self.com_damping,

@@ -129,7 +129,9 @@ class KKTSolver:
     Attributes:
         tasks: The tasks, in row order.
         rows: Rows of each task by name.
-        errors: The last `TaskError` of every task (after `update`).
+        limits: The limits, as given.
+        errors: The last `TaskError` of every task (after `update`; None for an `error_free`
+            task: its error is never computed).
         task_jacobian: The stacked task rows against ṡ, (n_rows, 9) (a view into the matrix).
         velocity_jacobian: The stacked task rows against ``v``, ``J_v`` (n_rows, nv).
         rate_target: The stacked commanded task rates, (n_rows,) (a view).
@@ -180,11 +182,12 @@ class KKTSolver:
         self._weights = [1.0] * len(self.tasks)
         self.errors: list[TaskError | None] = [None] * len(self.tasks)
         # bound methods, listed once: a step then runs no attribute look-ups per task
-        self._compute_errors = [(i, t.compute_error) for i, t in enumerate(self.tasks)]
+        self._compute_errors = [
+            (i, t.compute_error) for i, t in enumerate(self.tasks) if not t.error_free
+        ]
         self._compute_jacobians = [t.compute_jacobian for _, t in self._dynamic]
-        self._limits = tuple(limits)
-        self._limit_checks = [limit.is_satisfied for limit in self._limits]
-        self._x = np.zeros(n + n_rows)
+        self.limits = tuple(limits)
+        self._limit_checks = [limit.is_satisfied for limit in self.limits]
 
     def set_weight(self, i: int, weight: float) -> None:
         """Hold task ``i`` with ``weight`` in [0, 1]: 0 decouples its rows (target ignored).
@@ -247,7 +250,6 @@ class KKTSolver:
         _, _, x, info = lapack.dgesv(self._K, self._rhs)
         if info != 0:
             raise WholeBodyError(f"singular whole-body step (LAPACK dgesv info = {info})")
-        self._x = x
         rates: np.ndarray = x[:N_STATE]
         return rates
 
@@ -272,7 +274,7 @@ class KKTSolver:
     def _solve_limited(self, kin: SagittalKinematics) -> StepSolution:
         """`solve_constrained` within every limit's rows ``G ṡ ≤ h`` at ``kin``."""
         return self.solve_constrained(
-            Constraint.stack([limit.compute_qp_inequalities(kin) for limit in self._limits])
+            Constraint.stack([limit.compute_qp_inequalities(kin) for limit in self.limits])
         )
 
     def solve_constrained(self, constraint: Constraint) -> StepSolution:
@@ -291,19 +293,20 @@ class KKTSolver:
         Raises:
             WholeBodyError: When the QP has no solution (the limits contradict each other).
         """
-        base, theta = self._constrained_qp(constraint)
-        x = np.concatenate((base, theta))
+        qp = self.reduced_qp(constraint)
+        theta = solve_reduced_qp(qp)
+        x = np.concatenate((qp.base_offset + qp.base_map @ theta, theta))
         G = constraint.G
         held = G[G @ x >= constraint.h - ACTIVE_TOL][:, ROLES]
         return StepSolution(x, True, tuple(int(j) for j in np.flatnonzero(held.any(axis=0))))
 
-    def _constrained_qp(self, constraint: Constraint) -> tuple[np.ndarray, np.ndarray]:
-        """Base rates and θ̇ of `solve_constrained` (the QP in θ̇ after the elimination)."""
+    def reduced_qp(self, constraint: Constraint) -> ReducedQP:
+        """The QP of `solve_constrained` in θ̇, after the hard rows' elimination."""
         n = N_STATE
         A, rhs = self._K[n:, :n], self._rhs[n:]
         damping = -np.diag(self._K[n:, n:])
         hard = np.arange(self._hard.start, self._hard.stop)
-        soft = np.array([i for i in range(self._hard.stop, len(A)) if A[i].any()])
+        soft = self._hard.stop + np.flatnonzero(A[self._hard.stop :].any(axis=1))  # rows on
         B_inv = np.linalg.inv(A[hard, BASE])
         c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, ROLES]  # base rates = c0 + C θ̇
         w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
@@ -311,17 +314,48 @@ class KKTSolver:
         m = w[:, 0] * (rhs[soft] - A[soft, BASE] @ c0)
         H = M.T @ M
         H[np.diag_indices_from(H)] += self.joint_weights
-        f = -M.T @ m
         G, h = constraint.G, constraint.h
-        finite = np.isfinite(h)
-        G_theta = G[finite][:, BASE] @ C + G[finite][:, ROLES]
-        h_theta = h[finite] - G[finite][:, BASE] @ c0
-        theta, _, exitflag, _ = daqp.solve(
-            H, f, G_theta, h_theta, np.full(len(h_theta), -QP_INFINITY), **QP_TOLERANCES
+        finite = np.isfinite(h)  # a row bounded by +inf never binds
+        G_f = G[finite]
+        return ReducedQP(
+            H, -M.T @ m, G_f[:, BASE] @ C + G_f[:, ROLES], h[finite] - G_f[:, BASE] @ c0, c0, C
         )
-        if exitflag != 1:
-            raise WholeBodyError(f"constrained whole-body step failed (DAQP exit flag {exitflag})")
-        return c0 + C @ theta, theta
+
+
+@dataclass(frozen=True)
+class ReducedQP:
+    """A constrained step in the role rates: ``min ½ θ̇ᵀ H θ̇ + fᵀ θ̇`` s.t. ``G θ̇ ≤ h``.
+
+    Attributes:
+        H: Hessian ``W + Mᵀ M`` (M: the soft rows against θ̇, each over √damping), (6, 6).
+        f: Linear term, (6,).
+        G: The limits' rows against θ̇ (base columns eliminated), (m, 6).
+        h: Their bounds, (m,).
+        base_offset: ``c0`` of the base rates ``c0 + C θ̇`` (the hard rows solved), (3,).
+        base_map: ``C``, (3, 6).
+    """
+
+    H: np.ndarray
+    f: np.ndarray
+    G: np.ndarray
+    h: np.ndarray
+    base_offset: np.ndarray
+    base_map: np.ndarray
+
+
+def solve_reduced_qp(qp: ReducedQP) -> np.ndarray:
+    """θ̇ of ``qp`` by DAQP (`QP_TOLERANCES`).
+
+    Raises:
+        WholeBodyError: When DAQP finds no optimum (the limits contradict each other).
+    """
+    theta, _, exitflag, _ = daqp.solve(
+        qp.H, qp.f, qp.G, qp.h, np.full(len(qp.h), -QP_INFINITY), **QP_TOLERANCES
+    )
+    if exitflag != 1:
+        raise WholeBodyError(f"constrained whole-body step failed (DAQP exit flag {exitflag})")
+    rates: np.ndarray = theta
+    return rates
 
 
 def _check_task_order(tasks: Sequence[Task]) -> None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from jumpgen.wholebody.tasks.angular_momentum import AngularMomentumTask
 from jumpgen.wholebody.tasks.arm import ArmTask
 from jumpgen.wholebody.tasks.com import ComTask
-from jumpgen.wholebody.tasks.foot_pitch import FootPitchError, FootPitchTask
+from jumpgen.wholebody.tasks.foot_pitch import FootPitchError, FootPitchTask, FootPlan
 from jumpgen.wholebody.tasks.task import (
     Level,
     Task,
@@ -52,6 +52,7 @@ __all__ = [
     "ComTask",
     "FootPitchError",
     "FootPitchTask",
+    "FootPlan",
     "Level",
     "Task",
     "TaskBlock",

@@ -24,6 +24,7 @@ class AngularMomentumTask(Task):
 
     name: ClassVar[str] = "angular_momentum"
     dim: ClassVar[int] = 1
+    error_free: ClassVar[bool] = True
 
     def __init__(self, cost: float = 1.0, level: Level = Level.HARD) -> None:
         super().__init__(level, cost)

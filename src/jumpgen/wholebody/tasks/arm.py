@@ -38,7 +38,8 @@ class ArmTask(Task):
     ) -> None:
         super().__init__(level, cost, gain_1_s)
         self._v_index = v_index
-        self._reference, self._feedforward = (0.0, 0.0), (0.0, 0.0)
+        self._reference: Sequence[float] = (0.0, 0.0)
+        self._rate: Sequence[float] = (0.0, 0.0)
 
     def attach(self, block: TaskBlock) -> None:
         """Write into ``block`` from now on (its constant selector rows at once)."""
@@ -50,8 +51,7 @@ class ArmTask(Task):
 
     def set_target(self, arm_rad: Sequence[float], arm_rate_rad_s: Sequence[float]) -> None:
         """The planned (shoulder, elbow) [rad] and their rates [rad/s] of this step."""
-        (rs, re), (vs, ve), g = arm_rad, arm_rate_rad_s, self.gain_1_s
-        self._reference, self._feedforward = (rs, re), (vs + g * rs, ve + g * re)
+        self._reference, self._rate = arm_rad, arm_rate_rad_s
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """The selector rows of the (left) shoulder and elbow rates (constant)."""
@@ -61,8 +61,8 @@ class ArmTask(Task):
         """Arm angle errors [rad] and the commanded arm rates [rad/s]."""
         s = kin.state_list
         sh, el = s[SHOULDER], s[ELBOW]
-        (rs, re), (fs, fe), g = self._reference, self._feedforward, self.gain_1_s
+        (rs, re), (vs, ve), g = self._reference, self._rate, self.gain_1_s
         err, target = self._error.error, self._target
         err[0], err[1] = sh - rs, el - re
-        target[0], target[1] = fs - g * sh, fe - g * el
+        target[0], target[1] = (vs + g * rs) - g * sh, (ve + g * re) - g * el
         return self._error

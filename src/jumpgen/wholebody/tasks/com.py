@@ -29,7 +29,8 @@ class ComTask(Task):
 
     def __init__(self, gain_1_s: float, cost: float = 1.0, level: Level = Level.COM) -> None:
         super().__init__(level, cost, gain_1_s)
-        self._reference, self._feedforward = (0.0, 0.0), (0.0, 0.0)
+        self._reference: Sequence[float] = (0.0, 0.0)
+        self._velocity: Sequence[float] = (0.0, 0.0)
 
     def attach(self, block: TaskBlock) -> None:
         """Write into ``block`` from now on."""
@@ -39,8 +40,7 @@ class ComTask(Task):
 
     def set_target(self, com_world: Sequence[float], com_vel_world: Sequence[float]) -> None:
         """The planned COM (x, z) [m] and its velocity (x, z) [m/s] of this step."""
-        (rx, rz), (vx, vz), g = com_world, com_vel_world, self.gain_1_s
-        self._reference, self._feedforward = (rx, rz), (vx + g * rx, vz + g * rz)
+        self._reference, self._velocity = com_world, com_vel_world
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """COM velocity (x, z) rows against ``v`` (`SagittalKinematics.com_jacobian_xz`)."""
@@ -50,8 +50,9 @@ class ComTask(Task):
     def compute_error(self, kin: SagittalKinematics) -> TaskError:
         """COM position error [m] and the commanded COM velocity [m/s]."""
         x, _, z = kin.com_world.tolist()  # plain floats: cheaper than numpy at this size
-        (rx, rz), (fx, fz), g = self._reference, self._feedforward, self.gain_1_s
+        (rx, rz), (vx, vz), g = self._reference, self._velocity, self.gain_1_s
         err, target = self._error.error, self._target
         err[0], err[1] = x - rx, z - rz
-        target[0], target[1] = fx - g * x, fz - g * z
+        # (vx + g rx) - g x, not vx + g (rx - x): the feed-forward first, as it always was
+        target[0], target[1] = (vx + g * rx) - g * x, (vz + g * rz) - g * z
         return self._error

@@ -36,6 +36,22 @@ class TiptoeStart(NamedTuple):
     acc_rad_s2: float = 0.0
 
 
+class FootPlan(NamedTuple):
+    """The planned foot at one step: the foot task's target (`FootPitchTask.set_target`).
+
+    Attributes:
+        phase: Phase name.
+        pitch_rad: Planned foot pitch [rad].
+        rate_rad_s: Its rate [rad/s].
+        time_s: Time of the step [s].
+    """
+
+    phase: str
+    pitch_rad: float
+    rate_rad_s: float
+    time_s: float
+
+
 BEFORE_TIPTOE = TiptoeStart()
 """What the foot rule gets before the tiptoe phase (no start pitch, no rate blend)."""
 
@@ -97,10 +113,9 @@ class FootPitchTask(Task):
         self._foot = foot
         self._tiptoe_pitch_rad = foot.tiptoe_pitch_rad
         self._takeoff_time_s = takeoff_time_s
-        # (phase, planned pitch [rad], planned rate [rad/s], time [s]) of this step
-        self._plan: tuple[str, float, float, float] = ("stand", 0.0, 0.0, 0.0)
+        self._plan = FootPlan("stand", 0.0, 0.0, 0.0)  # of this step
+        self._plan_before = self._plan  # of the step before
         self._steps = 0  # set_target calls so far (the step's index + 1)
-        self._t_before = 0.0  # time of the step before [s]
         self._start = BEFORE_TIPTOE  # until the first tiptoe sample
         self._rate_two_before: np.ndarray | None = None  # ṡ of step k - 2 at step k
 
@@ -112,10 +127,9 @@ class FootPitchTask(Task):
         self._rate_target = block.rate_target
         self.last_error = FootPitchError(self._error_rad, self._rate_target)
 
-    def set_target(self, phase: str, pitch_rad: float, rate_rad_s: float, time_s: float) -> None:
-        """The planned phase, foot pitch [rad] and rate [rad/s] at the step's time [s]."""
-        self._t_before = self._plan[3]
-        self._plan = (phase, pitch_rad, rate_rad_s, time_s)
+    def set_target(self, plan: FootPlan) -> None:
+        """The planned phase, foot pitch and rate at the time of this step."""
+        self._plan_before, self._plan = self._plan, plan
         self._steps += 1
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
@@ -169,7 +183,7 @@ class FootPitchTask(Task):
         rate is extrapolated by one step, so the foot keeps the acceleration it had while free
         (the tiptoe target then continues the free motion in pitch, rate and acceleration).
         """
-        k, t0, t_before = self._steps - 1, self._plan[3], self._t_before
+        k, t0, t_before = self._steps - 1, self._plan.time_s, self._plan_before.time_s
         rate1 = float(self._row @ kin.state_rate_before) if k else 0.0
         before = self._rate_two_before
         acc0 = 0.0

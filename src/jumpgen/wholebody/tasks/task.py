@@ -88,7 +88,9 @@ class Task(abc.ABC):
     at every step (the subclass's ``set_target``, from the reference samples). `KKTSolver`
     attaches its rows once (`attach`); then `compute_jacobian` and `compute_error` write
     them in place. A task whose Jacobian does not depend on the state sets
-    ``constant_jacobian``: the solver writes it once.
+    ``constant_jacobian``: the solver writes it once. A task without an error term, whose
+    commanded rate is its target as `set_target` writes it, sets ``error_free``: the solver
+    then calls `compute_error` once, not at every step.
 
     Args:
         level: Priority level: which damping ``λ²`` its rows get (`Level`).
@@ -100,6 +102,7 @@ class Task(abc.ABC):
         name: Key of the task's rows in `jumpgen.wholebody.tasks.TASK_ROWS`.
         dim: Number of rows.
         constant_jacobian: Whether `compute_jacobian` is the same at every state.
+        error_free: Whether `compute_error` returns the same empty error at every step.
         level: As given.
         cost: As given.
         gain_1_s: As given.
@@ -108,6 +111,7 @@ class Task(abc.ABC):
     name: ClassVar[str]
     dim: ClassVar[int]
     constant_jacobian: ClassVar[bool] = False
+    error_free: ClassVar[bool] = False
 
     def __init__(self, level: Level, cost: float = 1.0, gain_1_s: float = 0.0) -> None:
         if not cost > 0.0:
