@@ -4,8 +4,7 @@ Prints one JSON object:
 - ``us_per_tick``: median time of one resolution step (`GroundStepper.step`) on the 22-DOF model;
 - ``floor_us``: median, same process and model, of computeCentroidalMap + jacobianCenterOfMass
   + the toe frame Jacobian + one numpy solve of the KKT size (the least any Python
-  implementation of this step can cost), timed right after each step (so that the load of a
-  shared machine weighs on both alike);
+  implementation of this step can cost);
 - ``ratio`` = us_per_tick / floor_us;
 - ``jump_ms``: resolving one whole Arm Swing jump at 1 kHz (median of runs);
 - ``jump_ms_limits``: the same at a 7.5 cm stroke, where the joint-rate bounds are active near
@@ -49,8 +48,21 @@ def _median_us(samples: list[int]) -> float:
     return statistics.median(samples) / 1e3
 
 
-def floor_call(robot, cfg):  # type: ignore[no-untyped-def]
-    """The floor of a step: the Pinocchio calls of the step at the stance, one numpy solve."""
+def bench_step(robot, cfg, refs, repeats: int) -> float:  # type: ignore[no-untyped-def]
+    p = build_problem(robot, cfg)
+    rs = sample_references(refs, cfg.wholebody.rate_hz, hold_arms=False)
+    dt, samples = 1.0 / cfg.wholebody.rate_hz, []
+    for _ in range(repeats):
+        stepper, s = GroundStepper(p, cfg, rs), p.s0.copy()
+        for k in range(len(rs.t)):
+            t0 = time.perf_counter_ns()
+            sd = stepper.step(k, s)
+            samples.append(time.perf_counter_ns() - t0)
+            s = s + dt * sd
+    return _median_us(samples)
+
+
+def bench_floor(robot, cfg, n: int) -> float:  # type: ignore[no-untyped-def]
     model = robot.pin_model
     data = model.createData()
     fid = model.getFrameId(robot.spec.sites["toe"].left)
@@ -58,34 +70,15 @@ def floor_call(robot, cfg):  # type: ignore[no-untyped-def]
     size = N_STATE + N_ROWS
     rng = np.random.default_rng(0)
     K, rhs = rng.normal(size=(size, size)) + size * np.eye(size), rng.normal(size=size)
-
-    def floor() -> None:
+    samples = []
+    for _ in range(n):
+        t0 = time.perf_counter_ns()
         pin.computeCentroidalMap(model, data, q)
         pin.jacobianCenterOfMass(model, data, q, False)
         pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
         np.linalg.solve(K, rhs)
-
-    return floor
-
-
-def bench_step(robot, cfg, refs, repeats: int) -> tuple[float, float]:  # type: ignore[no-untyped-def]
-    """Median step and floor times [µs], each floor timed right after a step."""
-    p = build_problem(robot, cfg)
-    rs = sample_references(refs, cfg.wholebody.rate_hz, hold_arms=False)
-    dt, steps, floors = 1.0 / cfg.wholebody.rate_hz, [], []
-    floor, clock = floor_call(robot, cfg), time.perf_counter_ns
-    for _ in range(repeats):
-        stepper, s = GroundStepper(p, cfg, rs), p.s0.copy()
-        for k in range(len(rs.t)):
-            t0 = clock()
-            sd = stepper.step(k, s)
-            t1 = clock()
-            floor()
-            t2 = clock()
-            steps.append(t1 - t0)
-            floors.append(t2 - t1)
-            s = s + dt * sd
-    return _median_us(steps), _median_us(floors)
+        samples.append(time.perf_counter_ns() - t0)
+    return _median_us(samples)
 
 
 def bench_limited(robot, cfg, refs, repeats: int) -> dict[str, float | int]:  # type: ignore[no-untyped-def]
@@ -174,7 +167,8 @@ def main() -> None:
     robot, cfg = load_robot(), default_config()
     refs = plan_references(planning_body(robot, cfg), cfg, Scenario.ARM_SWING)
     bench_jump(robot, cfg, refs, 1)  # warm-up
-    us, floor = bench_step(robot, cfg, refs, args.repeats)
+    us = bench_step(robot, cfg, refs, args.repeats)
+    floor = bench_floor(robot, cfg, 5000)
     out: dict[str, float | int | str | None] = {
         "us_per_tick": round(us, 2),
         "floor_us": round(floor, 2),

@@ -15,7 +15,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.kinematics import SagittalKinematics
 from jumpgen.wholebody.kkt import BOUNDED_MIN_DAMPING, KKTSolver, StepSolution
-from jumpgen.wholebody.layout import BASE, N_ROLES, N_STATE, ROLES, TRUNK
+from jumpgen.wholebody.layout import BASE, BASE_PITCH, HIP, KNEE, N_ROLES, N_STATE, ROLES, TRUNK
 from jumpgen.wholebody.limits import Constraint, JointRangeLimit, JointVelocityLimit
 from jumpgen.wholebody.problem import WholeBodyProblem
 from jumpgen.wholebody.reference_samples import ReferenceSamples
@@ -44,12 +44,15 @@ def _solve_within(kkt: KKTSolver, lo: np.ndarray, hi: np.ndarray) -> StepSolutio
     return kkt.solve_constrained(_box(lo, hi))
 
 
-def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.ndarray:  # type: ignore[no-untyped-def]
+def _qp_reference(
+    kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi, G=None, h=None
+) -> np.ndarray:  # type: ignore[no-untyped-def]
     """The bounded minimum-norm problem on the full 9-vector, solved by quadprog (via qpsolvers).
 
     cost 0.5 x_R' W x_R + 0.5 sum_soft (A x - b)^2 / D, with the hard rows as equalities (not
-    eliminated, as the solver does) and the role rates in [lo, hi]: a convex QP in the standard
-    form 0.5 x' P x + q' x, with another solver (Goldfarb-Idnani) than the step's DAQP.
+    eliminated, as the solver does), the role rates in [lo, hi] and ``G x ≤ h`` if given: a
+    convex QP in the standard form 0.5 x' P x + q' x, with another solver (Goldfarb-Idnani)
+    than the step's DAQP.
     """
     D = row_damping(kkt)
     soft = D > 0
@@ -63,7 +66,7 @@ def _qp_reference(kkt: KKTSolver, A: np.ndarray, b: np.ndarray, lo, hi) -> np.nd
     q = -As.T @ (bs / D[soft])
     lb = np.concatenate((np.full(3, -1e9), lo))
     ub = np.concatenate((np.full(3, 1e9), hi))
-    x = solve_qp(P, q, A=A[~soft], b=b[~soft], lb=lb, ub=ub, solver="quadprog")
+    x = solve_qp(P, q, G=G, h=h, A=A[~soft], b=b[~soft], lb=lb, ub=ub, solver="quadprog")
     assert x is not None, "quadprog found no solution"
     return np.asarray(x)
 
@@ -98,6 +101,33 @@ def test_bounded_step_equals_qp_solution(
     np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
     ref = _qp_reference(kkt, A, b, lo, hi)
     np.testing.assert_allclose(sol.rates, ref, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_general_rows_equal_qp_solution(
+    problem: WholeBodyProblem, cfg: JumpgenConfig, samples: ReferenceSamples, seed: int
+) -> None:
+    """Rows that are no box: a coupled row (hip + knee rate) and one on a base rate (the base
+    pitch rate, eliminated through the hard rows), both binding; the QP optimum (quadprog on
+    the 9-vector, hard rows as equalities) reproduced and the rows met."""
+    rng = np.random.default_rng(10 + seed)
+    kkt = make_solver(problem, cfg, samples, 1e-2, 1e-1).solver
+    s = problem.s0 + rng.normal(0.0, 0.1, N_STATE)
+    A = _loaded(kkt, _kinematics(problem), s, rng.normal(0.0, 1.0, N_ROWS))
+    b = kkt.rate_target.copy()
+    free = kkt.solve().copy()
+    G = np.zeros((2, N_STATE))
+    G[0, [HIP, KNEE]] = np.sign(free[HIP] + free[KNEE])  # |hip + knee| shrinks to half
+    G[1, BASE_PITCH] = np.sign(free[BASE_PITCH])  # |pitch rate| shrinks to half
+    h = 0.5 * np.abs(G @ free)
+    sol = kkt.solve_constrained(Constraint(G, h))
+    assert sol.bounded
+    assert np.all(G @ sol.rates <= h + 1e-12)
+    np.testing.assert_allclose(A[HARD_ROWS] @ sol.rates, b[HARD_ROWS], atol=1e-9)
+    wide = np.full(N_ROLES, 1e6)
+    ref = _qp_reference(kkt, A, b, -wide, wide, G, h)
+    np.testing.assert_allclose(sol.rates, ref, atol=1e-9)
+    assert set(sol.active) & {HIP - ROLES.start, KNEE - ROLES.start}  # the coupled row holds
 
 
 def test_step_within_wide_limits_is_the_plain_solve(

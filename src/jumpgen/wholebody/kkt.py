@@ -158,7 +158,8 @@ class KKTSolver:
         n = N_STATE
         # Fortran order: LAPACK's own layout, so dgesv copies K without transposing it
         K = np.zeros((n + n_rows, n + n_rows), order="F")
-        K[ROLES, ROLES] = np.diag(self.joint_weights)
+        self._weight_matrix = np.diag(self.joint_weights)  # W, (6, 6)
+        K[ROLES, ROLES] = self._weight_matrix
         self._K, self._rhs = K, np.zeros(n + n_rows)
         self.task_jacobian, self.rate_target = K[n:, :n], self._rhs[n:]
         # the transposed block and its source, as views made once (slicing costs per step)
@@ -302,23 +303,29 @@ class KKTSolver:
 
     def reduced_qp(self, constraint: Constraint) -> ReducedQP:
         """The QP of `solve_constrained` in θ̇, after the hard rows' elimination."""
-        n = N_STATE
-        A, rhs = self._K[n:, :n], self._rhs[n:]
-        damping = -np.diag(self._K[n:, n:])
-        hard = np.arange(self._hard.start, self._hard.stop)
-        soft = self._hard.stop + np.flatnonzero(A[self._hard.stop :].any(axis=1))  # rows on
-        B_inv = np.linalg.inv(A[hard, BASE])
-        c0, C = B_inv @ rhs[hard], -B_inv @ A[hard, ROLES]  # base rates = c0 + C θ̇
-        w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))[:, None]
-        M = w * (A[soft, BASE] @ C + A[soft, ROLES])  # weighted soft rows against θ̇
-        m = w[:, 0] * (rhs[soft] - A[soft, BASE] @ c0)
-        H = M.T @ M
-        H[np.diag_indices_from(H)] += self.joint_weights
+        A, rhs, hard = self.task_jacobian, self.rate_target, self._hard
+        damping = -self._K.diagonal()[N_STATE:]
+        soft = hard.stop + np.flatnonzero(A[hard.stop :].any(axis=1))  # the rows switched on
+        # the hard rows solved for the base rates: base = c0 + C θ̇ (LAPACK, as `solve`)
+        _, _, x, info = lapack.dgesv(A[hard, BASE], np.column_stack((rhs[hard], A[hard, ROLES])))
+        if info != 0:
+            raise WholeBodyError(f"singular base block of the hard rows (dgesv info = {info})")
+        c0, C = x[:, 0], -x[:, 1:]
+        As = A[soft]
+        w = 1.0 / np.sqrt(np.maximum(damping[soft], BOUNDED_MIN_DAMPING))
+        M = w[:, None] * (As[:, BASE] @ C + As[:, ROLES])  # weighted soft rows against θ̇
+        m = w * (rhs[soft] - As[:, BASE] @ c0)
         G, h = constraint.G, constraint.h
         finite = np.isfinite(h)  # a row bounded by +inf never binds
-        G_f = G[finite]
+        if not finite.all():
+            G, h = G[finite], h[finite]
         return ReducedQP(
-            H, -M.T @ m, G_f[:, BASE] @ C + G_f[:, ROLES], h[finite] - G_f[:, BASE] @ c0, c0, C
+            M.T @ M + self._weight_matrix,
+            -M.T @ m,
+            G[:, BASE] @ C + G[:, ROLES],
+            h - G[:, BASE] @ c0,
+            c0,
+            C,
         )
 
 
@@ -327,7 +334,7 @@ class ReducedQP:
     """A constrained step in the role rates: ``min ½ θ̇ᵀ H θ̇ + fᵀ θ̇`` s.t. ``G θ̇ ≤ h``.
 
     Attributes:
-        H: Hessian ``W + Mᵀ M`` (M: the soft rows against θ̇, each over √damping), (6, 6).
+        H: Hessian ``Mᵀ M + W`` (M: the soft rows against θ̇, each over √damping), (6, 6).
         f: Linear term, (6,).
         G: The limits' rows against θ̇ (base columns eliminated), (m, 6).
         h: Their bounds, (m,).
