@@ -59,11 +59,14 @@ ACTIVE_TOL = 1e-7
 #: step to the next (per-step rate jumps up to 30 rad/s), with 1e-4 (a COM velocity error of
 #: 1 cm/s weighs as much as 1 rad/s of joint rate) the rates stay smooth (jumps ≤ 1.4 rad/s).
 BOUNDED_MIN_DAMPING = 1e-4
-#: DAQP's feasibility and optimality tolerances in the constrained step. At its defaults
-#: (1e-6 primal) a bound could be crossed by up to 1e-6; at 1e-12 no bound of the steps of
-#: `make run` and the G1 run is crossed (measured: 0), and the rates agree with the earlier
-#: exact bounded least squares (scipy BVLS) to 2.5e-11 rad/s.
-QP_TOLERANCES = {"primal_tol": 1e-12, "dual_tol": 1e-12}
+#: DAQP's feasibility tolerance in the constrained step (``primal_tol``). At its default
+#: (1e-6) a bound may be crossed by up to that much; at 1e-12 no bound of the limited steps
+#: of `make run` and of the G1 run is crossed (measured: 0, against up to 4e-13 at the
+#: default), and their rates agree with the exact bounded least squares used before (scipy
+#: BVLS) to 2.5e-11 rad/s (benchmarks/bench_qp_solvers.py, docs/method.md).
+QP_PRIMAL_TOL = 1e-12
+#: DAQP's optimality tolerance in the constrained step (``dual_tol``).
+QP_DUAL_TOL = 1e-12
 #: What DAQP reads as an absent lower bound of a row.
 QP_INFINITY = 1e30
 
@@ -93,17 +96,18 @@ class RowDamping:
 
     @property
     def bounded_com(self) -> float:
-        """``λ²`` of the COM rows in a bounded step (at least `BOUNDED_MIN_DAMPING`)."""
+        """``λ²`` of the COM rows in a constrained step (at least `BOUNDED_MIN_DAMPING`)."""
         return max(self.com, BOUNDED_MIN_DAMPING)
 
 
 class StepSolution(NamedTuple):
-    """Rates of one step and the roles held at a bound.
+    """Rates of one step and the roles held at a limit.
 
     Attributes:
         rates: ṡ, shape (9,).
-        bounded: Whether the bounded problem was solved (a limit was crossed).
-        active: Roles (0-5: shoulder, elbow, trunk, hip, knee, ankle) held at a bound.
+        bounded: Whether the constrained QP was solved (a limit was crossed).
+        active: Roles (0-5: shoulder, elbow, trunk, hip, knee, ankle) with a nonzero
+            coefficient in a limit row that holds (for the rate bounds: the role at its bound).
     """
 
     rates: np.ndarray
@@ -285,7 +289,7 @@ class KKTSolver:
         on the ground: ``ṡ_base = c0 + C θ̇``), it is a strictly convex QP in ``θ̇``:
         ``θ̇ᵀ W θ̇`` plus each damped row's squared residual over its damping (at least
         `BOUNDED_MIN_DAMPING`), subject to the constraint's rows mapped to ``θ̇``. DAQP (a
-        dual active-set solver, `QP_TOLERANCES`) solves it; the COM and secondary rows give
+        dual active-set solver, `solve_reduced_qp`) solves it; the COM and secondary rows give
         way, the hard rows stay exact.
 
         Returns:
@@ -351,13 +355,19 @@ class ReducedQP:
 
 
 def solve_reduced_qp(qp: ReducedQP) -> np.ndarray:
-    """θ̇ of ``qp`` by DAQP (`QP_TOLERANCES`).
+    """θ̇ of ``qp`` by DAQP (`QP_PRIMAL_TOL`, `QP_DUAL_TOL`).
 
     Raises:
         WholeBodyError: When DAQP finds no optimum (the limits contradict each other).
     """
     theta, _, exitflag, _ = daqp.solve(
-        qp.H, qp.f, qp.G, qp.h, np.full(len(qp.h), -QP_INFINITY), **QP_TOLERANCES
+        qp.H,
+        qp.f,
+        qp.G,
+        qp.h,
+        np.full(len(qp.h), -QP_INFINITY),
+        primal_tol=QP_PRIMAL_TOL,
+        dual_tol=QP_DUAL_TOL,
     )
     if exitflag != 1:
         raise WholeBodyError(f"constrained whole-body step failed (DAQP exit flag {exitflag})")
