@@ -133,8 +133,10 @@ class TargetFeed:
     """
 
     def __init__(self, tasks: GroundTasks, rs: ReferenceSamples) -> None:
-        plan = (rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), rs.t.tolist())
-        foot = map(FootPlan._make, zip(*plan, strict=True))
+        t = rs.t.tolist()
+        before = t[:1] + t[:-1]  # the time of the sample before (the first: its own)
+        plan = (rs.phase.tolist(), rs.foot_pitch.tolist(), rs.foot_rate.tolist(), t)
+        foot = map(FootPlan._make, zip(*plan, range(len(t)), before, strict=True))
         samples = list(
             zip(
                 rs.L_y.tolist(),
@@ -187,14 +189,15 @@ class GroundStepper:
         self._bounded_com_damping = damping.bounded_com
         self.states, self.rates = np.empty((n, N_STATE)), np.empty((n, N_STATE))
         self.task_jacobian = np.zeros((n, N_ROWS, N_STATE))
-        self._task_jacobian_at = list(self.task_jacobian)  # per-sample views, made once
         self._solver_step = self.solver.step
         self._com3, self._toe3 = np.zeros((n, 3)), np.zeros((n, 3))  # x, y, z: no slicing
-        self.foot_error = np.zeros(n)
-        self._foot_mode: list[str | None] = [None] * n  # a list: cheaper to write than numpy
+        self._foot_mode: list[str | None] = [None] * n  # lists: cheaper to write than numpy
+        self._foot_error = [0.0] * n
         # per sample, views of its rows in the records, made once: writing into a view
         # (``row[...] = x``) costs less than indexing the array at every step
-        self._records_at = list(zip(self.states, self.rates, self._com3, self._toe3, strict=True))
+        self._records_at = list(
+            zip(self.task_jacobian, self.states, self.rates, self._com3, self._toe3, strict=True)
+        )
         self.bounded = np.zeros(n, dtype=np.int8)
         self.com_damping = np.full(n, damping.com)
 
@@ -203,13 +206,13 @@ class GroundStepper:
         self._set_targets(k)
         kin = self.kinematics
         kin.update(s)
-        sd, bounded, active = self._solver_step(kin, self._task_jacobian_at[k])
+        task_jacobian, state, rate, com, toe = self._records_at[k]
+        sd, bounded, active = self._solver_step(kin, task_jacobian)
         if bounded:
             self.bounded[k] = sum(1 << j for j in active)
             self.com_damping[k] = self._bounded_com_damping
         foot = self._foot.last_error
-        state, rate, com, toe = self._records_at[k]
-        self._foot_mode[k], self.foot_error[k] = foot.mode, foot.error[0]
+        self._foot_mode[k], self._foot_error[k] = foot.mode, foot.error[0]
         com[...], toe[...] = kin.com_world, kin.toe_world
         state[...], rate[...] = s, sd
         kin.state_rate_before = sd
@@ -224,7 +227,7 @@ class GroundStepper:
             self._com3[:, 0:3:2],
             self._toe3[:, 0:3:2],
             np.array(self._foot_mode, dtype=object),
-            self.foot_error,
+            np.array(self._foot_error, dtype=float),
             self.bounded,
             self.com_damping,
         )

@@ -44,12 +44,16 @@ class FootPlan(NamedTuple):
         pitch_rad: Planned foot pitch [rad].
         rate_rad_s: Its rate [rad/s].
         time_s: Time of the step [s].
+        step: Index of the step's sample (0 at the first).
+        time_before_s: Time of the sample before (``time_s`` at the first) [s].
     """
 
     phase: str
     pitch_rad: float
     rate_rad_s: float
     time_s: float
+    step: int
+    time_before_s: float
 
 
 BEFORE_TIPTOE = TiptoeStart()
@@ -113,9 +117,7 @@ class FootPitchTask(Task):
         self._foot = foot
         self._tiptoe_pitch_rad = foot.tiptoe_pitch_rad
         self._takeoff_time_s = takeoff_time_s
-        self._plan = FootPlan("stand", 0.0, 0.0, 0.0)  # of this step
-        self._plan_before = self._plan  # of the step before
-        self._steps = 0  # set_target calls so far (the step's index + 1)
+        self._plan = FootPlan("stand", 0.0, 0.0, 0.0, 0, 0.0)  # of this step
         self._start = BEFORE_TIPTOE  # until the first tiptoe sample
         self._rate_two_before: np.ndarray | None = None  # ṡ of step k - 2 at step k
 
@@ -129,8 +131,7 @@ class FootPitchTask(Task):
 
     def set_target(self, plan: FootPlan) -> None:
         """The planned phase, foot pitch and rate at the time of this step."""
-        self._plan_before, self._plan = self._plan, plan
-        self._steps += 1
+        self._plan = plan
 
     def compute_jacobian(self, kin: SagittalKinematics) -> TaskJacobian:
         """The foot pitch row (Eq. 10, constant)."""
@@ -138,7 +139,7 @@ class FootPitchTask(Task):
 
     def compute_error(self, kin: SagittalKinematics) -> FootPitchError:
         """Foot-rule branch, weight (0: off), commanded pitch rate and pitch error [rad]."""
-        phase, planned_pitch_rad, planned_rate_rad_s, t = self._plan
+        phase, planned_pitch_rad, planned_rate_rad_s, t, _, _ = self._plan
         if phase == "tiptoe" and self._start is BEFORE_TIPTOE:
             self._start = self._start_tiptoe(kin)
         s = kin.state_list
@@ -183,7 +184,7 @@ class FootPitchTask(Task):
         rate is extrapolated by one step, so the foot keeps the acceleration it had while free
         (the tiptoe target then continues the free motion in pitch, rate and acceleration).
         """
-        k, t0, t_before = self._steps - 1, self._plan.time_s, self._plan_before.time_s
+        _, _, _, t0, k, t_before = self._plan
         rate1 = float(self._row @ kin.state_rate_before) if k else 0.0
         before = self._rate_two_before
         acc0 = 0.0
