@@ -39,11 +39,7 @@ def differences(a: Any, b: Any, where: str, tol: float) -> list[str]:
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             return [f"{where}: length {len(a)} != {len(b)}"]
-        return [
-            d
-            for i, (x, y) in enumerate(zip(a, b, strict=True))
-            for d in differences(x, y, f"{where}[{i}]", tol)
-        ]
+        return [d for i, (x, y) in enumerate(zip(a, b, strict=True)) for d in differences(x, y, f"{where}[{i}]", tol)]
     numbers = (int, float)
     if isinstance(a, numbers) and isinstance(b, numbers) and not isinstance(a, bool):
         if math.isnan(a) and math.isnan(b):
@@ -69,11 +65,7 @@ def main() -> int:
     parser.add_argument("--tol", type=float, default=1e-9)
     args = parser.parse_args()
     before, after = json_files(args.before), json_files(args.after)
-    diffs = (
-        [f"files: {sorted(map(str, before))} != {sorted(map(str, after))}"]
-        if before != after
-        else []
-    )
+    diffs = [f"files: {sorted(map(str, before))} != {sorted(map(str, after))}"] if before != after else []
     count = 0
     for name in before:
         if not (args.after / name).exists():
