@@ -87,5 +87,7 @@ def task_rows_at(solver: KKTSolver, kin: SagittalKinematics, s: np.ndarray) -> n
 
 
 def row_damping(solver: KKTSolver) -> np.ndarray:
-    """``λ²`` of every task row (rows held at weight 1)."""
-    return np.array([solver.damping.of(t.level) for t in solver.tasks for _ in range(t.dim)])
+    """``λ²`` of every task row (rows held at weight 1): its level's, over the task's cost."""
+    return np.array(
+        [solver.damping.of(t.level) / t.cost for t in solver.tasks for _ in range(t.dim)]
+    )
