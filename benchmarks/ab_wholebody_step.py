@@ -72,23 +72,15 @@ def _lockstep(
     b = gp_new.GroundStepper(p_new, cfg_new, rs_new)
     s_a, s_b, rs = p_old.s0.copy(), p_new.s0.copy(), rs_new
     dt, clock = 1.0 / cfg_new.wholebody.rate_hz, time.perf_counter_ns
+    # the stepper that runs first alternates between passes (cache effects fall on both)
+    order = ((1, b), (0, a)) if flip else ((0, a), (1, b))
     for k in range(len(rs.t)):
-        if flip:
+        rates = {}
+        for which, stepper in order:
             t0 = clock()
-            d_b = b.step(k, s_b)
-            t1 = clock()
-            d_a = a.step(k, s_a)
-            t2 = clock()
-            times[1].append(t1 - t0)
-            times[0].append(t2 - t1)
-        else:
-            t0 = clock()
-            d_a = a.step(k, s_a)
-            t1 = clock()
-            d_b = b.step(k, s_b)
-            t2 = clock()
-            times[0].append(t1 - t0)
-            times[1].append(t2 - t1)
+            rates[which] = stepper.step(k, s_b if which else s_a)
+            times[which].append(clock() - t0)
+        d_a, d_b = rates[0], rates[1]
         s_a, s_b = s_a + dt * d_a, s_b + dt * d_b
     return float(np.abs(a.rates - b.rates).max())
 
