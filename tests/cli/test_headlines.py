@@ -23,12 +23,25 @@ import numpy as np
 import pytest
 
 from jumpgen.cli.main import main
-from jumpgen.report.durations import format_duration, parse_duration
+from jumpgen.report.durations import format_duration
 from jumpgen.results import read_csv
 
 UNITS = {"pull": "N", "cop": "m", "friction": "N", "torque": "N·m", "flight_power": "W"}
 UNITS["clearance"] = "m"
 """The unit of each violation kind's worst value and limit (docs/results-format.md)."""
+
+
+def parse_duration(text: str) -> float:
+    """The seconds of a `format_duration` text (its inverse, to the shown precision).
+
+    Raises:
+        ValueError: `text` is not one `format_duration` writes.
+    """
+    parts = text.split()
+    units = {"h": 3600.0, "min": 60.0, "s": 1.0}
+    if not parts or len(parts) % 2 or any(u not in units for u in parts[1::2]):
+        raise ValueError(f"not a duration: {text!r}")
+    return sum(float(v) * units[u] for v, u in zip(parts[::2], parts[1::2], strict=True))
 
 
 @dataclass(frozen=True)

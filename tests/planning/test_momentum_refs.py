@@ -11,8 +11,9 @@ from jumpgen.planning.angular_momentum import (
     zmp_x_from_momentum,
 )
 from jumpgen.planning.body import arm_com
-from jumpgen.planning.references import TABLE_COLUMNS, plan_references, references_table
+from jumpgen.planning.references import plan_references, references_table
 from jumpgen.planning.scenarios import Scenario, parse_scenario
+from jumpgen.results.schema import REFERENCES_CSV
 from planning.closed_forms import centroidal_momentum_rate, origin_momentum_rate
 
 
@@ -192,7 +193,8 @@ def test_table_columns_and_phases(refs_all):
     _, refs = refs_all
     r = refs[Scenario.ARM_SWING]
     tab = references_table(r, 500.0)
-    assert tuple(tab) == TABLE_COLUMNS
+    # the columns references.csv is written with (the one schema of the results folder)
+    assert tuple(tab) == tuple(c.name for c in REFERENCES_CSV.columns)
     n = tab["t"].size
     assert all(v.shape == (n,) for v in tab.values())
     assert tab["t"][-1] == r.phase_plan.t_takeoff

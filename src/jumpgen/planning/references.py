@@ -37,19 +37,6 @@ log = logging.getLogger(__name__)
 REST_TOLERANCE = 1e-9
 """Largest reference rate, acceleration or angular momentum where a pause may go (SI units)."""
 
-TABLE_COLUMNS = (
-    "t",
-    "com_x",
-    "com_z",
-    "com_vx",
-    "com_vz",
-    "L_y",
-    "shoulder_pitch",
-    "elbow_pitch",
-    "foot_pitch",
-    "phase",
-)
-
 
 @dataclass(frozen=True)
 class TakeoffVelocity:

@@ -22,16 +22,3 @@ def format_duration(seconds: float | None) -> str:
         return f"{whole // 60} min {whole % 60:02d} s"
     minutes = round(seconds / 60)
     return f"{minutes // 60} h {minutes % 60:02d} min"
-
-
-def parse_duration(text: str) -> float:
-    """The seconds of a `format_duration` text (its inverse, to the shown precision).
-
-    Raises:
-        ValueError: `text` is not one `format_duration` writes.
-    """
-    parts = text.split()
-    units = {"h": 3600.0, "min": 60.0, "s": 1.0}
-    if not parts or len(parts) % 2 or any(u not in units for u in parts[1::2]):
-        raise ValueError(f"not a duration: {text!r}")
-    return sum(float(v) * units[u] for v, u in zip(parts[::2], parts[1::2], strict=True))
