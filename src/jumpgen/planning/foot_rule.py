@@ -48,6 +48,9 @@ from typing import Literal, NamedTuple
 from jumpgen.config.params import FootParams
 from jumpgen.vocabulary import Phase
 
+_FLIGHT, _TIPTOE = Phase.FLIGHT, Phase.TIPTOE
+"""Looked up once: a member look-up on an enum class costs ~0.25 µs on Python 3.11 (per step)."""
+
 FootMode = Literal["flat", "ankle_limit", "parallel", "free", "tiptoe"]
 
 
@@ -176,9 +179,9 @@ def foot_target(state: FootState, params: FootParams, ankle_lower_limit_rad: flo
     Returns:
         The mode and target pitch [rad] and rate [rad/s].
     """
-    if state.phase == Phase.FLIGHT:
+    if state.phase == _FLIGHT:
         return FootTarget("free", math.nan, math.nan)
-    if state.phase == Phase.TIPTOE:
+    if state.phase == _TIPTOE:
         return _tiptoe_target(state)
     threshold = ankle_lower_limit_rad + params.ankle_threshold_margin_rad
     excess = threshold - state.ankle_pitch_rad
