@@ -174,6 +174,15 @@ class WholeBodyParams:
     """Whole-body resolution (§II-F, Eqs. 4-10)."""
 
     rate_hz: float = param(1000.0, "output rate of the joint trajectory", "Hz", ge=50, le=20000)
+    method: str = param(
+        "kinematic",
+        "how the joint trajectory is resolved: the paper's joint rates from the COM and "
+        "momentum references (kinematic, Eqs. 4-10), or a QP per step over joint accelerations "
+        "and contact forces with torque, friction and joint limits as hard constraints "
+        "(dynamic, section [dynamic])",
+        "-",
+        choices=("kinematic", "dynamic"),
+    )
     com_gain_1_s: float = param(
         200.0, "feedback gain on the COM position error", "1/s", ge=0, le=10000.0
     )
@@ -242,6 +251,99 @@ class WholeBodyParams:
         "-",
         gt=0,
         le=1.0,
+    )
+
+
+@dataclass(frozen=True)
+class DynamicParams:
+    """Dynamic whole-body resolution (wholebody.method = "dynamic"; the project's extension)."""
+
+    com_weight: float = param(
+        1000.0, "weight of the COM acceleration task (x, z)", "1/(m/s²)²", gt=0, le=1e8
+    )
+    com_frequency_rad_s: float = param(
+        30.0,
+        "natural frequency of the COM task's critically damped PD on the tracking error",
+        "rad/s",
+        ge=0,
+        le=1000.0,
+    )
+    momentum_weight: float = param(
+        1.0, "weight of the angular momentum rate task (Eq. 3)", "1/(N·m)²", ge=0, le=1e8
+    )
+    momentum_gain_1_s: float = param(
+        30.0, "feedback gain on the angular momentum error", "1/s", ge=0, le=1000.0
+    )
+    arm_weight: float = param(
+        10.0, "weight of the arm swing task (shoulder, elbow)", "1/(rad/s²)²", ge=0, le=1e8
+    )
+    arm_frequency_rad_s: float = param(
+        30.0, "natural frequency of the arm task's PD", "rad/s", ge=0, le=1000.0
+    )
+    foot_weight: float = param(
+        10.0, "weight of the foot pitch task on the tiptoe", "1/(rad/s²)²", ge=0, le=1e8
+    )
+    foot_frequency_rad_s: float = param(
+        30.0, "natural frequency of the foot pitch task's PD", "rad/s", ge=0, le=1000.0
+    )
+    lateral_weight: float = param(
+        10.0,
+        "weight of the tasks holding the sagittal symmetry: base y, roll, yaw, the non-pitch "
+        "joints at their stance, left = right",
+        "1/(rad/s²)²",
+        ge=0,
+        le=1e8,
+    )
+    lateral_frequency_rad_s: float = param(
+        30.0, "natural frequency of the symmetry tasks' PD", "rad/s", ge=0, le=1000.0
+    )
+    posture_weight: float = param(
+        0.01, "weight of the posture regulariser toward the stance", "1/(rad/s²)²", ge=0, le=1e6
+    )
+    posture_frequency_rad_s: float = param(
+        3.0, "natural frequency of the posture regulariser's PD", "rad/s", ge=0, le=1000.0
+    )
+    effort_weight: float = param(
+        0.1,
+        "weight of the torque effort Σ w_role (τ / τ_limit)² (the paper's weight matrix: "
+        "wholebody.joint_weights per role, each torque over its joint's limit)",
+        "-",
+        ge=0,
+        le=1e6,
+    )
+    force_regularisation: float = param(
+        1e-6, "weight of ‖f‖² (shares the load between the contact points)", "1/N²", gt=0, le=1.0
+    )
+    braking_torque_share: float = param(
+        0.5,
+        "a joint must be able to brake before its range and velocity limits with this share "
+        "of its torque limit over its inertia (diagonal of the mass matrix at the stance)",
+        "-",
+        gt=0,
+        le=1.0,
+    )
+    braking_rad_s2: float = param(
+        0.0,
+        "a fixed braking acceleration for every joint instead (0: from the torque share)",
+        "rad/s²",
+        ge=0,
+        le=1e5,
+    )
+    takeoff_force_n: float = param(
+        1.0,
+        "take-off: the planned vertical contact forces sum to at most this after the lowest "
+        "point",
+        "N",
+        ge=0,
+        le=1000.0,
+    )
+    flight_frequency_rad_s: float = param(
+        15.0,
+        "in flight every joint returns to the stance by a critically damped PD of this "
+        "natural frequency, within its torque and braking limits",
+        "rad/s",
+        ge=0,
+        le=1000.0,
     )
 
 
@@ -378,6 +480,7 @@ class JumpgenConfig:
     arm: ArmParams = ArmParams()
     foot: FootParams = FootParams()
     wholebody: WholeBodyParams = WholeBodyParams()
+    dynamic: DynamicParams = DynamicParams()
     sim: SimParams = SimParams()
     calibration: CalibrationParams = CalibrationParams()
     feasibility: FeasibilityParams = FeasibilityParams()

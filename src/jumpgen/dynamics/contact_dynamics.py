@@ -92,12 +92,11 @@ def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
 
     The friction of a sphere on the floor is the larger of the two geoms' (MuJoCo's default).
     """
-    m = robot.mj_model
-    floor = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g]]
-    floor_mu = max((float(m.geom_friction[g, 0]) for g in floor), default=0.0)
     return tuple(
-        ContactPoint(s.site, frame, max(float(m.geom_friction[s.geom_id, 0]), floor_mu))
-        for s, frame in zip(robot.foot.points, robot.point_frame_ids, strict=True)
+        ContactPoint(s.site, frame, float(mu))
+        for s, frame, mu in zip(
+            robot.foot.points, robot.point_frame_ids, robot.contact_friction, strict=True
+        )
     )
 
 

@@ -170,6 +170,19 @@ class Robot:
         return FootLine(pivot, np.mean(raised, axis=0))
 
     @cached_property
+    def contact_friction(self) -> FloatArray:
+        """(n_points,) Coulomb friction of each contact sphere on the floor, `foot` order.
+
+        The larger of the sphere's and the floor's coefficient (MuJoCo's default mixing).
+        """
+        m = self.mj_model
+        floor = [g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g]]
+        floor_mu = max((float(m.geom_friction[g, 0]) for g in floor), default=0.0)
+        return np.array(
+            [max(float(m.geom_friction[p.geom_id, 0]), floor_mu) for p in self.foot.points]
+        )
+
+    @cached_property
     def standing_height_m(self) -> float:
         """Top of the highest geom above the floor in the stance (arms at 0 rad) [m]."""
         data = mujoco.MjData(self.mj_model)

@@ -173,6 +173,10 @@ def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joi
     Raises:
         WholeBodyError: The phase plan has a stretch no resolver can plan.
     """
+    if cfg.wholebody.method == "dynamic":
+        from jumpgen.wholebody.dynamic import resolve_dynamic
+
+        return resolve_dynamic(robot, refs, cfg)
     res = Resolution(robot, refs, cfg, build_problem(robot, cfg))
     for stretch in refs.phase_plan.stretches():
         res = RESOLVERS[stretch.kind](res, stretch)

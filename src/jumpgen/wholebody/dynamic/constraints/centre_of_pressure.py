@@ -1,0 +1,39 @@
+"""With a foot's heel and toe down, its centre of pressure stays a margin inside them.
+
+The plan's own check (`jumpgen.dynamics.feasibility`, ``feasibility.cop_margin_m``) asks the
+centre of pressure to stay that far inside the heel-toe support while the heels are down; on
+point contacts it is ``Σ f_z,i x_i / Σ f_z,i``, so ``x_rear + m ≤ x_cop ≤ x_front − m`` is the
+pair of linear rows ``Σ f_z,i (x_rear + m − x_i) ≤ 0`` and ``Σ f_z,i (x_i − x_front + m) ≤ 0``
+over the closed points of both feet (they stand side by side).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+
+class CentreOfPressure:
+    """Two rows on the vertical forces when the closed points span a support in x.
+
+    Args:
+        margin_m: The margin inside the rearmost and foremost closed points [m].
+    """
+
+    def __init__(self, margin_m: float) -> None:
+        self._margin = margin_m
+
+    def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
+        """The rows, or none when the closed points do not span more than twice the margin."""
+        lay = terms.layout
+        x = terms.contact_position[:, 0]
+        if lay.n_contacts == 0 or np.ptp(x) <= 2.0 * self._margin:
+            return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        G = np.zeros((2, lay.n_x))
+        for i in range(lay.n_contacts):
+            z = lay.force(i).start + 2
+            G[0, z] = x.min() + self._margin - x[i]
+            G[1, z] = x[i] - x.max() + self._margin
+        return Constraint(G, np.zeros(2))

@@ -1,0 +1,41 @@
+"""In flight no joint delivers more power than at its ground-phase peak: ``|τ_j q̇_j| ≤ P_j``.
+
+The plan's own check (`jumpgen.dynamics.feasibility`, ``flight_power``) compares each joint's
+planned flight power with its ground-phase peak (the larger of the joint and its mirror); at
+the current rates the power is linear in ``x``, two rows per joint.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.robot.model import BASE_NV
+from jumpgen.wholebody.dynamic.constraints.torque_limit import TorqueLimit
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+
+class FlightPower:
+    """``±q̇_j τ_j(x) ≤ P_j`` per joint.
+
+    Args:
+        torque: The torque rows (`TorqueLimit.torque_rows`).
+    """
+
+    def __init__(self, torque: TorqueLimit) -> None:
+        self._torque = torque
+        self._peak = np.zeros(0)
+
+    def set_target(self, peak_w: np.ndarray) -> None:
+        """Per joint, the largest power allowed [W] (the ground phase's peak)."""
+        self._peak = np.asarray(peak_w, dtype=float)
+
+    def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
+        """Two rows per joint."""
+        T, tau0 = self._torque.torque_rows(terms)
+        w = terms.v[BASE_NV:]
+        rows = w[:, None] * T
+        p0 = w * tau0
+        return Constraint(
+            np.vstack((rows, -rows)), np.concatenate((self._peak - p0, self._peak + p0))
+        )

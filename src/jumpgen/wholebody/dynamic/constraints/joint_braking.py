@@ -1,0 +1,62 @@
+"""Joint velocity and range kept by acceleration bounds that can still brake in time.
+
+After a step of semi-implicit Euler (``v⁺ = v + q̈ Δt``, ``q⁺ = q + v⁺ Δt``) a joint must be able
+to stop before its range end with its braking acceleration ``b``: ``v⁺² ≤ 2 b (q_max − q⁺)``,
+which for ``v⁺ ≥ 0`` is ``v⁺ ≤ −b Δt + √((b Δt)² + 2 b (q_max − q))`` (and the mirror toward
+``q_min``); and ``|v⁺| ≤ v_max``. Both bound q̈ linearly (two rows per joint). A joint kept so
+needs at most ``b`` to honour the next step's bound, so the bound is viable while the torque
+limit leaves ``b`` (``braking_torque_share`` of the torque over the joint's inertia).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+
+class JointBraking:
+    """Bounds on each joint's q̈ from its range, velocity limit and braking acceleration.
+
+    Args:
+        range_rad: Per joint (MJCF order), (lower, upper) [rad], (n, 2).
+        velocity_limit_rad_s: Per joint, its velocity limit [rad/s], (n,).
+        braking_rad_s2: Per joint, the braking acceleration ``b`` [rad/s²], (n,).
+        dt_s: The step [s].
+    """
+
+    def __init__(
+        self,
+        range_rad: np.ndarray,
+        velocity_limit_rad_s: np.ndarray,
+        braking_rad_s2: np.ndarray,
+        dt_s: float,
+    ) -> None:
+        self._lo, self._hi = range_rad[:, 0].copy(), range_rad[:, 1].copy()
+        self._vmax = np.asarray(velocity_limit_rad_s, dtype=float)
+        self._b = np.asarray(braking_rad_s2, dtype=float)
+        self._dt = dt_s
+
+    def acceleration_bounds(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) joint accelerations [rad/s²] at joint angles ``q`` and rates ``v``."""
+        b, dt = self._b, self._dt
+        with np.errstate(invalid="ignore"):  # an infinite range: sqrt(inf) = inf
+            up = -b * dt + np.sqrt((b * dt) ** 2 + 2 * b * np.maximum(self._hi - q, 0.0))
+            down = -b * dt + np.sqrt((b * dt) ** 2 + 2 * b * np.maximum(q - self._lo, 0.0))
+        v_up = np.minimum(self._vmax, np.nan_to_num(up, nan=np.inf))
+        v_down = np.minimum(self._vmax, np.nan_to_num(down, nan=np.inf))
+        return (-v_down - v) / dt, (v_up - v) / dt
+
+    def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
+        """``q̈_j ≤ upper_j`` and ``−q̈_j ≤ −lower_j`` per joint (infinite bounds left out)."""
+        lay = terms.layout
+        lower, upper = self.acceleration_bounds(terms.q[BASE_NQ:], terms.v[BASE_NV:])
+        n = len(lower)
+        G = np.zeros((2 * n, lay.n_x))
+        G[np.arange(n), BASE_NV + np.arange(n)] = 1.0
+        G[n + np.arange(n), BASE_NV + np.arange(n)] = -1.0
+        h = np.concatenate((upper, -lower))
+        keep = np.isfinite(h)
+        return Constraint(G[keep], h[keep])

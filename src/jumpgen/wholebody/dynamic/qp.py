@@ -1,0 +1,127 @@
+"""The QP of one dynamic step: weighted tasks, hard equalities and limits, solved by DAQP.
+
+``min Σ_i c_i ‖J_i x − r_i‖² + ε ‖x‖²``  s.t.  ``A x = b`` (equation of motion, contacts),
+``G x ≤ h`` (friction, torque, braking). The equalities are eliminated first: an SVD of ``A``
+gives a particular solution ``x_0`` and a basis ``Z`` of its null space (dependent rows, such
+as a toe and a heel of one rigid foot both held along the foot's line, are dropped by the
+rank), so DAQP solves the strictly convex ``min ½ yᵀ Zᵀ H Z y + …`` s.t. ``G Z y ≤ h − G x_0``
+over ``y`` with inequalities only. When the limits contradict each other (a joint that cannot
+brake in time within its torque), the step is solved again without the lower tiers of
+`solve_step`'s ``tiers`` (the braking rows first) and the step records which tier held.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import daqp
+import numpy as np
+
+from jumpgen.errors import WholeBodyError
+from jumpgen.wholebody.dynamic.constraints.equality import Equality
+from jumpgen.wholebody.limits.limit import Constraint
+
+#: DAQP's tolerances (as the kinematic method's limited step, `jumpgen.wholebody.kkt`).
+PRIMAL_TOL = 1e-9
+DUAL_TOL = 1e-9
+#: Relative singular value below which an equality row is dependent.
+RANK_TOL = 1e-10
+#: DAQP's "infinite" lower bound of a one-sided row.
+INFINITY = 1e30
+
+
+@dataclass(frozen=True)
+class CostRows:
+    """One task's rows in the least-squares cost.
+
+    Attributes:
+        J: Rows against ``x``, (dim, n_x).
+        r: Their commanded values, (dim,).
+        cost: Weight of ``‖J x − r‖²``.
+    """
+
+    J: np.ndarray
+    r: np.ndarray
+    cost: float
+
+
+@dataclass(frozen=True)
+class StepSolution:
+    """The solution of one step.
+
+    Attributes:
+        x: The unknowns ``[q̈, f]``.
+        tiers_kept: How many of the inequality tiers held (all: every limit met).
+        equality_residual: ``max |A x − b|`` (the hard equalities' accuracy).
+    """
+
+    x: np.ndarray
+    tiers_kept: int
+    equality_residual: float
+
+
+def cost_matrices(
+    rows: Sequence[CostRows], n_x: int, regularisation: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(H, g)`` of ``½ xᵀ H x + gᵀ x`` (twice the weighted squares, the constant dropped)."""
+    H = np.diag(2.0 * regularisation)
+    g = np.zeros(n_x)
+    for row in rows:
+        H += 2.0 * row.cost * row.J.T @ row.J
+        g -= 2.0 * row.cost * row.J.T @ row.r
+    return H, g
+
+
+def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(x_0, Z)``: the minimum-norm solution of ``A x = b`` and a basis of ``ker A``."""
+    if len(eq.b) == 0:
+        return np.zeros(n_x), np.eye(n_x)
+    U, s, Vt = np.linalg.svd(eq.A, full_matrices=True)
+    rank = int(np.sum(s > RANK_TOL * s[0]))
+    x0 = Vt[:rank].T @ ((U[:, :rank].T @ eq.b) / s[:rank])
+    return x0, Vt[rank:].T
+
+
+def _solve_reduced(
+    H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray
+) -> np.ndarray | None:
+    if len(h) == 0:
+        return np.asarray(np.linalg.solve(H, -g))
+    y, _, exitflag, _ = daqp.solve(
+        H, g, G, h, np.full(len(h), -INFINITY), primal_tol=PRIMAL_TOL, dual_tol=DUAL_TOL
+    )
+    return np.asarray(y) if exitflag == 1 else None
+
+
+def solve_step(
+    rows: Sequence[CostRows],
+    eq: Equality,
+    tiers: Sequence[Constraint],
+    regularisation: np.ndarray,
+) -> StepSolution:
+    """Solve one step; the inequality ``tiers`` are dropped from the last while infeasible.
+
+    Args:
+        rows: The tasks' cost rows.
+        eq: The hard equalities.
+        tiers: Inequalities, most important first (e.g. friction, torque, braking).
+        regularisation: ``ε`` per unknown, (n_x,).
+
+    Raises:
+        WholeBodyError: Not even the equalities and the first tier can be met.
+    """
+    n_x = len(regularisation)
+    H, g = cost_matrices(rows, n_x, regularisation)
+    x0, Z = null_space(eq, n_x)
+    Hy = Z.T @ H @ Z
+    Hy = 0.5 * (Hy + Hy.T)
+    gy = Z.T @ (H @ x0 + g)
+    for kept in range(len(tiers), 0, -1):
+        c = Constraint.stack(list(tiers[:kept]))
+        y = _solve_reduced(Hy, gy, c.G @ Z, c.h - c.G @ x0)
+        if y is not None:
+            x = x0 + Z @ y
+            res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
+            return StepSolution(x, kept, res)
+    raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")

@@ -1,0 +1,228 @@
+"""The tasks and constraints of the dynamic resolution, built once from the robot and config."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.robot import ROLES, Robot
+from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.wholebody.dynamic.constraints import (
+    CentreOfPressure,
+    ContactAcceleration,
+    FlightPower,
+    FloatingBaseDynamics,
+    FrictionPyramid,
+    JointBraking,
+    TorqueLimit,
+)
+from jumpgen.wholebody.dynamic.tasks import (
+    BaseLateralTask,
+    ComAccelerationTask,
+    FootPitchTask,
+    JointTask,
+    MomentumRateTask,
+    SymmetryTask,
+    TorqueEffortTask,
+)
+from jumpgen.wholebody.dynamic.terms import DynamicModel
+
+#: Time constant of the contact drift correction [s] (`ContactAcceleration`).
+CONTACT_TIME_CONSTANT_S = 0.02
+#: ``ε`` of ``ε ‖q̈‖²`` in every step's cost (keeps the Hessian definite) [1/(rad/s²)²].
+ACCELERATION_REGULARISATION = 1e-8
+#: Added to ``feasibility.cop_margin_m`` in the QP, so the plan's check finds it inside [m].
+COP_EXTRA_MARGIN_M = 0.002
+#: Shoulder and elbow: the roles of the arm swing task.
+ARM_ROLES = ("shoulder", "elbow")
+
+
+@dataclass(frozen=True)
+class DynamicSetup:
+    """Everything one dynamic resolution steps with.
+
+    Attributes:
+        model: The evaluator of the per-step terms.
+        q0: The start configuration (the stance, arms at the initial keyframe).
+        eom: The floating-base rows.
+        contact: The closed contacts' rows.
+        friction: The friction pyramids.
+        cop: The centre of pressure's margin inside the heel-toe support.
+        flight_power: The flight's power bound (its peaks set after the ground phase).
+        torque: The torque limits.
+        braking: The joint velocity and range bounds.
+        com: The COM task.
+        momentum: The L_y task.
+        arm: The arm swing task (both arms' shoulder and elbow joints).
+        arm_roles: Per arm-task row, the index into (shoulder, elbow).
+        foot: The foot pitch task (tiptoe).
+        lateral: Base y, roll, yaw held.
+        hold: The non-pitch joints held at the stance (None without any).
+        symmetry: Left = right.
+        posture: The regulariser toward the stance.
+        flight: The flight's return of every joint to the stance.
+        effort: The torque effort (the paper's weight matrix).
+        regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
+        force_regularisation: Weight of ``‖f‖²`` [1/N²].
+        mirror_pairs: (left, right) joint indices of each two-sided pitch role.
+        point_names: Name (``toe``, ``heel``) of each of the robot's contact points.
+        raised: Per contact point, whether the tiptoe raises it.
+    """
+
+    model: DynamicModel
+    q0: np.ndarray
+    eom: FloatingBaseDynamics
+    contact: ContactAcceleration
+    friction: FrictionPyramid
+    cop: CentreOfPressure
+    flight_power: FlightPower
+    torque: TorqueLimit
+    braking: JointBraking
+    com: ComAccelerationTask
+    momentum: MomentumRateTask
+    arm: JointTask
+    arm_roles: np.ndarray
+    foot: FootPitchTask
+    lateral: BaseLateralTask
+    hold: JointTask | None
+    symmetry: SymmetryTask
+    posture: JointTask
+    flight: JointTask
+    effort: TorqueEffortTask
+    force_regularisation: float
+    mirror_pairs: tuple[tuple[int, ...], ...]
+    point_names: tuple[str, ...]
+    raised: np.ndarray
+
+    def regularisation(self, n_contacts: int) -> np.ndarray:
+        """``ε`` per unknown of a step with ``n_contacts`` closed points."""
+        nv = self.model.model.nv
+        return np.concatenate(
+            (
+                np.full(nv, ACCELERATION_REGULARISATION),
+                np.full(3 * n_contacts, self.force_regularisation),
+            )
+        )
+
+
+def braking_accelerations(robot: Robot, cfg: JumpgenConfig, q0: np.ndarray) -> np.ndarray:
+    """Per joint, the braking acceleration ``b`` of `JointBraking` [rad/s²].
+
+    ``dynamic.braking_rad_s2`` when set, else ``dynamic.braking_torque_share`` of the joint's
+    torque limit over its diagonal mass-matrix entry at the stance.
+    """
+    if cfg.dynamic.braking_rad_s2 > 0.0:
+        return np.full(robot.dof, cfg.dynamic.braking_rad_s2)
+    M = pin.crba(robot.pin_model, robot.pin_model.createData(), q0)
+    inertia = np.diag(M)[BASE_NV:]
+    return np.asarray(cfg.dynamic.braking_torque_share * robot.torque_limits_nm / inertia)
+
+
+def _joint_weights(robot: Robot, cfg: JumpgenConfig) -> np.ndarray:
+    """``wholebody.joint_weights`` per joint (its role's; 1 without a role)."""
+    w = np.ones(robot.dof)
+    for role, weight in zip(ROLES, cfg.wholebody.joint_weights, strict=True):
+        for name in robot.role_joint_names[role]:
+            w[robot.joint_index(name)] = weight
+    return w
+
+
+def _base_frame(model: pin.Model) -> int:
+    return next(
+        i
+        for i, f in enumerate(model.frames)
+        if f.parentJoint == 1 and f.type == pin.FrameType.JOINT
+    )
+
+
+def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> DynamicSetup:
+    """Build the tasks and constraints (gains and weights from ``cfg.dynamic``).
+
+    Args:
+        robot: The robot.
+        cfg: The configuration.
+        friction: Per contact point, its friction coefficient (the MJCF's).
+    """
+    dyn = cfg.dynamic
+    model = robot.pin_model
+    q0 = robot.stance_q(cfg.arm.shoulder_keyframes_rad[0], cfg.arm.elbow_keyframes_rad[0])
+    dt = 1.0 / cfg.wholebody.rate_hz
+    q_idx = BASE_NQ + np.arange(robot.dof)
+    v_idx = BASE_NV + np.arange(robot.dof)
+    arm_joints = [
+        (robot.joint_index(n), k) for k, r in enumerate(ARM_ROLES) for n in robot.role_joint_names[r]
+    ]
+    arm_j = [j for j, _ in arm_joints]
+    pitch = {robot.joint_index(n) for r in ROLES for n in robot.role_joint_names[r]}
+    other = [j for j in range(robot.dof) if j not in pitch]
+    pairs = [
+        tuple(robot.joint_index(n) for n in robot.role_joint_names[r])
+        for r in ROLES
+        if len(robot.role_joint_names[r]) == 2
+    ]
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q0)
+    feet = tuple(robot.pivot_frame_ids)
+    torque = TorqueLimit(robot.torque_limits_nm)
+    return DynamicSetup(
+        model=DynamicModel(robot),
+        q0=q0,
+        eom=FloatingBaseDynamics(),
+        contact=ContactAcceleration(CONTACT_TIME_CONSTANT_S),
+        friction=FrictionPyramid(friction),
+        cop=CentreOfPressure(cfg.feasibility.cop_margin_m + COP_EXTRA_MARGIN_M),
+        flight_power=FlightPower(torque),
+        torque=torque,
+        braking=JointBraking(
+            robot.joint_ranges_rad,
+            robot.velocity_limits_rad_s,
+            braking_accelerations(robot, cfg, q0),
+            dt,
+        ),
+        com=ComAccelerationTask(dyn.com_weight, dyn.com_frequency_rad_s),
+        momentum=MomentumRateTask(max(dyn.momentum_weight, 1e-12), dyn.momentum_gain_1_s),
+        arm=JointTask(
+            "arm", q_idx[arm_j], v_idx[arm_j], max(dyn.arm_weight, 1e-12), dyn.arm_frequency_rad_s
+        ),
+        arm_roles=np.array([k for _, k in arm_joints]),
+        foot=FootPitchTask(
+            feet,
+            [np.array(data.oMf[f].rotation) for f in feet],
+            max(dyn.foot_weight, 1e-12),
+            dyn.foot_frequency_rad_s,
+        ),
+        lateral=BaseLateralTask(
+            _base_frame(model), max(dyn.lateral_weight, 1e-12), dyn.lateral_frequency_rad_s
+        ),
+        hold=JointTask(
+            "hold",
+            q_idx[other],
+            v_idx[other],
+            max(dyn.lateral_weight, 1e-12),
+            dyn.lateral_frequency_rad_s,
+        )
+        if other
+        else None,
+        symmetry=SymmetryTask(
+            [tuple(q_idx[list(p)]) for p in pairs],
+            [tuple(v_idx[list(p)]) for p in pairs],
+            max(dyn.lateral_weight, 1e-12),
+            dyn.lateral_frequency_rad_s,
+        ),
+        posture=JointTask(
+            "posture", q_idx, v_idx, max(dyn.posture_weight, 1e-12), dyn.posture_frequency_rad_s
+        ),
+        flight=JointTask(
+            "flight", q_idx, v_idx, max(dyn.lateral_weight, 1e-12), dyn.flight_frequency_rad_s
+        ),
+        effort=TorqueEffortTask(
+            torque, robot.torque_limits_nm, _joint_weights(robot, cfg), max(dyn.effort_weight, 1e-12)
+        ),
+        force_regularisation=dyn.force_regularisation,
+        mirror_pairs=tuple(pairs),
+        point_names=tuple(p.name for p in robot.foot.points),
+        raised=~robot.foot.stays_on_tiptoe,
+    )

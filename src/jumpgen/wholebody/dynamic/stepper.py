@@ -1,0 +1,287 @@
+"""The dynamic resolution's time loop: one QP per step, semi-implicit Euler, the take-off event.
+
+From the stance at rest, every ``1 / wholebody.rate_hz``: the closed contact points are those
+of the phase plan's segment (none after the take-off), the tasks get their targets, the QP
+(`qp.solve_step`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
+(`pin.integrate`). Take-off is the first step after the lowest point whose vertical contact
+forces sum to at most ``dynamic.takeoff_force_n`` (that step is solved again without
+contacts), or the planned take-off when the contacts still push. The flight (the same QP
+without contacts: the equation of motion conserves the momentum) returns the joints to the
+stance within their limits for ``wholebody.flight_duration_s``.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
+from jumpgen.robot.model import BASE_NV
+from jumpgen.wholebody.dynamic.constraints import Equality
+from jumpgen.wholebody.dynamic.qp import CostRows, solve_step
+from jumpgen.wholebody.dynamic.references import DynamicReferences
+from jumpgen.wholebody.dynamic.setup import DynamicSetup
+from jumpgen.wholebody.dynamic.tasks import AccelerationTask
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+logger = logging.getLogger(__name__)
+#: Share of the ground-phase peak power a joint may deliver in flight (below the check's 1).
+FLIGHT_POWER_SHARE = 0.98
+#: A limit row counts as active within this of its bound (in its unit).
+ACTIVE_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class DynamicRun:
+    """The integrated motion, one row per step.
+
+    Attributes:
+        t: Time [s], (n,).
+        q: Configurations, (n, nq).
+        v: Velocities, (n, nv).
+        a: The QP's accelerations, (n, nv).
+        forces: Per robot contact point the floor's force, world [N], (n, n_points, 3).
+        torques: Joint torques [N·m], (n, n_joints).
+        com: COM (x, y, z) [m], (n, 3).
+        com_error: The COM task's (x, z) error [m], (n, 2) (NaN in flight).
+        L_y: Centroidal L_y [kg·m²/s], (n,).
+        L_y_error: Against the reference [kg·m²/s], (n,) (NaN in flight).
+        arm_error: Largest arm joint error [rad], (n,) (NaN in flight).
+        foot_error: Largest foot pitch error while the foot task is on [rad] (NaN elsewhere).
+        closed: (n, n_points) which points were closed.
+        contact_drift: Largest displacement of a closed point from where it closed [m], (n,).
+        limit_active: (n,) whether a torque or braking row was active.
+        tiers_kept: (n,) how many constraint tiers held (3: all).
+        equality_residual: (n,) largest error of the hard equalities.
+        takeoff_index: Index of the first flight step.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    forces: np.ndarray
+    torques: np.ndarray
+    com: np.ndarray
+    com_error: np.ndarray
+    L_y: np.ndarray
+    L_y_error: np.ndarray
+    arm_error: np.ndarray
+    foot_error: np.ndarray
+    closed: np.ndarray
+    contact_drift: np.ndarray
+    limit_active: np.ndarray
+    tiers_kept: np.ndarray
+    equality_residual: np.ndarray
+    takeoff_index: int
+
+
+@dataclass(frozen=True)
+class _Step:
+    terms: StepTerms
+    x: np.ndarray
+    torques: np.ndarray
+    tiers: int
+    residual: float
+    active: bool
+    com_error: np.ndarray
+    L_error: float
+    arm_error: float
+    foot_error: float
+
+
+class DynamicStepper:
+    """Steps one resolution (`DynamicSetup`) along its references and phase plan."""
+
+    def __init__(self, setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan) -> None:
+        self.s, self.refs, self.plan = setup, refs, plan
+
+    def _closed(self, t: float) -> tuple[int, ...]:
+        seg = self.plan.segment_at(t)
+        if seg.kind is not SegmentKind.GROUND:
+            return ()
+        return tuple(i for i, n in enumerate(self.s.point_names) if n in seg.contacts)
+
+    def _ground_tasks(self, k: int, terms: StepTerms) -> list[AccelerationTask]:
+        s, r = self.s, self.refs
+        s.com.set_target(r.com.pos[k], r.com.vel[k], r.com.acc[k])
+        s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
+        arm = (r.shoulder, r.elbow)
+        s.arm.set_target(
+            np.array([arm[i].pos[k] for i in s.arm_roles]),
+            np.array([arm[i].vel[k] for i in s.arm_roles]),
+            np.array([arm[i].acc[k] for i in s.arm_roles]),
+        )
+        tasks: list[AccelerationTask] = [s.com, s.momentum, s.arm]
+        if self._foot_free(terms.closed):
+            f = r.foot_pitch
+            s.foot.set_target(float(f.pos[k]), float(f.vel[k]), float(f.acc[k]))
+            tasks.append(s.foot)
+        return tasks
+
+    def _foot_free(self, closed: tuple[int, ...]) -> bool:
+        """Whether a raised point of a foot is open while the foot is on the ground."""
+        raised = self.s.raised
+        return bool(closed) and any(raised[i] and i not in closed for i in range(len(raised)))
+
+    def _common_tasks(self, flight: bool) -> list[AccelerationTask]:
+        s = self.s
+        tasks: list[AccelerationTask] = [s.lateral, s.symmetry, s.effort]
+        if s.hold is not None:
+            s.hold.set_target(*s.hold.stance_target(s.q0))
+            tasks.append(s.hold)
+        posture = s.flight if flight else s.posture
+        posture.set_target(*posture.stance_target(s.q0))
+        tasks.append(posture)
+        if flight:  # the feet keep their take-off pitch: the heels do not swing down
+            s.foot.set_target(float(self.refs.foot_pitch.pos[-1]), 0.0, 0.0)
+            tasks.append(s.foot)
+        return tasks
+
+    def solve(self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> _Step:
+        """One step at sample ``k`` (ground tasks when ``closed``, else the flight's)."""
+        s = self.s
+        terms = s.model.evaluate(q, v, closed)
+        s.contact.set_target(closed, terms.contact_position)
+        flight = not closed
+        tasks = self._common_tasks(flight)
+        if not flight:
+            tasks = self._ground_tasks(k, terms) + tasks
+        rows, errors = [], {}
+        for task in tasks:
+            err = task.compute_error(terms)
+            rows.append(CostRows(task.compute_jacobian(terms), err.commanded, task.cost))
+            errors[task.name] = err.error
+        hard = [s.eom.compute_equalities(terms)]
+        if closed:
+            hard.append(s.contact.compute_equalities(terms))
+        eq = Equality.stack(hard, terms.layout.n_x)
+        torque = s.torque.compute_qp_inequalities(terms)
+        braking = s.braking.compute_qp_inequalities(terms)
+        if flight:
+            first = s.flight_power.compute_qp_inequalities(terms)
+        else:
+            first = Constraint.stack(
+                [
+                    s.friction.compute_qp_inequalities(terms),
+                    s.cop.compute_qp_inequalities(terms),
+                ]
+            )
+        sol = solve_step(rows, eq, [first, torque, braking], s.regularisation(len(closed)))
+        active = bool(
+            np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
+            or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)
+        )
+        nan = float("nan")
+        return _Step(
+            terms=terms,
+            x=sol.x,
+            torques=terms.torques(sol.x),
+            tiers=sol.tiers_kept,
+            residual=sol.equality_residual,
+            active=active,
+            com_error=errors.get("com", np.full(2, nan)),
+            L_error=float(errors["angular_momentum"][0]) if "angular_momentum" in errors else nan,
+            arm_error=_largest(errors.get("arm")),
+            foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,
+        )
+
+
+def _largest(err: np.ndarray | None) -> float:
+    return float(np.max(np.abs(err))) if err is not None and len(err) else float("nan")
+
+
+def _ground_peaks(setup: DynamicSetup, rec: dict[str, list]) -> np.ndarray:
+    """Per joint, the ground phase's peak |τ q̇| (the larger of it and its mirror) [W]."""
+    tau, v = np.array(rec["tau"][:-1]), np.array(rec["v"][:-1])[:, BASE_NV:]
+    peak = np.max(np.abs(tau * v), axis=0) * FLIGHT_POWER_SHARE
+    for a, b in setup.mirror_pairs:
+        peak[a] = peak[b] = max(peak[a], peak[b])
+    return peak
+
+
+def integrate(
+    setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan, cfg: JumpgenConfig
+) -> DynamicRun:
+    """Integrate the dynamic resolution from the stance through take-off and the flight."""
+    dt = 1.0 / cfg.wholebody.rate_hz
+    n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
+    stepper = DynamicStepper(setup, refs, plan)
+    model = setup.model.model
+    n_points = len(setup.point_names)
+    q, v = setup.q0.copy(), np.zeros(model.nv)
+    t_lowest = plan.t_lowest
+    rec: dict[str, list] = {k: [] for k in ("q", "v", "a", "f", "tau", "com", "ce", "L", "Le", "ae", "fe", "closed", "drift", "active", "tiers", "res")}
+    takeoff = -1
+    anchors: dict[int, np.ndarray] = {}
+    n_ground = len(refs.t)
+    k = 0
+    while True:
+        t = k * dt
+        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper._closed(t)
+        if takeoff < 0 and not closed:
+            takeoff = k
+            setup.flight_power.set_target(_ground_peaks(setup, rec))
+        step = stepper.solve(k, q, v, closed)
+        if closed and t >= t_lowest:
+            fz = step.x[model.nv + 2 :: 3]
+            if float(np.sum(fz)) <= cfg.dynamic.takeoff_force_n:
+                takeoff, closed = k, ()
+                setup.flight_power.set_target(_ground_peaks(setup, rec))
+                step = stepper.solve(k, q, v, closed)
+        terms = step.terms
+        forces = np.zeros((n_points, 3))
+        for i, p in enumerate(terms.closed):
+            forces[p] = step.x[terms.layout.force(i)]
+        for i, p in enumerate(terms.closed):
+            anchors.setdefault(p, terms.contact_position[i].copy())
+        for p in list(anchors):
+            if p not in terms.closed:
+                del anchors[p]
+        drift = max(
+            (float(np.linalg.norm(terms.contact_position[i] - anchors[p])) for i, p in enumerate(terms.closed)),
+            default=0.0,
+        )
+        mask = np.zeros(n_points, dtype=bool)
+        mask[list(terms.closed)] = True
+        for key, val in (
+            ("q", q.copy()), ("v", v.copy()), ("a", step.x[: model.nv].copy()), ("f", forces),
+            ("tau", step.torques), ("com", terms.com), ("ce", step.com_error), ("L", terms.L_y),
+            ("Le", step.L_error), ("ae", step.arm_error), ("fe", step.foot_error),
+            ("closed", mask), ("drift", drift), ("active", step.active), ("tiers", step.tiers),
+            ("res", step.residual),
+        ):
+            rec[key].append(val)
+        if takeoff >= 0 and k - takeoff + 1 >= n_flight:
+            break
+        v = v + step.x[: model.nv] * dt
+        q = pin.integrate(model, q, v * dt)
+        k += 1
+    if takeoff < 1:
+        takeoff = max(takeoff, 1)
+    arr = {key: np.array(val) for key, val in rec.items()}
+    return DynamicRun(
+        t=np.arange(len(arr["q"])) * dt,
+        q=arr["q"],
+        v=arr["v"],
+        a=arr["a"],
+        forces=arr["f"],
+        torques=arr["tau"],
+        com=arr["com"],
+        com_error=arr["ce"],
+        L_y=arr["L"],
+        L_y_error=arr["Le"],
+        arm_error=arr["ae"],
+        foot_error=arr["fe"],
+        closed=arr["closed"],
+        contact_drift=arr["drift"],
+        limit_active=arr["active"],
+        tiers_kept=arr["tiers"],
+        equality_residual=arr["res"],
+        takeoff_index=takeoff,
+    )

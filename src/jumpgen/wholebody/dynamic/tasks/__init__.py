@@ -1,0 +1,28 @@
+"""The tasks of the dynamic step: weighted acceleration rows (`task.AccelerationTask`).
+
+One module per task: `com` (the SLIP height and forward quintic), `momentum` (L_y of Eq. 3),
+`joints` (the arm swing, held joints, posture, the flight's return), `foot_pitch` (the foot
+posture rule on the tiptoe), `lateral` (no lateral base motion), `symmetry` (left = right),
+`effort` (the torques over their limits: the paper's weight matrix).
+"""
+
+from jumpgen.wholebody.dynamic.tasks.com import ComAccelerationTask
+from jumpgen.wholebody.dynamic.tasks.effort import TorqueEffortTask
+from jumpgen.wholebody.dynamic.tasks.foot_pitch import FootPitchTask
+from jumpgen.wholebody.dynamic.tasks.joints import JointTask
+from jumpgen.wholebody.dynamic.tasks.lateral import BaseLateralTask
+from jumpgen.wholebody.dynamic.tasks.momentum import MomentumRateTask
+from jumpgen.wholebody.dynamic.tasks.symmetry import SymmetryTask
+from jumpgen.wholebody.dynamic.tasks.task import AccelerationError, AccelerationTask
+
+__all__ = [
+    "AccelerationError",
+    "AccelerationTask",
+    "BaseLateralTask",
+    "ComAccelerationTask",
+    "FootPitchTask",
+    "JointTask",
+    "MomentumRateTask",
+    "SymmetryTask",
+    "TorqueEffortTask",
+]

@@ -1,0 +1,195 @@
+"""The Pinocchio quantities of one dynamic step, evaluated once and shared by tasks and limits.
+
+The decision variables of the step are ``x = [q̈ (nv), f (3 per closed contact point)]``
+(`DecisionLayout`). `DynamicModel.evaluate` computes, at ``(q, v)``, the mass matrix, the
+nonlinear effects, the contact Jacobians and their drifts, the COM and centroidal rows and the
+frame placements; `StepTerms` holds them for the tasks and constraints of that step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.robot import Robot
+from jumpgen.robot.model import BASE_NV
+
+#: Index of the angular y row in Pinocchio's 6-row centroidal momentum (linear, angular).
+ANGULAR_Y = 4
+
+
+@dataclass(frozen=True)
+class DecisionLayout:
+    """Where the unknowns of one step sit in ``x``.
+
+    Attributes:
+        nv: Size of Pinocchio's velocity (the accelerations come first).
+        n_contacts: Number of closed contact points (3 force components each, world frame).
+    """
+
+    nv: int
+    n_contacts: int
+
+    @property
+    def n_x(self) -> int:
+        """Number of unknowns."""
+        return self.nv + 3 * self.n_contacts
+
+    @property
+    def acc(self) -> slice:
+        """The joint accelerations q̈ (Pinocchio's v order)."""
+        return slice(0, self.nv)
+
+    def force(self, i: int) -> slice:
+        """The force (x, y, z) of the ``i``-th closed point [N]."""
+        return slice(self.nv + 3 * i, self.nv + 3 * i + 3)
+
+    @property
+    def forces(self) -> slice:
+        """All contact forces."""
+        return slice(self.nv, self.n_x)
+
+
+@dataclass(frozen=True)
+class StepTerms:
+    """The model at one ``(q, v)``.
+
+    Attributes:
+        q: Configuration.
+        v: Velocity.
+        layout: The unknowns' layout (closed points only).
+        closed: Indices into the robot's contact points (`Robot.point_frame_ids`) closed now.
+        M: Mass matrix, (nv, nv).
+        h: Nonlinear effects ``C v + g``, (nv,).
+        contact_jacobian: Per closed point, the linear Jacobian of its sphere centre (the
+            constrained point), world axes, (3 n_c, nv).
+        contact_drift: Its classical acceleration at q̈ = 0, (3 n_c,).
+        contact_position: The sphere centres, world [m], (n_c, 3).
+        force_jacobian: Per closed point, the Jacobian of the sphere's lowest point, where the
+            floor's force acts (``J_lin − [r]× J_ang``, r = (0, 0, −radius)), (3 n_c, nv).
+        com: COM, world [m], (3,).
+        com_velocity: Its velocity [m/s], (3,).
+        com_jacobian: ``J_G``, (3, nv).
+        com_drift: COM acceleration at q̈ = 0 [m/s²], (3,).
+        momentum_row: Row of the centroidal momentum matrix for L_y (about the COM), (nv,).
+        momentum_drift: ``(Ȧ_G v)_Ly`` [N·m].
+        L_y: Centroidal angular momentum about +y [kg·m²/s].
+        model: The Pinocchio model.
+        data: The Pinocchio data of this evaluation (frame placements, Jacobians; read only).
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    layout: DecisionLayout
+    closed: tuple[int, ...]
+    M: np.ndarray
+    h: np.ndarray
+    contact_jacobian: np.ndarray
+    contact_drift: np.ndarray
+    contact_position: np.ndarray
+    force_jacobian: np.ndarray
+    com: np.ndarray
+    com_velocity: np.ndarray
+    com_jacobian: np.ndarray
+    com_drift: np.ndarray
+    momentum_row: np.ndarray
+    momentum_drift: float
+    L_y: float
+    model: pin.Model
+    data: pin.Data
+
+    def frame_jacobian(self, frame_id: int) -> np.ndarray:
+        """The 6-row Jacobian of a frame, world-aligned axes at the frame (linear, angular)."""
+        return np.asarray(
+            pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED)
+        )
+
+    def frame_drift(self, frame_id: int) -> np.ndarray:
+        """The classical acceleration (linear, angular) of a frame at q̈ = 0, world axes."""
+        acc = pin.getFrameClassicalAcceleration(
+            self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED
+        )
+        return np.concatenate((acc.linear, acc.angular))
+
+    def frame_velocity(self, frame_id: int) -> np.ndarray:
+        """The velocity (linear, angular) of a frame, world axes."""
+        vel = pin.getFrameVelocity(self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED)
+        return np.concatenate((vel.linear, vel.angular))
+
+    def frame_rotation(self, frame_id: int) -> np.ndarray:
+        """The world rotation of a frame, (3, 3)."""
+        return np.asarray(self.data.oMf[frame_id].rotation)
+
+    def torques(self, x: np.ndarray) -> np.ndarray:
+        """Joint torques ``S (M q̈ + h − Σ J_fᵀ f)`` of a solution ``x`` [N·m], (nv − 6,)."""
+        gen = self.M @ x[self.layout.acc] + self.h - self.force_jacobian.T @ x[self.layout.forces]
+        return np.asarray(gen[BASE_NV:])
+
+
+def _skew(r: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+class DynamicModel:
+    """Evaluates `StepTerms` of one robot (its own Pinocchio data).
+
+    Args:
+        robot: The robot (its full Pinocchio model and contact points).
+    """
+
+    def __init__(self, robot: Robot) -> None:
+        self.model = robot.pin_model
+        self.data = self.model.createData()
+        self.point_frames = tuple(robot.point_frame_ids)
+        self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
+        self._zero = np.zeros(self.model.nv)
+
+    def evaluate(self, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> StepTerms:
+        """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed."""
+        model, data = self.model, self.data
+        pin.computeCentroidalMapTimeVariation(model, data, q, v)
+        row = np.array(data.Ag[ANGULAR_Y])
+        drift = float(data.dAg[ANGULAR_Y] @ v)
+        L_y = float(row @ v)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        h = np.array(pin.nonLinearEffects(model, data, q, v))
+        pin.forwardKinematics(model, data, q, v, self._zero)
+        pin.computeJointJacobians(model, data)
+        pin.updateFramePlacements(model, data)
+        com_jac = np.array(pin.jacobianCenterOfMass(model, data, False))
+        pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
+        n_c = len(closed)
+        Jc, Jf = np.zeros((3 * n_c, model.nv)), np.zeros((3 * n_c, model.nv))
+        dc, pc = np.zeros(3 * n_c), np.zeros((n_c, 3))
+        for i, point in enumerate(closed):
+            frame = self.point_frames[point]
+            J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+            Jc[3 * i : 3 * i + 3] = J[:3]
+            Jf[3 * i : 3 * i + 3] = J[:3] - self._offset_skew @ J[3:]
+            acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+            dc[3 * i : 3 * i + 3] = acc.linear
+            pc[i] = data.oMf[frame].translation
+        return StepTerms(
+            q=q,
+            v=v,
+            layout=DecisionLayout(model.nv, n_c),
+            closed=closed,
+            M=M,
+            h=h,
+            contact_jacobian=Jc,
+            contact_drift=dc,
+            contact_position=pc,
+            force_jacobian=Jf,
+            com=np.array(data.com[0]),
+            com_velocity=np.array(data.vcom[0]),
+            com_jacobian=com_jac,
+            com_drift=np.array(data.acom[0]),
+            momentum_row=row,
+            momentum_drift=drift,
+            L_y=L_y,
+            model=model,
+            data=data,
+        )
