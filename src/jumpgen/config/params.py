@@ -314,6 +314,14 @@ class DynamicParams:
     force_regularisation: float = param(
         1e-6, "weight of ‖f‖² (shares the load between the contact points)", "1/N²", gt=0, le=1.0
     )
+    torque_share: float = param(
+        0.9,
+        "the plan uses at most this share of each joint's torque limit (the rest is left to "
+        "the servo's feedback in the verification)",
+        "-",
+        gt=0,
+        le=1.0,
+    )
     braking_torque_share: float = param(
         0.5,
         "a joint must be able to brake before its range and velocity limits with this share "

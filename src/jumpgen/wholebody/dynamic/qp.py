@@ -6,8 +6,9 @@ gives a particular solution ``x_0`` and a basis ``Z`` of its null space (depende
 as a toe and a heel of one rigid foot both held along the foot's line, are dropped by the
 rank), so DAQP solves the strictly convex ``min ½ yᵀ Zᵀ H Z y + …`` s.t. ``G Z y ≤ h − G x_0``
 over ``y`` with inequalities only. When the limits contradict each other (a joint that cannot
-brake in time within its torque), the step is solved again without the lower tiers of
-`solve_step`'s ``tiers`` (the braking rows first) and the step records which tier held.
+brake in time within its torque), the step is solved again with the lower tiers of
+`solve_step`'s ``tiers`` soft (the braking rows first: each row may be crossed by a slack that
+costs `SLACK_WEIGHT` per unit squared), and the step records how many tiers held hard.
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ DUAL_TOL = 1e-9
 RANK_TOL = 1e-10
 #: DAQP's "infinite" lower bound of a one-sided row.
 INFINITY = 1e30
+#: Weight of a soft row's squared slack (in its unit: rad/s² for braking, N·m for torque).
+SLACK_WEIGHT = 1e6
 
 
 @dataclass(frozen=True)
@@ -52,7 +55,7 @@ class StepSolution:
 
     Attributes:
         x: The unknowns ``[q̈, f]``.
-        tiers_kept: How many of the inequality tiers held (all: every limit met).
+        tiers_kept: How many of the inequality tiers were hard (all: every limit met).
         equality_residual: ``max |A x − b|`` (the hard equalities' accuracy).
     """
 
@@ -84,14 +87,24 @@ def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _solve_reduced(
-    H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray
+    H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, n_soft: int
 ) -> np.ndarray | None:
+    """DAQP on ``y``; the last ``n_soft`` rows of ``G`` get slacks ``σ ≥ 0`` (`SLACK_WEIGHT`)."""
     if len(h) == 0:
         return np.asarray(np.linalg.solve(H, -g))
+    n = len(g)
+    if n_soft:
+        m = len(h)
+        H = np.block([[H, np.zeros((n, n_soft))], [np.zeros((n_soft, n)), SLACK_WEIGHT * np.eye(n_soft)]])
+        g = np.concatenate((g, np.zeros(n_soft)))
+        slack = np.zeros((m, n_soft))
+        slack[m - n_soft :] = -np.eye(n_soft)
+        G = np.vstack((np.hstack((G, slack)), np.hstack((np.zeros((n_soft, n)), -np.eye(n_soft)))))
+        h = np.concatenate((h, np.zeros(n_soft)))
     y, _, exitflag, _ = daqp.solve(
         H, g, G, h, np.full(len(h), -INFINITY), primal_tol=PRIMAL_TOL, dual_tol=DUAL_TOL
     )
-    return np.asarray(y) if exitflag == 1 else None
+    return np.asarray(y)[:n] if exitflag == 1 else None
 
 
 def solve_step(
@@ -100,12 +113,14 @@ def solve_step(
     tiers: Sequence[Constraint],
     regularisation: np.ndarray,
 ) -> StepSolution:
-    """Solve one step; the inequality ``tiers`` are dropped from the last while infeasible.
+    """Solve one step; while infeasible, the inequality ``tiers`` turn soft from the last.
 
     Args:
         rows: The tasks' cost rows.
         eq: The hard equalities.
-        tiers: Inequalities, most important first (e.g. friction, torque, braking).
+        tiers: Inequalities, most important first (e.g. friction, torque, braking); the
+            first is always hard, a later one soft (slacks weighted by `SLACK_WEIGHT`) when
+            the hard ones cannot all be met.
         regularisation: ``ε`` per unknown, (n_x,).
 
     Raises:
@@ -117,9 +132,11 @@ def solve_step(
     Hy = Z.T @ H @ Z
     Hy = 0.5 * (Hy + Hy.T)
     gy = Z.T @ (H @ x0 + g)
+    c = Constraint.stack(list(tiers))
+    Gy, hy = c.G @ Z, c.h - c.G @ x0
     for kept in range(len(tiers), 0, -1):
-        c = Constraint.stack(list(tiers[:kept]))
-        y = _solve_reduced(Hy, gy, c.G @ Z, c.h - c.G @ x0)
+        n_soft = sum(len(t.h) for t in tiers[kept:])
+        y = _solve_reduced(Hy, gy, Gy, hy, n_soft)
         if y is not None:
             x = x0 + Z @ y
             res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))

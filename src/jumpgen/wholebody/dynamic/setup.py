@@ -30,8 +30,8 @@ from jumpgen.wholebody.dynamic.tasks import (
 )
 from jumpgen.wholebody.dynamic.terms import DynamicModel
 
-#: Time constant of the contact drift correction [s] (`ContactAcceleration`).
-CONTACT_TIME_CONSTANT_S = 0.02
+#: Time constant of the contact offset correction [s] (`ContactAcceleration`).
+CONTACT_TIME_CONSTANT_S = 0.01
 #: ``ε`` of ``ε ‖q̈‖²`` in every step's cost (keeps the Hessian definite) [1/(rad/s²)²].
 ACCELERATION_REGULARISATION = 1e-8
 #: Added to ``feasibility.cop_margin_m`` in the QP, so the plan's check finds it inside [m].
@@ -166,12 +166,12 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     data = model.createData()
     pin.framesForwardKinematics(model, data, q0)
     feet = tuple(robot.pivot_frame_ids)
-    torque = TorqueLimit(robot.torque_limits_nm)
+    torque = TorqueLimit(dyn.torque_share * robot.torque_limits_nm)
     return DynamicSetup(
         model=DynamicModel(robot),
         q0=q0,
         eom=FloatingBaseDynamics(),
-        contact=ContactAcceleration(CONTACT_TIME_CONSTANT_S),
+        contact=ContactAcceleration(dt, CONTACT_TIME_CONSTANT_S),
         friction=FrictionPyramid(friction),
         cop=CentreOfPressure(cfg.feasibility.cop_margin_m + COP_EXTRA_MARGIN_M),
         flight_power=FlightPower(torque),

@@ -164,15 +164,11 @@ class DynamicStepper:
         torque = s.torque.compute_qp_inequalities(terms)
         braking = s.braking.compute_qp_inequalities(terms)
         if flight:
-            first = s.flight_power.compute_qp_inequalities(terms)
+            tiers = [torque, braking, s.flight_power.compute_qp_inequalities(terms)]
         else:
-            first = Constraint.stack(
-                [
-                    s.friction.compute_qp_inequalities(terms),
-                    s.cop.compute_qp_inequalities(terms),
-                ]
-            )
-        sol = solve_step(rows, eq, [first, torque, braking], s.regularisation(len(closed)))
+            contact = [s.friction.compute_qp_inequalities(terms), s.cop.compute_qp_inequalities(terms)]
+            tiers = [Constraint.stack(contact), torque, braking]
+        sol = solve_step(rows, eq, tiers, s.regularisation(len(closed)))
         active = bool(
             np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
             or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)

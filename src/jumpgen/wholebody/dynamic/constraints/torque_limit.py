@@ -9,20 +9,16 @@ from jumpgen.wholebody.dynamic.terms import StepTerms
 from jumpgen.wholebody.limits.limit import Constraint
 
 
-#: The QP keeps each torque within this share of its limit, so that the plan's check (which
-#: splits the same centroidal wrench over the points by its own least squares) finds it within.
-TORQUE_MARGIN = 0.995
-
-
 class TorqueLimit:
-    """Two rows per joint on the torque the equation of motion gives (`TORQUE_MARGIN`).
+    """Two rows per joint on the torque the equation of motion gives.
 
     Args:
-        limits_nm: Per joint (MJCF order), the actuator's force range bound [N·m].
+        limits_nm: Per joint (MJCF order), the torque the plan may use [N·m]: the actuator's
+            force range times ``dynamic.torque_share`` (the rest is the servo's feedback).
     """
 
     def __init__(self, limits_nm: np.ndarray) -> None:
-        self._limit = TORQUE_MARGIN * np.asarray(limits_nm, dtype=float)
+        self._limit = np.asarray(limits_nm, dtype=float)
 
     def torque_rows(self, terms: StepTerms) -> tuple[np.ndarray, np.ndarray]:
         """``(T, τ_0)`` with ``τ = T x + τ_0`` [N·m]: the joint rows of the equation of motion."""

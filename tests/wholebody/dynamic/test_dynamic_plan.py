@@ -1,0 +1,144 @@
+"""The dynamic resolution's plan against independent truth: Pinocchio's RNEA, Newton, MuJoCo.
+
+One Arm Swing plan with ``wholebody.method = "dynamic"`` (module scope) is checked for the
+equation of motion (RNEA to 1e-6), the ground force (Σ f = m (a_G + g), a_G from Pinocchio's
+COM acceleration), the friction pyramids and torque limits, contacts at rest (finite
+differences of the positions) and the torques against MuJoCo's `mj_inverse`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.experiments.pipeline import PlannedJump, plan_jump
+from jumpgen.planning.scenarios import Scenario
+from jumpgen.robot import Robot
+from jumpgen.robot.freejoint import pin_to_mj_qpos, pin_to_mj_qvel, quat_xyzw_to_matrix
+from jumpgen.vocabulary import GRAVITY_M_S2, Phase
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def dynamic_plan(robot: Robot) -> PlannedJump:
+    base = JumpgenConfig()
+    cfg = dataclasses.replace(
+        base, wholebody=dataclasses.replace(base.wholebody, method="dynamic")
+    )
+    return plan_jump(robot, cfg, Scenario.ARM_SWING)
+
+
+def _ground(plan: PlannedJump) -> np.ndarray:
+    return np.asarray(plan.trajectory.phase != Phase.FLIGHT)
+
+
+def _force_jacobians(robot: Robot, q: np.ndarray) -> list[np.ndarray]:
+    """Per contact point, the Jacobian of its sphere's lowest point (world axes)."""
+    model = robot.pin_model
+    data = model.createData()
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    out = []
+    for frame in robot.point_frame_ids:
+        J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+        r = np.array((0.0, 0.0, -robot.contact_radius_m))
+        skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+        out.append(J[:3] - skew @ J[3:])
+    return out
+
+
+def test_equation_of_motion_holds_against_rnea(robot: Robot, dynamic_plan: PlannedJump) -> None:
+    traj = dynamic_plan.trajectory
+    forces = traj.extras["contact_forces_world_n"]
+    torques = traj.extras["joint_torques_nm"]
+    model, data = robot.pin_model, robot.pin_model.createData()
+    worst, scale = 0.0, 0.0
+    for k in range(0, len(traj.t), 7):
+        gen = pin.rnea(model, data, traj.q[k], traj.v[k], traj.a[k]).copy()
+        for J, f in zip(_force_jacobians(robot, traj.q[k]), forces[k], strict=True):
+            gen -= J.T @ f
+        expected = np.concatenate((np.zeros(6), torques[k]))
+        worst = max(worst, float(np.max(np.abs(gen - expected))))
+        scale = max(scale, float(np.max(np.abs(torques[k]))))
+    assert scale > 50.0  # the legs carry the body: a real comparison
+    assert worst < 1e-6
+
+
+def test_contact_forces_carry_the_com_acceleration(
+    robot: Robot, dynamic_plan: PlannedJump
+) -> None:
+    traj = dynamic_plan.trajectory
+    forces = traj.extras["contact_forces_world_n"]
+    model, data = robot.pin_model, robot.pin_model.createData()
+    ground = np.flatnonzero(_ground(dynamic_plan))
+    assert len(ground) > 1000
+    for k in ground:
+        pin.centerOfMass(model, data, traj.q[k], traj.v[k], traj.a[k])
+        expected = robot.mass_kg * (data.acom[0] + np.array((0.0, 0.0, GRAVITY_M_S2)))
+        np.testing.assert_allclose(forces[k].sum(axis=0), expected, atol=1e-6)
+
+
+def test_forces_in_their_pyramids_and_torques_within_limits(
+    robot: Robot, dynamic_plan: PlannedJump
+) -> None:
+    traj = dynamic_plan.trajectory
+    f = traj.extras["contact_forces_world_n"]
+    mu = robot.contact_friction[None, :]
+    assert np.all(f[..., 2] >= -1e-9)
+    assert np.all(np.abs(f[..., 0]) <= mu * f[..., 2] + 1e-9)
+    assert np.all(np.abs(f[..., 1]) <= mu * f[..., 2] + 1e-9)
+    assert np.all(np.abs(traj.extras["joint_torques_nm"]) <= robot.torque_limits_nm + 1e-9)
+    kinds = {v.kind for v in dynamic_plan.feasibility.violations}
+    assert not kinds & {"torque", "pull", "friction"}  # the plan's own check agrees
+
+
+def test_closed_contacts_do_not_move(robot: Robot, dynamic_plan: PlannedJump) -> None:
+    traj = dynamic_plan.trajectory
+    loaded = np.abs(traj.extras["contact_forces_world_n"][..., 2]) > 0.0
+    points = np.array([robot.contact_points_world(q) for q in traj.q])
+    dt = float(traj.t[1] - traj.t[0])
+    speed = np.linalg.norm(np.diff(points, axis=0), axis=2) / dt
+    both = loaded[:-1] & loaded[1:]
+    assert both.sum() > 1000
+    assert np.max(speed[both]) < 5e-3  # [m/s]: against ~1 m/s of the body
+    first = np.argmax(loaded, axis=0)
+    for i in range(points.shape[1]):
+        held = np.flatnonzero(loaded[:, i])
+        drift = np.linalg.norm(points[held, i] - points[first[i], i], axis=1)
+        assert np.max(drift) < 5e-4  # [m]
+
+
+def test_torques_agree_with_mujoco_inverse(robot: Robot, dynamic_plan: PlannedJump) -> None:
+    traj = dynamic_plan.trajectory
+    forces = traj.extras["contact_forces_world_n"]
+    torques = traj.extras["joint_torques_nm"]
+    model = mujoco.MjModel.from_xml_path(str(robot.spec.mjcf_path))
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    data = mujoco.MjData(model)
+    worst, scale = 0.0, 0.0
+    for k in range(0, len(traj.t), 11):
+        q, v, a = traj.q[k], traj.v[k], traj.a[k]
+        R = quat_xyzw_to_matrix(q[3:7])
+        qacc = a.copy()  # the base's world linear acceleration: d/dt (R v_local)
+        qacc[:3] = R @ (a[:3] + np.cross(v[3:6], v[:3]))
+        data.qpos[:], data.qvel[:], data.qacc[:] = pin_to_mj_qpos(q), pin_to_mj_qvel(q, v), qacc
+        mujoco.mj_inverse(model, data)
+        # qfrc_inverse = M q̈ + c − passive (the joints' damping): add the passive part back
+        inverse = data.qfrc_inverse + data.qfrc_passive
+        for site, f in zip(robot.foot.sites, forces[k], strict=True):
+            sid = model.site(site).id
+            point = data.site_xpos[sid] - [0.0, 0.0, robot.contact_radius_m]
+            jac = np.zeros((3, model.nv))
+            mujoco.mj_jac(model, data, jac, None, point, int(model.site_bodyid[sid]))
+            inverse -= jac.T @ f
+        worst = max(worst, float(np.max(np.abs(inverse[6:] - torques[k]))))
+        worst = max(worst, float(np.max(np.abs(inverse[:6]))))
+        scale = max(scale, float(np.max(np.abs(torques[k]))))
+    assert scale > 50.0
+    assert worst < 1e-6 * scale
