@@ -339,8 +339,7 @@ class DynamicParams:
     )
     takeoff_force_n: float = param(
         1.0,
-        "take-off: the planned vertical contact forces sum to at most this after the lowest "
-        "point",
+        "take-off: the planned vertical contact forces sum to at most this after the lowest point",
         "N",
         ge=0,
         le=1000.0,

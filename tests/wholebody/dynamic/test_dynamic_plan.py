@@ -28,9 +28,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def dynamic_plan(robot: Robot) -> PlannedJump:
     base = JumpgenConfig()
-    cfg = dataclasses.replace(
-        base, wholebody=dataclasses.replace(base.wholebody, method="dynamic")
-    )
+    cfg = dataclasses.replace(base, wholebody=dataclasses.replace(base.wholebody, method="dynamic"))
     return plan_jump(robot, cfg, Scenario.ARM_SWING)
 
 
@@ -70,9 +68,7 @@ def test_equation_of_motion_holds_against_rnea(robot: Robot, dynamic_plan: Plann
     assert worst < 1e-6
 
 
-def test_contact_forces_carry_the_com_acceleration(
-    robot: Robot, dynamic_plan: PlannedJump
-) -> None:
+def test_contact_forces_carry_the_com_acceleration(robot: Robot, dynamic_plan: PlannedJump) -> None:
     traj = dynamic_plan.trajectory
     forces = traj.extras["contact_forces_world_n"]
     model, data = robot.pin_model, robot.pin_model.createData()

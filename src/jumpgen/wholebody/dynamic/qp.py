@@ -30,8 +30,10 @@ DUAL_TOL = 1e-9
 RANK_TOL = 1e-10
 #: DAQP's "infinite" lower bound of a one-sided row.
 INFINITY = 1e30
+#: DAQP's iteration limit (a soft step has one slack per row of its soft tiers).
+ITERATION_LIMIT = 20000
 #: Weight of a soft row's squared slack (in its unit: rad/s² for braking, N·m for torque).
-SLACK_WEIGHT = 1e6
+SLACK_WEIGHT = 1e4
 
 
 @dataclass(frozen=True)
@@ -95,14 +97,23 @@ def _solve_reduced(
     n = len(g)
     if n_soft:
         m = len(h)
-        H = np.block([[H, np.zeros((n, n_soft))], [np.zeros((n_soft, n)), SLACK_WEIGHT * np.eye(n_soft)]])
+        H = np.block(
+            [[H, np.zeros((n, n_soft))], [np.zeros((n_soft, n)), SLACK_WEIGHT * np.eye(n_soft)]]
+        )
         g = np.concatenate((g, np.zeros(n_soft)))
         slack = np.zeros((m, n_soft))
         slack[m - n_soft :] = -np.eye(n_soft)
         G = np.vstack((np.hstack((G, slack)), np.hstack((np.zeros((n_soft, n)), -np.eye(n_soft)))))
         h = np.concatenate((h, np.zeros(n_soft)))
     y, _, exitflag, _ = daqp.solve(
-        H, g, G, h, np.full(len(h), -INFINITY), primal_tol=PRIMAL_TOL, dual_tol=DUAL_TOL
+        H,
+        g,
+        G,
+        h,
+        np.full(len(h), -INFINITY),
+        primal_tol=PRIMAL_TOL,
+        dual_tol=DUAL_TOL,
+        iter_limit=ITERATION_LIMIT,
     )
     return np.asarray(y)[:n] if exitflag == 1 else None
 

@@ -35,7 +35,9 @@ def _held(s: Samples) -> Samples:
     return Samples(np.full_like(s.pos, s.pos[0]), np.zeros_like(s.vel), np.zeros_like(s.acc))
 
 
-def sample_dynamic_references(refs: References, rate_hz: float, hold_arms: bool) -> DynamicReferences:
+def sample_dynamic_references(
+    refs: References, rate_hz: float, hold_arms: bool
+) -> DynamicReferences:
     """Sample ``refs`` every ``1 / rate_hz`` from 0 to the planned take-off (inclusive)."""
     n = int(np.floor(refs.phase_plan.t_takeoff * rate_hz + 1e-9)) + 1
     t = np.arange(n) / rate_hz

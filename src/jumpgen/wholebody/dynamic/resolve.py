@@ -91,7 +91,7 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
     n = len(run.t)
     ground = np.arange(n) < k_to
     ref_com = np.full((n, 2), np.nan)
-    ref_com[ground] = samples.com.pos[: k_to]
+    ref_com[ground] = samples.com.pos[:k_to]
     err = np.where(ground[:, None], run.com_error, np.nan)
     return JointTrajectory(
         t=run.t,

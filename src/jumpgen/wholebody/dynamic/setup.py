@@ -153,7 +153,9 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     q_idx = BASE_NQ + np.arange(robot.dof)
     v_idx = BASE_NV + np.arange(robot.dof)
     arm_joints = [
-        (robot.joint_index(n), k) for k, r in enumerate(ARM_ROLES) for n in robot.role_joint_names[r]
+        (robot.joint_index(n), k)
+        for k, r in enumerate(ARM_ROLES)
+        for n in robot.role_joint_names[r]
     ]
     arm_j = [j for j, _ in arm_joints]
     pitch = {robot.joint_index(n) for r in ROLES for n in robot.role_joint_names[r]}
@@ -219,7 +221,10 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             "flight", q_idx, v_idx, max(dyn.lateral_weight, 1e-12), dyn.flight_frequency_rad_s
         ),
         effort=TorqueEffortTask(
-            torque, robot.torque_limits_nm, _joint_weights(robot, cfg), max(dyn.effort_weight, 1e-12)
+            torque,
+            robot.torque_limits_nm,
+            _joint_weights(robot, cfg),
+            max(dyn.effort_weight, 1e-12),
         ),
         force_regularisation=dyn.force_regularisation,
         mirror_pairs=tuple(pairs),

@@ -13,12 +13,13 @@ stance within their limits for ``wholebody.flight_duration_s``.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
+from jumpgen.errors import WholeBodyError
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
 from jumpgen.wholebody.dynamic.constraints import Equality
@@ -101,7 +102,8 @@ class DynamicStepper:
     def __init__(self, setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan) -> None:
         self.s, self.refs, self.plan = setup, refs, plan
 
-    def _closed(self, t: float) -> tuple[int, ...]:
+    def closed_at(self, t: float) -> tuple[int, ...]:
+        """The robot's contact points (indices) closed at ``t`` by the phase plan [s]."""
         seg = self.plan.segment_at(t)
         if seg.kind is not SegmentKind.GROUND:
             return ()
@@ -166,7 +168,10 @@ class DynamicStepper:
         if flight:
             tiers = [torque, braking, s.flight_power.compute_qp_inequalities(terms)]
         else:
-            contact = [s.friction.compute_qp_inequalities(terms), s.cop.compute_qp_inequalities(terms)]
+            contact = [
+                s.friction.compute_qp_inequalities(terms),
+                s.cop.compute_qp_inequalities(terms),
+            ]
             tiers = [Constraint.stack(contact), torque, braking]
         sol = solve_step(rows, eq, tiers, s.regularisation(len(closed)))
         active = bool(
@@ -192,92 +197,125 @@ def _largest(err: np.ndarray | None) -> float:
     return float(np.max(np.abs(err))) if err is not None and len(err) else float("nan")
 
 
-def _ground_peaks(setup: DynamicSetup, rec: dict[str, list]) -> np.ndarray:
+def _ground_peaks(setup: DynamicSetup, rec: _Recorder) -> np.ndarray:
     """Per joint, the ground phase's peak |τ q̇| (the larger of it and its mirror) [W]."""
-    tau, v = np.array(rec["tau"][:-1]), np.array(rec["v"][:-1])[:, BASE_NV:]
-    peak = np.max(np.abs(tau * v), axis=0) * FLIGHT_POWER_SHARE
+    tau, v = np.array(rec.torques[:-1]), np.array(rec.v[:-1])[:, BASE_NV:]
+    peak: np.ndarray = np.max(np.abs(tau * v), axis=0) * FLIGHT_POWER_SHARE
     for a, b in setup.mirror_pairs:
         peak[a] = peak[b] = max(peak[a], peak[b])
     return peak
 
 
+@dataclass
+class _Recorder:
+    """The per-step rows of a `DynamicRun`, appended as the loop goes."""
+
+    q: list[np.ndarray] = field(default_factory=list)
+    v: list[np.ndarray] = field(default_factory=list)
+    a: list[np.ndarray] = field(default_factory=list)
+    forces: list[np.ndarray] = field(default_factory=list)
+    torques: list[np.ndarray] = field(default_factory=list)
+    com: list[np.ndarray] = field(default_factory=list)
+    com_error: list[np.ndarray] = field(default_factory=list)
+    L_y: list[float] = field(default_factory=list)
+    L_y_error: list[float] = field(default_factory=list)
+    arm_error: list[float] = field(default_factory=list)
+    foot_error: list[float] = field(default_factory=list)
+    closed: list[np.ndarray] = field(default_factory=list)
+    contact_drift: list[float] = field(default_factory=list)
+    limit_active: list[bool] = field(default_factory=list)
+    tiers_kept: list[int] = field(default_factory=list)
+    equality_residual: list[float] = field(default_factory=list)
+    anchors: dict[int, np.ndarray] = field(default_factory=dict)
+
+    def add(self, q: np.ndarray, v: np.ndarray, step: _Step, n_points: int) -> None:
+        """Record one solved step at ``(q, v)``."""
+        terms = step.terms
+        forces = np.zeros((n_points, 3))
+        mask = np.zeros(n_points, dtype=bool)
+        self.anchors = {
+            p: self.anchors.get(p, terms.contact_position[i].copy())
+            for i, p in enumerate(terms.closed)
+        }
+        drift = 0.0
+        for i, p in enumerate(terms.closed):
+            forces[p], mask[p] = step.x[terms.layout.force(i)], True
+            drift = max(drift, float(np.linalg.norm(terms.contact_position[i] - self.anchors[p])))
+        self.q.append(q.copy())
+        self.v.append(v.copy())
+        self.a.append(step.x[terms.layout.acc].copy())
+        self.forces.append(forces)
+        self.torques.append(step.torques)
+        self.com.append(terms.com)
+        self.com_error.append(step.com_error)
+        self.L_y.append(terms.L_y)
+        self.L_y_error.append(step.L_error)
+        self.arm_error.append(step.arm_error)
+        self.foot_error.append(step.foot_error)
+        self.closed.append(mask)
+        self.contact_drift.append(drift)
+        self.limit_active.append(step.active)
+        self.tiers_kept.append(step.tiers)
+        self.equality_residual.append(step.residual)
+
+    def run(self, dt: float, takeoff_index: int) -> DynamicRun:
+        """The recorded rows as a `DynamicRun`."""
+        return DynamicRun(
+            t=np.arange(len(self.q)) * dt,
+            q=np.array(self.q),
+            v=np.array(self.v),
+            a=np.array(self.a),
+            forces=np.array(self.forces),
+            torques=np.array(self.torques),
+            com=np.array(self.com),
+            com_error=np.array(self.com_error),
+            L_y=np.array(self.L_y),
+            L_y_error=np.array(self.L_y_error),
+            arm_error=np.array(self.arm_error),
+            foot_error=np.array(self.foot_error),
+            closed=np.array(self.closed),
+            contact_drift=np.array(self.contact_drift),
+            limit_active=np.array(self.limit_active),
+            tiers_kept=np.array(self.tiers_kept),
+            equality_residual=np.array(self.equality_residual),
+            takeoff_index=takeoff_index,
+        )
+
+
 def integrate(
     setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan, cfg: JumpgenConfig
 ) -> DynamicRun:
-    """Integrate the dynamic resolution from the stance through take-off and the flight."""
+    """Integrate the dynamic resolution from the stance through take-off and the flight.
+
+    The ground steps are those before the planned take-off (the last reference sample) while
+    the contacts push; the flight lasts ``wholebody.flight_duration_s`` after the take-off.
+    """
     dt = 1.0 / cfg.wholebody.rate_hz
     n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
     stepper = DynamicStepper(setup, refs, plan)
     model = setup.model.model
-    n_points = len(setup.point_names)
+    n_points, n_ground = len(setup.point_names), len(refs.t)
     q, v = setup.q0.copy(), np.zeros(model.nv)
-    t_lowest = plan.t_lowest
-    rec: dict[str, list] = {k: [] for k in ("q", "v", "a", "f", "tau", "com", "ce", "L", "Le", "ae", "fe", "closed", "drift", "active", "tiers", "res")}
-    takeoff = -1
-    anchors: dict[int, np.ndarray] = {}
-    n_ground = len(refs.t)
-    k = 0
+    rec = _Recorder()
+    takeoff, k = -1, 0
     while True:
-        t = k * dt
-        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper._closed(t)
-        if takeoff < 0 and not closed:
+        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k * dt)
+        if takeoff < 0 and not closed:  # the planned take-off, the contacts still pushing
             takeoff = k
             setup.flight_power.set_target(_ground_peaks(setup, rec))
         step = stepper.solve(k, q, v, closed)
-        if closed and t >= t_lowest:
-            fz = step.x[model.nv + 2 :: 3]
-            if float(np.sum(fz)) <= cfg.dynamic.takeoff_force_n:
-                takeoff, closed = k, ()
+        if closed and k * dt >= plan.t_lowest:
+            f_z = float(np.sum(step.x[step.terms.layout.forces][2::3]))
+            if f_z <= cfg.dynamic.takeoff_force_n:  # the floor stops pushing: take off here
+                takeoff = k
                 setup.flight_power.set_target(_ground_peaks(setup, rec))
-                step = stepper.solve(k, q, v, closed)
-        terms = step.terms
-        forces = np.zeros((n_points, 3))
-        for i, p in enumerate(terms.closed):
-            forces[p] = step.x[terms.layout.force(i)]
-        for i, p in enumerate(terms.closed):
-            anchors.setdefault(p, terms.contact_position[i].copy())
-        for p in list(anchors):
-            if p not in terms.closed:
-                del anchors[p]
-        drift = max(
-            (float(np.linalg.norm(terms.contact_position[i] - anchors[p])) for i, p in enumerate(terms.closed)),
-            default=0.0,
-        )
-        mask = np.zeros(n_points, dtype=bool)
-        mask[list(terms.closed)] = True
-        for key, val in (
-            ("q", q.copy()), ("v", v.copy()), ("a", step.x[: model.nv].copy()), ("f", forces),
-            ("tau", step.torques), ("com", terms.com), ("ce", step.com_error), ("L", terms.L_y),
-            ("Le", step.L_error), ("ae", step.arm_error), ("fe", step.foot_error),
-            ("closed", mask), ("drift", drift), ("active", step.active), ("tiers", step.tiers),
-            ("res", step.residual),
-        ):
-            rec[key].append(val)
+                step = stepper.solve(k, q, v, ())
+        rec.add(q, v, step, n_points)
         if takeoff >= 0 and k - takeoff + 1 >= n_flight:
             break
         v = v + step.x[: model.nv] * dt
         q = pin.integrate(model, q, v * dt)
         k += 1
     if takeoff < 1:
-        takeoff = max(takeoff, 1)
-    arr = {key: np.array(val) for key, val in rec.items()}
-    return DynamicRun(
-        t=np.arange(len(arr["q"])) * dt,
-        q=arr["q"],
-        v=arr["v"],
-        a=arr["a"],
-        forces=arr["f"],
-        torques=arr["tau"],
-        com=arr["com"],
-        com_error=arr["ce"],
-        L_y=arr["L"],
-        L_y_error=arr["Le"],
-        arm_error=arr["ae"],
-        foot_error=arr["fe"],
-        closed=arr["closed"],
-        contact_drift=arr["drift"],
-        limit_active=arr["active"],
-        tiers_kept=arr["tiers"],
-        equality_residual=arr["res"],
-        takeoff_index=takeoff,
-    )
+        raise WholeBodyError("dynamic resolution: no ground step before the take-off")
+    return rec.run(dt, takeoff)

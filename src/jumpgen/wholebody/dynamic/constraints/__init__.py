@@ -1,9 +1,10 @@
 """The hard constraints of the dynamic step: equalities ``A x = b`` and limits ``G x ≤ h``.
 
 Each module is one constraint: `equation_of_motion` (the floating-base rows), `contact`
-(closed points do not accelerate), `centre_of_pressure` (the heel-toe margin), `friction` (unilateral forces in the linearised pyramid),
-`torque_limit`, `flight_power` (no joint above its ground peak in flight), `joint_braking` (velocity and range kept by accelerations that can still
-brake in time). An equality is an `Equality`; an inequality is the `Constraint` of
+(closed points do not move), `centre_of_pressure` (the heel-toe margin), `friction`
+(unilateral forces in the linearised pyramid), `torque_limit`, `flight_power` (no joint above
+its ground peak in flight), `joint_braking` (velocity and range kept by accelerations that can
+still brake in time). An equality is an `Equality`; an inequality is the `Constraint` of
 `jumpgen.wholebody.limits`, over the dynamic step's unknowns ``x = [q̈, f]``.
 """
 

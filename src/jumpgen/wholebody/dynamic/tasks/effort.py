@@ -38,7 +38,7 @@ class TorqueEffortTask(AccelerationTask):
     def compute_jacobian(self, terms: StepTerms) -> np.ndarray:
         """The scaled torque rows against ``x``."""
         T, _ = self._torque.torque_rows(terms)
-        return self._scale[:, None] * T
+        return np.asarray(self._scale[:, None] * T)
 
     def compute_error(self, terms: StepTerms) -> AccelerationError:
         """No position error; the commanded rows cancel the torque's constant part."""

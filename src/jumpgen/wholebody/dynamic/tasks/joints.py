@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 
 from jumpgen.wholebody.dynamic.tasks.task import (
@@ -34,8 +32,8 @@ class JointTask(AccelerationTask):
     def __init__(
         self,
         name: str,
-        q_idx: Sequence[int],
-        v_idx: Sequence[int],
+        q_idx: np.ndarray,
+        v_idx: np.ndarray,
         cost: float,
         frequency_rad_s: float,
     ) -> None:
