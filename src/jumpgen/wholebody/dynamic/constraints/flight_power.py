@@ -14,6 +14,9 @@ from jumpgen.wholebody.dynamic.constraints.torque_limit import TorqueLimit
 from jumpgen.wholebody.dynamic.terms import StepTerms
 from jumpgen.wholebody.limits.limit import Constraint
 
+#: Added to a joint's peak when its rows are scaled by it [W].
+POWER_SCALE_FLOOR_W = 1.0
+
 
 class FlightPower:
     """``±q̇_j τ_j(x) ≤ P_j`` per joint.
@@ -31,11 +34,15 @@ class FlightPower:
         self._peak = np.asarray(peak_w, dtype=float)
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
-        """Two rows per joint."""
+        """Two rows per joint, each over ``P_j + POWER_SCALE_FLOOR_W``.
+
+        A soft row's slack is then a share of the joint's own peak: an arm that hardly moved
+        on the ground is not let off by the watts a leg needs.
+        """
         T, tau0 = self._torque.torque_rows(terms)
-        w = terms.v[BASE_NV:]
+        scale = 1.0 / (self._peak + POWER_SCALE_FLOOR_W)
+        w = terms.v[BASE_NV:] * scale
         rows = w[:, None] * T
         p0 = w * tau0
-        return Constraint(
-            np.vstack((rows, -rows)), np.concatenate((self._peak - p0, self._peak + p0))
-        )
+        peak = self._peak * scale
+        return Constraint(np.vstack((rows, -rows)), np.concatenate((peak - p0, peak + p0)))
