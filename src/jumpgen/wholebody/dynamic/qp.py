@@ -1,7 +1,7 @@
 """The QP of one dynamic step: weighted tasks, hard equalities and limits, solved by DAQP.
 
 ``min Σ_i c_i ‖J_i x − r_i‖² + ε ‖x‖²``  s.t.  ``A x = b`` (equation of motion, contacts),
-``G x ≤ h`` (friction, torque, braking). The equalities are eliminated first: an SVD of ``A``
+``G x ≤ h`` (friction, torque, braking). The equalities are eliminated first: a pivoted QR of ``Aᵀ``
 gives a particular solution ``x_0`` and a basis ``Z`` of its null space (dependent rows, such
 as a toe and a heel of one rigid foot both held along the foot's line, are dropped by the
 rank), so DAQP solves the strictly convex ``min ½ yᵀ Zᵀ H Z y + …`` s.t. ``G Z y ≤ h − G x_0``
@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import daqp
 import numpy as np
+import scipy.linalg
 
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.dynamic.constraints.equality import Equality
@@ -70,22 +71,28 @@ def cost_matrices(
     rows: Sequence[CostRows], n_x: int, regularisation: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(H, g)`` of ``½ xᵀ H x + gᵀ x`` (twice the weighted squares, the constant dropped)."""
-    H = np.diag(2.0 * regularisation)
-    g = np.zeros(n_x)
-    for row in rows:
-        H += 2.0 * row.cost * row.J.T @ row.J
-        g -= 2.0 * row.cost * row.J.T @ row.r
-    return H, g
+    scale = [np.sqrt(2.0 * row.cost) for row in rows]
+    J = np.vstack([w * row.J for w, row in zip(scale, rows, strict=True)])
+    r = np.concatenate([w * row.r for w, row in zip(scale, rows, strict=True)])
+    H = J.T @ J
+    H[np.diag_indices(n_x)] += 2.0 * regularisation
+    return H, -(J.T @ r)
 
 
 def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(x_0, Z)``: the minimum-norm solution of ``A x = b`` and a basis of ``ker A``."""
+    """``(x_0, Z)``: a solution of ``A x = b`` and an orthonormal basis of ``ker A``.
+
+    A QR factorisation of ``Aᵀ`` with column pivoting (LAPACK ``geqp3``) reveals the rank:
+    the dependent rows are left out (`RANK_TOL`).
+    """
     if len(eq.b) == 0:
         return np.zeros(n_x), np.eye(n_x)
-    U, s, Vt = np.linalg.svd(eq.A, full_matrices=True)
-    rank = int(np.sum(s > RANK_TOL * s[0]))
-    x0 = Vt[:rank].T @ ((U[:, :rank].T @ eq.b) / s[:rank])
-    return x0, Vt[rank:].T
+    Q, R, perm = scipy.linalg.qr(eq.A.T, pivoting=True)
+    d = np.abs(np.diag(R))
+    rank = int(np.sum(d > RANK_TOL * d[0]))
+    # Aᵀ P = Q R: the first `rank` pivoted rows of A span its row space
+    y = scipy.linalg.solve_triangular(R[:rank, :rank], eq.b[perm[:rank]], trans="T")
+    return Q[:, :rank] @ y, Q[:, rank:]
 
 
 def _solve_reduced(

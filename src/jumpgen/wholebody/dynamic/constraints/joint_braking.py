@@ -16,6 +16,9 @@ from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.wholebody.dynamic.terms import StepTerms
 from jumpgen.wholebody.limits.limit import Constraint
 
+#: A range end farther than this is treated as this far (an unlimited joint: no range bound) [rad].
+_ROOM_CAP_RAD = 1e6
+
 
 class JointBraking:
     """Bounds on each joint's q̈ from its range, velocity limit and braking acceleration.
@@ -42,11 +45,11 @@ class JointBraking:
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) joint accelerations [rad/s²] at joint angles ``q`` and rates ``v``."""
         b, dt = self._b, self._dt
-        with np.errstate(invalid="ignore"):  # an infinite range: sqrt(inf) = inf
-            up = -b * dt + np.sqrt((b * dt) ** 2 + 2 * b * np.maximum(self._hi - q, 0.0))
-            down = -b * dt + np.sqrt((b * dt) ** 2 + 2 * b * np.maximum(q - self._lo, 0.0))
-        v_up = np.minimum(self._vmax, np.nan_to_num(up, nan=np.inf))
-        v_down = np.minimum(self._vmax, np.nan_to_num(down, nan=np.inf))
+        bdt2 = (b * dt) ** 2
+        room_up = np.maximum(np.minimum(self._hi - q, _ROOM_CAP_RAD), 0.0)
+        room_down = np.maximum(np.minimum(q - self._lo, _ROOM_CAP_RAD), 0.0)
+        v_up = np.minimum(self._vmax, np.sqrt(bdt2 + 2 * b * room_up) - b * dt)
+        v_down = np.minimum(self._vmax, np.sqrt(bdt2 + 2 * b * room_down) - b * dt)
         return (-v_down - v) / dt, (v_up - v) / dt
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
