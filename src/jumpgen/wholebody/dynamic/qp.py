@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import daqp
 import numpy as np
-import scipy.linalg
+from scipy.linalg import lapack
 
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.dynamic.constraints.equality import Equality
@@ -31,6 +31,7 @@ DUAL_TOL = 1e-9
 RANK_TOL = 1e-10
 #: DAQP's "infinite" lower bound of a one-sided row.
 INFINITY = 1e30
+_GEQP3, _ORGQR, _TRTRS = lapack.dgeqp3, lapack.dorgqr, lapack.dtrtrs
 #: DAQP's iteration limit (a soft step has one slack per row of its soft tiers).
 ITERATION_LIMIT = 20000
 #: Weight of a soft row's squared slack (in its unit: rad/s² for braking, N·m for torque).
@@ -80,18 +81,24 @@ def cost_matrices(
 
 
 def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(x_0, Z)``: a solution of ``A x = b`` and an orthonormal basis of ``ker A``.
+    """``(x_0, Z)``: the minimum-norm solution of ``A x = b`` and an orthonormal basis of ``ker A``.
 
-    A QR factorisation of ``Aᵀ`` with column pivoting (LAPACK ``geqp3``) reveals the rank:
-    the dependent rows are left out (`RANK_TOL`).
+    A QR factorisation of ``Aᵀ`` with column pivoting (LAPACK ``dgeqp3``, called directly: the
+    wrapper's checks cost more than the factorisation at this size) reveals the rank: the
+    dependent rows are left out (`RANK_TOL`).
     """
-    if len(eq.b) == 0:
+    m = len(eq.b)
+    if m == 0:
         return np.zeros(n_x), np.eye(n_x)
-    Q, R, perm = scipy.linalg.qr(eq.A.T, pivoting=True)
-    d = np.abs(np.diag(R))
+    qr, perm, tau, _, _ = _GEQP3(np.array(eq.A.T, order="F"))
+    perm = perm - 1  # LAPACK's pivots count from 1
+    d = np.abs(np.diag(qr[:m, :m]))
     rank = int(np.sum(d > RANK_TOL * d[0]))
-    # Aᵀ P = Q R: the first `rank` pivoted rows of A span its row space
-    y = scipy.linalg.solve_triangular(R[:rank, :rank], eq.b[perm[:rank]], trans="T")
+    full = np.zeros((n_x, n_x), order="F")
+    full[:, :m] = qr
+    Q, _, _ = _ORGQR(full, tau)
+    # Aᵀ P = Q R: the first `rank` pivoted rows of A span its row space; Rᵀ y = b_P
+    y, _ = _TRTRS(qr[:rank, :rank], eq.b[perm[:rank]], trans=1)
     return Q[:, :rank] @ y, Q[:, rank:]
 
 

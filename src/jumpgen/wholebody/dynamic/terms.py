@@ -76,6 +76,8 @@ class StepTerms:
         momentum_row: Row of the centroidal momentum matrix for L_y (about the COM), (nv,).
         momentum_drift: ``(Ȧ_G v)_Ly`` [N·m].
         L_y: Centroidal angular momentum about +y [kg·m²/s].
+        torque_map: ``T`` of the joint torques ``τ = T x + h_joints`` (the joint rows of the
+            equation of motion), (nv − 6, n_x).
         model: The Pinocchio model.
         data: The Pinocchio data of this evaluation (frame placements, Jacobians; read only).
     """
@@ -97,6 +99,7 @@ class StepTerms:
     momentum_row: np.ndarray
     momentum_drift: float
     L_y: float
+    torque_map: np.ndarray
     model: pin.Model
     data: pin.Data
 
@@ -124,8 +127,7 @@ class StepTerms:
 
     def torques(self, x: np.ndarray) -> np.ndarray:
         """Joint torques ``S (M q̈ + h − Σ J_fᵀ f)`` of a solution ``x`` [N·m], (nv − 6,)."""
-        gen = self.M @ x[self.layout.acc] + self.h - self.force_jacobian.T @ x[self.layout.forces]
-        return np.asarray(gen[BASE_NV:])
+        return np.asarray(self.torque_map @ x + self.h[BASE_NV:])
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
@@ -145,6 +147,7 @@ class DynamicModel:
         self.point_frames = tuple(robot.point_frame_ids)
         self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
         self._zero = np.zeros(self.model.nv)
+        self._lower = np.tril_indices(self.model.nv, -1)
 
     def evaluate(self, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> StepTerms:
         """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed."""
@@ -153,8 +156,8 @@ class DynamicModel:
         row = np.array(data.Ag[ANGULAR_Y])
         drift = float(data.dAg[ANGULAR_Y] @ v)
         L_y = float(row @ v)
-        M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T
+        M = np.array(pin.crba(model, data, q))
+        M[self._lower] = M.T[self._lower]  # crba fills the upper triangle
         h = np.array(pin.nonLinearEffects(model, data, q, v))
         pin.forwardKinematics(model, data, q, v, self._zero)
         pin.computeJointJacobians(model, data)
@@ -172,6 +175,7 @@ class DynamicModel:
             acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
             dc[3 * i : 3 * i + 3] = acc.linear
             pc[i] = data.oMf[frame].translation
+        torque_map = np.hstack((M[BASE_NV:], -Jf[:, BASE_NV:].T))
         return StepTerms(
             q=q,
             v=v,
@@ -190,6 +194,7 @@ class DynamicModel:
             momentum_row=row,
             momentum_drift=drift,
             L_y=L_y,
+            torque_map=torque_map,
             model=model,
             data=data,
         )

@@ -22,11 +22,7 @@ class TorqueLimit:
 
     def torque_rows(self, terms: StepTerms) -> tuple[np.ndarray, np.ndarray]:
         """``(T, τ_0)`` with ``τ = T x + τ_0`` [N·m]: the joint rows of the equation of motion."""
-        lay = terms.layout
-        T = np.zeros((lay.nv - BASE_NV, lay.n_x))
-        T[:, lay.acc] = terms.M[BASE_NV:]
-        T[:, lay.forces] = -terms.force_jacobian[:, BASE_NV:].T
-        return T, terms.h[BASE_NV:]
+        return terms.torque_map, terms.h[BASE_NV:]
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
         """``τ ≤ τ_max`` and ``−τ ≤ τ_max``."""
