@@ -16,6 +16,9 @@ from jumpgen.wholebody.limits.limit import Constraint
 
 #: Added to a joint's peak when its rows are scaled by it [W].
 POWER_SCALE_FLOOR_W = 1.0
+#: The scaled rows times this: a soft row's slack of 1 % of the peak then costs as much as a
+#: braking row's of 1 rad/s² (`jumpgen.wholebody.dynamic.qp.SLACK_WEIGHT` on both).
+POWER_ROW_SCALE = 100.0
 
 
 class FlightPower:
@@ -34,13 +37,13 @@ class FlightPower:
         self._peak = np.asarray(peak_w, dtype=float)
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
-        """Two rows per joint, each over ``P_j + POWER_SCALE_FLOOR_W``.
+        """Two rows per joint, each times ``POWER_ROW_SCALE / (P_j + POWER_SCALE_FLOOR_W)``.
 
         A soft row's slack is then a share of the joint's own peak: an arm that hardly moved
         on the ground is not let off by the watts a leg needs.
         """
         T, tau0 = self._torque.torque_rows(terms)
-        scale = 1.0 / (self._peak + POWER_SCALE_FLOOR_W)
+        scale = POWER_ROW_SCALE / (self._peak + POWER_SCALE_FLOOR_W)
         w = terms.v[BASE_NV:] * scale
         rows = w[:, None] * T
         p0 = w * tau0
