@@ -101,13 +101,18 @@ class DynamicStepper:
 
     def __init__(self, setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan) -> None:
         self.s, self.refs, self.plan = setup, refs, plan
+        # the closed points of every segment, and the segment of every reference sample
+        self._segment_points = [
+            ()
+            if seg.kind is not SegmentKind.GROUND
+            else tuple(i for i, n in enumerate(setup.point_names) if n in seg.contacts)
+            for seg in plan.segments
+        ]
+        self._segment_of = plan.index_at(refs.t)
 
-    def closed_at(self, t: float) -> tuple[int, ...]:
-        """The robot's contact points (indices) closed at ``t`` by the phase plan [s]."""
-        seg = self.plan.segment_at(t)
-        if seg.kind is not SegmentKind.GROUND:
-            return ()
-        return tuple(i for i, n in enumerate(self.s.point_names) if n in seg.contacts)
+    def closed_at(self, k: int) -> tuple[int, ...]:
+        """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
+        return self._segment_points[int(self._segment_of[k])]
 
     def _ground_tasks(self, k: int, terms: StepTerms) -> list[AccelerationTask]:
         s, r = self.s, self.refs
@@ -299,7 +304,7 @@ def integrate(
     rec = _Recorder()
     takeoff, k = -1, 0
     while True:
-        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k * dt)
+        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k)
         if takeoff < 0 and not closed:  # the planned take-off, the contacts still pushing
             takeoff = k
             setup.flight_power.set_target(_ground_peaks(setup, rec))

@@ -41,6 +41,7 @@ class JointBraking:
         self._vmax = np.asarray(velocity_limit_rad_s, dtype=float)
         self._b = np.asarray(braking_rad_s2, dtype=float)
         self._dt = dt_s
+        self._G: dict[int, np.ndarray] = {}
 
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) joint accelerations [rad/s²] at joint angles ``q`` and rates ``v``."""
@@ -53,13 +54,17 @@ class JointBraking:
         return (-v_down - v) / dt, (v_up - v) / dt
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
-        """``q̈_j ≤ upper_j`` and ``−q̈_j ≤ −lower_j`` per joint (infinite bounds left out)."""
+        """``q̈_j ≤ upper_j`` and ``−q̈_j ≤ −lower_j`` per joint."""
         lay = terms.layout
         lower, upper = self.acceleration_bounds(terms.q[BASE_NQ:], terms.v[BASE_NV:])
-        n = len(lower)
-        G = np.zeros((2 * n, lay.n_x))
-        G[np.arange(n), BASE_NV + np.arange(n)] = 1.0
-        G[n + np.arange(n), BASE_NV + np.arange(n)] = -1.0
-        h = np.concatenate((upper, -lower))
-        keep = np.isfinite(h)
-        return Constraint(G[keep], h[keep])
+        return Constraint(self._rows(lay.n_x), np.concatenate((upper, -lower)))
+
+    def _rows(self, n_x: int) -> np.ndarray:
+        """The rows' matrix (the same at every step with ``n_x`` unknowns; built once)."""
+        if n_x not in self._G:
+            n = len(self._b)
+            G = np.zeros((2 * n, n_x))
+            G[np.arange(n), BASE_NV + np.arange(n)] = 1.0
+            G[n + np.arange(n), BASE_NV + np.arange(n)] = -1.0
+            self._G[n_x] = G
+        return self._G[n_x]

@@ -42,6 +42,7 @@ class JointTask(AccelerationTask):
         self._q_idx, self._v_idx = list(q_idx), list(v_idx)
         n = len(self._v_idx)
         self._pos, self._vel, self._acc = np.zeros(n), np.zeros(n), np.zeros(n)
+        self._rows: dict[int, np.ndarray] = {}
 
     @property
     def dim(self) -> int:
@@ -60,10 +61,13 @@ class JointTask(AccelerationTask):
         return q0[self._q_idx], np.zeros(n), np.zeros(n)
 
     def compute_jacobian(self, terms: StepTerms) -> np.ndarray:
-        """Selector rows of the joints."""
-        rows = np.zeros((self.dim, terms.layout.nv))
-        rows[np.arange(self.dim), self._v_idx] = 1.0
-        return acceleration_rows(terms, rows)
+        """Selector rows of the joints (the same at every step with as many unknowns)."""
+        n_x = terms.layout.n_x
+        if n_x not in self._rows:
+            rows = np.zeros((self.dim, terms.layout.nv))
+            rows[np.arange(self.dim), self._v_idx] = 1.0
+            self._rows[n_x] = acceleration_rows(terms, rows)
+        return self._rows[n_x]
 
     def compute_error(self, terms: StepTerms) -> AccelerationError:
         """Joint errors [rad] and the commanded accelerations."""
