@@ -81,6 +81,8 @@ class Residuals:
             giving way [s].
         joint_limit_violations: Joints that left their range (empty when none).
         joint_speed_violations: Joints whose rate exceeded the velocity limit (empty when none).
+        com_max_time_s: When the largest COM error occurs [s] (where the COM task gave way
+            most; NaN when not recorded).
     """
 
     com_max_m: float
@@ -93,6 +95,7 @@ class Residuals:
     limits_active_s: float = 0.0
     joint_limit_violations: tuple[LimitViolation, ...] = ()
     joint_speed_violations: tuple[SpeedViolation, ...] = ()
+    com_max_time_s: float = float("nan")
 
     @property
     def feasible(self) -> bool:
@@ -112,6 +115,7 @@ class Residuals:
                 "sigma_min",
                 "damping_max",
                 "limits_active_s",
+                "com_max_time_s",
             )
         }
         return {

@@ -60,8 +60,10 @@ def _residuals(
 ) -> Residuals:
     L = np.einsum("ij,ij->i", g.task_jacobian[:, ANGULAR_MOMENTUM_ROW, :], g.rates)
     active = g.foot_mode != "free"
+    com_error = np.linalg.norm(g.com_world - rs.com, axis=1)
     return Residuals(
-        com_max_m=float(np.max(np.linalg.norm(g.com_world - rs.com, axis=1))),
+        com_max_m=float(np.max(com_error)),
+        com_max_time_s=float(rs.t[int(np.argmax(com_error))]),
         angular_momentum_max=float(np.max(np.abs(L - rs.L_y))),
         toe_drift_max_m=float(np.max(np.linalg.norm(g.toe_world - p.toe0_world, axis=1))),
         arm_max_rad=float(np.max(np.abs(g.states[:, ARM] - arm_ref))),

@@ -38,8 +38,10 @@ def _states(p: WholeBodyProblem, run: DynamicRun) -> tuple[np.ndarray, np.ndarra
 def _residuals(p: WholeBodyProblem, run: DynamicRun, cfg: JumpgenConfig) -> Residuals:
     g = slice(0, run.takeoff_index)
     t, q, v = run.t, run.q, run.v
+    com_error = np.linalg.norm(run.com_error[g], axis=1)
     return Residuals(
-        com_max_m=float(np.max(np.linalg.norm(run.com_error[g], axis=1))),
+        com_max_m=float(np.max(com_error)),
+        com_max_time_s=float(t[int(np.argmax(com_error))]),
         angular_momentum_max=float(np.nanmax(np.abs(run.L_y_error[g]))),
         toe_drift_max_m=float(np.max(run.contact_drift[g])),
         arm_max_rad=float(np.nanmax(run.arm_error[g])),
