@@ -12,6 +12,7 @@ from jumpgen.config.io import (
 from jumpgen.config.params import (
     ArmParams,
     CalibrationParams,
+    DynamicParams,
     FeasibilityParams,
     FootParams,
     JumpgenConfig,
@@ -25,6 +26,7 @@ from jumpgen.config.params import (
 __all__ = [
     "ArmParams",
     "CalibrationParams",
+    "DynamicParams",
     "FeasibilityParams",
     "FootParams",
     "JumpgenConfig",

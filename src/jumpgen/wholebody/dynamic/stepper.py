@@ -1,0 +1,326 @@
+"""The dynamic resolution's time loop: one QP per step, semi-implicit Euler, the take-off event.
+
+From the stance at rest, every ``1 / wholebody.rate_hz``: the closed contact points are those
+of the phase plan's segment (none after the take-off), the tasks get their targets, the QP
+(`qp.solve_step`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
+(`pin.integrate`). Take-off is the first step after the lowest point whose vertical contact
+forces sum to at most ``dynamic.takeoff_force_n`` (that step is solved again without
+contacts), or the planned take-off when the contacts still push. The flight (the same QP
+without contacts: the equation of motion conserves the momentum) returns the joints to the
+stance within their limits for ``wholebody.flight_duration_s``.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from jumpgen.config import JumpgenConfig
+from jumpgen.errors import WholeBodyError
+from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
+from jumpgen.robot.model import BASE_NV
+from jumpgen.wholebody.dynamic.constraints import Equality
+from jumpgen.wholebody.dynamic.qp import CostRows, solve_step
+from jumpgen.wholebody.dynamic.references import DynamicReferences
+from jumpgen.wholebody.dynamic.setup import DynamicSetup
+from jumpgen.wholebody.dynamic.tasks import AccelerationTask
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+logger = logging.getLogger(__name__)
+#: Share of the ground-phase peak power a joint may deliver in flight (below the check's 1).
+FLIGHT_POWER_SHARE = 0.98
+#: A limit row counts as active within this of its bound (in its unit).
+ACTIVE_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class DynamicRun:
+    """The integrated motion, one row per step.
+
+    Attributes:
+        t: Time [s], (n,).
+        q: Configurations, (n, nq).
+        v: Velocities, (n, nv).
+        a: The QP's accelerations, (n, nv).
+        forces: Per robot contact point the floor's force, world [N], (n, n_points, 3).
+        torques: Joint torques [N·m], (n, n_joints).
+        com: COM (x, y, z) [m], (n, 3).
+        com_error: The COM task's (x, z) error [m], (n, 2) (NaN in flight).
+        L_y: Centroidal L_y [kg·m²/s], (n,).
+        L_y_error: Against the reference [kg·m²/s], (n,) (NaN in flight).
+        arm_error: Largest arm joint error [rad], (n,) (NaN in flight).
+        foot_error: Largest foot pitch error while the foot task is on [rad] (NaN elsewhere).
+        closed: (n, n_points) which points were closed.
+        contact_drift: Largest displacement of a closed point from where it closed [m], (n,).
+        limit_active: (n,) whether a torque or braking row was active.
+        tiers_kept: (n,) how many constraint tiers held (3: all).
+        equality_residual: (n,) largest error of the hard equalities.
+        takeoff_index: Index of the first flight step.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    forces: np.ndarray
+    torques: np.ndarray
+    com: np.ndarray
+    com_error: np.ndarray
+    L_y: np.ndarray
+    L_y_error: np.ndarray
+    arm_error: np.ndarray
+    foot_error: np.ndarray
+    closed: np.ndarray
+    contact_drift: np.ndarray
+    limit_active: np.ndarray
+    tiers_kept: np.ndarray
+    equality_residual: np.ndarray
+    takeoff_index: int
+
+
+@dataclass(frozen=True)
+class _Step:
+    terms: StepTerms
+    x: np.ndarray
+    torques: np.ndarray
+    tiers: int
+    residual: float
+    active: bool
+    com_error: np.ndarray
+    L_error: float
+    arm_error: float
+    foot_error: float
+
+
+class DynamicStepper:
+    """Steps one resolution (`DynamicSetup`) along its references and phase plan."""
+
+    def __init__(self, setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan) -> None:
+        self.s, self.refs, self.plan = setup, refs, plan
+        # the closed points of every segment, and the segment of every reference sample
+        self._segment_points = [
+            ()
+            if seg.kind is not SegmentKind.GROUND
+            else tuple(i for i, n in enumerate(setup.point_names) if n in seg.contacts)
+            for seg in plan.segments
+        ]
+        self._segment_of = plan.index_at(refs.t)
+
+    def closed_at(self, k: int) -> tuple[int, ...]:
+        """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
+        return self._segment_points[int(self._segment_of[k])]
+
+    def _ground_tasks(self, k: int, terms: StepTerms) -> list[AccelerationTask]:
+        s, r = self.s, self.refs
+        s.com.set_target(r.com.pos[k], r.com.vel[k], r.com.acc[k])
+        s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
+        arm = (r.shoulder, r.elbow)
+        s.arm.set_target(
+            np.array([arm[i].pos[k] for i in s.arm_roles]),
+            np.array([arm[i].vel[k] for i in s.arm_roles]),
+            np.array([arm[i].acc[k] for i in s.arm_roles]),
+        )
+        tasks: list[AccelerationTask] = [s.com, s.momentum, s.arm]
+        if self._foot_free(terms.closed):
+            f = r.foot_pitch
+            s.foot.set_target(float(f.pos[k]), float(f.vel[k]), float(f.acc[k]))
+            tasks.append(s.foot)
+        return tasks
+
+    def _foot_free(self, closed: tuple[int, ...]) -> bool:
+        """Whether a raised point of a foot is open while the foot is on the ground."""
+        raised = self.s.raised
+        return bool(closed) and any(raised[i] and i not in closed for i in range(len(raised)))
+
+    def _common_tasks(self, flight: bool) -> list[AccelerationTask]:
+        s = self.s
+        tasks: list[AccelerationTask] = [s.lateral, s.symmetry, s.effort]
+        if s.hold is not None:
+            s.hold.set_target(*s.hold.stance_target(s.q0))
+            tasks.append(s.hold)
+        posture = s.flight if flight else s.posture
+        posture.set_target(*posture.stance_target(s.q0))
+        tasks.append(posture)
+        if flight:  # the feet keep their take-off pitch: the heels do not swing down
+            s.foot.set_target(float(self.refs.foot_pitch.pos[-1]), 0.0, 0.0)
+            tasks.append(s.foot)
+        return tasks
+
+    def solve(self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> _Step:
+        """One step at sample ``k`` (ground tasks when ``closed``, else the flight's)."""
+        s = self.s
+        terms = s.model.evaluate(q, v, closed)
+        s.contact.set_target(closed, terms.contact_position)
+        flight = not closed
+        tasks = self._common_tasks(flight)
+        if not flight:
+            tasks = self._ground_tasks(k, terms) + tasks
+        rows, errors = [], {}
+        for task in tasks:
+            err = task.compute_error(terms)
+            rows.append(CostRows(task.compute_jacobian(terms), err.commanded, task.cost))
+            errors[task.name] = err.error
+        hard = [s.eom.compute_equalities(terms)]
+        if closed:
+            hard.append(s.contact.compute_equalities(terms))
+        eq = Equality.stack(hard, terms.layout.n_x)
+        torque = s.torque.compute_qp_inequalities(terms)
+        braking = s.braking.compute_qp_inequalities(terms)
+        if flight:
+            tiers = [torque, braking, s.flight_power.compute_qp_inequalities(terms)]
+        else:
+            contact = [
+                s.friction.compute_qp_inequalities(terms),
+                s.cop.compute_qp_inequalities(terms),
+            ]
+            tiers = [Constraint.stack(contact), torque, braking]
+        sol = solve_step(rows, eq, tiers, s.regularisation(len(closed)))
+        active = bool(
+            np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
+            or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)
+        )
+        nan = float("nan")
+        return _Step(
+            terms=terms,
+            x=sol.x,
+            torques=terms.torques(sol.x),
+            tiers=sol.tiers_kept,
+            residual=sol.equality_residual,
+            active=active,
+            com_error=errors.get("com", np.full(2, nan)),
+            L_error=float(errors["angular_momentum"][0]) if "angular_momentum" in errors else nan,
+            arm_error=_largest(errors.get("arm")),
+            foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,
+        )
+
+
+def _largest(err: np.ndarray | None) -> float:
+    return float(np.max(np.abs(err))) if err is not None and len(err) else float("nan")
+
+
+def _ground_peaks(setup: DynamicSetup, rec: _Recorder) -> np.ndarray:
+    """Per joint, the ground phase's peak |τ q̇| (the larger of it and its mirror) [W]."""
+    tau, v = np.array(rec.torques[:-1]), np.array(rec.v[:-1])[:, BASE_NV:]
+    peak: np.ndarray = np.max(np.abs(tau * v), axis=0) * FLIGHT_POWER_SHARE
+    for a, b in setup.mirror_pairs:
+        peak[a] = peak[b] = max(peak[a], peak[b])
+    return peak
+
+
+@dataclass
+class _Recorder:
+    """The per-step rows of a `DynamicRun`, appended as the loop goes."""
+
+    q: list[np.ndarray] = field(default_factory=list)
+    v: list[np.ndarray] = field(default_factory=list)
+    a: list[np.ndarray] = field(default_factory=list)
+    forces: list[np.ndarray] = field(default_factory=list)
+    torques: list[np.ndarray] = field(default_factory=list)
+    com: list[np.ndarray] = field(default_factory=list)
+    com_error: list[np.ndarray] = field(default_factory=list)
+    L_y: list[float] = field(default_factory=list)
+    L_y_error: list[float] = field(default_factory=list)
+    arm_error: list[float] = field(default_factory=list)
+    foot_error: list[float] = field(default_factory=list)
+    closed: list[np.ndarray] = field(default_factory=list)
+    contact_drift: list[float] = field(default_factory=list)
+    limit_active: list[bool] = field(default_factory=list)
+    tiers_kept: list[int] = field(default_factory=list)
+    equality_residual: list[float] = field(default_factory=list)
+    anchors: dict[int, np.ndarray] = field(default_factory=dict)
+
+    def add(self, q: np.ndarray, v: np.ndarray, step: _Step, n_points: int) -> None:
+        """Record one solved step at ``(q, v)``."""
+        terms = step.terms
+        forces = np.zeros((n_points, 3))
+        mask = np.zeros(n_points, dtype=bool)
+        self.anchors = {
+            p: self.anchors.get(p, terms.contact_position[i].copy())
+            for i, p in enumerate(terms.closed)
+        }
+        drift = 0.0
+        for i, p in enumerate(terms.closed):
+            forces[p], mask[p] = step.x[terms.layout.force(i)], True
+            drift = max(drift, float(np.linalg.norm(terms.contact_position[i] - self.anchors[p])))
+        self.q.append(q.copy())
+        self.v.append(v.copy())
+        self.a.append(step.x[terms.layout.acc].copy())
+        self.forces.append(forces)
+        self.torques.append(step.torques)
+        self.com.append(terms.com)
+        self.com_error.append(step.com_error)
+        self.L_y.append(terms.L_y)
+        self.L_y_error.append(step.L_error)
+        self.arm_error.append(step.arm_error)
+        self.foot_error.append(step.foot_error)
+        self.closed.append(mask)
+        self.contact_drift.append(drift)
+        self.limit_active.append(step.active)
+        self.tiers_kept.append(step.tiers)
+        self.equality_residual.append(step.residual)
+
+    def run(self, dt: float, takeoff_index: int) -> DynamicRun:
+        """The recorded rows as a `DynamicRun`."""
+        return DynamicRun(
+            t=np.arange(len(self.q)) * dt,
+            q=np.array(self.q),
+            v=np.array(self.v),
+            a=np.array(self.a),
+            forces=np.array(self.forces),
+            torques=np.array(self.torques),
+            com=np.array(self.com),
+            com_error=np.array(self.com_error),
+            L_y=np.array(self.L_y),
+            L_y_error=np.array(self.L_y_error),
+            arm_error=np.array(self.arm_error),
+            foot_error=np.array(self.foot_error),
+            closed=np.array(self.closed),
+            contact_drift=np.array(self.contact_drift),
+            limit_active=np.array(self.limit_active),
+            tiers_kept=np.array(self.tiers_kept),
+            equality_residual=np.array(self.equality_residual),
+            takeoff_index=takeoff_index,
+        )
+
+
+def integrate(
+    setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan, cfg: JumpgenConfig
+) -> DynamicRun:
+    """Integrate the dynamic resolution from the stance through take-off and the flight.
+
+    The ground steps are those before the planned take-off (the last reference sample) while
+    the contacts push; the flight lasts ``wholebody.flight_duration_s`` after the take-off.
+    """
+    dt = 1.0 / cfg.wholebody.rate_hz
+    n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
+    stepper = DynamicStepper(setup, refs, plan)
+    model = setup.model.model
+    n_points, n_ground = len(setup.point_names), len(refs.t)
+    q, v = setup.q0.copy(), np.zeros(model.nv)
+    rec = _Recorder()
+    takeoff, k = -1, 0
+    while True:
+        closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k)
+        if takeoff < 0 and not closed:  # the planned take-off, the contacts still pushing
+            takeoff = k
+            setup.flight_power.set_target(_ground_peaks(setup, rec))
+        step = stepper.solve(k, q, v, closed)
+        if closed and k * dt >= plan.t_lowest:
+            f_z = float(np.sum(step.x[step.terms.layout.forces][2::3]))
+            if f_z <= cfg.dynamic.takeoff_force_n:  # the floor stops pushing: take off here
+                takeoff = k
+                setup.flight_power.set_target(_ground_peaks(setup, rec))
+                step = stepper.solve(k, q, v, ())
+        rec.add(q, v, step, n_points)
+        if takeoff >= 0 and k - takeoff + 1 >= n_flight:
+            break
+        v = v + step.x[: model.nv] * dt
+        q = pin.integrate(model, q, v * dt)
+        k += 1
+    if takeoff < 1:
+        raise WholeBodyError("dynamic resolution: no ground step before the take-off")
+    return rec.run(dt, takeoff)
