@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -41,6 +43,8 @@ def _dynamics(
         joint_torques_nm=tau,
         base_residual=np.zeros((N, 6)),
         raised_points=np.array([False, False, True, True]),
+        friction=np.full(4, 1.0),
+        forces_from_plan=False,
     )
 
 
@@ -88,6 +92,35 @@ def test_a_wrench_error_with_a_good_cop_is_friction() -> None:
     dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)), error)
     report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
     assert [(v.kind, v.time_s, v.worst) for v in report.violations] == [("friction", 0.01, 40.0)]
+
+
+def _with_forces(dyn: PlannedDynamics, forces: np.ndarray) -> PlannedDynamics:
+    return dataclasses.replace(dyn, contact_forces_world_n=forces, forces_from_plan=True)
+
+
+def test_a_plans_own_force_outside_its_pyramid_is_friction() -> None:
+    """μ = 1: a toe pressed sideways harder than down leaves the pyramid (the wrench is met)."""
+    dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)))
+    forces = np.zeros((N, 4, 3))
+    forces[:, :, 2] = 150.0
+    forces[40:44, 0, 1], forces[40:44, 1, 1] = 170.0, -170.0  # |f_y| 20 N above μ f_z
+    report = check_dynamics(_with_forces(dyn, forces), ("a",), np.array([1.0]), FeasibilityParams())
+    assert [(v.kind, v.time_s, v.duration_s) for v in report.violations] == [
+        ("friction", pytest.approx(0.040), pytest.approx(0.004))
+    ]
+    assert report.violations[0].worst == pytest.approx(20.0)
+
+
+def test_a_plans_own_pulling_force_is_a_pull() -> None:
+    """The sum pushes (600 N) but one heel pulls: the floor cannot do that."""
+    dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)))
+    forces = np.zeros((N, 4, 3))
+    forces[:, :, 2] = 150.0
+    forces[70:73, 2, 2], forces[70:73, 0, 2] = -5.0, 305.0
+    report = check_dynamics(_with_forces(dyn, forces), ("a",), np.array([1.0]), FeasibilityParams())
+    assert [(v.kind, v.time_s, v.worst) for v in report.violations] == [
+        ("pull", pytest.approx(0.070), -5.0)
+    ]
 
 
 def test_a_centre_of_pressure_a_hair_off_the_toe_line_is_met() -> None:

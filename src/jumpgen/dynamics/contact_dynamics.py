@@ -27,6 +27,7 @@ import numpy.typing as npt
 import pinocchio as pin
 from scipy.optimize import nnls
 
+from jumpgen.planning.phase_plan import PhasePlan
 from jumpgen.robot import Robot
 from jumpgen.vocabulary import GRAVITY_M_S2
 
@@ -72,6 +73,9 @@ class PlannedDynamics:
             flyer's rows of ``RNEA − Σ Jᵀ f``, base frame): zero where the wrench is met.
         raised_points: (n_points,) whether the tiptoe raises each point (the foot model's
             points that do not stay on the tiptoe: the heels of the default robot).
+        friction: (n_points,) each point's Coulomb friction coefficient with the floor [-].
+        forces_from_plan: Whether ``contact_forces_world_n`` are the plan's own forces (the
+            dynamic resolution's) rather than this module's split of the wrench.
     """
 
     t: FloatArray
@@ -85,6 +89,8 @@ class PlannedDynamics:
     joint_torques_nm: FloatArray
     base_residual: FloatArray
     raised_points: npt.NDArray[np.bool_]
+    friction: FloatArray
+    forces_from_plan: bool
 
 
 def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
@@ -101,14 +107,23 @@ def contact_points(robot: Robot) -> tuple[ContactPoint, ...]:
 
 
 def contact_schedule(
-    robot: Robot, q: FloatArray, on_ground: npt.NDArray[np.bool_], tolerance_m: float
+    robot: Robot, q: FloatArray, closed: npt.NDArray[np.bool_], tolerance_m: float
 ) -> npt.NDArray[np.bool_]:
-    """Which contact points may carry load at each sample: on the ground and not raised.
+    """Which contact points may carry load at each sample: closed by the plan and on the floor.
+
+    A point may carry load only where the phase plan closes it (its segment's contacts: all
+    points on the flat foot, the foot model's tiptoe points on the tiptoe, none in flight) and
+    it is on the floor (within `tolerance_m` of its standing height). A heel that the tiptoe
+    raises from rest is open from the tiptoe start although still near the floor, and a point
+    that a plan lifts inside a closed segment (the kinematic foot rule's ankle-limit branch)
+    carries nothing once it is above the tolerance.
 
     Args:
         robot: The robot.
         q: (n, nq) configurations.
-        on_ground: (n,) False in flight.
+        closed: (n, n_points) whether the phase plan closes each point, in `contact_points`
+            order (`PhasePlan.contacts_at` of the foot model's point names; all False in
+            flight).
         tolerance_m: A point counts as down below its standing height plus this [m].
 
     Returns:
@@ -121,7 +136,23 @@ def contact_schedule(
     for k, qk in enumerate(q):
         pin.framesForwardKinematics(model, data, qk)
         heights[k] = [data.oMf[f].translation[2] for f in frames]
-    return np.asarray(on_ground[:, None] & (heights <= heights[0] + tolerance_m))
+    return np.asarray(closed & (heights <= heights[0] + tolerance_m))
+
+
+def planned_contacts(
+    robot: Robot, t: FloatArray, phases: npt.NDArray[np.object_], plan: PhasePlan
+) -> npt.NDArray[np.bool_]:
+    """(n, n_points) the points the phase plan closes at each sample (none off the ground).
+
+    Args:
+        robot: The robot (its foot model names the points).
+        t: (n,) time [s].
+        phases: (n,) the phase of each sample (`JointTrajectory.phase`).
+        plan: The phase plan the trajectory was resolved with.
+    """
+    names = tuple(p.name for p in robot.foot.points)
+    on_ground = plan.on_ground(phases)
+    return np.asarray(on_ground[:, None] & plan.contacts_at(t, names))
 
 
 def _generators(mu: float) -> FloatArray:
@@ -181,6 +212,11 @@ def centre_of_pressure_x(com_world: FloatArray, wrench: FloatArray) -> float:
     return float(com_world[0] - (my + com_world[2] * fx) / fz)
 
 
+def _realised_wrench(forces: FloatArray, points_rel_com: FloatArray) -> FloatArray:
+    """(6,) the force [N] and the moment about the COM [N·m] of point forces."""
+    return np.concatenate((forces.sum(axis=0), np.cross(points_rel_com, forces).sum(axis=0)))
+
+
 def plan_dynamics(
     robot: Robot,
     t: FloatArray,
@@ -188,8 +224,16 @@ def plan_dynamics(
     v: FloatArray,
     a: FloatArray,
     loaded: npt.NDArray[np.bool_],
+    plan_forces_world_n: FloatArray | None = None,
 ) -> PlannedDynamics:
     """Contact forces and joint torques of a planned motion (Pinocchio conventions).
+
+    Without ``plan_forces_world_n`` (the kinematic method, which plans no forces) the
+    required wrench is split over the loaded points (`split_wrench`). With them (the dynamic
+    resolution records its QP's forces) those forces are used as they are, at the loaded
+    points: the wrench error is the required wrench minus theirs, and the torques follow from
+    them, so the checks see the plan's own forces and torques (a plan's force at a point that
+    is not loaded is left out, and shows as wrench error).
 
     Args:
         robot: The robot.
@@ -198,6 +242,8 @@ def plan_dynamics(
         v: (n, nv) velocities.
         a: (n, nv) accelerations.
         loaded: (n, n_points) which contact points may carry load (all False in flight).
+        plan_forces_world_n: (n, n_points, 3) the plan's own force of the floor on each
+            point at its sphere's lowest point, world axes [N], or None.
 
     Returns:
         The forces, the wrench the floor could not provide, and the joint torques.
@@ -224,7 +270,11 @@ def plan_dynamics(
         pin.updateFramePlacements(model, data)
         rel = np.array([data.oMf[p.frame_id].translation - com for p in points])
         rel[:, 2] -= radius  # the sphere's lowest point, on the floor
-        f, err = split_wrench(wrench, rel, mu, loaded[k])
+        if plan_forces_world_n is None:
+            f, err = split_wrench(wrench, rel, mu, loaded[k])
+        else:
+            f = np.where(loaded[k][:, None], plan_forces_world_n[k], 0.0)
+            err = wrench - _realised_wrench(f, rel)
         tau = pin.rnea(model, data, qk, vk, ak).copy()
         pin.computeJointJacobians(model, data, qk)
         for i, p in enumerate(points):
@@ -240,5 +290,17 @@ def plan_dynamics(
     names = tuple(p.name for p in points)
     raised = ~robot.foot.stays_on_tiptoe
     return PlannedDynamics(
-        t, names, loaded, where, forces, required, error, cop, torques, base, raised
+        t,
+        names,
+        loaded,
+        where,
+        forces,
+        required,
+        error,
+        cop,
+        torques,
+        base,
+        raised,
+        mu,
+        plan_forces_world_n is not None,
     )

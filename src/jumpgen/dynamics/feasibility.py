@@ -3,14 +3,17 @@
 Every ground sample is checked (`check_dynamics`):
 
 * ``pull``: the motion asks for a negative vertical ground force (the floor would have to pull;
-  e.g. decelerating the COM on the ground faster than gravity);
+  e.g. decelerating the COM on the ground faster than gravity), or a plan's own force at a
+  point pulls (below ``-FORCE_TOLERANCE_N``);
 * ``cop``: the centre of pressure the motion asks for lies outside the loaded contact points,
   or, with a point the tiptoe raises (a heel) down, closer than ``feasibility.cop_margin_m``
   to the rearmost or foremost loaded point, by
   more than the wrench tolerance allows (``F_z`` × distance above
   ``feasibility.wrench_tolerance_n``);
 * ``friction``: the contact forces cannot meet the wrench within the friction pyramids
-  although the vertical force and the centre of pressure could be;
+  although the vertical force and the centre of pressure could be, or a plan's own force
+  leaves its pyramid (``|f_x|`` or ``|f_y|`` above ``μ f_z`` by more than
+  ``FORCE_TOLERANCE_N``; the split of `contact_dynamics` is inside by construction);
 * ``torque``: a joint torque beyond its limit (the model's actuator force range), on the
   ground or in flight.
 
@@ -50,6 +53,9 @@ COP_MIN_FORCE_SHARE = 0.05
 largest value in the motion."""
 CLEARANCE_TOLERANCE_M = 1e-4
 """A contact point counts as back on the floor this far below its take-off height [m]."""
+FORCE_TOLERANCE_N = 1e-6
+"""A plan's own contact force may leave its unilateral or pyramid bound by this much [N]
+(the dynamic resolution's QP tolerances are 1e-9)."""
 POWER_TOLERANCE = 1e-6
 """Relative excess of a flight power over its ground peak that counts as met [-]."""
 POWER_TOLERANCE_W = 1.0
@@ -67,11 +73,11 @@ class DynamicViolation:
             ``contacts``.
         time_s: First time it happens [s].
         duration_s: Total time it happens [s].
-        worst: The worst value: the most negative vertical force [N] (pull), the farthest
-            distance of the centre of pressure outside the allowed span [m] (cop), the largest
-            wrench error [N] (friction), the largest |torque| [N·m] (torque), the largest
-            flight power [W] (flight_power), the deepest point below the take-off height [m]
-            (clearance, negative).
+        worst: The worst value: the most negative vertical force, required or at a point [N]
+            (pull), the farthest distance of the centre of pressure outside the allowed span
+            [m] (cop), the largest wrench error or pyramid excess [N] (friction), the largest
+            |torque| [N·m] (torque), the largest flight power [W] (flight_power), the deepest
+            point below the take-off height [m] (clearance, negative).
         limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit,
             the ground-phase peak power [W], 0 m).
     """
@@ -158,6 +164,20 @@ def cop_outside_m(dyn: PlannedDynamics, margin_m: float) -> FloatArray:
         hi = xs.max() - (margin_m if raised_down else 0.0)
         out[k] = max(lo - dyn.cop_x_m[k], dyn.cop_x_m[k] - hi)
     return out
+
+
+def point_force_extremes(dyn: PlannedDynamics) -> tuple[FloatArray, FloatArray]:
+    """Per sample, the smallest vertical force [N] and the largest pyramid excess [N].
+
+    Over the loaded points: ``min f_z`` (+inf without a loaded point) and
+    ``max(|f_x|, |f_y|) − μ f_z`` (−inf without one), the excess positive where a force leaves
+    its linearised friction pyramid.
+    """
+    f = dyn.contact_forces_world_n
+    lateral = np.maximum(np.abs(f[:, :, 0]), np.abs(f[:, :, 1])) - dyn.friction * f[:, :, 2]
+    fz_min = np.where(dyn.loaded, f[:, :, 2], np.inf).min(axis=1, initial=np.inf)
+    excess = np.where(dyn.loaded, lateral, -np.inf).max(axis=1, initial=-np.inf)
+    return fz_min, excess
 
 
 def group_max(
@@ -267,17 +287,24 @@ def check_dynamics(
     fz = dyn.required_wrench[:, 2]
     error = np.linalg.norm(dyn.wrench_error, axis=1)
     outside = cop_outside_m(dyn, params.cop_margin_m)
-    pull = ground & (fz < 0.0)
+    fz_point, excess = point_force_extremes(dyn)
+    pull = ground & ((fz < 0.0) | (fz_point < -FORCE_TOLERANCE_N))
     # A centre of pressure off its span by d costs the moment F_z d: within the wrench
     # tolerance it is met (the toe line on the tiptoe is held to a fraction of a millimetre).
     moment_off = np.maximum(outside, 0.0) * np.maximum(fz, 0.0)  # unchecked samples: -inf → 0
     cop = ground & ~pull & (moment_off > params.wrench_tolerance_n)
-    friction = ground & ~pull & ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
+    unmet = ~cop & (error > params.wrench_tolerance_n)  # or a small-F_z CoP
+    friction = ground & ~pull & (unmet | (excess > FORCE_TOLERANCE_N))
     found = [
-        _violation(ViolationKind.PULL, "contacts", t, pull, fz, 0.0, worst_is_min=True),
+        _violation(ViolationKind.PULL, "contacts", t, pull, np.minimum(fz, fz_point), 0.0, True),
         _violation(ViolationKind.COP, "contacts", t, cop, outside, params.cop_margin_m),
         _violation(
-            ViolationKind.FRICTION, "contacts", t, friction, error, params.wrench_tolerance_n
+            ViolationKind.FRICTION,
+            "contacts",
+            t,
+            friction,
+            np.maximum(error, excess),
+            params.wrench_tolerance_n,
         ),
     ]
     ratio = np.abs(dyn.joint_torques_nm) / torque_limits_nm

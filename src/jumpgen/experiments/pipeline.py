@@ -9,7 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
-from jumpgen.dynamics.contact_dynamics import PlannedDynamics, contact_schedule, plan_dynamics
+from jumpgen.dynamics.contact_dynamics import (
+    PlannedDynamics,
+    contact_schedule,
+    plan_dynamics,
+    planned_contacts,
+)
 from jumpgen.dynamics.feasibility import DynamicFeasibility, check_dynamics
 from jumpgen.planning.body import PlanningBody
 from jumpgen.planning.phase_plan import Pause
@@ -18,7 +23,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.wholebody.body_model import planning_body
 from jumpgen.wholebody.resolution import resolve_wholebody
-from jumpgen.wholebody.trajectory import JointTrajectory
+from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY, JointTrajectory
 
 logger = logging.getLogger(__name__)
 
@@ -49,10 +54,18 @@ class PlannedJump:
 def planned_dynamics(
     robot: Robot, cfg: JumpgenConfig, traj: JointTrajectory
 ) -> tuple[PlannedDynamics, DynamicFeasibility]:
-    """The inverse dynamics of a joint trajectory and its contact and torque checks."""
-    on_ground = traj.phase_plan.on_ground(traj.phase)
-    loaded = contact_schedule(robot, traj.q, on_ground, cfg.foot.heel_contact_tolerance_m)
-    dyn = plan_dynamics(robot, traj.t, traj.q, traj.v, traj.a, loaded)
+    """The inverse dynamics of a joint trajectory and its contact and torque checks.
+
+    A point carries load where the phase plan closes it and it is on the floor
+    (`contact_schedule`); a plan that carries its own contact forces (the dynamic resolution,
+    ``extras["contact_forces_world_n"]``) is checked with those, the kinematic one with the
+    split of its wrench (`plan_dynamics`).
+    """
+    closed = planned_contacts(robot, traj.t, traj.phase, traj.phase_plan)
+    loaded = contact_schedule(robot, traj.q, closed, cfg.foot.heel_contact_tolerance_m)
+    dyn = plan_dynamics(
+        robot, traj.t, traj.q, traj.v, traj.a, loaded, traj.extras.get(PLAN_FORCES_KEY)
+    )
     feasibility = check_dynamics(
         dyn,
         robot.joint_names,

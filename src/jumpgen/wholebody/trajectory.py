@@ -9,6 +9,11 @@ import numpy as np
 
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 
+PLAN_FORCES_KEY = "contact_forces_world_n"
+"""`JointTrajectory.extras` key of a plan's own contact forces, (n, n_points, 3): the floor's
+force on each foot contact point (the foot model's order) at its sphere's lowest point, world
+axes [N]. The dynamic resolution writes them; the kinematic method plans no forces."""
+
 
 @dataclass(frozen=True)
 class LimitViolation:

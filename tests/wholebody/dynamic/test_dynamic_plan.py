@@ -138,3 +138,57 @@ def test_torques_agree_with_mujoco_inverse(robot: Robot, dynamic_plan: PlannedJu
         scale = max(scale, float(np.max(np.abs(torques[k]))))
     assert scale > 50.0
     assert worst < 1e-6 * scale
+
+
+def test_the_checks_read_the_plans_own_forces_and_torques(
+    robot: Robot, dynamic_plan: PlannedJump
+) -> None:
+    """The plan's checks use its QP's forces: the checked torques are the plan's own τ."""
+    traj, dyn = dynamic_plan.trajectory, dynamic_plan.dynamics
+    assert dyn.forces_from_plan
+    torques = traj.extras["joint_torques_nm"]
+    assert float(np.max(np.abs(torques))) > 50.0
+    np.testing.assert_allclose(dyn.joint_torques_nm, torques, rtol=0.0, atol=1e-6)
+    model, data = robot.pin_model, robot.pin_model.createData()
+    ground = np.flatnonzero(_ground(dynamic_plan))
+    for k in ground:
+        pin.centerOfMass(model, data, traj.q[k], traj.v[k], traj.a[k])
+        expected = robot.mass_kg * (data.acom[0] + np.array((0.0, 0.0, GRAVITY_M_S2)))
+        np.testing.assert_allclose(dyn.contact_forces_world_n[k].sum(axis=0), expected, atol=1e-6)
+    # every force the plan applies is at a point the checks count as loaded
+    applied = np.abs(traj.extras["contact_forces_world_n"]).sum(axis=2) > 0.0
+    assert not np.any(applied & ~dyn.loaded)
+
+
+def test_the_arm_swing_plan_passes_its_own_checks(dynamic_plan: PlannedJump) -> None:
+    """Ground force, friction, centre of pressure, torque, flight power and clearance."""
+    assert dynamic_plan.feasibility.feasible, dynamic_plan.feasibility.to_dict()["violations"]
+
+
+def test_a_heel_the_tiptoe_opens_carries_nothing_while_still_near_the_floor(
+    robot: Robot, dynamic_plan: PlannedJump
+) -> None:
+    """The phase plan opens the heels at the tiptoe start; the quintic raises them from rest.
+
+    For its first milliseconds a heel is within the contact tolerance of the floor but open:
+    the checks give it no load (the centre of pressure must then be on the toe line), as the
+    plan's QP does.
+    """
+    import pinocchio as pin
+
+    traj, dyn = dynamic_plan.trajectory, dynamic_plan.dynamics
+    tiptoe = np.asarray(traj.phase) == "tiptoe"
+    model, data = robot.pin_model, robot.pin_model.createData()
+    heels = np.flatnonzero(dyn.raised_points)
+    frames = [robot.point_frame_ids[i] for i in heels]
+
+    def heights(k: int) -> np.ndarray:
+        pin.framesForwardKinematics(model, data, traj.q[k])
+        return np.array([data.oMf[f].translation[2] for f in frames])
+
+    tolerance = JumpgenConfig().foot.heel_contact_tolerance_m
+    near = [k for k in np.flatnonzero(tiptoe) if np.all(heights(int(k)) <= heights(0) + tolerance)]
+    assert len(near) >= 5  # the first milliseconds of the tiptoe: the heels still down
+    assert not dyn.loaded[np.ix_(near, heels)].any()
+    assert np.all(dyn.contact_forces_world_n[np.ix_(near, heels)] == 0.0)
+    assert dyn.loaded[np.ix_(near, np.flatnonzero(~dyn.raised_points))].all()

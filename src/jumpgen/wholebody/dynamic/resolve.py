@@ -15,7 +15,7 @@ from jumpgen.wholebody.dynamic.setup import build_setup
 from jumpgen.wholebody.dynamic.stepper import DynamicRun, integrate
 from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, SHOULDER
 from jumpgen.wholebody.problem import WholeBodyProblem, build_problem
-from jumpgen.wholebody.trajectory import JointTrajectory, Residuals
+from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY, JointTrajectory, Residuals
 from jumpgen.wholebody.violations import find_limit_violations, find_speed_violations
 
 logger = logging.getLogger(__name__)
@@ -116,7 +116,7 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
             "bounded_roles": np.zeros(n, dtype=np.int8),
             "com_error_x_m": err[:, 0],
             "com_error_z_m": err[:, 1],
-            "contact_forces_world_n": run.forces,
+            PLAN_FORCES_KEY: run.forces,
             "joint_torques_nm": run.torques,
             "limit_active": run.limit_active,
             "constraint_tiers_kept": run.tiers_kept,
