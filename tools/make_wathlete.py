@@ -10,7 +10,11 @@ It also makes the second robot of the tests, a smaller humanoid with other joint
 (``tests/data/compact/compact.xml``, checked by tests/robot/test_second_robot.py):
 
     .venv/bin/python tools/make_wathlete.py --height 1.55 --mass 48 --name compact \
-        --rename l_=left_ r_=right_ waist_pitch=torso_pitch --out tests/data/compact/compact.xml
+        --rename l_=left_ r_=right_ waist_pitch=torso_pitch --ankle-dorsiflexion -0.6 \
+        --out tests/data/compact/compact.xml
+
+(the compact robot keeps the first dorsiflexion limit, -0.6 rad; the built-in robot's -0.8 rad
+is the weight-bearing lunge test's, docs/robot.md).
 
 Sources (see docs/robot.md): de Leva (1996), J. Biomech. 29(9):1223-1230, Table 4 (male);
 Winter, Biomechanics and Motor Control of Human Movement, Fig. 4.1 (ankle height 0.039 H,
@@ -154,7 +158,9 @@ AX = {"yaw": "0 0 1", "roll": "1 0 0", "pitch": "0 1 0"}
 # name suffix -> (axis, range left side, torque limit). Right side mirrors roll/yaw ranges.
 LEG = [("hip_yaw", "yaw", (-0.6, 0.6), 100), ("hip_roll", "roll", (-0.4, 0.8), 100),
        ("hip_pitch", "pitch", (-2.0, 0.5), 300), ("knee", "pitch", (0.0, 2.3), 300),
-       ("ankle_pitch", "pitch", (-0.6, 1.0), 200), ("ankle_roll", "roll", (-0.4, 0.4), 100)]
+       # ankle dorsiflexion -0.8 rad (45.8 deg): the weight-bearing lunge test, mean + 1 SD
+       # (Calatayud et al. 2015; docs/robot.md)
+       ("ankle_pitch", "pitch", (-0.8, 1.0), 200), ("ankle_roll", "roll", (-0.4, 0.4), 100)]
 WAIST = [("waist_pitch", "pitch", (-0.5, 1.2), 150), ("waist_yaw", "yaw", (-0.8, 0.8), 150)]
 ARM = [("shoulder_pitch", "pitch", (-3.1, 1.0), 100), ("shoulder_roll", "roll", (-0.3, 2.8), 100),
        ("shoulder_yaw", "yaw", (-1.5, 1.5), 100), ("elbow", "pitch", (-2.4, 0.0), 60)]
@@ -318,9 +324,12 @@ def main() -> None:
     ap.add_argument("--mass", type=float, default=60.0, help="mass [kg]")
     ap.add_argument("--name", default="wathlete", help="MuJoCo model name")
     ap.add_argument("--rename", nargs="*", default=[], help="old=new name prefixes")
+    ap.add_argument("--ankle-dorsiflexion", type=float, default=LEG[4][2][0],
+                    help="ankle pitch range limit on the dorsiflexion side [rad]")
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
     _scale(args.height, args.mass)
+    LEG[4] = (LEG[4][0], LEG[4][1], (args.ankle_dorsiflexion, LEG[4][2][1]), LEG[4][3])
     xml = _rename(_xml(args.name), args.rename)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(xml, encoding="utf-8")

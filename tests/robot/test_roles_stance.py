@@ -90,7 +90,9 @@ def test_foot_geometry(robot: Robot) -> None:
 
 def test_limits_and_height(robot: Robot) -> None:
     i = robot.joint_index
-    assert tuple(robot.joint_ranges_rad[i("l_ankle_pitch")]) == (-0.6, 1.0)
+    # dorsiflexion -0.8 rad: the weight-bearing lunge test, mean + 1 SD (docs/robot.md)
+    assert tuple(robot.joint_ranges_rad[i("l_ankle_pitch")]) == (-0.8, 1.0)
+    assert tuple(robot.joint_ranges_rad[i("r_ankle_pitch")]) == (-0.8, 1.0)
     assert tuple(robot.joint_ranges_rad[i("r_knee")]) == (0.0, 2.3)
     assert robot.torque_limits_nm[i("l_knee")] == 300.0
     assert robot.torque_limits_nm[i("r_elbow")] == 60.0

@@ -41,7 +41,7 @@
               <inertial pos="0 0 -0.184355" mass="2.548" diaginertia="0.0275098 0.0260989 0.00493187"/>
               <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.423779" size="0.045" rgba="0.7 0.7 0.75 1"/>
               <body name="l_ankle_link" pos="0 0 -0.423779">
-                <joint name="l_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.6 1" armature="0.02" damping="0.1"/>
+                <joint name="l_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.8 1" armature="0.02" damping="0.1"/>
                 <inertial pos="0 0 0" mass="0.05" diaginertia="1.8e-05 1.8e-05 1.8e-05"/>
                 <body name="l_foot" pos="0 0 0">
                   <joint name="l_ankle_roll" type="hinge" axis="1 0 0" limited="true" range="-0.4 0.4" armature="0.02" damping="0.1"/>
@@ -72,7 +72,7 @@
               <inertial pos="0 0 -0.184355" mass="2.548" diaginertia="0.0275098 0.0260989 0.00493187"/>
               <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.423779" size="0.045" rgba="0.7 0.7 0.75 1"/>
               <body name="r_ankle_link" pos="0 0 -0.423779">
-                <joint name="r_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.6 1" armature="0.02" damping="0.1"/>
+                <joint name="r_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.8 1" armature="0.02" damping="0.1"/>
                 <inertial pos="0 0 0" mass="0.05" diaginertia="1.8e-05 1.8e-05 1.8e-05"/>
                 <body name="r_foot" pos="0 0 0">
                   <joint name="r_ankle_roll" type="hinge" axis="1 0 0" limited="true" range="-0.4 0.4" armature="0.02" damping="0.1"/>
