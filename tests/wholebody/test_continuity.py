@@ -25,7 +25,7 @@ CALIBRATED_STROKE_M = {
 #: The ankle-limit margin that puts the heel raise of the foot's ankle-limit rule where the
 #: built-in robot's first dorsiflexion limit (-0.6 rad, margin 0.05) put it: -0.8 + 0.25 =
 #: -0.55 rad [rad]. With the robot's -0.8 rad (docs/robot.md) the default sinking never reaches
-#: the rule's threshold (-0.75 rad; the ankle's least is -0.66 to -0.71 rad), as the paper
+#: the rule's threshold (-0.75 rad; the ankle's least is -0.62 to -0.71 rad), as the paper
 #: assumes, so the rule's switching and its entry band are exercised with this margin.
 ANKLE_LIMIT_RAISE_MARGIN_RAD = 0.25
 #: The largest acceleration step allowed between consecutive 1 ms ground samples [rad/s²].
