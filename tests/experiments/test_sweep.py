@@ -202,11 +202,18 @@ def test_report_draws_a_sweep(local_table: Path, tmp_path: Path) -> None:
     assert page.count("<tr><td>") == len(rows) == 16
     assert page.count('<img src="data:image/png;base64,') == 4
     entries = points(load_sweep(folder))
+    # A ratio needs both jumps and a No Swing apex above the standing COM: with the built-in
+    # robot's -0.8 rad ankle the No Swing run at 0.05 m and 4000 N/m "jumps" (its feet leave
+    # the floor) with its apex 13 mm below the standing COM, and has no ratio.
+    ratios = 0
     for entry, no, arm in zip(entries, rows[0::2], rows[1::2], strict=True):
-        if no["status"] == "jumped" and arm["status"] == "jumped":
+        jumped = no["status"] == "jumped" and arm["status"] == "jumped"
+        if jumped and no["jump_height_m"] > 0:
             assert entry["ratio"]["arm_swing"] == arm["jump_height_m"] / no["jump_height_m"]
+            ratios += 1
         else:
             assert entry["ratio"]["arm_swing"] != entry["ratio"]["arm_swing"]  # NaN
+    assert ratios >= 4
 
 
 def test_keep_points_writes_each_runs_folder(tmp_path: Path) -> None:
