@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from badinput import G1_CONFIG_LINE, G1_SPEC, Case, check_case, file_edit, spec_edit
+from badinput import COMPACT, G1_CONFIG_LINE, G1_SPEC, Case, check_case, file_edit, spec_edit
 
 from jumpgen.cli.main import main
 from jumpgen.robot import load_robot
@@ -243,7 +243,9 @@ def test_the_spec_range_is_what_both_models_use(sandbox: Path) -> None:
     mjcf_edit(KNEE, 'name="left_knee" type="hinge" axis="0 1 0"')(sandbox)
     spec_edit("[limits]\n", "[limits]\nrange_rad = { left_knee = [0.0, 2.3] }\n")(sandbox)
     robot = load_robot(sandbox / "my" / "robot.toml")
-    reference = load_robot(sandbox / "res" / "robot" / "robot.toml")  # the unedited robot
+    # the unedited compact robot (not the built-in one of `res`: its ankle range differs,
+    # -0.8 against -0.6 rad, docs/robot.md)
+    reference = load_robot(COMPACT / "robot.toml")
     i = robot.joint_index("left_knee")
     assert robot.mj_model.jnt_limited[i + 1] == 1
     assert list(robot.mj_model.jnt_range[i + 1]) == [0.0, 2.3]

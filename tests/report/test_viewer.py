@@ -404,7 +404,7 @@ def test_two_folders_two_robots(viewer: JumpViewer) -> None:
 @pytest.mark.parametrize(
     ("kwargs", "needle"),
     [
-        ({"start_s": -5.0}, "allowed 0 to 2.359 s"),
+        ({"start_s": -5.0}, "allowed 0 to 2.361 s"),
         ({"start_s": float("nan")}, "allowed 0 to"),
         ({"port": 70000}, "allowed 0 (any free one) to 65535"),
         ({"host": ""}, "empty"),

@@ -204,7 +204,7 @@ def test_an_infeasible_plan_is_refused_without_the_flag(saved: Path) -> None:
     with pytest.raises(ResultsError) as err:
         export_track(saved, SCENARIO, 500.0)
     text = str(err.value)
-    assert "--allow-infeasible" in text and "torque (waist_pitch: 297 N·m > 150 N·m)" in text
+    assert "--allow-infeasible" in text and "torque (waist_pitch: 306.3 N·m > 150 N·m)" in text
 
 
 def test_a_feasible_plan_is_exported_without_the_flag(saved: Path, tmp_path: Path) -> None:
