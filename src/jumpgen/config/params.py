@@ -280,6 +280,15 @@ class DynamicParams:
     arm_frequency_rad_s: float = param(
         30.0, "natural frequency of the arm task's PD", "rad/s", ge=0, le=1000.0
     )
+    arm_task: str = param(
+        "joints",
+        "what the arm swing task tracks: the shoulder and elbow pitch joints' splines "
+        "(joints), or the hand's position relative to the shoulder in the trunk frame that "
+        "those splines give on the robot's own arm, tracked over every arm joint (hand: for "
+        "an arm without one sagittal shoulder joint; docs/method.md)",
+        "-",
+        choices=("joints", "hand"),
+    )
     foot_weight: float = param(
         10.0, "weight of the foot pitch task on the tiptoe", "1/(rad/s²)²", ge=0, le=1e8
     )

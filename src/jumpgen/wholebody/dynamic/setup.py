@@ -13,6 +13,7 @@ from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.wholebody.dynamic.constraints import (
     CentreOfPressure,
     ContactAcceleration,
+    FlightClearance,
     FlightPower,
     FloatingBaseDynamics,
     FrictionPyramid,
@@ -23,10 +24,12 @@ from jumpgen.wholebody.dynamic.tasks import (
     BaseLateralTask,
     ComAccelerationTask,
     FootPitchTask,
+    HandTask,
     JointTask,
     MomentumRateTask,
     SymmetryTask,
     TorqueEffortTask,
+    arm_points,
 )
 from jumpgen.wholebody.dynamic.terms import DynamicModel
 
@@ -52,12 +55,15 @@ class DynamicSetup:
         friction: The friction pyramids.
         cop: The centre of pressure's margin inside the heel-toe support.
         flight_power: The flight's power bound (its peaks set after the ground phase).
+        clearance: The flight's foot clearance (its heights set at take-off).
         torque: The torque limits.
         braking: The joint velocity and range bounds.
         com: The COM task.
         momentum: The L_y task.
         arm: The arm swing task (both arms' shoulder and elbow joints).
         arm_roles: Per arm-task row, the index into (shoulder, elbow).
+        hand: The arm swing as the hands' paths (``dynamic.arm_task = "hand"``; else None:
+            ``arm`` is tracked, and only recorded when ``hand`` is).
         foot: The foot pitch task (tiptoe).
         lateral: Base y, roll, yaw held.
         hold: The non-pitch joints held at the stance (None without any).
@@ -79,12 +85,14 @@ class DynamicSetup:
     friction: FrictionPyramid
     cop: CentreOfPressure
     flight_power: FlightPower
+    clearance: FlightClearance
     torque: TorqueLimit
     braking: JointBraking
     com: ComAccelerationTask
     momentum: MomentumRateTask
     arm: JointTask
     arm_roles: np.ndarray
+    hand: HandTask | None
     foot: FootPitchTask
     lateral: BaseLateralTask
     hold: JointTask | None
@@ -138,6 +146,27 @@ def _base_frame(model: pin.Model) -> int:
     )
 
 
+def _hand_task(
+    robot: Robot, cfg: JumpgenConfig, q0: np.ndarray, arm_j: list[int]
+) -> HandTask | None:
+    """The hand task of ``dynamic.arm_task = "hand"`` (both arms), else None."""
+    dyn = cfg.dynamic
+    if dyn.arm_task != "hand":
+        return None
+    elbows = robot.role_joint_names["elbow"]
+    pairs = zip(elbows, elbows[::-1], strict=True)
+    arms = [arm_points(robot.pin_model, q0, e, o) for e, o in pairs]
+    return HandTask(
+        robot.pin_model,
+        arms,
+        q0,
+        BASE_NQ + np.array(arm_j),
+        BASE_NV + np.array(arm_j),
+        max(dyn.arm_weight, 1e-12),
+        dyn.arm_frequency_rad_s,
+    )
+
+
 def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> DynamicSetup:
     """Build the tasks and constraints (gains and weights from ``cfg.dynamic``).
 
@@ -159,6 +188,10 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     ]
     arm_j = [j for j, _ in arm_joints]
     pitch = {robot.joint_index(n) for r in ROLES for n in robot.role_joint_names[r]}
+    hand = _hand_task(robot, cfg, q0, arm_j)
+    if hand is not None:  # the hand task moves every joint of the arm's chain
+        chains = (j for arm in hand.arms for j in arm.arm_joints)
+        pitch |= {robot.joint_index(model.names[j]) for j in chains}
     other = [j for j in range(robot.dof) if j not in pitch]
     pairs = [
         tuple(robot.joint_index(n) for n in robot.role_joint_names[r])
@@ -177,6 +210,7 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
         friction=FrictionPyramid(friction),
         cop=CentreOfPressure(cfg.feasibility.cop_margin_m + COP_EXTRA_MARGIN_M),
         flight_power=FlightPower(torque),
+        clearance=FlightClearance(model, robot.point_frame_ids, dt),
         torque=torque,
         braking=JointBraking(
             robot.joint_ranges_rad,
@@ -190,6 +224,7 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             "arm", q_idx[arm_j], v_idx[arm_j], max(dyn.arm_weight, 1e-12), dyn.arm_frequency_rad_s
         ),
         arm_roles=np.array([k for _, k in arm_joints]),
+        hand=hand,
         foot=FootPitchTask(
             feet,
             [np.array(data.oMf[f].rotation) for f in feet],

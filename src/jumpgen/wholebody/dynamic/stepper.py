@@ -35,6 +35,8 @@ logger = logging.getLogger(__name__)
 FLIGHT_POWER_SHARE = 0.98
 #: A limit row counts as active within this of its bound (in its unit).
 ACTIVE_TOL = 1e-6
+#: Inequality tiers of a ground step (contacts, torque, braking): all held, the step is met.
+TIERS_GROUND = 3
 
 
 @dataclass(frozen=True)
@@ -119,17 +121,28 @@ class DynamicStepper:
         s.com.set_target(r.com.pos[k], r.com.vel[k], r.com.acc[k])
         s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
         arm = (r.shoulder, r.elbow)
-        s.arm.set_target(
+        target = (
             np.array([arm[i].pos[k] for i in s.arm_roles]),
             np.array([arm[i].vel[k] for i in s.arm_roles]),
             np.array([arm[i].acc[k] for i in s.arm_roles]),
         )
-        tasks: list[AccelerationTask] = [s.com, s.momentum, s.arm]
+        s.arm.set_target(*target)
+        arm_task: AccelerationTask = s.arm
+        if s.hand is not None:  # the hands' paths instead (the joints' error still recorded)
+            s.hand.set_target(*target)
+            arm_task = s.hand
+        tasks: list[AccelerationTask] = [s.com, s.momentum, arm_task]
         if self._foot_free(terms.closed):
             f = r.foot_pitch
             s.foot.set_target(float(f.pos[k]), float(f.vel[k]), float(f.acc[k]))
             tasks.append(s.foot)
         return tasks
+
+    def _arm_joint_error(self, terms: StepTerms, flight: bool) -> np.ndarray | None:
+        """The arm joints' error [rad] while the hand task tracks the arm (None in flight)."""
+        if flight or self.s.hand is None:
+            return None
+        return self.s.arm.compute_error(terms).error
 
     def _foot_free(self, closed: tuple[int, ...]) -> bool:
         """Whether a raised point of a foot is open while the foot is on the ground."""
@@ -171,7 +184,12 @@ class DynamicStepper:
         torque = s.torque.compute_qp_inequalities(terms)
         braking = s.braking.compute_qp_inequalities(terms)
         if flight:
-            tiers = [torque, braking, s.flight_power.compute_qp_inequalities(terms)]
+            tiers = [
+                torque,
+                braking,
+                s.flight_power.compute_qp_inequalities(terms),
+                s.clearance.compute_qp_inequalities(terms),
+            ]
         else:
             contact = [
                 s.friction.compute_qp_inequalities(terms),
@@ -193,7 +211,7 @@ class DynamicStepper:
             active=active,
             com_error=errors.get("com", np.full(2, nan)),
             L_error=float(errors["angular_momentum"][0]) if "angular_momentum" in errors else nan,
-            arm_error=_largest(errors.get("arm")),
+            arm_error=_largest(errors.get("arm", self._arm_joint_error(terms, flight))),
             foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,
         )
 
@@ -209,6 +227,12 @@ def _ground_peaks(setup: DynamicSetup, rec: _Recorder) -> np.ndarray:
     for a, b in setup.mirror_pairs:
         peak[a] = peak[b] = max(peak[a], peak[b])
     return peak
+
+
+def _set_flight_targets(setup: DynamicSetup, rec: _Recorder) -> None:
+    """The flight's power caps and foot clearance, from the ground steps recorded so far."""
+    setup.flight_power.set_target(_ground_peaks(setup, rec))
+    setup.clearance.set_target(rec.q[-1])
 
 
 @dataclass
@@ -307,13 +331,14 @@ def integrate(
         closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k)
         if takeoff < 0 and not closed:  # the planned take-off, the contacts still pushing
             takeoff = k
-            setup.flight_power.set_target(_ground_peaks(setup, rec))
+            _set_flight_targets(setup, rec)
         step = stepper.solve(k, q, v, closed)
         if closed and k * dt >= plan.t_lowest:
             f_z = float(np.sum(step.x[step.terms.layout.forces][2::3]))
-            if f_z <= cfg.dynamic.takeoff_force_n:  # the floor stops pushing: take off here
+            held = step.tiers == TIERS_GROUND
+            if f_z <= cfg.dynamic.takeoff_force_n or not held:  # take off here
                 takeoff = k
-                setup.flight_power.set_target(_ground_peaks(setup, rec))
+                _set_flight_targets(setup, rec)
                 step = stepper.solve(k, q, v, ())
         rec.add(q, v, step, n_points)
         if takeoff >= 0 and k - takeoff + 1 >= n_flight:

@@ -3,7 +3,8 @@
 Each module is one constraint: `equation_of_motion` (the floating-base rows), `contact`
 (closed points do not move), `centre_of_pressure` (the heel-toe margin), `friction`
 (unilateral forces in the linearised pyramid), `torque_limit`, `flight_power` (no joint above
-its ground peak in flight), `joint_braking` (velocity and range kept by accelerations that can
+its ground peak in flight), `flight_clearance` (no foot below its take-off height while the
+COM is above its own), `joint_braking` (velocity and range kept by accelerations that can
 still brake in time). An equality is an `Equality`; an inequality is the `Constraint` of
 `jumpgen.wholebody.limits`, over the dynamic step's unknowns ``x = [q̈, f]``.
 """
@@ -12,6 +13,7 @@ from jumpgen.wholebody.dynamic.constraints.centre_of_pressure import CentreOfPre
 from jumpgen.wholebody.dynamic.constraints.contact import ContactAcceleration
 from jumpgen.wholebody.dynamic.constraints.equality import Equality
 from jumpgen.wholebody.dynamic.constraints.equation_of_motion import FloatingBaseDynamics
+from jumpgen.wholebody.dynamic.constraints.flight_clearance import FlightClearance
 from jumpgen.wholebody.dynamic.constraints.flight_power import FlightPower
 from jumpgen.wholebody.dynamic.constraints.friction import FrictionPyramid
 from jumpgen.wholebody.dynamic.constraints.joint_braking import JointBraking
@@ -21,6 +23,7 @@ __all__ = [
     "CentreOfPressure",
     "ContactAcceleration",
     "Equality",
+    "FlightClearance",
     "FlightPower",
     "FloatingBaseDynamics",
     "FrictionPyramid",

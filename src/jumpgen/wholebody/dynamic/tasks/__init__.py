@@ -1,7 +1,8 @@
 """The tasks of the dynamic step: weighted acceleration rows (`task.AccelerationTask`).
 
 One module per task: `com` (the SLIP height and forward quintic), `momentum` (L_y of Eq. 3),
-`joints` (the arm swing, held joints, posture, the flight's return), `foot_pitch` (the foot
+`joints` (the arm swing, held joints, posture, the flight's return), `hand` (the arm swing
+as the hands' paths relative to the shoulders, `dynamic.arm_task = "hand"`), `foot_pitch` (the foot
 posture rule on the tiptoe), `lateral` (no lateral base motion), `symmetry` (left = right),
 `effort` (the torques over their limits: the paper's weight matrix).
 """
@@ -9,6 +10,7 @@ posture rule on the tiptoe), `lateral` (no lateral base motion), `symmetry` (lef
 from jumpgen.wholebody.dynamic.tasks.com import ComAccelerationTask
 from jumpgen.wholebody.dynamic.tasks.effort import TorqueEffortTask
 from jumpgen.wholebody.dynamic.tasks.foot_pitch import FootPitchTask
+from jumpgen.wholebody.dynamic.tasks.hand import ArmPoints, HandTask, arm_points
 from jumpgen.wholebody.dynamic.tasks.joints import JointTask
 from jumpgen.wholebody.dynamic.tasks.lateral import BaseLateralTask
 from jumpgen.wholebody.dynamic.tasks.momentum import MomentumRateTask
@@ -18,11 +20,14 @@ from jumpgen.wholebody.dynamic.tasks.task import AccelerationError, Acceleration
 __all__ = [
     "AccelerationError",
     "AccelerationTask",
+    "ArmPoints",
     "BaseLateralTask",
     "ComAccelerationTask",
     "FootPitchTask",
+    "HandTask",
     "JointTask",
     "MomentumRateTask",
     "SymmetryTask",
     "TorqueEffortTask",
+    "arm_points",
 ]
