@@ -95,9 +95,11 @@ def arm_points(model: pin.Model, q0: np.ndarray, elbow: str, other_elbow: str) -
         raise WholeBodyError(f"hand task: the joint {elbow!r} has no arm chain of its own")
     trunk = int(model.parents[chain[0]])
     data = model.createData()
-    pin.centerOfMass(model, data, q0, True)
     pin.forwardKinematics(model, data, q0)
-    hand = data.oMi[e].actInv(np.array(data.com[e]))
+    carried = [j for j in model.subtrees[e]]
+    mass = sum(model.inertias[j].mass for j in carried)
+    com = sum(model.inertias[j].mass * data.oMi[j].act(model.inertias[j].lever) for j in carried)
+    hand = data.oMi[e].actInv(np.asarray(com) / mass)
     return ArmPoints(
         trunk_frame=_joint_frame(model, trunk),
         shoulder_offset_m=np.array(model.jointPlacements[chain[0]].translation),
