@@ -210,8 +210,8 @@ def test_the_hand_task_gives_the_joint_tasks_hand_path_on_the_built_in_robot(
     assert np.ptp(ref[:, 0]) > 0.3 and np.ptp(ref[:, 2]) > 0.2  # the swing is large
     gap = float(np.max(np.linalg.norm(path_h - path_j, axis=1)))
     own = float(np.max(np.linalg.norm(path_h - ref, axis=1)))
-    assert gap < 0.006, gap  # the same arm: within a few millimetres
-    assert own < 0.005, own
+    assert gap < 0.003, gap  # the same arm: within a few millimetres
+    assert own < 0.003, own
     assert hand.feasibility.feasible, hand.feasibility.to_dict()["violations"]
     # the take-off and its velocity stay those of the joint task
     assert abs(hand.trajectory.takeoff_time_s - joints.trajectory.takeoff_time_s) < 0.003
@@ -234,7 +234,7 @@ def test_the_hand_task_drives_an_arm_whose_first_joint_is_a_roll(
     path = _mujoco_hand_paths(robot, plan.trajectory.q[:n])
     ref = _reference_paths(robot, plan, n)
     own = float(np.max(np.linalg.norm(path - ref, axis=1)))
-    assert own < 0.005, own
+    assert own < 0.003, own
     assert plan.feasibility.feasible, plan.feasibility.to_dict()["violations"]
 
 

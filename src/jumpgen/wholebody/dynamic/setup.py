@@ -188,10 +188,6 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     ]
     arm_j = [j for j, _ in arm_joints]
     pitch = {robot.joint_index(n) for r in ROLES for n in robot.role_joint_names[r]}
-    hand = _hand_task(robot, cfg, q0, arm_j)
-    if hand is not None:  # the hand task moves every joint of the arm's chain
-        chains = (j for arm in hand.arms for j in arm.arm_joints)
-        pitch |= {robot.joint_index(model.names[j]) for j in chains}
     other = [j for j in range(robot.dof) if j not in pitch]
     pairs = [
         tuple(robot.joint_index(n) for n in robot.role_joint_names[r])
@@ -224,7 +220,9 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             "arm", q_idx[arm_j], v_idx[arm_j], max(dyn.arm_weight, 1e-12), dyn.arm_frequency_rad_s
         ),
         arm_roles=np.array([k for _, k in arm_joints]),
-        hand=hand,
+        # the arm's other joints (roll, yaw) stay in "hold": the hand task moves them where it
+        # needs to (its weight per metre is the arm's over its length), they return otherwise
+        hand=_hand_task(robot, cfg, q0, arm_j),
         foot=FootPitchTask(
             feet,
             [np.array(data.oMf[f].rotation) for f in feet],

@@ -180,8 +180,14 @@ class HandTask(AccelerationTask):
         q0: The stance configuration (every joint the references do not set).
         q_idx: The reference joints' indices in ``q`` (the arm roles' joints).
         v_idx: Their indices in ``v``.
-        cost: See `AccelerationTask`.
+        cost: The weight of the arm task per (rad/s²)² (`dynamic.arm_weight`, as the joint
+            task's): the rows [m/s²] are weighted by ``cost / L²``, ``L`` the arms' mean
+            shoulder-hand distance at ``q0``, so a hand error of ``L δ`` costs as a joint
+            error of ``δ`` does.
         frequency_rad_s: See `AccelerationTask`.
+
+    Attributes:
+        arm_length_m: ``L`` [m].
     """
 
     name: ClassVar[str] = "hand"
@@ -196,13 +202,21 @@ class HandTask(AccelerationTask):
         cost: float,
         frequency_rad_s: float,
     ) -> None:
-        super().__init__(cost, frequency_rad_s)
         self._model, self._data = model, model.createData()
         self.arms = tuple(arms)
         self._q0 = np.array(q0, dtype=float)
         self._q_idx, self._v_idx = list(q_idx), list(v_idx)
         n = 3 * len(self.arms)
         self._ref = HandMotion(np.zeros(n), np.zeros(n), np.zeros(n))
+        self.arm_length_m = self._arm_length(q0)
+        super().__init__(cost / self.arm_length_m**2, frequency_rad_s)
+
+    def _arm_length(self, q0: np.ndarray) -> float:
+        """The arms' mean shoulder-hand distance at ``q0`` [m]."""
+        pin.forwardKinematics(self._model, self._data, q0)
+        pin.updateFramePlacements(self._model, self._data)
+        dist = [np.linalg.norm(hand_motion(self._model, self._data, a).pos) for a in self.arms]
+        return float(np.mean(dist))
 
     def reference(
         self, pos_rad: np.ndarray, vel_rad_s: np.ndarray, acc_rad_s2: np.ndarray
