@@ -317,7 +317,12 @@ def integrate(
     """Integrate the dynamic resolution from the stance through take-off and the flight.
 
     The ground steps are those before the planned take-off (the last reference sample) while
-    the contacts push; the flight lasts ``wholebody.flight_duration_s`` after the take-off.
+    the contacts push: after the lowest point, a step whose vertical forces sum to at most
+    ``dynamic.takeoff_force_n``, or whose limits cannot all hold with the contacts closed (a
+    tier made soft: the legs at their full reach, a joint at its range that no floor force
+    can stop), is the take-off, solved again without contacts. The flight lasts
+    ``wholebody.flight_duration_s`` after the take-off, its power caps and foot clearance set
+    from the ground steps.
     """
     dt = 1.0 / cfg.wholebody.rate_hz
     n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
