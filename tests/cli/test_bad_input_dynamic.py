@@ -32,6 +32,12 @@ CASES = [
         cfg("[dynamic]\ntorque_share = 1.5\n"),
     ),
     Case(
+        "dynamic-arm-task-unknown",
+        PLAN,
+        "dynamic.arm_task",
+        cfg('[dynamic]\narm_task = "wrist"\n'),
+    ),
+    Case(
         "dynamic-unknown-key",
         PLAN,
         "dynamic.com_gain",
