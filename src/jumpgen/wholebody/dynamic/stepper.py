@@ -59,7 +59,7 @@ class DynamicRun:
         closed: (n, n_points) which points were closed.
         contact_drift: Largest displacement of a closed point from where it closed [m], (n,).
         limit_active: (n,) whether a torque or braking row was active.
-        tiers_kept: (n,) how many constraint tiers held (3: all).
+        tiers_kept: (n,) how many constraint tiers held (all: 3 on the ground, 4 in flight).
         equality_residual: (n,) largest error of the hard equalities.
         takeoff_index: Index of the first flight step.
     """

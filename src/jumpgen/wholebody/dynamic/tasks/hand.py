@@ -109,6 +109,13 @@ def arm_points(model: pin.Model, q0: np.ndarray, elbow: str, other_elbow: str) -
     )
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a × b`` of two 3-vectors (``np.cross`` costs 50 µs a call at this size)."""
+    return np.array(
+        (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+    )
+
+
 def _skew(r: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
@@ -125,8 +132,8 @@ def point_motion(model: pin.Model, data: pin.Data, frame: int, offset: np.ndarra
     w, alpha = np.asarray(vel.angular), np.asarray(acc.angular)
     return PointMotion(
         pos=M.translation + r,
-        vel=vel.linear + np.cross(w, r),
-        acc=acc.linear + np.cross(alpha, r) + np.cross(w, np.cross(w, r)),
+        vel=vel.linear + _cross(w, r),
+        acc=acc.linear + _cross(alpha, r) + _cross(w, _cross(w, r)),
     )
 
 
@@ -148,8 +155,8 @@ def hand_motion(model: pin.Model, data: pin.Data, arm: ArmPoints) -> HandMotion:
     d, dd, ddd = h.pos - s.pos, h.vel - s.vel, h.acc - s.acc
     return HandMotion(
         pos=R.T @ d,
-        vel=R.T @ (dd - np.cross(w, d)),
-        acc=R.T @ (ddd - np.cross(alpha, d) - 2.0 * np.cross(w, dd) + np.cross(w, np.cross(w, d))),
+        vel=R.T @ (dd - _cross(w, d)),
+        acc=R.T @ (ddd - _cross(alpha, d) - 2.0 * _cross(w, dd) + _cross(w, _cross(w, d))),
     )
 
 
