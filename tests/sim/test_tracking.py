@@ -73,3 +73,27 @@ def test_no_takeoff_and_an_empty_table() -> None:
     assert np.isnan(tr.takeoff_time_error_s) and np.isnan(tr.takeoff_velocity_error)
     empty = tracking({"t": np.array([])}, plan, None, {}, 1.0)
     assert np.isnan(empty.com_error_max_m) and empty.heel_off_planned_s == 0.6
+
+
+def test_saturation_counts_the_ground_samples_at_a_force_range() -> None:
+    plan = _plan()
+    table = _table(plan)
+    table["tau:b"][100:110] = 25.0  # at its range on 10 ground samples
+    table["tau:b"][900:950] = -25.0  # in flight: not counted
+    tr = tracking(table, plan, 810, {"a": 100.0, "b": 25.0}, threshold_n=1.0)
+    assert tr.saturation_share == pytest.approx(10 / 810)
+    assert tr.saturation_joint == "b"
+    quiet = tracking(_table(plan), plan, 810, {"a": 100.0, "b": 25.0}, threshold_n=1.0)
+    assert quiet.saturation_share == 0.0 and quiet.saturation_joint == ""
+
+
+def test_same_time_velocity_follows_the_plan_and_its_ballistic_flight() -> None:
+    plan = _plan()  # COM z = 0.9 + 0.1 t² (vz = 0.2 t); take-off 0.8 s at 1.5 m/s
+    table = _table(plan)
+    early = tracking(table, plan, 700, {}, threshold_n=1.0)  # at 0.7 s the plan has 0.14 m/s
+    assert early.takeoff_velocity_error_same_time == pytest.approx((1.2 - 0.14) / 1.5, rel=1e-6)
+    late = tracking(table, plan, 850, {}, threshold_n=1.0)  # 50 ms of flight: 1.5 - 9.81 * 0.05
+    assert late.takeoff_velocity_error_same_time == pytest.approx(
+        (1.2 - (1.5 - 9.81 * 0.05)) / 1.5, rel=1e-9
+    )
+    assert late.takeoff_velocity_error == pytest.approx((1.2 - 1.5) / 1.5)

@@ -344,6 +344,15 @@ class DynamicParams:
         ge=0,
         le=1000.0,
     )
+    contact_transition_s: float = param(
+        0.0,
+        "a contact point that opens on the ground (the heels at the tiptoe start) unloads "
+        "over this long before: its normal force's upper bound ramps from its force to 0 "
+        "(TSID's contact transition; 0: the force may step to 0)",
+        "s",
+        ge=0,
+        le=0.2,
+    )
     flight_frequency_rad_s: float = param(
         15.0,
         "in flight every joint returns to the stance by a critically damped PD of this "

@@ -22,7 +22,7 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.errors import WholeBodyError
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
-from jumpgen.wholebody.dynamic.constraints import Equality
+from jumpgen.wholebody.dynamic.constraints import ContactTransition, Equality
 from jumpgen.wholebody.dynamic.qp import CostRows, solve_step
 from jumpgen.wholebody.dynamic.references import DynamicReferences
 from jumpgen.wholebody.dynamic.setup import DynamicSetup
@@ -99,7 +99,13 @@ class _Step:
 class DynamicStepper:
     """Steps one resolution (`DynamicSetup`) along its references and phase plan."""
 
-    def __init__(self, setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan) -> None:
+    def __init__(
+        self,
+        setup: DynamicSetup,
+        refs: DynamicReferences,
+        plan: PhasePlan,
+        transition_s: float = 0.0,
+    ) -> None:
         self.s, self.refs, self.plan = setup, refs, plan
         # the closed points of every segment, and the segment of every reference sample
         self._segment_points = [
@@ -109,6 +115,21 @@ class DynamicStepper:
             for seg in plan.segments
         ]
         self._segment_of = plan.index_at(refs.t)
+        self.transition = ContactTransition(transition_s, self._ground_openings())
+        self._dt = float(refs.t[1] - refs.t[0]) if len(refs.t) > 1 else 0.0
+        self._last_fz: dict[int, float] = {}
+
+    def _ground_openings(self) -> dict[int, float]:
+        """Per contact point, the first time it opens while the next segment is on the ground."""
+        out: dict[int, float] = {}
+        segs, points = self.plan.segments, self._segment_points
+        for s in range(len(segs) - 1):
+            if segs[s + 1].kind is not SegmentKind.GROUND:
+                continue
+            for p in points[s]:
+                if p not in points[s + 1]:
+                    out.setdefault(p, segs[s + 1].t_start_s)
+        return out
 
     def closed_at(self, k: int) -> tuple[int, ...]:
         """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
@@ -173,12 +194,21 @@ class DynamicStepper:
         if flight:
             tiers = [torque, braking, s.flight_power.compute_qp_inequalities(terms)]
         else:
+            t_k = k * self._dt
+            share = 1.0
+            for p in self.transition.unloading(terms, t_k):
+                self.transition.start(p, self._last_fz.get(p, 0.0))
+                share = min(share, self.transition.remaining(p, t_k))
             contact = [
                 s.friction.compute_qp_inequalities(terms),
-                s.cop.compute_qp_inequalities(terms),
+                s.cop.compute_qp_inequalities(terms, share),
+                self.transition.compute_qp_inequalities(terms, t_k),
             ]
             tiers = [Constraint.stack(contact), torque, braking]
         sol = solve_step(rows, eq, tiers, s.regularisation(len(closed)))
+        self._last_fz = {
+            p: float(sol.x[terms.layout.force(i).start + 2]) for i, p in enumerate(closed)
+        }
         active = bool(
             np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
             or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)
@@ -297,7 +327,7 @@ def integrate(
     """
     dt = 1.0 / cfg.wholebody.rate_hz
     n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
-    stepper = DynamicStepper(setup, refs, plan)
+    stepper = DynamicStepper(setup, refs, plan, cfg.dynamic.contact_transition_s)
     model = setup.model.model
     n_points, n_ground = len(setup.point_names), len(refs.t)
     q, v = setup.q0.copy(), np.zeros(model.nv)

@@ -1,7 +1,8 @@
 """The hard constraints of the dynamic step: equalities ``A x = b`` and limits ``G x ≤ h``.
 
 Each module is one constraint: `equation_of_motion` (the floating-base rows), `contact`
-(closed points do not move), `centre_of_pressure` (the heel-toe margin), `friction`
+(closed points do not move), `contact_transition` (a point's normal force ramps to
+zero before it opens), `centre_of_pressure` (the heel-toe margin), `friction`
 (unilateral forces in the linearised pyramid), `torque_limit`, `flight_power` (no joint above
 its ground peak in flight), `joint_braking` (velocity and range kept by accelerations that can
 still brake in time). An equality is an `Equality`; an inequality is the `Constraint` of
@@ -10,6 +11,7 @@ still brake in time). An equality is an `Equality`; an inequality is the `Constr
 
 from jumpgen.wholebody.dynamic.constraints.centre_of_pressure import CentreOfPressure
 from jumpgen.wholebody.dynamic.constraints.contact import ContactAcceleration
+from jumpgen.wholebody.dynamic.constraints.contact_transition import ContactTransition
 from jumpgen.wholebody.dynamic.constraints.equality import Equality
 from jumpgen.wholebody.dynamic.constraints.equation_of_motion import FloatingBaseDynamics
 from jumpgen.wholebody.dynamic.constraints.flight_power import FlightPower
@@ -20,6 +22,7 @@ from jumpgen.wholebody.dynamic.constraints.torque_limit import TorqueLimit
 __all__ = [
     "CentreOfPressure",
     "ContactAcceleration",
+    "ContactTransition",
     "Equality",
     "FlightPower",
     "FloatingBaseDynamics",

@@ -25,15 +25,22 @@ class CentreOfPressure:
     def __init__(self, margin_m: float) -> None:
         self._margin = margin_m
 
-    def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
-        """The rows, or none when the closed points do not span more than twice the margin."""
+    def compute_qp_inequalities(self, terms: StepTerms, margin_share: float = 1.0) -> Constraint:
+        """The rows, or none when the closed points do not span more than twice the margin.
+
+        Args:
+            terms: The step's terms.
+            margin_share: The share of the margin kept (below 1 while a heel unloads,
+                `ContactTransition`) [-].
+        """
         lay = terms.layout
         x = terms.contact_position[:, 0]
         if lay.n_contacts == 0 or np.ptp(x) <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        margin = self._margin * margin_share
         G = np.zeros((2, lay.n_x))
         for i in range(lay.n_contacts):
             z = lay.force(i).start + 2
-            G[0, z] = x.min() + self._margin - x[i]
-            G[1, z] = x[i] - x.max() + self._margin
+            G[0, z] = x.min() + margin - x[i]
+            G[1, z] = x[i] - x.max() + margin
         return Constraint(G, np.zeros(2))
