@@ -30,6 +30,7 @@ bench: install
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python benchmarks/bench_wholebody.py --json
 	$(BIN)/python benchmarks/bench_sweep.py --json
+	$(BIN)/python benchmarks/bench_sim.py --json
 
 clean:
 	rm -rf $(VENV) .mypy_cache .ruff_cache .pytest_cache

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from jumpgen.config.params import SimParams
-from jumpgen.sim.events import Monitor, Sample
+from jumpgen.sim.events import Monitor, Sample, SampleBatch
 from jumpgen.sim.status import SimStatus
 
 G = 9.81
@@ -65,3 +65,37 @@ def test_a_fall_after_the_landing_is_a_fall() -> None:
     m = Monitor(SimParams(), STAND_Z, MOTION_END)
     run(m, tilt_from_s=1.0)
     assert m.status is SimStatus.JUMPED
+
+
+def _hop_batch(start: int, stop: int, tilt_from_s: float) -> SampleBatch:
+    t = np.arange(start, stop) * DT
+    rows = np.array([hop(float(x)) for x in t]).reshape(-1, 3)
+    return SampleBatch(
+        start=start,
+        t=t,
+        normal_force_n=rows[:, 0],
+        com_z=rows[:, 1],
+        com_vz=rows[:, 2],
+        trunk_tilt_rad=np.where(t >= tilt_from_s, 1.5, 0.0),
+        other_contact=np.zeros(len(t), dtype=bool),
+    )
+
+
+@pytest.mark.parametrize("block", [1, 7, 50, 400])
+@pytest.mark.parametrize(("until_apex", "tilt_from_s"), [(True, np.inf), (False, 1.0)])
+def test_blocks_of_samples_decide_as_one_sample_at_a_time(
+    block: int, until_apex: bool, tilt_from_s: float
+) -> None:
+    """`Monitor.scan` (what `simulate` calls) stops at the sample `Monitor.update` stops at."""
+    one = Monitor(SimParams(), STAND_Z, MOTION_END, until_apex=until_apex)
+    t_last = run(one, tilt_from_s)
+    blocks = Monitor(SimParams(), STAND_Z, MOTION_END, until_apex=until_apex)
+    n, stop = round(2.5 / DT), None
+    for start in range(0, n, block):
+        stop = blocks.scan(_hop_batch(start, min(start + block, n), tilt_from_s))
+        if stop is not None:
+            break
+    blocks.finish()
+    assert stop is not None and stop * DT == t_last
+    assert (blocks.status, blocks.reason) == (one.status, one.reason)
+    assert (blocks.takeoff_index, blocks.apex_index) == (one.takeoff_index, one.apex_index)

@@ -13,9 +13,11 @@ from jumpgen.config.params import JumpgenConfig
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot
 from jumpgen.sim import Push, SimResult, SimStatus, simulate
-from jumpgen.sim.run import _unstable
+from jumpgen.sim import run as run_module
 from jumpgen.sim.setup import build_sim_model
-from sim.trajectories import standing_trajectory, trajectory_from_joints
+from jumpgen.sim.stability import unstable
+from sim.conftest import CROUCH, EXTENDED
+from sim.trajectories import squat_jump_trajectory, standing_trajectory, trajectory_from_joints
 
 
 def test_push_makes_it_fall(robot: Robot, cfg: JumpgenConfig) -> None:
@@ -63,12 +65,33 @@ def test_unstable_servo_reported_as_diverged(robot: Robot, cfg: JumpgenConfig) -
     json.dumps(res.metrics.to_dict(), allow_nan=False)
 
 
+@pytest.mark.parametrize("block", [1, 50])
+def test_a_divergence_in_the_motion_drops_its_sample(
+    robot: Robot, cfg: JumpgenConfig, block: int, monkeypatch
+) -> None:
+    monkeypatch.setattr(run_module, "BLOCK_SAMPLES", block)
+    sim = dataclasses.replace(
+        cfg.sim,
+        timestep_s=0.005,
+        kp_nm_per_rad=1e6,
+        kv_nms_per_rad=0.0,
+        diverge_speed=30.0,
+        settle_s=0.0,
+    )
+    res = simulate(robot, standing_trajectory(robot, 0.5), dataclasses.replace(cfg, sim=sim))
+    assert res.status is SimStatus.DIVERGED and "while settling" not in res.reason
+    t_bad = float(res.reason.rsplit("t = ", 1)[1].split()[0])
+    assert len(res.table["t"]) > 0 and res.table["t"][-1] < t_bad  # the bad sample is not kept
+    speeds = [np.abs(res.table[c]) for c in res.table if c.startswith("v:")]
+    assert np.max(speeds) <= 30.0
+
+
 def test_badqacc_warning_counts_as_divergence(robot: Robot, cfg: JumpgenConfig) -> None:
     sm = build_sim_model(robot, cfg.sim)
     data = mujoco.MjData(sm.model)
-    assert _unstable(data, 100.0) is None
+    assert unstable(data, 100.0) is None
     data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 1
-    assert "BADQACC" in str(_unstable(data, 100.0))
+    assert "BADQACC" in str(unstable(data, 100.0))
 
 
 def test_nan_trajectory_is_rejected(robot: Robot, cfg: JumpgenConfig) -> None:
@@ -90,3 +113,17 @@ def test_model_keeps_force_limits(robot: Robot, cfg: JumpgenConfig) -> None:
     np.testing.assert_array_equal(sm.model.actuator_forcerange, robot.mj_model.actuator_forcerange)
     assert sm.model.opt.timestep == cfg.sim.timestep_s
     assert robot.mj_model.actuator_biasprm[0, 2] == 0.0  # the robot's own model is untouched
+
+
+@pytest.mark.parametrize("block", [1, 13])
+def test_the_result_does_not_depend_on_the_block_of_the_status_rules(
+    robot: Robot, cfg: JumpgenConfig, squat_jump: SimResult, block: int, monkeypatch
+) -> None:
+    """The rules see blocks of samples (`BLOCK_SAMPLES`); the run stops at the same sample."""
+    monkeypatch.setattr(run_module, "BLOCK_SAMPLES", block)
+    res = simulate(robot, squat_jump_trajectory(robot, CROUCH, EXTENDED), cfg)
+    assert (res.status, res.reason) == (squat_jump.status, squat_jump.reason)
+    assert (res.takeoff_index, res.apex_index) == (squat_jump.takeoff_index, squat_jump.apex_index)
+    assert res.table.keys() == squat_jump.table.keys()
+    for name, column in squat_jump.table.items():
+        np.testing.assert_array_equal(res.table[name], column, err_msg=name)

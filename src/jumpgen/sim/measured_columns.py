@@ -62,7 +62,7 @@ def build_table(sm: SimModel, rec: Recorder, threshold_n: float) -> dict[str, Fl
     """
     n = rec.n
     qpos, qvel, tau = rec.qpos[:n], rec.qvel[:n], rec.act_force[:n]
-    site, force = rec.site_pos[:n], rec.sphere_forces()
+    site, force = rec.sphere_positions(), rec.sphere_forces()
     cols: dict[str, FloatArray] = {"t": rec.t[:n].copy()}
     cols["com_x"], cols["com_z"] = rec.com[:n, 0].copy(), rec.com[:n, 2].copy()
     cols["com_vx"], cols["com_vz"] = rec.com_vel[:n, 0].copy(), rec.com_vel[:n, 2].copy()

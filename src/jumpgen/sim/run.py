@@ -12,7 +12,7 @@ import numpy as np
 from jumpgen.config.params import JumpgenConfig, SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot, pin_to_mj_qpos
-from jumpgen.sim.events import Monitor, Sample
+from jumpgen.sim.events import Monitor
 from jumpgen.sim.measured_columns import build_table
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
 from jumpgen.sim.motion import ServoMotion
@@ -21,31 +21,15 @@ from jumpgen.sim.recorder import Recorder
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import SimModel, build_sim_model
+from jumpgen.sim.stability import unstable
 from jumpgen.sim.status import SimStatus
 from jumpgen.vocabulary import PREPARATION_PHASES
 
 logger = logging.getLogger(__name__)
-BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
-BADCTRL = int(mujoco.mjtWarning.mjWARN_BADCTRL)
-
-
-def _unstable(data: mujoco.MjData, max_speed: float) -> str | None:
-    """Return why the state is unusable, else None.
-
-    Unusable: MuJoCo's reset warning (``mjWARN_BADQACC``; MuJoCo resets the state itself, so
-    NaN alone would go unnoticed), a non-finite state, or a speed beyond `max_speed` (a
-    numerically unstable servo flails within its force range without ever producing NaN).
-    """
-    if data.warning[BADQACC].number > 0:
-        return "MuJoCo mjWARN_BADQACC (unstable acceleration)"
-    if data.warning[BADCTRL].number > 0:
-        return "MuJoCo mjWARN_BADCTRL (huge control)"
-    speed = float(np.max(np.abs(data.qvel)))
-    if not math.isfinite(speed) or not math.isfinite(float(np.sum(data.qpos))):
-        return "non-finite state"
-    if speed > max_speed:
-        return f"speed {speed:.0f} beyond {max_speed:g} (rad/s or m/s)"
-    return None
+BLOCK_SAMPLES = 50
+"""Samples stepped between two evaluations of the status rules (`Monitor.scan`). The run
+then stops at the sample the rules name; the at most ``BLOCK_SAMPLES - 1`` samples stepped
+after it are dropped, so the result does not depend on this number."""
 
 
 def initial_state(sm: SimModel, traj: ServoMotion) -> tuple[np.ndarray, np.ndarray]:
@@ -85,45 +69,65 @@ def _run_motion(
     monitor: Monitor,
     push: Push | None,
 ) -> Recorder:
-    """Step through the motion, recording every `stride` steps, until the monitor stops."""
+    """Step through the motion, recording every `stride` steps, until the monitor stops.
+
+    A recorded step is split (``mj_step1``, record the state, the control, ``mj_step2``,
+    record the forces), the others are one ``mj_step`` each (the same computation). Every
+    `BLOCK_SAMPLES` samples the divergence rule and the status rules are applied to the
+    block, vectorised (`Recorder.first_unstable`, `Monitor.scan`).
+    """
     m, dt = sm.model, sm.timestep_s
-    rec = Recorder(sm, ctrl.shape[0] // stride + 1)
+    rec = Recorder(sm, data, ctrl.shape[0] // stride + 1)
     k_on, k_off = _push_steps(push, dt)
-    root = sm.root_body
-    max_speed = monitor.diverge_speed
+    push_force = (0.0, 0.0, 0.0) if push is None else push.force_n
+    xfrc = data.xfrc_applied[sm.root_body, :3]
+    ctrl_in = data.ctrl
+    step, step1, step2 = mujoco.mj_step, mujoco.mj_step1, mujoco.mj_step2
+    checked = 0
     for k in range(ctrl.shape[0]):
-        mujoco.mj_step1(m, data)
-        sample = k % stride == 0
-        if sample:
-            rec.record_state(data, k * dt)
-        data.ctrl[:] = ctrl[k]
-        if k == k_on and push is not None:
-            data.xfrc_applied[root, :3] = push.force_n
+        if k == k_on:
+            xfrc[:] = push_force
         elif k == k_off:
-            data.xfrc_applied[root, :3] = 0.0
-        mujoco.mj_step2(m, data)
-        if not sample:
+            xfrc[:] = 0.0
+        if k % stride:
+            ctrl_in[:] = ctrl[k]
+            step(m, data)
             continue
-        bad = _unstable(data, max_speed)
-        if bad is not None:
-            monitor.diverged(k * dt, bad)
-            break
-        i = rec.n
-        rec.record_forces(data)
-        if monitor.update(
-            Sample(
-                i,
-                k * dt,
-                rec.normal_force_n(i),
-                float(rec.com[i, 2]),
-                float(rec.com_vel[i, 2]),
-                rec.trunk_tilt_rad(i),
-                bool(rec.other_contact[i]),
-            )
-        ):
-            break
+        step1(m, data)
+        rec.record_state(k * dt)
+        ctrl_in[:] = ctrl[k]
+        step2(m, data)
+        rec.record_forces()
+        if rec.n - checked == BLOCK_SAMPLES:
+            if _check_block(rec, monitor, checked):
+                break
+            checked = rec.n
+    else:
+        _check_block(rec, monitor, checked)
     monitor.finish()
     return rec
+
+
+def _check_block(rec: Recorder, monitor: Monitor, start: int) -> bool:
+    """Apply the divergence and status rules to samples ``start .. rec.n - 1``.
+
+    A diverged sample is dropped (its state is unusable); the sample that decides a status is
+    kept. On a stop the recording is truncated there.
+
+    Returns:
+        Whether the run stops.
+    """
+    bad = rec.first_unstable(start, rec.n, monitor.diverge_speed)
+    end = rec.n if bad is None else bad.index
+    stop = monitor.scan(rec.batch(start, end))
+    if stop is not None:
+        rec.truncate(stop + 1)
+        return True
+    if bad is not None:
+        monitor.diverged(float(rec.t[bad.index]), bad.reason)
+        rec.truncate(bad.index)
+        return True
+    return False
 
 
 def _standing_com_z(sm: SimModel, data: mujoco.MjData) -> float:
@@ -175,10 +179,10 @@ def simulate(
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
     monitor = Monitor(p, _standing_com_z(sm, data), motion_end, traj.ends_in_flight)
-    bad = _unstable(data, p.diverge_speed)
+    bad = unstable(data, p.diverge_speed)
     if bad is not None:
         monitor.diverged(0.0, bad + " while settling")
-        rec = Recorder(sm, 1)
+        rec = Recorder(sm, data, 1)
     else:
         data.time = 0.0
         rec = _run_motion(sm, data, ctrl, stride, monitor, push)
