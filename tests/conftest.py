@@ -67,3 +67,26 @@ def dask_scheduler() -> Iterator[str]:
         dashboard_address=None,
     ) as cluster:
         yield str(cluster.scheduler_address)
+
+
+FIRST_FILES = ("tests/docs/test_doc_commands.py",)
+"""Files that run first: the documented commands' chain is the suite's longest file (several
+minutes, one module fixture), so under ``-n 2 --dist loadfile --no-loadscope-reorder`` (the
+Makefile's) one worker starts it at once and the other runs everything else meanwhile."""
+
+
+def _file_rank(item: pytest.Item, slow_files: set[str]) -> int:
+    path = item.nodeid.split("::", 1)[0]
+    if any(path.endswith(f.removeprefix("tests/")) for f in FIRST_FILES):
+        return 0
+    return 1 if path in slow_files else 2
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Order the files longest first: the doc chain, then files with a slow test, then the rest.
+
+    The sort is stable, so every file's tests stay together and in their order (module
+    fixtures are set up once); xdist's ``loadfile`` hands the files out in this order.
+    """
+    slow_files = {i.nodeid.split("::", 1)[0] for i in items if i.get_closest_marker("slow")}
+    items.sort(key=lambda item: _file_rank(item, slow_files))

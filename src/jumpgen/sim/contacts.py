@@ -87,6 +87,7 @@ class ContactLog:
         sign = np.where(first, 1.0, np.where(second, -1.0, 0.0))[..., None]
         sphere = np.where(first, s2, np.where(second, s1, 0))
         out = np.zeros((n, len(sm.sphere_site_ids), 3))
-        rows = np.broadcast_to(np.arange(n)[:, None], sphere.shape)
-        np.add.at(out, (rows, sphere), world * sign)
+        rows, signed = np.arange(n), world * sign
+        for c in range(MAX_CONTACTS):  # in contact order, each row once per slot
+            out[rows, sphere[:, c]] += signed[:, c]
         return out
