@@ -9,7 +9,8 @@ default configuration, the plan's feed-forward torques as `run_scenario` gives t
   with the same control row as `simulate` applies (so the contacts, and what a step costs,
   are the same), nothing else;
 - ``ratio`` = simulate_s / raw_s, ``ratio_min`` the same of the fastest runs (the two are
-  timed alternately, so a change of the machine's load affects both);
+  timed alternately, so a change of the machine's load affects both), ``ratio_cpu`` that of
+  the medians of the process's CPU time (less sensitive to other processes on the machine);
 - ``steps``: physics steps of one run (settling + motion), ``samples``: recorded rows;
 - ``us_per_step`` / ``raw_us_per_step``: ``simulate_s`` / ``raw_s`` per physics step [µs].
 
@@ -38,10 +39,10 @@ from jumpgen.sim.setup import build_sim_model
 
 
 def time_simulate(robot, traj, cfg, torques):  # type: ignore[no-untyped-def]
-    """Wall time of one `simulate` [s] and its result."""
-    t0 = time.perf_counter()
+    """Wall and CPU time of one `simulate` [s] and its result."""
+    t0, c0 = time.perf_counter(), time.process_time()
     res = simulate(robot, traj, cfg, feedforward_nm=torques)
-    return time.perf_counter() - t0, res
+    return time.perf_counter() - t0, time.process_time() - c0, res
 
 
 def raw_setup(robot, traj, cfg, torques, motion_steps: int):  # type: ignore[no-untyped-def]
@@ -54,19 +55,19 @@ def raw_setup(robot, traj, cfg, torques, motion_steps: int):  # type: ignore[no-
     return sm.model, qpos0, hold, round(p.settle_s / sm.timestep_s), ctrl
 
 
-def time_raw(model, qpos0, hold, n_settle: int, ctrl) -> float:  # type: ignore[no-untyped-def]
-    """Wall time of raw ``mj_step`` of the same steps and controls [s]."""
+def time_raw(model, qpos0, hold, n_settle: int, ctrl) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Wall and CPU time of raw ``mj_step`` of the same steps and controls [s]."""
     data = mujoco.MjData(model)
     data.qpos[:] = qpos0
     data.ctrl[:] = hold
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(n_settle):
         mujoco.mj_step(model, data)
     data.time = 0.0
     for row in ctrl:
         data.ctrl[:] = row
         mujoco.mj_step(model, data)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:
@@ -79,14 +80,17 @@ def main() -> None:
     planned = plan_jump(robot, cfg, Scenario.ARM_SWING)
     traj = planned.trajectory
     torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
-    _, res = time_simulate(robot, traj, cfg, torques)  # warm-up
+    _, _, res = time_simulate(robot, traj, cfg, torques)  # warm-up
     motion_steps = round(float(res.table["t"][-1]) / res.timestep_s) + 1
     floor = raw_setup(robot, traj, cfg, torques, motion_steps)
-    sim_times, raw_times = [], []
+    sim_times, raw_times, sim_cpu, raw_cpu = [], [], [], []
     for _ in range(args.repeats):  # interleaved, so a change of the machine's load hits both
-        raw_times.append(time_raw(*floor))
-        wall, res = time_simulate(robot, traj, cfg, torques)
+        wall, cpu = time_raw(*floor)
+        raw_times.append(wall)
+        raw_cpu.append(cpu)
+        wall, cpu, res = time_simulate(robot, traj, cfg, torques)
         sim_times.append(wall)
+        sim_cpu.append(cpu)
     sim_s, raw_s = statistics.median(sim_times), statistics.median(raw_times)
     steps = floor[3] + motion_steps
     out: dict[str, float | int | str] = {
@@ -94,6 +98,7 @@ def main() -> None:
         "raw_s": round(raw_s, 4),
         "ratio": round(sim_s / raw_s, 3),
         "ratio_min": round(min(sim_times) / min(raw_times), 3),
+        "ratio_cpu": round(statistics.median(sim_cpu) / statistics.median(raw_cpu), 3),
         "steps": steps,
         "samples": len(res.table["t"]),
         "us_per_step": round(1e6 * sim_s / steps, 2),

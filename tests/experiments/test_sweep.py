@@ -150,6 +150,11 @@ def test_scheduler_and_two_workers_give_the_same_table(
     assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
 
 
+def _rows_done(rows: Path) -> list[Path]:
+    """The finished row files (a row being written is a hidden ``.row-*.json`` until renamed)."""
+    return [p for p in rows.glob("*.json") if not p.name.startswith(".")]
+
+
 def test_a_killed_sweep_resumes(
     study_file: Path, local_table: Path, tmp_path: Path, dask_scheduler: str
 ) -> None:
@@ -162,14 +167,14 @@ def test_a_killed_sweep_resumes(
         start_new_session=True,
     )
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and len(list(rows.glob("*.json"))) < 4:
+    while time.monotonic() < deadline and len(_rows_done(rows)) < 4:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    done_before = {p.name for p in rows.glob("*.json")}
+    done_before = {p.name for p in _rows_done(rows)}
     assert 4 <= len(done_before) < 16, "the sweep finished before it could be killed"
     assert not out.exists()  # nothing swapped in: the output is written whole or not at all
-    before = {p.name: p.read_text(encoding="utf-8") for p in rows.glob("*.json")}
+    before = {p.name: p.read_text(encoding="utf-8") for p in _rows_done(rows)}
     assert main(["sweep", str(study_file), "--out", str(out), "--scheduler", dask_scheduler]) == 0
     assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
     # the rows done before the kill are kept as they were (their wall times too): not rerun
