@@ -1,6 +1,13 @@
 """Compare two results folders number by number: summary.json and every <scenario>/plan.json.
 
-Usage: python scripts/compare_results.py BEFORE AFTER [--tol 1e-9]
+Usage: python scripts/compare_results.py BEFORE AFTER [--tol 1e-9] [--method M]
+
+A two-method folder of ``jumpgen reproduce`` (summary.json ``layout = "methods"``, one
+results folder per method, ``<method>/``) is compared through one method's folder: ``--method``
+(default ``kinematic``, the paper's) picks it on either side, so a one-method folder of an
+earlier version compares with the same method's part of a two-method one. Two two-method
+folders without ``--method`` are compared whole (the top summary.json and every method's
+files).
 
 Every number (and every string, list length and key of BEFORE) of the JSON files must agree; numbers
 to ``--tol``, absolute or relative to the larger magnitude. Wall-clock keys (``*wall*``,
@@ -66,14 +73,57 @@ def json_files(folder: Path) -> list[Path]:
     return names
 
 
+def methods_of(folder: Path) -> list[str] | None:
+    """The methods of a two-method folder (their sub-folder names), None for a folder of one."""
+    try:
+        summary = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(summary, dict) or summary.get("layout") != "methods":
+        return None
+    return [str(e.get("folder", m)) for m, e in summary.get("methods", {}).items()]
+
+
+def method_folder(folder: Path, method: str) -> Path:
+    """`folder` itself for a folder of one method, else its `method` sub-folder."""
+    methods = methods_of(folder)
+    if methods is None:
+        return folder
+    if method not in methods:
+        raise SystemExit(f"{folder}: no method {method!r} (it holds {', '.join(methods)})")
+    return folder / method
+
+
+def all_json_files(folder: Path) -> list[Path]:
+    """`json_files` of a folder and, for a two-method one, of each method's folder."""
+    names = json_files(folder)
+    for m in methods_of(folder) or []:
+        names += [m / n for n in json_files(folder / m)]
+    return names
+
+
+def sides(before: Path, after: Path, method: str | None) -> tuple[Path, Path]:
+    """The two folders to compare (each a method's folder, or both two-method folders)."""
+    if method is None and methods_of(before) is not None and methods_of(after) is not None:
+        return before, after
+    return method_folder(before, method or "kinematic"), method_folder(after, method or "kinematic")
+
+
 def main() -> int:
     """Compare the folders of the command line; print the differences; 1 if any."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("before", type=Path)
     parser.add_argument("after", type=Path)
     parser.add_argument("--tol", type=float, default=1e-9)
+    parser.add_argument(
+        "--method",
+        default=None,
+        help="the method's folder of a two-method folder (default kinematic; two two-method "
+        "folders: all)",
+    )
     args = parser.parse_args()
-    before, after = json_files(args.before), json_files(args.after)
+    args.before, args.after = sides(args.before, args.after, args.method)
+    before, after = all_json_files(args.before), all_json_files(args.after)
     diffs = (
         [f"files: {sorted(map(str, before))} != {sorted(map(str, after))}"]
         if before != after

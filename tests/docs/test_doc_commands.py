@@ -293,12 +293,24 @@ class QuotedTable:
         anchor: Text just before the table (the command that made the run).
         folder: The run's results folder in the sandbox.
         rows: Row label -> the cell of a scenario's `summary.json` entry, as the doc writes it.
+        method: The whole-body method whose numbers the table quotes (a `reproduce` folder
+            holds both: its summary.json ``methods``; a folder of one method must be that one).
     """
 
     doc: str
     anchor: str
     folder: str
     rows: dict[str, Callable[[dict[str, Any]], str]]
+    method: str = "kinematic"
+
+    def scenarios(self, sandbox: Path) -> list[dict[str, Any]]:
+        """The quoted method's summary entries of the run, in table order."""
+        summary = json.loads((sandbox / self.folder / "summary.json").read_text())
+        if summary.get("layout") == "methods":
+            summary = summary["methods"][self.method]
+        entries = summary["scenarios"]
+        assert all(entries[k]["method"] == self.method for k in entries), self.folder
+        return [entries[k] for k in ("no_swing", "add_swing", "arm_swing")]
 
 
 QUOTED_TABLES = [
@@ -341,14 +353,15 @@ QUOTED_TABLES = [
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("table", QUOTED_TABLES, ids=[t.folder for t in QUOTED_TABLES])
+@pytest.mark.parametrize(
+    "table", QUOTED_TABLES, ids=[f"{t.folder}-{t.method}" for t in QUOTED_TABLES]
+)
 def test_docs_quote_the_run_they_name(table: QuotedTable, doc_runs: DocRuns) -> None:
     """A table's numbers are the summary.json of the documented run it names."""
     text = (ROOT / table.doc).read_text(encoding="utf-8")
     assert table.anchor in text, f"{table.doc} no longer names {table.anchor}"
     after = text[text.index(table.anchor) :]
-    summary = json.loads((doc_runs.sandbox / table.folder / "summary.json").read_text())
-    scenarios = [summary["scenarios"][k] for k in ("no_swing", "add_swing", "arm_swing")]
+    scenarios = table.scenarios(doc_runs.sandbox)
     for label, cell in table.rows.items():
         row = re.search(rf"^\| {re.escape(label)} \|(.*)\|$", after, flags=re.M)
         assert row, f"{table.doc} has no row '{label}' after {table.anchor}"

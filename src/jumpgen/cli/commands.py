@@ -166,7 +166,9 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if not args.no_report:
         check_gl_backend()  # the report's frames need it: refused before any work
     robot, cfg = _load(args)
-    return reproduce_command(robot, cfg, _target(args, robot), report=not args.no_report)
+    return reproduce_command(
+        robot, cfg, _target(args, robot), report=not args.no_report, method=args.method
+    )
 
 
 def cmd_report(args: argparse.Namespace) -> int:

@@ -20,13 +20,24 @@ if TYPE_CHECKING:
 
 
 def finish(tmp: Path, report: bool, progress: ProgressFn) -> None:
-    """Write the tables (always) and the report (when asked) into the finished results folder."""
+    """Write the tables (always) and the report (when asked) into the finished results folder.
+
+    A two-method folder's method folders are marked again afterwards (their marker lists
+    the report's files too).
+    """
     from jumpgen.report import write_report, write_tables
+    from jumpgen.report.load import load_methods_summary
+    from jumpgen.report.methods import method_folders
+    from jumpgen.results import mark_folder
 
     write_tables(tmp)
     if report:
         progress("writing the report")
         write_report(tmp, progress=progress)
+    top = load_methods_summary(tmp)
+    if top is not None:
+        for sub in method_folders(tmp, top).values():
+            mark_folder(sub)
 
 
 def _target(out: OutputTarget | str | Path, robot: Robot) -> OutputTarget:
@@ -67,21 +78,35 @@ def run_command(
 
 
 def reproduce_command(
-    robot: Robot, cfg: JumpgenConfig, out: OutputTarget | str | Path, report: bool
+    robot: Robot,
+    cfg: JumpgenConfig,
+    out: OutputTarget | str | Path,
+    report: bool,
+    method: str = "both",
 ) -> int:
-    """`jumpgen reproduce`: the three calibrated scenarios into `out`, atomically.
+    """`jumpgen reproduce`: the three calibrated scenarios of each method into `out`, atomically.
+
+    Args:
+        robot: The robot.
+        cfg: The configuration (its ``wholebody.method`` is set per method).
+        out: The output folder.
+        report: Also draw the figures, frames and HTML.
+        method: ``both`` (the paper's and the dynamic method side by side), ``kinematic``
+            or ``dynamic``: each into ``out/<method>/``.
 
     Returns:
         0.
 
     Raises:
         JumpgenError: A scenario could not be calibrated; `out` is untouched.
+        ValueError: `method` is none of the three.
     """
-    from jumpgen.experiments.reproduce import reproduce
+    from jumpgen.experiments.reproduce import METHODS, reproduce
 
+    methods = METHODS if method == "both" else (method,)
     target = _target(out, robot)
     with progress_display("reproduce") as progress, atomic_dir(target) as tmp:
-        summary = reproduce(robot, cfg, tmp, progress)
+        summary = reproduce(robot, cfg, tmp, progress, methods=methods)
         finish(tmp, report, progress)
     print_summary(summary, target.path)
     return 0

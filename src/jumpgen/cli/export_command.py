@@ -26,6 +26,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     """
     from jumpgen.errors import ResultsError
     from jumpgen.planning.scenarios import parse_scenario
+    from jumpgen.report.methods import methods_hint, read_methods_summary
     from jumpgen.results.controller_export import (
         RATE_ALLOWED,
         export_track,
@@ -36,6 +37,12 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     folder = results_folder(args.dir)
     scenario = parse_scenario(args.scenario).key
+    top = read_methods_summary(folder)
+    if top is not None:
+        raise ResultsError(
+            methods_hint(folder, top) + " (e.g. jumpgen export "
+            f"{folder / next(iter(top['methods']))} --scenario {args.scenario})"
+        )
     if not (folder / scenario / "trajectory.csv").is_file():
         if (folder / "trajectory.csv").is_file():
             raise ResultsError(

@@ -17,6 +17,8 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 SCENARIO_CHOICES = ("no-swing", "add-swing", "arm-swing")
+REPRODUCE_METHODS = ("both", "kinematic", "dynamic")
+"""`jumpgen reproduce --method`: both methods side by side (default), or one."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -74,6 +76,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     rep = sub.add_parser("reproduce", help="the paper's experiment: three scenarios, calibrated")
     _add_common(rep)
+    rep.add_argument(
+        "--method",
+        choices=REPRODUCE_METHODS,
+        default="both",
+        help="the whole-body method: the paper's (kinematic, Eqs. 4-10), the dynamic "
+        "resolution (dynamic), or both side by side (both, the default); each into "
+        "DIR/<method>/",
+    )
     rep.add_argument("--no-report", action="store_true", help="skip the figures and HTML")
 
     sweep = sub.add_parser("sweep", help="a design study: many points on a Dask cluster")

@@ -176,6 +176,12 @@ def summary_rows(
     return rows
 
 
+def _summary_method(summary: Mapping[str, Any]) -> str:
+    from jumpgen.report.methods import summary_method
+
+    return summary_method(summary)
+
+
 def timing_line(summary: Mapping[str, Any], command_s: float) -> str:
     """Which time is which: the whole command's, then the experiment's (in the library)."""
     from jumpgen.report.durations import format_duration
@@ -190,6 +196,8 @@ def timing_line(summary: Mapping[str, Any], command_s: float) -> str:
 def print_summary(summary: Mapping[str, Any], out: Path, timing: bool = True) -> None:
     """Print the summary table (one row per scenario, every broken limit) and the timing line.
 
+    One table per method, its title naming the method (`jumpgen.report.methods.method_label`).
+
     The plans' verdicts are read from ``out/<scenario>/plan.json`` (the folder in place).
 
     Args:
@@ -201,15 +209,25 @@ def print_summary(summary: Mapping[str, Any], out: Path, timing: bool = True) ->
     from rich.table import Table
     from rich.text import Text
 
+    from jumpgen.report.methods import is_methods_summary, method_folders, method_label
     from jumpgen.report.verdict import read_plans
 
-    plans = read_plans(out, list(summary["scenarios"]))
-    table = Table(title=str(out))
-    for col in SUMMARY_COLUMNS:
-        table.add_column(col)
-    for row in summary_rows(summary, plans):
-        table.add_row(*(Text(cell) for cell in row))
+    if is_methods_summary(summary):
+        folders = method_folders(out, summary)
+        parts = {m: (entry, folders[m]) for m, entry in summary["methods"].items() if m in folders}
+    else:
+        parts = {_summary_method(summary): (summary, out)}
+    tables = []
+    for method, (entry, folder) in parts.items():
+        plans = read_plans(folder, list(entry["scenarios"]))
+        table = Table(title=f"{folder}: {method_label(method)}")
+        for col in SUMMARY_COLUMNS:
+            table.add_column(col)
+        for row in summary_rows(entry, plans):
+            table.add_row(*(Text(cell) for cell in row))
+        tables.append(table)
     console = Console(stderr=True)
-    console.print(table)
+    for table in tables:
+        console.print(table)
     if timing:
         console.print(timing_line(summary, command_elapsed_s()), highlight=False)

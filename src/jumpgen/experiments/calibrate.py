@@ -157,7 +157,7 @@ class _Evaluator:
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)
             return _Evaluation(x, None, math.nan, f"{type(exc).__name__}: {exc}")
         limits_only = self.cfg.calibration.within_joint_limits_only
-        infeasible = _infeasibility(run) if limits_only else ""
+        infeasible = joint_limit_failure(run) if limits_only else ""
         if infeasible:
             self._step(x, infeasible)
             return _Evaluation(x, None, math.nan, infeasible)
@@ -250,7 +250,7 @@ OVER_JOINT_LIMITS = "plan outside the joint limits"
 """How an evaluation skipped by ``calibration.within_joint_limits_only`` begins its reason."""
 
 
-def _infeasibility(run: ScenarioRun) -> str:
+def joint_limit_failure(run: ScenarioRun) -> str:
     """Why the plan of ``run`` breaks a joint range or velocity limit, "" when it does not."""
     res = run.planned.trajectory.residuals
     if res.joint_limit_violations:

@@ -76,6 +76,11 @@ class CalibrationRecord:
         reached: Whether the knee peak is within the tolerance of the target; when not
             (``calibration.if_unreached = "closest"``), `value` is the closest one tried.
         message: Why the target was not reached (empty when it was).
+        stop: Why the search stopped (the dynamic method's search,
+            `jumpgen.experiments.knee_search.Stop`; empty for the paper's method).
+        binding_limit: Where the target was not reached: the limit that binds (the joint
+            torque at which the COM task gave way, the failure of the next larger value, the
+            bracket end); empty when reached or not known.
     """
 
     parameter: str
@@ -84,6 +89,8 @@ class CalibrationRecord:
     knee_peak_w: float
     reached: bool = True
     message: str = ""
+    stop: str = ""
+    binding_limit: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (the ``calibration`` entry of summary.json)."""
@@ -94,6 +101,8 @@ class CalibrationRecord:
             "knee_peak_w": self.knee_peak_w,
             "reached": self.reached,
             "message": self.message,
+            "stop": self.stop,
+            "binding_limit": self.binding_limit,
         }
 
 
@@ -157,6 +166,7 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
 
     Returns:
         ``sim.metrics.to_dict()`` plus ``status_reason`` (why the simulation ended so),
+        ``method`` (``wholebody.method`` of the plan: ``kinematic`` or ``dynamic``),
         ``calibration`` (or None), ``planned`` (take-off time,
         vertical and horizontal take-off velocity and jump height of the plan),
         ``residuals``, ``dynamics`` (the plan's verdict, as plan.json) and ``tracking``.
@@ -164,6 +174,7 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     plan = plan_outcome(run.planned)
     out = run.sim.metrics.to_dict()
     out["status_reason"] = run.sim.reason
+    out["method"] = run.cfg.wholebody.method
     out["calibration"] = None if run.calibration is None else run.calibration.to_dict()
     out["planned"] = {
         "takeoff_time_s": plan["takeoff_time_s"],

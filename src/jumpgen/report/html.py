@@ -11,8 +11,9 @@ from pathlib import Path
 from typing import Any
 
 from jumpgen.report.durations import format_duration
+from jumpgen.report.methods import method_label, summary_method
 from jumpgen.report.palette import scenario_label
-from jumpgen.report.paper_tables import Table
+from jumpgen.report.paper_tables import MethodRuns, Table
 from jumpgen.report.verdict import summary_verdicts
 from jumpgen.results import number_or_none
 
@@ -132,9 +133,18 @@ def experiment_time_s(summary: Mapping[str, Any]) -> float | None:
 
 
 def verdict_html(
-    summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
+    summary: Mapping[str, Any],
+    plans: Mapping[str, Mapping[str, Any]] | None = None,
+    title: str = "",
 ) -> str:
-    """The report's first section: each scenario's status with every limit it broke."""
+    """The report's first section: each scenario's status with every limit it broke.
+
+    Args:
+        summary: ``summary.json`` of one method's folder.
+        plans: Scenario key -> its ``plan.json``.
+        title: The section's heading (default: ``What happened``, with the method).
+    """
+    title = title or f"What happened ({method_label(summary_method(summary))})"
     items = []
     for key, v in summary_verdicts(summary, plans).items():
         limits = "".join(f'<li class="broken">{html.escape(t)}</li>' for t in v.limits)
@@ -143,7 +153,8 @@ def verdict_html(
             + (f"<ul>{limits}</ul>" if limits else "")
             + "</li>"
         )
-    return '<h2>What happened</h2>\n<ul class="verdict">' + "".join(items) + "</ul>\n"
+    head = f"<h2>{html.escape(title)}</h2>\n"
+    return head + '<ul class="verdict">' + "".join(items) + "</ul>\n"
 
 
 def report_html(
@@ -179,6 +190,41 @@ def report_html(
         *(media_html(f) for f in frames),
         _json_block("Configuration", summary.get("config", {})),
         _json_block("Software versions", summary.get("versions", {})),
+        "</body></html>\n",
+    ]
+    return "".join(parts)
+
+
+def methods_report_html(
+    top: Mapping[str, Any],
+    runs: MethodRuns,
+    tables: Sequence[Table],
+    links: Mapping[str, str],
+) -> str:
+    """The report page of a two-method folder: each method's verdicts, the tables, links.
+
+    Args:
+        top: The top ``summary.json`` (``methods``).
+        runs: Method -> (its summary, its plans).
+        tables: The side-by-side table, then each method's Tables I and II.
+        links: Method -> the relative path of its own report (figures and frames).
+    """
+    reports = "".join(
+        f'<li><a href="{html.escape(href)}">{html.escape(method_label(m))}</a></li>'
+        for m, href in links.items()
+    )
+    parts = [
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">',
+        f"<title>jumpgen report</title><style>{STYLE}</style></head><body>\n",
+        _header(top),
+        *(
+            verdict_html(summary, plans, f"What happened: {method_label(m)}")
+            for m, (summary, plans) in runs.items()
+        ),
+        *(table_html(t) for t in tables),
+        f"<h2>Figures and frames of each method</h2>\n<ul>{reports}</ul>\n",
+        _json_block("Configuration", top.get("config", {})),
+        _json_block("Software versions", top.get("versions", {})),
         "</body></html>\n",
     ]
     return "".join(parts)

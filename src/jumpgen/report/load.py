@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from jumpgen.config.tomlfile import what_is
 from jumpgen.errors import ResultsError, RobotSpecError
+from jumpgen.report.methods import is_methods_summary, method_folders, methods_hint
 from jumpgen.report.paper_tables import scenario_metrics
 from jumpgen.results import (
     BASE_COLUMNS,
@@ -306,10 +307,34 @@ def load_summary(folder: Path, writable: bool = True) -> dict[str, Any]:
     except OSError as exc:
         raise ResultsError(f"results folder {folder}: {exc.strerror or exc}") from None
     summary = _read_json(folder, SUMMARY_JSON)
+    if is_methods_summary(summary):
+        raise ResultsError(methods_hint(folder, summary))
     try:
         scenario_metrics(summary)
     except ResultsError as exc:
         raise ResultsError(f"results folder {folder}: {exc}") from None
+    return summary
+
+
+def load_methods_summary(folder: Path, writable: bool = True) -> dict[str, Any] | None:
+    """The top summary.json of a two-method folder, None when `folder` is not one.
+
+    Raises:
+        ResultsError: As `load_summary` (the folder, the marker, the file); a method's
+            folder it names is missing.
+    """
+    try:
+        summary = _read_json(folder, SUMMARY_JSON)
+    except ResultsError:
+        load_summary(folder, writable)  # the reason, as for any results folder
+        raise
+    if not is_methods_summary(summary):
+        return None
+    if writable and not written_by_jumpgen(folder):
+        load_summary(folder, writable)  # refused with the reason
+    for method, sub in method_folders(folder, summary).items():
+        if not sub.is_dir():
+            raise ResultsError(f"results folder {folder}: no folder {sub.name}/ ({method})")
     return summary
 
 

@@ -11,6 +11,7 @@ from typing import Any
 from jumpgen.config import JumpgenConfig
 from jumpgen.config.fields import info_of
 from jumpgen.errors import ResultsError
+from jumpgen.report.methods import method_label, short_label, summary_method
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
 from jumpgen.report.verdict import Verdict, summary_verdicts
 from jumpgen.results import number_or_none
@@ -98,6 +99,8 @@ CALIBRATION_ROWS: tuple[tuple[str, str, Formatter], ...] = (
     ("Calibration value", "value", text),
     ("Calibration iterations", "iterations", text),
     ("Calibration knee peak [W]", "knee_peak_w", number(0)),
+    ("Calibration stop", "stop", text),
+    ("Calibration binding limit", "binding_limit", text),
 )
 """Rows of a calibrated scenario's ``calibration`` entry (– for an uncalibrated one, except
 the parameter and its configured value)."""
@@ -196,7 +199,12 @@ def table_one(
     ]
     headers = ["Measure", *(scenario_label(k) for k in scen)]
     notes = [*claim_notes(scen), target_note(summary)]
-    return Table("Table I: jump height and motion figures (simulated)", headers, rows, notes)
+    title = f"Table I: jump height and motion figures (simulated), {_method_words(summary)}"
+    return Table(title, headers, rows, notes)
+
+
+def _method_words(summary: Mapping[str, Any]) -> str:
+    return method_label(summary_method(summary))
 
 
 def table_two(summary: Mapping[str, Any]) -> Table:
@@ -216,7 +224,8 @@ def table_two(summary: Mapping[str, Any]) -> Table:
         "Peak |τ·q̇| of the larger side over the ground phase (start to take-off). "
         "The paper's No Swing arms are fixed (–)."
     ]
-    return Table("Table II: maximum instantaneous output of each joint", headers, rows, notes)
+    title = f"Table II: maximum instantaneous output of each joint, {_method_words(summary)}"
+    return Table(title, headers, rows, notes)
 
 
 def _height(scen: Mapping[str, Mapping[str, Any]], key: str) -> float | None:
@@ -332,6 +341,8 @@ def _calibration_cell(
     summary: Mapping[str, Any], metrics: Mapping[str, Any], key: str, fmt: Formatter
 ) -> str:
     cal = _calibration(metrics)
+    if cal is not None and key in ("stop", "binding_limit"):
+        return str(cal.get(key) or DASH)
     if cal is not None and key == "value":
         parameter = cal.get("parameter")
         return with_unit(cal.get("value"), parameter if isinstance(parameter, str) else "")
@@ -423,5 +434,80 @@ def render_tables(
         ResultsError: The summary has no scenarios.
     """
     robot = _sub(summary, "robot").get("name", "robot")
-    head = f"# Results tables ({robot})\n"
+    head = f"# Results tables ({robot}, {_method_words(summary)})\n"
     return "\n".join([head, *(table_markdown(t) for t in report_tables(summary, plans))])
+
+
+MethodRuns = Mapping[str, tuple[Mapping[str, Any], Mapping[str, Mapping[str, Any]]]]
+"""Method -> (its folder's summary.json, scenario key -> its plan.json)."""
+
+
+def _plan_cell(v: Verdict) -> str:
+    if not v.plan_checked:
+        return "not saved"
+    if not v.plan_limits:
+        return "feasible"
+    n = v.plan_violations
+    return f"infeasible ({n} violation{'s' if n != 1 else ''})"
+
+
+def _calibration_short(m: Mapping[str, Any]) -> str:
+    cal = _calibration(m)
+    if cal is None:
+        return "not calibrated"
+    parameter = cal.get("parameter")
+    value = with_unit(cal.get("value"), parameter if isinstance(parameter, str) else "")
+    reached = "reached" if cal.get("reached") is not False else "not reached"
+    stop = cal.get("stop")
+    why = f", {stop}" if isinstance(stop, str) and stop and stop != "reached" else ""
+    return f"{value} ({cal.get('iterations')} runs, {reached}{why})"
+
+
+def methods_table(runs: MethodRuns) -> Table:
+    """The methods side by side: each scenario's verdict and headline numbers per method."""
+    columns: list[tuple[str, str, Mapping[str, Any], Verdict]] = []
+    for method, (summary, plans) in runs.items():
+        verdicts = summary_verdicts(summary, plans)
+        for key, m in scenario_metrics(summary).items():
+            columns.append((method, key, m, verdicts[key]))
+    columns.sort(key=lambda c: SCENARIO_KEYS.index(c[1]) if c[1] in SCENARIO_KEYS else 99)
+    headers = ["Measure", *(f"{scenario_label(k)}, {short_label(me)}" for me, k, _, _ in columns)]
+    rows = [
+        ["Method", *(method_label(me) for me, _, _, _ in columns)],
+        ["Status", *(v.headline for _, _, _, v in columns)],
+        ["Plan (its own checks)", *(_plan_cell(v) for _, _, _, v in columns)],
+        ["Broken limits", *(v.limits_text(sep="\n") for _, _, _, v in columns)],
+        ["Jump height [m]", *(number(3)(m.get("jump_height_m")) for _, _, m, _ in columns)],
+        [
+            "Knee peak [W]",
+            *(number(0)(_sub(m, "peak_power_w").get("knee")) for _, _, m, _ in columns),
+        ],
+        [
+            "Planned take-off velocity [m/s]",
+            *(number(3)(_sub(m, "planned").get("takeoff_velocity_mps")) for _, _, m, _ in columns),
+        ],
+        ["Calibration", *(_calibration_short(m) for _, _, m, _ in columns)],
+        [
+            "Binding limit",
+            *(str((_calibration(m) or {}).get("binding_limit") or DASH) for _, _, m, _ in columns),
+        ],
+    ]
+    notes = [
+        "Each method calibrates each scenario on its own knee peak (the paper's method by the "
+        "bracketed search, the dynamic resolution within 10 simulations, or to the highest "
+        "feasible knee peak where a limit binds first, the binding limit named).",
+        *(
+            f"{method_label(me)}: {' '.join(claim_notes(scenario_metrics(su)))}"
+            for me, (su, _) in runs.items()
+        ),
+    ]
+    return Table("The methods side by side", headers, rows, notes)
+
+
+def render_methods_tables(robot: str, runs: MethodRuns) -> str:
+    """The markdown of a two-method folder's ``tables.md``: side by side, then each method's."""
+    head = f"# Results tables ({robot}): the methods side by side\n"
+    parts = [head, table_markdown(methods_table(runs))]
+    for summary, plans in runs.values():
+        parts += [table_markdown(t) for t in report_tables(summary, plans)]
+    return "\n".join(parts)

@@ -42,6 +42,7 @@ from jumpgen.report.load import (
     load_results,
     plan_spans,
 )
+from jumpgen.report.methods import METHOD_LABELS, expand_methods, method_label
 from jumpgen.report.palette import scenario_label
 from jumpgen.report.verdict import scenario_verdict
 from jumpgen.results.schema import site_force_columns
@@ -306,6 +307,8 @@ def _viewed(folder: Path) -> ViewedResults:
         sites = contact_sites(res)
         motions = {k: scenario_motion(robot.mj_model, s, sites) for k, s in res.scenarios.items()}
         name = f"{res.spec.name} ({folder.name})"
+        if folder.name in METHOD_LABELS:  # a method's folder of a two-method run
+            name = f"{res.spec.name} ({folder.parent.name}, {method_label(folder.name)})"
     model = robot.mj_model
     return ViewedResults(
         name, model, mujoco.MjData(model), sites, motions, {}, robot.standing_height_m
@@ -416,6 +419,7 @@ class JumpViewer:
         port = check_port(port)
         self.addresses = host_addresses(host)
         paths = [folders] if isinstance(folders, str | Path) else list(folders)
+        paths = expand_methods([Path(f) for f in paths])  # a two-method folder: both
         self.results = [_viewed(Path(f)) for f in paths]
         self.current = 0
         motions = self.results[0].motions

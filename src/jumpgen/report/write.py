@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import Any
 
 import mujoco
 
@@ -18,10 +19,18 @@ from jumpgen.report.animation import (
 )
 from jumpgen.report.figures import write_figures
 from jumpgen.report.frames import open_renderer
-from jumpgen.report.html import Media, report_html
-from jumpgen.report.load import Results, load_results, load_summary
+from jumpgen.report.html import Media, methods_report_html, report_html
+from jumpgen.report.load import Results, load_methods_summary, load_results, load_summary
+from jumpgen.report.methods import method_folders
 from jumpgen.report.palette import scenario_label
-from jumpgen.report.paper_tables import render_tables, report_tables, scenario_metrics
+from jumpgen.report.paper_tables import (
+    MethodRuns,
+    methods_table,
+    render_methods_tables,
+    render_tables,
+    report_tables,
+    scenario_metrics,
+)
 from jumpgen.report.verdict import read_plans
 from jumpgen.robot import robot_from_spec
 
@@ -33,14 +42,46 @@ FRAME_HEIGHT_PX = 360
 """Portrait frames: the standing robot fills the height; fewer pixels render faster."""
 
 
+def method_runs(folder: Path, top: Mapping[str, Any]) -> MethodRuns:
+    """Method -> (its folder's summary.json, its plans) of a two-method folder.
+
+    Raises:
+        ResultsError: A method's folder is missing or malformed.
+    """
+    runs = {}
+    for method, sub in method_folders(folder, top).items():
+        summary = load_summary(sub, writable=False)
+        runs[method] = (summary, read_plans(sub, list(scenario_metrics(summary))))
+    return runs
+
+
+def _into(into: Path | None, method_dir: Path) -> Path | None:
+    if into is None:
+        return None
+    out = Path(into) / method_dir.name
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
 def write_tables(folder: Path, into: Path | None = None) -> Path:
     """Read ``folder/summary.json`` and write ``tables.md`` (into `into`, default `folder`).
+
+    A two-method folder: each method's folder gets its own tables.md, the top one the
+    methods side by side (`render_methods_tables`) and then each method's tables.
 
     Raises:
         ResultsError: The folder or summary.json is missing or malformed.
     """
     folder = Path(folder)
     path = Path(into or folder) / "tables.md"
+    top = load_methods_summary(folder)
+    if top is not None:
+        for sub in method_folders(folder, top).values():
+            write_tables(sub, _into(into, sub))
+        robot = str(_mapping(top.get("robot")).get("name", "robot"))
+        path.write_text(render_methods_tables(robot, method_runs(folder, top)), "utf-8")
+        logger.info("wrote %s", path)
+        return path
     summary = load_summary(folder)
     plans = read_plans(folder, list(scenario_metrics(summary)))
     path.write_text(render_tables(summary, plans), encoding="utf-8")
@@ -106,6 +147,9 @@ def write_report(folder: Path, progress: Progress | None = None, into: Path | No
         ResultsError: A file is missing or malformed (the message names it).
     """
     folder = Path(folder)
+    top = load_methods_summary(folder)
+    if top is not None:
+        return _write_methods_report(folder, top, progress, into)
     _notify(progress, f"reading {folder}")
     res = load_results(folder)
     out = Path(into or folder)
@@ -129,5 +173,30 @@ def write_report(folder: Path, progress: Progress | None = None, into: Path | No
         res.summary, report_tables(res.summary, plans), figures, frames, notes, plans
     )
     path.write_text(page, encoding="utf-8")
+    logger.info("wrote %s", path)
+    return path
+
+
+def _mapping(x: Any) -> Mapping[str, Any]:
+    return x if isinstance(x, Mapping) else {}
+
+
+def _write_methods_report(
+    folder: Path, top: Mapping[str, Any], progress: Progress | None, into: Path | None
+) -> Path:
+    """Each method's report in its folder; the top report.html and tables.md side by side."""
+    subs = method_folders(folder, top)
+    for sub in subs.values():
+        write_report(sub, progress, _into(into, sub))
+    out = Path(into or folder)
+    write_tables(folder, into)
+    runs = method_runs(folder, top)
+    _notify(progress, "writing report.html")
+    links = {method: f"{sub.name}/report.html" for method, sub in subs.items()}
+    tables = [methods_table(runs)]
+    for summary, plans in runs.values():
+        tables += report_tables(summary, plans)
+    path = out / "report.html"
+    path.write_text(methods_report_html(top, runs, tables, links), encoding="utf-8")
     logger.info("wrote %s", path)
     return path

@@ -384,6 +384,18 @@ def record_files(folder: Path, files: Iterable[str]) -> None:
     _replace_text(folder / MARKER, json.dumps(marker, indent=2, ensure_ascii=False))
 
 
+def mark_folder(folder: Path) -> None:
+    """Write the `MARKER` into a folder jumpgen wrote inside its output, listing its files.
+
+    For the sub-folders of an output that are results folders of their own (a method's
+    folder of ``jumpgen reproduce``): the report and the other commands accept them.
+
+    Raises:
+        OSError: The marker cannot be written.
+    """
+    _replace_text(folder / MARKER, _marker_text(_listing(folder)))
+
+
 @contextlib.contextmanager
 def atomic_dir(
     out: str | os.PathLike[str] | OutputTarget,
