@@ -197,13 +197,14 @@ def cmd_report(args: argparse.Namespace) -> int:
         return 0
     check_gl_backend()  # before the report's modules are imported (matplotlib's cache)
     from jumpgen.report import write_report
-    from jumpgen.report.load import load_summary
+    from jumpgen.report.load import load_methods_summary, load_summary
     from jumpgen.report.optimise_figure import is_optimisation, write_optimise_figure
 
     if is_optimisation(folder) and not (folder / "summary.json").exists():
         _record(folder, [write_optimise_figure(folder)])  # a search without a valid point
         return 0
-    load_summary(folder)  # refused, with the reason, before anything is written
+    if load_methods_summary(folder) is None:  # a two-method folder: its method folders, too
+        load_summary(folder)  # refused, with the reason, before anything is written
     with staged_files(folder) as stage:
         write_report(folder, into=stage)
     if is_optimisation(folder):

@@ -150,12 +150,19 @@ def _binding(
         return f"at {outcome.bound.value:.5g}: {outcome.bound.failure}"
     if outcome.stop is Stop.JUMP:
         return _jump(outcome, target)
+    if outcome.stop is Stop.BUDGET:  # no limit: where the search was closing in
+        return "none found; " + _jump(outcome, target, "rises", "the budget spent in between")
     if outcome.stop is Stop.BRACKET:
         return f"the calibration bracket [{bracket[0]:g}, {bracket[1]:g}]"
     return ""
 
 
-def _jump(outcome: SearchOutcome, target: float) -> str:
+def _jump(
+    outcome: SearchOutcome,
+    target: float,
+    verb: str = "jumps",
+    why: str = "no value in between within the tolerance",
+) -> str:
     """The narrowest pair of successes across the target, as a sentence."""
     good = sorted((p for p in outcome.probes if p.ok), key=lambda p: p.value)
     pairs = [
@@ -164,11 +171,11 @@ def _jump(outcome: SearchOutcome, target: float) -> str:
         if (a.knee_w - target) * (b.knee_w - target) <= 0.0
     ]
     if not pairs:
-        return "the knee peak jumps across the target"
+        return f"the knee peak {verb} across the target (not bracketed)"
     a, b = min(pairs, key=lambda ab: ab[1].value - ab[0].value)
     return (
-        f"the knee peak jumps from {a.knee_w:.0f} W at {a.value:.5g} to {b.knee_w:.0f} W at "
-        f"{b.value:.5g} (no value in between within the tolerance)"
+        f"the knee peak {verb} from {a.knee_w:.0f} W at {a.value:.5g} to {b.knee_w:.0f} W at "
+        f"{b.value:.5g} ({why})"
     )
 
 
@@ -182,8 +189,12 @@ def _message(outcome: SearchOutcome, target_w: float, binding: str) -> str:
         Stop.BUDGET: f"{MAX_SIMULATIONS} simulations spent",
         Stop.JUMP: "the knee peak jumps across the target",
     }.get(outcome.stop, outcome.stop.value)
+    highest = outcome.stop in (Stop.PLATEAU, Stop.LIMIT) or (
+        outcome.stop is Stop.BRACKET and chosen.knee_w < target_w
+    )
+    kept = "the highest feasible" if highest else "the closest"
     text = (
-        f"knee peak {target_w:g} W not reached: {what}; the highest feasible knee peak "
+        f"knee peak {target_w:g} W not reached: {what}; {kept} knee peak "
         f"{chosen.knee_w:.0f} W at {chosen.value:.5g}"
     )
     return text + (f" (binding: {binding})" if binding else "")
