@@ -17,6 +17,7 @@ from jumpgen.robot import Robot
 
 SUMMARY_KEYS = {
     "robot",
+    "method",
     "knee_power_target_w",
     "experiment_wall_time_s",
     "versions",
@@ -53,6 +54,9 @@ def test_run_command_writes_the_results_schema(robot: Robot, tmp_path: Path) -> 
     assert run_command(robot, default_config(), "no-swing", out, calibrate=False, report=False) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) == SUMMARY_KEYS
+    assert (
+        summary["method"] == summary["scenarios"]["no_swing"]["method"] == "kinematic"
+    )  # `jumpgen run` keeps the config's
     assert set(summary["robot"]) == {"name", "mass_kg", "dof", "spec", "source_spec_path"}
     assert summary["robot"]["spec"] == "robot/robot.toml"
     assert (out / "robot" / "robot.toml").is_file() and (out / "robot" / "wathlete.xml").is_file()

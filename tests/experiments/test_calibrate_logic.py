@@ -106,6 +106,8 @@ def test_record_is_frozen() -> None:
         "knee_peak_w": 400.0,
         "reached": True,
         "message": "",
+        "stop": "",
+        "binding_limit": "",
     }
 
 
