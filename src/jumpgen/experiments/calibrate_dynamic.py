@@ -242,6 +242,10 @@ def calibrate_dynamic(
         knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
     reached = outcome.stop is Stop.REACHED
     binding = "" if reached else _binding(outcome, run, bracket, target)
+    if outcome.chosen is None and outcome.probes:  # every value failed: the first one's why
+        binding = (
+            f"every value failed; at {outcome.probes[0].value:.5g}: {outcome.probes[0].failure}"
+        )
     if reached:
         message = ""
     elif outcome.chosen is None:
