@@ -240,6 +240,8 @@ def reproduce(
         raise ValueError(f"methods {list(methods)}: each one of {', '.join(METHODS)}")
     t0 = time.perf_counter()
     jobs = [(m, s) for m in dict.fromkeys(methods) for s in Scenario]
+    for m in dict.fromkeys(methods):
+        (folder / m).mkdir(exist_ok=True)  # the layout from the start (each job writes into it)
     if workers <= 1:
         entries = {
             _job_key(m, s): _method_job(
