@@ -15,9 +15,8 @@ from jumpgen.report.paper_claims import (
     ClaimVerdict,
     check_claims,
     claim_context,
-    claims_table,
 )
-from jumpgen.report.paper_tables import table_markdown
+from jumpgen.report.paper_tables import claims_table, table_markdown
 from jumpgen.vocabulary import ROLES, Role, ScenarioKey
 
 CTX = ClaimContext(knee_target_w=400.0, knee_tolerance=0.02, tiptoe_share=0.3)
@@ -148,17 +147,21 @@ def test_leg_total_and_arm_share() -> None:
 
 
 def test_context_and_table_from_a_summary() -> None:
-    summary = {
+    summary: dict[str, Any] = {
         "knee_power_target_w": 222.0,
         "config": {"calibration": {"tolerance": 0.05}, "tiptoe": {"fraction": 0.25}},
     }
     assert claim_context(summary) == ClaimContext(222.0, 0.05, 0.25)
-    table = claims_table({"paper's method": paper_like(), "dynamic": paper_like()}, CTX)
+    runs = {
+        "kinematic": {"scenarios": paper_like()},
+        "dynamic": {"scenarios": paper_like(), "knee_power_target_w": 300.0},
+    }
+    table = claims_table(runs)
     assert len(table.rows) == len(CLAIMS)
-    assert table.headers[2:] == [
-        "paper's method: ours",
-        "paper's method: verdict",
-        "dynamic: ours",
-        "dynamic: verdict",
-    ]
+    assert len(table.headers) == 6 and table.headers[2].endswith(": ours")
+    knee = next(
+        r for r in table.rows if r[0] == next(c.paper for c in CLAIMS if c.key == "knee_equal")
+    )
+    # The paper's 400 W knee meets the kinematic folder's 400 W target, not a 300 W one.
+    assert knee[3] == "reproduced" and knee[5] == "not reproduced"
     assert "| reproduced |" in table_markdown(table)

@@ -45,7 +45,7 @@ def test_ratio_verdict(results_dir: Path) -> None:
     s["scenarios"]["arm_swing"]["jump_height_m"] = 0.19
     s["scenarios"]["add_swing"]["jump_height_m"] = 0.04
     notes = " ".join(table_one(s).notes)
-    assert "ours 3.80" in notes and "Reproduced: Arm Swing" in notes
+    assert "ours 0.190 / 0.050 m = 3.80" in notes and "Reproduced: Arm Swing" in notes
     assert "Reproduced: Add Swing is lower." in notes
     s["scenarios"]["arm_swing"]["jump_height_m"] = 0.04
     assert "Not reproduced: Arm Swing" in " ".join(table_one(s).notes)

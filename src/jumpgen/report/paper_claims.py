@@ -13,7 +13,6 @@ from enum import StrEnum
 from typing import Any
 
 from jumpgen.report.palette import scenario_label
-from jumpgen.report.paper_tables import Table
 from jumpgen.results import number_or_none
 from jumpgen.vocabulary import Role, ScenarioKey
 
@@ -336,23 +335,3 @@ def claim_context(summary: Mapping[str, Any]) -> ClaimContext:
         knee_tolerance=number_or_none(calibration.get("tolerance")) or default.knee_tolerance,
         tiptoe_share=number_or_none(tiptoe.get("fraction")) or default.tiptoe_share,
     )
-
-
-def claims_table(methods: Mapping[str, Scenarios], ctx: ClaimContext) -> Table:
-    """The paper's claims against each method's scenarios, one column pair per method.
-
-    Args:
-        methods: Method label (e.g. "paper's method") -> that method's scenario entries.
-        ctx: The calibration target and the planned tiptoe share.
-    """
-    headers = ["the paper", "verdict rule"]
-    for label in methods:
-        headers += [f"{label}: ours", f"{label}: verdict"]
-    rows = []
-    for claim in CLAIMS:
-        row = [claim.paper, claim.rule]
-        for scen in methods.values():
-            check = claim.check(scen, ctx)
-            row += [check.ours, str(check.verdict)]
-        rows.append(row)
-    return Table("The paper's claims, checked", headers, rows)

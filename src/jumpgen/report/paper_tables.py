@@ -13,9 +13,19 @@ from jumpgen.config.fields import info_of
 from jumpgen.errors import ResultsError
 from jumpgen.report.methods import method_label, short_label, summary_method
 from jumpgen.report.palette import ROLE_LABELS, ordered_scenarios, scenario_label
+from jumpgen.report.paper_claims import (
+    CLAIMS,
+    HEIGHT_RATIO_REPRODUCED,
+    ClaimContext,
+    ClaimVerdict,
+    check_add_below_no,
+    check_claims,
+    check_height_ratio,
+    claim_context,
+)
 from jumpgen.report.verdict import Verdict, summary_verdicts
 from jumpgen.results import number_or_none
-from jumpgen.vocabulary import SCENARIO_KEYS, Role, ScenarioKey
+from jumpgen.vocabulary import SCENARIO_KEYS, Role
 
 PAPER_PEAK_POWER_W: dict[str, dict[str, float | None]] = {
     role: dict(zip(SCENARIO_KEYS, watts, strict=True))
@@ -33,8 +43,6 @@ columns No Swing, Add Swing, Arm Swing (`SCENARIO_KEYS` order)."""
 
 PAPER_HEIGHT_RATIO = 4.0
 """The paper's claim: Arm Swing jumps "almost four times" as high as No Swing."""
-RATIO_REPRODUCED = (3.0, 5.0)
-"""Range of the Arm Swing / No Swing height ratio we call a reproduction of the claim."""
 DASH = "–"
 
 Formatter = Callable[[Any], str]
@@ -228,47 +236,69 @@ def table_two(summary: Mapping[str, Any]) -> Table:
     return Table(title, headers, rows, notes)
 
 
-def _height(scen: Mapping[str, Mapping[str, Any]], key: str) -> float | None:
-    if key not in scen:
-        return None
-    return number_or_none(scen[key].get("jump_height_m"))
-
-
 def ratio_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
     """Return the sentence comparing our Arm Swing / No Swing height ratio with the paper's."""
-    arm, no = _height(scen, ScenarioKey.ARM_SWING), _height(scen, ScenarioKey.NO_SWING)
+    check = check_height_ratio(scen, ClaimContext())
     claim = 'paper: "almost four times" (≈ 4)'
-    if arm is None or no is None:
-        return f"Jump height ratio Arm Swing / No Swing: not available here ({claim})."
-    if no <= 0.0:
-        return (
-            f"Jump height ratio Arm Swing / No Swing: undefined, No Swing height is "
-            f"{no:.3f} m ({claim}). Not reproduced."
-        )
-    ratio = arm / no
-    lo, hi = RATIO_REPRODUCED
-    if lo <= ratio <= hi:
-        verdict = "Reproduced: Arm Swing jumps about four times as high as No Swing."
-    elif ratio > 1.0:
-        verdict = (
+    lo, hi = HEIGHT_RATIO_REPRODUCED
+    verdict = {
+        ClaimVerdict.REPRODUCED: (
+            "Reproduced: Arm Swing jumps about four times as high as No Swing."
+        ),
+        ClaimVerdict.PARTLY: (
             f"Partly reproduced: Arm Swing jumps higher than No Swing, but not "
             f"{lo:g}–{hi:g} times as high."
-        )
-    else:
-        verdict = "Not reproduced: Arm Swing does not jump higher than No Swing."
-    return f"Jump height ratio Arm Swing / No Swing: ours {ratio:.2f} ({claim}). {verdict}"
+        ),
+        ClaimVerdict.NOT_REPRODUCED: (
+            "Not reproduced: Arm Swing does not jump higher than No Swing."
+        ),
+    }
+    if check.verdict is ClaimVerdict.NOT_AVAILABLE:
+        return f"Jump height ratio Arm Swing / No Swing: not available here ({claim})."
+    return (
+        f"Jump height ratio Arm Swing / No Swing: ours {check.ours} ({claim}). "
+        f"{verdict[check.verdict]}"
+    )
 
 
 def add_swing_note(scen: Mapping[str, Mapping[str, Any]]) -> str:
     """Return the sentence checking the paper's 'Add Swing lower than No Swing'."""
-    add, no = _height(scen, ScenarioKey.ADD_SWING), _height(scen, ScenarioKey.NO_SWING)
+    check = check_add_below_no(scen, ClaimContext())
     claim = "paper: Add Swing jumps lower than No Swing"
-    if add is None or no is None:
+    if check.verdict is ClaimVerdict.NOT_AVAILABLE:
         return f"Add Swing vs No Swing: not available here ({claim})."
     verdict = (
-        "Reproduced: Add Swing is lower." if add < no else "Not reproduced: Add Swing is not lower."
+        "Reproduced: Add Swing is lower."
+        if check.verdict is ClaimVerdict.REPRODUCED
+        else "Not reproduced: Add Swing is not lower."
     )
-    return f"Add Swing vs No Swing: ours {add:.3f} m vs {no:.3f} m ({claim}). {verdict}"
+    return f"Add Swing vs No Swing: ours {check.ours} ({claim}). {verdict}"
+
+
+def claims_table(runs: Mapping[str, Mapping[str, Any]]) -> Table:
+    """The paper's claims checked on each method's scenarios (`paper_claims.CLAIMS`).
+
+    Args:
+        runs: Method -> its folder's summary.json (one column pair per method).
+    """
+    headers = ["The paper", "Verdict rule"]
+    checks = []
+    for method, summary in runs.items():
+        headers += [f"{short_label(method)}: ours", f"{short_label(method)}: verdict"]
+        checks.append(check_claims(scenario_metrics(summary), claim_context(summary)))
+    rows = [
+        [
+            claim.paper,
+            claim.rule,
+            *(x for c in checks for x in (c[claim.key].ours, str(c[claim.key].verdict))),
+        ]
+        for claim in CLAIMS
+    ]
+    notes = [
+        "Each verdict is computed from the saved summary.json by jumpgen.report.paper_claims; "
+        "the rule column is this project's reading of the paper's words (docs/results.md)."
+    ]
+    return Table("The paper's claims, checked for each method", headers, rows, notes)
 
 
 def _calibration(metrics: Mapping[str, Any]) -> Mapping[str, Any] | None:
@@ -507,7 +537,12 @@ def methods_table(runs: MethodRuns) -> Table:
 def render_methods_tables(robot: str, runs: MethodRuns) -> str:
     """The markdown of a two-method folder's ``tables.md``: side by side, then each method's."""
     head = f"# Results tables ({robot}): the methods side by side\n"
-    parts = [head, table_markdown(methods_table(runs))]
+    return "\n".join([head, *(table_markdown(t) for t in methods_report_tables(runs))])
+
+
+def methods_report_tables(runs: MethodRuns) -> list[Table]:
+    """The tables of a two-method folder: side by side, the paper's claims, each method's."""
+    tables = [methods_table(runs), claims_table({m: su for m, (su, _) in runs.items()})]
     for summary, plans in runs.values():
-        parts += [table_markdown(t) for t in report_tables(summary, plans)]
-    return "\n".join(parts)
+        tables += report_tables(summary, plans)
+    return tables

@@ -25,7 +25,7 @@ from jumpgen.report.methods import method_folders
 from jumpgen.report.palette import scenario_label
 from jumpgen.report.paper_tables import (
     MethodRuns,
-    methods_table,
+    methods_report_tables,
     render_methods_tables,
     render_tables,
     report_tables,
@@ -193,9 +193,7 @@ def _write_methods_report(
     runs = method_runs(folder, top)
     _notify(progress, "writing report.html")
     links = {method: f"{sub.name}/report.html" for method, sub in subs.items()}
-    tables = [methods_table(runs)]
-    for summary, plans in runs.values():
-        tables += report_tables(summary, plans)
+    tables = methods_report_tables(runs)
     path = out / "report.html"
     path.write_text(methods_report_html(top, runs, tables, links), encoding="utf-8")
     logger.info("wrote %s", path)
