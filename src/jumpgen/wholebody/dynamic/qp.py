@@ -72,11 +72,22 @@ def cost_matrices(
     rows: Sequence[CostRows], n_x: int, regularisation: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(H, g)`` of ``½ xᵀ H x + gᵀ x`` (twice the weighted squares, the constant dropped)."""
-    scale = [np.sqrt(2.0 * row.cost) for row in rows]
-    J = np.vstack([w * row.J for w, row in zip(scale, rows, strict=True)])
-    r = np.concatenate([w * row.r for w, row in zip(scale, rows, strict=True)])
+    n_rows = sum(len(row.r) for row in rows)
+    return _cost_matrices(rows, regularisation, np.empty((n_rows, n_x)), np.empty(n_rows))
+
+
+def _cost_matrices(
+    rows: Sequence[CostRows], regularisation: np.ndarray, J: np.ndarray, r: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """`cost_matrices` with the stacked weighted rows written into ``J`` and ``r`` (reused)."""
+    i = 0
+    for row in rows:
+        w, d = np.sqrt(2.0 * row.cost), len(row.r)
+        np.multiply(row.J, w, out=J[i : i + d])
+        np.multiply(row.r, w, out=r[i : i + d])
+        i += d
     H = J.T @ J
-    H[np.diag_indices(n_x)] += 2.0 * regularisation
+    H.flat[:: len(regularisation) + 1] += 2.0 * regularisation
     return H, -(J.T @ r)
 
 
@@ -87,25 +98,38 @@ def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
     wrapper's checks cost more than the factorisation at this size) reveals the rank: the
     dependent rows are left out (`RANK_TOL`).
     """
-    m = len(eq.b)
+    return _null_space(eq, np.empty((n_x, n_x), order="F"))
+
+
+def _null_space(eq: Equality, full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`null_space` factorising in ``full`` ((n_x, n_x), Fortran order, overwritten: Q)."""
+    m, n_x = len(eq.b), len(full)
     if m == 0:
         return np.zeros(n_x), np.eye(n_x)
-    qr, perm, tau, _, _ = _GEQP3(np.array(eq.A.T, order="F"))
-    perm = perm - 1  # LAPACK's pivots count from 1
-    d = np.abs(np.diag(qr[:m, :m]))
-    rank = int(np.sum(d > RANK_TOL * d[0]))
-    full = np.zeros((n_x, n_x), order="F")
-    full[:, :m] = qr
-    Q, _, _ = _ORGQR(full, tau)
+    full[:, :m] = eq.A.T
+    # in place: the first m columns of a Fortran array are one contiguous block
+    qr, perm, tau, _, _ = _GEQP3(full[:, :m], overwrite_a=1)
+    d = np.abs(qr.diagonal())
+    rank = int(np.count_nonzero(d > RANK_TOL * d[0]))
     # Aᵀ P = Q R: the first `rank` pivoted rows of A span its row space; Rᵀ y = b_P
-    y, _ = _TRTRS(qr[:rank, :rank], eq.b[perm[:rank]], trans=1)
+    y, _ = _TRTRS(qr[:rank, :rank], eq.b[perm[:rank] - 1], trans=1)  # pivots count from 1
+    Q, _, _ = _ORGQR(full, tau, overwrite_a=1)
     return Q[:, :rank] @ y, Q[:, rank:]
 
 
 def _solve_reduced(
-    H: np.ndarray, g: np.ndarray, G: np.ndarray, h: np.ndarray, n_soft: int
+    H: np.ndarray,
+    g: np.ndarray,
+    G: np.ndarray,
+    h: np.ndarray,
+    n_soft: int,
+    lower: np.ndarray | None = None,
 ) -> np.ndarray | None:
-    """DAQP on ``y``; the last ``n_soft`` rows of ``G`` get slacks ``σ ≥ 0`` (`SLACK_WEIGHT`)."""
+    """DAQP on ``y``; the last ``n_soft`` rows of ``G`` get slacks ``σ ≥ 0`` (`SLACK_WEIGHT`).
+
+    ``lower`` is DAQP's lower bound of the rows (−`INFINITY`, one per row of the hard problem;
+    passed to reuse one array).
+    """
     if len(h) == 0:
         return np.asarray(np.linalg.solve(H, -g))
     n = len(g)
@@ -119,17 +143,85 @@ def _solve_reduced(
         slack[m - n_soft :] = -np.eye(n_soft)
         G = np.vstack((np.hstack((G, slack)), np.hstack((np.zeros((n_soft, n)), -np.eye(n_soft)))))
         h = np.concatenate((h, np.zeros(n_soft)))
+        lower = None
     y, _, exitflag, _ = daqp.solve(
         H,
         g,
         G,
         h,
-        np.full(len(h), -INFINITY),
+        np.full(len(h), -INFINITY) if lower is None else lower,
         primal_tol=PRIMAL_TOL,
         dual_tol=DUAL_TOL,
         iter_limit=ITERATION_LIMIT,
     )
     return np.asarray(y)[:n] if exitflag == 1 else None
+
+
+@dataclass(frozen=True)
+class _Workspace:
+    """The arrays of one problem shape, reused by every step of that shape."""
+
+    J: np.ndarray
+    r: np.ndarray
+    Q: np.ndarray
+    G: np.ndarray
+    h: np.ndarray
+    lower: np.ndarray
+
+
+class StepQP:
+    """The step's QP (`solve_step`) with its arrays allocated once per problem shape.
+
+    A resolution has a few shapes (the contact sets of its phases, the flight); each gets its
+    buffers for the stacked cost rows, the factorisation and the stacked inequalities the
+    first time it is met. The numbers are those of `solve_step`.
+    """
+
+    def __init__(self) -> None:
+        self._spaces: dict[tuple[int, ...], _Workspace] = {}
+
+    def _workspace(self, n_x: int, n_rows: int, m_ineq: int) -> _Workspace:
+        key = (n_x, n_rows, m_ineq)
+        space = self._spaces.get(key)
+        if space is None:
+            space = _Workspace(
+                J=np.empty((n_rows, n_x)),
+                r=np.empty(n_rows),
+                Q=np.empty((n_x, n_x), order="F"),
+                G=np.empty((m_ineq, n_x)),
+                h=np.empty(m_ineq),
+                lower=np.full(m_ineq, -INFINITY),
+            )
+            self._spaces[key] = space
+        return space
+
+    def solve(
+        self,
+        rows: Sequence[CostRows],
+        eq: Equality,
+        tiers: Sequence[Constraint],
+        regularisation: np.ndarray,
+    ) -> StepSolution:
+        """Solve one step: see `solve_step`."""
+        n_x = len(regularisation)
+        space = self._workspace(n_x, sum(len(row.r) for row in rows), sum(len(t.h) for t in tiers))
+        H, g = _cost_matrices(rows, regularisation, space.J, space.r)
+        x0, Z = _null_space(eq, space.Q)
+        Hy = Z.T @ H @ Z
+        Hy = 0.5 * (Hy + Hy.T)
+        gy = Z.T @ (H @ x0 + g)
+        G, h = space.G, space.h
+        np.concatenate([t.G for t in tiers], out=G)
+        np.concatenate([t.h for t in tiers], out=h)
+        Gy, hy = G @ Z, h - G @ x0
+        for kept in range(len(tiers), 0, -1):
+            n_soft = sum(len(t.h) for t in tiers[kept:])
+            y = _solve_reduced(Hy, gy, Gy, hy, n_soft, space.lower)
+            if y is not None:
+                x = x0 + Z @ y
+                res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
+                return StepSolution(x, kept, res)
+        raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")
 
 
 def solve_step(
@@ -139,6 +231,8 @@ def solve_step(
     regularisation: np.ndarray,
 ) -> StepSolution:
     """Solve one step; while infeasible, the inequality ``tiers`` turn soft from the last.
+
+    One call allocates its arrays; a resolution steps with one `StepQP`, which keeps them.
 
     Args:
         rows: The tasks' cost rows.
@@ -151,19 +245,4 @@ def solve_step(
     Raises:
         WholeBodyError: Not even the equalities and the first tier can be met.
     """
-    n_x = len(regularisation)
-    H, g = cost_matrices(rows, n_x, regularisation)
-    x0, Z = null_space(eq, n_x)
-    Hy = Z.T @ H @ Z
-    Hy = 0.5 * (Hy + Hy.T)
-    gy = Z.T @ (H @ x0 + g)
-    c = Constraint.stack(list(tiers))
-    Gy, hy = c.G @ Z, c.h - c.G @ x0
-    for kept in range(len(tiers), 0, -1):
-        n_soft = sum(len(t.h) for t in tiers[kept:])
-        y = _solve_reduced(Hy, gy, Gy, hy, n_soft)
-        if y is not None:
-            x = x0 + Z @ y
-            res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
-            return StepSolution(x, kept, res)
-    raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")
+    return StepQP().solve(rows, eq, tiers, regularisation)

@@ -2,7 +2,7 @@
 
 From the stance at rest, every ``1 / wholebody.rate_hz``: the closed contact points are those
 of the phase plan's segment (none after the take-off), the tasks get their targets, the QP
-(`qp.solve_step`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
+(`qp.StepQP`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
 (`pin.integrate`). Take-off is the first step after the lowest point whose vertical contact
 forces sum to at most ``dynamic.takeoff_force_n`` (that step is solved again without
 contacts), or the planned take-off when the contacts still push. The flight (the same QP
@@ -23,7 +23,7 @@ from jumpgen.errors import WholeBodyError
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
 from jumpgen.wholebody.dynamic.constraints import Equality
-from jumpgen.wholebody.dynamic.qp import CostRows, solve_step
+from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.references import DynamicReferences
 from jumpgen.wholebody.dynamic.setup import DynamicSetup
 from jumpgen.wholebody.dynamic.tasks import AccelerationTask
@@ -109,6 +109,7 @@ class DynamicStepper:
             for seg in plan.segments
         ]
         self._segment_of = plan.index_at(refs.t)
+        self._qp = StepQP()  # the QP's arrays, allocated once per problem shape
 
     def closed_at(self, k: int) -> tuple[int, ...]:
         """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
@@ -178,7 +179,7 @@ class DynamicStepper:
                 s.cop.compute_qp_inequalities(terms),
             ]
             tiers = [Constraint.stack(contact), torque, braking]
-        sol = solve_step(rows, eq, tiers, s.regularisation(len(closed)))
+        sol = self._qp.solve(rows, eq, tiers, s.regularisation(len(closed)))
         active = bool(
             np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
             or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)
