@@ -42,6 +42,25 @@ def test_terms_match_pinocchio_at_a_random_state(robot: Robot) -> None:
     np.testing.assert_allclose(terms.torques(x), gen[6:], atol=1e-9)
 
 
+def test_drifts_do_not_depend_on_the_previous_step(robot: Robot) -> None:
+    """One evaluator steps through many states: each state's drifts are its own.
+
+    Pinocchio 4.1's computeCentroidalMapTimeVariation reads data.vcom[0] without setting it, so
+    an evaluator that reused it gave the L_y drift ``m (v_G × v_G,previous)_y`` too much.
+    """
+    model = robot.pin_model
+    rng = np.random.default_rng(3)
+    evaluator = DynamicModel(robot)
+    for _ in range(3):
+        q = pin.randomConfiguration(model, -0.3 * np.ones(model.nq), 0.3 * np.ones(model.nq))
+        v = rng.normal(size=model.nv)  # a whole-body velocity: the COM moves
+        terms = evaluator.evaluate(q, v, (0, 1))
+        data = model.createData()
+        dh = pin.computeCentroidalMomentumTimeVariation(model, data, q, v, np.zeros(model.nv))
+        assert abs(terms.momentum_drift - dh.angular[1]) < 1e-9
+        np.testing.assert_allclose(terms.com_drift, dh.linear / data.mass[0], atol=1e-9)
+
+
 def test_null_space_of_dependent_equalities() -> None:
     rng = np.random.default_rng(0)
     A = rng.normal(size=(18, 40))

@@ -152,7 +152,9 @@ class DynamicModel:
     def evaluate(self, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> StepTerms:
         """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed."""
         model, data = self.model, self.data
-        pin.computeCentroidalMapTimeVariation(model, data, q, v)
+        # dccrba, not computeCentroidalMapTimeVariation: the latter (Pinocchio 4.1) reads
+        # data.vcom[0] without setting it, so Ȧ_G v took m v_G × v_G of the previous call
+        pin.dccrba(model, data, q, v)
         row = np.array(data.Ag[ANGULAR_Y])
         drift = float(data.dAg[ANGULAR_Y] @ v)
         L_y = float(row @ v)
