@@ -11,35 +11,71 @@ from jumpgen.wholebody.dynamic.qp import null_space
 from jumpgen.wholebody.dynamic.terms import DynamicModel
 
 
-def test_terms_match_pinocchio_at_a_random_state(robot: Robot) -> None:
+def _random_state(model: pin.Model, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+    q = pin.randomConfiguration(model, -0.3 * np.ones(model.nq), 0.3 * np.ones(model.nq))
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(*rng.uniform(-0.3, 0.3, 3))).coeffs()
+    return q, rng.normal(size=model.nv), rng.normal(size=model.nv)
+
+
+def test_terms_match_pinocchio_separate_algorithms(robot: Robot) -> None:
+    """The one-pass terms (computeAllTerms) against crba, rnea, the Jacobians and the centroidal
+    dynamics, each called on its own fresh data, at seeded random states (one evaluator)."""
     model = robot.pin_model
     rng = np.random.default_rng(1)
-    q = pin.randomConfiguration(model, -0.3 * np.ones(model.nq), 0.3 * np.ones(model.nq))
-    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.1, 0.2, 0.3)).coeffs()
-    v, a = rng.normal(size=model.nv), rng.normal(size=model.nv)
-    terms = DynamicModel(robot).evaluate(q, v, (0, 2))
-    data = model.createData()
-    M = pin.crba(model, data, q)
-    np.testing.assert_allclose(terms.M, np.triu(M) + np.triu(M, 1).T, atol=1e-12)
-    np.testing.assert_allclose(terms.com_jacobian, pin.jacobianCenterOfMass(model, data, q))
-    pin.centerOfMass(model, data, q, v, a)
-    # the COM acceleration at a = J_G a + drift; the L_y rate = A_Ly a + drift
-    np.testing.assert_allclose(terms.com_jacobian @ a + terms.com_drift, data.acom[0], atol=1e-9)
-    dh = pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
-    assert abs(terms.momentum_row @ a + terms.momentum_drift - dh.angular[1]) < 1e-9
-    # a closed point's classical acceleration at a
-    pin.forwardKinematics(model, data, q, v, a)
-    pin.updateFramePlacements(model, data)
-    frame = robot.point_frame_ids[2]
-    acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED).linear
-    np.testing.assert_allclose(
-        terms.contact_jacobian[3:6] @ a + terms.contact_drift[3:6], acc, atol=1e-9
-    )
-    # the torques of x = [a, f] by RNEA minus the forces at the spheres' lowest points
-    f = rng.normal(size=6)
-    x = np.concatenate((a, f))
-    gen = pin.rnea(model, data, q, v, a) - terms.force_jacobian.T @ f
-    np.testing.assert_allclose(terms.torques(x), gen[6:], atol=1e-9)
+    evaluator = DynamicModel(robot)
+    for closed in ((0, 2), (0, 1, 2, 3), (1,), ()):
+        q, v, a = _random_state(model, rng)
+        terms = evaluator.evaluate(q, v, closed)
+        data = model.createData()
+        M = pin.crba(model, data, q)
+        np.testing.assert_allclose(terms.M, np.triu(M) + np.triu(M, 1).T, atol=1e-10)
+        h = pin.rnea(model, model.createData(), q, v, np.zeros(model.nv))
+        np.testing.assert_allclose(terms.h, h, atol=1e-10)
+        data = model.createData()
+        np.testing.assert_allclose(terms.com, pin.centerOfMass(model, data, q, v), atol=1e-12)
+        np.testing.assert_allclose(terms.com_velocity, data.vcom[0], atol=1e-12)
+        np.testing.assert_allclose(
+            terms.com_jacobian, pin.jacobianCenterOfMass(model, model.createData(), q), atol=1e-10
+        )
+        data = model.createData()
+        pin.centerOfMass(model, data, q, v, a)
+        # the COM acceleration at a = J_G a + drift; the L_y rate = A_Ly a + drift
+        acom = terms.com_jacobian @ a + terms.com_drift
+        np.testing.assert_allclose(acom, data.acom[0], atol=1e-9)
+        data = model.createData()
+        A_G = pin.computeCentroidalMap(model, data, q)
+        np.testing.assert_allclose(terms.momentum_row, A_G[4], atol=1e-10)
+        hg = pin.computeCentroidalMomentum(model, data, q, v)
+        assert abs(terms.L_y - hg.angular[1]) < 1e-10
+        dh = pin.computeCentroidalMomentumTimeVariation(model, model.createData(), q, v, a)
+        assert abs(terms.momentum_row @ a + terms.momentum_drift - dh.angular[1]) < 1e-9
+        # each closed point: its Jacobian, position and classical acceleration at a; any frame
+        data = model.createData()
+        pin.forwardKinematics(model, data, q, v, a)
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for i, point in enumerate(closed):
+            frame = robot.point_frame_ids[point]
+            rows = slice(3 * i, 3 * i + 3)
+            J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+            np.testing.assert_allclose(terms.contact_jacobian[rows], J[:3], atol=1e-10)
+            np.testing.assert_allclose(terms.contact_position[i], data.oMf[frame].translation)
+            acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+            np.testing.assert_allclose(
+                terms.contact_jacobian[rows] @ a + terms.contact_drift[rows], acc.linear, atol=1e-9
+            )
+        frame = robot.pivot_frame_ids[0]
+        J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(terms.frame_jacobian(frame), J, atol=1e-10)
+        np.testing.assert_allclose(terms.frame_velocity(frame), J @ v, atol=1e-10)
+        acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(J @ a + terms.frame_drift(frame), acc.vector, atol=1e-9)
+        np.testing.assert_allclose(terms.frame_rotation(frame), data.oMf[frame].rotation)
+        # the torques of x = [a, f] by RNEA minus the forces at the spheres' lowest points
+        f = rng.normal(size=3 * len(closed))
+        x = np.concatenate((a, f))
+        gen = pin.rnea(model, model.createData(), q, v, a) - terms.force_jacobian.T @ f
+        np.testing.assert_allclose(terms.torques(x), gen[6:], atol=1e-9)
 
 
 def test_drifts_do_not_depend_on_the_previous_step(robot: Robot) -> None:

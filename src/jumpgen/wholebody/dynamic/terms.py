@@ -3,7 +3,9 @@
 The decision variables of the step are ``x = [q̈ (nv), f (3 per closed contact point)]``
 (`DecisionLayout`). `DynamicModel.evaluate` computes, at ``(q, v)``, the mass matrix, the
 nonlinear effects, the contact Jacobians and their drifts, the COM and centroidal rows and the
-frame placements; `StepTerms` holds them for the tasks and constraints of that step.
+frame placements; `StepTerms` holds them for the tasks and constraints of that step. One pass
+of Pinocchio's ``computeAllTerms`` gives all of them (tests/wholebody/dynamic checks them
+against Pinocchio's separate algorithms: crba, rnea, the Jacobians, the centroidal dynamics).
 """
 
 from __future__ import annotations
@@ -114,12 +116,12 @@ class StepTerms:
         acc = pin.getFrameClassicalAcceleration(
             self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED
         )
-        return np.concatenate((acc.linear, acc.angular))
+        return np.array(acc.vector)  # (linear, angular), copied while acc lives
 
     def frame_velocity(self, frame_id: int) -> np.ndarray:
         """The velocity (linear, angular) of a frame, world axes."""
         vel = pin.getFrameVelocity(self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        return np.concatenate((vel.linear, vel.angular))
+        return np.array(vel.vector)
 
     def frame_rotation(self, frame_id: int) -> np.ndarray:
         """The world rotation of a frame, (3, 3)."""
@@ -146,29 +148,26 @@ class DynamicModel:
         self.data = self.model.createData()
         self.point_frames = tuple(robot.point_frame_ids)
         self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
-        self._zero = np.zeros(self.model.nv)
         self._lower = np.tril_indices(self.model.nv, -1)
 
     def evaluate(self, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> StepTerms:
-        """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed."""
+        """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed.
+
+        One pass of ``pin.computeAllTerms`` gives the mass matrix, the nonlinear effects, the
+        joint Jacobians, the COM with its Jacobian, the centroidal map ``A_G`` with its time
+        variation ``Ȧ_G`` and the joints' accelerations at ``q̈ = 0`` (what the drifts read);
+        the frames are then placed once (``updateFramePlacements``).
+        """
         model, data = self.model, self.data
-        # dccrba, not computeCentroidalMapTimeVariation: the latter (Pinocchio 4.1) reads
-        # data.vcom[0] without setting it, so Ȧ_G v took m v_G × v_G of the previous call
-        pin.dccrba(model, data, q, v)
+        pin.computeAllTerms(model, data, q, v)
+        pin.updateFramePlacements(model, data)
         row = np.array(data.Ag[ANGULAR_Y])
         drift = float(data.dAg[ANGULAR_Y] @ v)
-        L_y = float(row @ v)
-        M = np.array(pin.crba(model, data, q))
-        M[self._lower] = M.T[self._lower]  # crba fills the upper triangle
-        h = np.array(pin.nonLinearEffects(model, data, q, v))
-        pin.forwardKinematics(model, data, q, v, self._zero)
-        pin.computeJointJacobians(model, data)
-        pin.updateFramePlacements(model, data)
-        com_jac = np.array(pin.jacobianCenterOfMass(model, data, False))
-        pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
+        M = np.array(data.M)
+        M[self._lower] = M.T[self._lower]  # computeAllTerms fills the upper triangle
         n_c = len(closed)
-        Jc, Jf = np.zeros((3 * n_c, model.nv)), np.zeros((3 * n_c, model.nv))
-        dc, pc = np.zeros(3 * n_c), np.zeros((n_c, 3))
+        Jc, Jf = np.empty((3 * n_c, model.nv)), np.empty((3 * n_c, model.nv))
+        dc, pc = np.empty(3 * n_c), np.empty((n_c, 3))
         for i, point in enumerate(closed):
             frame = self.point_frames[point]
             J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
@@ -184,18 +183,19 @@ class DynamicModel:
             layout=DecisionLayout(model.nv, n_c),
             closed=closed,
             M=M,
-            h=h,
+            h=np.array(data.nle),
             contact_jacobian=Jc,
             contact_drift=dc,
             contact_position=pc,
             force_jacobian=Jf,
             com=np.array(data.com[0]),
             com_velocity=np.array(data.vcom[0]),
-            com_jacobian=com_jac,
-            com_drift=np.array(data.acom[0]),
+            com_jacobian=np.array(data.Jcom),
+            # the linear rows of A_G are m J_G: their variation times v is m times the drift
+            com_drift=(data.dAg[:3] @ v) / data.mass[0],
             momentum_row=row,
             momentum_drift=drift,
-            L_y=L_y,
+            L_y=float(row @ v),
             torque_map=torque_map,
             model=model,
             data=data,
