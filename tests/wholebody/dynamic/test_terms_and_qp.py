@@ -1,4 +1,4 @@
-"""The dynamic step's building blocks: its Pinocchio terms and the equalities' null space."""
+"""The dynamic step's building blocks: its Pinocchio terms and its QP."""
 
 from __future__ import annotations
 
@@ -7,8 +7,9 @@ import pinocchio as pin
 
 from jumpgen.robot import Robot
 from jumpgen.wholebody.dynamic.constraints import Equality
-from jumpgen.wholebody.dynamic.qp import null_space
+from jumpgen.wholebody.dynamic.qp import CostRows, StepQP, cost_matrices, solve_step
 from jumpgen.wholebody.dynamic.terms import DynamicModel
+from jumpgen.wholebody.limits.limit import Constraint
 
 
 def _random_state(model: pin.Model, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
@@ -97,14 +98,72 @@ def test_drifts_do_not_depend_on_the_previous_step(robot: Robot) -> None:
         np.testing.assert_allclose(terms.com_drift, dh.linear / data.mass[0], atol=1e-9)
 
 
-def test_null_space_of_dependent_equalities() -> None:
+def _random_step(rng: np.random.Generator) -> tuple[list[CostRows], Equality, list[Constraint]]:
+    """A step's shape: 40 unknowns, 18 equalities (one dependent, as a foot's toe and heel along
+    its line), two tasks and a weak posture, three tiers (all met at one point)."""
+    n = 40
+    A = rng.normal(size=(18, n))
+    A[17] = A[3] + 2.0 * A[5]
+    x_feasible = rng.normal(size=n)
+    eq = Equality(A, A @ x_feasible)
+    rows = [
+        CostRows(rng.normal(size=(d, n)), rng.normal(size=d), c) for d, c in ((12, 3.0), (9, 0.1))
+    ]
+    rows.append(CostRows(np.eye(n), np.zeros(n), 1e-3))  # a weak posture on every unknown
+    tiers = []
+    for m in (10, 20, 20):
+        G = rng.normal(size=(m, n))
+        tiers.append(Constraint(G, G @ x_feasible + rng.uniform(0.0, 0.5, m)))
+    return rows, eq, tiers
+
+
+def _assert_optimal(
+    rows: list[CostRows], eq: Equality, rows_ineq: Constraint, reg: np.ndarray, x: np.ndarray
+) -> None:
+    """KKT conditions at ``x``, found independently of the solver: feasible, and the gradient
+    a combination of the equality rows and the active rows with multipliers ≥ 0."""
+    n = len(reg)
+    H, g = cost_matrices(rows, n, reg)
+    # the cost's gradient from its definition, not from (H, g)
+    grad = sum(2.0 * r.cost * r.J.T @ (r.J @ x - r.r) for r in rows) + 2.0 * reg * x
+    np.testing.assert_allclose(H @ x + g, grad, atol=1e-9)
+    np.testing.assert_allclose(eq.A @ x, eq.b, atol=1e-9)
+    slack = rows_ineq.G @ x - rows_ineq.h
+    assert np.all(slack <= 1e-9)
+    active = slack >= -1e-8
+    C = np.vstack((eq.A, rows_ineq.G[active]))
+    lam = np.linalg.lstsq(C.T, -grad, rcond=None)[0]
+    np.testing.assert_allclose(C.T @ lam, -grad, atol=1e-7)
+    assert np.all(lam[len(eq.b) :] >= -1e-7)
+
+
+def test_step_qp_is_optimal_with_dependent_equalities() -> None:
     rng = np.random.default_rng(0)
-    A = rng.normal(size=(18, 40))
-    A[17] = A[3] + 2.0 * A[5]  # a dependent row, as a foot's toe and heel along its line
-    b = A @ rng.normal(size=40)
-    x0, Z = null_space(Equality(A, b), 40)
-    assert Z.shape == (40, 23)
-    np.testing.assert_allclose(A @ x0, b, atol=1e-10)
-    np.testing.assert_allclose(A @ Z, 0.0, atol=1e-10)
-    np.testing.assert_allclose(Z.T @ Z, np.eye(23), atol=1e-12)
-    np.testing.assert_allclose(Z.T @ x0, 0.0, atol=1e-10)  # the minimum-norm solution
+    reg = np.full(40, 1e-8)
+    qp = StepQP()
+    for _ in range(3):  # one workspace, several steps of the same shape
+        rows, eq, tiers = _random_step(rng)
+        sol = qp.solve(rows, eq, tiers, reg)
+        assert sol.tiers_kept == 3
+        assert sol.equality_residual < 1e-9
+        assert np.count_nonzero(
+            Constraint.stack(tiers).G @ sol.x >= Constraint.stack(tiers).h - 1e-8
+        )
+        _assert_optimal(rows, eq, Constraint.stack(tiers), reg, sol.x)
+        np.testing.assert_array_equal(solve_step(rows, eq, tiers, reg).x, sol.x)
+
+
+def test_a_contradicting_tier_turns_soft() -> None:
+    rng = np.random.default_rng(1)
+    rows, eq, tiers = _random_step(rng)
+    reg = np.full(40, 1e-8)
+    sol = solve_step(rows, eq, tiers, reg)
+    row = tiers[0].G[0]
+    # the last tier asks row · x ≥ 1 + the first tier's bound on it: only a slack can give it
+    last = Constraint(np.vstack((tiers[2].G, -row)), np.append(tiers[2].h, -tiers[0].h[0] - 1.0))
+    soft = solve_step(rows, eq, [tiers[0], tiers[1], last], reg)
+    assert soft.tiers_kept == 2
+    np.testing.assert_allclose(eq.A @ soft.x, eq.b, atol=1e-9)
+    hard = Constraint.stack(tiers[:2])
+    assert np.all(hard.G @ soft.x <= hard.h + 1e-9)
+    assert not np.allclose(soft.x, sol.x)

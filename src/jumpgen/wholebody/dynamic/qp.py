@@ -1,14 +1,16 @@
 """The QP of one dynamic step: weighted tasks, hard equalities and limits, solved by DAQP.
 
 ``min Σ_i c_i ‖J_i x − r_i‖² + ε ‖x‖²``  s.t.  ``A x = b`` (equation of motion, contacts),
-``G x ≤ h`` (friction, torque, braking). The equalities are eliminated first: a pivoted QR of ``Aᵀ``
-gives a particular solution ``x_0`` and a basis ``Z`` of its null space (dependent rows, such
-as a toe and a heel of one rigid foot both held along the foot's line, are dropped by the
-rank), so DAQP solves the strictly convex ``min ½ yᵀ Zᵀ H Z y + …`` s.t. ``G Z y ≤ h − G x_0``
-over ``y`` with inequalities only. When the limits contradict each other (a joint that cannot
+``G x ≤ h`` (friction, torque, braking). DAQP takes the equalities as they are (its rows of
+sense `EQUALITY`, held in its working set from the start; dependent rows, such as a toe and a
+heel of one rigid foot both held along the foot's line, are left out by its factorisation) and
+the inequalities as one-sided rows. When the limits contradict each other (a joint that cannot
 brake in time within its torque), the step is solved again with the lower tiers of
 `solve_step`'s ``tiers`` soft (the braking rows first: each row may be crossed by a slack that
 costs `SLACK_WEIGHT` per unit squared), and the step records how many tiers held hard.
+
+`StepQP` keeps the arrays of each problem shape (the stacked cost rows, the stacked rows and
+bounds handed to DAQP, their senses) from step to step.
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from dataclasses import dataclass
 
 import daqp
 import numpy as np
-from scipy.linalg import lapack
 
 from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.dynamic.constraints.equality import Equality
@@ -27,11 +28,10 @@ from jumpgen.wholebody.limits.limit import Constraint
 #: DAQP's tolerances (as the kinematic method's limited step, `jumpgen.wholebody.kkt`).
 PRIMAL_TOL = 1e-9
 DUAL_TOL = 1e-9
-#: Relative singular value below which an equality row is dependent.
-RANK_TOL = 1e-10
 #: DAQP's "infinite" lower bound of a one-sided row.
 INFINITY = 1e30
-_GEQP3, _ORGQR, _TRTRS = lapack.dgeqp3, lapack.dorgqr, lapack.dtrtrs
+#: DAQP's sense of an equality row (``ACTIVE | IMMUTABLE``; 0 is an inequality).
+EQUALITY = 5
 #: DAQP's iteration limit (a soft step has one slack per row of its soft tiers).
 ITERATION_LIMIT = 20000
 #: Weight of a soft row's squared slack (in its unit: rad/s² for braking, N·m for torque).
@@ -91,109 +91,96 @@ def _cost_matrices(
     return H, -(J.T @ r)
 
 
-def null_space(eq: Equality, n_x: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(x_0, Z)``: the minimum-norm solution of ``A x = b`` and an orthonormal basis of ``ker A``.
+@dataclass(frozen=True)
+class _Workspace:
+    """The arrays of one problem shape, reused by every step of that shape.
 
-    A QR factorisation of ``Aᵀ`` with column pivoting (LAPACK ``dgeqp3``, called directly: the
-    wrapper's checks cost more than the factorisation at this size) reveals the rank: the
-    dependent rows are left out (`RANK_TOL`).
+    ``A``, ``upper`` and ``lower`` hold the equality rows first, then the inequality rows of
+    every tier in order; ``lower`` of an inequality row is −`INFINITY`, fixed at creation.
     """
-    return _null_space(eq, np.empty((n_x, n_x), order="F"))
+
+    J: np.ndarray
+    r: np.ndarray
+    A: np.ndarray
+    upper: np.ndarray
+    lower: np.ndarray
+    sense: np.ndarray
 
 
-def _null_space(eq: Equality, full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`null_space` factorising in ``full`` ((n_x, n_x), Fortran order, overwritten: Q)."""
-    m, n_x = len(eq.b), len(full)
-    if m == 0:
-        return np.zeros(n_x), np.eye(n_x)
-    full[:, :m] = eq.A.T
-    # in place: the first m columns of a Fortran array are one contiguous block
-    qr, perm, tau, _, _ = _GEQP3(full[:, :m], overwrite_a=1)
-    d = np.abs(qr.diagonal())
-    rank = int(np.count_nonzero(d > RANK_TOL * d[0]))
-    # Aᵀ P = Q R: the first `rank` pivoted rows of A span its row space; Rᵀ y = b_P
-    y, _ = _TRTRS(qr[:rank, :rank], eq.b[perm[:rank] - 1], trans=1)  # pivots count from 1
-    Q, _, _ = _ORGQR(full, tau, overwrite_a=1)
-    return Q[:, :rank] @ y, Q[:, rank:]
+def _workspace(n_x: int, n_rows: int, m_eq: int, m_ineq: int) -> _Workspace:
+    m = m_eq + m_ineq
+    sense = np.zeros(m, dtype=np.intc)
+    sense[:m_eq] = EQUALITY
+    lower = np.full(m, -INFINITY)
+    return _Workspace(
+        J=np.empty((n_rows, n_x)),
+        r=np.empty(n_rows),
+        A=np.empty((m, n_x)),
+        upper=np.empty(m),
+        lower=lower,
+        sense=sense,
+    )
 
 
-def _solve_reduced(
+def _daqp(
     H: np.ndarray,
     g: np.ndarray,
-    G: np.ndarray,
-    h: np.ndarray,
-    n_soft: int,
-    lower: np.ndarray | None = None,
+    A: np.ndarray,
+    upper: np.ndarray,
+    lower: np.ndarray,
+    sense: np.ndarray,
 ) -> np.ndarray | None:
-    """DAQP on ``y``; the last ``n_soft`` rows of ``G`` get slacks ``σ ≥ 0`` (`SLACK_WEIGHT`).
-
-    ``lower`` is DAQP's lower bound of the rows (−`INFINITY`, one per row of the hard problem;
-    passed to reuse one array).
-    """
-    if len(h) == 0:
-        return np.asarray(np.linalg.solve(H, -g))
-    n = len(g)
-    if n_soft:
-        m = len(h)
-        H = np.block(
-            [[H, np.zeros((n, n_soft))], [np.zeros((n_soft, n)), SLACK_WEIGHT * np.eye(n_soft)]]
-        )
-        g = np.concatenate((g, np.zeros(n_soft)))
-        slack = np.zeros((m, n_soft))
-        slack[m - n_soft :] = -np.eye(n_soft)
-        G = np.vstack((np.hstack((G, slack)), np.hstack((np.zeros((n_soft, n)), -np.eye(n_soft)))))
-        h = np.concatenate((h, np.zeros(n_soft)))
-        lower = None
-    y, _, exitflag, _ = daqp.solve(
+    """DAQP's solution, or None when it finds none (infeasible, or its iteration limit)."""
+    x, _, exitflag, _ = daqp.solve(
         H,
         g,
-        G,
-        h,
-        np.full(len(h), -INFINITY) if lower is None else lower,
+        A,
+        upper,
+        lower,
+        sense,
         primal_tol=PRIMAL_TOL,
         dual_tol=DUAL_TOL,
         iter_limit=ITERATION_LIMIT,
     )
-    return np.asarray(y)[:n] if exitflag == 1 else None
+    return np.asarray(x) if exitflag == 1 else None
 
 
-@dataclass(frozen=True)
-class _Workspace:
-    """The arrays of one problem shape, reused by every step of that shape."""
+def _solve_soft(
+    H: np.ndarray, g: np.ndarray, space: _Workspace, m_eq: int, n_soft: int
+) -> np.ndarray | None:
+    """The problem of ``space`` with slacks ``σ ≥ 0`` on its last ``n_soft`` rows.
 
-    J: np.ndarray
-    r: np.ndarray
-    Q: np.ndarray
-    G: np.ndarray
-    h: np.ndarray
-    lower: np.ndarray
+    Each slack costs `SLACK_WEIGHT` per unit squared; the equalities stay rows of ``space``.
+    """
+    n, m = len(g), len(space.upper)
+    Hs = np.block(
+        [[H, np.zeros((n, n_soft))], [np.zeros((n_soft, n)), SLACK_WEIGHT * np.eye(n_soft)]]
+    )
+    slack = np.zeros((m, n_soft))
+    slack[m - n_soft :] = -np.eye(n_soft)
+    A = np.vstack(
+        (np.hstack((space.A, slack)), np.hstack((np.zeros((n_soft, n)), -np.eye(n_soft))))
+    )
+    y = _daqp(
+        Hs,
+        np.concatenate((g, np.zeros(n_soft))),
+        A,
+        np.concatenate((space.upper, np.zeros(n_soft))),
+        np.concatenate((space.lower, np.full(n_soft, -INFINITY))),
+        np.concatenate((space.sense, np.zeros(n_soft, dtype=np.intc))),
+    )
+    return None if y is None else y[:n]
 
 
 class StepQP:
     """The step's QP (`solve_step`) with its arrays allocated once per problem shape.
 
     A resolution has a few shapes (the contact sets of its phases, the flight); each gets its
-    buffers for the stacked cost rows, the factorisation and the stacked inequalities the
-    first time it is met. The numbers are those of `solve_step`.
+    buffers for the stacked cost rows and the rows handed to DAQP the first time it is met.
     """
 
     def __init__(self) -> None:
         self._spaces: dict[tuple[int, ...], _Workspace] = {}
-
-    def _workspace(self, n_x: int, n_rows: int, m_ineq: int) -> _Workspace:
-        key = (n_x, n_rows, m_ineq)
-        space = self._spaces.get(key)
-        if space is None:
-            space = _Workspace(
-                J=np.empty((n_rows, n_x)),
-                r=np.empty(n_rows),
-                Q=np.empty((n_x, n_x), order="F"),
-                G=np.empty((m_ineq, n_x)),
-                h=np.empty(m_ineq),
-                lower=np.full(m_ineq, -INFINITY),
-            )
-            self._spaces[key] = space
-        return space
 
     def solve(
         self,
@@ -203,25 +190,27 @@ class StepQP:
         regularisation: np.ndarray,
     ) -> StepSolution:
         """Solve one step: see `solve_step`."""
-        n_x = len(regularisation)
-        space = self._workspace(n_x, sum(len(row.r) for row in rows), sum(len(t.h) for t in tiers))
+        n_x, m_eq = len(regularisation), len(eq.b)
+        sizes = [len(t.h) for t in tiers]
+        key = (n_x, sum(len(row.r) for row in rows), m_eq, sum(sizes))
+        space = self._spaces.get(key)
+        if space is None:
+            space = self._spaces[key] = _workspace(*key)
         H, g = _cost_matrices(rows, regularisation, space.J, space.r)
-        x0, Z = _null_space(eq, space.Q)
-        Hy = Z.T @ H @ Z
-        Hy = 0.5 * (Hy + Hy.T)
-        gy = Z.T @ (H @ x0 + g)
-        G, h = space.G, space.h
-        np.concatenate([t.G for t in tiers], out=G)
-        np.concatenate([t.h for t in tiers], out=h)
-        Gy, hy = G @ Z, h - G @ x0
-        for kept in range(len(tiers), 0, -1):
-            n_soft = sum(len(t.h) for t in tiers[kept:])
-            y = _solve_reduced(Hy, gy, Gy, hy, n_soft, space.lower)
-            if y is not None:
-                x = x0 + Z @ y
-                res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
-                return StepSolution(x, kept, res)
-        raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")
+        A, upper = space.A, space.upper
+        A[:m_eq] = eq.A
+        upper[:m_eq] = space.lower[:m_eq] = eq.b
+        np.concatenate([t.G for t in tiers], out=A[m_eq:])
+        np.concatenate([t.h for t in tiers], out=upper[m_eq:])
+        x = _daqp(H, g, A, upper, space.lower, space.sense)
+        kept = len(tiers)
+        while x is None and kept > 1:  # infeasible: the lowest hard tier turns soft
+            kept -= 1
+            x = _solve_soft(H, g, space, m_eq, sum(sizes[kept:]))
+        if x is None:
+            raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")
+        res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
+        return StepSolution(x, kept, res)
 
 
 def solve_step(
