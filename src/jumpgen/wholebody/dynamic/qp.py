@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import daqp
 import numpy as np
@@ -38,9 +39,8 @@ ITERATION_LIMIT = 20000
 SLACK_WEIGHT = 1e4
 
 
-@dataclass(frozen=True)
-class CostRows:
-    """One task's rows in the least-squares cost.
+class CostRows(NamedTuple):
+    """One task's rows in the least-squares cost (a named tuple: nine of them per step).
 
     Attributes:
         J: Rows against ``x``, (dim, n_x).
@@ -61,11 +61,14 @@ class StepSolution:
         x: The unknowns ``[q̈, f]``.
         tiers_kept: How many of the inequality tiers were hard (all: every limit met).
         equality_residual: ``max |A x − b|`` (the hard equalities' accuracy).
+        slack: ``h − G x`` of every inequality row, the tiers' rows in order (≤ 0: crossed;
+            near 0: active).
     """
 
     x: np.ndarray
     tiers_kept: int
     equality_residual: float
+    slack: np.ndarray
 
 
 def cost_matrices(
@@ -209,8 +212,9 @@ class StepQP:
             x = _solve_soft(H, g, space, m_eq, sum(sizes[kept:]))
         if x is None:
             raise WholeBodyError("dynamic step: the contact and friction constraints cannot be met")
-        res = float(np.max(np.abs(eq.A @ x - eq.b), initial=0.0))
-        return StepSolution(x, kept, res)
+        values = A @ x
+        res = float(np.abs(values[:m_eq] - eq.b).max()) if m_eq else 0.0
+        return StepSolution(x, kept, res, upper[m_eq:] - values[m_eq:])
 
 
 def solve_step(

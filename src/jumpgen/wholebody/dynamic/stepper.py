@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -82,8 +83,9 @@ class DynamicRun:
     takeoff_index: int
 
 
-@dataclass(frozen=True)
-class _Step:
+class _Step(NamedTuple):
+    """One solved step: its terms, the QP's solution and the tasks' errors."""
+
     terms: StepTerms
     x: np.ndarray
     torques: np.ndarray
@@ -110,6 +112,21 @@ class DynamicStepper:
         ]
         self._segment_of = plan.index_at(refs.t)
         self._qp = StepQP()  # the QP's arrays, allocated once per problem shape
+        # what the steps read, gathered once: the arm references per arm-task row (n, rows),
+        # the stance targets of the held joints, the posture and the flight's return, ε and
+        # whether the foot task is on per contact set
+        arm = (refs.shoulder, refs.elbow)
+        n_arm = (len(refs.t), 0)
+        self._arm_ref = tuple(
+            np.stack([getattr(arm[i], level) for i in setup.arm_roles], axis=1)
+            if len(setup.arm_roles)
+            else np.zeros(n_arm)
+            for level in ("pos", "vel", "acc")
+        )
+        held = [t for t in (setup.hold, setup.posture, setup.flight) if t is not None]
+        self._stance = {id(t): t.stance_target(setup.q0) for t in held}
+        self._regularisation: dict[int, np.ndarray] = {}
+        self._foot_free_of: dict[tuple[int, ...], bool] = {}
 
     def closed_at(self, k: int) -> tuple[int, ...]:
         """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
@@ -119,14 +136,13 @@ class DynamicStepper:
         s, r = self.s, self.refs
         s.com.set_target(r.com.pos[k], r.com.vel[k], r.com.acc[k])
         s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
-        arm = (r.shoulder, r.elbow)
-        s.arm.set_target(
-            np.array([arm[i].pos[k] for i in s.arm_roles]),
-            np.array([arm[i].vel[k] for i in s.arm_roles]),
-            np.array([arm[i].acc[k] for i in s.arm_roles]),
-        )
+        pos, vel, acc = self._arm_ref
+        s.arm.set_target(pos[k], vel[k], acc[k])
         tasks: list[AccelerationTask] = [s.com, s.momentum, s.arm]
-        if self._foot_free(terms.closed):
+        free = self._foot_free_of.get(terms.closed)
+        if free is None:
+            free = self._foot_free_of[terms.closed] = self._foot_free(terms.closed)
+        if free:
             f = r.foot_pitch
             s.foot.set_target(float(f.pos[k]), float(f.vel[k]), float(f.acc[k]))
             tasks.append(s.foot)
@@ -141,10 +157,10 @@ class DynamicStepper:
         s = self.s
         tasks: list[AccelerationTask] = [s.lateral, s.symmetry, s.effort]
         if s.hold is not None:
-            s.hold.set_target(*s.hold.stance_target(s.q0))
+            s.hold.set_target(*self._stance[id(s.hold)])
             tasks.append(s.hold)
         posture = s.flight if flight else s.posture
-        posture.set_target(*posture.stance_target(s.q0))
+        posture.set_target(*self._stance[id(posture)])
         tasks.append(posture)
         if flight:  # the feet keep their take-off pitch: the heels do not swing down
             s.foot.set_target(float(self.refs.foot_pitch.pos[-1]), 0.0, 0.0)
@@ -179,11 +195,14 @@ class DynamicStepper:
                 s.cop.compute_qp_inequalities(terms),
             ]
             tiers = [Constraint.stack(contact), torque, braking]
-        sol = self._qp.solve(rows, eq, tiers, s.regularisation(len(closed)))
-        active = bool(
-            np.any(torque.G @ sol.x >= torque.h - ACTIVE_TOL)
-            or np.any(braking.G @ sol.x >= braking.h - ACTIVE_TOL)
-        )
+        reg = self._regularisation.get(len(closed))
+        if reg is None:
+            reg = self._regularisation[len(closed)] = s.regularisation(len(closed))
+        sol = self._qp.solve(rows, eq, tiers, reg)
+        # the torque and braking rows: the first two tiers in flight, after the contacts else
+        first = 0 if flight else len(tiers[0].h)
+        limits = sol.slack[first : first + len(torque.h) + len(braking.h)]
+        active = bool(len(limits)) and bool(limits.min() <= ACTIVE_TOL)
         nan = float("nan")
         return _Step(
             terms=terms,
@@ -200,7 +219,7 @@ class DynamicStepper:
 
 
 def _largest(err: np.ndarray | None) -> float:
-    return float(np.max(np.abs(err))) if err is not None and len(err) else float("nan")
+    return float(np.abs(err).max()) if err is not None and len(err) else float("nan")
 
 
 def _ground_peaks(setup: DynamicSetup, rec: _Recorder) -> np.ndarray:
@@ -233,20 +252,28 @@ class _Recorder:
     tiers_kept: list[int] = field(default_factory=list)
     equality_residual: list[float] = field(default_factory=list)
     anchors: dict[int, np.ndarray] = field(default_factory=dict)
+    #: The closed points of the last step and their anchors as rows, (n_c, 3).
+    _anchored: tuple[int, ...] = ()
+    _anchor_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     def add(self, q: np.ndarray, v: np.ndarray, step: _Step, n_points: int) -> None:
         """Record one solved step at ``(q, v)``."""
         terms = step.terms
+        closed = terms.closed
+        if closed != self._anchored:  # newly closed points anchor where they are
+            self.anchors = {
+                p: self.anchors.get(p, terms.contact_position[i].copy())
+                for i, p in enumerate(closed)
+            }
+            self._anchored = closed
+            self._anchor_rows = np.array([self.anchors[p] for p in closed]).reshape(-1, 3)
         forces = np.zeros((n_points, 3))
         mask = np.zeros(n_points, dtype=bool)
-        self.anchors = {
-            p: self.anchors.get(p, terms.contact_position[i].copy())
-            for i, p in enumerate(terms.closed)
-        }
-        drift = 0.0
-        for i, p in enumerate(terms.closed):
-            forces[p], mask[p] = step.x[terms.layout.force(i)], True
-            drift = max(drift, float(np.linalg.norm(terms.contact_position[i] - self.anchors[p])))
+        points = list(closed)
+        forces[points] = step.x[terms.layout.forces].reshape(-1, 3)
+        mask[points] = True
+        offset = terms.contact_position - self._anchor_rows
+        drift = float(np.sqrt(np.max(np.sum(offset * offset, axis=1), initial=0.0)))
         self.q.append(q.copy())
         self.v.append(v.copy())
         self.a.append(step.x[terms.layout.acc].copy())

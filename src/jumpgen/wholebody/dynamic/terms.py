@@ -54,9 +54,12 @@ class DecisionLayout:
         return slice(self.nv, self.n_x)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StepTerms:
     """The model at one ``(q, v)``.
+
+    Read only by convention (not frozen: that costs an ``object.__setattr__`` per field at
+    every step); its arrays are its own copies, not views of the Pinocchio data.
 
     Attributes:
         q: Configuration.
@@ -149,6 +152,13 @@ class DynamicModel:
         self.point_frames = tuple(robot.point_frame_ids)
         self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
         self._lower = np.tril_indices(self.model.nv, -1)
+        self._layouts: dict[int, DecisionLayout] = {}
+
+    def _layout(self, n_contacts: int) -> DecisionLayout:
+        layout = self._layouts.get(n_contacts)
+        if layout is None:
+            layout = self._layouts[n_contacts] = DecisionLayout(self.model.nv, n_contacts)
+        return layout
 
     def evaluate(self, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> StepTerms:
         """The terms at ``(q, v)`` with the contact points ``closed`` (indices) closed.
@@ -158,35 +168,31 @@ class DynamicModel:
         variation ``Ȧ_G`` and the joints' accelerations at ``q̈ = 0`` (what the drifts read);
         the frames are then placed once (``updateFramePlacements``).
         """
-        model, data = self.model, self.data
+        model, data, nv = self.model, self.data, self.model.nv
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
         row = np.array(data.Ag[ANGULAR_Y])
-        drift = float(data.dAg[ANGULAR_Y] @ v)
         M = np.array(data.M)
         M[self._lower] = M.T[self._lower]  # computeAllTerms fills the upper triangle
-        n_c = len(closed)
-        Jc, Jf = np.empty((3 * n_c, model.nv)), np.empty((3 * n_c, model.nv))
-        dc, pc = np.empty(3 * n_c), np.empty((n_c, 3))
-        for i, point in enumerate(closed):
-            frame = self.point_frames[point]
-            J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
-            Jc[3 * i : 3 * i + 3] = J[:3]
-            Jf[3 * i : 3 * i + 3] = J[:3] - self._offset_skew @ J[3:]
-            acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
-            dc[3 * i : 3 * i + 3] = acc.linear
-            pc[i] = data.oMf[frame].translation
-        torque_map = np.hstack((M[BASE_NV:], -Jf[:, BASE_NV:].T))
+        frames = [self.point_frames[p] for p in closed]
+        lwa = pin.LOCAL_WORLD_ALIGNED
+        # each closed point's 6-row Jacobian, (n_c, 6, nv), and its classical acceleration
+        J = np.array([pin.getFrameJacobian(model, data, f, lwa) for f in frames]).reshape(-1, 6, nv)
+        acc = [pin.getFrameClassicalAcceleration(model, data, f, lwa) for f in frames]
+        Jf = (J[:, :3] - self._offset_skew @ J[:, 3:]).reshape(-1, nv)
+        torque_map = np.empty((nv - BASE_NV, nv + len(Jf)))
+        torque_map[:, :nv] = M[BASE_NV:]
+        np.negative(Jf[:, BASE_NV:].T, out=torque_map[:, nv:])
         return StepTerms(
             q=q,
             v=v,
-            layout=DecisionLayout(model.nv, n_c),
+            layout=self._layout(len(closed)),
             closed=closed,
             M=M,
             h=np.array(data.nle),
-            contact_jacobian=Jc,
-            contact_drift=dc,
-            contact_position=pc,
+            contact_jacobian=J[:, :3].reshape(-1, nv),
+            contact_drift=np.array([a.linear for a in acc]).reshape(-1),  # acc holds them
+            contact_position=np.array([data.oMf[f].translation for f in frames]).reshape(-1, 3),
             force_jacobian=Jf,
             com=np.array(data.com[0]),
             com_velocity=np.array(data.vcom[0]),
@@ -194,7 +200,7 @@ class DynamicModel:
             # the linear rows of A_G are m J_G: their variation times v is m times the drift
             com_drift=(data.dAg[:3] @ v) / data.mass[0],
             momentum_row=row,
-            momentum_drift=drift,
+            momentum_drift=float(data.dAg[ANGULAR_Y] @ v),
             L_y=float(row @ v),
             torque_map=torque_map,
             model=model,

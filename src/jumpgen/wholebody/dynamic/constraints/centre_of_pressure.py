@@ -32,8 +32,7 @@ class CentreOfPressure:
         if lay.n_contacts == 0 or np.ptp(x) <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         G = np.zeros((2, lay.n_x))
-        for i in range(lay.n_contacts):
-            z = lay.force(i).start + 2
-            G[0, z] = x.min() + self._margin - x[i]
-            G[1, z] = x[i] - x.max() + self._margin
+        z = lay.forces.start + 2 + 3 * np.arange(lay.n_contacts)  # each point's f_z column
+        G[0, z] = x.min() + self._margin - x
+        G[1, z] = x - x.max() + self._margin
         return Constraint(G, np.zeros(2))

@@ -23,13 +23,20 @@ class FrictionPyramid:
 
     def __init__(self, friction: np.ndarray) -> None:
         self._mu = np.asarray(friction, dtype=float)
+        self._rows: dict[tuple[int, ...], Constraint] = {}
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
-        """Five rows per closed point (four pyramid faces, the unilateral bound)."""
-        lay = terms.layout
-        G = np.zeros((5 * lay.n_contacts, lay.n_x))
-        for i, point in enumerate(terms.closed):
-            rows = self._EDGES.copy()
-            rows[:4, 2] *= self._mu[point]
-            G[5 * i : 5 * i + 5, lay.force(i)] = rows
-        return Constraint(G, np.zeros(len(G)))
+        """Five rows per closed point (four pyramid faces, the unilateral bound).
+
+        They depend only on which points are closed: built once per contact set.
+        """
+        rows_of = self._rows.get(terms.closed)
+        if rows_of is None:
+            lay = terms.layout
+            G = np.zeros((5 * lay.n_contacts, lay.n_x))
+            for i, point in enumerate(terms.closed):
+                rows = self._EDGES.copy()
+                rows[:4, 2] *= self._mu[point]
+                G[5 * i : 5 * i + 5, lay.force(i)] = rows
+            rows_of = self._rows[terms.closed] = Constraint(G, np.zeros(len(G)))
+        return rows_of

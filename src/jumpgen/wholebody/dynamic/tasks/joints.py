@@ -39,7 +39,8 @@ class JointTask(AccelerationTask):
     ) -> None:
         self.name = name  # type: ignore[misc]
         super().__init__(cost, frequency_rad_s)
-        self._q_idx, self._v_idx = list(q_idx), list(v_idx)
+        # index arrays, not lists: numpy converts a list at every indexing
+        self._q_idx, self._v_idx = np.asarray(q_idx, dtype=int), np.asarray(v_idx, dtype=int)
         n = len(self._v_idx)
         self._pos, self._vel, self._acc = np.zeros(n), np.zeros(n), np.zeros(n)
         self._rows: dict[int, np.ndarray] = {}

@@ -37,14 +37,18 @@ class SymmetryTask(AccelerationTask):
         super().__init__(cost, frequency_rad_s)
         self._q = np.array(pairs_q, dtype=int).reshape(-1, 2)
         self._v = np.array(pairs_v, dtype=int).reshape(-1, 2)
+        self._rows: dict[int, np.ndarray] = {}
 
     def compute_jacobian(self, terms: StepTerms) -> np.ndarray:
-        """``e_L − e_R`` rows."""
-        n = len(self._v)
-        rows = np.zeros((n, terms.layout.nv))
-        rows[np.arange(n), self._v[:, 0]] = 1.0
-        rows[np.arange(n), self._v[:, 1]] = -1.0
-        return acceleration_rows(terms, rows)
+        """``e_L − e_R`` rows (the same at every step with as many unknowns; built once)."""
+        n_x = terms.layout.n_x
+        if n_x not in self._rows:
+            n = len(self._v)
+            rows = np.zeros((n, terms.layout.nv))
+            rows[np.arange(n), self._v[:, 0]] = 1.0
+            rows[np.arange(n), self._v[:, 1]] = -1.0
+            self._rows[n_x] = acceleration_rows(terms, rows)
+        return self._rows[n_x]
 
     def compute_error(self, terms: StepTerms) -> AccelerationError:
         """Left minus right angles [rad] and the commanded difference of accelerations."""
