@@ -29,6 +29,7 @@ test: lint
 bench: install
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python benchmarks/bench_wholebody.py --json
+	$(BIN)/python benchmarks/bench_dynamic.py --json
 	$(BIN)/python benchmarks/bench_sweep.py --json
 
 clean:
