@@ -171,7 +171,7 @@ class DynamicModel:
         model, data, nv = self.model, self.data, self.model.nv
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
-        row = np.array(data.Ag[ANGULAR_Y])
+        row, dAg = np.array(data.Ag[ANGULAR_Y]), data.dAg  # dAg: a view, read here only
         M = np.array(data.M)
         M[self._lower] = M.T[self._lower]  # computeAllTerms fills the upper triangle
         frames = [self.point_frames[p] for p in closed]
@@ -198,9 +198,9 @@ class DynamicModel:
             com_velocity=np.array(data.vcom[0]),
             com_jacobian=np.array(data.Jcom),
             # the linear rows of A_G are m J_G: their variation times v is m times the drift
-            com_drift=(data.dAg[:3] @ v) / data.mass[0],
+            com_drift=(dAg[:3] @ v) / data.mass[0],
             momentum_row=row,
-            momentum_drift=float(data.dAg[ANGULAR_Y] @ v),
+            momentum_drift=float(dAg[ANGULAR_Y] @ v),
             L_y=float(row @ v),
             torque_map=torque_map,
             model=model,

@@ -29,10 +29,13 @@ class CentreOfPressure:
         """The rows, or none when the closed points do not span more than twice the margin."""
         lay = terms.layout
         x = terms.contact_position[:, 0]
-        if lay.n_contacts == 0 or np.ptp(x) <= 2.0 * self._margin:
+        if lay.n_contacts == 0:
+            return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        rear, front = x.min(), x.max()
+        if front - rear <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         G = np.zeros((2, lay.n_x))
         z = lay.forces.start + 2 + 3 * np.arange(lay.n_contacts)  # each point's f_z column
-        G[0, z] = x.min() + self._margin - x
-        G[1, z] = x - x.max() + self._margin
+        G[0, z] = rear + self._margin - x
+        G[1, z] = x - front + self._margin
         return Constraint(G, np.zeros(2))
