@@ -35,12 +35,14 @@ class CentreOfPressure:
         """
         lay = terms.layout
         x = terms.contact_position[:, 0]
-        if lay.n_contacts == 0 or np.ptp(x) <= 2.0 * self._margin:
+        if lay.n_contacts == 0:
+            return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        rear, front = x.min(), x.max()
+        if front - rear <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         margin = self._margin * margin_share
         G = np.zeros((2, lay.n_x))
-        for i in range(lay.n_contacts):
-            z = lay.force(i).start + 2
-            G[0, z] = x.min() + margin - x[i]
-            G[1, z] = x[i] - x.max() + margin
+        z = lay.forces.start + 2 + 3 * np.arange(lay.n_contacts)  # each point's f_z column
+        G[0, z] = rear + margin - x
+        G[1, z] = x - front + margin
         return Constraint(G, np.zeros(2))
