@@ -123,17 +123,6 @@ class DynamicStepper:
         self._dt = float(refs.t[1] - refs.t[0]) if len(refs.t) > 1 else 0.0
         self._last_fz: dict[int, float] = {}
 
-    def _ground_openings(self) -> dict[int, float]:
-        """Per contact point, the first time it opens while the next segment is on the ground."""
-        out: dict[int, float] = {}
-        segs, points = self.plan.segments, self._segment_points
-        for s in range(len(segs) - 1):
-            if segs[s + 1].kind is not SegmentKind.GROUND:
-                continue
-            for p in points[s]:
-                if p not in points[s + 1]:
-                    out.setdefault(p, segs[s + 1].t_start_s)
-        return out
         self._qp = StepQP()  # the QP's arrays, allocated once per problem shape
         # what the steps read, gathered once: the arm references per arm-task row (n, rows),
         # the stance targets of the held joints, the posture and the flight's return, ε and
@@ -150,6 +139,18 @@ class DynamicStepper:
         self._stance = {id(t): t.stance_target(setup.q0) for t in held}
         self._regularisation: dict[int, np.ndarray] = {}
         self._foot_free_of: dict[tuple[int, ...], bool] = {}
+
+    def _ground_openings(self) -> dict[int, float]:
+        """Per contact point, the first time it opens while the next segment is on the ground."""
+        out: dict[int, float] = {}
+        segs, points = self.plan.segments, self._segment_points
+        for s in range(len(segs) - 1):
+            if segs[s + 1].kind is not SegmentKind.GROUND:
+                continue
+            for p in points[s]:
+                if p not in points[s + 1]:
+                    out.setdefault(p, segs[s + 1].t_start_s)
+        return out
 
     def closed_at(self, k: int) -> tuple[int, ...]:
         """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
