@@ -353,6 +353,15 @@ class DynamicParams:
         ge=0,
         le=0.2,
     )
+    contact_model: str = param(
+        "rigid",
+        "the plan's contact law on a closed point: rigid (it does not accelerate), or soft "
+        "(MuJoCo's soft contact law J q̈ = a_ref − R f on its normal and tangential rows, "
+        "from the MJCF's solref, solimp and margin: the sphere sinks under load and a "
+        "loaded contact creeps, as in the verification)",
+        "-",
+        choices=("rigid", "soft"),
+    )
     flight_frequency_rad_s: float = param(
         15.0,
         "in flight every joint returns to the stance by a critically damped PD of this "

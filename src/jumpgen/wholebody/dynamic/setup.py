@@ -10,6 +10,7 @@ import pinocchio as pin
 from jumpgen.config import JumpgenConfig
 from jumpgen.robot import ROLES, Robot
 from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.vocabulary import GRAVITY_M_S2
 from jumpgen.wholebody.dynamic.constraints import (
     CentreOfPressure,
     ContactAcceleration,
@@ -18,6 +19,10 @@ from jumpgen.wholebody.dynamic.constraints import (
     FrictionPyramid,
     JointBraking,
     TorqueLimit,
+)
+from jumpgen.wholebody.dynamic.constraints.soft_contact import (
+    SoftContactAcceleration,
+    contact_parameters,
 )
 from jumpgen.wholebody.dynamic.tasks import (
     BaseLateralTask,
@@ -48,7 +53,7 @@ class DynamicSetup:
         model: The evaluator of the per-step terms.
         q0: The start configuration (the stance, arms at the initial keyframe).
         eom: The floating-base rows.
-        contact: The closed contacts' rows.
+        contact: The closed contacts' rows (rigid, or MuJoCo's soft law: `contact_rows`).
         friction: The friction pyramids.
         cop: The centre of pressure's margin inside the heel-toe support.
         flight_power: The flight's power bound (its peaks set after the ground phase).
@@ -75,7 +80,7 @@ class DynamicSetup:
     model: DynamicModel
     q0: np.ndarray
     eom: FloatingBaseDynamics
-    contact: ContactAcceleration
+    contact: ContactAcceleration | SoftContactAcceleration
     friction: FrictionPyramid
     cop: CentreOfPressure
     flight_power: FlightPower
@@ -121,6 +126,35 @@ def braking_accelerations(robot: Robot, cfg: JumpgenConfig, q0: np.ndarray) -> n
     return np.asarray(cfg.dynamic.braking_torque_share * robot.torque_limits_nm / inertia)
 
 
+def contact_rows(robot: Robot, cfg: JumpgenConfig) -> ContactAcceleration | SoftContactAcceleration:
+    """The closed contacts' rows of ``dynamic.contact_model``.
+
+    ``rigid``: `ContactAcceleration`; ``soft``: MuJoCo's soft contact law
+    (`SoftContactAcceleration`), each point's parameters read from the robot's MuJoCo model
+    with the verification's timestep ``sim.timestep_s``.
+    """
+    if cfg.dynamic.contact_model == "rigid":
+        return ContactAcceleration(1.0 / cfg.wholebody.rate_hz, CONTACT_TIME_CONSTANT_S)
+    parameters = tuple(
+        contact_parameters(robot.mj_model, p.geom_id, cfg.sim.timestep_s) for p in robot.foot.points
+    )
+    return SoftContactAcceleration(parameters, robot.contact_radius_m)
+
+
+def settled_stance(robot: Robot, q0: np.ndarray, contact: SoftContactAcceleration) -> np.ndarray:
+    """The stance lowered to where MuJoCo's soft contact holds it at rest.
+
+    Every sphere carries an equal share of the weight; the base sinks by the mean distance at
+    rest (`ContactParameters.static_distance`), so the plan starts where the verification's
+    settling leaves the robot instead of sinking in its first steps.
+    """
+    share = robot.mass_kg * GRAVITY_M_S2 / len(contact.parameters)
+    sink = float(np.mean([p.static_distance(share) for p in contact.parameters]))
+    q = q0.copy()
+    q[2] += sink
+    return q
+
+
 def _joint_weights(robot: Robot, cfg: JumpgenConfig) -> np.ndarray:
     """``wholebody.joint_weights`` per joint (its role's; 1 without a role)."""
     w = np.ones(robot.dof)
@@ -144,7 +178,8 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     Args:
         robot: The robot.
         cfg: The configuration.
-        friction: Per contact point, its friction coefficient (the MJCF's).
+        friction: Per contact point, its friction coefficient (the MJCF's; with the soft law
+            the pyramid within which MuJoCo's law holds, `ContactParameters.law_friction`).
     """
     dyn = cfg.dynamic
     model = robot.pin_model
@@ -169,12 +204,19 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     pin.framesForwardKinematics(model, data, q0)
     feet = tuple(robot.pivot_frame_ids)
     torque = TorqueLimit(dyn.torque_share * robot.torque_limits_nm)
+    contact = contact_rows(robot, cfg)
+    if isinstance(contact, SoftContactAcceleration):
+        q0 = settled_stance(robot, q0, contact)
     return DynamicSetup(
         model=DynamicModel(robot),
         q0=q0,
         eom=FloatingBaseDynamics(),
-        contact=ContactAcceleration(dt, CONTACT_TIME_CONSTANT_S),
-        friction=FrictionPyramid(friction),
+        contact=contact,
+        friction=FrictionPyramid(
+            friction
+            if isinstance(contact, ContactAcceleration)
+            else np.array([par.law_friction() for par in contact.parameters])
+        ),
         cop=CentreOfPressure(cfg.feasibility.cop_margin_m + COP_EXTRA_MARGIN_M),
         flight_power=FlightPower(torque),
         torque=torque,
