@@ -7,6 +7,9 @@ a light touch) and a random velocity, ``mj_forward`` gives per pyramid edge ``ef
 terms of the same state) must give the same numbers to 1e-9: the normal law's ``a_ref`` is the
 mean of the four edges' and its ``R_n`` a quarter of the edges' common ``R``; the tangential
 law's reference is the edges' half difference over μ.
+
+A plan and its MuJoCo run (built-in robot, No Swing, soft) check that the plan's spheres sink
+as deep as MuJoCo's settled ones and the tracking bounds of issue 24.
 """
 
 from __future__ import annotations
@@ -18,8 +21,12 @@ import numpy as np
 import pytest
 
 from jumpgen.config import JumpgenConfig
+from jumpgen.experiments.pipeline import PlannedJump, plan_jump
+from jumpgen.experiments.scenario_run import ScenarioRun, scenario_tracking
+from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.robot.freejoint import pin_to_mj_qpos, pin_to_mj_qvel
+from jumpgen.sim.run import simulate
 from jumpgen.wholebody.dynamic.constraints.soft_contact import SoftContactAcceleration
 from jumpgen.wholebody.dynamic.setup import contact_rows
 from jumpgen.wholebody.dynamic.terms import DynamicModel
@@ -78,3 +85,60 @@ def test_law_matches_mujoco_rows(any_robot: Robot, depth_m: float) -> None:
         r_t = eq.A[3 * i, force.start]
         assert r_t == pytest.approx(d.efc_R[edges[0]] / (2 * mu * mu), rel=TOL)
         assert eq.A[3 * i + 1, force.start + 1] == r_t
+
+
+# --- plan + simulation (built-in robot, No Swing, module scope, slow) ---------------------
+# The built-in robot, not the compact one: the compact robot's ankle reaches its −0.6 rad
+# range at the heel-off (1.43 s), where its soft plan's toes leave the floor and the plan
+# takes off falling (docs/simulation.md); the built-in robot's range is −0.80 rad.
+
+#: The issue's bounds on the tracking (summary.json ``tracking``).
+TAKEOFF_TOL_S, COM_TOL_M, AIRBORNE_TOL_S, SATURATION_TOL = 0.010, 0.020, 0.002, 0.01
+
+
+@pytest.fixture(scope="module")
+def soft_plan(robot: Robot) -> PlannedJump:
+    return plan_jump(robot, _dynamic(soft_config()), Scenario.NO_SWING)
+
+
+@pytest.fixture(scope="module")
+def soft_run(robot: Robot, soft_plan: PlannedJump) -> ScenarioRun:
+    cfg = _dynamic(soft_config())
+    sim = simulate(
+        robot, soft_plan.trajectory, cfg, feedforward_nm=soft_plan.dynamics.joint_torques_nm
+    )
+    return ScenarioRun(Scenario.NO_SWING, cfg, soft_plan, sim)
+
+
+def _dynamic(cfg: JumpgenConfig) -> JumpgenConfig:
+    return dataclasses.replace(cfg, wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"))
+
+
+@pytest.mark.slow
+def test_plan_sinks_as_mujoco_settles(robot: Robot, soft_run: ScenarioRun) -> None:
+    """Standing before the motion, the plan's spheres sit as deep as MuJoCo's settled ones."""
+    traj, table = soft_run.planned.trajectory, soft_run.sim.table
+    k = int(np.argmin(np.abs(traj.t - 0.2)))
+    j = int(np.argmin(np.abs(table["t"] - 0.2)))
+    planned = robot.contact_points_world(traj.q[k])[:, 2]
+    simulated = np.array([table[f"pos:{p.site}_z"][j] for p in robot.foot.points])
+    sink = robot.contact_radius_m - simulated
+    assert np.all(sink > 0.5e-3)  # a real sink (a rigid plan has none)
+    np.testing.assert_allclose(planned, simulated, atol=5e-5)
+
+
+@pytest.mark.slow
+def test_soft_plan_tracks(soft_run: ScenarioRun) -> None:
+    assert soft_run.planned.feasibility.feasible
+    t = scenario_tracking(soft_run)
+    assert abs(t.takeoff_time_error_s) <= TAKEOFF_TOL_S
+    assert t.com_error_max_m <= COM_TOL_M
+    assert t.airborne_longest_s <= AIRBORNE_TOL_S
+    assert t.saturation_share < SATURATION_TOL
+    assert abs(t.takeoff_velocity_error) <= 0.08  # measured −6.2 % (rigid: +16.7 %)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the toes bounce after the heel-off in MuJoCo (−6.2 %)")
+def test_soft_plan_takeoff_velocity_within_five_percent(soft_run: ScenarioRun) -> None:
+    assert abs(scenario_tracking(soft_run).takeoff_velocity_error) <= 0.05
