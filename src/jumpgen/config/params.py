@@ -363,7 +363,7 @@ class DynamicParams:
         le=0.2,
     )
     contact_model: str = param(
-        "rigid",
+        "soft",
         "the plan's contact law on a closed point: rigid (it does not accelerate), or soft "
         "(MuJoCo's soft contact law J q̈ = a_ref − R f on its normal and tangential rows, "
         "from the MJCF's solref, solimp and margin: the sphere sinks under load and a "

@@ -32,6 +32,18 @@ def dynamic_plan(robot: Robot) -> PlannedJump:
     return plan_jump(robot, cfg, Scenario.ARM_SWING)
 
 
+@pytest.fixture(scope="module")
+def rigid_plan(robot: Robot) -> PlannedJump:
+    """The plan with rigid contacts (`dynamic.contact_model = "rigid"`)."""
+    base = JumpgenConfig()
+    cfg = dataclasses.replace(
+        base,
+        wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
+        dynamic=dataclasses.replace(base.dynamic, contact_model="rigid"),
+    )
+    return plan_jump(robot, cfg, Scenario.ARM_SWING)
+
+
 def _ground(plan: PlannedJump) -> np.ndarray:
     return np.asarray(plan.trajectory.phase != Phase.FLIGHT)
 
@@ -94,8 +106,8 @@ def test_forces_in_their_pyramids_and_torques_within_limits(
     assert not kinds & {"torque", "pull", "friction"}  # the plan's own check agrees
 
 
-def test_closed_contacts_do_not_move(robot: Robot, dynamic_plan: PlannedJump) -> None:
-    traj = dynamic_plan.trajectory
+def test_closed_contacts_do_not_move(robot: Robot, rigid_plan: PlannedJump) -> None:
+    traj = rigid_plan.trajectory
     loaded = np.abs(traj.extras["contact_forces_world_n"][..., 2]) > 0.0
     points = np.array([robot.contact_points_world(q) for q in traj.q])
     dt = float(traj.t[1] - traj.t[0])

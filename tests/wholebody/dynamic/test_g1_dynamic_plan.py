@@ -41,12 +41,30 @@ def test_the_g1_arm_swing_plan_is_feasible_by_its_own_checks(g1_plan: PlannedJum
     assert g1_plan.trajectory.residuals.joint_limit_violations == ()
 
 
-def test_the_g1_plan_keeps_every_joint_in_its_range(g1: Robot, g1_plan: PlannedJump) -> None:
-    q = g1_plan.trajectory.q[:, 7:]
+@pytest.fixture(scope="module")
+def g1_rigid_plan(g1: Robot) -> PlannedJump:
+    """The rigid-contact plan: its ankle is driven to its range on the tiptoe (the soft one's
+    push ends at the tiptoe start, before the ankle gets there)."""
+    cfg = load_config(ROOT / "configs" / "g1.toml")
+    cfg = dataclasses.replace(
+        cfg,
+        wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"),
+        dynamic=dataclasses.replace(cfg.dynamic, contact_model="rigid"),
+    )
+    return plan_jump(g1, cfg, Scenario.ARM_SWING)
+
+
+@pytest.mark.parametrize("which", ["g1_plan", "g1_rigid_plan"])
+def test_the_g1_plan_keeps_every_joint_in_its_range(
+    g1: Robot, which: str, request: pytest.FixtureRequest
+) -> None:
+    plan: PlannedJump = request.getfixturevalue(which)
+    q = plan.trajectory.q[:, 7:]
     lo, hi = g1.joint_ranges_rad[:, 0], g1.joint_ranges_rad[:, 1]
     assert float(np.max(q - hi)) <= 1e-9 and float(np.max(lo - q)) <= 1e-9
-    ankle = g1.joint_index("left_ankle_pitch_joint")
-    assert float(np.max(q[:, ankle])) > hi[ankle] - 0.05  # the ankle really goes near its end
+    if which == "g1_rigid_plan":
+        ankle = g1.joint_index("left_ankle_pitch_joint")
+        assert float(np.max(q[:, ankle])) > hi[ankle] - 0.05  # the ankle really goes near its end
 
 
 def test_the_g1_toes_stay_up_while_the_com_is_above_its_take_off_height(
