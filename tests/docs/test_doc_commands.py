@@ -330,7 +330,8 @@ QUOTED_TABLES = [
     ),
     QuotedTable(
         "docs/results.md",
-        "`jumpgen reproduce --config configs/zmp_ramp.toml --method kinematic --out results-zmp-ramp`",
+        "`jumpgen reproduce --config configs/zmp_ramp.toml --method kinematic "
+        "--out results-zmp-ramp`",
         "results-zmp-ramp",
         {
             "calibrated stroke [m] (simulations)": _stroke,
