@@ -330,6 +330,43 @@ QUOTED_TABLES = [
     ),
     QuotedTable(
         "docs/results.md",
+        "The dynamic resolution in the same `make run` (`results/dynamic/summary.json`)",
+        "results",
+        {
+            "plan feasible (plan.json `dynamics`)": (
+                lambda s: "yes" if s["dynamics"]["feasible"] else "no"
+            ),
+            "jump height (apex COM − standing COM) [m]": _height,
+            "knee peak [W] (target 400 ± 2 %)": _knee,
+            "calibrated `slip.stroke_amplitude_m` [m] (simulations)": _stroke,
+            "calibration stop": lambda s: str(s["calibration"]["stop"]),
+            "take-off time, simulated − planned [ms]": (
+                lambda s: f"{1000 * s['tracking']['takeoff_time_error_s']:+.0f}"
+            ),
+            "take-off velocity, simulated vs planned [%]": (
+                lambda s: f"{100 * s['tracking']['takeoff_velocity_error']:+.1f}"
+            ),
+            "largest COM error against the plan [mm]": (
+                lambda s: f"{1000 * s['tracking']['com_error_max_m']:.1f}"
+            ),
+            "longest airborne interval before take-off [ms]": (
+                lambda s: f"{1000 * s['tracking']['airborne_longest_s']:.0f}"
+            ),
+            "servo saturation, share of the ground samples [%]": (
+                lambda s: f"{100 * s['tracking']['saturation_share']:.2f}"
+            ),
+            "largest planned torque / limit": (
+                lambda s: f"{s['dynamics']['torque_ratio_max']:.2f}"
+            ),
+            "sink depth [m]": lambda s: f"{s['sink_depth_m']:.3f}",
+            "tiptoe fraction of the jumping motion (planned 0.30)": (
+                lambda s: f"{s['tiptoe_fraction']:.2f}"
+            ),
+        },
+        method="dynamic",
+    ),
+    QuotedTable(
+        "docs/results.md",
         "`jumpgen reproduce --config configs/zmp_ramp.toml --method kinematic "
         "--out results-zmp-ramp`",
         "results-zmp-ramp",
