@@ -35,11 +35,14 @@ HEEL_STEP_MAX_N = 8.0
 
 
 def _config(transition_s: float) -> JumpgenConfig:
+    """The dynamic method with rigid contacts (the soft default: test_soft_contact.py)."""
     base = JumpgenConfig()
     return dataclasses.replace(
         base,
         wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
-        dynamic=dataclasses.replace(base.dynamic, contact_transition_s=transition_s),
+        dynamic=dataclasses.replace(
+            base.dynamic, contact_transition_s=transition_s, contact_model="rigid"
+        ),
     )
 
 
