@@ -32,6 +32,7 @@ tangential law that combination sets the foot's internal (squeeze) force, as in 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import mujoco
 import numpy as np
@@ -74,7 +75,7 @@ class ContactParameters:
     tran_inv_kg: float
     floor_height_m: float
 
-    @property
+    @cached_property
     def stiffness(self) -> float:
         """``K`` of ``a_ref`` (efc_KBIP[0]) [1/s²]."""
         tau, zeta = self.solref
@@ -83,7 +84,7 @@ class ContactParameters:
             return 1.0 / max(MJ_MINVAL, d_w * d_w * tau * tau * zeta * zeta)
         return -tau / max(MJ_MINVAL, d_w * d_w)
 
-    @property
+    @cached_property
     def damping(self) -> float:
         """``B`` of ``a_ref`` (efc_KBIP[1]) [1/s]."""
         tau, zeta = self.solref
@@ -112,9 +113,15 @@ class ContactParameters:
             y, y_p = 1 - b * (1 - x) ** power, power * b * (1 - x) ** (power - 1)
         return d0 + y * (dw - d0), y_p * sgn * (dw - d0) / width
 
-    def row_regularisers(self, dist_m: float) -> np.ndarray:
-        """``efc_R`` of the pair's constraint rows at ``dist_m`` (MuJoCo's row order)."""
-        imp, _ = self.impedance(dist_m)
+    def row_regularisers(self, dist_m: float, imp: float | None = None) -> np.ndarray:
+        """``efc_R`` of the pair's constraint rows at ``dist_m`` (MuJoCo's row order).
+
+        Args:
+            dist_m: The distance [m].
+            imp: ``d`` at ``dist_m`` when already known (`impedance`).
+        """
+        if imp is None:
+            imp, _ = self.impedance(dist_m)
         factor = (1.0 - imp) / imp
         tran = self.tran_inv_kg
         if self.condim == 1:
@@ -132,7 +139,10 @@ class ContactParameters:
 
     def normal_regulariser(self, dist_m: float) -> float:
         """``R_n`` of the normal law ``J_n q̈ = a_ref − R_n f_n`` [1/kg]."""
-        rows = self.row_regularisers(dist_m)
+        return self.normal_from_rows(self.row_regularisers(dist_m))
+
+    def normal_from_rows(self, rows: np.ndarray) -> float:
+        """``R_n`` from the rows' ``efc_R`` (`row_regularisers`) [1/kg]."""
         return float(rows[0] if self.condim == 1 or not self.pyramidal else rows[0] / 4.0)
 
     def law_friction(self) -> float:
@@ -147,9 +157,12 @@ class ContactParameters:
 
     def tangential_regulariser(self, dist_m: float) -> float:
         """``R_t`` of the tangential law ``J_t q̈ = −B J_t v − R_t f_t`` (both tangents) [1/kg]."""
+        return self.tangential_from_rows(self.row_regularisers(dist_m))
+
+    def tangential_from_rows(self, rows: np.ndarray) -> float:
+        """``R_t`` from the rows' ``efc_R`` (`row_regularisers`) [1/kg]."""
         if self.condim == 1:
             raise WholeBodyError("soft contact: a frictionless contact has no tangential law")
-        rows = self.row_regularisers(dist_m)
         mu0, mu1 = self.friction
         if mu0 != mu1:
             raise WholeBodyError("soft contact: anisotropic friction is not supported")
@@ -171,9 +184,18 @@ class ContactParameters:
             lo, hi = (mid, hi) if residual(mid) < 0 else (lo, mid)
         return 0.5 * (lo + hi)
 
-    def reference(self, dist_m: float, normal_velocity_m_s: float) -> float:
-        """``a_ref = −B v_n − K d (r − margin)`` of the normal row [m/s²]."""
-        imp, _ = self.impedance(dist_m)
+    def reference(
+        self, dist_m: float, normal_velocity_m_s: float, imp: float | None = None
+    ) -> float:
+        """``a_ref = −B v_n − K d (r − margin)`` of the normal row [m/s²].
+
+        Args:
+            dist_m: The distance [m].
+            normal_velocity_m_s: The normal row's velocity ``J_n q̇`` [m/s].
+            imp: ``d`` at ``dist_m`` when already known (`impedance`).
+        """
+        if imp is None:
+            imp, _ = self.impedance(dist_m)
         return -self.damping * normal_velocity_m_s - self.stiffness * imp * (dist_m - self.margin_m)
 
 
@@ -315,7 +337,9 @@ class SoftContactAcceleration:
             if dist > par.margin_m + OPEN_TOLERANCE_M:  # MuJoCo has no contact there: f = 0
                 A[3 * i : 3 * i + 3, force] = np.eye(3)
                 continue
-            r_t = par.tangential_regulariser(dist)
+            imp, _ = par.impedance(dist)
+            rows = par.row_regularisers(dist, imp)
+            r_t = par.tangential_from_rows(rows)
             # MuJoCo's contact point: radius + dist / 2 below the centre (mid-penetration)
             share = (self._radius + 0.5 * dist) / self._radius
             for axis in (0, 1):
@@ -327,6 +351,6 @@ class SoftContactAcceleration:
                 b[row] = -par.damping * float(jac @ terms.v)
             z = 3 * i + 2  # the centre's height moves as the lowest point's
             A[z, lay.acc] = terms.contact_jacobian[z]
-            A[z, force.start + 2] = par.normal_regulariser(dist)
-            b[z] = par.reference(dist, float(terms.contact_jacobian[z] @ terms.v))
+            A[z, force.start + 2] = par.normal_from_rows(rows)
+            b[z] = par.reference(dist, float(terms.contact_jacobian[z] @ terms.v), imp)
         return Equality(A, b)
