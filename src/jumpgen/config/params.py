@@ -309,6 +309,18 @@ class DynamicParams:
     posture_weight: float = param(
         0.01, "weight of the posture regulariser toward the stance", "1/(rad/s²)²", ge=0, le=1e6
     )
+    trunk_weight: float = param(
+        0.0,
+        "weight of the task holding the trunk link's world pitch at the stance's on the "
+        "ground (0: no such task; for a robot whose waist torque cannot hold a leaning upper "
+        "body in the push, docs/robots.md)",
+        "1/(rad/s²)²",
+        ge=0,
+        le=1e8,
+    )
+    trunk_frequency_rad_s: float = param(
+        10.0, "natural frequency of the trunk pitch task's PD", "rad/s", ge=0, le=1000.0
+    )
     posture_frequency_rad_s: float = param(
         3.0, "natural frequency of the posture regulariser's PD", "rad/s", ge=0, le=1000.0
     )

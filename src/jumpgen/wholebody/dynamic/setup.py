@@ -34,6 +34,7 @@ from jumpgen.wholebody.dynamic.tasks import (
     MomentumRateTask,
     SymmetryTask,
     TorqueEffortTask,
+    TrunkPitchTask,
     arm_points,
 )
 from jumpgen.wholebody.dynamic.terms import DynamicModel
@@ -74,6 +75,7 @@ class DynamicSetup:
         hold: The non-pitch joints held at the stance (None without any).
         symmetry: Left = right.
         posture: The regulariser toward the stance.
+        trunk: The trunk held upright on the ground (None: ``dynamic.trunk_weight = 0``).
         flight: The flight's return of every joint to the stance.
         effort: The torque effort (the paper's weight matrix).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
@@ -103,6 +105,7 @@ class DynamicSetup:
     hold: JointTask | None
     symmetry: SymmetryTask
     posture: JointTask
+    trunk: TrunkPitchTask | None
     flight: JointTask
     effort: TorqueEffortTask
     force_regularisation: float
@@ -177,6 +180,23 @@ def _base_frame(model: pin.Model) -> int:
         i
         for i, f in enumerate(model.frames)
         if f.parentJoint == 1 and f.type == pin.FrameType.JOINT
+    )
+
+
+def _trunk_task(robot: Robot, cfg: JumpgenConfig, data: pin.Data) -> TrunkPitchTask | None:
+    """The trunk pitch task on the trunk role joint's child body (None when its weight is 0)."""
+    dyn = cfg.dynamic
+    if dyn.trunk_weight <= 0.0:
+        return None
+    model = robot.pin_model
+    joint = model.getJointId(robot.role_joint_names["trunk"][0])
+    frame = next(
+        i
+        for i, f in enumerate(model.frames)
+        if f.parentJoint == joint and f.type == pin.FrameType.BODY
+    )
+    return TrunkPitchTask(
+        frame, np.array(data.oMf[frame].rotation), dyn.trunk_weight, dyn.trunk_frequency_rad_s
     )
 
 
@@ -292,6 +312,7 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
         posture=JointTask(
             "posture", q_idx, v_idx, max(dyn.posture_weight, 1e-12), dyn.posture_frequency_rad_s
         ),
+        trunk=_trunk_task(robot, cfg, data),
         flight=JointTask(
             "flight", q_idx, v_idx, max(dyn.lateral_weight, 1e-12), dyn.flight_frequency_rad_s
         ),

@@ -167,6 +167,8 @@ class DynamicStepper:
             s.hand.set_target(pos[k], vel[k], acc[k])
             arm_task = s.hand
         tasks: list[AccelerationTask] = [s.com, s.momentum, arm_task]
+        if s.trunk is not None:
+            tasks.append(s.trunk)
         free = self._foot_free_of.get(terms.closed)
         if free is None:
             free = self._foot_free_of[terms.closed] = self._foot_free(terms.closed)

@@ -4,7 +4,8 @@ One module per task: `com` (the SLIP height and forward quintic), `momentum` (L_
 `joints` (the arm swing, held joints, posture, the flight's return), `hand` (the arm swing
 as the hands' paths relative to the shoulders, `dynamic.arm_task = "hand"`), `foot_pitch` (the foot
 posture rule on the tiptoe), `lateral` (no lateral base motion), `symmetry` (left = right),
-`effort` (the torques over their limits: the paper's weight matrix).
+`effort` (the torques over their limits: the paper's weight matrix), `trunk_pitch` (the trunk
+held upright on the ground, off by default).
 """
 
 from jumpgen.wholebody.dynamic.tasks.com import ComAccelerationTask
@@ -16,6 +17,7 @@ from jumpgen.wholebody.dynamic.tasks.lateral import BaseLateralTask
 from jumpgen.wholebody.dynamic.tasks.momentum import MomentumRateTask
 from jumpgen.wholebody.dynamic.tasks.symmetry import SymmetryTask
 from jumpgen.wholebody.dynamic.tasks.task import AccelerationError, AccelerationTask
+from jumpgen.wholebody.dynamic.tasks.trunk_pitch import TrunkPitchTask
 
 __all__ = [
     "AccelerationError",
@@ -29,5 +31,6 @@ __all__ = [
     "MomentumRateTask",
     "SymmetryTask",
     "TorqueEffortTask",
+    "TrunkPitchTask",
     "arm_points",
 ]
