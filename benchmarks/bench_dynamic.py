@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+import bench_wholebody  # the kinematic step, timed as benchmarks/bench_wholebody.py times it
 import jumpgen.wholebody.dynamic.stepper as dynamic_stepper
 from jumpgen.config import JumpgenConfig, default_config, with_value
 from jumpgen.config.io import load_config
@@ -48,10 +49,7 @@ from jumpgen.sim.setup import build_sim_model
 from jumpgen.wholebody.body_model import planning_body
 from jumpgen.wholebody.dynamic import qp
 from jumpgen.wholebody.dynamic.constraints import Equality
-from jumpgen.wholebody.ground_phase import GroundStepper
 from jumpgen.wholebody.limits import Constraint
-from jumpgen.wholebody.problem import build_problem
-from jumpgen.wholebody.reference_samples import sample_references
 from jumpgen.wholebody.resolution import resolve_wholebody
 
 clock = time.perf_counter_ns
@@ -119,19 +117,10 @@ def bench_dynamic_steps(robot: Robot, cfg: JumpgenConfig) -> tuple[list[int], _R
 
 
 def bench_kinematic_step(robot: Robot, cfg: JumpgenConfig, repeats: int) -> float:
-    """Median `GroundStepper.step` of the paper's method on the same scenario [µs]."""
+    """Median `GroundStepper.step` of the paper's method on the same scenario [µs]
+    (`bench_wholebody.bench_step`, the kinematic benchmark's own timing)."""
     refs = plan_references(planning_body(robot, cfg), cfg, Scenario.ARM_SWING)
-    p = build_problem(robot, cfg)
-    rs = sample_references(refs, cfg.wholebody.rate_hz, hold_arms=False)
-    dt, samples = 1.0 / cfg.wholebody.rate_hz, []
-    for _ in range(repeats):
-        stepper, s = GroundStepper(p, cfg, rs), p.s0.copy()
-        for k in range(len(rs.t)):
-            t0 = clock()
-            sd = stepper.step(k, s)
-            samples.append(clock() - t0)
-            s = s + dt * sd
-    return _median_us(samples)
+    return float(bench_wholebody.bench_step(robot, cfg, refs, repeats))
 
 
 def bench_mj_step(robot: Robot, cfg: JumpgenConfig, n: int) -> float:
