@@ -386,6 +386,33 @@ QUOTED_TABLES = [
             "calibrated stroke [m] (simulations)": _stroke,
         },
     ),
+    QuotedTable(
+        "docs/robots.md",
+        "The dynamic scenarios of the same `jumpgen reproduce --robot robots/g1/robot.toml "
+        "--out results-g1` (`results-g1/dynamic/summary.json`)",
+        "results-g1",
+        {
+            "jump height [m]": _height,
+            "knee peak [W] (target 222 ± 2 %)": _knee,
+            "calibrated stroke [m] (simulations)": _stroke,
+            "plan feasible (plan.json `dynamics`)": (
+                lambda s: "yes" if s["dynamics"]["feasible"] else "no"
+            ),
+            "take-off time, simulated − planned [ms]": (
+                lambda s: f"{1000 * s['tracking']['takeoff_time_error_s']:+.0f}"
+            ),
+            "take-off velocity, simulated vs planned [%]": (
+                lambda s: f"{100 * s['tracking']['takeoff_velocity_error']:+.1f}"
+            ),
+            "largest COM error against the plan [mm]": (
+                lambda s: f"{1000 * s['tracking']['com_error_max_m']:.1f}"
+            ),
+            "servo saturation, share of the ground samples [%]": (
+                lambda s: f"{100 * s['tracking']['saturation_share']:.2f}"
+            ),
+        },
+        method="dynamic",
+    ),
 ]
 """The doc tables whose numbers are checked against the run they name."""
 
