@@ -284,6 +284,26 @@ def _stroke(s: dict[str, Any]) -> str:
     return f"{s['calibration']['value']:.4f} ({s['calibration']['iterations']})"
 
 
+def _feasible(s: dict[str, Any]) -> str:
+    return "yes" if s["dynamics"]["feasible"] else "no"
+
+
+def _takeoff_ms(s: dict[str, Any]) -> str:
+    return f"{1000 * s['tracking']['takeoff_time_error_s']:+.0f}"
+
+
+def _takeoff_velocity_pct(s: dict[str, Any]) -> str:
+    return f"{100 * s['tracking']['takeoff_velocity_error']:+.1f}"
+
+
+def _com_error_mm(s: dict[str, Any]) -> str:
+    return f"{1000 * s['tracking']['com_error_max_m']:.1f}"
+
+
+def _saturation_pct(s: dict[str, Any]) -> str:
+    return f"{100 * s['tracking']['saturation_share']:.2f}"
+
+
 @dataclass(frozen=True)
 class QuotedTable:
     """A table of a doc quoting one documented run: the first rows after `anchor` named so.
@@ -333,28 +353,18 @@ QUOTED_TABLES = [
         "The dynamic resolution in the same `make run` (`results/dynamic/summary.json`)",
         "results",
         {
-            "plan feasible (plan.json `dynamics`)": (
-                lambda s: "yes" if s["dynamics"]["feasible"] else "no"
-            ),
+            "plan feasible (plan.json `dynamics`)": _feasible,
             "jump height (apex COM − standing COM) [m]": _height,
             "knee peak [W] (target 400 ± 2 %)": _knee,
             "calibrated `slip.stroke_amplitude_m` [m] (simulations)": _stroke,
             "calibration stop": lambda s: str(s["calibration"]["stop"]),
-            "take-off time, simulated − planned [ms]": (
-                lambda s: f"{1000 * s['tracking']['takeoff_time_error_s']:+.0f}"
-            ),
-            "take-off velocity, simulated vs planned [%]": (
-                lambda s: f"{100 * s['tracking']['takeoff_velocity_error']:+.1f}"
-            ),
-            "largest COM error against the plan [mm]": (
-                lambda s: f"{1000 * s['tracking']['com_error_max_m']:.1f}"
-            ),
+            "take-off time, simulated − planned [ms]": _takeoff_ms,
+            "take-off velocity, simulated vs planned [%]": _takeoff_velocity_pct,
+            "largest COM error against the plan [mm]": _com_error_mm,
             "longest airborne interval before take-off [ms]": (
                 lambda s: f"{1000 * s['tracking']['airborne_longest_s']:.0f}"
             ),
-            "servo saturation, share of the ground samples [%]": (
-                lambda s: f"{100 * s['tracking']['saturation_share']:.2f}"
-            ),
+            "servo saturation, share of the ground samples [%]": _saturation_pct,
             "largest planned torque / limit": (
                 lambda s: f"{s['dynamics']['torque_ratio_max']:.2f}"
             ),
@@ -395,21 +405,11 @@ QUOTED_TABLES = [
             "jump height [m]": _height,
             "knee peak [W] (target 222 ± 2 %)": _knee,
             "calibrated stroke [m] (simulations)": _stroke,
-            "plan feasible (plan.json `dynamics`)": (
-                lambda s: "yes" if s["dynamics"]["feasible"] else "no"
-            ),
-            "take-off time, simulated − planned [ms]": (
-                lambda s: f"{1000 * s['tracking']['takeoff_time_error_s']:+.0f}"
-            ),
-            "take-off velocity, simulated vs planned [%]": (
-                lambda s: f"{100 * s['tracking']['takeoff_velocity_error']:+.1f}"
-            ),
-            "largest COM error against the plan [mm]": (
-                lambda s: f"{1000 * s['tracking']['com_error_max_m']:.1f}"
-            ),
-            "servo saturation, share of the ground samples [%]": (
-                lambda s: f"{100 * s['tracking']['saturation_share']:.2f}"
-            ),
+            "plan feasible (plan.json `dynamics`)": _feasible,
+            "take-off time, simulated − planned [ms]": _takeoff_ms,
+            "take-off velocity, simulated vs planned [%]": _takeoff_velocity_pct,
+            "largest COM error against the plan [mm]": _com_error_mm,
+            "servo saturation, share of the ground samples [%]": _saturation_pct,
         },
         method="dynamic",
     ),
