@@ -5,7 +5,9 @@ of the phase plan's segment (none after the take-off), the tasks get their targe
 (`qp.StepQP`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
 (`pin.integrate`). Take-off is the first step after the lowest point whose vertical contact
 forces sum to at most ``dynamic.takeoff_force_n`` (that step is solved again without
-contacts), or the planned take-off when the contacts still push. The flight (the same QP
+contacts), or the planned take-off when the contacts still push. With MuJoCo's soft law, a
+closed point that the phase plan opens later on the ground (a heel before the tiptoe start) is
+held on the floor until then (`DynamicStepper._held_down`). The flight (the same QP
 without contacts: the equation of motion conserves the momentum) returns the joints to the
 stance within their limits for ``wholebody.flight_duration_s``.
 """
@@ -24,6 +26,7 @@ from jumpgen.errors import WholeBodyError
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
 from jumpgen.wholebody.dynamic.constraints import ContactTransition, Equality
+from jumpgen.wholebody.dynamic.constraints.soft_contact import SoftContactAcceleration
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.references import DynamicReferences
 from jumpgen.wholebody.dynamic.setup import DynamicSetup
@@ -36,6 +39,8 @@ logger = logging.getLogger(__name__)
 FLIGHT_POWER_SHARE = 0.98
 #: A limit row counts as active within this of its bound (in its unit).
 ACTIVE_TOL = 1e-6
+#: A soft point held down nears the floor's margin at most at its distance over this [s].
+HELD_APPROACH_S = 0.005
 #: Inequality tiers of a ground step (contacts, torque, braking): all held, the step is met.
 TIERS_GROUND = 3
 
@@ -119,7 +124,8 @@ class DynamicStepper:
             for seg in plan.segments
         ]
         self._segment_of = plan.index_at(refs.t)
-        self.transition = ContactTransition(transition_s, self._ground_openings())
+        self._openings = self._ground_openings()
+        self.transition = ContactTransition(transition_s, self._openings)
         self._dt = float(refs.t[1] - refs.t[0]) if len(refs.t) > 1 else 0.0
         self._last_fz: dict[int, float] = {}
 
@@ -203,6 +209,33 @@ class DynamicStepper:
             tasks.append(s.foot)
         return tasks
 
+    def _held_down(self, terms: StepTerms, t_s: float) -> Constraint:
+        """A soft point the phase plan opens later on the ground stays on the floor until then.
+
+        With MuJoCo's soft law a closed point may drift above the floor, where it carries no
+        force (a heel rising before the tiptoe start): its foot's centre of pressure is then
+        held a margin inside a support it no longer has, which only zero force meets, and the
+        plan would take off there. Until the phase plan opens it (the heels at the tiptoe
+        start) such a point nears the floor's margin at most at its distance over
+        `HELD_APPROACH_S`: ``ṙ⁺ = J_n v + Δt (J_n q̈ + J̇_n v) ≤ (margin − r) / T``.
+        """
+        law, lay = self.s.contact, terms.layout
+        rows, bounds = [], []
+        if isinstance(law, SoftContactAcceleration):
+            for i, p in enumerate(terms.closed):
+                if t_s >= self._openings.get(p, -np.inf):
+                    continue  # opens only at the take-off, or already due to open
+                jac = terms.contact_jacobian[3 * i + 2]
+                room = law.parameters[p].margin_m - law.distance(terms, i)
+                row = np.zeros(lay.n_x)
+                row[lay.acc] = jac
+                rows.append(row)
+                rate = room / HELD_APPROACH_S - float(jac @ terms.v)
+                bounds.append(rate / self._dt - float(terms.contact_drift[3 * i + 2]))
+        if not rows:
+            return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        return Constraint(np.array(rows), np.array(bounds))
+
     def solve(self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> _Step:
         """One step at sample ``k`` (ground tasks when ``closed``, else the flight's)."""
         s = self.s
@@ -240,6 +273,7 @@ class DynamicStepper:
                 s.friction.compute_qp_inequalities(terms),
                 s.cop.compute_qp_inequalities(terms, share),
                 self.transition.compute_qp_inequalities(terms, t_k),
+                self._held_down(terms, t_k),
             ]
             tiers = [Constraint.stack(contact), torque, braking]
         reg = self._regularisation.get(len(closed))
