@@ -10,9 +10,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from jumpgen.experiments import knee_search
 from jumpgen.experiments.knee_search import Probe, SearchOutcome, Stop, search_knee
 
 BRACKET = (0.035, 0.09)
@@ -113,10 +116,12 @@ def test_a_knee_peak_that_jumps_over_the_target_is_found_as_a_jump(
     below = max(p.value for p in out.probes if p.knee_w == low)
     above = min(p.value for p in out.probes if p.knee_w == high)
     assert below < step_at <= above
-    width = BRACKET[1] - BRACKET[0]
-    if out.stop is Stop.JUMP:
-        assert above - below <= 0.00201 * width
-    else:  # closing in on a jump down to 0.2 % of the range may take more than the budget
+    assert out.stop in (Stop.JUMP, Stop.BUDGET)
+    if out.steps:  # the step is named (a jump, or the scatter sampled beside it)
+        assert [(a.value, b.value) for a, b in out.steps] == [(below, above)]
+        width = knee_search.SCATTER_SHARE * (BRACKET[1] - BRACKET[0])
+        assert above - below <= width * (1 + 1e-9)
+    else:  # closing in on it may take more than the budget
         assert out.stop is Stop.BUDGET
 
 
@@ -126,3 +131,39 @@ def test_a_steep_rise_is_still_reached(start: float, centre: float, width: float
     """A knee peak that rises from 150 W to 700 W over 8-20 mm of stroke (a logistic)."""
     out = _search(lambda x: 150.0 + 550.0 / (1.0 + math.exp(-(x - centre) / width)), start)
     assert out.stop is Stop.REACHED
+
+
+def _scattered(seed: int, scatter: float) -> Callable[[float], float]:
+    """A power law (exponent 3.5) times a relative offset constant on segments 0.1-0.5 mm wide.
+
+    The model of the built-in robot's simulated knee peak near 400 W (docs/method.md: it steps
+    by 5-15 % between strokes 0.1 mm apart, sd about 25 W, continuous in between).
+    """
+    rng = np.random.default_rng(seed)
+    root = rng.uniform(0.05, 0.085)
+    widths = rng.uniform(1e-4, 5e-4, 600)
+    edges = BRACKET[0] + np.concatenate(([0.0], np.cumsum(widths)))
+    offsets = rng.normal(0.0, scatter, len(edges))
+
+    def curve(x: float) -> float:
+        segment = int(np.searchsorted(edges, x, side="right")) - 1
+        return float(TARGET_W * (x / root) ** 3.5 * (1.0 + offsets[segment]))
+
+    return curve
+
+
+@pytest.mark.parametrize(("scatter", "share"), [(0.03, 0.92), (0.06, 0.78)])
+def test_a_scattered_knee_peak_is_reached_beside_its_steps(scatter: float, share: float) -> None:
+    """200 scattered curves from the default stroke: most are reached within the budget.
+
+    Measured on these 200: 189 (3 %) and 163 (6 %) reached; with the rule before the scatter
+    sampling (closing in on a step down to 0.2 % of the range, then `Stop.JUMP`) 179 and 143.
+    """
+    outs = [_search(_scattered(seed, scatter), 0.05) for seed in range(200)]
+    reached = [o for o in outs if o.stop is Stop.REACHED]
+    assert len(reached) >= share * len(outs)
+    for o in outs:
+        assert o.stop in (Stop.REACHED, Stop.BUDGET, Stop.JUMP, Stop.BRACKET)
+        if o.stop is not Stop.REACHED and o.chosen is not None:
+            best = min(abs(p.knee_w - TARGET_W) for p in o.probes if p.ok)
+            assert abs(o.chosen.knee_w - TARGET_W) == best  # the closest run is kept

@@ -148,6 +148,8 @@ def _binding(
         return binding_torque(run) or "knee peak plateau (no torque or braking row active)"
     if outcome.stop is Stop.LIMIT and outcome.bound is not None:
         return f"at {outcome.bound.value:.5g}: {outcome.bound.failure}"
+    if outcome.steps and outcome.stop in (Stop.JUMP, Stop.BUDGET):
+        return "none found; " + _scatter(outcome)
     if outcome.stop is Stop.JUMP:
         return _jump(outcome, target)
     if outcome.stop is Stop.BUDGET:  # no limit: where the search was closing in
@@ -179,6 +181,20 @@ def _jump(
     )
 
 
+def _scatter(outcome: SearchOutcome) -> str:
+    """The steps of a knee peak that scatters across the target, as a sentence."""
+    steps = "; ".join(
+        f"{a.knee_w:.0f} W at {a.value:.5g} to {b.knee_w:.0f} W at {b.value:.5g}"
+        for a, b in outcome.steps
+    )
+    first = min(max(outcome.probes.index(a), outcome.probes.index(b)) for a, b in outcome.steps)
+    sampled = len(outcome.probes) - 1 - first
+    return (
+        f"the knee peak scatters across the target, stepping between neighbouring values "
+        f"({steps}); {sampled} values sampled around its trend's crossing after the first step"
+    )
+
+
 def _message(outcome: SearchOutcome, target_w: float, binding: str) -> str:
     chosen = outcome.chosen
     assert chosen is not None
@@ -187,7 +203,8 @@ def _message(outcome: SearchOutcome, target_w: float, binding: str) -> str:
         Stop.LIMIT: "a limit binds before the target",
         Stop.BRACKET: "the bracket ends before the target",
         Stop.BUDGET: f"{MAX_SIMULATIONS} simulations spent",
-        Stop.JUMP: "the knee peak jumps across the target",
+        Stop.JUMP: "the knee peak jumps across the target"
+        + (", and scatters beside it" if outcome.steps else ""),
     }.get(outcome.stop, outcome.stop.value)
     highest = outcome.stop in (Stop.PLATEAU, Stop.LIMIT) or (
         outcome.stop is Stop.BRACKET and chosen.knee_w < target_w
@@ -258,6 +275,8 @@ def calibrate_dynamic(
         message = _message(outcome, target, binding)
     if message:
         logger.warning("%s: %s", scenario.key, message)
+    elif outcome.steps:
+        logger.info("%s: reached where %s", scenario.key, _scatter(outcome))
     value = float(parameter.value_in(run.cfg))
     record = CalibrationRecord(
         parameter.key,

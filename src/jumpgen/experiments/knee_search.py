@@ -11,9 +11,20 @@ highest feasible knee peak and the reason:
    before there are two); once the target is bracketed by two successful evaluations, the
    step is the Illinois variant of the secant of ``log(knee / target)`` against ``log(x)``
    between them (exact on a power law; an end kept twice counts half, so a knee peak that
-   rises in a step is closed in about as fast as by bisection). A bracket narrower than
-   `JUMP_SHARE` of the range without a value within tolerance is a jump of the knee peak
-   (`Stop.JUMP`).
+   rises in a step is closed in about as fast as by bisection). The bracket is a pair of
+   neighbouring successes across the target (a knee peak that is not monotonic crosses it
+   more than once: the pair whose ends are nearest the target).
+1a. Steps and scatter. A crossing narrower than `JUMP_SHARE` of the range, or narrower than
+   `SCATTER_SHARE` and steeper than `STEP_EXPONENT`, is a step of the knee peak, not a slope
+   (the simulated knee peak of the dynamic plans steps by 5-15 % from one 0.1 mm of stroke to
+   the next: docs/method.md, "Calibration to the knee target"). From the first step on, or
+   once neighbouring successes fall by more than twice the tolerance as x rises (no
+   monotonic trend does), the values are sampled around the crossing of the trend (a power
+   law fitted by least squares to the successes within a factor 2 of the target): first a
+   nudge of at most `JUMP_SHARE` of the range from the success nearest the target (inside
+   its continuous segment), then a grid `HOP_SHARE` of the range apart, nearest first, until
+   one is within tolerance (`Stop.REACHED`), the budget is spent (`Stop.BUDGET`) or the
+   window of five `SCATTER_SHARE` is (`Stop.JUMP`); `SearchOutcome.steps` lists the steps.
 2. A failed evaluation (no plan, no jump, a plan over a limit) bounds the search on its side:
    the next value is half-way between it and the nearest success. When the two are closer
    than `MIN_STEP_SHARE` of the bracket, the limit binds (`Stop.LIMIT`).
@@ -33,6 +44,7 @@ The search is pure (any ``evaluate(x) -> Probe``), so it is tested on synthetic 
 from __future__ import annotations
 
 import enum
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -47,6 +59,16 @@ JUMP_SHARE = 0.002
 """Two evaluations across the target closer than this share of the range end the search: the
 knee peak jumps (0.11 mm of stroke on the default bracket; a power law of exponent 8 still
 has a window 0.19 mm wide within 2 % of the target at 37 mm)."""
+STEP_EXPONENT = 24.0
+"""A crossing steeper than this (``d ln knee / d ln x``, twice `MAX_EXPONENT`) and narrower
+than `SCATTER_SHARE` of the range is a step of the knee peak, not a slope."""
+SCATTER_SHARE = 0.01
+"""Width (share of the range) below which a steep crossing is a step (0.55 mm of stroke on the
+default bracket); five times it is the window sampled around the trend's crossing."""
+HOP_SHARE = 0.004
+"""Where the knee peak steps, the values sampled are this share of the range apart (0.22 mm
+of stroke on the default bracket: about one contact event's segment of the simulated knee
+peak)."""
 PLATEAU_ELASTICITY = 0.25
 """``d ln(knee) / d ln(x)`` below which two evaluations under the target are a plateau."""
 
@@ -94,12 +116,16 @@ class SearchOutcome:
             none succeeded.
         probes: Every evaluation, in the order made.
         bound: The failed evaluation that bounded the search at `Stop.LIMIT` (None otherwise).
+        steps: The neighbouring evaluations across the target taken for steps of the knee
+            peak (`_is_step`), in value order: where the knee peak scatters, the values
+            after the first step were sampled around its trend's crossing.
     """
 
     stop: Stop
     chosen: Probe | None
     probes: tuple[Probe, ...]
     bound: Probe | None = None
+    steps: tuple[tuple[Probe, Probe], ...] = ()
 
 
 @dataclass
@@ -171,10 +197,122 @@ def _illinois(s: _State, a: Probe, b: Probe) -> float:
     return min(max(x, a.value + 1e-3 * w), b.value - 1e-3 * w)
 
 
+def _crossings(s: _State) -> list[tuple[Probe, Probe]]:
+    """Neighbouring successes (in value order, no failure between) across the target."""
+    return [
+        (a, b)
+        for a, b in itertools.pairwise(s.good())
+        if (a.knee_w - s.target) * (b.knee_w - s.target) < 0.0
+        and not s.failed_between(a.value, b.value)
+    ]
+
+
+def _is_step(s: _State, a: Probe, b: Probe) -> bool:
+    """Whether a crossing is a step of the knee peak rather than a slope to close in on.
+
+    Narrower than `JUMP_SHARE` of the range, or narrower than `SCATTER_SHARE` of it and
+    steeper than `STEP_EXPONENT` (no smooth knee peak rises so fast).
+    """
+    width = b.value - a.value
+    if width <= JUMP_SHARE * (s.hi - s.lo) * (1.0 + 1e-9):
+        return True
+    e = _exponent(a, b)
+    return width <= SCATTER_SHARE * (s.hi - s.lo) and e is not None and abs(e) > STEP_EXPONENT
+
+
+def _falls(s: _State) -> bool:
+    """Whether neighbouring successes fall by more than twice the tolerance as x rises.
+
+    Where the target is crossed, such a fall is the knee peak's scatter, not its trend.
+    """
+    return any(b.knee_w < a.knee_w - 2.0 * s.tol_w for a, b in itertools.pairwise(s.good()))
+
+
+def _miss(s: _State, a: Probe, b: Probe) -> float:
+    """How far a crossing's ends are from the target (the larger ``|ln(knee / target)|``)."""
+    return max(abs(math.log(a.knee_w / s.target)), abs(math.log(b.knee_w / s.target)))
+
+
+def _trend(s: _State, near: float) -> tuple[float, float]:
+    """``(root, p)`` of ``ln knee = c + p ln x`` fitted to the successes near the target.
+
+    The successes within a factor 2 of the target (least squares); the root, where the fit
+    meets the target, is kept within five `SCATTER_SHARE` of the range of `near`; ``(near,
+    0)`` when they do not rise with x.
+    """
+    window = 5.0 * SCATTER_SHARE * (s.hi - s.lo)
+    pts = [p for p in s.good() if abs(math.log(p.knee_w / s.target)) < math.log(2.0)]
+    if len({p.value for p in pts}) < 2:
+        return near, 0.0
+    lx = [math.log(p.value) for p in pts]
+    ly = [math.log(p.knee_w) for p in pts]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    sxx = sum((v - mx) ** 2 for v in lx)
+    slope = sum((u - mx) * (v - my) for u, v in zip(lx, ly, strict=True)) / sxx
+    if slope <= 0.0:
+        return near, 0.0
+    root = math.exp(mx + (math.log(s.target) - my) / slope)
+    return min(max(root, near - window), near + window), slope
+
+
+def _nudge(s: _State, slope: float) -> float | None:
+    """A short step from the success nearest the target toward it, inside its segment.
+
+    Between its steps the knee peak is continuous and follows the trend: from the success
+    within twice the tolerance of the target, the value where ``knee ∝ x^p`` through it (``p``
+    of the trend) meets the target, at most `JUMP_SHARE` of the range away (less than the
+    segments between steps); None when that was tried or there is no such success.
+    """
+    best = s.closest()
+    if best is None or slope <= 0.0 or abs(best.knee_w - s.target) > 2.0 * s.tol_w:
+        return None
+    limit = JUMP_SHARE * (s.hi - s.lo)
+    x = _power_step(best, slope, s.target)
+    x = min(max(x, best.value - limit), best.value + limit)
+    if not s.lo <= x <= s.hi or any(abs(p.value - x) < 0.25 * limit for p in s.probes):
+        return None
+    return x
+
+
+def _scatter_sample(s: _State, steps: list[tuple[Probe, Probe]]) -> float | None:
+    """The next value where the knee peak scatters: near its trend's crossing, a hop apart.
+
+    First a nudge (`_nudge`); then the grid ``root + k · HOP_SHARE · range`` (k = 0, 1, −1, 2,
+    −2, …) around the crossing of the trend (`_trend`), skipping values within half a hop of
+    an evaluation; None when the window (five `SCATTER_SHARE` of the range around the
+    crossing nearest the target) is spent.
+    """
+    a, b = min(steps, key=lambda ab: _miss(s, *ab))
+    centre = 0.5 * (a.value + b.value)
+    root, slope = _trend(s, centre)
+    hop = HOP_SHARE * (s.hi - s.lo)
+    window = 5.0 * SCATTER_SHARE * (s.hi - s.lo)
+    nudge = _nudge(s, slope)
+    if nudge is not None:
+        return nudge
+    for k in range(int(2 * window / hop) + 2):
+        x = root + hop * ((k + 1) // 2) * (1 if k % 2 else -1)
+        if not s.lo <= x <= s.hi or abs(x - centre) > window:
+            continue
+        if not any(abs(p.value - x) < 0.5 * hop for p in s.probes):
+            return x
+    return None
+
+
 def _next_value(s: _State) -> float | Stop:
     """The next value to evaluate, or why the search stops."""
     below, above = s.below(), s.above()
     step = MIN_STEP_SHARE * (s.hi - s.lo)
+    crossings = _crossings(s)
+    if crossings and below is not None and above is not None:
+        # a knee peak that is not monotonic in x crosses the target more than once; one
+        # that steps across it (the simulated take-off's instant moves by a contact event)
+        # is looked past, beside the step, for a crossing where it is continuous
+        steps = [ab for ab in crossings if _is_step(s, *ab)]
+        if not steps and not _falls(s):
+            return _illinois(s, *min(crossings, key=lambda ab: _miss(s, *ab)))
+        x = _scatter_sample(s, steps or crossings)
+        return Stop.JUMP if x is None else x
     if below is not None and above is not None:
         a, b = sorted((below, above), key=lambda p: p.value)
         failed = s.failed_between(a.value, b.value)
@@ -289,9 +427,13 @@ def search_knee(
             chosen = s.closest()
             stop = x if chosen is not None else Stop.NO_SUCCESS
             bound = _bound(s, chosen) if stop is Stop.LIMIT else None
-            return SearchOutcome(stop, chosen, tuple(s.probes), bound)
+            return SearchOutcome(stop, chosen, tuple(s.probes), bound, _steps(s))
         probe = evaluate(x)
         s.probes.append(probe)
         if probe.ok and abs(probe.knee_w - target_w) <= tol_w:
-            return SearchOutcome(Stop.REACHED, probe, tuple(s.probes))
+            return SearchOutcome(Stop.REACHED, probe, tuple(s.probes), steps=_steps(s))
         x = Stop.BUDGET if len(s.probes) >= budget else _next_value(s)
+
+
+def _steps(s: _State) -> tuple[tuple[Probe, Probe], ...]:
+    return tuple(ab for ab in _crossings(s) if _is_step(s, *ab))
