@@ -156,7 +156,7 @@ def _scattered(seed: int, scatter: float) -> Callable[[float], float]:
 def test_a_scattered_knee_peak_is_reached_beside_its_steps(scatter: float, share: float) -> None:
     """200 scattered curves from the default stroke: most are reached within the budget.
 
-    Measured on these 200: 189 (3 %) and 163 (6 %) reached; with the rule before the scatter
+    Measured on these 200: 189 (3 %) and 159 (6 %) reached; with the rule before the scatter
     sampling (closing in on a step down to 0.2 % of the range, then `Stop.JUMP`) 179 and 143.
     """
     outs = [_search(_scattered(seed, scatter), 0.05) for seed in range(200)]
