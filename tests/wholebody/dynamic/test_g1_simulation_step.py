@@ -1,13 +1,18 @@
 """The G1's dynamic plan tracks in MuJoCo once the physics step resolves its light feet.
 
-configs/g1.toml sets ``sim.timestep_s = 0.0001``. At the default 0.5 ms the simulation of the
+configs/g1.toml sets ``sim.timestep_s = 0.000025``. At the default 0.5 ms the simulation of the
 same plan rocks the feet (toe to heel) until they leave the floor: without the trunk task at
 the sinking start (the ankle servo's velocity error reverses its torque within 10 ms), with
 it during the forward COM shift (a 1 ms "take-off" at 0.9 s, 886 ms before the plan's). At
-0.1 ms the ground phase tracks the plan: take-off, its velocity, the COM and the contact
-within the issue's bounds; the ankle servo saturates on 1.2 % of the ground samples on the
-tiptoe (the issue asks < 1 %: measured, not met; docs/robots.md). The plan is the same in
-both runs; only the verification's step differs.
+0.1 ms the ground phase tracks the plan, but the ankle servo saturates on the tiptoe: MuJoCo's
+constraint solver computes the toe's force from the explicit dynamics while ``implicitfast``
+integrates the servo damping implicitly, and on the G1's light foot (h kv / I = 4.5 about the
+ankle pitch at 0.1 ms) the integrated toe rises out of the floor and chatters (docs/simulation.md,
+"The servo damping the contact solver does not see"). This plan (stroke 0.05 m) at 0.1 / 0.05
+/ 0.025 ms: the ankle servo saturated on 1.17 / 0.17 / 0.00 % of the ground samples, COM error
+11.0 / 11.2 / 8.7 mm, take-off +2 / +1 / +2 ms. At 0.025 ms (h kv / I = 1.1) the plan tracks
+within the issue's bounds with no servo at its force range. The plan is the same in every run;
+only the verification's step differs.
 """
 
 from __future__ import annotations
@@ -41,7 +46,7 @@ def fine() -> ScenarioRun:
 
 
 def test_the_g1_config_names_the_fine_step() -> None:
-    assert _config().sim.timestep_s == pytest.approx(1e-4)
+    assert _config().sim.timestep_s == pytest.approx(2.5e-5)
 
 
 def test_at_the_fine_step_the_g1_ground_phase_tracks_its_plan(fine: ScenarioRun) -> None:
@@ -50,16 +55,28 @@ def test_at_the_fine_step_the_g1_ground_phase_tracks_its_plan(fine: ScenarioRun)
     assert track.airborne_before_takeoff_s <= 0.002, track.to_dict()
     assert abs(track.takeoff_time_error_s) <= 0.010, track.to_dict()
     assert abs(track.takeoff_velocity_error) <= 0.05, track.to_dict()
-    assert track.saturation_share < 0.02, track.to_dict()  # 1.2 %: above the issue's 1 %
+    assert track.saturation_share < 0.01, track.to_dict()  # the issue's 1 %
+
+
+def _at_step(fine: ScenarioRun, timestep_s: float) -> Tracking:
+    """The tracking of the same plan simulated at ``timestep_s``."""
+    cfg = fine.cfg
+    step_cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, timestep_s=timestep_s))
+    robot = load_robot(ROOT / "robots" / "g1" / "robot.toml")
+    torques = fine.planned.dynamics.joint_torques_nm
+    sim = simulate(robot, fine.planned.trajectory, step_cfg, feedforward_nm=torques)
+    return scenario_tracking(dataclasses.replace(fine, cfg=step_cfg, sim=sim))
+
+
+def test_at_the_former_step_the_same_plan_saturates_the_ankle_servo(fine: ScenarioRun) -> None:
+    track = _at_step(fine, 1e-4)
+    assert track.saturation_joint.endswith("ankle_pitch_joint"), track.to_dict()
+    assert track.saturation_share > 0.005, track.to_dict()
+    assert abs(track.takeoff_time_error_s) <= 0.010, track.to_dict()  # it still jumps
 
 
 def test_at_the_default_step_the_same_plan_leaves_the_floor_in_the_com_shift(
     fine: ScenarioRun,
 ) -> None:
-    cfg = fine.cfg
-    coarse_cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, timestep_s=5e-4))
-    robot = load_robot(ROOT / "robots" / "g1" / "robot.toml")
-    torques = fine.planned.dynamics.joint_torques_nm
-    sim = simulate(robot, fine.planned.trajectory, coarse_cfg, feedforward_nm=torques)
-    track = scenario_tracking(dataclasses.replace(fine, cfg=coarse_cfg, sim=sim))
+    track = _at_step(fine, 5e-4)
     assert track.takeoff_time_error_s < -0.5, track.to_dict()  # off the floor at 0.9 s
