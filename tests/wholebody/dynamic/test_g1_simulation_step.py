@@ -1,6 +1,6 @@
 """The G1's dynamic plan tracks in MuJoCo once the physics step resolves its light feet.
 
-configs/g1.toml sets ``sim.timestep_s = 0.000025``. At the default 0.5 ms the simulation of the
+configs/g1.toml sets ``sim.timestep_s = 0.00005``. At the default 0.5 ms the simulation of the
 same plan rocks the feet (toe to heel) until they leave the floor: without the trunk task at
 the sinking start (the ankle servo's velocity error reverses its torque within 10 ms), with
 it during the forward COM shift (a 1 ms "take-off" at 0.9 s, 886 ms before the plan's). At
@@ -10,8 +10,9 @@ integrates the servo damping implicitly, and on the G1's light foot (h kv / I = 
 ankle pitch at 0.1 ms) the integrated toe rises out of the floor and chatters (docs/simulation.md,
 "The servo damping the contact solver does not see"). This plan (stroke 0.05 m) at 0.1 / 0.05
 / 0.025 ms: the ankle servo saturated on 1.17 / 0.17 / 0.00 % of the ground samples, COM error
-11.0 / 11.2 / 8.7 mm, take-off +2 / +1 / +2 ms. At 0.025 ms (h kv / I = 1.1) the plan tracks
-within the issue's bounds with no servo at its force range. The plan is the same in every run;
+11.0 / 11.2 / 8.7 mm, take-off +2 / +1 / +2 ms. At 0.05 ms (h kv / I = 2.3) the plan tracks
+within the issue's bounds, its servos saturated on well under 1 % of the samples (at 0.025 ms,
+h kv / I = 1.1, on none). The plan is the same in every run;
 only the verification's step differs.
 """
 
@@ -46,7 +47,7 @@ def fine() -> ScenarioRun:
 
 
 def test_the_g1_config_names_the_fine_step() -> None:
-    assert _config().sim.timestep_s == pytest.approx(2.5e-5)
+    assert _config().sim.timestep_s == pytest.approx(5e-5)
 
 
 def test_at_the_fine_step_the_g1_ground_phase_tracks_its_plan(fine: ScenarioRun) -> None:
