@@ -4,11 +4,19 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jumpgen.dynamics.contact_dynamics import contact_points, plan_dynamics, split_wrench
+from jumpgen.dynamics.contact_dynamics import (
+    centre_of_pressure_x,
+    centre_of_pressure_xs,
+    contact_points,
+    plan_dynamics,
+    realised_wrenches,
+    split_wrench,
+)
 from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.vocabulary import GRAVITY_M_S2
 
@@ -76,3 +84,45 @@ def test_standing_torques_match_mujoco_inverse_dynamics(any_robot: Robot) -> Non
         tau -= jacp.T @ force
     np.testing.assert_allclose(dyn.joint_torques_nm[0], tau[6:], atol=1e-6)
     np.testing.assert_allclose(tau[:6], 0.0, atol=1e-3)
+
+
+def test_batched_wrenches_and_centres_of_pressure_match_the_per_sample_formulas() -> None:
+    rng = np.random.default_rng(3)
+    forces, rel = rng.normal(0, 100, (50, 4, 3)), rng.normal(0, 0.5, (50, 4, 3))
+    batched = realised_wrenches(forces, rel)
+    for k in range(50):
+        np.testing.assert_array_equal(batched[k], _wrench(rel[k], forces[k]))
+    com, wrench = rng.normal(0, 1, (50, 3)), rng.normal(0, 100, (50, 6))
+    wrench[::7, 2] = 0.0  # no vertical force: no centre of pressure
+    cop = centre_of_pressure_xs(com, wrench)
+    for k in range(50):
+        np.testing.assert_array_equal(cop[k], centre_of_pressure_x(com[k], wrench[k]))
+    assert np.isnan(cop[::7]).all()
+
+
+def test_plan_forces_give_the_torques_of_pinocchio_per_sample(robot: Robot) -> None:
+    """Batched plan_dynamics against RNEA − Σ Jᵀ (f, offset × f) written per sample."""
+    rng = np.random.default_rng(5)
+    model, n = robot.pin_model, 6
+    data = model.createData()
+    q = np.array([robot.stance_q(rng.uniform(-1, 1), rng.uniform(-1, 0)) for _ in range(n)])
+    v, a = rng.normal(0, 1, (n, model.nv)), rng.normal(0, 3, (n, model.nv))
+    loaded = rng.random((n, 4)) < 0.6
+    loaded[0], loaded[1] = True, False  # all points, and a sample in flight
+    plan_forces = rng.normal(0, 80, (n, 4, 3))
+    dyn = plan_dynamics(robot, np.arange(n) * 1e-3, q, v, a, loaded, plan_forces)
+    r = robot.contact_radius_m
+    for k in range(n):
+        tau = pin.rnea(model, data, q[k], v[k], a[k]).copy()
+        pin.computeJointJacobians(model, data, q[k])
+        pin.updateFramePlacements(model, data)
+        for i, point in enumerate(contact_points(robot)):
+            if loaded[k, i]:
+                J = pin.getFrameJacobian(model, data, point.frame_id, pin.LOCAL_WORLD_ALIGNED)
+                f = plan_forces[k, i]
+                tau -= J.T @ np.concatenate((f, np.cross((0.0, 0.0, -r), f)))
+            else:
+                np.testing.assert_array_equal(dyn.contact_forces_world_n[k, i], 0.0)
+        np.testing.assert_allclose(dyn.joint_torques_nm[k], tau[6:], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(dyn.base_residual[k], tau[:6], rtol=0, atol=1e-9)
+        assert np.isnan(dyn.cop_x_m[k]) == (not loaded[k].any())

@@ -217,6 +217,77 @@ def _realised_wrench(forces: FloatArray, points_rel_com: FloatArray) -> FloatArr
     return np.concatenate((forces.sum(axis=0), np.cross(points_rel_com, forces).sum(axis=0)))
 
 
+def realised_wrenches(forces: FloatArray, points_rel_com: FloatArray) -> FloatArray:
+    """`_realised_wrench` of every sample at once: (n, 6) from (n, k, 3) forces and points."""
+    return np.concatenate(
+        (forces.sum(axis=1), np.cross(points_rel_com, forces).sum(axis=1)), axis=1
+    )
+
+
+def centre_of_pressure_xs(com_world: FloatArray, wrench: FloatArray) -> FloatArray:
+    """`centre_of_pressure_x` of every sample: (n,) from (n, 3) COMs and (n, 6) wrenches [m]."""
+    fx, fz, my = wrench[:, 0], wrench[:, 2], wrench[:, 4]
+    out = np.full(len(fz), np.nan)
+    up = fz > 1e-9
+    out[up] = com_world[up, 0] - (my[up] + com_world[up, 2] * fx[up]) / fz[up]
+    return out
+
+
+@dataclass(frozen=True)
+class _Samples:
+    """What `plan_dynamics` reads from Pinocchio at every sample (the rest is batched).
+
+    Attributes:
+        dh: (n, 6) the centroidal momentum's rate (linear [N], angular about the COM [N·m]).
+        com: (n, 3) the COM, world [m].
+        centres: (n, k, 3) the contact spheres' centres, world [m].
+        rnea: (n, nv) ``RNEA(q, v, a)`` (no contact force).
+        loaded_k: (m,) the sample of each loaded (sample, point) pair, in sample order.
+        loaded_i: (m,) its point.
+        jacobians: (m, 6, nv) that point's sphere-centre Jacobian, world-aligned axes.
+    """
+
+    dh: FloatArray
+    com: FloatArray
+    centres: FloatArray
+    rnea: FloatArray
+    loaded_k: npt.NDArray[np.intp]
+    loaded_i: npt.NDArray[np.intp]
+    jacobians: FloatArray
+
+
+def _pinocchio_samples(
+    model: pin.Model,
+    frames: tuple[int, ...],
+    q: FloatArray,
+    v: FloatArray,
+    a: FloatArray,
+    loaded: npt.NDArray[np.bool_],
+) -> _Samples:
+    """Pinocchio's terms of every sample (one loop: Pinocchio has no batched call)."""
+    data = model.createData()
+    n, k = len(q), len(frames)
+    dh, com = np.empty((n, 6)), np.empty((n, 3))
+    centres, rnea = np.empty((n, k, 3)), np.empty((n, model.nv))
+    loaded_k, loaded_i = np.nonzero(loaded)
+    jacobians = np.empty((len(loaded_k), 6, model.nv))
+    lwa, j = pin.LOCAL_WORLD_ALIGNED, 0
+    for s in range(n):
+        qs, vs, as_ = q[s], v[s], a[s]
+        dh[s] = pin.computeCentroidalMomentumTimeVariation(model, data, qs, vs, as_).vector
+        com[s] = data.com[0]
+        pin.updateFramePlacements(model, data)
+        for i, f in enumerate(frames):
+            centres[s, i] = data.oMf[f].translation
+        rnea[s] = pin.rnea(model, data, qs, vs, as_)
+        if loaded[s].any():
+            pin.computeJointJacobians(model, data, qs)
+            for p in np.flatnonzero(loaded[s]):
+                jacobians[j] = pin.getFrameJacobian(model, data, frames[p], lwa)
+                j += 1
+    return _Samples(dh, com, centres, rnea, loaded_k, loaded_i, jacobians)
+
+
 def plan_dynamics(
     robot: Robot,
     t: FloatArray,
@@ -235,6 +306,10 @@ def plan_dynamics(
     them, so the checks see the plan's own forces and torques (a plan's force at a point that
     is not loaded is left out, and shows as wrench error).
 
+    Pinocchio's terms are read sample by sample (`_pinocchio_samples`); the wrenches, the
+    forces' moments and torques and the centres of pressure are computed for all samples at
+    once (the same formulas, element by element).
+
     Args:
         robot: The robot.
         t: (n,) time [s].
@@ -249,44 +324,38 @@ def plan_dynamics(
         The forces, the wrench the floor could not provide, and the joint torques.
     """
     model = robot.pin_model
-    data = model.createData()
     points = contact_points(robot)
     mu = np.array([p.friction for p in points])
-    n = len(t)
-    forces = np.zeros((n, len(points), 3))
-    where = np.zeros((n, len(points), 3))
-    required = np.zeros((n, 6))
-    error = np.zeros((n, 6))
-    cop = np.full(n, np.nan)
-    torques = np.zeros((n, model.nv - 6))
-    base = np.zeros((n, 6))
+    loaded = np.asarray(loaded, dtype=bool)
     radius = robot.contact_radius_m
     gravity_n = np.array([0.0, 0.0, robot.mass_kg * GRAVITY_M_S2])
-    for k in range(n):
-        qk, vk, ak = q[k], v[k], a[k]
-        dh = pin.computeCentroidalMomentumTimeVariation(model, data, qk, vk, ak)
-        com = data.com[0].copy()
-        wrench = np.concatenate((dh.linear + gravity_n, dh.angular))
-        pin.updateFramePlacements(model, data)
-        rel = np.array([data.oMf[p.frame_id].translation - com for p in points])
-        rel[:, 2] -= radius  # the sphere's lowest point, on the floor
-        if plan_forces_world_n is None:
-            f, err = split_wrench(wrench, rel, mu, loaded[k])
-        else:
-            f = np.where(loaded[k][:, None], plan_forces_world_n[k], 0.0)
-            err = wrench - _realised_wrench(f, rel)
-        tau = pin.rnea(model, data, qk, vk, ak).copy()
-        pin.computeJointJacobians(model, data, qk)
-        for i, p in enumerate(points):
-            if loaded[k, i]:
-                # the force acts at the sphere's lowest point, `radius` below its centre frame
-                J = pin.getFrameJacobian(model, data, p.frame_id, pin.LOCAL_WORLD_ALIGNED)
-                # offset × f with offset = (0, 0, -r): (r f_y, -r f_x, 0)
-                moment = (radius * f[i, 1], -radius * f[i, 0], 0.0)
-                tau -= J.T @ np.concatenate((f[i], moment))
-        forces[k], required[k], error[k], where[k] = f, wrench, err, rel + com
-        cop[k] = centre_of_pressure_x(com, wrench) if loaded[k].any() else np.nan
-        base[k], torques[k] = tau[:6], tau[6:]
+    pin_s = _pinocchio_samples(model, tuple(p.frame_id for p in points), q, v, a, loaded)
+    com = pin_s.com
+    required = pin_s.dh.copy()
+    required[:, :3] += gravity_n
+    rel = pin_s.centres - com[:, None, :]
+    rel[:, :, 2] -= radius  # the sphere's lowest point, on the floor
+    if plan_forces_world_n is None:
+        forces, error = np.zeros(rel.shape), np.zeros(required.shape)
+        for k in range(len(t)):
+            forces[k], error[k] = split_wrench(required[k], rel[k], mu, loaded[k])
+    else:
+        forces = np.where(loaded[:, :, None], plan_forces_world_n, 0.0)
+        error = required - realised_wrenches(forces, rel)
+    # τ = RNEA − Σ Jᵀ (f, offset × f), the force at the sphere's lowest point, `radius` below
+    # its centre frame: offset × f with offset = (0, 0, −r) is (r f_y, −r f_x, 0)
+    f = forces[pin_s.loaded_k, pin_s.loaded_i]
+    wrench = np.zeros((len(f), 6, 1))
+    wrench[:, :3, 0] = f
+    wrench[:, 3, 0], wrench[:, 4, 0] = radius * f[:, 1], -radius * f[:, 0]
+    contribution = np.matmul(pin_s.jacobians.transpose(0, 2, 1), wrench)[:, :, 0]
+    tau = pin_s.rnea.copy()
+    for i in range(len(points)):  # the points in order, as the per-sample sum
+        pick = pin_s.loaded_i == i
+        tau[pin_s.loaded_k[pick]] -= contribution[pick]
+    cop = np.where(loaded.any(axis=1), centre_of_pressure_xs(com, required), np.nan)
+    where = rel + com[:, None, :]
+    base, torques = tau[:, :6], tau[:, 6:]
     names = tuple(p.name for p in points)
     raised = ~robot.foot.stays_on_tiptoe
     return PlannedDynamics(
