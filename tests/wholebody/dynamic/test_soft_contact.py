@@ -142,3 +142,34 @@ def test_soft_plan_tracks(soft_run: ScenarioRun) -> None:
 @pytest.mark.xfail(strict=True, reason="the toes bounce after the heel-off in MuJoCo (−6.2 %)")
 def test_soft_plan_takeoff_velocity_within_five_percent(soft_run: ScenarioRun) -> None:
     assert abs(scenario_tracking(soft_run).takeoff_velocity_error) <= 0.05
+
+
+def test_law_regularisers_are_those_of_the_rows(robot: Robot) -> None:
+    """`law_regularisers` (the stepper's) against `row_regularisers` read by the laws."""
+    rows = contact_rows(robot, soft_config())
+    assert isinstance(rows, SoftContactAcceleration)
+    par = rows.parameters[0]
+    for dist in np.linspace(-0.003, par.margin_m, 13):
+        imp, _ = par.impedance(dist)
+        efc_r = par.row_regularisers(dist, imp)
+        expected = (par.normal_from_rows(efc_r), par.tangential_from_rows(efc_r))
+        assert par.law_regularisers(dist, imp) == expected
+
+
+def test_a_point_above_the_floor_has_no_force(robot: Robot) -> None:
+    """Raised above the margin: f = 0 rows for that point, the law for the others."""
+    rows = contact_rows(robot, soft_config())
+    assert isinstance(rows, SoftContactAcceleration)
+    q = robot.stance_q(0.0, 0.0)
+    q[2] -= 0.0005
+    v = np.random.default_rng(3).normal(0.0, 0.05, robot.pin_model.nv)
+    model = DynamicModel(robot)
+    closed = tuple(range(len(robot.foot.points)))
+    sunk = rows.compute_equalities(model.evaluate(q, v, closed))
+    q[2] += 0.01  # every point 9.5 mm up
+    up = model.evaluate(q, v, closed)
+    eq, lay = rows.compute_equalities(up), up.layout
+    np.testing.assert_array_equal(eq.A[:, lay.acc], 0.0)
+    np.testing.assert_array_equal(eq.A[:, lay.forces], np.eye(3 * len(closed)))
+    np.testing.assert_array_equal(eq.b, 0.0)
+    assert np.abs(sunk.A[:, lay.acc]).max() > 0.1 and np.abs(sunk.b).max() > 0.0

@@ -307,9 +307,13 @@ class _Recorder:
     tiers_kept: list[int] = field(default_factory=list)
     equality_residual: list[float] = field(default_factory=list)
     anchors: dict[int, np.ndarray] = field(default_factory=dict)
-    #: The closed points of the last step and their anchors as rows, (n_c, 3).
-    _anchored: tuple[int, ...] = ()
+    #: The closed points of the last step (None before the first) and their anchors as
+    #: rows, (n_c, 3).
+    _anchored: tuple[int, ...] | None = None
     _anchor_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Which points are closed, and the flat indices of their forces in a (n_points, 3) row.
+    _mask: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    _force_index: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
     def add(self, q: np.ndarray, v: np.ndarray, step: _Step, n_points: int) -> None:
         """Record one solved step at ``(q, v)``."""
@@ -322,11 +326,12 @@ class _Recorder:
             }
             self._anchored = closed
             self._anchor_rows = np.array([self.anchors[p] for p in closed]).reshape(-1, 3)
+            self._mask = np.zeros(n_points, dtype=bool)  # shared by the rows of this set
+            self._mask[list(closed)] = True
+            self._force_index = (3 * np.array(closed, dtype=int)[:, None] + np.arange(3)).ravel()
         forces = np.zeros((n_points, 3))
-        mask = np.zeros(n_points, dtype=bool)
-        points = list(closed)
-        forces[points] = step.x[terms.layout.forces].reshape(-1, 3)
-        mask[points] = True
+        forces.put(self._force_index, step.x[terms.layout.forces])
+        mask = self._mask
         offset = terms.contact_position - self._anchor_rows
         drift = float(np.sqrt(np.max(np.sum(offset * offset, axis=1), initial=0.0)))
         self.q.append(q.copy())

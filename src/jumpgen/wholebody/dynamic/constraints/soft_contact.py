@@ -31,6 +31,7 @@ tangential law that combination sets the foot's internal (squeeze) force, as in 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -136,6 +137,37 @@ class ContactParameters:
         r0 = max(MJ_MINVAL, factor * (tran + mu0 * mu0 * tran))
         mu = mu0 * np.sqrt(1.0 / max(MJ_MINVAL, self.impratio))
         return np.full(4, 2.0 * mu * mu * r0)
+
+    @cached_property
+    def _pyramid_constants(self) -> tuple[float, float] | None:
+        """``((1 + μ²) tran, 2 μ_r²)`` of `row_regularisers`' pyramidal rows, or None.
+
+        ``μ_r = μ / √impratio``; None unless the cone is pyramidal with condim 3.
+        """
+        if self.condim != 3 or not self.pyramidal:
+            return None
+        mu0, tran = self.friction[0], self.tran_inv_kg
+        mu = mu0 * math.sqrt(1.0 / max(MJ_MINVAL, self.impratio))
+        return tran + mu0 * mu0 * tran, 2.0 * mu * mu
+
+    def law_regularisers(self, dist_m: float, imp: float) -> tuple[float, float]:
+        """``(R_n, R_t)`` of the laws [1/kg]: `normal_from_rows`, `tangential_from_rows`.
+
+        The same floating-point operations as reading `row_regularisers`, without its array.
+
+        Args:
+            dist_m: The distance [m].
+            imp: ``d`` at ``dist_m`` (`impedance`).
+        """
+        constants = self._pyramid_constants
+        if constants is None:
+            rows = self.row_regularisers(dist_m, imp)
+            return self.normal_from_rows(rows), self.tangential_from_rows(rows)
+        mu0, mu1 = self.friction
+        if mu0 != mu1:
+            raise WholeBodyError("soft contact: anisotropic friction is not supported")
+        row = constants[1] * max(MJ_MINVAL, (1.0 - imp) / imp * constants[0])
+        return row / 4.0, row / (2.0 * mu0 * mu0)
 
     def normal_regulariser(self, dist_m: float) -> float:
         """``R_n`` of the normal law ``J_n q̈ = a_ref − R_n f_n`` [1/kg]."""
@@ -327,30 +359,41 @@ class SoftContactAcceleration:
         return float(terms.contact_position[i, 2] - self._radius - par.floor_height_m)
 
     def compute_equalities(self, terms: StepTerms) -> Equality:
-        """Three rows per closed point: x and y (tangential law), z (normal law)."""
+        """Three rows per closed point: x and y (tangential law), z (normal law).
+
+        The points' scalars (distance, impedance, regularisers) per point; the rows of all
+        points written at once (each row's ``J q̇`` its own dot product, as per point).
+        """
         lay = terms.layout
-        A = np.zeros((3 * lay.n_contacts, lay.n_x))
-        b = np.zeros(3 * lay.n_contacts)
+        n, nv = lay.n_contacts, lay.nv
+        A = np.zeros((3 * n, lay.n_x))
+        b = np.zeros(3 * n)
+        if n == 0:
+            return Equality(A, b)
+        share = np.zeros((3 * n, 1))  # per row: x and y at MuJoCo's contact point, z at 0
+        v, laws, opened = terms.v, [], []
         for i, p in enumerate(terms.closed):
             par, dist = self.parameters[p], self.distance(terms, i)
-            force = lay.force(i)
             if dist > par.margin_m + OPEN_TOLERANCE_M:  # MuJoCo has no contact there: f = 0
-                A[3 * i : 3 * i + 3, force] = np.eye(3)
+                opened.append(i)
                 continue
             imp, _ = par.impedance(dist)
-            rows = par.row_regularisers(dist, imp)
-            r_t = par.tangential_from_rows(rows)
+            r_n, r_t = par.law_regularisers(dist, imp)
             # MuJoCo's contact point: radius + dist / 2 below the centre (mid-penetration)
-            share = (self._radius + 0.5 * dist) / self._radius
-            for axis in (0, 1):
-                row = 3 * i + axis
-                centre = terms.contact_jacobian[row]
-                jac = centre + share * (terms.force_jacobian[row] - centre)
-                A[row, lay.acc] = jac
-                A[row, force.start + axis] = r_t
-                b[row] = -par.damping * float(jac @ terms.v)
-            z = 3 * i + 2  # the centre's height moves as the lowest point's
-            A[z, lay.acc] = terms.contact_jacobian[z]
-            A[z, force.start + 2] = par.normal_from_rows(rows)
-            b[z] = par.reference(dist, float(terms.contact_jacobian[z] @ terms.v), imp)
+            share[3 * i : 3 * i + 2] = (self._radius + 0.5 * dist) / self._radius
+            c = nv + 3 * i
+            A[3 * i, c] = A[3 * i + 1, c + 1] = r_t
+            A[3 * i + 2, c + 2] = r_n
+            laws.append((i, par, dist, imp))
+        centre, lowest = terms.contact_jacobian, terms.force_jacobian
+        jac = A[:, :nv]
+        np.add(centre, share * (lowest - centre), out=jac)
+        jac[2::3] = centre[2::3]  # the centre's height moves as the lowest point's
+        for i, par, dist, imp in laws:
+            b[3 * i] = -par.damping * float(jac[3 * i] @ v)
+            b[3 * i + 1] = -par.damping * float(jac[3 * i + 1] @ v)
+            b[3 * i + 2] = par.reference(dist, float(centre[3 * i + 2] @ v), imp)
+        for i in opened:
+            A[3 * i : 3 * i + 3, :nv] = 0.0
+            A[3 * i : 3 * i + 3, nv + 3 * i : nv + 3 * i + 3] = np.eye(3)
         return Equality(A, b)
