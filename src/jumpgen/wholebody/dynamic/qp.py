@@ -15,6 +15,7 @@ bounds handed to DAQP, their senses) from step to step.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -76,22 +77,40 @@ def cost_matrices(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(H, g)`` of ``½ xᵀ H x + gᵀ x`` (twice the weighted squares, the constant dropped)."""
     n_rows = sum(len(row.r) for row in rows)
-    return _cost_matrices(rows, regularisation, np.empty((n_rows, n_x)), np.empty(n_rows))
+    J, r = np.empty((n_rows, n_x)), np.empty(n_rows)
+    return _cost_matrices(rows, regularisation, J, r, _row_weights(rows, n_rows))
 
 
 def _cost_matrices(
-    rows: Sequence[CostRows], regularisation: np.ndarray, J: np.ndarray, r: np.ndarray
+    rows: Sequence[CostRows],
+    regularisation: np.ndarray,
+    J: np.ndarray,
+    r: np.ndarray,
+    w: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """`cost_matrices` with the stacked weighted rows written into ``J`` and ``r`` (reused)."""
-    i = 0
-    for row in rows:
-        w, d = np.sqrt(2.0 * row.cost), len(row.r)
-        np.multiply(row.J, w, out=J[i : i + d])
-        np.multiply(row.r, w, out=r[i : i + d])
-        i += d
+    """`cost_matrices` with the stacked weighted rows written into ``J`` and ``r`` (reused).
+
+    The rows are stacked, then scaled by their ``w = √(2 c)`` (`_row_weights`) in one
+    product (the same products as task by task).
+    """
+    np.concatenate([row.J for row in rows], out=J)
+    np.concatenate([row.r for row in rows], out=r)
+    np.multiply(J, w[:, None], out=J)
+    np.multiply(r, w, out=r)
     H = J.T @ J
     H.flat[:: len(regularisation) + 1] += 2.0 * regularisation
     return H, -(J.T @ r)
+
+
+def _row_weights(rows: Sequence[CostRows], n_rows: int) -> np.ndarray:
+    """Per stacked row, its task's ``√(2 c)``, (n_rows,)."""
+    w = np.empty(n_rows)
+    i = 0
+    for row in rows:
+        d = len(row.r)
+        w[i : i + d] = math.sqrt(2.0 * row.cost)
+        i += d
+    return w
 
 
 @dataclass(frozen=True)
@@ -184,6 +203,7 @@ class StepQP:
 
     def __init__(self) -> None:
         self._spaces: dict[tuple[int, ...], _Workspace] = {}
+        self._weights: dict[tuple[tuple[int, float], ...], np.ndarray] = {}
 
     def solve(
         self,
@@ -199,7 +219,11 @@ class StepQP:
         space = self._spaces.get(key)
         if space is None:
             space = self._spaces[key] = _workspace(*key)
-        H, g = _cost_matrices(rows, regularisation, space.J, space.r)
+        tasks = tuple((len(row.r), row.cost) for row in rows)
+        w = self._weights.get(tasks)
+        if w is None:
+            w = self._weights[tasks] = _row_weights(rows, len(space.r))
+        H, g = _cost_matrices(rows, regularisation, space.J, space.r, w)
         A, upper = space.A, space.upper
         A[:m_eq] = eq.A
         upper[:m_eq] = space.lower[:m_eq] = eq.b

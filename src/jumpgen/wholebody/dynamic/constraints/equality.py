@@ -25,4 +25,6 @@ class Equality:
         """All rows of ``equalities`` in order (no rows: an empty (0, n_x) block)."""
         if not equalities:
             return cls(np.zeros((0, n_x)), np.zeros(0))
-        return cls(np.vstack([e.A for e in equalities]), np.concatenate([e.b for e in equalities]))
+        return cls(
+            np.concatenate([e.A for e in equalities]), np.concatenate([e.b for e in equalities])
+        )

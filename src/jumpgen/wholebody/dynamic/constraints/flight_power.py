@@ -48,4 +48,4 @@ class FlightPower:
         rows = w[:, None] * T
         p0 = w * tau0
         peak = self._peak * scale
-        return Constraint(np.vstack((rows, -rows)), np.concatenate((peak - p0, peak + p0)))
+        return Constraint(np.concatenate((rows, -rows)), np.concatenate((peak - p0, peak + p0)))

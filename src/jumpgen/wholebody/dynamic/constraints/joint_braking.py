@@ -41,16 +41,18 @@ class JointBraking:
         self._vmax = np.asarray(velocity_limit_rad_s, dtype=float)
         self._b = np.asarray(braking_rad_s2, dtype=float)
         self._dt = dt_s
+        # the bounds' constants: b Δt, (b Δt)², 2 b
+        self._bdt = self._b * dt_s
+        self._bdt2, self._2b = self._bdt**2, 2 * self._b
         self._G: dict[int, np.ndarray] = {}
 
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) joint accelerations [rad/s²] at joint angles ``q`` and rates ``v``."""
-        b, dt = self._b, self._dt
-        bdt2 = (b * dt) ** 2
+        dt, bdt, bdt2, b2 = self._dt, self._bdt, self._bdt2, self._2b
         room_up = np.maximum(np.minimum(self._hi - q, _ROOM_CAP_RAD), 0.0)
         room_down = np.maximum(np.minimum(q - self._lo, _ROOM_CAP_RAD), 0.0)
-        v_up = np.minimum(self._vmax, np.sqrt(bdt2 + 2 * b * room_up) - b * dt)
-        v_down = np.minimum(self._vmax, np.sqrt(bdt2 + 2 * b * room_down) - b * dt)
+        v_up = np.minimum(self._vmax, np.sqrt(bdt2 + b2 * room_up) - bdt)
+        v_down = np.minimum(self._vmax, np.sqrt(bdt2 + b2 * room_down) - bdt)
         return (-v_down - v) / dt, (v_up - v) / dt
 
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:

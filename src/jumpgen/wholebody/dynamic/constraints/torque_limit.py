@@ -28,5 +28,5 @@ class TorqueLimit:
         """``τ ≤ τ_max`` and ``−τ ≤ τ_max``."""
         T, tau0 = self.torque_rows(terms)
         return Constraint(
-            np.vstack((T, -T)), np.concatenate((self._limit - tau0, self._limit + tau0))
+            np.concatenate((T, -T)), np.concatenate((self._limit - tau0, self._limit + tau0))
         )
