@@ -6,6 +6,7 @@ import numpy as np
 
 from jumpgen.config.params import ArmParams, JumpgenConfig
 from jumpgen.planning.arm import arm_swing
+from jumpgen.planning.body import ArmHeightTrajectory, arm_com
 from jumpgen.robot import Robot
 from jumpgen.robot.spec import ROLES
 from jumpgen.wholebody.body_model import planning_body
@@ -58,3 +59,19 @@ def test_default_swing_shape() -> None:
     s, e = ArmParams().shoulder_keyframes_rad, ArmParams().elbow_keyframes_rad
     assert s[1] > s[0] > s[2]  # + is backward: behind, then in front and up
     assert e[0] < e[1] and e[2] < e[0]  # - is flexion: straightens, then flexes
+
+
+def test_arm_height_is_arm_com_vertical_part(robot: Robot) -> None:
+    """`ArmHeightTrajectory` (one order computed) against `arm_com`'s z, vz, az, bit for bit."""
+    body = planning_body(robot, JumpgenConfig())
+    swing = arm_swing(ArmParams(), body)
+    height = ArmHeightTrajectory(body.arm, swing.shoulder, swing.elbow)
+    t = np.linspace(0.0, height.t_end, 257)
+    s, e = swing.shoulder.sample(t), swing.elbow.sample(t)
+    k = arm_com(body.arm, s.pos, e.pos, s.vel, e.vel, s.acc, e.acc)
+    got = height.sample(t)
+    np.testing.assert_array_equal(got.pos, k.z)
+    np.testing.assert_array_equal(got.vel, k.vz)
+    np.testing.assert_array_equal(got.acc, k.az)
+    for i in (0, 100, 256):  # the scalar calls the SLIP's ODE makes
+        assert height.acc(float(t[i])) == k.az[i] and height.vel(float(t[i])) == k.vz[i]

@@ -159,6 +159,20 @@ class ArmHeightTrajectory(ClampedTrajectory):
         self.t_end = max(shoulder.t_end, elbow.t_end)
 
     def _eval(self, t: FloatArray, order: int) -> FloatArray:
+        """``l_1`` (order 0), its rate (1) or acceleration (2): `arm_com`'s z, vz or az.
+
+        Only that one is computed (the SLIP's ODE reads the acceleration at every call).
+        """
         s, e = self.shoulder.sample(t), self.elbow.sample(t)
-        k = arm_com(self.arm, s.pos, e.pos, s.vel, e.vel, s.acc, e.acc)
-        return np.asarray((k.z, k.vz, k.az)[order], dtype=float)
+        a, b, m = self.arm._a, self.arm._b, self.arm.mass_kg
+        qs, phi = s.pos, s.pos + e.pos
+        if order == 0:
+            return np.asarray(-(a * np.cos(qs) + b * np.cos(phi)) / m, dtype=float)
+        dqs, dphi = s.vel, s.vel + e.vel
+        s1, s2 = np.sin(qs), np.sin(phi)
+        if order == 1:
+            return np.asarray((a * s1 * dqs + b * s2 * dphi) / m, dtype=float)
+        ddqs, ddphi = s.acc, s.acc + e.acc
+        c1, c2 = np.cos(qs), np.cos(phi)
+        az = (a * (s1 * ddqs + c1 * dqs**2) + b * (s2 * ddphi + c2 * dphi**2)) / m
+        return np.asarray(az, dtype=float)

@@ -236,12 +236,12 @@ class DynamicStepper:
             for p in self.transition.unloading(terms, t_k):
                 self.transition.start(p, self._last_fz.get(p, 0.0))
                 share = min(share, self.transition.remaining(p, t_k))
-            contact = [
+            contact = (
                 s.friction.compute_qp_inequalities(terms),
                 s.cop.compute_qp_inequalities(terms, share),
                 self.transition.compute_qp_inequalities(terms, t_k),
-            ]
-            tiers = [Constraint.stack(contact), torque, braking]
+            )
+            tiers = [_stacked(contact), torque, braking]
         reg = self._regularisation.get(len(closed))
         if reg is None:
             reg = self._regularisation[len(closed)] = s.regularisation(len(closed))
@@ -265,6 +265,11 @@ class DynamicStepper:
             arm_error=_largest(errors.get("arm", self._arm_joint_error(terms, flight))),
             foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,
         )
+
+
+def _stacked(rows: tuple[Constraint, ...]) -> Constraint:
+    """The rows of ``rows`` as one constraint (`Constraint.stack`, without its ``vstack``)."""
+    return Constraint(np.concatenate([c.G for c in rows]), np.concatenate([c.h for c in rows]))
 
 
 def _largest(err: np.ndarray | None) -> float:

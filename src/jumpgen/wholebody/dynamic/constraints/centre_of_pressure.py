@@ -24,6 +24,7 @@ class CentreOfPressure:
 
     def __init__(self, margin_m: float) -> None:
         self._margin = margin_m
+        self._fz_columns: dict[int, np.ndarray] = {}
 
     def compute_qp_inequalities(self, terms: StepTerms, margin_share: float = 1.0) -> Constraint:
         """The rows, or none when the closed points do not span more than twice the margin.
@@ -34,15 +35,19 @@ class CentreOfPressure:
                 `ContactTransition`) [-].
         """
         lay = terms.layout
-        x = terms.contact_position[:, 0]
         if lay.n_contacts == 0:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        x = terms.contact_position[:, 0]
         rear, front = x.min(), x.max()
         if front - rear <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         margin = self._margin * margin_share
         G = np.zeros((2, lay.n_x))
-        z = lay.forces.start + 2 + 3 * np.arange(lay.n_contacts)  # each point's f_z column
+        z = self._fz_columns.get(lay.n_contacts)
+        if z is None:  # each point's f_z column
+            z = self._fz_columns[lay.n_contacts] = (
+                lay.forces.start + 2 + 3 * np.arange(lay.n_contacts)
+            )
         G[0, z] = rear + margin - x
         G[1, z] = x - front + margin
         return Constraint(G, np.zeros(2))

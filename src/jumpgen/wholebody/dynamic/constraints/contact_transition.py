@@ -39,7 +39,7 @@ class ContactTransition:
         t_open = self._opening.get(point)
         if t_open is None or self._duration <= 0.0:
             return 1.0
-        return float(np.clip((t_open - t_s) / self._duration, 0.0, 1.0))
+        return min(max((t_open - t_s) / self._duration, 0.0), 1.0)  # clipped to [0, 1]
 
     def start(self, point: int, force_n: float) -> None:
         """Record the normal force ``force_n`` [N] of ``point`` when its ramp starts (once)."""
