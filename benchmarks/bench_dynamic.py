@@ -18,9 +18,12 @@ Prints one JSON object (the built-in robot's Arm Swing unless ``--robot`` / ``--
   feasibility checks), median wall time of ``--repeats`` runs; ``plan_cpu_s`` the same in
   process time; ``jump_s`` the jump's duration (the trajectory, flight part included);
   ``plan_over_jump`` = plan_s / jump_s (< 1: planning is faster than the jump lasts);
+  ``references_cpu_s``, ``resolution_cpu_s``, ``checks_cpu_s``: its three parts in process
+  time (median), ``parts_cpu_over_jump`` their sum over jump_s;
 - ``steps``, ``dof``, ``load_average`` (the machine's 1-minute load when it ended).
 
 Usage: python benchmarks/bench_dynamic.py --json [--repeats N] [--robot TOML] [--config TOML]
+       [--plan-only SCENARIO] (only the planning figures, of that scenario)
 """
 
 from __future__ import annotations
@@ -40,7 +43,7 @@ import bench_wholebody  # the kinematic step, timed as benchmarks/bench_wholebod
 import jumpgen.wholebody.dynamic.stepper as dynamic_stepper
 from jumpgen.config import JumpgenConfig, default_config, with_value
 from jumpgen.config.io import load_config
-from jumpgen.experiments.pipeline import plan_jump
+from jumpgen.experiments.pipeline import plan_jump, planned_dynamics
 from jumpgen.planning.references import plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot, load_robot
@@ -229,24 +232,77 @@ def bench_solvers(problems: list[StepProblem], nv: int) -> tuple[float, SolverTa
     return floor, out
 
 
-def bench_plan(robot: Robot, cfg: JumpgenConfig, repeats: int) -> dict[str, float]:
-    """Planning one whole jump against the jump's duration."""
+@dataclass(frozen=True)
+class PlanParts:
+    """One `plan_jump` in its three parts, process time [s], and the jump's duration.
+
+    Attributes:
+        references_s: `plan_references` (with the planning body).
+        resolution_s: `resolve_wholebody` (the dynamic resolution).
+        checks_s: `planned_dynamics` (the feasibility checks: `plan_dynamics` and its checks).
+        jump_s: The trajectory's duration, flight part included [s].
+    """
+
+    references_s: float
+    resolution_s: float
+    checks_s: float
+    jump_s: float
+
+    @property
+    def total_s(self) -> float:
+        """The three parts together [s]."""
+        return self.references_s + self.resolution_s + self.checks_s
+
+
+def plan_parts(robot: Robot, cfg: JumpgenConfig, scenario: Scenario) -> PlanParts:
+    """`plan_jump`'s three parts timed one by one, as `plan_jump` calls them."""
+    clock_s = time.process_time
+    c0 = clock_s()
+    refs = plan_references(planning_body(robot, cfg), cfg, scenario)
+    c1 = clock_s()
+    traj = resolve_wholebody(robot, refs, cfg)
+    c2 = clock_s()
+    planned_dynamics(robot, cfg, traj)
+    c3 = clock_s()
+    return PlanParts(c1 - c0, c2 - c1, c3 - c2, float(traj.t[-1] - traj.t[0]))
+
+
+def bench_plan(
+    robot: Robot, cfg: JumpgenConfig, repeats: int, scenario: Scenario = Scenario.ARM_SWING
+) -> dict[str, float]:
+    """Planning one whole jump against the jump's duration, and its parts (process time).
+
+    ``plan_*`` time `plan_jump` itself; ``references_cpu_s``, ``resolution_cpu_s`` and
+    ``checks_cpu_s`` its three parts (`plan_parts`, median over ``repeats``), and
+    ``parts_cpu_over_jump`` their sum over the jump's duration.
+    """
     wall, cpu = [], []
     duration = 0.0
     for _ in range(repeats):
         t0, c0 = time.perf_counter(), time.process_time()
-        planned = plan_jump(robot, cfg, Scenario.ARM_SWING)
+        planned = plan_jump(robot, cfg, scenario)
         wall.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
         duration = float(planned.trajectory.t[-1] - planned.trajectory.t[0])
+    parts = [plan_parts(robot, cfg, scenario) for _ in range(repeats)]
     plan_s, plan_cpu_s = statistics.median(wall), statistics.median(cpu)
+    total = statistics.median(p.total_s for p in parts)
     return {
         "plan_s": round(plan_s, 3),
         "plan_cpu_s": round(plan_cpu_s, 3),
         "jump_s": round(duration, 3),
         "plan_over_jump": round(plan_s / duration, 3),
         "plan_cpu_over_jump": round(plan_cpu_s / duration, 3),
+        "references_cpu_s": round(statistics.median(p.references_s for p in parts), 3),
+        "resolution_cpu_s": round(statistics.median(p.resolution_s for p in parts), 3),
+        "checks_cpu_s": round(statistics.median(p.checks_s for p in parts), 3),
+        "parts_cpu_over_jump": round(total / duration, 3),
     }
+
+
+def _load() -> float:
+    """The machine's 1-minute load average."""
+    return round(os.getloadavg()[0], 2)
 
 
 def main() -> None:
@@ -256,11 +312,23 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--robot", default=None, help="robot spec TOML (default: the built-in)")
     ap.add_argument("--config", default=None, help="configuration TOML (method set to dynamic)")
+    ap.add_argument(
+        "--plan-only",
+        default=None,
+        metavar="SCENARIO",
+        help="only the planning figures (plan_*, the parts), of this scenario (e.g. no_swing)",
+    )
     args = ap.parse_args()
     robot = load_robot(args.robot) if args.robot else load_robot()
     kinematic = load_config(args.config) if args.config else default_config()
     kinematic = with_value(kinematic, "wholebody.method", "kinematic")
     dynamic = with_value(kinematic, "wholebody.method", "dynamic")
+    if args.plan_only:
+        scenario = Scenario(args.plan_only)
+        plan_jump(robot, dynamic, scenario)  # warm-up
+        plan = bench_plan(robot, dynamic, args.repeats, scenario)
+        print(json.dumps({"scenario": scenario.value, **plan, "load_average": _load()}))
+        return
     plan_jump(robot, dynamic, Scenario.ARM_SWING)  # warm-up
     step_times, recorder = bench_dynamic_steps(robot, dynamic)
     step_us = _median_us(step_times)
@@ -281,7 +349,7 @@ def main() -> None:
     out.update(bench_plan(robot, dynamic, args.repeats))
     out["steps"] = len(step_times)
     out["dof"] = robot.dof
-    out["load_average"] = round(os.getloadavg()[0], 2)
+    out["load_average"] = _load()
     print(json.dumps(out))
 
 

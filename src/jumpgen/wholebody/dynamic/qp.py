@@ -54,9 +54,8 @@ class CostRows(NamedTuple):
     cost: float
 
 
-@dataclass(frozen=True)
-class StepSolution:
-    """The solution of one step.
+class StepSolution(NamedTuple):
+    """The solution of one step (a named tuple: one per step).
 
     Attributes:
         x: The unknowns ``[q̈, f]``.

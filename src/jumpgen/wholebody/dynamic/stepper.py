@@ -253,6 +253,7 @@ class DynamicStepper:
         limits = sol.slack[first : first + len(torque.h) + len(braking.h)]
         active = bool(len(limits)) and bool(limits.min() <= ACTIVE_TOL)
         nan = float("nan")
+        com_error = errors.get("com")
         return _Step(
             terms=terms,
             x=sol.x,
@@ -260,7 +261,7 @@ class DynamicStepper:
             tiers=sol.tiers_kept,
             residual=sol.equality_residual,
             active=active,
-            com_error=errors.get("com", np.full(2, nan)),
+            com_error=np.full(2, nan) if com_error is None else com_error,
             L_error=float(errors["angular_momentum"][0]) if "angular_momentum" in errors else nan,
             arm_error=_largest(errors.get("arm", self._arm_joint_error(terms, flight))),
             foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,

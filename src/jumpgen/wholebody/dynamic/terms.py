@@ -11,6 +11,7 @@ against Pinocchio's separate algorithms: crba, rnea, the Jacobians, the centroid
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -34,12 +35,12 @@ class DecisionLayout:
     nv: int
     n_contacts: int
 
-    @property
+    @cached_property
     def n_x(self) -> int:
         """Number of unknowns."""
         return self.nv + 3 * self.n_contacts
 
-    @property
+    @cached_property
     def acc(self) -> slice:
         """The joint accelerations q̈ (Pinocchio's v order)."""
         return slice(0, self.nv)
@@ -48,7 +49,7 @@ class DecisionLayout:
         """The force (x, y, z) of the ``i``-th closed point [N]."""
         return slice(self.nv + 3 * i, self.nv + 3 * i + 3)
 
-    @property
+    @cached_property
     def forces(self) -> slice:
         """All contact forces."""
         return slice(self.nv, self.n_x)

@@ -14,7 +14,7 @@ from jumpgen.wholebody.dynamic.tasks.task import (
 from jumpgen.wholebody.dynamic.terms import StepTerms
 
 #: The x and z rows of the COM.
-_XZ = [0, 2]
+_XZ = slice(0, 3, 2)  # x and z (a view, not a copy)
 
 
 class ComAccelerationTask(AccelerationTask):

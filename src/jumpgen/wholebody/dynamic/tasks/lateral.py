@@ -15,7 +15,7 @@ from jumpgen.wholebody.dynamic.tasks.task import (
 from jumpgen.wholebody.dynamic.terms import StepTerms
 
 #: Rows of a (linear, angular) 6-vector: base y, roll (about x), yaw (about z).
-_ROWS = [1, 3, 5]
+_ROWS = slice(1, 6, 2)  # a view, not a copy
 
 
 class BaseLateralTask(AccelerationTask):

@@ -11,8 +11,7 @@ error and the commanded value of ``J x`` (reference acceleration plus feedback m
 from __future__ import annotations
 
 import abc
-from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -20,9 +19,8 @@ from jumpgen.errors import WholeBodyError
 from jumpgen.wholebody.dynamic.terms import StepTerms
 
 
-@dataclass(frozen=True)
-class AccelerationError:
-    """A task's error and what its rows should equal at one step.
+class AccelerationError(NamedTuple):
+    """A task's error and what its rows should equal at one step (a named tuple, ten a step).
 
     Attributes:
         error: Task value minus its reference, (dim,) in the task's units.
