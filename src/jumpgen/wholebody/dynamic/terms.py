@@ -176,9 +176,10 @@ class DynamicModel:
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
         row, dAg = np.array(data.Ag[ANGULAR_Y]), data.dAg  # dAg: a view, read here only
-        M = np.array(data.M)
-        # computeAllTerms fills the upper triangle: its mirror copied into the lower one
-        np.put(M, self._lower, M.take(self._upper))
+        # computeAllTerms fills the upper triangle of its (column-major) M: the C-ordered copy
+        # of its transpose holds it as the lower triangle, mirrored into the upper one
+        M = np.array(data.M.T)
+        np.put(M, self._upper, M.take(self._lower))
         frames = [self.point_frames[p] for p in closed]
         lwa = pin.LOCAL_WORLD_ALIGNED
         # each closed point's 6-row Jacobian, (n_c, 6, nv), and its classical acceleration
