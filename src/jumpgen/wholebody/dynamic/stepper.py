@@ -269,13 +269,13 @@ class DynamicStepper:
             for p in self.transition.unloading(terms, t_k):
                 self.transition.start(p, self._last_fz.get(p, 0.0))
                 share = min(share, self.transition.remaining(p, t_k))
-            contact = [
+            contact = (
                 s.friction.compute_qp_inequalities(terms),
                 s.cop.compute_qp_inequalities(terms, share),
                 self.transition.compute_qp_inequalities(terms, t_k),
                 self._held_down(terms, t_k),
-            ]
-            tiers = [Constraint.stack(contact), torque, braking]
+            )
+            tiers = [_stacked(contact), torque, braking]
         reg = self._regularisation.get(len(closed))
         if reg is None:
             reg = self._regularisation[len(closed)] = s.regularisation(len(closed))
@@ -287,6 +287,7 @@ class DynamicStepper:
         limits = sol.slack[first : first + len(torque.h) + len(braking.h)]
         active = bool(len(limits)) and bool(limits.min() <= ACTIVE_TOL)
         nan = float("nan")
+        com_error = errors.get("com")
         return _Step(
             terms=terms,
             x=sol.x,
@@ -294,11 +295,16 @@ class DynamicStepper:
             tiers=sol.tiers_kept,
             residual=sol.equality_residual,
             active=active,
-            com_error=errors.get("com", np.full(2, nan)),
+            com_error=np.full(2, nan) if com_error is None else com_error,
             L_error=float(errors["angular_momentum"][0]) if "angular_momentum" in errors else nan,
             arm_error=_largest(errors.get("arm", self._arm_joint_error(terms, flight))),
             foot_error=_largest(errors.get("foot_pitch")) if not flight else nan,
         )
+
+
+def _stacked(rows: tuple[Constraint, ...]) -> Constraint:
+    """The rows of ``rows`` as one constraint (`Constraint.stack`, without its ``vstack``)."""
+    return Constraint(np.concatenate([c.G for c in rows]), np.concatenate([c.h for c in rows]))
 
 
 def _largest(err: np.ndarray | None) -> float:
@@ -341,9 +347,13 @@ class _Recorder:
     tiers_kept: list[int] = field(default_factory=list)
     equality_residual: list[float] = field(default_factory=list)
     anchors: dict[int, np.ndarray] = field(default_factory=dict)
-    #: The closed points of the last step and their anchors as rows, (n_c, 3).
-    _anchored: tuple[int, ...] = ()
+    #: The closed points of the last step (None before the first) and their anchors as
+    #: rows, (n_c, 3).
+    _anchored: tuple[int, ...] | None = None
     _anchor_rows: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: Which points are closed, and the flat indices of their forces in a (n_points, 3) row.
+    _mask: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    _force_index: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
     def add(self, q: np.ndarray, v: np.ndarray, step: _Step, n_points: int) -> None:
         """Record one solved step at ``(q, v)``."""
@@ -356,11 +366,12 @@ class _Recorder:
             }
             self._anchored = closed
             self._anchor_rows = np.array([self.anchors[p] for p in closed]).reshape(-1, 3)
+            self._mask = np.zeros(n_points, dtype=bool)  # shared by the rows of this set
+            self._mask[list(closed)] = True
+            self._force_index = (3 * np.array(closed, dtype=int)[:, None] + np.arange(3)).ravel()
         forces = np.zeros((n_points, 3))
-        mask = np.zeros(n_points, dtype=bool)
-        points = list(closed)
-        forces[points] = step.x[terms.layout.forces].reshape(-1, 3)
-        mask[points] = True
+        forces.put(self._force_index, step.x[terms.layout.forces])
+        mask = self._mask
         offset = terms.contact_position - self._anchor_rows
         drift = float(np.sqrt(np.max(np.sum(offset * offset, axis=1), initial=0.0)))
         self.q.append(q.copy())

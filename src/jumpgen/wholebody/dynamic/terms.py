@@ -11,6 +11,7 @@ against Pinocchio's separate algorithms: crba, rnea, the Jacobians, the centroid
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -34,12 +35,12 @@ class DecisionLayout:
     nv: int
     n_contacts: int
 
-    @property
+    @cached_property
     def n_x(self) -> int:
         """Number of unknowns."""
         return self.nv + 3 * self.n_contacts
 
-    @property
+    @cached_property
     def acc(self) -> slice:
         """The joint accelerations q̈ (Pinocchio's v order)."""
         return slice(0, self.nv)
@@ -48,7 +49,7 @@ class DecisionLayout:
         """The force (x, y, z) of the ``i``-th closed point [N]."""
         return slice(self.nv + 3 * i, self.nv + 3 * i + 3)
 
-    @property
+    @cached_property
     def forces(self) -> slice:
         """All contact forces."""
         return slice(self.nv, self.n_x)
@@ -151,7 +152,10 @@ class DynamicModel:
         self.data = self.model.createData()
         self.point_frames = tuple(robot.point_frame_ids)
         self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
-        self._lower = np.tril_indices(self.model.nv, -1)
+        # the strict lower triangle's flat indices and those of its mirror in the upper one
+        lower = np.tril_indices(self.model.nv, -1)
+        self._lower = np.ravel_multi_index(lower, (self.model.nv,) * 2)
+        self._upper = np.ravel_multi_index(lower[::-1], (self.model.nv,) * 2)
         self._layouts: dict[int, DecisionLayout] = {}
 
     def _layout(self, n_contacts: int) -> DecisionLayout:
@@ -172,8 +176,10 @@ class DynamicModel:
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
         row, dAg = np.array(data.Ag[ANGULAR_Y]), data.dAg  # dAg: a view, read here only
-        M = np.array(data.M)
-        M[self._lower] = M.T[self._lower]  # computeAllTerms fills the upper triangle
+        # computeAllTerms fills the upper triangle of its (column-major) M: the C-ordered copy
+        # of its transpose holds it as the lower triangle, mirrored into the upper one
+        M = np.array(data.M.T)
+        np.put(M, self._upper, M.take(self._lower))
         frames = [self.point_frames[p] for p in closed]
         lwa = pin.LOCAL_WORLD_ALIGNED
         # each closed point's 6-row Jacobian, (n_c, 6, nv), and its classical acceleration
