@@ -175,8 +175,15 @@ def test_a_killed_sweep_resumes(
     assert 4 <= len(done_before) < 16, "the sweep finished before it could be killed"
     assert not out.exists()  # nothing swapped in: the output is written whole or not at all
     before = {p.name: p.read_text(encoding="utf-8") for p in _rows_done(rows)}
+    # a kill during a row's write leaves its hidden temporary file, half written, behind
+    (rows / ".row-killed.json").write_text('{"run_id": "0123', encoding="utf-8")
     assert main(["sweep", str(study_file), "--out", str(out), "--scheduler", dask_scheduler]) == 0
     assert pq.read_table(out / SWEEP_PARQUET).equals(pq.read_table(local_table))
+    # the output's rows/ holds the 16 finished rows and nothing half written
+    assert len(_rows_done(out / ROWS_DIR)) == 16
+    assert sorted(p.name for p in (out / ROWS_DIR).iterdir()) == sorted(
+        p.name for p in _rows_done(out / ROWS_DIR)
+    )
     # the rows done before the kill are kept as they were (their wall times too): not rerun
     for name, text in before.items():
         assert (out / ROWS_DIR / name).read_text(encoding="utf-8") == text

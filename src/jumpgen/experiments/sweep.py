@@ -297,12 +297,25 @@ def work_folder(target: OutputTarget) -> Path:
     return target.path.parent / f".{target.path.name}.jumpgen-sweep"
 
 
+ROW_TMP_PREFIX = ".row-"
+"""A row file being written is hidden (``.row-*.json``) until renamed to ``<run_id>.json``; a
+kill in between leaves it behind, and it is never read, reused or copied to the output."""
+
+
 def _write_row(rows_dir: Path, row: dict[str, Any]) -> None:
-    """Write one row file atomically (a kill never leaves half a row)."""
-    fd, tmp = tempfile.mkstemp(prefix=".row-", suffix=".json", dir=rows_dir)
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        json.dump(row, f)
-    Path(tmp).replace(rows_dir / f"{row['run_id']}.json")
+    """Write one row file atomically (a kill never leaves half a row under a run's name)."""
+    fd, tmp = tempfile.mkstemp(prefix=ROW_TMP_PREFIX, suffix=".json", dir=rows_dir)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(row, f)
+        Path(tmp).replace(rows_dir / f"{row['run_id']}.json")
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
+def _finished_rows(rows_dir: Path) -> list[Path]:
+    """The row files of finished runs in `rows_dir` (not the half-written ``.row-*.json``)."""
+    return sorted(p for p in rows_dir.glob("*.json") if not p.name.startswith(ROW_TMP_PREFIX))
 
 
 def _read_row(path: Path) -> dict[str, Any] | None:
@@ -336,7 +349,7 @@ def _prepare_work(target: OutputTarget) -> Path:
     (work / MARKER).touch()
     done = target.path / ROWS_DIR
     if done.is_dir() and (target.path / MARKER).is_file():
-        for row_file in done.glob("*.json"):
+        for row_file in _finished_rows(done):
             if not (work / ROWS_DIR / row_file.name).exists():
                 shutil.copyfile(row_file, work / ROWS_DIR / row_file.name)
     return work
@@ -623,7 +636,9 @@ def _write_output(
     table_rows = [{k: v for k, v in r.items() if k not in PRIVATE} for r in outcome.rows]
     with atomic_dir(target) as tmp:
         write_sweep_table(tmp / SWEEP_PARQUET, table_rows, study.keys)
-        shutil.copytree(work / ROWS_DIR, tmp / ROWS_DIR)
+        (tmp / ROWS_DIR).mkdir()
+        for row_file in _finished_rows(work / ROWS_DIR):
+            shutil.copyfile(row_file, tmp / ROWS_DIR / row_file.name)
         if keep_points and (work / POINTS_DIR).is_dir():
             shutil.copytree(work / POINTS_DIR, tmp / POINTS_DIR)
         (tmp / STUDY_TOML).write_text(study.text, encoding="utf-8")
