@@ -70,23 +70,40 @@ def dask_scheduler() -> Iterator[str]:
 
 
 FIRST_FILES = ("tests/docs/test_doc_commands.py",)
-"""Files that run first: the documented commands' chain is the suite's longest file (several
-minutes, one module fixture), so under ``-n 2 --dist loadfile --no-loadscope-reorder`` (the
-Makefile's) one worker starts it at once and the other runs everything else meanwhile."""
+"""Files that run first: the documented commands' chains hold the suite's longest tests (the G1
+reproduction takes minutes), so under ``-n 2 --dist loadgroup --no-loadscope-reorder`` (the
+Makefile's) each worker starts a long chain at once and the other files fill in meanwhile."""
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers",
+        "runs_last: reads what other xdist groups compute; scheduled after every other test",
+    )
 
 
 def _file_rank(item: pytest.Item, slow_files: set[str]) -> int:
     path = item.nodeid.split("::", 1)[0]
+    if item.get_closest_marker("runs_last"):
+        return 3
     if any(path.endswith(f.removeprefix("tests/")) for f in FIRST_FILES):
         return 0
     return 1 if path in slow_files else 2
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Order the files longest first: the doc chain, then files with a slow test, then the rest.
+    """Group each file's tests, and order the files longest first.
 
-    The sort is stable, so every file's tests stay together and in their order (module
-    fixtures are set up once); xdist's ``loadfile`` hands the files out in this order.
+    Each test without an ``xdist_group`` mark gets its file's: ``--dist loadgroup`` then hands
+    out whole files, like ``loadfile`` (module fixtures are set up once), and the documented
+    commands' chains, which are marked with their own groups, as units of their own.
+
+    The order: the doc chains, then files with a slow test, then the rest, then the tests that
+    read other groups' results (``runs_last``). The sort is stable, so every file's tests stay
+    together and in their order; xdist hands the groups out in this order.
     """
     slow_files = {i.nodeid.split("::", 1)[0] for i in items if i.get_closest_marker("slow")}
+    for item in items:
+        if not item.get_closest_marker("xdist_group"):
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::", 1)[0]))
     items.sort(key=lambda item: _file_rank(item, slow_files))

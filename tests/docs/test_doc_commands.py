@@ -5,12 +5,24 @@ The commands are extracted from the files, so a command is tested the day it is 
 * a bare ``jumpgen <sub-command>`` in prose names a sub-command that exists;
 * a synopsis (with ``DIR``-style placeholders) parses: its sub-command and every option exist,
   with a value where the option takes one;
-* every other command runs in one sandbox folder (copies of ``robots/``, ``configs/`` and
+* every other command runs in a sandbox folder (copies of ``robots/``, ``configs/`` and
   ``studies/``, its own ``HOME`` and model cache), producers before consumers: a command
   that reads ``results/`` runs after the documented command that writes it, and a command
   whose input no documented command writes fails. Each must exit 0. The commands run in this
   process (`jumpgen.cli.main.main` with the words the shell would pass), so that forty Python
   start-ups are not paid; the viewer runs as a child process.
+
+The commands form independent chains (`doc_chains`): commands that name the same folder or file
+(as output or input, by its first path component) are one chain, run in doc order (producers
+first) in one sandbox of their own, so a command that changes a folder in place (``jumpgen
+report results/``, ``jumpgen export results/kinematic/``) runs before the commands written
+after it that read that folder, as in one sandbox. The chains share nothing, so each is one
+xdist group (``make test``'s ``--dist loadgroup``) and the two workers run the longest two at
+once. A chain runs once per session, in the first worker that needs it (`computed_once`); the
+tables quoted from a run read its chain's sandbox. ``jumpgen view`` only reads: a view of
+folders of two chains (``jumpgen view results/ results-g1/``) waits for both chains and runs
+in a sandbox of its own holding their folders (as links); it is scheduled after every other
+test, when the chains are done.
 
 Three kinds of command run with one change, said here and in the failure message:
 
@@ -31,6 +43,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import io
 import json
 import os
@@ -42,7 +55,7 @@ import subprocess
 import sys
 import time
 import urllib.request
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
@@ -50,23 +63,17 @@ from typing import IO, Any
 import pytest
 from doc_commands import METAVAR, ROOT, DocCommand, all_commands
 
+from computed_once import computed_once
 from jumpgen.cli.main import main
 from jumpgen.cli.parser import build_parser
 
 COMMANDS = all_commands()
 RUNS = [c for c in COMMANDS if c.kind == "run"]
+SANDBOX_FOLDERS = ("robots", "configs", "studies", "home")
 HEAVY = ("sweep", "optimise")
 """Sub-commands run with ``--dry-run`` (see the module docstring)."""
 VIEW_GUARD_S = 120.0
 ONE_POINT_STUDY = 'scenarios = ["no-swing"]\n[grid]\n"slip.stiffness_n_per_m" = [5600.0]\n'
-
-
-@dataclass(frozen=True)
-class DocRuns:
-    """The sandbox the documented commands ran in, and each one's outcome by command key."""
-
-    sandbox: Path
-    outcomes: dict[str, Outcome]
 
 
 @dataclass(frozen=True)
@@ -112,19 +119,24 @@ def _outputs(line: str) -> set[str]:
     return {o.rstrip("/") for o in outs}
 
 
-def _inputs(line: str, sandbox: Path) -> set[str]:
-    """Path-like words of `line` that are not in the sandbox and not its own outputs."""
+def _root(path: str) -> str:
+    """A path's first component (an absolute path stays whole): what a chain is joined by."""
+    return path if path.startswith("/") else path.split("/")[0]
+
+
+def _inputs(line: str) -> set[str]:
+    """Path-like words of `line` that are not in the sandbox's copies and not its own outputs."""
     words = shlex.split(line)
     found = set()
     for i, w in enumerate(words[2:], start=2):
         if w.startswith("-") or words[i - 1] in ("--out", ">") or "://" in w:
             continue
-        if ("/" in w or w.endswith((".toml", ".urdf", ".xml"))) and not (sandbox / w).exists():
+        if ("/" in w or w.endswith((".toml", ".urdf", ".xml"))) and _root(w) not in SANDBOX_FOLDERS:
             found.add(w.rstrip("/"))
     return found - _outputs(line)
 
 
-def _ordered(lines: list[str], sandbox: Path) -> list[str]:
+def _ordered(lines: list[str]) -> list[str]:
     """`lines` with every producer before its consumers (doc order otherwise)."""
     producers = {out: line for line in lines for out in _outputs(line)}
     done: list[str] = []
@@ -133,7 +145,7 @@ def _ordered(lines: list[str], sandbox: Path) -> list[str]:
         if line in done:
             return
         assert line not in stack, f"commands depend on each other in a circle: {stack}"
-        for need in sorted(_inputs(line, sandbox)):
+        for need in sorted(_inputs(line)):
             if need in producers:
                 visit(producers[need], (*stack, line))
         done.append(line)
@@ -143,7 +155,74 @@ def _ordered(lines: list[str], sandbox: Path) -> list[str]:
     return done
 
 
+def _written(line: str) -> set[str]:
+    """What `line` writes, as first path components (a dry-run sweep: what the sweep writes)."""
+    return {_root(p) for p in _outputs(line.replace(" --dry-run", ""))}
+
+
+def _touched(line: str, written: set[str]) -> set[str]:
+    """The first path components `line` writes or reads: its outputs, its path-like inputs, and
+    every word naming what a documented command writes (``jumpgen export export-res``)."""
+    named = {_root(w.rstrip("/")) for w in shlex.split(line)[2:]} & written
+    return _written(line) | {_root(p) for p in _inputs(line)} | named
+
+
+def _is_view(line: str) -> bool:
+    return shlex.split(line)[1] == "view"
+
+
+@dataclass(frozen=True)
+class Chain:
+    """Documented commands joined by the folders they name, in run order (one sandbox).
+
+    Attributes:
+        name: The chain's first folder or file (``results-g1``), or ``no-files``.
+        lines: The command lines, producers first, doc order otherwise.
+        folders: The first path components the lines write or read.
+    """
+
+    name: str
+    lines: tuple[str, ...]
+    folders: frozenset[str]
+
+    @property
+    def group(self) -> str:
+        """The chain's xdist group, also its folder's name (``/tmp/kin-arm``: ``tmp-kin-arm``)."""
+        return "doc-chain-" + re.sub(r"[^A-Za-z0-9._-]+", "-", self.name).strip("-")
+
+
+def _chains(lines: list[str]) -> list[Chain]:
+    """`lines` (not the views of two chains' folders) split into chains, in run order each."""
+    ordered = _ordered(lines)
+    written = {root for line in lines for root in _written(line)}
+    groups: list[tuple[set[str], list[str]]] = []
+    for line in ordered:
+        if _is_view(line):
+            continue
+        touched = _touched(line, written)
+        joined = [g for g in groups if g[0] & touched or not (g[0] or touched)]
+        merged: tuple[set[str], list[str]] = (set(touched), [])
+        for g in joined:
+            merged[0].update(g[0])
+            merged[1].extend(g[1])
+            groups.remove(g)
+        merged[1].append(line)
+        groups.append(merged)
+    for line in ordered:  # a view of one chain's folders runs in that chain, in doc order
+        if _is_view(line):
+            own = [g for g in groups if _touched(line, written) <= g[0]]
+            if own:
+                own[0][1].append(line)
+    chains = []
+    for folders, members in groups:
+        in_order = tuple(sorted(members, key=ordered.index))
+        name = min(_touched(in_order[0], written) or {"no-files"})
+        chains.append(Chain(name, in_order, frozenset(folders)))
+    return chains
+
+
 def _sandbox(root: Path) -> Path:
+    root.mkdir()
     for folder in ("robots", "configs", "studies"):
         shutil.copytree(ROOT / folder, root / folder)
     (root / "home").mkdir()
@@ -233,39 +312,112 @@ def _one_point_sweep(sandbox: Path, out: str) -> None:
     assert outcome.code == 0, outcome.stderr
 
 
-@pytest.fixture(scope="module")
-def doc_runs(tmp_path_factory: pytest.TempPathFactory) -> Iterator[DocRuns]:
-    """Every runnable documented command, run once in one sandbox: outcome by command key."""
-    sandbox = _sandbox(tmp_path_factory.mktemp("doc-commands"))
-    lines = list(dict.fromkeys(_as_run(c) for c in RUNS))
-    by_key = {_key(line): line for line in lines}
-    outcomes: dict[str, Outcome] = {}
-    sweep_outputs = {
-        out
-        for line in lines
-        if shlex.split(line)[1] == "sweep"
-        for out in _outputs(line.replace(" --dry-run", ""))
-    }
-    for line in _ordered(list(by_key.values()), sandbox):
+LINES = list(dict.fromkeys(_as_run(c) for c in RUNS if c.text != "make test"))
+WRITTEN = {root for line in LINES for root in _written(line)}
+CHAINS = _chains(list({_key(line): line for line in LINES}.values()))
+LONG_POLES = ("results-g1", "results")
+"""The chains that take minutes, run first: the G1 reproduction (467 s with the machine loaded,
+of a whole chain of 646 s in CI), then `make run` (133 s), measured with `JUMPGEN_DOC_TIMES`."""
+SWEEP_OUTPUTS = {
+    out
+    for line in LINES
+    if shlex.split(line)[1] == "sweep"
+    for out in _outputs(line.replace(" --dry-run", ""))
+}
+
+
+def _run_chain(chain: Chain, folder: Path) -> dict[str, Any]:
+    """Every line of `chain` run in order in a sandbox in `folder`: outcome by command key."""
+    sandbox = _sandbox(folder / "sandbox")
+    outcomes: dict[str, Any] = {}
+    for line in chain.lines:
         words = shlex.split(line)
-        if words[1] == "report" and words[2].rstrip("/") in sweep_outputs:
+        if words[1] == "report" and words[2].rstrip("/") in SWEEP_OUTPUTS:
             _one_point_sweep(sandbox, words[2])
         run = _run_view if words[1] == "view" else _run_in_process
         started = time.monotonic()
-        outcomes[_key(line)] = run(line, sandbox)
+        outcomes[_key(line)] = dataclasses.asdict(run(line, sandbox))
         if os.environ.get("JUMPGEN_DOC_TIMES"):  # where the time goes, for the benchmarks doc
             with open(os.environ["JUMPGEN_DOC_TIMES"], "a", encoding="utf-8") as log:
-                log.write(f"{time.monotonic() - started:7.1f} s  {line}\n")
-    yield DocRuns(sandbox, outcomes)
+                log.write(f"{time.monotonic() - started:7.1f} s  [{chain.name}]  {line}\n")
+    return outcomes
+
+
+@dataclass(frozen=True)
+class ChainRun:
+    """The sandbox a chain's commands ran in, and each one's outcome by command key."""
+
+    sandbox: Path
+    outcomes: dict[str, Outcome]
+
+
+class DocChains:
+    """The chains of this session, each run once (in whichever worker first needs it)."""
+
+    def __init__(self, tmp_path_factory: pytest.TempPathFactory) -> None:
+        self._factory = tmp_path_factory
+
+    def run(self, chain: Chain) -> ChainRun:
+        """`chain` run (or read, when another worker ran it)."""
+        folder, outcomes = computed_once(self._factory, chain.group, lambda f: _run_chain(chain, f))
+        return ChainRun(folder / "sandbox", {k: Outcome(**v) for k, v in outcomes.items()})
+
+    def of(self, folder: str) -> Chain:
+        """The chain that writes or reads `folder` (a first path component)."""
+        return next(c for c in CHAINS if folder in c.folders)
+
+    def outcome(self, line: str) -> Outcome:
+        """The outcome of documented command `line` (run in its chain, or on its own)."""
+        chain = _chain_of(line)
+        if chain is not None:
+            return self.run(chain).outcomes[_key(line)]
+        return self._view_across(line)
+
+    def _view_across(self, line: str) -> Outcome:
+        """A view of several chains' folders, in a sandbox linking to each chain's folder."""
+        sandbox = _sandbox(self._factory.mktemp("doc-view") / "sandbox")
+        for folder in sorted(_touched(line, WRITTEN)):
+            (sandbox / folder).symlink_to(self.run(self.of(folder)).sandbox / folder)
+        return _run_view(line, sandbox)
+
+
+@pytest.fixture(scope="session")
+def doc_chains(tmp_path_factory: pytest.TempPathFactory) -> DocChains:
+    """The documented commands' chains, each run on first use (see the module docstring)."""
+    return DocChains(tmp_path_factory)
+
+
+def _chain_of(line: str) -> Chain | None:
+    """The chain that runs documented command `line` (None: a view across chains)."""
+    return next((c for c in CHAINS if _key(line) in {_key(x) for x in c.lines}), None)
+
+
+def _group_of(command: DocCommand) -> Any:
+    """The xdist group of `command`'s test: its chain's, or last (a view across chains)."""
+    chain = _chain_of(_as_run(command))
+    if chain is not None:
+        return pytest.mark.xdist_group(chain.group)
+    if command.text == "make test":
+        return []  # not run: its file's group (conftest.py)
+    return [pytest.mark.xdist_group("doc-view-across"), pytest.mark.runs_last]
+
+
+def _long_poles_first(command: DocCommand) -> int:
+    chain = _chain_of(_as_run(command))
+    name = chain.name if chain is not None else ""
+    return LONG_POLES.index(name) if name in LONG_POLES else len(LONG_POLES)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("command", RUNS, ids=[c.id for c in RUNS])
-def test_documented_command_runs(command: DocCommand, doc_runs: DocRuns) -> None:
+@pytest.mark.parametrize(
+    "command",
+    [pytest.param(c, id=c.id, marks=_group_of(c)) for c in sorted(RUNS, key=_long_poles_first)],
+)
+def test_documented_command_runs(command: DocCommand, doc_chains: DocChains) -> None:
     if command.text == "make test":
         assert "make test" in (ROOT / ".ci" / "run").read_text(encoding="utf-8")
         return
-    outcome = doc_runs.outcomes[_key(_as_run(command))]
+    outcome = doc_chains.outcome(_as_run(command))
     assert outcome.code == 0, (
         f"{command.id}: `{command.text}` (run as `{outcome.command}`) exited "
         f"{outcome.code}:\n{outcome.stderr[-3000:]}"
@@ -419,14 +571,24 @@ QUOTED_TABLES = [
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "table", QUOTED_TABLES, ids=[f"{t.folder}-{t.method}" for t in QUOTED_TABLES]
+    "table",
+    [
+        pytest.param(
+            t,
+            id=f"{t.folder}-{t.method}",
+            marks=pytest.mark.xdist_group(
+                next(c for c in CHAINS if _root(t.folder) in c.folders).group
+            ),
+        )
+        for t in QUOTED_TABLES
+    ],
 )
-def test_docs_quote_the_run_they_name(table: QuotedTable, doc_runs: DocRuns) -> None:
+def test_docs_quote_the_run_they_name(table: QuotedTable, doc_chains: DocChains) -> None:
     """A table's numbers are the summary.json of the documented run it names."""
     text = (ROOT / table.doc).read_text(encoding="utf-8")
     assert table.anchor in text, f"{table.doc} no longer names {table.anchor}"
     after = text[text.index(table.anchor) :]
-    scenarios = table.scenarios(doc_runs.sandbox)
+    scenarios = table.scenarios(doc_chains.run(doc_chains.of(_root(table.folder))).sandbox)
     for label, cell in table.rows.items():
         row = re.search(rf"^\| {re.escape(label)} \|(.*)\|$", after, flags=re.M)
         assert row, f"{table.doc} has no row '{label}' after {table.anchor}"
