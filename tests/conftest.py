@@ -7,7 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from computed_once import computed_once
 from four_point_foot import write_four_point_robot
+from jumpgen.cli.main import main
 from jumpgen.robot import Robot, load_robot
 from unprivileged import shared_folder
 
@@ -34,6 +36,30 @@ def four_point_robot(tmp_path_factory: pytest.TempPathFactory) -> Robot:
 def any_robot(request: pytest.FixtureRequest, robot: Robot, compact_robot: Robot) -> Robot:
     """Each of the two robots in turn (for checks that must hold for any robot)."""
     return robot if request.param == "builtin" else compact_robot
+
+
+def _saved_run(tmp_path_factory: pytest.TempPathFactory, scenario: str) -> Path:
+    def run(folder: Path) -> dict[str, int]:
+        code = main(["run", "--scenario", scenario, "--no-report", "--out", str(folder / "res")])
+        assert code == 0
+        return {"code": code}
+
+    folder, _ = computed_once(tmp_path_factory, f"saved-run-{scenario}", run)
+    return folder / "res"
+
+
+@pytest.fixture(scope="session")
+def no_swing_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real ``jumpgen run --scenario no-swing --no-report`` folder (not calibrated), made
+    once per session for every xdist worker (`computed_once`): read it, or copy it to change it."""
+    return _saved_run(tmp_path_factory, "no-swing")
+
+
+@pytest.fixture(scope="session")
+def arm_swing_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real ``jumpgen run --scenario arm-swing --no-report`` folder (not calibrated), made
+    once per session for every xdist worker (`computed_once`): read it, or copy it to change it."""
+    return _saved_run(tmp_path_factory, "arm-swing")
 
 
 @pytest.fixture

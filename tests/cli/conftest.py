@@ -9,16 +9,14 @@ from pathlib import Path
 import pytest
 from badinput import COMPACT
 
-from jumpgen.cli.main import main
 from unprivileged import shared_folder
 
 
 @pytest.fixture(scope="session")
-def saved_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real `jumpgen run --scenario no-swing --no-report` results folder, made once."""
-    out = tmp_path_factory.mktemp("saved") / "res"
-    assert main(["run", "--scenario", "no-swing", "--no-report", "--out", str(out)]) == 0
-    return out
+def saved_run(no_swing_run: Path) -> Path:
+    """A real `jumpgen run --scenario no-swing --no-report` results folder, made once (copied
+    into each sandbox, never changed)."""
+    return no_swing_run
 
 
 @pytest.fixture(scope="session")

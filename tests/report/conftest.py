@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 
-from jumpgen.cli.main import main
 from jumpgen.report import write_report
 from jumpgen.robot import Robot
 from report.synthetic import write_results
@@ -36,11 +35,10 @@ def results_copy(results_dir: Path, tmp_path: Path) -> Path:
 
 
 @pytest.fixture(scope="session")
-def uncalibrated_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real `jumpgen run --scenario no-swing --no-report` (not calibrated), once per session."""
-    out = tmp_path_factory.mktemp("run") / "out"
-    assert main(["run", "--scenario", "no-swing", "--out", str(out), "--no-report"]) == 0
-    return out
+def uncalibrated_run(no_swing_run: Path) -> Path:
+    """A real `jumpgen run --scenario no-swing --no-report` (not calibrated), once per session
+    (read only)."""
+    return no_swing_run
 
 
 @pytest.fixture(scope="session")

@@ -198,10 +198,9 @@ class Browser:
 
 
 @pytest.fixture(scope="module")
-def saved(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("view") / "res"
-    assert main(["run", "--scenario", "arm-swing", "--no-report", "--out", str(out)]) == 0
-    return out
+def saved(arm_swing_run: Path) -> Path:
+    """A real `jumpgen run --scenario arm-swing --no-report` (the viewer only reads it)."""
+    return arm_swing_run
 
 
 @pytest.fixture(scope="module")

@@ -37,11 +37,10 @@ SCENARIO = "arm_swing"
 
 
 @pytest.fixture(scope="module")
-def saved(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real `jumpgen run --scenario arm-swing --no-report` results folder, made once."""
-    out = tmp_path_factory.mktemp("run") / "res"
-    assert main(["run", "--scenario", "arm-swing", "--no-report", "--out", str(out)]) == 0
-    return out
+def saved(arm_swing_run: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real `jumpgen run --scenario arm-swing --no-report` results folder, made once per
+    session; this module's own copy (its tests export into it)."""
+    return Path(shutil.copytree(arm_swing_run, tmp_path_factory.mktemp("run") / "res"))
 
 
 @pytest.fixture(scope="module")
