@@ -214,11 +214,11 @@ class StepQP:
         """Solve one step: see `solve_step`."""
         n_x, m_eq = len(regularisation), len(eq.b)
         sizes = [len(t.h) for t in tiers]
-        key = (n_x, sum(len(row.r) for row in rows), m_eq, sum(sizes))
+        tasks = tuple((len(row.r), row.cost) for row in rows)
+        key = (n_x, sum(d for d, _ in tasks), m_eq, sum(sizes))
         space = self._spaces.get(key)
         if space is None:
             space = self._spaces[key] = _workspace(*key)
-        tasks = tuple((len(row.r), row.cost) for row in rows)
         w = self._weights.get(tasks)
         if w is None:
             w = self._weights[tasks] = _row_weights(rows, len(space.r))

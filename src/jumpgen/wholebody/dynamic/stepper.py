@@ -220,21 +220,19 @@ class DynamicStepper:
         `HELD_APPROACH_S`: ``ṙ⁺ = J_n v + Δt (J_n q̈ + J̇_n v) ≤ (margin − r) / T``.
         """
         law, lay = self.s.contact, terms.layout
-        rows, bounds = [], []
-        if isinstance(law, SoftContactAcceleration):
-            for i, p in enumerate(terms.closed):
-                if t_s >= self._openings.get(p, -np.inf):
-                    continue  # opens only at the take-off, or already due to open
-                jac = terms.contact_jacobian[3 * i + 2]
-                room = law.parameters[p].margin_m - law.distance(terms, i)
-                row = np.zeros(lay.n_x)
-                row[lay.acc] = jac
-                rows.append(row)
-                rate = room / HELD_APPROACH_S - float(jac @ terms.v)
-                bounds.append(rate / self._dt - float(terms.contact_drift[3 * i + 2]))
-        if not rows:
+        # the closed points' indices (in ``terms.closed``) held down: not those opening only
+        # at the take-off or already due to open
+        held = [i for i, p in enumerate(terms.closed) if t_s < self._openings.get(p, -np.inf)]
+        if not held or not isinstance(law, SoftContactAcceleration):
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
-        return Constraint(np.array(rows), np.array(bounds))
+        z = 3 * np.array(held) + 2  # the points' height rows
+        jac = terms.contact_jacobian[z]
+        margin = np.array([law.parameters[terms.closed[i]].margin_m for i in held])
+        room = margin - np.array([law.distance(terms, i) for i in held])
+        G = np.zeros((len(held), lay.n_x))
+        G[:, lay.acc] = jac
+        rate = room / HELD_APPROACH_S - jac @ terms.v
+        return Constraint(G, rate / self._dt - terms.contact_drift[z])
 
     def solve(self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> _Step:
         """One step at sample ``k`` (ground tasks when ``closed``, else the flight's)."""

@@ -362,7 +362,7 @@ class SoftContactAcceleration:
         """Three rows per closed point: x and y (tangential law), z (normal law).
 
         The points' scalars (distance, impedance, regularisers) per point; the rows of all
-        points written at once (each row's ``J q̇`` its own dot product, as per point).
+        points written at once, their ``J q̇`` as one matrix product.
         """
         lay = terms.layout
         n, nv = lay.n_contacts, lay.nv
@@ -389,10 +389,11 @@ class SoftContactAcceleration:
         jac = A[:, :nv]
         np.add(centre, share * (lowest - centre), out=jac)
         jac[2::3] = centre[2::3]  # the centre's height moves as the lowest point's
+        rates = jac @ v  # every row's J q̇ in one product (x, y: the law's; z: the centre's)
         for i, par, dist, imp in laws:
-            b[3 * i] = -par.damping * float(jac[3 * i] @ v)
-            b[3 * i + 1] = -par.damping * float(jac[3 * i + 1] @ v)
-            b[3 * i + 2] = par.reference(dist, float(centre[3 * i + 2] @ v), imp)
+            b[3 * i] = -par.damping * float(rates[3 * i])
+            b[3 * i + 1] = -par.damping * float(rates[3 * i + 1])
+            b[3 * i + 2] = par.reference(dist, float(rates[3 * i + 2]), imp)
         for i in opened:
             A[3 * i : 3 * i + 3, :nv] = 0.0
             A[3 * i : 3 * i + 3, nv + 3 * i : nv + 3 * i + 3] = np.eye(3)
