@@ -44,6 +44,8 @@ class JointBraking:
         # the bounds' constants: b Δt, (b Δt)², 2 b
         self._bdt = self._b * dt_s
         self._bdt2, self._2b = self._bdt**2, 2 * self._b
+        # the same constants for both directions at once (toward the upper end, then the lower)
+        self._both = tuple(np.tile(c, 2) for c in (self._vmax, self._bdt, self._bdt2, self._2b))
         self._G: dict[int, np.ndarray] = {}
 
     def acceleration_bounds(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -55,11 +57,26 @@ class JointBraking:
         v_down = np.minimum(self._vmax, np.sqrt(bdt2 + b2 * room_down) - bdt)
         return (-v_down - v) / dt, (v_up - v) / dt
 
+    def row_bounds(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """``(upper, −lower)`` of `acceleration_bounds` stacked [rad/s²], (2n,).
+
+        Both directions in one pass: the room toward each end, the speed that can still
+        brake there, then ``(v_up − v) / Δt`` and ``(v_down + v) / Δt`` (the negated lower
+        bound, the same numbers).
+        """
+        vmax, bdt, bdt2, b2 = self._both
+        room = np.concatenate((self._hi - q, q - self._lo))
+        np.minimum(room, _ROOM_CAP_RAD, out=room)
+        np.maximum(room, 0.0, out=room)
+        speed = np.minimum(vmax, np.sqrt(bdt2 + b2 * room) - bdt)
+        return np.asarray((speed + np.concatenate((-v, v))) / self._dt)
+
     def compute_qp_inequalities(self, terms: StepTerms) -> Constraint:
         """``q̈_j ≤ upper_j`` and ``−q̈_j ≤ −lower_j`` per joint."""
         lay = terms.layout
-        lower, upper = self.acceleration_bounds(terms.q[BASE_NQ:], terms.v[BASE_NV:])
-        return Constraint(self._rows(lay.n_x), np.concatenate((upper, -lower)))
+        return Constraint(
+            self._rows(lay.n_x), self.row_bounds(terms.q[BASE_NQ:], terms.v[BASE_NV:])
+        )
 
     def _rows(self, n_x: int) -> np.ndarray:
         """The rows' matrix (the same at every step with ``n_x`` unknowns; built once)."""
