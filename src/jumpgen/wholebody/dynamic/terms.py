@@ -136,10 +136,6 @@ class StepTerms:
         return np.asarray(self.torque_map @ x + self.h[BASE_NV:])
 
 
-def _skew(r: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 class DynamicModel:
     """Evaluates `StepTerms` of one robot (its own Pinocchio data).
 
@@ -151,7 +147,7 @@ class DynamicModel:
         self.model = robot.pin_model
         self.data = self.model.createData()
         self.point_frames = tuple(robot.point_frame_ids)
-        self._offset_skew = _skew(np.array((0.0, 0.0, -robot.contact_radius_m)))
+        self._radius = robot.contact_radius_m
         # the strict lower triangle's flat indices and those of its mirror in the upper one
         lower = np.tril_indices(self.model.nv, -1)
         self._lower = np.ravel_multi_index(lower, (self.model.nv,) * 2)
@@ -185,7 +181,11 @@ class DynamicModel:
         # each closed point's 6-row Jacobian, (n_c, 6, nv), and its classical acceleration
         J = np.array([pin.getFrameJacobian(model, data, f, lwa) for f in frames]).reshape(-1, 6, nv)
         acc = [pin.getFrameClassicalAcceleration(model, data, f, lwa) for f in frames]
-        Jf = (J[:, :3] - self._offset_skew @ J[:, 3:]).reshape(-1, nv)
+        # the lowest point's rows J_c − [o]ₓ J_ω with o = (0, 0, −r): (x − r ω_y, y + r ω_x, z)
+        Jf = J[:, :3].copy()
+        Jf[:, 0] -= self._radius * J[:, 4]
+        Jf[:, 1] += self._radius * J[:, 3]
+        Jf = Jf.reshape(-1, nv)
         torque_map = np.empty((nv - BASE_NV, nv + len(Jf)))
         torque_map[:, :nv] = M[BASE_NV:]
         np.negative(Jf[:, BASE_NV:].T, out=torque_map[:, nv:])
