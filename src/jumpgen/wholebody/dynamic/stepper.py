@@ -227,8 +227,9 @@ class DynamicStepper:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         z = 3 * np.array(held) + 2  # the points' height rows
         jac = terms.contact_jacobian[z]
-        margin = np.array([law.parameters[terms.closed[i]].margin_m for i in held])
-        room = margin - np.array([law.distance(terms, i) for i in held])
+        room = np.array(
+            [law.parameters[terms.closed[i]].margin_m - law.distance(terms, i) for i in held]
+        )
         G = np.zeros((len(held), lay.n_x))
         G[:, lay.acc] = jac
         rate = room / HELD_APPROACH_S - jac @ terms.v

@@ -38,7 +38,8 @@ class CentreOfPressure:
         if lay.n_contacts == 0:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         x = terms.contact_position[:, 0]
-        rear, front = x.min(), x.max()
+        xs = x.tolist()  # a few points: Python's min and max, not two array reductions
+        rear, front = min(xs), max(xs)
         if front - rear <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         margin = self._margin * margin_share
