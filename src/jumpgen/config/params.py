@@ -411,6 +411,17 @@ class SimParams:
     kv_nms_per_rad: float = param(
         100.0, "servo damping of every joint", "N·m·s/rad", ge=0, le=10000.0
     )
+    servo_damping: str = param(
+        "auto",
+        "how the leg pitch servos' damping kv (v_ref - v) is applied: integrated by MuJoCo's "
+        "implicitfast step (implicit; the constraint solver's contact forces then assume an "
+        "acceleration the damped step does not take, and the feet do not carry the planned "
+        "load), from the velocity of each physics step (sampled; the contact forces follow "
+        "MuJoCo's soft law, which a dynamic plan carries), or sampled for a dynamic plan and "
+        "implicit for a kinematic one (auto); the other joints' damping stays implicit",
+        "-",
+        choices=("auto", "implicit", "sampled"),
+    )
     settle_s: float = param(0.5, "settling time on the floor before the motion", "s", ge=0, le=10.0)
     max_flight_s: float = param(
         1.0, "stop this long after take-off at the latest", "s", gt=0, le=5.0

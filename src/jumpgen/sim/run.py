@@ -20,16 +20,35 @@ from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
-from jumpgen.sim.setup import SimModel, build_sim_model
+from jumpgen.sim.setup import (
+    SimModel,
+    build_sim_model,
+    damping_control,
+    restore_implicit_damping,
+)
 from jumpgen.sim.stability import unstable
 from jumpgen.sim.status import SimStatus
-from jumpgen.vocabulary import PREPARATION_PHASES
+from jumpgen.vocabulary import PREPARATION_PHASES, Phase
 
 logger = logging.getLogger(__name__)
 BLOCK_SAMPLES = 50
 """Samples stepped between two evaluations of the status rules (`Monitor.scan`). The run
 then stops at the sample the rules name; the at most ``BLOCK_SAMPLES - 1`` samples stepped
 after it are dropped, so the result does not depend on this number."""
+
+
+def servo_damping_sampled(cfg: JumpgenConfig) -> bool:
+    """Whether the servos' damping is applied from each step's velocity (``sim.servo_damping``).
+
+    ``auto`` samples it for a dynamic plan: its contact forces are MuJoCo's soft law, which
+    the constraint solver states for the acceleration of the undamped mass matrix; with the
+    servo damping integrated implicitly the step does not take that acceleration, and the
+    feet do not carry the planned load (docs/simulation.md, "Servo damping").
+    """
+    mode = cfg.sim.servo_damping
+    if mode == "auto":
+        return cfg.wholebody.method == "dynamic"
+    return mode == "sampled"
 
 
 def initial_state(sm: SimModel, traj: ServoMotion) -> tuple[np.ndarray, np.ndarray]:
@@ -44,7 +63,10 @@ def initial_state(sm: SimModel, traj: ServoMotion) -> tuple[np.ndarray, np.ndarr
 def settle(sm: SimModel, data: mujoco.MjData, hold: np.ndarray, duration_s: float) -> None:
     """Step `duration_s` with the servos holding `hold`, base free on the floor."""
     data.ctrl[:] = hold
+    sampled = bool(sm.sampled_damping.any())
     for _ in range(round(duration_s / sm.timestep_s)):
+        if sampled:
+            data.ctrl[:] = damping_control(sm, hold, data.qvel)
         mujoco.mj_step(sm.model, data)
 
 
@@ -68,8 +90,12 @@ def _run_motion(
     stride: int,
     monitor: Monitor,
     push: Push | None,
+    implicit_from: int,
 ) -> Recorder:
     """Step through the motion, recording every `stride` steps, until the monitor stops.
+
+    The sampled servo damping (`damping_control`) is applied until step `implicit_from`,
+    MuJoCo's implicit one from there (`restore_implicit_damping`).
 
     A recorded step is split (``mj_step1``, record the state, the control, ``mj_step2``,
     record the forces), the others are one ``mj_step`` each (the same computation). Every
@@ -81,21 +107,25 @@ def _run_motion(
     k_on, k_off = _push_steps(push, dt)
     push_force = (0.0, 0.0, 0.0) if push is None else push.force_n
     xfrc = data.xfrc_applied[sm.root_body, :3]
-    ctrl_in = data.ctrl
+    ctrl_in, qvel = data.ctrl, data.qvel
+    sampled = bool(sm.sampled_damping.any())
     step, step1, step2 = mujoco.mj_step, mujoco.mj_step1, mujoco.mj_step2
     checked = 0
     for k in range(ctrl.shape[0]):
+        if k == implicit_from and sampled:
+            restore_implicit_damping(sm)
+            sampled = False
         if k == k_on:
             xfrc[:] = push_force
         elif k == k_off:
             xfrc[:] = 0.0
         if k % stride:
-            ctrl_in[:] = ctrl[k]
+            ctrl_in[:] = damping_control(sm, ctrl[k], qvel) if sampled else ctrl[k]
             step(m, data)
             continue
         step1(m, data)
         rec.record_state(k * dt)
-        ctrl_in[:] = ctrl[k]
+        ctrl_in[:] = damping_control(sm, ctrl[k], qvel) if sampled else ctrl[k]
         step2(m, data)
         rec.record_forces()
         if rec.n - checked == BLOCK_SAMPLES:
@@ -169,7 +199,7 @@ def simulate(
     """
     wall0 = time.perf_counter()
     p: SimParams = cfg.sim
-    sm = build_sim_model(robot, p)
+    sm = build_sim_model(robot, p, servo_damping_sampled(cfg))
     data = mujoco.MjData(sm.model)
     qpos0, hold = initial_state(sm, traj)
     data.qpos[:] = qpos0
@@ -185,13 +215,20 @@ def simulate(
         rec = Recorder(sm, data, 1)
     else:
         data.time = 0.0
-        rec = _run_motion(sm, data, ctrl, stride, monitor, push)
+        implicit_from = round(_flight_start_s(traj) / sm.timestep_s)
+        rec = _run_motion(sm, data, ctrl, stride, monitor, push, implicit_from)
     return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
 
 
 def jumping(phases: np.ndarray) -> np.ndarray:
     """Per sample: whether its phase is part of the jump (not a preparation: stand, shift)."""
     return ~np.isin(np.asarray(phases).astype(str), [str(p) for p in PREPARATION_PHASES])
+
+
+def _flight_start_s(traj: ServoMotion) -> float:
+    """Motion time of the plan's take-off: its first flight sample (the end if none)."""
+    flight = np.nonzero(np.asarray(traj.phase).astype(str) == str(Phase.FLIGHT))[0]
+    return float(traj.t[flight[0] if flight.size else -1] - traj.t[0])
 
 
 def _jump_start_s(traj: ServoMotion) -> float:
