@@ -14,17 +14,19 @@ from jumpgen.sim.run import servo_damping_sampled
 from jumpgen.sim.setup import build_sim_model, damping_control, restore_implicit_damping
 
 
-def _with(method: str, mode: str):  # type: ignore[no-untyped-def]
+def _with(method: str, mode: str, contact: str = "soft"):  # type: ignore[no-untyped-def]
     cfg = default_config()
     return dataclasses.replace(
         cfg,
         wholebody=dataclasses.replace(cfg.wholebody, method=method),
+        dynamic=dataclasses.replace(cfg.dynamic, contact_model=contact),
         sim=dataclasses.replace(cfg.sim, servo_damping=mode),
     )
 
 
-def test_auto_samples_the_damping_for_a_dynamic_plan_only() -> None:
+def test_auto_samples_the_damping_for_a_soft_dynamic_plan_only() -> None:
     assert servo_damping_sampled(_with("dynamic", "auto"))
+    assert not servo_damping_sampled(_with("dynamic", "auto", "rigid"))
     assert not servo_damping_sampled(_with("kinematic", "auto"))
     assert servo_damping_sampled(_with("kinematic", "sampled"))
     assert not servo_damping_sampled(_with("dynamic", "implicit"))

@@ -417,8 +417,8 @@ class SimParams:
         "implicitfast step (implicit; the constraint solver's contact forces then assume an "
         "acceleration the damped step does not take, and the feet do not carry the planned "
         "load), from the velocity of each physics step (sampled; the contact forces follow "
-        "MuJoCo's soft law, which a dynamic plan carries), or sampled for a dynamic plan and "
-        "implicit for a kinematic one (auto); the other joints' damping stays implicit",
+        "MuJoCo's soft law, which a dynamic plan carries), or sampled for a dynamic plan with "
+        "soft contacts and implicit otherwise (auto); the other joints' damping stays implicit",
         "-",
         choices=("auto", "implicit", "sampled"),
     )

@@ -40,14 +40,15 @@ after it are dropped, so the result does not depend on this number."""
 def servo_damping_sampled(cfg: JumpgenConfig) -> bool:
     """Whether the servos' damping is applied from each step's velocity (``sim.servo_damping``).
 
-    ``auto`` samples it for a dynamic plan: its contact forces are MuJoCo's soft law, which
-    the constraint solver states for the acceleration of the undamped mass matrix; with the
-    servo damping integrated implicitly the step does not take that acceleration, and the
-    feet do not carry the planned load (docs/simulation.md, "Servo damping").
+    ``auto`` samples it for a dynamic plan with soft contacts: its contact forces are MuJoCo's
+    soft law, which the constraint solver states for the acceleration of the undamped mass
+    matrix; with the servo damping integrated implicitly the step does not take that
+    acceleration, and the feet do not carry the planned load (docs/simulation.md, "Servo
+    damping"). A kinematic or rigid-contact plan carries no such law: implicit.
     """
     mode = cfg.sim.servo_damping
     if mode == "auto":
-        return cfg.wholebody.method == "dynamic"
+        return cfg.wholebody.method == "dynamic" and cfg.dynamic.contact_model == "soft"
     return mode == "sampled"
 
 

@@ -30,6 +30,7 @@ from jumpgen.sim.run import simulate
 from jumpgen.wholebody.dynamic.constraints.soft_contact import SoftContactAcceleration
 from jumpgen.wholebody.dynamic.setup import contact_rows
 from jumpgen.wholebody.dynamic.terms import DynamicModel
+from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY
 
 TOL = 1e-9
 
@@ -139,6 +140,28 @@ def test_soft_plan_tracks(soft_run: ScenarioRun) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the toes bounce after the heel-off in MuJoCo (−6.2 %)")
 def test_soft_plan_takeoff_velocity_within_five_percent(soft_run: ScenarioRun) -> None:
+    """With the leg servos' damping sampled (`sim.servo_damping`) the toes no longer bounce."""
     assert abs(scenario_tracking(soft_run).takeoff_velocity_error) <= 0.05
+
+
+@pytest.mark.slow
+def test_the_simulated_feet_carry_the_planned_load(robot: Robot, soft_run: ScenarioRun) -> None:
+    """Per contact point, MuJoCo's normal force follows the plan's up to 5 ms before take-off.
+
+    With the damping integrated implicitly (``sim.servo_damping = "implicit"``) the heels
+    unloaded and the toes hopped (largest errors 90 and 647 N at the calibrated stroke,
+    docs/simulation.md "Servo damping"); sampled they stay within 20–36 N.
+    """
+    traj, table = soft_run.planned.trajectory, soft_run.sim.table
+    planned = traj.extras[PLAN_FORCES_KEY][:, :, 2]
+    t_plan = traj.t - traj.t[0]
+    window = (t_plan >= 0.5) & (t_plan <= traj.takeoff_time_s - traj.t[0] - 0.005)
+    rows = np.searchsorted(table["t"], t_plan[window] - 1e-9)
+    tiptoe = np.asarray(traj.phase)[window].astype(str) == "tiptoe"
+    assert tiptoe.sum() > 50
+    for k, point in enumerate(robot.foot.points):
+        simulated = table[f"grf:{point.site}_z"][rows]
+        assert np.abs(simulated - planned[window, k]).max() < 50.0, point.site
+        if robot.foot.stays_on_tiptoe[k]:
+            assert simulated[tiptoe].min() > 100.0, point.site  # no hop on the tiptoe
