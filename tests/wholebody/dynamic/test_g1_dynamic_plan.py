@@ -8,32 +8,24 @@ in flight) and its ankle pitch reached 0.581 rad against its 0.524 rad limit on 
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from jumpgen.config import load_config
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import Scenario
-from jumpgen.robot import Robot, load_robot
+from jumpgen.robot import Robot
 from jumpgen.vocabulary import Phase
 
+from .conftest import g1_dynamic_config
+
 pytestmark = pytest.mark.slow
-ROOT = Path(__file__).parents[3]
-
-
-@pytest.fixture(scope="module")
-def g1() -> Robot:
-    return load_robot(ROOT / "robots" / "g1" / "robot.toml")
 
 
 @pytest.fixture(scope="module")
 def g1_plan(g1: Robot) -> PlannedJump:
-    cfg = load_config(ROOT / "configs" / "g1.toml")
-    cfg = dataclasses.replace(cfg, wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"))
-    return plan_jump(g1, cfg, Scenario.ARM_SWING)
+    return plan_jump(g1, g1_dynamic_config(), Scenario.ARM_SWING)
 
 
 def test_the_g1_arm_swing_plan_is_feasible_by_its_own_checks(g1_plan: PlannedJump) -> None:
@@ -45,12 +37,8 @@ def test_the_g1_arm_swing_plan_is_feasible_by_its_own_checks(g1_plan: PlannedJum
 def g1_rigid_plan(g1: Robot) -> PlannedJump:
     """The rigid-contact plan: its ankle is driven to its range on the tiptoe (the soft one's
     push ends at the tiptoe start, before the ankle gets there)."""
-    cfg = load_config(ROOT / "configs" / "g1.toml")
-    cfg = dataclasses.replace(
-        cfg,
-        wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"),
-        dynamic=dataclasses.replace(cfg.dynamic, contact_model="rigid"),
-    )
+    cfg = g1_dynamic_config()
+    cfg = dataclasses.replace(cfg, dynamic=dataclasses.replace(cfg.dynamic, contact_model="rigid"))
     return plan_jump(g1, cfg, Scenario.ARM_SWING)
 
 

@@ -19,35 +19,27 @@ only the verification's step differs.
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import pytest
 
-from jumpgen.config import JumpgenConfig, load_config
 from jumpgen.experiments.scenario_run import ScenarioRun, run_scenario, scenario_tracking
 from jumpgen.planning.scenarios import Scenario
-from jumpgen.robot import load_robot
+from jumpgen.robot import Robot
 from jumpgen.sim.run import simulate
 from jumpgen.sim.tracking import Tracking
 
+from .conftest import g1_dynamic_config
+
 pytestmark = pytest.mark.slow
-ROOT = Path(__file__).parents[3]
-
-
-def _config() -> JumpgenConfig:
-    cfg = load_config(ROOT / "configs" / "g1.toml")
-    return dataclasses.replace(cfg, wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"))
 
 
 @pytest.fixture(scope="module")
-def fine() -> ScenarioRun:
-    return run_scenario(
-        load_robot(ROOT / "robots" / "g1" / "robot.toml"), _config(), Scenario.NO_SWING
-    )
+def fine(g1: Robot) -> ScenarioRun:
+    return run_scenario(g1, g1_dynamic_config(), Scenario.NO_SWING)
 
 
 def test_the_g1_config_names_the_fine_step() -> None:
-    assert _config().sim.timestep_s == pytest.approx(5e-5)
+    assert g1_dynamic_config().sim.timestep_s == pytest.approx(5e-5)
 
 
 def test_at_the_fine_step_the_g1_ground_phase_tracks_its_plan(fine: ScenarioRun) -> None:
@@ -59,25 +51,26 @@ def test_at_the_fine_step_the_g1_ground_phase_tracks_its_plan(fine: ScenarioRun)
     assert track.saturation_share < 0.01, track.to_dict()  # the issue's 1 %
 
 
-def _at_step(fine: ScenarioRun, timestep_s: float) -> Tracking:
+def _at_step(fine: ScenarioRun, g1: Robot, timestep_s: float) -> Tracking:
     """The tracking of the same plan simulated at ``timestep_s``."""
     cfg = fine.cfg
     step_cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, timestep_s=timestep_s))
-    robot = load_robot(ROOT / "robots" / "g1" / "robot.toml")
     torques = fine.planned.dynamics.joint_torques_nm
-    sim = simulate(robot, fine.planned.trajectory, step_cfg, feedforward_nm=torques)
+    sim = simulate(g1, fine.planned.trajectory, step_cfg, feedforward_nm=torques)
     return scenario_tracking(dataclasses.replace(fine, cfg=step_cfg, sim=sim))
 
 
-def test_at_the_former_step_the_same_plan_saturates_the_ankle_servo(fine: ScenarioRun) -> None:
-    track = _at_step(fine, 1e-4)
+def test_at_the_former_step_the_same_plan_saturates_the_ankle_servo(
+    fine: ScenarioRun, g1: Robot
+) -> None:
+    track = _at_step(fine, g1, 1e-4)
     assert track.saturation_joint.endswith("ankle_pitch_joint"), track.to_dict()
     assert track.saturation_share > 0.005, track.to_dict()
     assert abs(track.takeoff_time_error_s) <= 0.010, track.to_dict()  # it still jumps
 
 
 def test_at_the_default_step_the_same_plan_leaves_the_floor_in_the_com_shift(
-    fine: ScenarioRun,
+    fine: ScenarioRun, g1: Robot
 ) -> None:
-    track = _at_step(fine, 5e-4)
+    track = _at_step(fine, g1, 5e-4)
     assert track.takeoff_time_error_s < -0.5, track.to_dict()  # off the floor at 0.9 s

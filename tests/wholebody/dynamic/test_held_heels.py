@@ -10,39 +10,25 @@ before the plan at 0.059186 m (1.790 s), its simulated knee peak 128 W against 2
 
 from __future__ import annotations
 
-import dataclasses
-from pathlib import Path
-
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from jumpgen.config import load_config
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import Scenario
-from jumpgen.robot import Robot, load_robot
+from jumpgen.robot import Robot
 from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY
 
+from .conftest import g1_dynamic_config
+
 pytestmark = pytest.mark.slow
-ROOT = Path(__file__).parents[3]
 STROKE_M = 0.059165
 """The stroke at which main's G1 Arm Swing plan took off at the tiptoe start [m]."""
 
 
 @pytest.fixture(scope="module")
-def g1() -> Robot:
-    return load_robot(ROOT / "robots" / "g1" / "robot.toml")
-
-
-@pytest.fixture(scope="module")
 def plan(g1: Robot) -> PlannedJump:
-    cfg = load_config(ROOT / "configs" / "g1.toml")
-    cfg = dataclasses.replace(
-        cfg,
-        wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"),
-        slip=dataclasses.replace(cfg.slip, stroke_amplitude_m=STROKE_M),
-    )
-    return plan_jump(g1, cfg, Scenario.ARM_SWING)
+    return plan_jump(g1, g1_dynamic_config(STROKE_M), Scenario.ARM_SWING)
 
 
 def test_the_push_goes_on_past_the_tiptoe_start(plan: PlannedJump) -> None:
