@@ -251,8 +251,10 @@ def _trend(s: _State, near: float) -> tuple[float, float]:
     slope = sum((u - mx) * (v - my) for u, v in zip(lx, ly, strict=True)) / sxx
     if slope <= 0.0:
         return near, 0.0
-    root = math.exp(mx + (math.log(s.target) - my) / slope)
-    return min(max(root, near - window), near + window), slope
+    # clamped in the log domain: a nearly flat fit puts the root out of float range
+    log_root = mx + (math.log(s.target) - my) / slope
+    lo, hi = math.log(max(near - window, 1e-300)), math.log(near + window)
+    return math.exp(min(max(log_root, lo), hi)), slope
 
 
 def _nudge(s: _State, slope: float) -> float | None:
