@@ -108,7 +108,7 @@ def test_a_flat_curve_is_a_plateau_after_three_evaluations() -> None:
 
 @settings(max_examples=100, deadline=None)
 @given(start=starts, step_at=roots, low=st.floats(50.0, 300.0), high=st.floats(420.0, 2000.0))
-@example(start=0.0625, step_at=0.046875, low=237.5, high=1411.0)  # a near-flat trend: exp overflowed
+@example(start=0.0625, step_at=0.046875, low=237.5, high=1411.0)  # a near-flat trend
 def test_a_knee_peak_that_jumps_over_the_target_is_found_as_a_jump(
     start: float, step_at: float, low: float, high: float
 ) -> None:
