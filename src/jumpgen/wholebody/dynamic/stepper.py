@@ -4,8 +4,10 @@ From the stance at rest, every ``1 / wholebody.rate_hz``: the closed contact poi
 of the phase plan's segment (none after the take-off), the tasks get their targets, the QP
 (`qp.StepQP`) gives ``x = [q̈, f]``, and ``v ← v + q̈ Δt``, ``q ← q ⊕ v Δt``
 (`pin.integrate`). Take-off is the first step after the lowest point whose vertical contact
-forces sum to at most ``dynamic.takeoff_force_n`` (that step is solved again without
-contacts), or the planned take-off when the contacts still push. With MuJoCo's soft law, a
+forces sum to at most ``dynamic.takeoff_force_n``, or where one of the points the phase plan
+keeps down to the take-off (a toe) carries no more than that (one foot has left the floor;
+`DynamicStepper.foot_off`); that step is solved again without contacts. Else it is the
+planned take-off, the contacts still pushing. With MuJoCo's soft law, a
 closed point that the phase plan opens later on the ground (a heel before the tiptoe start) is
 held on the floor until then (`DynamicStepper._held_down`). The flight (the same QP
 without contacts: the equation of motion conserves the momentum) returns the joints to the
@@ -157,6 +159,17 @@ class DynamicStepper:
                 if p not in points[s + 1]:
                     out.setdefault(p, segs[s + 1].t_start_s)
         return out
+
+    def foot_off(self, closed: tuple[int, ...], fz_n: np.ndarray, threshold_n: float) -> bool:
+        """Whether a closed point the phase plan keeps down to the take-off carries no force.
+
+        Such a point (a toe on the tiptoe) unloaded to ``threshold_n`` [N] or below while the
+        others still push means one foot has left the floor: the plan would push on with the
+        other foot alone, its leg's torques doubled for the steps left to the take-off.
+        """
+        return any(
+            p not in self._openings and float(fz_n[i]) <= threshold_n for i, p in enumerate(closed)
+        )
 
     def closed_at(self, k: int) -> tuple[int, ...]:
         """The robot's contact points (indices) the phase plan closes at reference sample ``k``."""
@@ -421,7 +434,8 @@ def integrate(
 
     The ground steps are those before the planned take-off (the last reference sample) while
     the contacts push: after the lowest point, a step whose vertical forces sum to at most
-    ``dynamic.takeoff_force_n``, or whose limits cannot all hold with the contacts closed (a
+    ``dynamic.takeoff_force_n``, or where a toe carries at most that while the other pushes
+    (`DynamicStepper.foot_off`), or whose limits cannot all hold with the contacts closed (a
     tier made soft: the legs at their full reach, a joint at its range that no floor force
     can stop), is the take-off, solved again without contacts. The flight lasts
     ``wholebody.flight_duration_s`` after the take-off, its power caps and foot clearance set
@@ -442,9 +456,11 @@ def integrate(
             _set_flight_targets(setup, rec)
         step = stepper.solve(k, q, v, closed)
         if closed and k * dt >= plan.t_lowest:
-            f_z = float(np.sum(step.x[step.terms.layout.forces][2::3]))
+            point_fz = step.x[step.terms.layout.forces][2::3]
+            f_z = float(np.sum(point_fz))
             held = step.tiers == TIERS_GROUND
-            if f_z <= cfg.dynamic.takeoff_force_n or not held:  # take off here
+            one_foot = stepper.foot_off(closed, point_fz, cfg.dynamic.takeoff_force_n)
+            if f_z <= cfg.dynamic.takeoff_force_n or not held or one_foot:  # take off here
                 takeoff = k
                 _set_flight_targets(setup, rec)
                 step = stepper.solve(k, q, v, ())
