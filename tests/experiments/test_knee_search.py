@@ -168,3 +168,24 @@ def test_a_scattered_knee_peak_is_reached_beside_its_steps(scatter: float, share
         if o.stop is not Stop.REACHED and o.chosen is not None:
             best = min(abs(p.knee_w - TARGET_W) for p in o.probes if p.ok)
             assert abs(o.chosen.knee_w - TARGET_W) == best  # the closest run is kept
+
+
+def test_a_window_of_failures_below_the_crossing_is_looked_past() -> None:
+    """The G1 No Swing's case: values fail in a window, the knee peak crosses the target past it.
+
+    The search's own order on the G1 (0.05, 0.0615, 0.0692 over the target, 0.0639, then the
+    window 0.0649-0.0658) closed in on the window's near edge and stopped `limit`; a success
+    above the target beyond the window means the window does not bound the search there.
+    """
+
+    def curve(x: float) -> float | None:  # scaled to TARGET_W from the G1's 222 W
+        if 0.0645 < x < 0.0660:
+            return None  # e.g. a joint leaves its range
+        if x <= 0.0645:
+            return TARGET_W * 120.0 / 222.0 * (x / 0.05) ** 1.9  # 177 of 222 W at 0.0615
+        return TARGET_W * (x / 0.0672) ** 15.8  # 353 of 222 W at 0.0692
+
+    out = _search(curve, 0.05)
+    assert out.stop is Stop.REACHED, out
+    assert out.chosen is not None and out.chosen.value > 0.0660
+    assert abs(out.chosen.knee_w - TARGET_W) <= TOL_W

@@ -27,7 +27,10 @@ highest feasible knee peak and the reason:
    window of five `SCATTER_SHARE` is (`Stop.JUMP`); `SearchOutcome.steps` lists the steps.
 2. A failed evaluation (no plan, no jump, a plan over a limit) bounds the search on its side:
    the next value is half-way between it and the nearest success. When the two are closer
-   than `MIN_STEP_SHARE` of the bracket, the limit binds (`Stop.LIMIT`).
+   than `MIN_STEP_SHARE` of the bracket, the limit binds (`Stop.LIMIT`), unless a success
+   above the target lies past the failures: the failures are then a window, and the search
+   goes on between the window's far edge and that success (half-way, until they too are
+   closer than `MIN_STEP_SHARE`).
 3. Plateau (`Stop.PLATEAU`): the three largest successful values below the target, whose knee
    peak rises between each two less than `PLATEAU_ELASTICITY` times as fast (relative) as the
    parameter, or falls. After the first such flat pair, the next value is the bracket's end
@@ -324,9 +327,14 @@ def _next_value(s: _State) -> float | Stop:
             return _illinois(s, a, b)
         # the failures split the bracket: close in on the success nearest to one from its side
         f = failed[0] if a is below else failed[-1]
-        if abs(f.value - below.value) < step:
+        if abs(f.value - below.value) >= step:
+            return 0.5 * (f.value + below.value)
+        # closed there; the success above the target lies past the failures' window: the
+        # crossing may lie between the window and it
+        g = failed[-1] if a is below else failed[0]
+        if abs(above.value - g.value) < step:
             return Stop.LIMIT
-        return 0.5 * (f.value + below.value)
+        return 0.5 * (g.value + above.value)
     if below is None and above is None:
         return _untried_grid_point(s)
     rising = below is not None
