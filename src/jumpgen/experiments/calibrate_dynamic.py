@@ -152,8 +152,9 @@ def _binding(
         return "none found; " + _scatter(outcome)
     if outcome.stop is Stop.JUMP:
         return _jump(outcome, target)
-    if outcome.stop is Stop.BUDGET:  # no limit: where the search was closing in
-        return "none found; " + _jump(outcome, target, "rises", "the budget spent in between")
+    if outcome.stop is Stop.BUDGET:  # where the search was closing in
+        gap = _jump(outcome, target, "rises", "the budget spent in between")
+        return gap if any(not p.ok for p in outcome.probes) else "none found; " + gap
     if outcome.stop is Stop.BRACKET:
         return f"the calibration bracket [{bracket[0]:g}, {bracket[1]:g}]"
     return ""
@@ -175,9 +176,16 @@ def _jump(
     if not pairs:
         return f"the knee peak {verb} across the target (not bracketed)"
     a, b = min(pairs, key=lambda ab: ab[1].value - ab[0].value)
+    failed = [p for p in outcome.probes if not p.ok and a.value < p.value < b.value]
+    window = (
+        f"; between them {len(failed)} values fail, {failed[0].value:.5g} to "
+        f"{failed[-1].value:.5g} ({failed[0].failure})"
+        if failed
+        else ""
+    )
     return (
         f"the knee peak {verb} from {a.knee_w:.0f} W at {a.value:.5g} to {b.knee_w:.0f} W at "
-        f"{b.value:.5g} ({why})"
+        f"{b.value:.5g} ({why}){window}"
     )
 
 
