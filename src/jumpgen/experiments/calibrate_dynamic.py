@@ -154,10 +154,30 @@ def _binding(
         return _jump(outcome, target)
     if outcome.stop is Stop.BUDGET:  # where the search was closing in
         gap = _jump(outcome, target, "rises", "the budget spent in between")
-        return gap if any(not p.ok for p in outcome.probes) else "none found; " + gap
+        pair = _narrowest_crossing(outcome, target)
+        return gap if pair and _failed_between(outcome, *pair) else "none found; " + gap
     if outcome.stop is Stop.BRACKET:
         return f"the calibration bracket [{bracket[0]:g}, {bracket[1]:g}]"
     return ""
+
+
+def _narrowest_crossing(outcome: SearchOutcome, target: float) -> tuple[Probe, Probe] | None:
+    """The neighbouring successes across the target closest to each other (None: no crossing)."""
+    good = sorted((p for p in outcome.probes if p.ok), key=lambda p: p.value)
+    pairs = [
+        (a, b)
+        for a, b in itertools.pairwise(good)
+        if (a.knee_w - target) * (b.knee_w - target) <= 0.0
+    ]
+    return min(pairs, key=lambda ab: ab[1].value - ab[0].value) if pairs else None
+
+
+def _failed_between(outcome: SearchOutcome, a: Probe, b: Probe) -> list[Probe]:
+    """The failed evaluations between two values, by value."""
+    return sorted(
+        (p for p in outcome.probes if not p.ok and a.value < p.value < b.value),
+        key=lambda p: p.value,
+    )
 
 
 def _jump(
@@ -167,16 +187,11 @@ def _jump(
     why: str = "no value in between within the tolerance",
 ) -> str:
     """The narrowest pair of successes across the target, as a sentence."""
-    good = sorted((p for p in outcome.probes if p.ok), key=lambda p: p.value)
-    pairs = [
-        (a, b)
-        for a, b in itertools.pairwise(good)
-        if (a.knee_w - target) * (b.knee_w - target) <= 0.0
-    ]
-    if not pairs:
+    pair = _narrowest_crossing(outcome, target)
+    if pair is None:
         return f"the knee peak {verb} across the target (not bracketed)"
-    a, b = min(pairs, key=lambda ab: ab[1].value - ab[0].value)
-    failed = [p for p in outcome.probes if not p.ok and a.value < p.value < b.value]
+    a, b = pair
+    failed = _failed_between(outcome, a, b)
     window = (
         f"; between them {len(failed)} values fail, {failed[0].value:.5g} to "
         f"{failed[-1].value:.5g} ({failed[0].failure})"
