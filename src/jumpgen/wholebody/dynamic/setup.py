@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ from jumpgen.wholebody.dynamic.constraints import (
     JointBraking,
     TorqueLimit,
 )
+from jumpgen.wholebody.dynamic.constraints.joint_braking import BrakingOfContacts
 from jumpgen.wholebody.dynamic.constraints.soft_contact import (
     SoftContactAcceleration,
     contact_parameters,
@@ -124,8 +126,12 @@ class DynamicSetup:
         )
 
 
+PINV_RCOND = 1e-10
+"""Relative cut-off of the closed points' inverse inertia (their Jacobian rows are dependent)."""
+
+
 def braking_accelerations(robot: Robot, cfg: JumpgenConfig, q0: np.ndarray) -> np.ndarray:
-    """Per joint, the braking acceleration ``b`` of `JointBraking` [rad/s²].
+    """Per joint, the braking acceleration ``b`` of `JointBraking` in flight [rad/s²].
 
     ``dynamic.braking_rad_s2`` when set, else ``dynamic.braking_torque_share`` of the joint's
     torque limit over its diagonal mass-matrix entry at the stance.
@@ -135,6 +141,58 @@ def braking_accelerations(robot: Robot, cfg: JumpgenConfig, q0: np.ndarray) -> n
     M = pin.crba(robot.pin_model, robot.pin_model.createData(), q0)
     inertia = np.diag(M)[BASE_NV:]
     return np.asarray(cfg.dynamic.braking_torque_share * robot.torque_limits_nm / inertia)
+
+
+def closed_chain_inverse_inertia(robot: Robot, q: np.ndarray, closed: Sequence[int]) -> np.ndarray:
+    """Per joint, its acceleration per unit torque with the points ``closed`` held [1/(kg·m²)].
+
+    The diagonal of the contact-consistent inverse inertia ``M⁻¹ − M⁻¹Jcᵀ(Jc M⁻¹ Jcᵀ)⁺Jc M⁻¹``
+    (``Jc``: the closed points' linear Jacobians): the joint driven alone, every other joint
+    free, the floor holding the points. With both feet flat this is the body turning over the
+    ankle, not the foot turning under it.
+    """
+    model = robot.pin_model
+    data = model.createData()
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    M_inv = np.linalg.inv(M)
+    if not closed:
+        return np.asarray(np.diag(M_inv)[BASE_NV:])
+    frames = [robot.point_frame_ids[p] for p in closed]
+    Jc = np.vstack(
+        [pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in frames]
+    )
+    MJ = M_inv @ Jc.T
+    P = M_inv - MJ @ np.linalg.pinv(Jc @ MJ, rcond=PINV_RCOND) @ MJ.T
+    return np.asarray(np.diag(P)[BASE_NV:])
+
+
+def ground_braking(
+    robot: Robot, cfg: JumpgenConfig, q0: np.ndarray, own_rad_s2: np.ndarray, raised: np.ndarray
+) -> BrakingOfContacts | None:
+    """``b`` per set of closed points on the ground, for `JointBraking` (None: a fixed ``b``).
+
+    While a point the tiptoe raises is closed (a heel down), a joint brakes at most
+    ``dynamic.braking_torque_share`` of its torque limit times its closed-chain inverse
+    inertia (`closed_chain_inverse_inertia` at the stance ``q0``), and never more than its
+    own ``b``: with a flat foot the ankle's own ``b`` (its foot's inertia) is 100-200 times
+    what its torque can do to the body, and the braking came too late (the G1's ankles left
+    their range in the sinking). On the tiptoe only (heels open) and in flight the own ``b``
+    holds: there the contact can open (the take-off), and the foot brakes alone.
+    """
+    if cfg.dynamic.braking_rad_s2 > 0.0:
+        return None
+    share = cfg.dynamic.braking_torque_share * robot.torque_limits_nm
+
+    def braking(closed: tuple[int, ...]) -> np.ndarray:
+        if not any(raised[p] for p in closed):
+            return own_rad_s2
+        chain = share * closed_chain_inverse_inertia(robot, q0, closed)
+        return np.asarray(np.minimum(own_rad_s2, chain))
+
+    return braking
 
 
 def contact_rows(robot: Robot, cfg: JumpgenConfig) -> ContactAcceleration | SoftContactAcceleration:
@@ -256,6 +314,8 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
     contact = contact_rows(robot, cfg)
     if isinstance(contact, SoftContactAcceleration):
         q0 = settled_stance(robot, q0, contact)
+    own_braking = braking_accelerations(robot, cfg, q0)
+    raised = ~robot.foot.stays_on_tiptoe
     return DynamicSetup(
         model=DynamicModel(robot),
         q0=q0,
@@ -273,8 +333,9 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
         braking=JointBraking(
             robot.joint_ranges_rad,
             robot.velocity_limits_rad_s,
-            braking_accelerations(robot, cfg, q0),
+            own_braking,
             dt,
+            ground_braking(robot, cfg, q0, own_braking, raised),
         ),
         com=ComAccelerationTask(dyn.com_weight, dyn.com_frequency_rad_s),
         momentum=MomentumRateTask(max(dyn.momentum_weight, 1e-12), dyn.momentum_gain_1_s),
@@ -325,5 +386,5 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
         force_regularisation=dyn.force_regularisation,
         mirror_pairs=tuple(pairs),
         point_names=tuple(p.name for p in robot.foot.points),
-        raised=~robot.foot.stays_on_tiptoe,
+        raised=raised,
     )
