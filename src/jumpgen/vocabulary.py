@@ -88,7 +88,8 @@ class ViolationKind(StrEnum):
     ``pull``: a negative vertical ground force; ``cop``: the centre of pressure outside its
     support; ``friction``: a contact wrench error; ``torque``: a joint torque beyond its limit;
     ``flight_power``: a joint's flight power above its ground-phase peak; ``clearance``: a
-    foot contact point below its take-off height in flight.
+    foot contact point below its take-off height in flight; ``range``: a joint outside its
+    range; ``velocity``: a joint rate beyond its velocity limit.
     """
 
     PULL = "pull"
@@ -97,6 +98,8 @@ class ViolationKind(StrEnum):
     TORQUE = "torque"
     FLIGHT_POWER = "flight_power"
     CLEARANCE = "clearance"
+    RANGE = "range"
+    VELOCITY = "velocity"
 
     @property
     def unit(self) -> str:
@@ -112,6 +115,8 @@ VIOLATION_UNITS: Mapping[ViolationKind, str] = MappingProxyType(
         ViolationKind.TORQUE: "N·m",
         ViolationKind.FLIGHT_POWER: "W",
         ViolationKind.CLEARANCE: "m",
+        ViolationKind.RANGE: "rad",
+        ViolationKind.VELOCITY: "rad/s",
     }
 )
 """The unit of each violation kind's ``worst`` and ``limit`` (plan.json ``dynamics``)."""

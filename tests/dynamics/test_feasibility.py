@@ -177,3 +177,52 @@ def test_the_plans_violations_are_typed_and_saved_as_plain_strings(
         saved = v.to_dict()
         assert type(saved["kind"]) is str and saved["kind"] == v.kind.value
         assert list(saved) == ["kind", "where", "time_s", "duration_s", "worst", "limit"]
+
+
+def test_range_and_velocity_are_checked_over_the_whole_trajectory(
+    robot: Robot, no_swing: PlannedJump
+) -> None:
+    """A knee pushed past its range and an ankle rate past its limit, found where they are.
+
+    Checked against the trajectory residuals' own range and speed checks
+    (`jumpgen.wholebody.violations`, a separate implementation) on the same samples.
+    """
+    from jumpgen.dynamics.feasibility import JointLimits
+    from jumpgen.wholebody.violations import find_limit_violations, find_speed_violations
+
+    traj, dyn = no_swing.trajectory, no_swing.dynamics
+    limits = JointLimits(robot.joint_ranges_rad, robot.velocity_limits_rad_s)
+    knee, ankle = robot.joint_index("l_knee"), robot.joint_index("r_ankle_pitch")
+    q, v = traj.q.copy(), traj.v.copy()
+    lo, hi = robot.joint_ranges_rad[knee]
+    q[300:310, 7 + knee] = hi + np.linspace(1e-3, 1e-2, 10)  # out for 10 samples, worst +1 cm
+    v[500:503, 6 + ankle] = -(robot.velocity_limits_rad_s[ankle] + 0.5)
+    broken = dataclasses.replace(traj, q=q, v=v)
+    report = check_dynamics(
+        dyn, robot.joint_names, robot.torque_limits_nm, FeasibilityParams(), broken, (), limits
+    )
+    found = {(v.kind, v.where): v for v in report.violations}
+    rng = found[ViolationKind.RANGE, "l_knee"]
+    assert rng.time_s == traj.t[300] and rng.duration_s == pytest.approx(10 * 1e-3)
+    assert rng.worst == pytest.approx(hi + 1e-2) and rng.limit == hi
+    fast = found[ViolationKind.VELOCITY, "r_ankle_pitch"]
+    assert fast.time_s == traj.t[500] and fast.duration_s == pytest.approx(3e-3)
+    assert fast.worst == pytest.approx(robot.velocity_limits_rad_s[ankle] + 0.5)
+    # the same joints as the residuals' checks, at the same first time and worst value
+    ours = {w for (k, w) in found if k in (ViolationKind.RANGE, ViolationKind.VELOCITY)}
+    theirs_q = find_limit_violations(
+        robot.pin_model, traj.t, q, robot.joint_names, traj.joint_q_idx
+    )
+    v_idx = tuple(i - 1 for i in traj.joint_q_idx)
+    theirs_v = find_speed_violations(
+        traj.t, v, robot.joint_names, v_idx, robot.velocity_limits_rad_s
+    )
+    assert ours == {x.joint for x in theirs_q} | {x.joint for x in theirs_v}
+    for x in theirs_q:
+        assert found[ViolationKind.RANGE, x.joint].worst == pytest.approx(x.value_rad, abs=1e-12)
+        assert found[ViolationKind.RANGE, x.joint].time_s == x.time_s
+    # the unbroken plan: range and velocity as its residuals say
+    kinds = {v.kind for v in no_swing.feasibility.violations}
+    res = traj.residuals
+    assert (ViolationKind.RANGE in kinds) == bool(res.joint_limit_violations)
+    assert (ViolationKind.VELOCITY in kinds) == bool(res.joint_speed_violations)

@@ -15,7 +15,11 @@ Every ground sample is checked (`check_dynamics`):
   leaves its pyramid (``|f_x|`` or ``|f_y|`` above ``μ f_z`` by more than
   ``FORCE_TOLERANCE_N``; the split of `contact_dynamics` is inside by construction);
 * ``torque``: a joint torque beyond its limit (the model's actuator force range), on the
-  ground or in flight.
+  ground or in flight;
+* ``range`` and ``velocity`` (given the trajectory and the joints' `JointLimits`): a joint
+  outside its range, or its rate beyond its velocity limit, by more than
+  `LIMIT_TOLERANCE` (the tolerance of the trajectory's residuals,
+  `jumpgen.wholebody.violations`), on the ground or in flight.
 
 Given the trajectory, the flight part (the samples with no loaded contact after the last
 loaded one) is checked too:
@@ -35,6 +39,7 @@ worst value, so a plan "says where and why" it cannot be done.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -44,6 +49,7 @@ import numpy.typing as npt
 
 from jumpgen.config.params import FeasibilityParams
 from jumpgen.dynamics.contact_dynamics import PlannedDynamics
+from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.vocabulary import GRAVITY_M_S2, ViolationKind
 from jumpgen.wholebody.trajectory import JointTrajectory
 
@@ -58,8 +64,23 @@ FORCE_TOLERANCE_N = 1e-6
 (the dynamic resolution's QP tolerances are 1e-9)."""
 POWER_TOLERANCE = 1e-6
 """Relative excess of a flight power over its ground peak that counts as met [-]."""
+LIMIT_TOLERANCE = 1e-9
+"""A joint may leave its range [rad] or exceed its velocity limit [rad/s] by this much."""
 POWER_TOLERANCE_W = 1.0
 """Absolute excess that counts as met [W] (a held joint's ground peak is ~1e-5 W of noise)."""
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """The joints' kinematic limits a plan is checked against.
+
+    Attributes:
+        range_rad: Per joint, (lower, upper) [rad], (n, 2).
+        velocity_rad_s: Per joint, the velocity limit [rad/s], (n,).
+    """
+
+    range_rad: FloatArray
+    velocity_rad_s: FloatArray
 
 
 @dataclass(frozen=True)
@@ -67,19 +88,22 @@ class DynamicViolation:
     """One way the plan cannot be realised.
 
     Attributes:
-        kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power`` or ``clearance``
-            (its unit, of ``worst`` and ``limit``: `ViolationKind.unit`).
-        where: The joint (torque, flight_power), the contact point (clearance) or
-            ``contacts``.
+        kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power``, ``clearance``,
+            ``range`` or ``velocity`` (its unit, of ``worst`` and ``limit``:
+            `ViolationKind.unit`).
+        where: The joint (torque, flight_power, range, velocity), the contact point
+            (clearance) or ``contacts``.
         time_s: First time it happens [s].
         duration_s: Total time it happens [s].
         worst: The worst value: the most negative vertical force, required or at a point [N]
             (pull), the farthest distance of the centre of pressure outside the allowed span
             [m] (cop), the largest wrench error or pyramid excess [N] (friction), the largest
             |torque| [N·m] (torque), the largest flight power [W] (flight_power), the deepest
-            point below the take-off height [m] (clearance, negative).
+            point below the take-off height [m] (clearance, negative), the farthest angle
+            outside the range [rad] (range), the largest |rate| [rad/s] (velocity).
         limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit,
-            the ground-phase peak power [W], 0 m).
+            the ground-phase peak power [W], 0 m, the range end crossed [rad], the velocity
+            limit [rad/s]).
     """
 
     kind: ViolationKind
@@ -259,6 +283,35 @@ def _flight_violations(
     return found
 
 
+def limit_violations(
+    t: FloatArray, traj: JointTrajectory, joint_names: tuple[str, ...], limits: JointLimits
+) -> list[DynamicViolation | None]:
+    """Each joint's ``range`` and ``velocity`` violation over the whole trajectory (or None).
+
+    A ``range`` violation's ``worst`` is the farthest angle outside [rad] and its ``limit`` the
+    range end it crossed (the end crossed farther, should a joint cross both).
+    """
+    q, rate = traj.q[:, BASE_NQ:], np.abs(traj.v[:, BASE_NV:])
+    found: list[DynamicViolation | None] = []
+    for j, name in enumerate(joint_names):
+        lo, hi = float(limits.range_rad[j, 0]), float(limits.range_rad[j, 1])
+        excess = np.maximum(lo - q[:, j], q[:, j] - hi)
+        out = excess > LIMIT_TOLERANCE
+        v = _violation(ViolationKind.RANGE, name, t, out, excess, 0.0)
+        if v is not None:
+            k = int(np.argmax(np.where(out, excess, -np.inf)))
+            end = hi if q[k, j] > hi else lo
+            v = dataclasses.replace(v, worst=float(q[k, j]), limit=end)
+        found.append(v)
+        fast = rate[:, j] > limits.velocity_rad_s[j] + LIMIT_TOLERANCE
+        found.append(
+            _violation(
+                ViolationKind.VELOCITY, name, t, fast, rate[:, j], float(limits.velocity_rad_s[j])
+            )
+        )
+    return found
+
+
 def check_dynamics(
     dyn: PlannedDynamics,
     joint_names: tuple[str, ...],
@@ -266,6 +319,7 @@ def check_dynamics(
     params: FeasibilityParams,
     trajectory: JointTrajectory | None = None,
     joint_groups: Sequence[tuple[str, ...]] = (),
+    joint_limits: JointLimits | None = None,
 ) -> DynamicFeasibility:
     """Check the inverse dynamics of a plan against the floor and the joints' torque limits.
 
@@ -278,6 +332,8 @@ def check_dynamics(
             given, the flight part is checked too (``flight_power``, ``clearance``).
         joint_groups: Joints whose ground-phase power peaks are shared in the flight check
             (each role's left and right joints, `Robot.role_joint_names`).
+        joint_limits: The joints' range and velocity limits; given with ``trajectory``, the
+            whole trajectory is checked against them (``range``, ``velocity``).
 
     Returns:
         The violations, the largest torque ratio and the smallest flat-foot CoP margin.
@@ -322,6 +378,8 @@ def check_dynamics(
         )
     if trajectory is not None:
         found.extend(_flight_violations(dyn, joint_names, trajectory, joint_groups))
+        if joint_limits is not None:
+            found.extend(limit_violations(t, trajectory, joint_names, joint_limits))
     raised_down = ground & dyn.loaded[:, dyn.raised_points].any(axis=1)
     flat_margin = params.cop_margin_m - outside[raised_down] if raised_down.any() else np.array([])
     return DynamicFeasibility(

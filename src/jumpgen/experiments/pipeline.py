@@ -15,7 +15,7 @@ from jumpgen.dynamics.contact_dynamics import (
     plan_dynamics,
     planned_contacts,
 )
-from jumpgen.dynamics.feasibility import DynamicFeasibility, check_dynamics
+from jumpgen.dynamics.feasibility import DynamicFeasibility, JointLimits, check_dynamics
 from jumpgen.planning.body import PlanningBody
 from jumpgen.planning.phase_plan import Pause
 from jumpgen.planning.references import References, plan_references
@@ -73,6 +73,7 @@ def planned_dynamics(
         cfg.feasibility,
         traj,
         tuple(robot.role_joint_names.values()),
+        JointLimits(robot.joint_ranges_rad, robot.velocity_limits_rad_s),
     )
     return dyn, feasibility
 

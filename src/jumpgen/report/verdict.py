@@ -76,6 +76,14 @@ VIOLATION_WORDING: dict[ViolationKind, ViolationWording] = {
         "no foot lower than at take-off while the COM is above its take-off height",
         " from its take-off height",
     ),
+    ViolationKind.RANGE: ViolationWording(
+        "{where}outside its range: {worst} beyond {limit}",
+        "the range end it crossed",
+        " (the farthest angle)",
+    ),
+    ViolationKind.VELOCITY: ViolationWording(
+        "{where}rate {worst} > {limit}", "the joint's velocity limit"
+    ),
 }
 """Each kind of `jumpgen.dynamics.feasibility.DynamicViolation`: its wording."""
 _UNKNOWN = ViolationWording("{where}{kind}: worst {worst}, allowed {limit}", "allowed")
