@@ -36,6 +36,8 @@ def test_the_written_strings_are_todays() -> None:
         "torque",
         "flight_power",
         "clearance",
+        "range",
+        "velocity",
     )
     assert GRAVITY_M_S2 == 9.81
 
@@ -58,6 +60,8 @@ def test_every_kind_has_its_unit() -> None:
         "torque": "N·m",
         "flight_power": "W",
         "clearance": "m",
+        "range": "rad",
+        "velocity": "rad/s",
     }
 
 
