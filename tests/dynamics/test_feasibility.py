@@ -194,8 +194,8 @@ def test_range_and_velocity_are_checked_over_the_whole_trajectory(
     limits = JointLimits(robot.joint_ranges_rad, robot.velocity_limits_rad_s)
     knee, ankle = robot.joint_index("l_knee"), robot.joint_index("r_ankle_pitch")
     q, v = traj.q.copy(), traj.v.copy()
-    lo, hi = robot.joint_ranges_rad[knee]
-    q[300:310, 7 + knee] = hi + np.linspace(1e-3, 1e-2, 10)  # out for 10 samples, worst +1 cm
+    hi = robot.joint_ranges_rad[knee, 1]
+    q[300:310, 7 + knee] = hi + np.linspace(1e-3, 1e-2, 10)  # out for 10 samples, worst +0.01 rad
     v[500:503, 6 + ankle] = -(robot.velocity_limits_rad_s[ankle] + 0.5)
     broken = dataclasses.replace(traj, q=q, v=v)
     report = check_dynamics(
