@@ -52,8 +52,9 @@ class Phase(StrEnum):
         PUSH_OFF: The COM going up from the lowest point, on the whole sole.
         TIPTOE: The push on the tiptoe, heels raised, until take-off.
         FLIGHT: No contact with the floor, from take-off on.
-        LANDING: Back on the floor after a flight (not planned yet).
-        STANDING: Standing after a landing (not planned yet).
+        LANDING: Back on the floor after a flight: the impact absorbed down to the lowest COM.
+        RECOVERY: After the landing's lowest point, the COM back up to the stance height.
+        STANDING: Standing still after a landing.
     """
 
     STAND = "stand"
@@ -63,6 +64,7 @@ class Phase(StrEnum):
     TIPTOE = "tiptoe"
     FLIGHT = "flight"
     LANDING = "landing"
+    RECOVERY = "recovery"
     STANDING = "standing"
 
 

@@ -507,6 +507,53 @@ class CalibrationParams:
 
 
 @dataclass(frozen=True)
+class LandingParams:
+    """The planned landing of the dynamic resolution (the project's extension, method.md).
+
+    From touchdown the COM rides a virtual leg spring (stiffness ``leg_stiffness_n_per_m``,
+    damping ratio ``damping_ratio``) unloaded at touchdown down to its lowest point, then a
+    quintic brings it back up to the stance height in ``recovery_s``, and the robot stands
+    still for ``standing_s``. Only ``wholebody.method = "dynamic"`` plans it.
+    """
+
+    planned: bool = param(
+        True,
+        "the dynamic resolution plans the landing after the flight (false: the plan ends in "
+        "flight, the joints braking toward the landing posture)",
+        "-",
+    )
+    leg_stiffness_n_per_m: float = param(
+        4000.0,
+        "the COM's virtual leg spring from touchdown (unloaded at touchdown): with the "
+        "damping it sets the landing's peak ground force",
+        "N/m",
+        ge=500.0,
+        le=200000.0,
+    )
+    damping_ratio: float = param(
+        1.0,
+        "damping ratio of the landing spring-damper (1: critically damped)",
+        "-",
+        ge=0.3,
+        le=2.0,
+    )
+    recovery_s: float = param(
+        0.6,
+        "time from the landing's lowest COM point back up to the stance COM height (a quintic)",
+        "s",
+        gt=0.0,
+        le=5.0,
+    )
+    standing_s: float = param(
+        1.0,
+        "standing still at the stance after the recovery",
+        "s",
+        ge=0.0,
+        le=10.0,
+    )
+
+
+@dataclass(frozen=True)
 class FeasibilityParams:
     """What a plan must meet to be physically feasible (the project's extension, method.md)."""
 
@@ -541,6 +588,7 @@ class JumpgenConfig:
     sim: SimParams = SimParams()
     calibration: CalibrationParams = CalibrationParams()
     feasibility: FeasibilityParams = FeasibilityParams()
+    landing: LandingParams = LandingParams()
 
 
 RENAMED_KEYS: dict[str, tuple[str, str]] = {

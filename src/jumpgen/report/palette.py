@@ -35,6 +35,7 @@ PHASE_COLOURS: dict[str, str] = {
     Phase.TIPTOE: "#fdd0a2",
     Phase.FLIGHT: "#e5e5e5",
     Phase.LANDING: "#fcbba1",
+    Phase.RECOVERY: "#fde0c5",
     Phase.STANDING: "#d9f0d3",
 }
 """The shading colour of every phase (keyed by `Phase`)."""
