@@ -523,7 +523,7 @@ class LandingParams:
         "-",
     )
     leg_stiffness_n_per_m: float = param(
-        4000.0,
+        15000.0,
         "the COM's virtual leg spring from touchdown (unloaded at touchdown): with the "
         "damping it sets the landing's peak ground force",
         "N/m",
@@ -531,7 +531,7 @@ class LandingParams:
         le=200000.0,
     )
     damping_ratio: float = param(
-        1.0,
+        0.5,
         "damping ratio of the landing spring-damper (1: critically damped)",
         "-",
         ge=0.3,
@@ -550,6 +550,28 @@ class LandingParams:
         "s",
         ge=0.0,
         le=10.0,
+    )
+    feet_weight: float = param(
+        1000.0,
+        "weight of the landing's foot tasks: in flight each foot's point goes to its stance "
+        "offset from the COM and the feet to flat; on the landing the feet stay flat",
+        "1/(m/s²)²",
+        gt=0.0,
+        le=1e8,
+    )
+    feet_frequency_rad_s: float = param(
+        20.0,
+        "natural frequency of the landing's foot tasks' PD",
+        "rad/s",
+        gt=0.0,
+        le=1000.0,
+    )
+    momentum_weight: float = param(
+        100.0,
+        "weight of the landing's angular momentum task (L_y to zero)",
+        "1/(N·m)²",
+        gt=0.0,
+        le=1e8,
     )
 
 

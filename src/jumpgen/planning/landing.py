@@ -9,8 +9,9 @@ The landing's references (the project's extension, docs/method.md "The landing")
   spring of stiffness ``k`` and damping ratio ``ζ``, unloaded at touchdown,
   ``m z̈ = −k (z − z_td) − c ż − m g`` with ``c = 2 ζ √(k m)``, until its lowest point
   (``ż = 0``); the ground force is ``m (g + z̈)``;
-- **recovery** (`Phase.RECOVERY`): a quintic from the lowest point's state (position, zero
-  velocity, its acceleration) up to the stance COM height at rest;
+- **recovery** (`Phase.RECOVERY`): a quintic from rest at the lowest point up to the stance
+  COM height at rest (the spring released there: the force steps from ``m (g + z̈_low)`` to
+  ``m g``; a quintic starting with the spring's acceleration would overshoot the stance);
 - **standing** (`Phase.STANDING`): held.
 
 Horizontally the COM goes from its touchdown state to rest over the support's centre and the
@@ -360,13 +361,17 @@ def plan_landing(
             f"landing: {len(posture_start_rad)} touchdown joint angles for "
             f"{len(target.posture_rad)} stance angles"
         )
-    drop = SpringDamperDrop(t0, z0, vz0, params.leg_stiffness_n_per_m, params.damping_ratio, mass_kg)
+    drop = SpringDamperDrop(
+        t0, z0, vz0, params.leg_stiffness_n_per_m, params.damping_ratio, mass_kg
+    )
     t_low = drop.t_end
     t_rec = t_low + params.recovery_s
     t_end = t_rec + params.standing_s
-    z_low, a_low = float(drop.pos(t_low)), float(drop.acc(t_low))
+    z_low = float(drop.pos(t_low))
     v_low = float(drop._eval(np.array([t_low]), 1)[0])
-    rise = QuinticSegment(t_low, t_rec, z_low, v_low, a_low, target.com_z_m, 0.0, 0.0)
+    # from rest at the lowest point (the spring released: the force steps down to m g; a
+    # quintic starting with the spring's acceleration there would overshoot the stance)
+    rise = QuinticSegment(t_low, t_rec, z_low, v_low, 0.0, target.com_z_m, 0.0, 0.0)
     hold_z = ConstantTrajectory(target.com_z_m, t_rec, t_end)
     com_z = PiecewiseTrajectory((drop, rise, hold_z))
     com_x = QuinticSegment(t0, t_rec, x0, vx0, 0.0, target.com_x_m, 0.0, 0.0)

@@ -305,6 +305,33 @@ class PhasePlan:
         last = replace(flight, t_start_s=t_flight_s, t_end_s=max(t_end_s, t_flight_s))
         return PhasePlan((*ground, last), self.events)
 
+    def with_landing(
+        self, spans: Iterable[tuple[Phase, float, float]], contacts: Iterable[str]
+    ) -> PhasePlan:
+        """This plan with ground segments appended after its flight (a planned landing).
+
+        Args:
+            spans: ``(phase, t_start, t_end)`` of each segment [s], contiguous, the first
+                starting where the plan ends (the touchdown ends the flight).
+            contacts: The contact points closed in them (every point: flat feet).
+
+        Raises:
+            PlanError: The plan does not end in flight, or the spans are not contiguous.
+        """
+        if self.segments[-1].kind is not SegmentKind.FLIGHT:
+            raise PlanError("a landing follows a flight: the phase plan does not end in one")
+        closed = frozenset(contacts)
+        landing = tuple(segment(p, lo, hi, closed) for p, lo, hi in spans)
+        return PhasePlan((*self.segments, *landing), self.events)
+
+    @property
+    def touchdown_s(self) -> float | None:
+        """Start of the first ground segment after a flight (the touchdown) [s]; None."""
+        for a, b in zip(self.segments, self.segments[1:], strict=False):
+            if a.kind is SegmentKind.FLIGHT and b.kind is SegmentKind.GROUND:
+                return b.t_start_s
+        return None
+
     def to_list(self) -> list[dict[str, Any]]:
         """JSON-ready form (plan.json ``phase_plan``)."""
         return [s.to_dict() for s in self.segments]

@@ -131,6 +131,81 @@ class Residuals:
 
 
 @dataclass(frozen=True)
+class LandingSummary:
+    """The planned landing of a dynamic plan (plan.json ``landing``).
+
+    Attributes:
+        touchdown_planned_s: The phase plan's touchdown: the ballistic COM from the resolved
+            take-off at the landing posture's COM height [s].
+        touchdown_s: The resolved touchdown: the first step after the apex where a foot
+            sphere reaches the floor [s].
+        touchdown_com_velocity_mps: COM velocity (x, z) there [m/s].
+        touchdown_momentum: Centroidal angular momentum there [kg·m²/s].
+        lowest_s: End of the absorption (the COM reference's lowest point) [s].
+        recovered_s: End of the recovery (the stance COM height) [s].
+        end_s: End of the standing [s].
+        reference_peak_force_n: The references' largest vertical ground force ``m (g + z̈)``
+            [N] (analytic on the absorption).
+        reference_peak_force_time_s: Its time [s].
+        peak_force_n: The plan's largest total vertical contact force on the landing [N].
+        peak_force_time_s: Its time [s].
+        body_weight_n: ``m g`` [N].
+        com_error_max_m: Largest COM (x, z) tracking error on the landing [m].
+        com_error_max_time_s: Its time [s].
+        com_gave_way_s: Total time the COM error exceeded `COM_GAVE_WAY_M` on the landing [s].
+        com_gave_way_from_s: First such time [s] (NaN: never).
+        com_gave_way_to_s: Last such time [s] (NaN: never).
+        limits_active_s: Time a torque or braking bound was active on the landing [s].
+        tiers_given_way_s: Time a constraint tier was made soft on the landing [s].
+        end_com_offset_m: COM x minus the support's rest target at the end [m].
+        end_com_speed_mps: COM speed at the end [m/s].
+        end_momentum: L_y at the end [kg·m²/s].
+        torque_ratio_max: Per joint, its largest |τ| on the landing over its limit [-].
+    """
+
+    touchdown_planned_s: float
+    touchdown_s: float
+    touchdown_com_velocity_mps: tuple[float, float]
+    touchdown_momentum: float
+    lowest_s: float
+    recovered_s: float
+    end_s: float
+    reference_peak_force_n: float
+    reference_peak_force_time_s: float
+    peak_force_n: float
+    peak_force_time_s: float
+    body_weight_n: float
+    com_error_max_m: float
+    com_error_max_time_s: float
+    com_gave_way_s: float
+    com_gave_way_from_s: float
+    com_gave_way_to_s: float
+    limits_active_s: float
+    tiers_given_way_s: float
+    end_com_offset_m: float
+    end_com_speed_mps: float
+    end_momentum: float
+    torque_ratio_max: dict[str, float] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (plan.json ``landing``)."""
+        out: dict[str, Any] = {}
+        for name in self.__dataclass_fields__:
+            value = getattr(self, name)
+            if isinstance(value, tuple):
+                out[name] = [float(x) for x in value]
+            elif isinstance(value, dict):
+                out[name] = {k: float(x) for k, x in value.items()}
+            else:
+                out[name] = float(value)
+        return out
+
+
+COM_GAVE_WAY_M = 0.005
+"""A landing COM error above this [m] counts as the COM task giving way to the limits."""
+
+
+@dataclass(frozen=True)
 class JointTrajectory:
     """A whole-body joint trajectory sampled at a fixed rate (Pinocchio conventions).
 
@@ -152,6 +227,7 @@ class JointTrajectory:
             (bit ``j`` set: pitch role ``j`` held at a rate bound) ...
         takeoff_com_world: COM (x, z) at the take-off sample [m].
         takeoff_com_velocity_mps: COM velocity (x, z) over the step after it [m/s].
+        landing: The planned landing (None: the plan ends in flight).
     """
 
     t: np.ndarray
@@ -170,6 +246,7 @@ class JointTrajectory:
     extras: dict[str, np.ndarray] = field(default_factory=dict)
     takeoff_com_world: tuple[float, float] = (float("nan"), float("nan"))
     takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))
+    landing: LandingSummary | None = None
 
     @property
     def ends_in_flight(self) -> bool:

@@ -10,12 +10,19 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.planning.references import References
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
+from jumpgen.vocabulary import GRAVITY_M_S2
 from jumpgen.wholebody.dynamic.references import sample_dynamic_references
 from jumpgen.wholebody.dynamic.setup import build_setup
-from jumpgen.wholebody.dynamic.stepper import DynamicRun, integrate
+from jumpgen.wholebody.dynamic.stepper import TIERS_GROUND, DynamicRun, integrate
 from jumpgen.wholebody.layout import BASE_PITCH, BASE_X, BASE_Z, N_STATE, SHOULDER
 from jumpgen.wholebody.problem import WholeBodyProblem, build_problem
-from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY, JointTrajectory, Residuals
+from jumpgen.wholebody.trajectory import (
+    COM_GAVE_WAY_M,
+    PLAN_FORCES_KEY,
+    JointTrajectory,
+    LandingSummary,
+    Residuals,
+)
 from jumpgen.wholebody.violations import find_limit_violations, find_speed_violations
 
 logger = logging.getLogger(__name__)
@@ -56,6 +63,53 @@ def _residuals(p: WholeBodyProblem, run: DynamicRun, cfg: JumpgenConfig) -> Resi
     )
 
 
+def _landing_summary(run: DynamicRun, robot: Robot, joint_names: tuple[str, ...]) -> LandingSummary:
+    """What the landing asked for and what the QP delivered (plan.json ``landing``)."""
+    ref = run.landing
+    assert ref is not None
+    k = run.touchdown_index
+    t = run.t[k:]
+    err = np.linalg.norm(run.com_error[k:], axis=1)
+    fz = run.forces[k:, :, 2].sum(axis=1)
+    gave_way = err > COM_GAVE_WAY_M
+    dt = float(run.t[1] - run.t[0])
+    peak_ref, peak_ref_t = ref.drop.peak_force()
+    recovery = np.linspace(ref.t_lowest_s, ref.t_recovered_s, 401)
+    f_rec = ref.ground_force_n(recovery)
+    if float(f_rec.max()) > peak_ref:
+        peak_ref, peak_ref_t = float(f_rec.max()), float(recovery[int(np.argmax(f_rec))])
+    limits = robot.torque_limits_nm
+    ratio = np.max(np.abs(run.torques[k:]), axis=0) / limits
+    target_x = float(ref.com_x.pos(ref.t_end_s))
+    com_speed = float(np.linalg.norm((run.com[-1] - run.com[-2]) / dt)) if len(t) > 1 else 0.0
+    nan = float("nan")
+    return LandingSummary(
+        touchdown_planned_s=run.touchdown_planned_s,
+        touchdown_s=float(run.t[k]),
+        touchdown_com_velocity_mps=ref.touchdown.com_vel_m_s,
+        touchdown_momentum=ref.touchdown.L_y,
+        lowest_s=ref.t_lowest_s,
+        recovered_s=ref.t_recovered_s,
+        end_s=ref.t_end_s,
+        reference_peak_force_n=peak_ref,
+        reference_peak_force_time_s=peak_ref_t,
+        peak_force_n=float(fz.max()),
+        peak_force_time_s=float(t[int(np.argmax(fz))]),
+        body_weight_n=ref.drop.mass_kg * GRAVITY_M_S2,
+        com_error_max_m=float(err.max()),
+        com_error_max_time_s=float(t[int(np.argmax(err))]),
+        com_gave_way_s=float(np.count_nonzero(gave_way)) * dt,
+        com_gave_way_from_s=float(t[gave_way][0]) if gave_way.any() else nan,
+        com_gave_way_to_s=float(t[gave_way][-1]) if gave_way.any() else nan,
+        limits_active_s=float(np.count_nonzero(run.limit_active[k:])) * dt,
+        tiers_given_way_s=float(np.count_nonzero(run.tiers_kept[k:] < TIERS_GROUND)) * dt,
+        end_com_offset_m=float(run.com[-1, 0]) - target_x,
+        end_com_speed_mps=com_speed,
+        end_momentum=float(run.L_y[-1]),
+        torque_ratio_max={n: float(r) for n, r in zip(joint_names, ratio, strict=True)},
+    )
+
+
 def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> JointTrajectory:
     """Resolve the references by the dynamic QP (docs/method.md, "The dynamic resolution").
 
@@ -73,11 +127,16 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
     samples = sample_dynamic_references(
         refs, cfg.wholebody.rate_hz, hold_arms=refs.scenario is Scenario.NO_SWING
     )
-    run = integrate(setup, samples, refs.phase_plan, cfg)
+    run = integrate(setup, samples, refs.phase_plan, cfg, robot.contact_radius_m)
     dt = 1.0 / cfg.wholebody.rate_hz
-    k_to = run.takeoff_index
+    k_to, k_td = run.takeoff_index, run.touchdown_index
     states, rates = _states(p, run)
-    plan = refs.phase_plan.with_flight_from(float(run.t[k_to]), float(run.t[-1]))
+    t_flight_end = float(run.t[k_td] if k_td >= 0 else run.t[-1])
+    plan = refs.phase_plan.with_flight_from(float(run.t[k_to]), t_flight_end)
+    if run.landing is not None:
+        spans = list(run.landing.phase_spans())
+        spans[-1] = (spans[-1][0], spans[-1][1], max(spans[-1][2], float(run.t[-1])))
+        plan = plan.with_landing(spans, setup.point_names)
     phase = plan.phases_at(run.t)
     foot_mode = phase.copy()
     residuals = _residuals(p, run, cfg)
@@ -91,9 +150,12 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
             refs.phase_plan.t_takeoff - run.t[k_to - 1],
         )
     n = len(run.t)
-    ground = np.arange(n) < k_to
+    landed = np.arange(n) >= k_td if k_td >= 0 else np.zeros(n, dtype=bool)
+    ground = (np.arange(n) < k_to) | landed
     ref_com = np.full((n, 2), np.nan)
-    ref_com[ground] = samples.com.pos[:k_to]
+    ref_com[:k_to] = samples.com.pos[:k_to]
+    if run.landing is not None:
+        ref_com[landed] = run.landing.com(run.t[landed]).pos
     err = np.where(ground[:, None], run.com_error, np.nan)
     return JointTrajectory(
         t=run.t,
@@ -126,4 +188,5 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
         },
         takeoff_com_world=(float(com_to[0]), float(com_to[2])),
         takeoff_com_velocity_mps=(float(vel_to[0]), float(vel_to[2])),
+        landing=None if run.landing is None else _landing_summary(run, robot, p.joint_names),
     )

@@ -31,6 +31,7 @@ from jumpgen.wholebody.dynamic.tasks import (
     BaseLateralTask,
     ComAccelerationTask,
     FootPitchTask,
+    FootPlacementTask,
     HandTask,
     JointTask,
     MomentumRateTask,
@@ -80,6 +81,11 @@ class DynamicSetup:
         trunk: The trunk held upright on the ground (None: ``dynamic.trunk_weight = 0``).
         flight: The flight's return of every joint to the stance.
         effort: The torque effort (the paper's weight matrix).
+        landing_feet: Before a planned landing, in flight: the feet under the COM at their
+            stance offsets (``landing.feet_weight``).
+        landing_foot: The feet flat, in flight before and on a planned landing (the same
+            weight).
+        landing_momentum: L_y on a planned landing (``landing.momentum_weight``).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
         force_regularisation: Weight of ``‖f‖²`` [1/N²].
         mirror_pairs: (left, right) joint indices of each two-sided pitch role.
@@ -110,6 +116,9 @@ class DynamicSetup:
     trunk: TrunkPitchTask | None
     flight: JointTask
     effort: TorqueEffortTask
+    landing_feet: FootPlacementTask
+    landing_foot: FootPitchTask
+    landing_momentum: MomentumRateTask
     force_regularisation: float
     mirror_pairs: tuple[tuple[int, ...], ...]
     point_names: tuple[str, ...]
@@ -316,6 +325,9 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
         q0 = settled_stance(robot, q0, contact)
     own_braking = braking_accelerations(robot, cfg, q0)
     raised = ~robot.foot.stays_on_tiptoe
+    pin.framesForwardKinematics(model, data, q0)
+    com0 = np.array(pin.centerOfMass(model, data, q0))
+    land = cfg.landing
     return DynamicSetup(
         model=DynamicModel(robot),
         q0=q0,
@@ -383,6 +395,19 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             _joint_weights(robot, cfg),
             max(dyn.effort_weight, 1e-12),
         ),
+        landing_feet=FootPlacementTask(
+            feet,
+            [np.array(data.oMf[f].translation) - com0 for f in feet],
+            land.feet_weight,
+            land.feet_frequency_rad_s,
+        ),
+        landing_foot=FootPitchTask(
+            feet,
+            [np.array(data.oMf[f].rotation) for f in feet],
+            land.feet_weight,
+            land.feet_frequency_rad_s,
+        ),
+        landing_momentum=MomentumRateTask(land.momentum_weight, dyn.momentum_gain_1_s),
         force_regularisation=dyn.force_regularisation,
         mirror_pairs=tuple(pairs),
         point_names=tuple(p.name for p in robot.foot.points),

@@ -25,10 +25,21 @@ import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.errors import WholeBodyError
+from jumpgen.planning.landing import LandingReference
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
 from jumpgen.wholebody.dynamic.constraints import ContactTransition, Equality
-from jumpgen.wholebody.dynamic.constraints.soft_contact import SoftContactAcceleration
+from jumpgen.wholebody.dynamic.constraints.soft_contact import (
+    OPEN_TOLERANCE_M,
+    SoftContactAcceleration,
+)
+from jumpgen.wholebody.dynamic.landing import (
+    FLIGHT_FOOT_PITCH_RAD,
+    MAX_FLIGHT_S,
+    landing_reference,
+    planned_touchdown_s,
+    touchdown_rule,
+)
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.references import DynamicReferences
 from jumpgen.wholebody.dynamic.setup import DynamicSetup
@@ -70,6 +81,10 @@ class DynamicRun:
         tiers_kept: (n,) how many constraint tiers held (all: 3 on the ground, 4 in flight).
         equality_residual: (n,) largest error of the hard equalities.
         takeoff_index: Index of the first flight step.
+        touchdown_index: Index of the first landing step (-1: the plan ends in flight).
+        landing: The landing's references, planned at the touchdown (None without one).
+        touchdown_planned_s: The phase plan's touchdown, the ballistic COM from take-off at
+            the landing posture's COM height [s] (NaN without a landing).
     """
 
     t: np.ndarray
@@ -90,6 +105,9 @@ class DynamicRun:
     tiers_kept: np.ndarray
     equality_residual: np.ndarray
     takeoff_index: int
+    touchdown_index: int = -1
+    landing: LandingReference | None = None
+    touchdown_planned_s: float = float("nan")
 
 
 class _Step(NamedTuple):
@@ -147,6 +165,11 @@ class DynamicStepper:
         self._stance = {id(t): t.stance_target(setup.q0) for t in held}
         self._regularisation: dict[int, np.ndarray] = {}
         self._foot_free_of: dict[tuple[int, ...], bool] = {}
+        #: The landing's references once the touchdown has planned them (else None).
+        self.landing: LandingReference | None = None
+        self.lands = False  # whether the flight brakes toward the landing (set by integrate)
+        self._posture_of = np.asarray(setup.posture.v_idx) - BASE_NV
+        self._arm_of = np.asarray(setup.arm.v_idx) - BASE_NV
 
     def _ground_openings(self) -> dict[int, float]:
         """Per contact point, the first time it opens while the next segment is on the ground."""
@@ -217,10 +240,61 @@ class DynamicStepper:
         posture = s.flight if flight else s.posture
         posture.set_target(*self._stance[id(posture)])
         tasks.append(posture)
-        if flight:  # the feet keep their take-off pitch: the heels do not swing down
+        if flight and self.lands:  # toward the landing: the feet under the COM, flat
+            s.landing_foot.set_target(FLIGHT_FOOT_PITCH_RAD, 0.0, 0.0)
+            tasks += [s.landing_feet, s.landing_foot]
+        elif flight:  # the feet keep their take-off pitch: the heels do not swing down
             s.foot.set_target(float(self.refs.foot_pitch.pos[-1]), 0.0, 0.0)
             tasks.append(s.foot)
         return tasks
+
+    def _landing_tasks(self, t_s: float, terms: StepTerms) -> list[AccelerationTask]:
+        """The landing's tasks at ``t_s`` [s]: COM, L_y → 0, arms → stance, flat feet."""
+        s, ref = self.s, self.landing
+        assert ref is not None
+        ts = np.array([t_s])
+        com, L = ref.com(ts), ref.momentum(ts)
+        s.com.set_target(com.pos[0], com.vel[0], com.acc[0])
+        s.landing_momentum.set_target(float(L.pos[0]), float(L.vel[0]))
+        posture = ref.posture(ts)
+        pos, vel, acc = posture.pos[0], posture.vel[0], posture.acc[0]
+        arm = self._arm_of
+        s.arm.set_target(pos[arm], vel[arm], acc[arm])
+        tasks: list[AccelerationTask] = [s.com, s.landing_momentum, s.arm]
+        if len(self._touching(terms)) < len(terms.closed):  # a point still above the floor:
+            # the foot comes down flat (once all are down the floor holds it, and its forces
+            # move the centre of pressure only as the sole tilts in the soft floor)
+            s.landing_foot.set_target(FLIGHT_FOOT_PITCH_RAD, 0.0, 0.0)
+            tasks.append(s.landing_foot)
+        if s.trunk is not None:
+            tasks.append(s.trunk)
+        return tasks
+
+    def _touching(self, terms: StepTerms) -> np.ndarray:
+        """The closed points (rows) on the floor.
+
+        All of them with the rigid law; with the soft law those within its margin (a heel
+        above the floor carries no force).
+        """
+        law = self.s.contact
+        n = len(terms.closed)
+        if not isinstance(law, SoftContactAcceleration):
+            return np.arange(n)
+        return np.array(
+            [
+                i
+                for i, p in enumerate(terms.closed)
+                if law.distance(terms, i) <= law.parameters[p].margin_m + OPEN_TOLERANCE_M
+            ],
+            dtype=int,
+        )
+
+    def _landing_posture(self, t_s: float) -> None:
+        """The posture regulariser's target on the landing: the blend to the stance."""
+        assert self.landing is not None
+        p = self.landing.posture(np.array([t_s]))
+        j = self._posture_of
+        self.s.posture.set_target(p.pos[0][j], p.vel[0][j], p.acc[0][j])
 
     def _held_down(self, terms: StepTerms, t_s: float) -> Constraint:
         """A soft point the phase plan opens later on the ground stays on the floor until then.
@@ -248,14 +322,22 @@ class DynamicStepper:
         rate = room / HELD_APPROACH_S - jac @ terms.v
         return Constraint(G, rate / self._dt - terms.contact_drift[z])
 
-    def solve(self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...]) -> _Step:
-        """One step at sample ``k`` (ground tasks when ``closed``, else the flight's)."""
+    def solve(
+        self, k: int, q: np.ndarray, v: np.ndarray, closed: tuple[int, ...], landing: bool = False
+    ) -> _Step:
+        """One step at sample ``k`` (ground tasks when ``closed``, else the flight's).
+
+        ``landing``: the step is on the landing (`self.landing`'s references at ``k Δt``).
+        """
         s = self.s
         terms = s.model.evaluate(q, v, closed)
         s.contact.set_target(closed, terms.contact_position)
         flight = not closed
         tasks = self._common_tasks(flight)
-        if not flight:
+        if landing:
+            self._landing_posture(k * self._dt)  # after _common_tasks set the stance
+            tasks = self._landing_tasks(k * self._dt, terms) + tasks
+        elif not flight:
             tasks = self._ground_tasks(k, terms) + tasks
         rows, errors = [], {}
         for task in tasks:
@@ -275,6 +357,12 @@ class DynamicStepper:
                 s.flight_power.compute_qp_inequalities(terms),
                 s.clearance.compute_qp_inequalities(terms),
             ]
+        elif landing:  # every point closed until the end: no transition, nothing held down
+            landed = (
+                s.friction.compute_qp_inequalities(terms),
+                s.cop.compute_qp_inequalities(terms, 1.0, self._touching(terms)),
+            )
+            tiers = [_stacked(landed), torque, braking]
         else:
             t_k = k * self._dt
             share = 1.0
@@ -332,10 +420,13 @@ def _ground_peaks(setup: DynamicSetup, rec: _Recorder) -> np.ndarray:
     return peak
 
 
-def _set_flight_targets(setup: DynamicSetup, rec: _Recorder) -> None:
-    """The flight's power caps and foot clearance, from the ground steps recorded so far."""
+def _set_flight_targets(setup: DynamicSetup, rec: _Recorder, lands: bool = False) -> None:
+    """The flight's power caps and foot clearance, from the ground steps recorded so far.
+
+    ``lands``: a landing is planned (the clearance down to the stance's heights).
+    """
     setup.flight_power.set_target(_ground_peaks(setup, rec))
-    setup.clearance.set_target(rec.q[-1])
+    setup.clearance.set_target(rec.q[-1], setup.q0 if lands else None)
 
 
 @dataclass
@@ -403,7 +494,14 @@ class _Recorder:
         self.tiers_kept.append(step.tiers)
         self.equality_residual.append(step.residual)
 
-    def run(self, dt: float, takeoff_index: int) -> DynamicRun:
+    def run(
+        self,
+        dt: float,
+        takeoff_index: int,
+        touchdown_index: int = -1,
+        landing: LandingReference | None = None,
+        touchdown_planned_s: float = float("nan"),
+    ) -> DynamicRun:
         """The recorded rows as a `DynamicRun`."""
         return DynamicRun(
             t=np.arange(len(self.q)) * dt,
@@ -424,11 +522,18 @@ class _Recorder:
             tiers_kept=np.array(self.tiers_kept),
             equality_residual=np.array(self.equality_residual),
             takeoff_index=takeoff_index,
+            touchdown_index=touchdown_index,
+            landing=landing,
+            touchdown_planned_s=touchdown_planned_s,
         )
 
 
 def integrate(
-    setup: DynamicSetup, refs: DynamicReferences, plan: PhasePlan, cfg: JumpgenConfig
+    setup: DynamicSetup,
+    refs: DynamicReferences,
+    plan: PhasePlan,
+    cfg: JumpgenConfig,
+    radius_m: float = 0.0,
 ) -> DynamicRun:
     """Integrate the dynamic resolution from the stance through take-off and the flight.
 
@@ -439,22 +544,43 @@ def integrate(
     tier made soft: the legs at their full reach, a joint at its range that no floor force
     can stop), is the take-off, solved again without contacts. The flight lasts
     ``wholebody.flight_duration_s`` after the take-off, its power caps and foot clearance set
-    from the ground steps.
+    from the ground steps; with ``landing.planned`` it lasts to the touchdown instead (the
+    feet braking toward flat, `jumpgen.wholebody.dynamic.landing`), and the landing runs with
+    every contact point closed to the end of its standing. ``radius_m``: the contact spheres'
+    radius [m] (the touchdown is where a sphere's lowest point reaches the floor).
     """
     dt = 1.0 / cfg.wholebody.rate_hz
     n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
     stepper = DynamicStepper(setup, refs, plan, cfg.dynamic.contact_transition_s)
     model = setup.model.model
     n_points, n_ground = len(setup.point_names), len(refs.t)
+    rule = touchdown_rule(setup, radius_m) if cfg.landing.planned else None
+    stepper.lands = rule is not None
+    every_point = tuple(range(n_points))
     q, v = setup.q0.copy(), np.zeros(model.nv)
     rec = _Recorder()
-    takeoff, k = -1, 0
+    takeoff, touchdown, k = -1, -1, 0
+    planned_td = float("nan")
     while True:
+        if touchdown >= 0:  # on the landing, to the end of its standing
+            assert stepper.landing is not None
+            step = stepper.solve(k, q, v, every_point, landing=True)
+            rec.add(q, v, step, n_points)
+            if k * dt >= stepper.landing.t_end_s:
+                break
+            v = v + step.x[: model.nv] * dt
+            q = pin.integrate(model, q, v * dt)
+            k += 1
+            continue
         closed = () if takeoff >= 0 or k >= n_ground - 1 else stepper.closed_at(k)
         if takeoff < 0 and not closed:  # the planned take-off, the contacts still pushing
             takeoff = k
-            _set_flight_targets(setup, rec)
+            _set_flight_targets(setup, rec, stepper.lands)
         step = stepper.solve(k, q, v, closed)
+        if rule is not None and takeoff >= 0 and not closed and rule.touched(step.terms):
+            touchdown = k  # every point closes: the landing's references from this state
+            stepper.landing = landing_reference(rule, step.terms, k * dt, setup, cfg)
+            step = stepper.solve(k, q, v, every_point, landing=True)
         if closed and k * dt >= plan.t_lowest:
             point_fz = step.x[step.terms.layout.forces][2::3]
             f_z = float(np.sum(point_fz))
@@ -462,14 +588,25 @@ def integrate(
             one_foot = stepper.foot_off(closed, point_fz, cfg.dynamic.takeoff_force_n)
             if f_z <= cfg.dynamic.takeoff_force_n or not held or one_foot:  # take off here
                 takeoff = k
-                _set_flight_targets(setup, rec)
+                _set_flight_targets(setup, rec, stepper.lands)
                 step = stepper.solve(k, q, v, ())
+        if takeoff == k and rule is not None:  # the phase plan's touchdown, ballistic
+            planned_td = planned_touchdown_s(rule, k * dt, step.terms.com, step.terms.com_velocity)
         rec.add(q, v, step, n_points)
-        if takeoff >= 0 and k - takeoff + 1 >= n_flight:
+        if rule is None and takeoff >= 0 and k - takeoff + 1 >= n_flight:
             break
+        if (
+            rule is not None
+            and takeoff >= 0
+            and touchdown < 0
+            and (k - takeoff) * dt > MAX_FLIGHT_S
+        ):
+            raise WholeBodyError(
+                f"dynamic resolution: no touchdown within {MAX_FLIGHT_S} s of the take-off"
+            )
         v = v + step.x[: model.nv] * dt
         q = pin.integrate(model, q, v * dt)
         k += 1
     if takeoff < 1:
         raise WholeBodyError("dynamic resolution: no ground step before the take-off")
-    return rec.run(dt, takeoff)
+    return rec.run(dt, takeoff, touchdown, stepper.landing, planned_td)

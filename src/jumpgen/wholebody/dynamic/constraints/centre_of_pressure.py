@@ -26,20 +26,30 @@ class CentreOfPressure:
         self._margin = margin_m
         self._fz_columns: dict[int, np.ndarray] = {}
 
-    def compute_qp_inequalities(self, terms: StepTerms, margin_share: float = 1.0) -> Constraint:
+    def compute_qp_inequalities(
+        self,
+        terms: StepTerms,
+        margin_share: float = 1.0,
+        touching: np.ndarray | None = None,
+    ) -> Constraint:
         """The rows, or none when the closed points do not span more than twice the margin.
 
         Args:
             terms: The step's terms.
             margin_share: The share of the margin kept (below 1 while a heel unloads,
                 `ContactTransition`) [-].
+            touching: The closed points (rows of ``terms.closed``) that can carry force, the
+                support (None: all of them). On the landing a heel still above the floor
+                carries none (MuJoCo's soft law): toes first, the support is their line.
         """
         lay = terms.layout
         if lay.n_contacts == 0:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         x = terms.contact_position[:, 0]
-        xs = x.tolist()  # a few points: Python's min and max, not two array reductions
-        rear, front = min(xs), max(xs)
+        xs = x.tolist() if touching is None else x[touching].tolist()
+        if not xs:
+            return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
+        rear, front = min(xs), max(xs)  # a few points: Python's min and max
         if front - rear <= 2.0 * self._margin:
             return Constraint(np.zeros((0, lay.n_x)), np.zeros(0))
         margin = self._margin * margin_share

@@ -59,9 +59,17 @@ class FlightClearance:
         pin.framesForwardKinematics(self._model, self._data, q)
         return np.array([self._data.oMf[f].translation[2] for f in self._frames])
 
-    def set_target(self, q_takeoff: np.ndarray) -> None:
-        """Floor heights and COM height from the last loaded configuration ``q_takeoff``."""
-        self._floor = self.heights_m(q_takeoff)
+    def set_target(self, q_takeoff: np.ndarray, q_stance: np.ndarray | None = None) -> None:
+        """Floor heights and COM height from the last loaded configuration ``q_takeoff``.
+
+        With ``q_stance`` (a planned landing) a point's floor height is the lower of its
+        take-off height and its height in the stance: a heel raised at take-off may come
+        down to the floor for a flat-footed landing, not through it.
+        """
+        floor = self.heights_m(q_takeoff)
+        if q_stance is not None:
+            floor = np.minimum(floor, self.heights_m(q_stance))
+        self._floor = floor
         self._com_z = float(pin.centerOfMass(self._model, self._data, q_takeoff)[2])
 
     def active(self, terms: StepTerms) -> bool:

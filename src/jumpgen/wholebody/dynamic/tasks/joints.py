@@ -46,6 +46,11 @@ class JointTask(AccelerationTask):
         self._rows: dict[int, np.ndarray] = {}
 
     @property
+    def v_idx(self) -> np.ndarray:
+        """The joints' indices in ``v``."""
+        return self._v_idx
+
+    @property
     def dim(self) -> int:
         """Number of joints."""
         return len(self._v_idx)
