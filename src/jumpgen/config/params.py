@@ -518,8 +518,9 @@ class LandingParams:
 
     planned: bool = param(
         True,
-        "the dynamic resolution plans the landing after the flight (false: the plan ends in "
-        "flight, the joints braking toward the landing posture)",
+        "the dynamic resolution plans the landing after the flight, with the soft contact law "
+        "(false, or dynamic.contact_model = rigid: the plan ends in flight, the joints braking "
+        "toward the stance)",
         "-",
     )
     leg_stiffness_n_per_m: float = param(
@@ -566,7 +567,7 @@ class LandingParams:
         gt=0.0,
         le=1000.0,
     )
-    momentum_weight: float = param(
+    momentum_task_weight: float = param(
         100.0,
         "weight of the landing's angular momentum task (L_y to zero)",
         "1/(N·m)²",

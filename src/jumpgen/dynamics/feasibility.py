@@ -18,11 +18,14 @@ Every ground sample is checked (`check_dynamics`):
   ground or in flight.
 
 Given the trajectory, the flight part (the samples with no loaded contact after the last
-loaded one) is checked too:
+loaded one; with a planned landing, those up to its touchdown, `PhasePlan.touchdown_s`) is
+checked too (the landing's ground samples are checked like the take-off's: pull, cop,
+friction, torque):
 
 * ``flight_power``: a joint's power ``|τ ω|`` in flight above its ground-phase peak (the
   larger of its role's left and right joints, as the simulated peaks are taken);
-* ``clearance``: a foot contact sphere's lowest point below its take-off height (by more than
+* ``clearance``: a foot contact sphere's lowest point below its take-off height (with a
+  planned landing: below the lower of it and its stance height, the floor) (by more than
   `CLEARANCE_TOLERANCE_M`) while the ballistic COM is above its take-off height
   (`ballistic_until_s`): the foot would strike the floor again before the landing.
 
@@ -196,13 +199,22 @@ def group_max(
     return out
 
 
-def flight_samples(loaded: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
-    """(n,) the samples after the last one with a loaded contact (the flight part)."""
-    ground = np.flatnonzero(loaded.any(axis=1))
+def flight_samples(
+    loaded: npt.NDArray[np.bool_], t: FloatArray | None = None, touchdown_s: float | None = None
+) -> npt.NDArray[np.bool_]:
+    """(n,) the flight part: the samples after the last one with a loaded contact.
+
+    With a planned landing (``touchdown_s`` [s], the sample times ``t`` [s]) it is the
+    samples after the last loaded one before the touchdown, up to the touchdown.
+    """
+    before = np.ones(len(loaded), dtype=bool)
+    if touchdown_s is not None and t is not None:
+        before = t < touchdown_s
+    ground = np.flatnonzero(loaded.any(axis=1) & before)
     out = np.zeros(len(loaded), dtype=bool)
     if ground.size:
         out[ground[-1] + 1 :] = True
-    return out
+    return out & before
 
 
 def ballistic_until_s(traj: JointTrajectory) -> float:
@@ -234,22 +246,28 @@ def _flight_violations(
     traj: JointTrajectory,
     joint_groups: Sequence[tuple[str, ...]],
 ) -> list[DynamicViolation | None]:
-    flight = flight_samples(dyn.loaded)
+    t = dyn.t
+    touchdown = traj.phase_plan.touchdown_s
+    flight = flight_samples(dyn.loaded, t, touchdown)
     if not flight.any():
         return []
-    t = dyn.t
     rates = traj.v[:, 6:]
     found: list[DynamicViolation | None] = []
-    caps = ground_power_peaks_w(dyn.joint_torques_nm, rates, ~flight, joint_names, joint_groups)
+    # the ground phase before the take-off (not the landing after the touchdown)
+    takeoff_ground = ~flight if touchdown is None else ~flight & (t < touchdown)
+    caps = ground_power_peaks_w(
+        dyn.joint_torques_nm, rates, takeoff_ground, joint_names, joint_groups
+    )
     power = np.abs(dyn.joint_torques_nm * rates)
     for j, name in enumerate(joint_names):
         over = flight & (power[:, j] > caps[j] * (1.0 + POWER_TOLERANCE) + POWER_TOLERANCE_W)
         found.append(
             _violation(ViolationKind.FLIGHT_POWER, name, t, over, power[:, j], float(caps[j]))
         )
-    k_to = int(np.flatnonzero(~flight)[-1])
+    k_to = int(np.flatnonzero(takeoff_ground)[-1])
     z = dyn.contact_points_world_m[:, :, 2]
-    below = z - z[k_to]
+    floor = z[k_to] if touchdown is None else np.minimum(z[k_to], z[0])
+    below = z - floor
     airborne = flight & (t <= ballistic_until_s(traj))
     for i, name in enumerate(dyn.point_names):
         low = airborne & (below[:, i] < -CLEARANCE_TOLERANCE_M)

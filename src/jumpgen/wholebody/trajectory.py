@@ -157,7 +157,8 @@ class LandingSummary:
         com_gave_way_to_s: Last such time [s] (NaN: never).
         limits_active_s: Time a torque or braking bound was active on the landing [s].
         tiers_given_way_s: Time a constraint tier was made soft on the landing [s].
-        end_com_offset_m: COM x minus the support's rest target at the end [m].
+        end_com_offset_m: COM x minus its rest target over the support at the end (the
+            target moves with the feet, which creep on the soft contact) [m].
         end_com_speed_mps: COM speed at the end [m/s].
         end_momentum: L_y at the end [kg·m²/s].
         torque_ratio_max: Per joint, its largest |τ| on the landing over its limit [-].

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.planning.references import References
@@ -63,6 +64,14 @@ def _residuals(p: WholeBodyProblem, run: DynamicRun, cfg: JumpgenConfig) -> Resi
     )
 
 
+def _support_x(robot: Robot, q: np.ndarray) -> float:
+    """Mean x of the contact points' sphere centres at ``q`` [m]."""
+    model = robot.pin_model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    return float(np.mean([data.oMf[f].translation[0] for f in robot.point_frame_ids]))
+
+
 def _landing_summary(run: DynamicRun, robot: Robot, joint_names: tuple[str, ...]) -> LandingSummary:
     """What the landing asked for and what the QP delivered (plan.json ``landing``)."""
     ref = run.landing
@@ -80,7 +89,9 @@ def _landing_summary(run: DynamicRun, robot: Robot, joint_names: tuple[str, ...]
         peak_ref, peak_ref_t = float(f_rec.max()), float(recovery[int(np.argmax(f_rec))])
     limits = robot.torque_limits_nm
     ratio = np.max(np.abs(run.torques[k:]), axis=0) / limits
-    target_x = float(ref.com_x.pos(ref.t_end_s))
+    # the rest target moves with the feet (the soft contact creeps under load)
+    target_x = float(ref.com_x.pos(ref.t_end_s)) + _support_x(robot, run.q[-1])
+    target_x -= _support_x(robot, run.q[k])
     com_speed = float(np.linalg.norm((run.com[-1] - run.com[-2]) / dt)) if len(t) > 1 else 0.0
     nan = float("nan")
     return LandingSummary(

@@ -85,7 +85,7 @@ class DynamicSetup:
             stance offsets (``landing.feet_weight``).
         landing_foot: The feet flat, in flight before and on a planned landing (the same
             weight).
-        landing_momentum: L_y on a planned landing (``landing.momentum_weight``).
+        landing_momentum: L_y on a planned landing (``landing.momentum_task_weight``).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
         force_regularisation: Weight of ``‖f‖²`` [1/N²].
         mirror_pairs: (left, right) joint indices of each two-sided pitch role.
@@ -407,7 +407,7 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             land.feet_weight,
             land.feet_frequency_rad_s,
         ),
-        landing_momentum=MomentumRateTask(land.momentum_weight, dyn.momentum_gain_1_s),
+        landing_momentum=MomentumRateTask(land.momentum_task_weight, dyn.momentum_gain_1_s),
         force_regularisation=dyn.force_regularisation,
         mirror_pairs=tuple(pairs),
         point_names=tuple(p.name for p in robot.foot.points),

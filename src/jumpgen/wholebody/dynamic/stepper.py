@@ -168,6 +168,7 @@ class DynamicStepper:
         #: The landing's references once the touchdown has planned them (else None).
         self.landing: LandingReference | None = None
         self.lands = False  # whether the flight brakes toward the landing (set by integrate)
+        self._support_x: float | None = None  # the feet's mean x at the touchdown [m]
         self._posture_of = np.asarray(setup.posture.v_idx) - BASE_NV
         self._arm_of = np.asarray(setup.arm.v_idx) - BASE_NV
 
@@ -252,9 +253,15 @@ class DynamicStepper:
         """The landing's tasks at ``t_s`` [s]: COM, L_y → 0, arms → stance, flat feet."""
         s, ref = self.s, self.landing
         assert ref is not None
-        ts = np.array([t_s])
+        ts = np.array([t_s])  # the planned references; x follows the feet
         com, L = ref.com(ts), ref.momentum(ts)
-        s.com.set_target(com.pos[0], com.vel[0], com.acc[0])
+        # over the support as it is: the soft contact creeps a few millimetres under load
+        pos = com.pos[0].copy()
+        support_x = float(np.mean(terms.contact_position[:, 0]))
+        if self._support_x is None:
+            self._support_x = support_x
+        pos[0] += support_x - self._support_x
+        s.com.set_target(pos, com.vel[0], com.acc[0])
         s.landing_momentum.set_target(float(L.pos[0]), float(L.vel[0]))
         posture = ref.posture(ts)
         pos, vel, acc = posture.pos[0], posture.vel[0], posture.acc[0]
@@ -544,7 +551,8 @@ def integrate(
     tier made soft: the legs at their full reach, a joint at its range that no floor force
     can stop), is the take-off, solved again without contacts. The flight lasts
     ``wholebody.flight_duration_s`` after the take-off, its power caps and foot clearance set
-    from the ground steps; with ``landing.planned`` it lasts to the touchdown instead (the
+    from the ground steps; with ``landing.planned`` (and the soft contact law: a rigid point
+    closing at the touchdown speed would need an impulse) it lasts to the touchdown instead (the
     feet braking toward flat, `jumpgen.wholebody.dynamic.landing`), and the landing runs with
     every contact point closed to the end of its standing. ``radius_m``: the contact spheres'
     radius [m] (the touchdown is where a sphere's lowest point reaches the floor).
@@ -554,7 +562,10 @@ def integrate(
     stepper = DynamicStepper(setup, refs, plan, cfg.dynamic.contact_transition_s)
     model = setup.model.model
     n_points, n_ground = len(setup.point_names), len(refs.t)
-    rule = touchdown_rule(setup, radius_m) if cfg.landing.planned else None
+    soft = isinstance(setup.contact, SoftContactAcceleration)
+    if cfg.landing.planned and not soft:
+        logger.info("landing: planned with the soft contact law only; the plan ends in flight")
+    rule = touchdown_rule(setup, radius_m) if cfg.landing.planned and soft else None
     stepper.lands = rule is not None
     every_point = tuple(range(n_points))
     q, v = setup.q0.copy(), np.zeros(model.nv)
