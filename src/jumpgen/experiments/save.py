@@ -32,6 +32,7 @@ def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
     plan = planned.references.phase_plan
     traj = planned.trajectory
     vx, vz = traj.takeoff_com_velocity_mps
+    landing = {} if traj.landing is None else {"landing": traj.landing.to_dict()}
     return {
         "phase_times_s": {
             "start": plan.t_start,
@@ -48,6 +49,7 @@ def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
         ),
         "residuals": traj.residuals.to_dict(),
         "dynamics": planned.feasibility.to_dict(),
+        **landing,
     }
 
 
