@@ -33,6 +33,8 @@ def plan_outcome(planned: PlannedJump) -> dict[str, Any]:
     traj = planned.trajectory
     vx, vz = traj.takeoff_com_velocity_mps
     landing = {} if traj.landing is None else {"landing": traj.landing.to_dict()}
+    if traj.landing_failure is not None:
+        landing = {"landing": {"failure": traj.landing_failure}}
     return {
         "phase_times_s": {
             "start": plan.t_start,

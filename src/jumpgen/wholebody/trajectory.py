@@ -229,6 +229,8 @@ class JointTrajectory:
         takeoff_com_world: COM (x, z) at the take-off sample [m].
         takeoff_com_velocity_mps: COM velocity (x, z) over the step after it [m/s].
         landing: The planned landing (None: the plan ends in flight).
+        landing_failure: Why a landing that was to be planned was not (its QP infeasible at
+            a step: the plan then ends in flight), else None.
     """
 
     t: np.ndarray
@@ -248,6 +250,7 @@ class JointTrajectory:
     takeoff_com_world: tuple[float, float] = (float("nan"), float("nan"))
     takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))
     landing: LandingSummary | None = None
+    landing_failure: str | None = None
 
     @property
     def ends_in_flight(self) -> bool:

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jumpgen.config import JumpgenConfig
+from jumpgen.errors import WholeBodyError
 from jumpgen.planning.landing import (
     LandingReference,
     LandingTarget,
@@ -34,6 +35,18 @@ from jumpgen.wholebody.dynamic.terms import StepTerms
 FLIGHT_FOOT_PITCH_RAD = 0.0
 #: The flight ends in a WholeBodyError when no touchdown comes within this [s].
 MAX_FLIGHT_S = 3.0
+
+
+class LandingInfeasibleError(WholeBodyError):
+    """A landing step's QP could not meet its contact constraints (the plan falls back).
+
+    Attributes:
+        time_s: The step's time [s].
+    """
+
+    def __init__(self, message: str, time_s: float) -> None:
+        super().__init__(message)
+        self.time_s = time_s
 
 
 @dataclass(frozen=True)

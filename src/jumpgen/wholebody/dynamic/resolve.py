@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 
 import numpy as np
@@ -12,6 +13,7 @@ from jumpgen.planning.references import References
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.vocabulary import GRAVITY_M_S2
+from jumpgen.wholebody.dynamic.landing import LandingInfeasibleError
 from jumpgen.wholebody.dynamic.references import sample_dynamic_references
 from jumpgen.wholebody.dynamic.setup import build_setup
 from jumpgen.wholebody.dynamic.stepper import TIERS_GROUND, DynamicRun, integrate
@@ -138,7 +140,15 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
     samples = sample_dynamic_references(
         refs, cfg.wholebody.rate_hz, hold_arms=refs.scenario is Scenario.NO_SWING
     )
-    run = integrate(setup, samples, refs.phase_plan, cfg, robot.contact_radius_m)
+    failure = None
+    try:
+        run = integrate(setup, samples, refs.phase_plan, cfg, robot.contact_radius_m)
+    except LandingInfeasibleError as failed:  # the plan without its landing, the failure kept
+        failure = str(failed)
+        logger.warning("%s: %s; the plan ends in flight", refs.scenario.key, failure)
+        cfg = dataclasses.replace(cfg, landing=dataclasses.replace(cfg.landing, planned=False))
+        setup = build_setup(robot, cfg, robot.contact_friction)
+        run = integrate(setup, samples, refs.phase_plan, cfg, robot.contact_radius_m)
     dt = 1.0 / cfg.wholebody.rate_hz
     k_to, k_td = run.takeoff_index, run.touchdown_index
     states, rates = _states(p, run)
@@ -200,4 +210,5 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
         takeoff_com_world=(float(com_to[0]), float(com_to[2])),
         takeoff_com_velocity_mps=(float(vel_to[0]), float(vel_to[2])),
         landing=None if run.landing is None else _landing_summary(run, robot, p.joint_names),
+        landing_failure=failure,
     )

@@ -36,6 +36,7 @@ from jumpgen.wholebody.dynamic.constraints.soft_contact import (
 from jumpgen.wholebody.dynamic.landing import (
     FLIGHT_FOOT_PITCH_RAD,
     MAX_FLIGHT_S,
+    LandingInfeasibleError,
     landing_reference,
     planned_touchdown_s,
     touchdown_rule,
@@ -535,6 +536,21 @@ class _Recorder:
         )
 
 
+def _landing_step(
+    stepper: DynamicStepper,
+    k: int,
+    q: np.ndarray,
+    v: np.ndarray,
+    closed: tuple[int, ...],
+    dt: float,
+) -> _Step:
+    """One landing step; an infeasible one is a `LandingInfeasibleError` at its time."""
+    try:
+        return stepper.solve(k, q, v, closed, landing=True)
+    except WholeBodyError as err:
+        raise LandingInfeasibleError(f"landing at t = {k * dt:.3f} s: {err}", k * dt) from err
+
+
 def integrate(
     setup: DynamicSetup,
     refs: DynamicReferences,
@@ -575,7 +591,7 @@ def integrate(
     while True:
         if touchdown >= 0:  # on the landing, to the end of its standing
             assert stepper.landing is not None
-            step = stepper.solve(k, q, v, every_point, landing=True)
+            step = _landing_step(stepper, k, q, v, every_point, dt)
             rec.add(q, v, step, n_points)
             if k * dt >= stepper.landing.t_end_s:
                 break
@@ -591,7 +607,7 @@ def integrate(
         if rule is not None and takeoff >= 0 and not closed and rule.touched(step.terms):
             touchdown = k  # every point closes: the landing's references from this state
             stepper.landing = landing_reference(rule, step.terms, k * dt, setup, cfg)
-            step = stepper.solve(k, q, v, every_point, landing=True)
+            step = _landing_step(stepper, k, q, v, every_point, dt)
         if closed and k * dt >= plan.t_lowest:
             point_fz = step.x[step.terms.layout.forces][2::3]
             f_z = float(np.sum(point_fz))
