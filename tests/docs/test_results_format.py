@@ -9,6 +9,7 @@ placeholders, must equal the keys in the doc's tables.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from collections.abc import Iterator, Mapping
@@ -166,3 +167,14 @@ def test_zmp_is_nan_exactly_when_the_feet_carry_no_load(folder: Path) -> None:
     unloaded = load_n <= threshold_n
     np.testing.assert_array_equal(np.isnan(sim["zmp_x"])[clear], unloaded[clear])
     assert unloaded.any() and (~unloaded).any()  # a flight and a stance were both recorded
+
+
+def test_every_landing_key_is_documented() -> None:
+    """plan.json ``landing`` of a dynamic plan with its landing: `LandingSummary.to_dict`."""
+    from jumpgen.wholebody.trajectory import LandingSummary
+
+    nan = float("nan")
+    summary = LandingSummary(*([0.0] * 2), (0.0, 0.0), *([0.0] * 19), {"l_knee": 0.5})
+    summary = dataclasses.replace(summary, com_gave_way_from_s=nan)
+    written = {k.replace(".l_knee", ".<joint>") for k in _keys({"landing": summary.to_dict()})}
+    assert written == set(_documented("plan.json landing"))

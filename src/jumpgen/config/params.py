@@ -517,7 +517,7 @@ class LandingParams:
     """
 
     planned: bool = param(
-        True,
+        False,
         "the dynamic resolution plans the landing after the flight, with the soft contact law "
         "(false, or dynamic.contact_model = rigid: the plan ends in flight, the joints braking "
         "toward the stance)",

@@ -1,7 +1,7 @@
 """The built-in robot's dynamic No Swing plan lands: feasible by its own checks, at rest.
 
 One plan (module scope) at the calibrated dynamic No Swing stroke (0.084342 m), the landing
-planned by default (``landing.planned``): its phase plan ends landing → recovery → standing
+planned (``landing.planned = true``): its phase plan ends landing → recovery → standing
 with every contact point closed, the plan's own feasibility checks (pull, centre of pressure,
 friction, torque over the landing, flight power and clearance between take-off and
 touchdown) find nothing, and at the end the COM is at rest over the centre of the feet at the
@@ -34,6 +34,7 @@ def landed(robot: Robot) -> PlannedJump:
         base,
         wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
         slip=dataclasses.replace(base.slip, stroke_amplitude_m=STROKE_M),
+        landing=dataclasses.replace(base.landing, planned=True),
     )
     return plan_jump(robot, cfg, Scenario.NO_SWING)
 

@@ -1,0 +1,76 @@
+"""Plan dynamic jumps with their landing and print what the landing asked for and got.
+
+Usage: python scripts/landing_plans.py [--robot SPEC] [--config FILE] SCENARIO=STROKE ...
+
+Each SCENARIO (``no_swing``, ``add_swing``, ``arm_swing``) is planned with
+``wholebody.method = "dynamic"``, ``landing.planned = true`` and its SLIP stroke amplitude
+STROKE [m] (e.g. the calibrated ones of ``jumpgen reproduce``), no simulation. One line per
+plan: feasible by its own checks, the references' and the plan's peak ground force over the
+body weight, the largest COM error on the landing and when the COM task gave way, the largest
+landing torque over its limit per pitch role, and the end state over the feet (docs/method.md,
+"The planned landing"). A landing that fell back to a plan ending in flight prints its failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import logging
+
+from jumpgen.config import load_config
+from jumpgen.experiments.pipeline import plan_jump
+from jumpgen.planning.scenarios import parse_scenario
+from jumpgen.robot import load_robot
+from jumpgen.vocabulary import ROLES
+
+
+def main() -> None:
+    """Parse the arguments, plan each scenario, print its landing line."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default=None)
+    parser.add_argument("--config", default=None)
+    parser.add_argument("plans", nargs="+", metavar="SCENARIO=STROKE")
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.WARNING)
+    robot = load_robot(args.robot)
+    base = load_config(args.config)
+    base = dataclasses.replace(
+        base,
+        wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
+        landing=dataclasses.replace(base.landing, planned=True),
+    )
+    for item in args.plans:
+        name, stroke = item.split("=")
+        cfg = dataclasses.replace(
+            base, slip=dataclasses.replace(base.slip, stroke_amplitude_m=float(stroke))
+        )
+        planned = plan_jump(robot, cfg, parse_scenario(name))
+        traj, land = planned.trajectory, planned.trajectory.landing
+        head = f"{name} ({float(stroke):.6f} m): feasible {planned.feasibility.feasible}"
+        if land is None:
+            print(f"{head}; no landing: {traj.landing_failure}")
+            continue
+        bw = land.body_weight_n
+        roles = []
+        for role in ROLES:
+            joints = robot.role_joint_names[role]
+            if joints:
+                ratio = max(land.torque_ratio_max[j] for j in joints)
+                roles.append(f"{role} {ratio:.2f}")
+        print(
+            f"{head}; touchdown {land.touchdown_s:.4f} s (planned {land.touchdown_planned_s:.4f});"
+            f" peak ref {land.reference_peak_force_n / bw:.2f} BW, plan"
+            f" {land.peak_force_n / bw:.2f} BW; COM error max {land.com_error_max_m * 1e3:.1f} mm"
+            f" at {land.com_error_max_time_s:.3f} s, gave way {land.com_gave_way_s:.3f} s"
+            f" ({land.com_gave_way_from_s:.3f}-{land.com_gave_way_to_s:.3f}); torque/limit "
+            + ", ".join(roles)
+            + f"; end COM-target {land.end_com_offset_m * 1e3:.3f} mm,"
+            f" speed {land.end_com_speed_mps:.2e} m/s, L_y {land.end_momentum:.3f}"
+        )
+        if not planned.feasibility.feasible:
+            kinds = sorted({str(v.kind) for v in planned.feasibility.violations})
+            print(f"    violations: {', '.join(kinds)}")
+
+
+if __name__ == "__main__":
+    main()
