@@ -122,17 +122,33 @@ def _build_section(name: str, cls: type, table: Any) -> Any:
     return cls(**values)
 
 
+LANDING_ABSORPTION_BOUND_S = 1.0
+"""An upper estimate of a planned landing's absorption, touchdown to the lowest COM [s]."""
+
+
+def landing_s(cfg: JumpgenConfig) -> float:
+    """The planned landing's length at most [s]: absorption, recovery, standing (0 without).
+
+    Only the dynamic method plans it (``landing.planned``).
+    """
+    if not (cfg.landing.planned and cfg.wholebody.method == "dynamic"):
+        return 0.0
+    return LANDING_ABSORPTION_BOUND_S + cfg.landing.recovery_s + cfg.landing.standing_s
+
+
 def planned_samples(cfg: JumpgenConfig) -> float:
     """Return an upper estimate of the joint-trajectory samples of one run.
 
     The planned motion lasts at most ``tiptoe.com_shift_s + slip.max_duration_s +
-    wholebody.flight_duration_s`` (take-off comes within ``slip.max_duration_s``), and the
-    simulation records at most ``sim.max_flight_s`` more at the same rate.
+    wholebody.flight_duration_s`` (take-off comes within ``slip.max_duration_s``) plus a
+    planned landing (`landing_s`), and the simulation records at most ``sim.max_flight_s``
+    more at the same rate.
     """
     return cfg.wholebody.rate_hz * (
         cfg.tiptoe.com_shift_s
         + cfg.slip.max_duration_s
         + cfg.wholebody.flight_duration_s
+        + landing_s(cfg)
         + cfg.sim.max_flight_s
     )
 
@@ -147,6 +163,7 @@ def physics_steps(cfg: JumpgenConfig) -> float:
         + cfg.tiptoe.com_shift_s
         + cfg.slip.max_duration_s
         + cfg.wholebody.flight_duration_s
+        + landing_s(cfg)
         + cfg.sim.max_flight_s
     )
     return simulated_s / cfg.sim.timestep_s
