@@ -507,6 +507,76 @@ class CalibrationParams:
 
 
 @dataclass(frozen=True)
+class LandingParams:
+    """The planned landing of the dynamic resolution (the project's extension, method.md).
+
+    From touchdown the COM rides a virtual leg spring (stiffness ``leg_stiffness_n_per_m``,
+    damping ratio ``damping_ratio``) unloaded at touchdown down to its lowest point, then a
+    quintic brings it back up to the stance height in ``recovery_s``, and the robot stands
+    still for ``standing_s``. Only ``wholebody.method = "dynamic"`` plans it.
+    """
+
+    planned: bool = param(
+        False,
+        "the dynamic resolution plans the landing after the flight, with the soft contact law "
+        "(false, or dynamic.contact_model = rigid: the plan ends in flight, the joints braking "
+        "toward the stance)",
+        "-",
+    )
+    leg_stiffness_n_per_m: float = param(
+        15000.0,
+        "the COM's virtual leg spring from touchdown (unloaded at touchdown): with the "
+        "damping it sets the landing's peak ground force",
+        "N/m",
+        ge=500.0,
+        le=200000.0,
+    )
+    damping_ratio: float = param(
+        0.5,
+        "damping ratio of the landing spring-damper (1: critically damped)",
+        "-",
+        ge=0.3,
+        le=2.0,
+    )
+    recovery_s: float = param(
+        0.6,
+        "time from the landing's lowest COM point back up to the stance COM height (a quintic)",
+        "s",
+        gt=0.0,
+        le=5.0,
+    )
+    standing_s: float = param(
+        1.0,
+        "standing still at the stance after the recovery",
+        "s",
+        ge=0.0,
+        le=10.0,
+    )
+    feet_weight: float = param(
+        1000.0,
+        "weight of the landing's foot tasks: in flight each foot's point goes to its stance "
+        "offset from the COM and the feet to flat; on the landing the feet stay flat",
+        "1/(m/s²)²",
+        gt=0.0,
+        le=1e8,
+    )
+    feet_frequency_rad_s: float = param(
+        20.0,
+        "natural frequency of the landing's foot tasks' PD",
+        "rad/s",
+        gt=0.0,
+        le=1000.0,
+    )
+    momentum_task_weight: float = param(
+        100.0,
+        "weight of the landing's angular momentum task (L_y to zero)",
+        "1/(N·m)²",
+        gt=0.0,
+        le=1e8,
+    )
+
+
+@dataclass(frozen=True)
 class FeasibilityParams:
     """What a plan must meet to be physically feasible (the project's extension, method.md)."""
 
@@ -541,6 +611,7 @@ class JumpgenConfig:
     sim: SimParams = SimParams()
     calibration: CalibrationParams = CalibrationParams()
     feasibility: FeasibilityParams = FeasibilityParams()
+    landing: LandingParams = LandingParams()
 
 
 RENAMED_KEYS: dict[str, tuple[str, str]] = {
