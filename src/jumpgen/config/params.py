@@ -464,6 +464,85 @@ class SimParams:
         ge=10.0,
         le=10000.0,
     )
+    landing: str = param(
+        "none",
+        "what happens after the flight's apex: the run stops apex_margin_s after it (none, "
+        "status jumped), or it goes on into a landing controlled from the measured touchdown "
+        "by the dynamic resolution's QP at the servo rate until the robot stands still, falls "
+        "or bounces (controlled, docs/simulation.md 'Landing')",
+        "-",
+        choices=("none", "controlled"),
+    )
+    landing_frequency_rad_s: float = param(
+        6.0,
+        "natural frequency of the critically damped spring-damper that takes the COM from its "
+        "measured touchdown position and velocity to rest over the feet at the stance height "
+        "(its peak deceleration is 2 w v_touchdown)",
+        "rad/s",
+        gt=0.5,
+        le=50.0,
+    )
+    landing_posture_weight: float = param(
+        1.0,
+        "cost of the landing controller's posture task (every joint to the stance)",
+        "-",
+        gt=0,
+        le=1e4,
+    )
+    landing_posture_frequency_rad_s: float = param(
+        6.0,
+        "natural frequency of the landing controller's posture task",
+        "rad/s",
+        gt=0,
+        le=100.0,
+    )
+    landing_momentum_weight: float = param(
+        100.0,
+        "cost of the landing controller's angular momentum task (L_y to 0); measured on the "
+        "built-in No Swing: 1 (the plan's dynamic.momentum_weight) falls backward at 2.51 s, "
+        "100 lands",
+        "-",
+        gt=0,
+        le=1e5,
+    )
+    landing_torque_mode: str = param(
+        "servo",
+        "how the landing controller's torques reach the joints: feed-forward through the "
+        "position servos, which track the controller's state integrated from the measured "
+        "one over each control period (servo), or pure torque (the servos' gains off: torque)",
+        "-",
+        choices=("servo", "torque"),
+    )
+    standstill_s: float = param(
+        1.0, "landed: standing still this long after the touchdown", "s", gt=0, le=10.0
+    )
+    standstill_speed_mps: float = param(
+        0.05, "standing still: COM speed below this", "m/s", gt=0, le=1.0
+    )
+    standstill_pitch_rad: float = param(
+        0.1, "standing still: base pitch within this of the stance's", "rad", gt=0, le=1.0
+    )
+    fall_pitch_rad: float = param(
+        0.6,
+        "fell (after the touchdown): base pitch this far from the stance's",
+        "rad",
+        gt=0,
+        le=3.2,
+    )
+    bounce_s: float = param(
+        0.02,
+        "bounced: airborne this long without a break after the touchdown",
+        "s",
+        gt=0,
+        le=1.0,
+    )
+    landing_time_cap_s: float = param(
+        4.0,
+        "unsettled: no standstill nor fall this long after the touchdown",
+        "s",
+        gt=0,
+        le=20.0,
+    )
 
 
 @dataclass(frozen=True)

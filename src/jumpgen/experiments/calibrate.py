@@ -61,7 +61,6 @@ from jumpgen.experiments.scenario_run import (
 )
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
-from jumpgen.sim import SimStatus
 
 logger = logging.getLogger(__name__)
 
@@ -164,7 +163,7 @@ class _Evaluator:
         knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
         status = run.sim.status
         self._step(x, status.value, knee)
-        if status is not SimStatus.JUMPED:
+        if not run.sim.reached_apex:
             return _Evaluation(x, run, math.nan, f"{status.value}: {run.sim.reason}")
         return _Evaluation(x, run, knee, "")
 

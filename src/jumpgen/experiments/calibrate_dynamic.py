@@ -39,7 +39,6 @@ from jumpgen.experiments.scenario_run import (
 )
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
-from jumpgen.sim import SimStatus
 from jumpgen.sim.run import jumping
 
 logger = logging.getLogger(__name__)
@@ -93,7 +92,7 @@ def _failure(run: ScenarioRun, limits_only: bool) -> str:
         worst = run.planned.feasibility.violations
         kinds = sorted({v.kind.value for v in worst})
         return f"plan infeasible ({', '.join(kinds)})"
-    if run.sim.status is not SimStatus.JUMPED:
+    if not run.sim.reached_apex:
         return f"{run.sim.status.value}: {run.sim.reason}"
     return ""
 

@@ -174,6 +174,7 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     plan = plan_outcome(run.planned)
     out = run.sim.metrics.to_dict()
     out["status_reason"] = run.sim.reason
+    out["landing"] = None if run.sim.landing is None else run.sim.landing.to_dict()
     out["method"] = run.cfg.wholebody.method
     out["calibration"] = None if run.calibration is None else run.calibration.to_dict()
     out["planned"] = {
@@ -218,7 +219,7 @@ def scenario_tracking(run: ScenarioRun) -> Tracking:
     jump_start = float(traj.t[after[0]]) if after.size else 0.0
     limits = dict(zip(traj.joint_names, run.planned.torque_limits_nm.tolist(), strict=True))
     return tracking(
-        run.sim.table,
+        run.sim.jump_table,
         planned_motion(run.planned),
         run.sim.takeoff_index,
         limits,

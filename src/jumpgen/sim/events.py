@@ -34,6 +34,8 @@ class Sample:
         trunk_tilt_rad: Trunk tilt from the vertical [rad].
         other_contact: Something other than a foot sphere touches the ground (or a sphere
             touches another body).
+        com_speed_mps: COM speed (norm of its velocity) [m/s].
+        base_pitch_rad: Base pitch about world y [rad].
     """
 
     index: int
@@ -43,6 +45,8 @@ class Sample:
     com_vz: float
     trunk_tilt_rad: float
     other_contact: bool
+    com_speed_mps: float = 0.0
+    base_pitch_rad: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,8 @@ class SampleBatch:
         trunk_tilt_rad: Trunk tilt from the vertical [rad], (n,).
         other_contact: Something other than a foot sphere touches the ground (or a sphere
             touches another body), (n,).
+        com_speed_mps: COM speed [m/s], (n,) (None: 0, the landing rules unused).
+        base_pitch_rad: Base pitch about world y [rad], (n,) (None: 0).
     """
 
     start: int
@@ -67,6 +73,8 @@ class SampleBatch:
     com_vz: npt.NDArray[np.float64]
     trunk_tilt_rad: npt.NDArray[np.float64]
     other_contact: npt.NDArray[np.bool_]
+    com_speed_mps: npt.NDArray[np.float64] | None = None
+    base_pitch_rad: npt.NDArray[np.float64] | None = None
 
 
 class Monitor:
@@ -79,17 +87,33 @@ class Monitor:
     (``until_apex``) stops `SimParams.apex_margin_s` after the apex; one that goes on on the
     floor after the flight (a landing) runs to the motion's end, the fall rules still applied.
 
+    With a simulated landing (``landing``) the run goes on after the apex: the touchdown is
+    the first loaded sample after it; from there the base pitch must stay within
+    `SimParams.fall_pitch_rad` of the stance's (else ``fell``), an airborne stretch of
+    `SimParams.bounce_s` is ``bounced``, and `SimParams.standstill_s` of standing still (feet
+    loaded, COM speed below `SimParams.standstill_speed_mps`, base pitch within
+    `SimParams.standstill_pitch_rad` of the stance's) is ``landed``, at the standstill's
+    start; `SimParams.landing_time_cap_s` after the touchdown without either is
+    ``unsettled``. The row where the run without a landing would have stopped (the apex
+    plus `SimParams.apex_margin_s`) is kept as `jump_end_index`: the jump's measurements end
+    there, so they do not depend on the landing.
+
     Args:
         params: The status thresholds.
         standing_com_z: COM height standing [m] (the fall rule's reference).
         motion_end_s: End of the motion [s].
         until_apex: Stop after the apex (the motion's phase plan ends with the flight).
+        landing: Simulate the landing after the apex (overrides ``until_apex``).
+        stance_pitch_rad: Base pitch standing [rad] (the landing rules' reference).
 
     Attributes:
         status: The status once decided, else None.
         reason: Why.
         takeoff_index: Row of the take-off, None before.
         apex_index: Row of the apex, None before.
+        jump_end_index: Row where the jump's measurements end, None before.
+        touchdown_index: Row of the touchdown (landing only), None before.
+        standstill_s: Motion time the standstill started (``landed`` only) [s], NaN else.
     """
 
     def __init__(
@@ -98,9 +122,21 @@ class Monitor:
         standing_com_z: float,
         motion_end_s: float,
         until_apex: bool = True,
+        landing: bool = False,
+        stance_pitch_rad: float = 0.0,
     ) -> None:
         self._p = params
-        self._until_apex = until_apex
+        self._landing = landing
+        self._until_apex = until_apex and not landing
+        self._jump_until_apex = until_apex  # where the jump's measurements end
+        self._stance_pitch = stance_pitch_rad
+        self.stance_pitch_rad = stance_pitch_rad
+        self.jump_end_index: int | None = None
+        self.touchdown_index: int | None = None
+        self.standstill_s = math.nan
+        self._touchdown_t = math.nan
+        self._air_since = math.nan
+        self._still_since = math.nan
         self.diverge_speed = params.diverge_speed
         self._min_com_z = params.fall_com_ratio * standing_com_z
         self._motion_end_s = motion_end_s
@@ -125,7 +161,15 @@ class Monitor:
     def update(self, s: Sample) -> bool:
         """Apply the rules to one sample; return True when the run should stop."""
         return self._rules(
-            s.index, s.t, s.normal_force_n, s.com_z, s.com_vz, s.trunk_tilt_rad, s.other_contact
+            s.index,
+            s.t,
+            s.normal_force_n,
+            s.com_z,
+            s.com_vz,
+            s.trunk_tilt_rad,
+            s.other_contact,
+            s.com_speed_mps,
+            s.base_pitch_rad,
         )
 
     def scan(self, b: SampleBatch) -> int | None:
@@ -151,6 +195,7 @@ class Monitor:
         if quiet:  # every sample would only become the last one seen
             self._last = (b.start + n - 1, float(b.t[-1]), float(b.com_z[-1]))
             return None
+        zeros = [0.0] * n
         rows = zip(
             b.t.tolist(),
             b.normal_force_n.tolist(),
@@ -158,10 +203,12 @@ class Monitor:
             b.com_vz.tolist(),
             b.trunk_tilt_rad.tolist(),
             b.other_contact.tolist(),
+            zeros if b.com_speed_mps is None else b.com_speed_mps.tolist(),
+            zeros if b.base_pitch_rad is None else b.base_pitch_rad.tolist(),
             strict=True,
         )
-        for j, (t, force, z, vz, tilt, other) in enumerate(rows):
-            if self._rules(b.start + j, t, force, z, vz, tilt, other):
+        for j, (t, force, z, vz, tilt, other, speed, pitch) in enumerate(rows):
+            if self._rules(b.start + j, t, force, z, vz, tilt, other, speed, pitch):
                 return b.start + j
         return None
 
@@ -174,18 +221,24 @@ class Monitor:
         com_vz: float,
         tilt: float,
         other: bool,
+        speed: float = 0.0,
+        pitch: float = 0.0,
     ) -> bool:
         p = self._p
         if other:
-            return self._decide(SimStatus.FELL, f"non-foot contact at t = {t:.4f} s")
+            return self._fell(index, f"non-foot contact at t = {t:.4f} s")
         if tilt > p.fall_tilt_rad:
-            return self._decide(SimStatus.FELL, f"trunk tilt {tilt:.2f} rad at t = {t:.4f} s")
+            return self._fell(index, f"trunk tilt {tilt:.2f} rad at t = {t:.4f} s")
         if com_z < self._min_com_z:
-            return self._decide(SimStatus.FELL, f"COM at {com_z:.3f} m at t = {t:.4f} s")
+            return self._fell(index, f"COM at {com_z:.3f} m at t = {t:.4f} s")
         self._flight(index, t, force, com_z, com_vz)
         self._last = (index, t, com_z)
-        if t >= self._stop_at_s:
-            return self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
+        if t >= self._stop_at_s and self.jump_end_index is None:
+            self.jump_end_index = index
+            if not self._landing:
+                return self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
+        if self._landing and self.apex_index is not None:
+            return self._landing_rules(index, t, force, speed, pitch)
         if self.takeoff_index is None and t > self._motion_end_s:
             return self._decide(SimStatus.NO_FLIGHT, "no take-off before the trajectory's end")
         in_flight = self.takeoff_index is not None and (self._until_apex or self.apex_index is None)
@@ -193,8 +246,64 @@ class Monitor:
             return self._decide(SimStatus.NO_FLIGHT, "no apex within max_flight_s")
         return False
 
+    def _fell(self, index: int, reason: str) -> bool:
+        if self.jump_end_index is None:
+            self.jump_end_index = index
+        return self._decide(SimStatus.FELL, reason)
+
+    def _landing_rules(
+        self, index: int, t: float, force: float, speed: float, pitch: float
+    ) -> bool:
+        """The rules after the apex of a simulated landing (see the class docstring)."""
+        p = self._p
+        loaded = force > p.contact_force_threshold_n
+        if self.touchdown_index is None:
+            if loaded:
+                self.touchdown_index, self._touchdown_t = index, t
+                logger.debug("touchdown at t = %.4f s", t)
+            elif t - self._takeoff_t > p.max_flight_s:
+                return self._decide(SimStatus.UNSETTLED, "no touchdown within max_flight_s")
+            return False
+        off = abs(pitch - self._stance_pitch)
+        if off > p.fall_pitch_rad:
+            return self._fell(index, f"base pitch {off:.2f} rad off the stance at t = {t:.4f} s")
+        if loaded:
+            self._air_since = math.nan
+        elif math.isnan(self._air_since):
+            self._air_since = t
+        elif t - self._air_since >= p.bounce_s - 1e-9:
+            return self._decide(
+                SimStatus.BOUNCED, f"airborne again from t = {self._air_since:.4f} s"
+            )
+        still = loaded and speed < p.standstill_speed_mps and off < p.standstill_pitch_rad
+        if not still:
+            self._still_since = math.nan
+        elif math.isnan(self._still_since):
+            self._still_since = t
+        elif t - self._still_since >= p.standstill_s - 1e-9:
+            self.standstill_s = self._still_since
+            return self._decide(
+                SimStatus.LANDED,
+                f"touchdown at t = {self._touchdown_t:.4f} s, still from "
+                f"t = {self._still_since:.4f} s",
+            )
+        if t - self._touchdown_t > p.landing_time_cap_s:
+            return self._decide(
+                SimStatus.UNSETTLED,
+                f"not still {p.landing_time_cap_s:g} s after the touchdown at "
+                f"t = {self._touchdown_t:.4f} s",
+            )
+        return False
+
+    @property
+    def touchdown_s(self) -> float:
+        """Motion time of the touchdown [s] (NaN before)."""
+        return self._touchdown_t
+
     def finish(self) -> None:
         """Decide the status when the run ends without a decision."""
+        if self.status is None and self._landing and self.apex_index is not None:
+            self._decide(SimStatus.UNSETTLED, "the run ended before a standstill")
         if self.status is None:
             if self.apex_index is not None:
                 self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
@@ -221,4 +330,4 @@ class Monitor:
             self.apex_index = top_index
             self._apex_s = top_t
             stop = top_t + self._p.apex_margin_s
-            self._stop_at_s = stop if self._until_apex else max(stop, self._motion_end_s)
+            self._stop_at_s = stop if self._jump_until_apex else max(stop, self._motion_end_s)

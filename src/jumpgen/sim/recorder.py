@@ -35,6 +35,11 @@ class Instability:
     reason: str
 
 
+def base_pitch(xmat: FloatArray) -> FloatArray:
+    """Base pitch about world y of each row-major rotation (n, 9) [rad]: ``atan2(R02, R22)``."""
+    return np.asarray(np.arctan2(xmat[:, 2], xmat[:, 8]))
+
+
 class Recorder:
     """Raw arrays of one run, filled in two halves per recorded physics step.
 
@@ -116,6 +121,8 @@ class Recorder:
             com_vz=self.com_vel[sl, 2],
             trunk_tilt_rad=np.asarray(tilt),
             other_contact=other,
+            com_speed_mps=np.asarray(np.linalg.norm(self.com_vel[sl], axis=1)),
+            base_pitch_rad=base_pitch(self.base_xmat[sl]),
         )
 
     def first_unstable(self, start: int, stop: int, max_speed: float) -> Instability | None:

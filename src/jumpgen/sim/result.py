@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.sim.landing_metrics import LandingMetrics
 from jumpgen.sim.metrics import JumpMetrics
 from jumpgen.sim.status import SimStatus
 
@@ -29,6 +30,10 @@ class SimResult:
         kp_nm_per_rad: Servo stiffness per actuated joint (table order) [N·m/rad].
         kv_nms_per_rad: Servo damping per actuated joint [N·m·s/rad].
         wall_time_s: Wall-clock time of the run [s].
+        jump_end_index: Last table row of the jump's measurements (the apex plus
+            ``sim.apex_margin_s``, or where the run stopped before): `metrics` and the
+            tracking read rows up to it, so a simulated landing does not change them.
+        landing: The landing's measurements (None: no landing simulated, or no touchdown).
     """
 
     status: SimStatus
@@ -42,8 +47,28 @@ class SimResult:
     kp_nm_per_rad: FloatArray
     kv_nms_per_rad: FloatArray
     wall_time_s: float
+    jump_end_index: int | None = None
+    landing: LandingMetrics | None = None
 
     @property
     def jumped(self) -> bool:
         """True when the robot jumped (left the ground and reached the apex standing)."""
         return self.status is SimStatus.JUMPED
+
+    @property
+    def reached_apex(self) -> bool:
+        """Whether the flight's apex was reached: the jump's measurements are complete.
+
+        ``jumped`` without a simulated landing; with one, whatever the landing did after it
+        (``landed``, ``bounced``, ``unsettled``, or ``fell`` after a touchdown).
+        """
+        after = (SimStatus.JUMPED, SimStatus.LANDED, SimStatus.BOUNCED, SimStatus.UNSETTLED)
+        return self.status in after or (self.status is SimStatus.FELL and self.landing is not None)
+
+    @property
+    def jump_table(self) -> dict[str, FloatArray]:
+        """The table's rows up to `jump_end_index` (all of it without one)."""
+        if self.jump_end_index is None:
+            return self.table
+        end = self.jump_end_index + 1
+        return {k: v[:end] for k, v in self.table.items()}

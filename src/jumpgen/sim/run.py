@@ -13,11 +13,15 @@ from jumpgen.config.params import JumpgenConfig, SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.sim.events import Monitor
+from jumpgen.sim.landing_control import LandingController, touching_points, use_torque
+from jumpgen.sim.landing_metrics import LandingInputs, LandingMetrics, landing_metrics
+from jumpgen.sim.landing_record import LandingRecord
 from jumpgen.sim.measured_columns import build_table
+from jumpgen.sim.measured_state import StateMap
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
 from jumpgen.sim.motion import ServoMotion
 from jumpgen.sim.push import Push
-from jumpgen.sim.recorder import Recorder
+from jumpgen.sim.recorder import Recorder, base_pitch
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
 from jumpgen.sim.setup import (
@@ -84,6 +88,65 @@ def _push_steps(push: Push | None, dt: float) -> tuple[int, int]:
     return k0, k0 + max(1, round(push.duration_s / dt))
 
 
+class _Lander:
+    """The landing controller's hook in the stepping loop: apex, touchdown, one QP a period.
+
+    From the plan's take-off step on, a recorded step with no foot sphere on the floor marks
+    the robot airborne; once airborne and descending (the COM's vertical velocity below 0:
+    past the apex) for ``margin_s`` (the jump's measurements end at the apex plus
+    ``sim.apex_margin_s``: the controller starts two periods after that, so they are the
+    run's without a landing) the controller takes over, first in flight (the joints to the
+    stance, the soles flat), and from the first recorded step with a sphere touching (the
+    touchdown) with the landing's tasks. Every recorded step (one control period, the trajectory's rate)
+    solves the controller on the measured state and returns the controls of the period's
+    physics steps.
+    """
+
+    def __init__(
+        self,
+        controller: LandingController,
+        state_map: StateMap,
+        sm: SimModel,
+        from_step: int,
+        margin_s: float,
+    ) -> None:
+        self.controller, self.state_map, self.sm = controller, state_map, sm
+        self.from_step = from_step
+        self.margin_s = margin_s
+        self.apex_s = math.nan
+        self.airborne = False
+        self.active = False
+        self.landed = False
+        self.record = LandingRecord()
+
+    def tick(self, t_s: float, data: mujoco.MjData, n_sub: int) -> np.ndarray | None:
+        """The controls of the period starting at ``t_s`` (None before the apex)."""
+        touching = touching_points(self.sm, data)
+        if not self.active:
+            if touching:
+                self.airborne = False
+                return None
+            if not self.airborne or data.subtree_linvel[self.sm.root_body, 2] >= 0.0:
+                self.airborne = True
+                return None
+            if math.isnan(self.apex_s):
+                self.apex_s = t_s
+            if t_s < self.apex_s + self.margin_s:
+                return None
+            self.active = True
+            self.record.apex_s = t_s
+        state = self.state_map.to_pinocchio(data.qpos, data.qvel)
+        if touching and not self.landed:
+            self.landed = True
+            self.record.touchdown_s = t_s
+            self.controller.start(t_s, state)
+            if self.controller.torque_mode:
+                use_torque(self.sm)
+        step = self.controller.solve(t_s, state, touching if self.landed else ())
+        self.record.add(t_s, step, touching)
+        return self.controller.controls(state, step, n_sub)
+
+
 def _run_motion(
     sm: SimModel,
     data: mujoco.MjData,
@@ -92,6 +155,7 @@ def _run_motion(
     monitor: Monitor,
     push: Push | None,
     implicit_from: int,
+    lander: _Lander | None = None,
 ) -> Recorder:
     """Step through the motion, recording every `stride` steps, until the monitor stops.
 
@@ -112,6 +176,7 @@ def _run_motion(
     sampled = bool(sm.sampled_damping.any())
     step, step1, step2 = mujoco.mj_step, mujoco.mj_step1, mujoco.mj_step2
     checked = 0
+    block: np.ndarray | None = None  # the landing controller's controls of this period
     for k in range(ctrl.shape[0]):
         if k == implicit_from and sampled:
             restore_implicit_damping(sm)
@@ -121,12 +186,16 @@ def _run_motion(
         elif k == k_off:
             xfrc[:] = 0.0
         if k % stride:
-            ctrl_in[:] = damping_control(sm, ctrl[k], qvel) if sampled else ctrl[k]
+            c = ctrl[k] if block is None else block[k % stride]
+            ctrl_in[:] = damping_control(sm, c, qvel) if sampled else c
             step(m, data)
             continue
         step1(m, data)
         rec.record_state(k * dt)
-        ctrl_in[:] = damping_control(sm, ctrl[k], qvel) if sampled else ctrl[k]
+        if lander is not None and k >= lander.from_step:
+            block = lander.tick(k * dt, data, stride)
+        c = ctrl[k] if block is None else block[0]
+        ctrl_in[:] = damping_control(sm, c, qvel) if sampled else c
         step2(m, data)
         rec.record_forces()
         if rec.n - checked == BLOCK_SAMPLES:
@@ -206,19 +275,34 @@ def simulate(
     data.qpos[:] = qpos0
     settle(sm, data, hold, p.settle_s)
     motion_end = float(traj.t[-1] - traj.t[0])
-    n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
+    landing = p.landing == "controlled"
+    run_s = motion_end + p.max_flight_s + (p.landing_time_cap_s if landing else 0.0)
+    n_steps = math.ceil(run_s / sm.timestep_s) + 1
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
-    monitor = Monitor(p, _standing_com_z(sm, data), motion_end, traj.ends_in_flight)
+    monitor = Monitor(
+        p,
+        _standing_com_z(sm, data),
+        motion_end,
+        traj.ends_in_flight,
+        landing=landing,
+        stance_pitch_rad=float(base_pitch(data.xmat[sm.root_body].reshape(1, 9))[0]),
+    )
     bad = unstable(data, p.diverge_speed)
+    lander = None
     if bad is not None:
         monitor.diverged(0.0, bad + " while settling")
         rec = Recorder(sm, data, 1)
     else:
         data.time = 0.0
         implicit_from = round(_flight_start_s(traj) / sm.timestep_s)
-        rec = _run_motion(sm, data, ctrl, stride, monitor, push, implicit_from)
-    return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj))
+        if landing:
+            controller = LandingController(robot, cfg, sm)
+            margin = p.apex_margin_s + 2.0 * controller.period_s
+            lander = _Lander(controller, StateMap(robot, sm.model), sm, implicit_from, margin)
+        rec = _run_motion(sm, data, ctrl, stride, monitor, push, implicit_from, lander)
+    record = None if lander is None else lander.record
+    return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj), record)
 
 
 def jumping(phases: np.ndarray) -> np.ndarray:
@@ -247,8 +331,13 @@ def _result(
     p: SimParams,
     wall0: float,
     jump_start_s: float,
+    landing: LandingRecord | None = None,
 ) -> SimResult:
-    """Build the table and the metrics of a finished run."""
+    """Build the table and the metrics of a finished run.
+
+    The jump's metrics are measured on the rows up to the monitor's `jump_end_index` (where
+    a run without a landing stops), the landing's from the touchdown to the end.
+    """
     status = monitor.status if monitor.status is not None else SimStatus.NO_FLIGHT
     table = build_table(sm, rec, p.contact_force_threshold_n)
     roles = {
@@ -276,7 +365,11 @@ def _result(
         jump_start_index=int(np.searchsorted(table["t"], jump_start_s - 1e-9)) if n else 0,
         heel_lift_m=p.heel_lift_m,
     )
-    metrics = compute_metrics(table, inputs) if n > 0 else empty_metrics(status)
+    end = monitor.jump_end_index
+    jump_end = end if end is not None and end < n else (n - 1 if landing is not None else None)
+    jump_table = table if jump_end is None else {k: v[: jump_end + 1] for k, v in table.items()}
+    metrics = compute_metrics(jump_table, inputs) if n > 0 else empty_metrics(status)
+    landed = None if landing is None else _landing_metrics(robot, sm, table, monitor, landing)
     wall = time.perf_counter() - wall0
     logger.info(
         "simulated %s: %s (%s), jump height %.4f m, %d samples in %.3f s",
@@ -299,4 +392,35 @@ def _result(
         kp_nm_per_rad=sm.kp.copy(),
         kv_nms_per_rad=sm.kv.copy(),
         wall_time_s=wall,
+        jump_end_index=jump_end,
+        landing=landed,
     )
+
+
+def _landing_metrics(
+    robot: Robot,
+    sm: SimModel,
+    table: dict[str, np.ndarray],
+    monitor: Monitor,
+    record: LandingRecord,
+) -> LandingMetrics | None:
+    """The landing's measurements of a run with a simulated landing."""
+    limits = {n: float(robot.torque_limits_nm[robot.joint_index(n)]) for n in sm.joint_names}
+    ranges = {
+        n: float(np.max(np.abs(sm.model.actuator_forcerange[a])))
+        if sm.model.actuator_forcelimited[a]
+        else math.inf
+        for a, n in enumerate(sm.joint_names)
+    }
+    inputs = LandingInputs(
+        touchdown_index=monitor.touchdown_index,
+        standstill_s=monitor.standstill_s,
+        mass_kg=float(np.sum(sm.model.body_mass)),
+        points=sm.foot.names,
+        torque_limits_nm=limits,
+        force_range_nm=ranges,
+        stance_pitch_rad=monitor.stance_pitch_rad,
+        given_way_share=record.given_way_share(),
+        largest_com_error_m=record.largest_com_error_m(),
+    )
+    return landing_metrics(table, inputs)

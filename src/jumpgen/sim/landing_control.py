@@ -1,0 +1,282 @@
+"""The landing in closed loop: the dynamic resolution's QP as a whole-body controller.
+
+From the measured touchdown on, every control period (the servo rate, ``wholebody.rate_hz``)
+the controller reads the MuJoCo state as a Pinocchio state (`jumpgen.sim.measured_state`)
+and the foot points touching the floor, and solves the dynamic resolution's step
+(`jumpgen.wholebody.dynamic`: the floating-base equation of motion and the closed points'
+contact law as equalities, the friction pyramids and the centre of pressure, the torque
+limits and the joint braking as the same tiers, DAQP) with the landing's tasks:
+
+- the COM (x, z) follows a critically damped spring-damper (`ComLanding`) from its measured
+  touchdown position and velocity to rest over the feet at the stance height,
+- the centroidal angular momentum L_y → 0,
+- every joint → the stance (`SimParams.landing_posture_weight`), left = right, the base's
+  lateral motion and the non-pitch joints held (the resolution's own tasks),
+- the torque effort.
+
+Its torques go to the actuators (`LandingController.controls`): as feed-forward through the
+position servos, which track the state integrated from the measured one with the QP's
+acceleration over the period (``servo``), or alone (``torque``, the servos' gains off).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from jumpgen.config.params import JumpgenConfig
+from jumpgen.robot import Robot
+from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.sim.measured_state import PinocchioState
+from jumpgen.sim.setup import SimModel
+from jumpgen.wholebody.dynamic.constraints import Equality
+from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
+from jumpgen.wholebody.dynamic.setup import DynamicSetup, build_setup
+from jumpgen.wholebody.dynamic.tasks import AccelerationTask, JointTask, MomentumRateTask
+from jumpgen.wholebody.dynamic.terms import StepTerms
+from jumpgen.wholebody.limits.limit import Constraint
+
+logger = logging.getLogger(__name__)
+FloatArray = npt.NDArray[np.float64]
+_XZ = [0, 2]
+
+
+@dataclass(frozen=True)
+class ComLanding:
+    """A critically damped spring-damper from the touchdown to rest at ``target``.
+
+    ``e(t) = (e₀ + (v₀ + ω e₀) t) e^{−ωt}`` per axis, ``e = p − target``: its peak
+    deceleration is ``2 ω |v₀|`` at the touchdown (for ``e₀ = 0``), its deepest excursion
+    ``|v₀| / (ω e)`` at ``t = 1/ω``.
+
+    Attributes:
+        t0_s: Touchdown time [s].
+        pos0_m: COM (x, z) at the touchdown [m].
+        vel0_mps: COM (x, z) velocity at the touchdown [m/s].
+        target_m: COM (x, z) at rest [m].
+        omega_rad_s: Natural frequency [rad/s].
+    """
+
+    t0_s: float
+    pos0_m: FloatArray
+    vel0_mps: FloatArray
+    target_m: FloatArray
+    omega_rad_s: float
+
+    def at(self, t_s: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """COM (x, z) position [m], velocity [m/s] and acceleration [m/s²] at ``t_s``."""
+        w, tau = self.omega_rad_s, max(0.0, t_s - self.t0_s)
+        e0 = self.pos0_m - self.target_m
+        b = self.vel0_mps + w * e0
+        decay = math.exp(-w * tau)
+        pos = self.target_m + (e0 + b * tau) * decay
+        vel = (b - w * (e0 + b * tau)) * decay
+        acc = (-2.0 * w * b + w * w * (e0 + b * tau)) * decay
+        return pos, vel, acc
+
+
+@dataclass(frozen=True)
+class LandingStep:
+    """One control period's solution.
+
+    Attributes:
+        acc: The QP's accelerations q̈ (Pinocchio ``v`` layout), (nv,).
+        torques_nm: Joint torques, Pinocchio joint order [N·m], (n_joints,).
+        tiers_kept: How many inequality tiers held (3: contacts, torque, braking).
+        com_error_m: COM (x, z) minus its reference [m], (2,).
+    """
+
+    acc: FloatArray
+    torques_nm: FloatArray
+    tiers_kept: int
+    com_error_m: FloatArray
+
+
+class LandingController:
+    """The whole-body landing controller of one run.
+
+    Args:
+        robot: The robot (its Pinocchio model: the controller's model).
+        cfg: The configuration (``dynamic`` for the QP's limits and task gains, ``sim`` for
+            the landing's).
+        sm: The simulation model (actuator order, servo gains, contact spheres).
+    """
+
+    def __init__(self, robot: Robot, cfg: JumpgenConfig, sm: SimModel) -> None:
+        self._robot, self._cfg, self._sm = robot, cfg, sm
+        self.setup: DynamicSetup = build_setup(robot, cfg, robot.contact_friction)
+        s, p = self.setup, cfg.sim
+        q_idx = BASE_NQ + np.arange(robot.dof)
+        v_idx = BASE_NV + np.arange(robot.dof)
+        self._posture = JointTask(
+            "landing_posture",
+            q_idx,
+            v_idx,
+            p.landing_posture_weight,
+            p.landing_posture_frequency_rad_s,
+        )
+        self._flight_posture = JointTask(
+            "landing_flight",
+            q_idx,
+            v_idx,
+            p.landing_posture_weight,
+            cfg.dynamic.flight_frequency_rad_s,
+        )
+        self._momentum = MomentumRateTask(p.landing_momentum_weight, cfg.dynamic.momentum_gain_1_s)
+        self._stance = self._posture.stance_target(s.q0)
+        self._held = [t for t in (s.hold,) if t is not None]
+        self._qp = StepQP()
+        self._period_s = 1.0 / cfg.wholebody.rate_hz
+        self.torque_mode = cfg.sim.landing_torque_mode == "torque"
+        self._act_joint = np.array([robot.joint_index(n) for n in sm.joint_names])
+        self.reference: ComLanding | None = None
+        stance_terms = s.model.evaluate(s.q0, np.zeros(robot.pin_model.nv), ())
+        points = robot.contact_points_world(s.q0)
+        #: The stance COM (x) relative to the feet points' mean, and its height [m].
+        self._stance_offset_x = float(stance_terms.com[0] - points[:, 0].mean())
+        self._stance_com_z = float(stance_terms.com[2])
+
+    @property
+    def period_s(self) -> float:
+        """The control period [s]."""
+        return self._period_s
+
+    def start(self, t_s: float, state: PinocchioState) -> ComLanding:
+        """Take the landing's COM reference from the measured touchdown state."""
+        terms = self.setup.model.evaluate(state.q, state.v, ())
+        points = self._robot.contact_points_world(state.q)
+        target = np.array([float(points[:, 0].mean()) + self._stance_offset_x, self._stance_com_z])
+        self.reference = ComLanding(
+            t0_s=t_s,
+            pos0_m=np.array(terms.com[_XZ]),
+            vel0_mps=np.array(terms.com_velocity[_XZ]),
+            target_m=target,
+            omega_rad_s=self._cfg.sim.landing_frequency_rad_s,
+        )
+        logger.debug(
+            "landing from t = %.4f s: COM (x, z) %s at %s m/s, to %s",
+            t_s,
+            self.reference.pos0_m,
+            self.reference.vel0_mps,
+            target,
+        )
+        return self.reference
+
+    def _flight_tasks(self) -> list[AccelerationTask]:
+        """From the apex to the touchdown: the joints to the stance, the soles flat."""
+        s = self.setup
+        self._flight_posture.set_target(*self._stance)
+        s.foot.set_target(0.0, 0.0, 0.0)
+        tasks: list[AccelerationTask] = [self._flight_posture, s.foot, s.lateral, s.symmetry]
+        tasks.append(s.effort)
+        for held in self._held:
+            held.set_target(*held.stance_target(s.q0))
+            tasks.append(held)
+        return tasks
+
+    def _tasks(self, t_s: float) -> list[AccelerationTask]:
+        s, ref = self.setup, self.reference
+        if ref is None:
+            return self._flight_tasks()
+        s.com.set_target(*ref.at(t_s))
+        self._momentum.set_target(0.0, 0.0)
+        self._posture.set_target(*self._stance)
+        s.foot.set_target(0.0, 0.0, 0.0)  # the soles flat, as at the stance
+        tasks: list[AccelerationTask] = [s.com, self._momentum, self._posture, s.foot]
+        tasks += [s.lateral, s.symmetry, s.effort]
+        for held in self._held:
+            held.set_target(*held.stance_target(s.q0))
+            tasks.append(held)
+        return tasks
+
+    def solve(self, t_s: float, state: PinocchioState, closed: tuple[int, ...]) -> LandingStep:
+        """One control period at the measured ``state`` with the points ``closed`` touching.
+
+        Before `start` (in flight, from the apex) the flight's tasks: the joints to the
+        stance and the soles flat, within the torque and braking limits.
+        """
+        s = self.setup
+        terms: StepTerms = s.model.evaluate(state.q, state.v, closed)
+        s.contact.set_target(closed, terms.contact_position)
+        rows, com_error = [], np.zeros(2)
+        for task in self._tasks(t_s):
+            err = task.compute_error(terms)
+            rows.append(CostRows(task.compute_jacobian(terms), err.commanded, task.cost))
+            if task is s.com:
+                com_error = err.error
+        hard = [s.eom.compute_equalities(terms)]
+        if closed:
+            hard.append(s.contact.compute_equalities(terms))
+        eq = Equality.stack(hard, terms.layout.n_x)
+        contact = (
+            (
+                s.friction.compute_qp_inequalities(terms),
+                s.cop.compute_qp_inequalities(terms),
+            )
+            if closed
+            else ()
+        )
+        tiers = [
+            _stacked(contact, terms.layout.n_x),
+            s.torque.compute_qp_inequalities(terms),
+            s.braking.compute_qp_inequalities(terms),
+        ]
+        sol = self._qp.solve(rows, eq, tiers, s.regularisation(len(closed)))
+        return LandingStep(
+            acc=np.array(sol.x[terms.layout.acc]),
+            torques_nm=np.asarray(terms.torques(sol.x)),
+            tiers_kept=sol.tiers_kept,
+            com_error_m=np.asarray(com_error, dtype=float),
+        )
+
+    def controls(self, state: PinocchioState, step: LandingStep, n_sub: int) -> FloatArray:
+        """The actuator controls of the ``n_sub`` physics steps of one period, (n_sub, nu).
+
+        ``servo``: ``ctrl = q_ref + (kv v_ref + τ) / kp`` with ``q_ref = q + q̇ τ + ½ q̈ τ²``,
+        ``v_ref = q̇ + q̈ τ`` at each step's time ``τ`` into the period (the servos' error stays
+        that of the model); ``torque``: ``ctrl = τ`` (the actuators made motors, `use_torque`).
+        """
+        sm, j = self._sm, self._act_joint
+        tau = step.torques_nm[j]
+        if self.torque_mode:
+            return np.asarray(np.broadcast_to(tau, (n_sub, len(j))).copy())
+        q = state.q[BASE_NQ + j]
+        v = state.v[BASE_NV + j]
+        a = step.acc[BASE_NV + j]
+        times = (np.arange(n_sub) * sm.timestep_s)[:, None]
+        v_ref = v + a * times
+        q_ref = q + v * times + 0.5 * a * times**2
+        return np.asarray(q_ref + (sm.kv * v_ref + tau) / sm.kp)
+
+
+def use_torque(sm: SimModel) -> None:
+    """Make every actuator a motor: force = ctrl [N·m] (its force range still bounds it)."""
+    m = sm.model
+    m.actuator_gainprm[:, 0] = 1.0
+    m.actuator_biasprm[:, :3] = 0.0
+
+
+def touching_points(sm: SimModel, data: mujoco.MjData) -> tuple[int, ...]:
+    """The foot points (foot model order) whose sphere touches the floor now (distance ≤ 0)."""
+    touching: set[int] = set()
+    contact = data.contact
+    for c in range(data.ncon):
+        if contact.dist[c] > 0.0:
+            continue
+        g1, g2 = int(contact.geom[c, 0]), int(contact.geom[c, 1])
+        for sphere, other in ((g1, g2), (g2, g1)):
+            k = int(sm.sphere_of_geom[sphere])
+            if k >= 0 and sm.is_ground_geom[other]:
+                touching.add(k)
+    return tuple(sorted(touching))
+
+
+def _stacked(rows: tuple[Constraint, ...], n_x: int) -> Constraint:
+    if not rows:
+        return Constraint(np.zeros((0, n_x)), np.zeros(0))
+    return Constraint(np.concatenate([c.G for c in rows]), np.concatenate([c.h for c in rows]))
