@@ -97,9 +97,9 @@ class _Lander:
     ``sim.apex_margin_s``: the controller starts two periods after that, so they are the
     run's without a landing) the controller takes over, first in flight (the joints to the
     stance, the soles flat), and from the first recorded step with a sphere touching (the
-    touchdown) with the landing's tasks. Every recorded step (one control period, the trajectory's rate)
-    solves the controller on the measured state and returns the controls of the period's
-    physics steps.
+    touchdown) with the landing's tasks. Every recorded step (one control period, the
+    trajectory's rate) solves the controller on the measured state and returns the controls
+    of the period's physics steps.
     """
 
     def __init__(
