@@ -505,6 +505,20 @@ class SimParams:
         gt=0,
         le=1e5,
     )
+    landing_cop_margin_m: float = param(
+        0.022,
+        "the landing controller's centre of pressure at least this far inside the support "
+        "(the plan's: feasibility.cop_margin_m + 2 mm)",
+        "m",
+        ge=0,
+        le=0.1,
+    )
+    landing_leg_compensation: bool = param(
+        True,
+        "in flight, the hips take the base's pitch off their stance angles, so the legs keep "
+        "the stance's orientation in the world and the feet land under the COM",
+        "-",
+    )
     landing_torque_mode: str = param(
         "servo",
         "how the landing controller's torques reach the joints: feed-forward through the "

@@ -31,10 +31,11 @@ import numpy.typing as npt
 
 from jumpgen.config.params import JumpgenConfig
 from jumpgen.robot import Robot
+from jumpgen.robot.freejoint import quat_xyzw_to_matrix
 from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.sim.measured_state import PinocchioState
 from jumpgen.sim.setup import SimModel
-from jumpgen.wholebody.dynamic.constraints import Equality
+from jumpgen.wholebody.dynamic.constraints import CentreOfPressure, Equality
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.setup import DynamicSetup, build_setup
 from jumpgen.wholebody.dynamic.tasks import AccelerationTask, JointTask, MomentumRateTask
@@ -129,6 +130,10 @@ class LandingController:
         )
         self._momentum = MomentumRateTask(p.landing_momentum_weight, cfg.dynamic.momentum_gain_1_s)
         self._stance = self._posture.stance_target(s.q0)
+        self._cop = CentreOfPressure(p.landing_cop_margin_m)
+        #: The hip pitch joints' rows in the posture target, and the stance's base pitch.
+        self._hips = np.array([robot.joint_index(n) for n in robot.role_joint_names["hip"]])
+        self._stance_pitch = base_pitch(s.q0)
         self._held = [t for t in (s.hold,) if t is not None]
         self._qp = StepQP()
         self._period_s = 1.0 / cfg.wholebody.rate_hz
@@ -167,10 +172,18 @@ class LandingController:
         )
         return self.reference
 
-    def _flight_tasks(self) -> list[AccelerationTask]:
-        """From the apex to the touchdown: the joints to the stance, the soles flat."""
+    def _flight_tasks(self, state: PinocchioState) -> list[AccelerationTask]:
+        """From the apex to the touchdown: the joints to the stance, the soles flat.
+
+        With ``sim.landing_leg_compensation`` the hips' targets are the stance's less the
+        base's pitch from the stance's: the thighs keep their stance orientation in the world.
+        """
         s = self.setup
-        self._flight_posture.set_target(*self._stance)
+        pos, vel, acc = self._stance
+        if self._cfg.sim.landing_leg_compensation:
+            pos = pos.copy()
+            pos[self._hips] -= base_pitch(state.q) - self._stance_pitch
+        self._flight_posture.set_target(pos, vel, acc)
         s.foot.set_target(0.0, 0.0, 0.0)
         tasks: list[AccelerationTask] = [self._flight_posture, s.foot, s.lateral, s.symmetry]
         tasks.append(s.effort)
@@ -179,10 +192,10 @@ class LandingController:
             tasks.append(held)
         return tasks
 
-    def _tasks(self, t_s: float) -> list[AccelerationTask]:
+    def _tasks(self, t_s: float, state: PinocchioState) -> list[AccelerationTask]:
         s, ref = self.setup, self.reference
         if ref is None:
-            return self._flight_tasks()
+            return self._flight_tasks(state)
         s.com.set_target(*ref.at(t_s))
         self._momentum.set_target(0.0, 0.0)
         self._posture.set_target(*self._stance)
@@ -204,7 +217,7 @@ class LandingController:
         terms: StepTerms = s.model.evaluate(state.q, state.v, closed)
         s.contact.set_target(closed, terms.contact_position)
         rows, com_error = [], np.zeros(2)
-        for task in self._tasks(t_s):
+        for task in self._tasks(t_s, state):
             err = task.compute_error(terms)
             rows.append(CostRows(task.compute_jacobian(terms), err.commanded, task.cost))
             if task is s.com:
@@ -216,7 +229,7 @@ class LandingController:
         contact = (
             (
                 s.friction.compute_qp_inequalities(terms),
-                s.cop.compute_qp_inequalities(terms),
+                self._cop.compute_qp_inequalities(terms),
             )
             if closed
             else ()
@@ -252,6 +265,12 @@ class LandingController:
         v_ref = v + a * times
         q_ref = q + v * times + 0.5 * a * times**2
         return np.asarray(q_ref + (sm.kv * v_ref + tau) / sm.kp)
+
+
+def base_pitch(q: np.ndarray) -> float:
+    """The base's pitch about world y of a Pinocchio configuration [rad]."""
+    R = quat_xyzw_to_matrix(q[3:7])
+    return float(math.atan2(R[0, 2], R[2, 2]))
 
 
 def use_torque(sm: SimModel) -> None:

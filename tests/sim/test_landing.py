@@ -1,0 +1,105 @@
+"""The controlled landing in physics: the built-in robot's dynamic No Swing, pushed or not.
+
+One plan (the dynamic method's calibrated No Swing stroke), simulated four times: without a
+landing (the jump's reference numbers), with the controlled landing (it stands still), with
+an upward push after the touchdown (it leaves the floor again: bounced) and with a backward
+push (it falls over).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from jumpgen.config import JumpgenConfig, default_config, with_value
+from jumpgen.experiments.pipeline import PlannedJump, plan_jump
+from jumpgen.planning.scenarios import parse_scenario
+from jumpgen.robot import Robot
+from jumpgen.sim import SimResult, SimStatus, simulate
+from jumpgen.sim.push import Push
+
+pytestmark = pytest.mark.slow  # one plan (5 s), four simulations (1 + 3 x 12 s)
+
+STROKE_M = 0.084342  # the dynamic method's calibrated No Swing (docs/robots.md)
+#: After the touchdown (2.18 s) and its impact: the pushes start here [s].
+PUSH_AT_S = 2.6
+
+
+@pytest.fixture(scope="module")
+def cfg() -> JumpgenConfig:
+    cfg = with_value(default_config(), "wholebody.method", "dynamic")
+    return with_value(cfg, "slip.stroke_amplitude_m", STROKE_M)
+
+
+@pytest.fixture(scope="module")
+def planned(robot: Robot, cfg: JumpgenConfig) -> PlannedJump:
+    return plan_jump(robot, cfg, parse_scenario("no-swing"))
+
+
+def _simulate(
+    robot: Robot, planned: PlannedJump, cfg: JumpgenConfig, push: Push | None = None
+) -> SimResult:
+    return simulate(
+        robot, planned.trajectory, cfg, push=push, feedforward_nm=planned.dynamics.joint_torques_nm
+    )
+
+
+@pytest.fixture(scope="module")
+def landing_cfg(cfg: JumpgenConfig) -> JumpgenConfig:
+    return with_value(cfg, "sim.landing", "controlled")
+
+
+@pytest.fixture(scope="module")
+def landed(robot: Robot, planned: PlannedJump, landing_cfg: JumpgenConfig) -> SimResult:
+    return _simulate(robot, planned, landing_cfg)
+
+
+def test_the_no_swing_lands_and_stands_still(landed: SimResult, robot: Robot) -> None:
+    assert landed.status is SimStatus.LANDED, landed.reason
+    lm = landed.landing
+    assert lm is not None
+    assert lm.touchdown_velocity_mps < -1.5  # it fell from the flight
+    assert 0.0 < lm.time_to_standstill_s < 3.0
+    # the last second is the standstill: COM speed below 0.05 m/s on the table itself
+    t = landed.table["t"]
+    last = t >= t[-1] - 1.0 + 1e-9
+    speed = np.hypot(landed.table["com_vx"][last], landed.table["com_vz"][last])
+    assert speed.max() < 0.05
+    assert lm.max_base_pitch_rad < 0.6
+    # the controller's torques stayed within the robot's limits, the actuators unsaturated
+    assert max(lm.torque_share.values()) <= 1.0 + 1e-9
+    assert lm.saturated_share == 0.0
+    assert lm.peak_force_bw > 2.0
+
+
+def test_the_jump_is_measured_as_without_a_landing(
+    robot: Robot, planned: PlannedJump, cfg: JumpgenConfig, landed: SimResult
+) -> None:
+    """The landing does not move the jump's numbers: they end at the apex + its margin."""
+    plain = _simulate(robot, planned, cfg)
+    assert plain.status is SimStatus.JUMPED
+    assert landed.metrics.to_dict() | {"status": "jumped"} == plain.metrics.to_dict()
+    assert landed.jump_end_index == plain.jump_end_index == len(plain.table["t"]) - 1
+    for key, column in plain.table.items():
+        assert np.array_equal(landed.jump_table[key], column, equal_nan=True), key
+
+
+def test_pushed_up_after_the_touchdown_it_bounces(
+    robot: Robot, planned: PlannedJump, landing_cfg: JumpgenConfig
+) -> None:
+    up = Push(PUSH_AT_S, 0.1, (0.0, 0.0, 1200.0))  # twice its weight for 0.1 s
+    run = _simulate(robot, planned, landing_cfg, up)
+    assert run.status is SimStatus.BOUNCED, run.reason
+    t_off = float(run.reason.split("t = ")[1].split(" s")[0])
+    assert PUSH_AT_S < t_off < PUSH_AT_S + 0.1
+
+
+def test_pushed_backward_it_falls(
+    robot: Robot, planned: PlannedJump, landing_cfg: JumpgenConfig
+) -> None:
+    back = Push(PUSH_AT_S, 0.2, (-400.0, 0.0, 0.0))  # 80 N·s backward
+    run = _simulate(robot, planned, landing_cfg, back)
+    assert run.status is SimStatus.FELL, run.reason
+    assert run.landing is not None and math.isnan(run.landing.time_to_standstill_s)
