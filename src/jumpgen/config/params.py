@@ -519,13 +519,21 @@ class SimParams:
         "the stance's orientation in the world and the feet land under the COM",
         "-",
     )
-    landing_torque_mode: str = param(
-        "servo",
-        "how the landing controller's torques reach the joints: feed-forward through the "
-        "position servos, which track the controller's state integrated from the measured "
-        "one over each control period (servo), or pure torque (the servos' gains off: torque)",
-        "-",
-        choices=("servo", "torque"),
+    landing_kp_nm_per_rad: float = param(
+        1000.0,
+        "servo stiffness of every joint from the touchdown: the servos track the landing "
+        "controller's state integrated from the measured one over each control period, its "
+        "torques fed forward (0: pure torque control)",
+        "N·m/rad",
+        ge=0,
+        le=1e6,
+    )
+    landing_kv_nms_per_rad: float = param(
+        10.0,
+        "servo damping of every joint from the touchdown (with landing_kp_nm_per_rad)",
+        "N·m·s/rad",
+        ge=0,
+        le=10000.0,
     )
     standstill_s: float = param(
         1.0, "landed: standing still this long after the touchdown", "s", gt=0, le=10.0

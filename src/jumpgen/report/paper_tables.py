@@ -444,11 +444,63 @@ def table_markdown(table: Table) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _largest_share(shares: Any) -> str:
+    """The largest value of a joint -> number mapping, with its joint."""
+    if not isinstance(shares, Mapping):
+        return "–"
+    items = [(float(v), k) for k, v in shares.items() if v is not None and math.isfinite(v)]
+    if not items:
+        return "–"
+    value, joint = max(items)
+    return f"{value:.2f} ({joint})"
+
+
+LANDING_ROWS: tuple[tuple[str, str, Formatter], ...] = (
+    ("touchdown [s]", "touchdown_time_s", number(3)),
+    ("touchdown v_z [m/s]", "touchdown_velocity_mps", number(2)),
+    ("touchdown v_x [m/s]", "touchdown_velocity_x_mps", number(2)),
+    ("peak ground force [body weights]", "peak_force_bw", number(2)),
+    ("time to standstill [s]", "time_to_standstill_s", number(3)),
+    ("largest torque / limit", "torque_share", _largest_share),
+    ("servo saturated [share of samples]", "saturated_share", number(3)),
+    ("COM drift [m]", "com_drift_m", number(3)),
+    ("foot slide [m]", "foot_slide_m", number(3)),
+    ("largest base pitch off the stance [rad]", "max_base_pitch_rad", number(3)),
+    ("limits gave way [share of periods]", "given_way_share", number(3)),
+)
+"""Row label (with unit), the `landing` key, its formatter."""
+
+
+def landing_table(summary: Mapping[str, Any]) -> Table | None:
+    """The landing of every scenario (None when no scenario simulated one)."""
+    scen = scenario_metrics(summary)
+    landings = {k: m.get("landing") for k, m in scen.items()}
+    if not any(isinstance(v, Mapping) for v in landings.values()):
+        return None
+    rows = [["status", *(text(m.get("status")) for m in scen.values())]]
+    for label, key, fmt in LANDING_ROWS:
+        cells = [fmt(v.get(key)) if isinstance(v, Mapping) else "–" for v in landings.values()]
+        rows.append([label, *cells])
+    return Table(
+        title="Landing (simulated to standstill, docs/simulation.md 'Landing')",
+        headers=["", *scen],
+        rows=rows,
+        notes=[
+            "measured in MuJoCo from the touchdown to the end of the run; the torque is the "
+            "largest peak |τ| over a joint's spec limit"
+        ],
+    )
+
+
 def report_tables(
     summary: Mapping[str, Any], plans: Mapping[str, Mapping[str, Any]] | None = None
 ) -> list[Table]:
-    """Return Table I and Table II of a summary (`plans`: as for `table_one`)."""
-    return [table_one(summary, plans), table_two(summary)]
+    """Return Table I and Table II of a summary (`plans`: as for `table_one`).
+
+    The landing table (`landing_table`) follows when a scenario simulated its landing.
+    """
+    landing = landing_table(summary)
+    return [table_one(summary, plans), table_two(summary), *([landing] if landing else [])]
 
 
 def render_tables(

@@ -137,7 +137,9 @@ class LandingController:
         self._held = [t for t in (s.hold,) if t is not None]
         self._qp = StepQP()
         self._period_s = 1.0 / cfg.wholebody.rate_hz
-        self.torque_mode = cfg.sim.landing_torque_mode == "torque"
+        #: The servo gains of the period's controls: the flight's (the run's) until the
+        #: touchdown, ``sim.landing_kp_nm_per_rad`` / ``landing_kv_nms_per_rad`` from it.
+        self._kp, self._kv = sm.kp, sm.kv
         self._act_joint = np.array([robot.joint_index(n) for n in sm.joint_names])
         self.reference: ComLanding | None = None
         stance_terms = s.model.evaluate(s.q0, np.zeros(robot.pin_model.nv), ())
@@ -247,16 +249,25 @@ class LandingController:
             com_error_m=np.asarray(com_error, dtype=float),
         )
 
+    def use_landing_gains(self) -> None:
+        """From the touchdown: the servos' gains of the landing (`set_servo_gains`)."""
+        p = self._cfg.sim
+        self._kp, self._kv = set_servo_gains(
+            self._sm, p.landing_kp_nm_per_rad, p.landing_kv_nms_per_rad
+        )
+
     def controls(self, state: PinocchioState, step: LandingStep, n_sub: int) -> FloatArray:
         """The actuator controls of the ``n_sub`` physics steps of one period, (n_sub, nu).
 
-        ``servo``: ``ctrl = q_ref + (kv v_ref + τ) / kp`` with ``q_ref = q + q̇ τ + ½ q̈ τ²``,
-        ``v_ref = q̇ + q̈ τ`` at each step's time ``τ`` into the period (the servos' error stays
-        that of the model); ``torque``: ``ctrl = τ`` (the actuators made motors, `use_torque`).
+        ``kp ctrl = kp q_ref + kv v_ref + τ`` with ``q_ref = q + q̇ τ + ½ q̈ τ²``,
+        ``v_ref = q̇ + q̈ τ`` at each step's time ``τ`` into the period: the servo's
+        ``kp (ctrl − q) − kv q̇`` is the QP's torque plus a PD on the state's departure from
+        the QP's acceleration within the period; with ``kp = 0`` (`set_servo_gains`) the
+        actuators are motors and ``ctrl = τ``.
         """
         sm, j = self._sm, self._act_joint
         tau = step.torques_nm[j]
-        if self.torque_mode:
+        if not np.any(self._kp):
             return np.asarray(np.broadcast_to(tau, (n_sub, len(j))).copy())
         q = state.q[BASE_NQ + j]
         v = state.v[BASE_NV + j]
@@ -264,20 +275,33 @@ class LandingController:
         times = (np.arange(n_sub) * sm.timestep_s)[:, None]
         v_ref = v + a * times
         q_ref = q + v * times + 0.5 * a * times**2
-        return np.asarray(q_ref + (sm.kv * v_ref + tau) / sm.kp)
+        return np.asarray(q_ref + (self._kv * v_ref + tau) / self._kp)
+
+
+def set_servo_gains(sm: SimModel, kp: float, kv: float) -> tuple[FloatArray, FloatArray]:
+    """Give every actuator the servo ``kp (ctrl − q) − kv q̇``; with ``kp = 0`` a motor.
+
+    The motor (``kp = 0``) is ``force = ctrl`` [N·m] (its force range still bounds it); the
+    damping stays implicit in MuJoCo's step either way.
+
+    Returns:
+        The gains per actuator (kp, kv) as the controls use them (0, 0 for a motor).
+    """
+    m, nu = sm.model, sm.model.nu
+    if kp <= 0.0:
+        m.actuator_gainprm[:, 0] = 1.0
+        m.actuator_biasprm[:, :3] = 0.0
+        return np.zeros(nu), np.zeros(nu)
+    m.actuator_gainprm[:, 0] = kp
+    m.actuator_biasprm[:, 1] = -kp
+    m.actuator_biasprm[:, 2] = -kv
+    return np.full(nu, kp), np.full(nu, kv)
 
 
 def base_pitch(q: np.ndarray) -> float:
     """The base's pitch about world y of a Pinocchio configuration [rad]."""
     R = quat_xyzw_to_matrix(q[3:7])
     return float(math.atan2(R[0, 2], R[2, 2]))
-
-
-def use_torque(sm: SimModel) -> None:
-    """Make every actuator a motor: force = ctrl [N·m] (its force range still bounds it)."""
-    m = sm.model
-    m.actuator_gainprm[:, 0] = 1.0
-    m.actuator_biasprm[:, :3] = 0.0
 
 
 def touching_points(sm: SimModel, data: mujoco.MjData) -> tuple[int, ...]:

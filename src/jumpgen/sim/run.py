@@ -13,7 +13,7 @@ from jumpgen.config.params import JumpgenConfig, SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.sim.events import Monitor
-from jumpgen.sim.landing_control import LandingController, touching_points, use_torque
+from jumpgen.sim.landing_control import LandingController, touching_points
 from jumpgen.sim.landing_metrics import LandingInputs, LandingMetrics, landing_metrics
 from jumpgen.sim.landing_record import LandingRecord
 from jumpgen.sim.measured_columns import build_table
@@ -140,8 +140,7 @@ class _Lander:
             self.landed = True
             self.record.touchdown_s = t_s
             self.controller.start(t_s, state)
-            if self.controller.torque_mode:
-                use_torque(self.sm)
+            self.controller.use_landing_gains()
         step = self.controller.solve(t_s, state, touching if self.landed else ())
         self.record.add(t_s, step, touching)
         return self.controller.controls(state, step, n_sub)
