@@ -519,6 +519,21 @@ class SimParams:
         "the stance's orientation in the world and the feet land under the COM",
         "-",
     )
+    landing_base_weight: float = param(
+        10.0,
+        "on the floor, the cost of the base's pitch to the stance's (0: off)",
+        "-",
+        ge=0,
+        le=1e5,
+    )
+    landing_placement_weight: float = param(
+        100.0,
+        "in flight, the cost of each foot's mean contact point x under the COM as at the "
+        "stance (0: off)",
+        "-",
+        ge=0,
+        le=1e5,
+    )
     landing_kp_nm_per_rad: float = param(
         1000.0,
         "servo stiffness of every joint from the touchdown: the servos track the landing "

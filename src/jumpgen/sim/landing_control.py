@@ -28,17 +28,24 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 import numpy.typing as npt
+import pinocchio as pin
 
 from jumpgen.config.params import JumpgenConfig
 from jumpgen.robot import Robot
 from jumpgen.robot.freejoint import quat_xyzw_to_matrix
 from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.sim.foot_placement import FootPlacementTask
 from jumpgen.sim.measured_state import PinocchioState
 from jumpgen.sim.setup import SimModel
 from jumpgen.wholebody.dynamic.constraints import CentreOfPressure, Equality
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.setup import DynamicSetup, build_setup
-from jumpgen.wholebody.dynamic.tasks import AccelerationTask, JointTask, MomentumRateTask
+from jumpgen.wholebody.dynamic.tasks import (
+    AccelerationTask,
+    JointTask,
+    MomentumRateTask,
+    TrunkPitchTask,
+)
 from jumpgen.wholebody.dynamic.terms import StepTerms
 from jumpgen.wholebody.limits.limit import Constraint
 
@@ -147,6 +154,30 @@ class LandingController:
         #: The stance COM (x) relative to the feet points' mean, and its height [m].
         self._stance_offset_x = float(stance_terms.com[0] - points[:, 0].mean())
         self._stance_com_z = float(stance_terms.com[2])
+        model = robot.pin_model
+        base = next(
+            i
+            for i, f in enumerate(model.frames)
+            if f.parentJoint == 1 and f.type == pin.FrameType.JOINT
+        )
+        pdata = model.createData()
+        pin.framesForwardKinematics(model, pdata, s.q0)
+        self._base = TrunkPitchTask(
+            base,
+            np.array(pdata.oMf[base].rotation),
+            max(p.landing_base_weight, 1e-12),
+            p.landing_posture_frequency_rad_s,
+        )
+        sides = [robot.foot.side_mask(side) for side in ("left", "right")]
+        self._placement = FootPlacementTask(
+            tuple(
+                tuple(f for f, on in zip(robot.point_frame_ids, mask, strict=True) if on)
+                for mask in sides
+            ),
+            np.array([points[mask, 0].mean() - stance_terms.com[0] for mask in sides]),
+            max(p.landing_placement_weight, 1e-12),
+            cfg.dynamic.flight_frequency_rad_s,
+        )
 
     @property
     def period_s(self) -> float:
@@ -188,6 +219,8 @@ class LandingController:
         self._flight_posture.set_target(pos, vel, acc)
         s.foot.set_target(0.0, 0.0, 0.0)
         tasks: list[AccelerationTask] = [self._flight_posture, s.foot, s.lateral, s.symmetry]
+        if self._cfg.sim.landing_placement_weight > 0.0:
+            tasks.append(self._placement)
         tasks.append(s.effort)
         for held in self._held:
             held.set_target(*held.stance_target(s.q0))
@@ -203,6 +236,8 @@ class LandingController:
         self._posture.set_target(*self._stance)
         s.foot.set_target(0.0, 0.0, 0.0)  # the soles flat, as at the stance
         tasks: list[AccelerationTask] = [s.com, self._momentum, self._posture, s.foot]
+        if self._cfg.sim.landing_base_weight > 0.0:
+            tasks.append(self._base)
         tasks += [s.lateral, s.symmetry, s.effort]
         for held in self._held:
             held.set_target(*held.stance_target(s.q0))
