@@ -534,6 +534,13 @@ class SimParams:
         ge=0,
         le=1e5,
     )
+    landing_placement_frequency_rad_s: float = param(
+        15.0,
+        "natural frequency of the foot placement task in flight",
+        "rad/s",
+        gt=0,
+        le=100.0,
+    )
     landing_kp_nm_per_rad: float = param(
         1000.0,
         "servo stiffness of every joint from the touchdown: the servos track the landing "

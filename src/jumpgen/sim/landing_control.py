@@ -176,7 +176,7 @@ class LandingController:
             ),
             np.array([points[mask, 0].mean() - stance_terms.com[0] for mask in sides]),
             max(p.landing_placement_weight, 1e-12),
-            cfg.dynamic.flight_frequency_rad_s,
+            p.landing_placement_frequency_rad_s,
         )
 
     @property
