@@ -26,7 +26,10 @@ def _fake(knee_of: Any, calls: list[float], speeding_above: float = 1.0) -> Any:
         calls.append(x)
         knee, status = knee_of(x)
         sim = SimpleNamespace(
-            status=status, reason="synthetic", metrics=SimpleNamespace(peak_power_w={"knee": knee})
+            status=status,
+            reason="synthetic",
+            metrics=SimpleNamespace(peak_power_w={"knee": knee}),
+            reached_apex=status is SimStatus.JUMPED,  # no landing simulated: SimResult's rule
         )
         over = (SpeedViolation("knee", 1.5, 30.0, 15.0),) if x > speeding_above else ()
         res = SimpleNamespace(joint_limit_violations=(), joint_speed_violations=over)
