@@ -9,6 +9,7 @@ placeholders, must equal the keys in the doc's tables.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from collections.abc import Iterator, Mapping
@@ -25,6 +26,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.results import CSV_FILES, SIM_CSV, TRAJECTORY_CSV, CsvSchema, read_csv
 from jumpgen.results.csvfile import header_items
 from jumpgen.robot import Robot
+from jumpgen.sim.landing_metrics import LandingMetrics
 from jumpgen.wholebody.trajectory import LimitViolation, SpeedViolation
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -118,6 +120,11 @@ def _keys(data: Mapping[str, Any], prefix: str = "") -> Iterator[str]:
 def _normalise(key: str) -> str:
     key = re.sub(r"^scenarios\.[^.]+\.", "scenarios.<scenario>.", key)
     key = re.sub(r"\.(peak_power(?:_flight)?_w)\.[^.]+$", r".\1.<role>", key)
+    key = re.sub(
+        r"^(scenarios\.<scenario>\.landing\.(?:peak_power_w|peak_torque_nm|torque_share))\.[^.]+$",
+        r"\1.<joint>",
+        key,
+    )
     key = re.sub(r"^versions\.[^.]+$", "versions.<package>", key)
     return re.sub(r"^(scenarios\.<scenario>\.(?:residuals|dynamics))\..+$", r"\1.*", key)
 
@@ -130,6 +137,15 @@ def _violations() -> dict[str, Any]:
     }
 
 
+def _landing() -> dict[str, Any]:
+    """A landing's summary entry (every key; the values do not matter here)."""
+    joints = {"l_knee": 1.0}
+    names = [f.name for f in dataclasses.fields(LandingMetrics)]
+    values: dict[str, Any] = {n: 0.0 for n in names}
+    values.update(peak_power_w=joints, peak_torque_nm=joints, torque_share=joints)
+    return LandingMetrics(**values).to_dict()
+
+
 def test_every_summary_key_is_documented(folder: Path) -> None:
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     entry = summary["scenarios"]["no_swing"]
@@ -140,6 +156,9 @@ def test_every_summary_key_is_documented(folder: Path) -> None:
         "scenarios": {"x": {"calibration": CalibrationRecord("p", 0.06, 3, 401.0).to_dict()}}
     }
     written |= {_normalise(k) for k in _keys(calibrated)}
+    # The entry of a simulated landing (this run has none: null).
+    assert entry["landing"] is None
+    written |= {_normalise(k) for k in _keys({"scenarios": {"x": {"landing": _landing()}}})}
     written.add("scenarios.<scenario>.calibration")
     assert written == set(_documented("summary.json"))
     # The residuals of summary.json are those of plan.json (documented there).
