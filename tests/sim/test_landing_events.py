@@ -70,6 +70,7 @@ def test_a_landing_that_settles_is_landed_after_a_second_still() -> None:
     apex = T_TAKEOFF + V_TAKEOFF / G
     assert m.jump_end_index is not None
     assert m.jump_end_index * DT == pytest.approx(apex + p.apex_margin_s, abs=2 * DT)
+    assert m.jump_complete  # what a run without a landing calls jumped
 
 
 def test_without_a_landing_the_same_run_stops_jumped_at_the_same_row() -> None:
@@ -87,6 +88,22 @@ def test_a_base_that_pitches_over_fell() -> None:
     run(m, lambda tau: (600.0, 0.3, STANCE_PITCH - 2.0 * tau))  # backward at 2 rad/s
     assert m.status is SimStatus.FELL
     assert "base pitch" in m.reason and f"t = {T_TOUCHDOWN + 0.3:.2f}" in m.reason
+    assert m.jump_complete  # it fell after the jump: the jump's numbers are whole
+
+
+def test_a_fall_before_the_apex_margin_is_no_complete_jump() -> None:
+    m = monitor()
+    t = 0.0
+    for k in range(round(2.0 / DT)):
+        t = k * DT
+        tau = t - T_TAKEOFF
+        airborne = 0.0 <= tau
+        z = STAND_Z + V_TAKEOFF * tau - 0.5 * G * tau**2 if airborne else STAND_Z
+        vz = V_TAKEOFF - G * tau if airborne else 0.0
+        tilt = 1.5 if tau > V_TAKEOFF / G + 0.01 else 0.0  # 10 ms after the apex
+        if m.update(Sample(k, t, 0.0 if airborne else 600.0, z, vz, tilt, False, 1.0, 0.0)):
+            break
+    assert m.status is SimStatus.FELL and not m.jump_complete
 
 
 def test_feet_off_the_floor_again_bounced() -> None:

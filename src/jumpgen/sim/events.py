@@ -112,6 +112,8 @@ class Monitor:
         takeoff_index: Row of the take-off, None before.
         apex_index: Row of the apex, None before.
         jump_end_index: Row where the jump's measurements end, None before.
+        jump_complete: Whether the run reached the apex plus `SimParams.apex_margin_s`
+            without a fall (what ``jumped`` says without a landing).
         touchdown_index: Row of the touchdown (landing only), None before.
         standstill_s: Motion time the standstill started (``landed`` only) [s], NaN else.
     """
@@ -132,6 +134,7 @@ class Monitor:
         self._stance_pitch = stance_pitch_rad
         self.stance_pitch_rad = stance_pitch_rad
         self.jump_end_index: int | None = None
+        self.jump_complete = False
         self.touchdown_index: int | None = None
         self.standstill_s = math.nan
         self._touchdown_t = math.nan
@@ -234,7 +237,7 @@ class Monitor:
         self._flight(index, t, force, com_z, com_vz)
         self._last = (index, t, com_z)
         if t >= self._stop_at_s and self.jump_end_index is None:
-            self.jump_end_index = index
+            self.jump_end_index, self.jump_complete = index, True
             if not self._landing:
                 return self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
         if self._landing and self.apex_index is not None:

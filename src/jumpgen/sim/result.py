@@ -34,6 +34,8 @@ class SimResult:
             ``sim.apex_margin_s``, or where the run stopped before): `metrics` and the
             tracking read rows up to it, so a simulated landing does not change them.
         landing: The landing's measurements (None: no landing simulated, or no touchdown).
+        jump_complete: The run reached the apex plus ``sim.apex_margin_s`` without a fall or
+            a divergence: the status a run without a landing gives ``jumped``.
     """
 
     status: SimStatus
@@ -49,6 +51,7 @@ class SimResult:
     wall_time_s: float
     jump_end_index: int | None = None
     landing: LandingMetrics | None = None
+    jump_complete: bool = False
 
     @property
     def jumped(self) -> bool:
@@ -57,13 +60,12 @@ class SimResult:
 
     @property
     def reached_apex(self) -> bool:
-        """Whether the flight's apex was reached: the jump's measurements are complete.
+        """Whether the jump's measurements are complete (the calibration's criterion).
 
-        ``jumped`` without a simulated landing; with one, whatever the landing did after it
-        (``landed``, ``bounced``, ``unsettled``, or ``fell`` after a touchdown).
+        ``jumped`` without a simulated landing; with one, whatever the landing did after the
+        apex plus ``sim.apex_margin_s`` (`jump_complete`), as a run without it would say.
         """
-        after = (SimStatus.JUMPED, SimStatus.LANDED, SimStatus.BOUNCED, SimStatus.UNSETTLED)
-        return self.status in after or (self.status is SimStatus.FELL and self.landing is not None)
+        return self.status is SimStatus.JUMPED or self.jump_complete
 
     @property
     def jump_table(self) -> dict[str, FloatArray]:

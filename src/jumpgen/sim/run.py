@@ -95,7 +95,8 @@ class _Lander:
     the robot airborne; once airborne and descending (the COM's vertical velocity below 0:
     past the apex) for ``margin_s`` (the jump's measurements end at the apex plus
     ``sim.apex_margin_s``: the controller starts two periods after that, so they are the
-    run's without a landing) the controller takes over, first in flight (the joints to the
+    run's without a landing; a short hop may have touched down by then) the controller takes
+    over, first in flight (the joints to the
     stance, the soles flat), and from the first recorded step with a sphere touching (the
     touchdown) with the landing's tasks. Every recorded step (one control period, the
     trajectory's rate) solves the controller on the measured state and returns the controls
@@ -123,15 +124,13 @@ class _Lander:
         """The controls of the period starting at ``t_s`` (None before the apex)."""
         touching = touching_points(self.sm, data)
         if not self.active:
-            if touching:
-                self.airborne = False
-                return None
-            if not self.airborne or data.subtree_linvel[self.sm.root_body, 2] >= 0.0:
-                self.airborne = True
-                return None
             if math.isnan(self.apex_s):
+                descending = data.subtree_linvel[self.sm.root_body, 2] < 0.0
+                if touching or not (self.airborne and descending):
+                    self.airborne = not touching
+                    return None
                 self.apex_s = t_s
-            if t_s < self.apex_s + self.margin_s:
+            if t_s < self.apex_s + self.margin_s:  # touched down already or not
                 return None
             self.active = True
             self.record.apex_s = t_s
@@ -393,6 +392,7 @@ def _result(
         wall_time_s=wall,
         jump_end_index=jump_end,
         landing=landed,
+        jump_complete=monitor.jump_complete,
     )
 
 
