@@ -97,7 +97,7 @@ def test_a_fall_before_the_apex_margin_is_no_complete_jump() -> None:
     for k in range(round(2.0 / DT)):
         t = k * DT
         tau = t - T_TAKEOFF
-        airborne = 0.0 <= tau
+        airborne = tau >= 0.0
         z = STAND_Z + V_TAKEOFF * tau - 0.5 * G * tau**2 if airborne else STAND_Z
         vz = V_TAKEOFF - G * tau if airborne else 0.0
         tilt = 1.5 if tau > V_TAKEOFF / G + 0.01 else 0.0  # 10 ms after the apex
