@@ -339,19 +339,23 @@ def base_pitch(q: np.ndarray) -> float:
     return float(math.atan2(R[0, 2], R[2, 2]))
 
 
-def touching_points(sm: SimModel, data: mujoco.MjData) -> tuple[int, ...]:
-    """The foot points (foot model order) whose sphere touches the floor now (distance ≤ 0)."""
-    touching: set[int] = set()
-    contact = data.contact
+def loaded_points(sm: SimModel, data: mujoco.MjData, threshold_n: float) -> tuple[int, ...]:
+    """The foot points (foot model order) whose sphere the floor pushes on by > ``threshold_n``.
+
+    Read from the contacts and their forces (``mj_contactForce``) as the last ``mj_step``
+    left them, i.e. the previous physics step's: call it before ``mj_step1`` (which rebuilds
+    the contacts without their forces). The monitor's contact rule reads the same forces.
+    """
+    loads = np.zeros(len(sm.sphere_site_ids))
+    contact, force = data.contact, np.zeros(6)
     for c in range(data.ncon):
-        if contact.dist[c] > 0.0:
-            continue
         g1, g2 = int(contact.geom[c, 0]), int(contact.geom[c, 1])
         for sphere, other in ((g1, g2), (g2, g1)):
             k = int(sm.sphere_of_geom[sphere])
             if k >= 0 and sm.is_ground_geom[other]:
-                touching.add(k)
-    return tuple(sorted(touching))
+                mujoco.mj_contactForce(sm.model, data, c, force)
+                loads[k] += abs(force[0])
+    return tuple(int(k) for k in np.flatnonzero(loads > threshold_n))
 
 
 def _stacked(rows: tuple[Constraint, ...], n_x: int) -> Constraint:

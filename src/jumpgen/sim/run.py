@@ -13,7 +13,7 @@ from jumpgen.config.params import JumpgenConfig, SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import Robot, pin_to_mj_qpos
 from jumpgen.sim.events import Monitor
-from jumpgen.sim.landing_control import LandingController, touching_points
+from jumpgen.sim.landing_control import LandingController, loaded_points
 from jumpgen.sim.landing_metrics import LandingInputs, LandingMetrics, landing_metrics
 from jumpgen.sim.landing_record import LandingRecord
 from jumpgen.sim.measured_columns import build_table
@@ -91,16 +91,18 @@ def _push_steps(push: Push | None, dt: float) -> tuple[int, int]:
 class _Lander:
     """The landing controller's hook in the stepping loop: apex, touchdown, one QP a period.
 
-    From the plan's take-off step on, a recorded step with no foot sphere on the floor marks
-    the robot airborne; once airborne and descending (the COM's vertical velocity below 0:
-    past the apex) for ``margin_s`` (the jump's measurements end at the apex plus
-    ``sim.apex_margin_s``: the controller starts two periods after that, so they are the
-    run's without a landing; a short hop may have touched down by then) the controller takes
-    over, first in flight (the joints to the
-    stance, the soles flat), and from the first recorded step with a sphere touching (the
-    touchdown) with the landing's tasks. Every recorded step (one control period, the
-    trajectory's rate) solves the controller on the measured state and returns the controls
-    of the period's physics steps.
+    From the plan's take-off step on it applies the monitor's take-off and apex rules to
+    the recorded rows: a foot point is loaded when the previous physics step's contact
+    force on it exceeds ``sim.contact_force_threshold_n``; a contact-free interval that
+    starts with the COM rising is a take-off (forgotten when a contact returns), its first
+    row with the COM descending the apex. ``margin_s`` after the apex (the jump's
+    measurements end at the apex plus ``sim.apex_margin_s``: the controller starts two
+    periods after that, so they are the run's without a landing; a short hop may have
+    touched down by then) the controller takes over, first in flight (the joints to the
+    stance, the soles flat, the feet under the COM), and from the first recorded row with a
+    point loaded (the touchdown) with the landing's tasks. Every recorded row (one control
+    period, the trajectory's rate) solves the controller on the measured state and returns
+    the controls of the period's physics steps.
     """
 
     def __init__(
@@ -110,24 +112,36 @@ class _Lander:
         sm: SimModel,
         from_step: int,
         margin_s: float,
+        threshold_n: float,
     ) -> None:
         self.controller, self.state_map, self.sm = controller, state_map, sm
         self.from_step = from_step
+        self.threshold_n = threshold_n
+        self._loaded: tuple[int, ...] = ()
         self.margin_s = margin_s
         self.apex_s = math.nan
         self.airborne = False
+        self.flying = False
         self.active = False
         self.landed = False
         self.record = LandingRecord()
 
+    def observe(self, data: mujoco.MjData) -> None:
+        """Read the loaded foot points before a recorded step's ``mj_step1``."""
+        self._loaded = loaded_points(self.sm, data, self.threshold_n)
+
     def tick(self, t_s: float, data: mujoco.MjData, n_sub: int) -> np.ndarray | None:
         """The controls of the period starting at ``t_s`` (None before the apex)."""
-        touching = touching_points(self.sm, data)
+        touching = self._loaded
         if not self.active:
             if math.isnan(self.apex_s):
-                descending = data.subtree_linvel[self.sm.root_body, 2] < 0.0
-                if touching or not (self.airborne and descending):
-                    self.airborne = not touching
+                vz = float(data.subtree_linvel[self.sm.root_body, 2])
+                if touching:  # on the floor: a take-off is forgotten (the monitor's rule)
+                    self.airborne = self.flying = False
+                    return None
+                if not self.airborne:  # a contact-free interval starts: rising = take-off
+                    self.airborne, self.flying = True, vz > 0.0
+                if not self.flying or vz >= 0.0:
                     return None
                 self.apex_s = t_s
             if t_s < self.apex_s + self.margin_s:  # touched down already or not
@@ -188,6 +202,8 @@ def _run_motion(
             ctrl_in[:] = damping_control(sm, c, qvel) if sampled else c
             step(m, data)
             continue
+        if lander is not None and k >= lander.from_step:
+            lander.observe(data)
         step1(m, data)
         rec.record_state(k * dt)
         if lander is not None and k >= lander.from_step:
@@ -297,7 +313,14 @@ def simulate(
         if landing:
             controller = LandingController(robot, cfg, sm)
             margin = p.apex_margin_s + 2.0 * controller.period_s
-            lander = _Lander(controller, StateMap(robot, sm.model), sm, implicit_from, margin)
+            lander = _Lander(
+                controller,
+                StateMap(robot, sm.model),
+                sm,
+                implicit_from,
+                margin,
+                p.contact_force_threshold_n,
+            )
         rec = _run_motion(sm, data, ctrl, stride, monitor, push, implicit_from, lander)
     record = None if lander is None else lander.record
     return _result(robot, sm, rec, monitor, stride, p, wall0, _jump_start_s(traj), record)
