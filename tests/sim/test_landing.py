@@ -1,26 +1,27 @@
 """The controlled landing in physics: the built-in robot's dynamic No Swing, pushed or not.
 
-One plan (the dynamic method's calibrated No Swing stroke), simulated four times: without a
+One plan (the dynamic method's calibrated No Swing stroke), simulated five times: without a
 landing (the jump's reference numbers), with the controlled landing (it stands still), with
-an upward push after the touchdown (it leaves the floor again: bounced) and with a backward
-push (it falls over).
+an upward push after the touchdown (it leaves the floor again: bounced), with a backward
+push (it falls over), and with the torso 10 % heavier in the simulation only (it lands).
 """
 
 from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
 from jumpgen.config import JumpgenConfig, default_config, with_value
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import parse_scenario
-from jumpgen.robot import Robot
+from jumpgen.robot import Robot, load_robot
 from jumpgen.sim import SimResult, SimStatus, simulate
 from jumpgen.sim.push import Push
 
-pytestmark = pytest.mark.slow  # one plan (5 s), four simulations (1 + 3 x 12 s)
+pytestmark = pytest.mark.slow  # one plan (5 s), five simulations (1 + 4 x 3 s)
 
 STROKE_M = 0.084342  # the dynamic method's calibrated No Swing (docs/robots.md)
 #: After the touchdown (2.18 s) and its impact: the pushes start here [s].
@@ -103,3 +104,18 @@ def test_pushed_backward_it_falls(
     run = _simulate(robot, planned, landing_cfg, back)
     assert run.status is SimStatus.FELL, run.reason
     assert run.landing is not None and math.isnan(run.landing.time_to_standstill_s)
+
+
+def test_with_a_heavier_torso_in_the_simulation_only_it_still_lands(
+    planned: PlannedJump, landing_cfg: JumpgenConfig
+) -> None:
+    """The torso 10 % heavier in MuJoCo (mass and inertia), the plan and controller nominal."""
+    heavier = load_robot()  # its own models: the session's robot stays nominal
+    torso = mujoco.mj_name2id(heavier.mj_model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    nominal = float(heavier.mj_model.body_mass[torso])
+    heavier.mj_model.body_mass[torso] *= 1.1
+    heavier.mj_model.body_inertia[torso] *= 1.1
+    run = _simulate(heavier, planned, landing_cfg)
+    assert heavier.mj_model.body_mass[torso] == pytest.approx(1.1 * nominal)
+    assert run.status is SimStatus.LANDED, run.reason
+    assert run.landing is not None and max(run.landing.torque_share.values()) <= 1.0 + 1e-9
