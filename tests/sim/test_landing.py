@@ -1,14 +1,16 @@
 """The controlled landing in physics: the built-in robot's dynamic No Swing, pushed or not.
 
-One plan (the dynamic method's calibrated No Swing stroke), simulated five times: without a
+One plan (the dynamic method's calibrated No Swing stroke), simulated six times: without a
 landing (the jump's reference numbers), with the controlled landing (it stands still), with
 an upward push after the touchdown (it leaves the floor again: bounced), with a backward
-push (it falls over), and with the torso 10 % heavier in the simulation only (it lands).
+push (it falls over), with the torso 10 % heavier in the simulation only (it lands), and
+following a planned landing that touches down later and elsewhere (it lands).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -18,10 +20,13 @@ from jumpgen.config import JumpgenConfig, default_config, with_value
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.planning.scenarios import parse_scenario
 from jumpgen.robot import Robot, load_robot
+from jumpgen.robot.model import BASE_NQ
 from jumpgen.sim import SimResult, SimStatus, simulate
+from jumpgen.sim.com_landing import ComLanding
 from jumpgen.sim.push import Push
+from jumpgen.wholebody.dynamic.setup import build_setup
 
-pytestmark = pytest.mark.slow  # one plan (5 s), five simulations (1 + 4 x 3 s)
+pytestmark = pytest.mark.slow  # one plan (5 s), six simulations (1 + 5 x 3 s)
 
 STROKE_M = 0.084342  # the dynamic method's calibrated No Swing (docs/robots.md)
 #: After the touchdown (2.18 s) and its impact: the pushes start here [s].
@@ -119,3 +124,60 @@ def test_with_a_heavier_torso_in_the_simulation_only_it_still_lands(
     assert heavier.mj_model.body_mass[torso] == pytest.approx(1.1 * nominal)
     assert run.status is SimStatus.LANDED, run.reason
     assert run.landing is not None and max(run.landing.torque_share.values()) <= 1.0 + 1e-9
+
+
+def test_a_planned_landing_is_followed_from_the_measured_touchdown(
+    robot: Robot, planned: PlannedJump, landing_cfg: JumpgenConfig, landed: SimResult
+) -> None:
+    """A plan whose touchdown is 15 ms late and 3 cm off: retimed and corrected, it lands."""
+    setup = build_setup(robot, landing_cfg, robot.contact_friction)
+    stance = setup.q0[BASE_NQ:]
+    lm = landed.landing
+    assert lm is not None
+    drop = ComLanding(
+        lm.touchdown_time_s + 0.015,
+        np.array([0.07, 0.95]),
+        np.array([0.0, -2.0]),
+        np.array([0.07, 0.90]),
+        6.0,
+    )
+    plan = _Plan(drop, stance)
+    run = simulate(
+        robot,
+        planned.trajectory,
+        landing_cfg,
+        feedforward_nm=planned.dynamics.joint_torques_nm,
+        planned_landing=plan,
+    )
+    assert run.status is SimStatus.LANDED, run.reason
+    assert plan.calls > 100  # the controller read the plan every period
+
+
+class _Sampled(NamedTuple):
+    pos: np.ndarray
+    vel: np.ndarray
+    acc: np.ndarray
+
+
+class _Plan:
+    """A planned landing (`PlannedLanding`): a COM spring-damper, L_y 0, the stance posture."""
+
+    def __init__(self, drop: ComLanding, stance: np.ndarray) -> None:
+        self.drop, self.stance, self.calls = drop, stance, 0
+
+    @property
+    def t_touchdown_s(self) -> float:
+        return self.drop.t0_s
+
+    def com(self, ts: np.ndarray) -> _Sampled:
+        self.calls += 1
+        rows = [self.drop.at(float(t)) for t in ts]
+        return _Sampled(*(np.array([r[i] for r in rows]) for i in range(3)))
+
+    def momentum(self, ts: np.ndarray) -> _Sampled:
+        zero = np.zeros(len(ts))
+        return _Sampled(zero, zero, zero)
+
+    def posture(self, ts: np.ndarray) -> _Sampled:
+        pos = np.tile(self.stance, (len(ts), 1))
+        return _Sampled(pos, 0.0 * pos, 0.0 * pos)

@@ -34,8 +34,10 @@ from jumpgen.config.params import JumpgenConfig
 from jumpgen.robot import Robot
 from jumpgen.robot.freejoint import quat_xyzw_to_matrix
 from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.sim.com_landing import ComLanding
 from jumpgen.sim.foot_placement import FootPlacementTask
 from jumpgen.sim.measured_state import PinocchioState
+from jumpgen.sim.planned_landing import PlannedLanding, RetimedLanding
 from jumpgen.sim.setup import SimModel
 from jumpgen.wholebody.dynamic.constraints import CentreOfPressure, Equality
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
@@ -52,40 +54,6 @@ from jumpgen.wholebody.limits.limit import Constraint
 logger = logging.getLogger(__name__)
 FloatArray = npt.NDArray[np.float64]
 _XZ = [0, 2]
-
-
-@dataclass(frozen=True)
-class ComLanding:
-    """A critically damped spring-damper from the touchdown to rest at ``target``.
-
-    ``e(t) = (e₀ + (v₀ + ω e₀) t) e^{−ωt}`` per axis, ``e = p − target``: its peak
-    deceleration is ``2 ω |v₀|`` at the touchdown (for ``e₀ = 0``), its deepest excursion
-    ``|v₀| / (ω e)`` at ``t = 1/ω``.
-
-    Attributes:
-        t0_s: Touchdown time [s].
-        pos0_m: COM (x, z) at the touchdown [m].
-        vel0_mps: COM (x, z) velocity at the touchdown [m/s].
-        target_m: COM (x, z) at rest [m].
-        omega_rad_s: Natural frequency [rad/s].
-    """
-
-    t0_s: float
-    pos0_m: FloatArray
-    vel0_mps: FloatArray
-    target_m: FloatArray
-    omega_rad_s: float
-
-    def at(self, t_s: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """COM (x, z) position [m], velocity [m/s] and acceleration [m/s²] at ``t_s``."""
-        w, tau = self.omega_rad_s, max(0.0, t_s - self.t0_s)
-        e0 = self.pos0_m - self.target_m
-        b = self.vel0_mps + w * e0
-        decay = math.exp(-w * tau)
-        pos = self.target_m + (e0 + b * tau) * decay
-        vel = (b - w * (e0 + b * tau)) * decay
-        acc = (-2.0 * w * b + w * w * (e0 + b * tau)) * decay
-        return pos, vel, acc
 
 
 @dataclass(frozen=True)
@@ -113,10 +81,21 @@ class LandingController:
         cfg: The configuration (``dynamic`` for the QP's limits and task gains, ``sim`` for
             the landing's).
         sm: The simulation model (actuator order, servo gains, contact spheres).
+        planned: The plan's landing (None: the references are built from the measured
+            touchdown alone); its COM, L_y and posture become the landing's references,
+            started at the measured touchdown and corrected to its state (`RetimedLanding`).
     """
 
-    def __init__(self, robot: Robot, cfg: JumpgenConfig, sm: SimModel) -> None:
+    def __init__(
+        self,
+        robot: Robot,
+        cfg: JumpgenConfig,
+        sm: SimModel,
+        planned: PlannedLanding | None = None,
+    ) -> None:
         self._robot, self._cfg, self._sm = robot, cfg, sm
+        self._planned = planned
+        self.retimed: RetimedLanding | None = None
         self.setup: DynamicSetup = build_setup(robot, cfg, robot.contact_friction)
         s, p = self.setup, cfg.sim
         q_idx = BASE_NQ + np.arange(robot.dof)
@@ -196,6 +175,15 @@ class LandingController:
             target_m=target,
             omega_rad_s=self._cfg.sim.landing_frequency_rad_s,
         )
+        if self._planned is not None:
+            self.retimed = RetimedLanding.at_touchdown(
+                self._planned,
+                t_s,
+                self.reference.pos0_m,
+                self.reference.vel0_mps,
+                target,
+                self._cfg.sim.landing_frequency_rad_s,
+            )
         logger.debug(
             "landing from t = %.4f s: COM (x, z) %s at %s m/s, to %s",
             t_s,
@@ -231,9 +219,14 @@ class LandingController:
         s, ref = self.setup, self.reference
         if ref is None:
             return self._flight_tasks(state)
-        s.com.set_target(*ref.at(t_s))
-        self._momentum.set_target(0.0, 0.0)
-        self._posture.set_target(*self._stance)
+        if self.retimed is None:
+            s.com.set_target(*ref.at(t_s))
+            self._momentum.set_target(0.0, 0.0)
+            self._posture.set_target(*self._stance)
+        else:
+            s.com.set_target(*self.retimed.com(t_s))
+            self._momentum.set_target(*self.retimed.momentum(t_s))
+            self._posture.set_target(*self.retimed.posture(t_s))
         s.foot.set_target(0.0, 0.0, 0.0)  # the soles flat, as at the stance
         tasks: list[AccelerationTask] = [s.com, self._momentum, self._posture, s.foot]
         if self._cfg.sim.landing_base_weight > 0.0:

@@ -20,6 +20,7 @@ from jumpgen.sim.measured_columns import build_table
 from jumpgen.sim.measured_state import StateMap
 from jumpgen.sim.metrics import MetricInputs, compute_metrics, empty_metrics
 from jumpgen.sim.motion import ServoMotion
+from jumpgen.sim.planned_landing import PlannedLanding
 from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder, base_pitch
 from jumpgen.sim.result import SimResult
@@ -256,6 +257,7 @@ def simulate(
     cfg: JumpgenConfig,
     push: Push | None = None,
     feedforward_nm: np.ndarray | None = None,
+    planned_landing: PlannedLanding | None = None,
 ) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
@@ -274,6 +276,9 @@ def simulate(
         push: Optional external force on the base during the motion (robustness tests).
         feedforward_nm: Optional joint torques of the plan (n_samples, n_joints), trajectory
             joint order [N·m], added to the servos' (see `servo_controls`).
+        planned_landing: The plan's landing references (``sim.landing = "controlled"``
+            only): the controller follows them from the measured touchdown
+            (`jumpgen.sim.planned_landing`); None: references from the measured touchdown.
 
     Returns:
         The status, the measured metrics and the recorded table.
@@ -311,7 +316,7 @@ def simulate(
         data.time = 0.0
         implicit_from = round(_flight_start_s(traj) / sm.timestep_s)
         if landing:
-            controller = LandingController(robot, cfg, sm)
+            controller = LandingController(robot, cfg, sm, planned_landing)
             margin = p.apex_margin_s + 2.0 * controller.period_s
             lander = _Lander(
                 controller,
