@@ -83,6 +83,16 @@ def test_without_a_landing_the_same_run_stops_jumped_at_the_same_row() -> None:
     assert plain.jump_end_index == landing.jump_end_index == round(t_last / DT)
 
 
+def test_a_motion_that_lands_by_plan_ends_its_jump_at_the_apex_too() -> None:
+    """A plan with its own landing (not ``until_apex``): the controller takes over all the same."""
+    p = SimParams()
+    m = Monitor(p, STAND_Z, MOTION_END, False, True, STANCE_PITCH)
+    run(m, settles)
+    apex = T_TAKEOFF + V_TAKEOFF / G
+    assert m.status is SimStatus.LANDED and m.jump_end_index is not None
+    assert m.jump_end_index * DT == pytest.approx(apex + p.apex_margin_s, abs=2 * DT)
+
+
 def test_a_base_that_pitches_over_fell() -> None:
     m = monitor()
     run(m, lambda tau: (600.0, 0.3, STANCE_PITCH - 2.0 * tau))  # backward at 2 rad/s

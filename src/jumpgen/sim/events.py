@@ -130,7 +130,9 @@ class Monitor:
         self._p = params
         self._landing = landing
         self._until_apex = until_apex and not landing
-        self._jump_until_apex = until_apex  # where the jump's measurements end
+        # where the jump's measurements end: the apex + margin (with a simulated landing even
+        # for a motion that lands: the controller takes over there)
+        self._jump_until_apex = until_apex or landing
         self._stance_pitch = stance_pitch_rad
         self.stance_pitch_rad = stance_pitch_rad
         self.jump_end_index: int | None = None
