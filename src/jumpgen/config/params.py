@@ -464,6 +464,129 @@ class SimParams:
         ge=10.0,
         le=10000.0,
     )
+    landing: str = param(
+        "none",
+        "what happens after the flight's apex: the run stops apex_margin_s after it (none, "
+        "status jumped), or it goes on into a landing controlled from the measured touchdown "
+        "by the dynamic resolution's QP at the servo rate until the robot stands still, falls "
+        "or bounces (controlled, docs/simulation.md 'Landing')",
+        "-",
+        choices=("none", "controlled"),
+    )
+    landing_frequency_rad_s: float = param(
+        6.0,
+        "natural frequency of the critically damped spring-damper that takes the COM from its "
+        "measured touchdown position and velocity to rest over the feet at the stance height "
+        "(its peak deceleration is 2 w v_touchdown)",
+        "rad/s",
+        gt=0.5,
+        le=50.0,
+    )
+    landing_posture_weight: float = param(
+        1.0,
+        "cost of the landing controller's posture task (every joint to the stance)",
+        "-",
+        gt=0,
+        le=1e4,
+    )
+    landing_posture_frequency_rad_s: float = param(
+        6.0,
+        "natural frequency of the landing controller's posture task",
+        "rad/s",
+        gt=0,
+        le=100.0,
+    )
+    landing_momentum_weight: float = param(
+        100.0,
+        "cost of the landing controller's angular momentum task (L_y to 0); measured on the "
+        "built-in No Swing: 1 (the plan's dynamic.momentum_weight) falls backward at 2.51 s, "
+        "100 lands",
+        "-",
+        gt=0,
+        le=1e5,
+    )
+    landing_cop_margin_m: float = param(
+        0.022,
+        "the landing controller's centre of pressure at least this far inside the support "
+        "(the plan's: feasibility.cop_margin_m + 2 mm)",
+        "m",
+        ge=0,
+        le=0.1,
+    )
+    landing_leg_compensation: bool = param(
+        True,
+        "in flight, the hips take the base's pitch off their stance angles, so the legs keep "
+        "the stance's orientation in the world and the feet land under the COM",
+        "-",
+    )
+    landing_base_weight: float = param(
+        10.0,
+        "on the floor, the cost of the base's pitch to the stance's (0: off)",
+        "-",
+        ge=0,
+        le=1e5,
+    )
+    landing_placement_weight: float = param(
+        100.0,
+        "in flight, the cost of each foot's mean contact point x under the COM as at the "
+        "stance (0: off)",
+        "-",
+        ge=0,
+        le=1e5,
+    )
+    landing_placement_frequency_rad_s: float = param(
+        15.0,
+        "natural frequency of the foot placement task in flight",
+        "rad/s",
+        gt=0,
+        le=100.0,
+    )
+    landing_kp_nm_per_rad: float = param(
+        1000.0,
+        "servo stiffness of every joint from the touchdown: the servos track the landing "
+        "controller's state integrated from the measured one over each control period, its "
+        "torques fed forward (0: pure torque control)",
+        "N·m/rad",
+        ge=0,
+        le=1e6,
+    )
+    landing_kv_nms_per_rad: float = param(
+        10.0,
+        "servo damping of every joint from the touchdown (with landing_kp_nm_per_rad)",
+        "N·m·s/rad",
+        ge=0,
+        le=10000.0,
+    )
+    standstill_s: float = param(
+        1.0, "landed: standing still this long after the touchdown", "s", gt=0, le=10.0
+    )
+    standstill_speed_mps: float = param(
+        0.05, "standing still: COM speed below this", "m/s", gt=0, le=1.0
+    )
+    standstill_pitch_rad: float = param(
+        0.1, "standing still: base pitch within this of the stance's", "rad", gt=0, le=1.0
+    )
+    fall_pitch_rad: float = param(
+        0.6,
+        "fell (after the touchdown): base pitch this far from the stance's",
+        "rad",
+        gt=0,
+        le=3.2,
+    )
+    bounce_s: float = param(
+        0.02,
+        "bounced: airborne this long without a break after the touchdown",
+        "s",
+        gt=0,
+        le=1.0,
+    )
+    landing_time_cap_s: float = param(
+        4.0,
+        "unsettled: no standstill nor fall this long after the touchdown",
+        "s",
+        gt=0,
+        le=20.0,
+    )
 
 
 @dataclass(frozen=True)
