@@ -149,7 +149,13 @@ def run_scenario(
     """
     planned = plan_jump(robot, cfg, scenario, pauses)
     torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
-    sim = simulate(robot, planned.trajectory, cfg, feedforward_nm=torques)
+    sim = simulate(
+        robot,
+        planned.trajectory,
+        cfg,
+        feedforward_nm=torques,
+        planned_landing=planned.trajectory.landing_reference,
+    )
     logger.info(
         "%s: %s, knee peak %.0f W, jump height %.3f m (%s)",
         scenario.key,

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from jumpgen.planning.landing import LandingReference
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 
 PLAN_FORCES_KEY = "contact_forces_world_n"
@@ -231,6 +232,9 @@ class JointTrajectory:
         landing: The planned landing (None: the plan ends in flight).
         landing_failure: Why a landing that was to be planned was not (its QP infeasible at
             a step: the plan then ends in flight), else None.
+        landing_reference: The planned landing's references (touchdown, COM, L_y, posture),
+            which the simulation's landing controller follows from the measured touchdown
+            (``sim.landing = "controlled"``); None when no landing was planned.
     """
 
     t: np.ndarray
@@ -251,6 +255,7 @@ class JointTrajectory:
     takeoff_com_velocity_mps: tuple[float, float] = (float("nan"), float("nan"))
     landing: LandingSummary | None = None
     landing_failure: str | None = None
+    landing_reference: LandingReference | None = None
 
     @property
     def ends_in_flight(self) -> bool:

@@ -211,4 +211,5 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
         takeoff_com_velocity_mps=(float(vel_to[0]), float(vel_to[2])),
         landing=None if run.landing is None else _landing_summary(run, robot, p.joint_names),
         landing_failure=failure,
+        landing_reference=run.landing,
     )
