@@ -54,6 +54,7 @@ import signal
 import subprocess
 import sys
 import time
+import traceback
 import urllib.request
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -326,6 +327,26 @@ SWEEP_OUTPUTS = {
 }
 
 
+RAISED = -1
+"""The exit code recorded for a command whose run raised (its traceback is the stderr)."""
+
+
+def _outcome(line: str, sandbox: Path) -> Outcome:
+    """`line` run in the sandbox; an exception is this command's failure, not the chain's.
+
+    A chain that raised would be run again by each of its later tests (`computed_once` keeps
+    no result of a computation that raised): one command failing, e.g. a viewer that times
+    out on a loaded machine, would cost the whole chain once per test. Recorded as an outcome
+    (exit code `RAISED`, the traceback on stderr), it fails its own test only, with the
+    traceback in the message, and the chain's other commands are checked as usual.
+    """
+    run = _run_view if shlex.split(line)[1] == "view" else _run_in_process
+    try:
+        return run(line, sandbox)
+    except Exception:
+        return Outcome(line, RAISED, traceback.format_exc())
+
+
 def _run_chain(chain: Chain, folder: Path) -> dict[str, Any]:
     """Every line of `chain` run in order in a sandbox in `folder`: outcome by command key."""
     sandbox = _sandbox(folder / "sandbox")
@@ -334,9 +355,8 @@ def _run_chain(chain: Chain, folder: Path) -> dict[str, Any]:
         words = shlex.split(line)
         if words[1] == "report" and words[2].rstrip("/") in SWEEP_OUTPUTS:
             _one_point_sweep(sandbox, words[2])
-        run = _run_view if words[1] == "view" else _run_in_process
         started = time.monotonic()
-        outcomes[_key(line)] = dataclasses.asdict(run(line, sandbox))
+        outcomes[_key(line)] = dataclasses.asdict(_outcome(line, sandbox))
         if os.environ.get("JUMPGEN_DOC_TIMES"):  # where the time goes, for the benchmarks doc
             with open(os.environ["JUMPGEN_DOC_TIMES"], "a", encoding="utf-8") as log:
                 log.write(f"{time.monotonic() - started:7.1f} s  [{chain.name}]  {line}\n")

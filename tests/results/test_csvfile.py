@@ -22,6 +22,7 @@ from jumpgen.results import (
     write_json,
 )
 from jumpgen.results.csvfile import header_items
+from jumpgen.results.values import format_number, format_numbers
 
 JOINTS = ("l_knee", "r_knee")
 SITES = ("l_toe", "l_heel")
@@ -100,3 +101,19 @@ def test_json_writes_every_undefined_number_as_null(tmp_path: Path) -> None:
 )
 def test_number_or_none(value: object, expected: float | None) -> None:
     assert number_or_none(value) == expected
+
+
+@pytest.mark.parametrize(
+    "column",
+    [
+        np.array([0.1, -0.0, 1.0 / 3.0, math.nan, math.inf, -math.inf, 5e-324, 1e300, -123.456]),
+        np.array([3, -7, 0]),
+        np.array([True, False]),
+        np.float32([0.1, 2.5]),
+    ],
+    ids=["float64", "int", "bool", "float32"],
+)
+def test_a_column_formats_as_its_cells_one_by_one(column: np.ndarray) -> None:
+    """The column formatter writes each value as the cell rule does (the float fast path too)."""
+    for digits in (9, 10):
+        assert format_numbers(column, digits) == [format_number(x, digits) for x in column]

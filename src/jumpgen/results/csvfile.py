@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from jumpgen.errors import ResultsError
 from jumpgen.results.schema import CSV_FILES, JOINT, POINT, SITE, CsvSchema
-from jumpgen.results.values import format_number
+from jumpgen.results.values import format_numbers
 
 Columns = dict[str, np.ndarray]
 ArrayLike = npt.NDArray[np.generic] | Sequence[str] | Sequence[float]
@@ -114,7 +114,7 @@ def write_csv(path: Path, schema: CsvSchema, columns: Mapping[str, ArrayLike]) -
         raise ValueError(f"columns of {path.name} differ in length: {sorted(lengths)}")
     text = schema.text_columns
     cells = [
-        [str(x) for x in c] if n in text else [format_number(x, schema.digits) for x in c]
+        [str(x) for x in c] if n in text else format_numbers(c, schema.digits)
         for n, c in zip(names, cols, strict=True)
     ]
     with path.open("w", newline="", encoding="utf-8") as fh:

@@ -12,10 +12,25 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 
 def format_number(x: float, digits: int) -> str:
     """A CSV cell: `x` with `digits` significant digits, ``nan`` when undefined."""
     return f"{x:.{digits}g}"
+
+
+def format_numbers(column: np.ndarray, digits: int) -> list[str]:
+    """The CSV cells of a column: `format_number` of each value.
+
+    A float column is formatted as Python floats (``tolist``: the same doubles, the same
+    text, about three times faster than formatting each numpy scalar); any other dtype value
+    by value.
+    """
+    if column.dtype == np.float64:
+        spec = f".{digits}g"
+        return [format(x, spec) for x in column.tolist()]
+    return [format_number(x, digits) for x in column]
 
 
 def json_ready(x: Any) -> Any:
