@@ -62,6 +62,7 @@ from jumpgen.experiments.scenario_run import (
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.sim import SimStatus
+from jumpgen.sim.settled import SettledStates
 
 logger = logging.getLogger(__name__)
 
@@ -125,6 +126,7 @@ class _Evaluator:
         self.target = cfg.calibration.knee_power_target_w
         self.tol_w = cfg.calibration.tolerance * self.target
         self.cache: dict[float, _Evaluation] = {}
+        self.settled = SettledStates()  # every value settles the same standing pose
 
     def __call__(self, x: float) -> _Evaluation:
         x = float(x)
@@ -151,7 +153,7 @@ class _Evaluator:
     def _evaluate(self, x: float) -> _Evaluation:
         cfg = self.parameter.apply(self.cfg, x)
         try:
-            run = run_scenario(self.robot, cfg, self.scenario)
+            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled)
         except (PlanError, WholeBodyError) as exc:
             self._step(x, "no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)

@@ -41,6 +41,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
 from jumpgen.sim import SimStatus
 from jumpgen.sim.run import jumping
+from jumpgen.sim.settled import SettledStates
 
 logger = logging.getLogger(__name__)
 
@@ -108,12 +109,13 @@ class _DynamicEvaluator:
         self.parameter = parameter_of(cfg)
         self.runs: dict[float, ScenarioRun] = {}
         self.count = 0
+        self.settled = SettledStates()  # every value settles the same standing pose
 
     def __call__(self, x: float) -> Probe:
         self.count += 1
         cfg = self.parameter.apply(self.cfg, x)
         try:
-            run = run_scenario(self.robot, cfg, self.scenario)
+            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled)
         except (PlanError, WholeBodyError) as exc:
             self._step(x, "no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.parameter.key, x, exc)

@@ -20,6 +20,7 @@ from jumpgen.results import SIM_CSV, write_csv
 from jumpgen.robot import Robot
 from jumpgen.sim import SimResult, simulate
 from jumpgen.sim.run import jumping
+from jumpgen.sim.settled import SettledStates
 from jumpgen.sim.tracking import PlannedMotion, Tracking, tracking
 
 logger = logging.getLogger(__name__)
@@ -133,11 +134,17 @@ def notify(progress: ProgressFn | None, message: ProgressEvent) -> None:
 
 
 def run_scenario(
-    robot: Robot, cfg: JumpgenConfig, scenario: Scenario, pauses: Sequence[Pause] = ()
+    robot: Robot,
+    cfg: JumpgenConfig,
+    scenario: Scenario,
+    pauses: Sequence[Pause] = (),
+    settled: SettledStates | None = None,
 ) -> ScenarioRun:
     """Plan one scenario with `cfg` and simulate it.
 
     ``pauses`` are segments inserted into the phase plan (`jumpgen.experiments.plan_jump`).
+    ``settled``: the caller's settled states (`jumpgen.sim.settled`; a calibration's
+    simulations all settle the same standing pose).
 
     A simulation that does not jump is not an error: its status is in ``run.sim.status``.
 
@@ -149,7 +156,7 @@ def run_scenario(
     """
     planned = plan_jump(robot, cfg, scenario, pauses)
     torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
-    sim = simulate(robot, planned.trajectory, cfg, feedforward_nm=torques)
+    sim = simulate(robot, planned.trajectory, cfg, feedforward_nm=torques, settled=settled)
     logger.info(
         "%s: %s, knee peak %.0f W, jump height %.3f m (%s)",
         scenario.key,

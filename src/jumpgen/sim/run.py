@@ -20,6 +20,7 @@ from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
+from jumpgen.sim.settled import SettledStates, settle_key
 from jumpgen.sim.setup import (
     SimModel,
     build_sim_model,
@@ -173,6 +174,7 @@ def simulate(
     cfg: JumpgenConfig,
     push: Push | None = None,
     feedforward_nm: np.ndarray | None = None,
+    settled: SettledStates | None = None,
 ) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
@@ -191,6 +193,8 @@ def simulate(
         push: Optional external force on the base during the motion (robustness tests).
         feedforward_nm: Optional joint torques of the plan (n_samples, n_joints), trajectory
             joint order [N·m], added to the servos' (see `servo_controls`).
+        settled: Settled states kept by the caller (`SettledStates`, e.g. one calibration's
+            simulations): a settling done before with the same inputs is not done again.
 
     Returns:
         The status, the measured metrics and the recorded table.
@@ -200,11 +204,20 @@ def simulate(
     """
     wall0 = time.perf_counter()
     p: SimParams = cfg.sim
-    sm = build_sim_model(robot, p, servo_damping_sampled(cfg))
-    data = mujoco.MjData(sm.model)
+    sampled = servo_damping_sampled(cfg)
+    sm = build_sim_model(robot, p, sampled)
     qpos0, hold = initial_state(sm, traj)
-    data.qpos[:] = qpos0
-    settle(sm, data, hold, p.settle_s)
+
+    def settled_data() -> mujoco.MjData:
+        fresh = mujoco.MjData(sm.model)
+        fresh.qpos[:] = qpos0
+        settle(sm, fresh, hold, p.settle_s)
+        return fresh
+
+    if settled is None:
+        data = settled_data()
+    else:
+        data = settled.settled(settle_key(robot, p, sampled, qpos0, hold), settled_data)
     motion_end = float(traj.t[-1] - traj.t[0])
     n_steps = math.ceil((motion_end + p.max_flight_s) / sm.timestep_s) + 1
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
