@@ -15,13 +15,15 @@ from jumpgen.experiments import calibrate as cal
 from jumpgen.experiments.scenario_run import CalibrationStep, ScenarioRun
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.sim import SimStatus
+from jumpgen.sim.settled import SettledStates
 from jumpgen.wholebody.trajectory import SpeedViolation
 
 KEY = "slip.stroke_amplitude_m"
 
 
 def _fake(knee_of: Any, calls: list[float], speeding_above: float = 1.0) -> Any:
-    def run_scenario(robot: Any, cfg: Any, scenario: Scenario) -> ScenarioRun:
+    def run_scenario(robot: Any, cfg: Any, scenario: Scenario, settled: Any) -> ScenarioRun:
+        assert isinstance(settled, SettledStates)  # one calibration's kept settlings
         x = cfg.slip.stroke_amplitude_m
         calls.append(x)
         knee, status = knee_of(x)
