@@ -9,6 +9,7 @@ reproduce tests kill it from outside while its worker processes calibrate.
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -96,12 +97,24 @@ def _debris(parent: Path) -> list[str]:
     return sorted(p.name for p in parent.iterdir() if ".jumpgen-" in p.name)
 
 
-@pytest.fixture
-def old_results(tmp_path: Path) -> Iterator[tuple[Path, dict[str, bytes]]]:
-    """A results folder from an earlier run (No Swing plan) and its exact content."""
-    out = tmp_path / "results"
+@pytest.fixture(scope="module")
+def planned_once(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real `jumpgen plan --scenario no-swing` folder, written once per module (read only)."""
+    out = tmp_path_factory.mktemp("old") / "results"
     done = _jumpgen("plan", "--scenario", "no-swing", "--out", str(out))
     assert done.returncode == 0, done.stderr
+    return out
+
+
+@pytest.fixture
+def old_results(planned_once: Path, tmp_path: Path) -> Iterator[tuple[Path, dict[str, bytes]]]:
+    """A results folder from an earlier run (No Swing plan) and its exact content.
+
+    A copy of `planned_once`: a folder jumpgen wrote is its files and its marker (relative
+    names only), so each test gets the same earlier output a plan of its own would write,
+    without a child process planning it again for every test.
+    """
+    out = Path(shutil.copytree(planned_once, tmp_path / "results"))
     yield out, _tree(out)
 
 
