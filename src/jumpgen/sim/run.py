@@ -25,6 +25,7 @@ from jumpgen.sim.push import Push
 from jumpgen.sim.recorder import Recorder, base_pitch
 from jumpgen.sim.result import SimResult
 from jumpgen.sim.servo_targets import servo_controls, trajectory_columns
+from jumpgen.sim.settled import SettledStates, settle_key
 from jumpgen.sim.setup import (
     SimModel,
     build_sim_model,
@@ -258,6 +259,7 @@ def simulate(
     push: Push | None = None,
     feedforward_nm: np.ndarray | None = None,
     planned_landing: PlannedLanding | None = None,
+    settled: SettledStates | None = None,
 ) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
@@ -279,6 +281,8 @@ def simulate(
         planned_landing: The plan's landing references (``sim.landing = "controlled"``
             only): the controller follows them from the measured touchdown
             (`jumpgen.sim.planned_landing`); None: references from the measured touchdown.
+        settled: Settled states kept by the caller (`SettledStates`, e.g. one calibration's
+            simulations): a settling done before with the same inputs is not done again.
 
     Returns:
         The status, the measured metrics and the recorded table.
@@ -288,11 +292,20 @@ def simulate(
     """
     wall0 = time.perf_counter()
     p: SimParams = cfg.sim
-    sm = build_sim_model(robot, p, servo_damping_sampled(cfg))
-    data = mujoco.MjData(sm.model)
+    sampled = servo_damping_sampled(cfg)
+    sm = build_sim_model(robot, p, sampled)
     qpos0, hold = initial_state(sm, traj)
-    data.qpos[:] = qpos0
-    settle(sm, data, hold, p.settle_s)
+
+    def settled_data() -> mujoco.MjData:
+        fresh = mujoco.MjData(sm.model)
+        fresh.qpos[:] = qpos0
+        settle(sm, fresh, hold, p.settle_s)
+        return fresh
+
+    if settled is None:
+        data = settled_data()
+    else:
+        data = settled.settled(settle_key(robot, p, sampled, qpos0, hold), settled_data)
     motion_end = float(traj.t[-1] - traj.t[0])
     landing = p.landing == "controlled"
     run_s = motion_end + p.max_flight_s + (p.landing_time_cap_s if landing else 0.0)
