@@ -186,6 +186,13 @@ CASES = [
         child=True,
         env=(("MUJOCO_GL", "bogus"),),
     ),
+    # a mass variant outside its bounds: refused at load, one line naming the key
+    Case(
+        "spec-mass-scale-out-of-bounds",
+        "robot info --robot my/robot.toml",
+        "model.mass_scale = 3 is outside [0.5, 2]",
+        spec_edit('name = "compact"', 'name = "compact"\nmodel = { mass_scale = 3.0 }'),
+    ),
     Case(
         "gl-bogus-report",
         "report res",

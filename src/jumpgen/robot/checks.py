@@ -65,7 +65,8 @@ def check_same_dynamics(
                 worst, what = e, name
     if worst > DYNAMICS_TOL:
         raise RobotSpecError(
-            f"robot spec {spec.spec_path}: MuJoCo's model of {spec.source_path} differs from "
+            f"robot spec {spec.spec_path}: MuJoCo's model of {spec.source_path or spec.mjcf_path} "
+            "differs from "
             f"Pinocchio's ({what}: {worst:.3g} > {DYNAMICS_TOL:g})"
         )
 

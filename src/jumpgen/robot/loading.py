@@ -81,6 +81,24 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
     return model
 
 
+def _scale_masses(scale: float, mj_model: mujoco.MjModel, pin_model: pin.Model) -> None:
+    """Multiply every body's mass and rotational inertia by `scale` in both models.
+
+    The COM of each body (and so the whole-body COM) stays where the model file puts it.
+    MuJoCo's constants derived from the masses (subtree masses, the constraint solver's
+    inverse weights, the actuators' reference accelerations) are recomputed (``mj_setConst``)
+    as if the model had been compiled with these masses.
+    """
+    mj_model.body_mass[:] *= scale
+    mj_model.body_inertia[:] *= scale
+    mujoco.mj_setConst(mj_model, mujoco.MjData(mj_model))
+    for i in range(1, pin_model.njoints):
+        inertia = pin_model.inertias[i]
+        pin_model.inertias[i] = pin.Inertia(
+            scale * inertia.mass, inertia.lever.copy(), scale * inertia.inertia
+        )
+
+
 def _site_frame(pin_model: pin.Model, mj_model: mujoco.MjModel, site: str) -> int:
     """Return the Pinocchio frame id of an MJCF site, adding the frame if the parser did not."""
     if pin_model.existFrame(site):
@@ -205,7 +223,9 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     pin_model = _load_pinocchio(spec, joints)
     ranges = _joint_ranges(spec, mj_model, pin_model, joints)
     _check_role_ranges(spec, joints, ranges)
-    if spec.source_path is not None:
+    if spec.mass_scale != 1.0:
+        _scale_masses(spec.mass_scale, mj_model, pin_model)
+    if spec.source_path is not None or spec.mass_scale != 1.0:
         check_same_dynamics(spec, pin_model, mj_model)
     foot = foot_model(spec, mj_model)
     point_frames = [_site_frame(pin_model, mj_model, p.site) for p in foot.points]

@@ -20,6 +20,9 @@ A spec file looks like ``data/wathlete/robot.toml``::
     torque_nm = { l_knee = 200.0 }        # optional per-joint overrides of the model's
     range_rad = { l_knee = [0.0, 2.3] }   # optional: a range for a joint the model leaves
                                           # unlimited (or a narrower one) [rad]
+    [model]
+    mass_scale = 1.2                      # optional: every body's mass and inertia x 1.2
+                                          # in both models (a mass variant; default 1)
 
 A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
 instead of ``[sites]``: named points in the foot link's frame (any number, each with its
@@ -68,10 +71,13 @@ CONTACT_POINT_KEYS: tuple[str, ...] = (*POINT_KEYS, "point_m")
 POINT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 """A contact point name: it names CSV columns (``grf_<name>_z``) and converted sites."""
 STANCE_KEYS: tuple[str, ...] = ("trunk", "hip", "knee", "ankle")
-TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits")
+TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits", "model")
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
 LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm", "range_rad")
+MODEL_KEYS: tuple[str, ...] = ("mass_scale",)
+MASS_SCALE_BOUNDS: tuple[float, float] = (0.5, 2.0)
+"""The bounds of ``[model] mass_scale`` (a variant of the robot, not another robot)."""
 SIDES: tuple[str, ...] = ("left", "right")
 BUILTIN_SPEC = Path(__file__).resolve().parent / "data" / "wathlete" / "robot.toml"
 
@@ -115,6 +121,9 @@ class RobotSpec:
             ``continuous``), or a narrower one; both models get it at load.
         tiptoe_points: The contact point names that stay on the floor on the tiptoe (the
             others are raised), in `sites` order.
+        mass_scale: The spec's ``[model] mass_scale``: every body's mass and rotational
+            inertia in both models is the model file's times this factor (COM positions
+            unchanged), within `MASS_SCALE_BOUNDS`; 1 leaves the model as it is.
     """
 
     name: str
@@ -133,6 +142,7 @@ class RobotSpec:
     config_path: Path | None = None
     range_rad: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     tiptoe_points: tuple[str, ...] = ()
+    mass_scale: float = 1.0
 
     @property
     def urdf_path(self) -> Path | None:
@@ -417,6 +427,21 @@ def _limits(
     return default, velocity, torque, _range_table(path, limits, joints)
 
 
+def _mass_scale(path: Path, data: Mapping[str, Any]) -> float:
+    """The ``[model] mass_scale`` factor (1 without it), checked to lie in its bounds."""
+    model = data.get("model", {})
+    if not isinstance(model, dict):
+        raise _fail(path, "model must be a table [model]")
+    _reject_unknown(path, model, MODEL_KEYS, "model")
+    if "mass_scale" not in model:
+        return 1.0
+    scale = _number(path, model["mass_scale"], "model.mass_scale")
+    lo, hi = MASS_SCALE_BOUNDS
+    if not lo <= scale <= hi:
+        raise _fail(path, f"model.mass_scale = {scale:g} is outside [{lo:g}, {hi:g}]")
+    return scale
+
+
 def load_spec(path: str | Path | None = None) -> RobotSpec:
     """Load and validate a robot spec TOML against its model.
 
@@ -466,6 +491,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
     _check_names(p, sites, "sites", "site", site_names)
     default, per_joint, torque, ranges = _limits(p, data, joints)
     stance, flat, balanced = _stance(p, data)
+    mass_scale = _mass_scale(p, data)
     return RobotSpec(
         name=name,
         spec_path=p,
@@ -483,6 +509,7 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         config_path=_config_path(p, data),
         range_rad=MappingProxyType(ranges),
         tiptoe_points=tiptoe,
+        mass_scale=mass_scale,
     )
 
 
