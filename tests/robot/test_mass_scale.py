@@ -17,20 +17,11 @@ import pytest
 
 from jumpgen.errors import RobotSpecError
 from jumpgen.results.robot_files import copy_robot_files
-from jumpgen.robot import BUILTIN_SPEC, Robot, load_robot, load_spec
+from jumpgen.robot import Robot, load_robot, load_spec
 from jumpgen.robot.model import BASE_NQ
+from mass_variant import scaled_spec
 
 SCALE = 1.2
-
-
-def scaled_spec(tmp_path: Path, scale: object) -> Path:
-    """The built-in spec, its model file the built-in one, with ``[model] mass_scale``."""
-    text = BUILTIN_SPEC.read_text(encoding="utf-8").replace(
-        'mjcf = "wathlete.xml"', f'mjcf = "{BUILTIN_SPEC.parent / "wathlete.xml"}"'
-    )
-    path = tmp_path / "robot.toml"
-    path.write_text(f"{text}\n[model]\nmass_scale = {scale}\n", encoding="utf-8")
-    return path
 
 
 @pytest.fixture(scope="module")

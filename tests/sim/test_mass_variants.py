@@ -1,0 +1,138 @@
+"""The landing of the built-in robot's mass variants, dynamic method, in physics (issue 25).
+
+Every scenario with the planned landing (``[landing] planned``) and the closed-loop landing
+controller (``[sim] landing = "controlled"``), at the nominal robot's calibrated strokes (no
+calibration on the variants): the robot with its mass × 0.8 and × 1.2 (a spec variant,
+``[model] mass_scale``: planned and simulated on the variant), and the nominal plan simulated
+with the torso 10 % heavier in MuJoCo only. Each run is simulated through its landing to the
+1 s standstill (or its fall); the runs are shared by the tests of this module.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import pytest
+
+from jumpgen.config import JumpgenConfig, default_config, with_value
+from jumpgen.experiments.pipeline import plan_jump
+from jumpgen.experiments.scenario_run import ScenarioRun, run_scenario
+from jumpgen.planning.scenarios import parse_scenario
+from jumpgen.robot import Robot, load_robot
+from jumpgen.sim import SimResult, SimStatus, simulate
+from mass_variant import scaled_spec
+
+pytestmark = pytest.mark.slow  # nine plans (5-10 s) and simulations to standstill (3-10 s)
+
+#: The dynamic method's calibrated strokes of the nominal robot (docs/robots.md) [m].
+STROKES_M = {"no-swing": 0.084342, "add-swing": 0.081366, "arm-swing": 0.081818}
+HEAVIER_FALLS = (
+    "mass x 1.2 at the nominal robot's stroke: the arm swing's trunk pitches forward during "
+    "the push-off and passes the fall bound (sim.fall_tilt_rad 1.0 rad, at t = 1.77-1.78 s) "
+    "before the take-off; the nominal robot peaks at 0.80-0.84 rad there. The plan's own "
+    "landing is infeasible too (the contact and friction constraints at t = 3.38 / 3.45 s)"
+)
+
+
+def landing_cfg(scenario: str) -> JumpgenConfig:
+    cfg = with_value(default_config(), "wholebody.method", "dynamic")
+    cfg = with_value(cfg, "landing.planned", True)
+    cfg = with_value(cfg, "sim.landing", "controlled")
+    return with_value(cfg, "slip.stroke_amplitude_m", STROKES_M[scenario])
+
+
+@pytest.fixture(scope="module")
+def variant_run(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> Callable[[float, str], ScenarioRun]:
+    """The run of a scenario on the robot with its mass × a scale, made once per module."""
+    robots: dict[float, Robot] = {}
+    runs: dict[tuple[float, str], ScenarioRun] = {}
+
+    def run(scale: float, scenario: str) -> ScenarioRun:
+        if scale not in robots:
+            robots[scale] = load_robot(scaled_spec(tmp_path_factory.mktemp("mass"), scale))
+        if (scale, scenario) not in runs:
+            runs[scale, scenario] = run_scenario(
+                robots[scale], landing_cfg(scenario), parse_scenario(scenario)
+            )
+        return runs[scale, scenario]
+
+    return run
+
+
+def assert_landed(sim: SimResult) -> None:
+    """Landed and stood still, the actuators unsaturated and within the torque limits."""
+    assert sim.status is SimStatus.LANDED, sim.reason
+    lm = sim.landing
+    assert lm is not None
+    assert lm.touchdown_velocity_mps < -1.5  # it came down from a flight
+    assert 0.0 < lm.time_to_standstill_s < 3.0
+    assert max(lm.torque_share.values()) <= 1.0 + 1e-9
+    assert lm.saturated_share == 0.0
+    assert abs(lm.com_drift_m) < 0.05
+
+
+@pytest.mark.parametrize(
+    ("scale", "scenario"),
+    [
+        (0.8, "no-swing"),
+        (0.8, "add-swing"),
+        (0.8, "arm-swing"),
+        (1.2, "no-swing"),
+        pytest.param(1.2, "add-swing", marks=pytest.mark.xfail(strict=True, reason=HEAVIER_FALLS)),
+        pytest.param(1.2, "arm-swing", marks=pytest.mark.xfail(strict=True, reason=HEAVIER_FALLS)),
+    ],
+)
+def test_the_mass_variant_lands(
+    variant_run: Callable[[float, str], ScenarioRun], scale: float, scenario: str
+) -> None:
+    run = variant_run(scale, scenario)
+    assert run.planned.trajectory.landing is not None, run.planned.trajectory.landing_failure
+    assert_landed(run.sim)
+
+
+@pytest.fixture(scope="module")
+def heavier_torso() -> Robot:
+    """The built-in robot with its torso 10 % heavier (mass and inertia) in MuJoCo only."""
+    heavier = load_robot()  # its own models: the session's robot stays nominal
+    torso = mujoco.mj_name2id(heavier.mj_model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    heavier.mj_model.body_mass[torso] *= 1.1
+    heavier.mj_model.body_inertia[torso] *= 1.1
+    return heavier
+
+
+@pytest.mark.parametrize("scenario", list(STROKES_M))
+def test_the_nominal_plan_lands_with_a_heavier_torso(
+    robot: Robot, heavier_torso: Robot, scenario: str
+) -> None:
+    """Planned (and its landing controlled) on the nominal model, simulated on the heavier."""
+    cfg = landing_cfg(scenario)
+    planned = plan_jump(robot, cfg, parse_scenario(scenario))
+    assert planned.trajectory.landing is not None, planned.trajectory.landing_failure
+    sim = simulate(
+        heavier_torso,
+        planned.trajectory,
+        cfg,
+        feedforward_nm=planned.dynamics.joint_torques_nm,
+        planned_landing=planned.trajectory.landing_reference,
+    )
+    assert heavier_torso.mass_kg == robot.mass_kg  # Pinocchio's model (the controller's) nominal
+    torso = mujoco.mj_name2id(robot.mj_model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    assert heavier_torso.mj_model.body_mass[torso] == pytest.approx(
+        1.1 * robot.mj_model.body_mass[torso]
+    )
+    assert_landed(sim)
+
+
+def test_the_variants_are_the_robot_scaled(
+    variant_run: Callable[[float, str], ScenarioRun], robot: Robot
+) -> None:
+    """The runs were made on the scaled robots: planned weight and mass follow the scale."""
+    for scale in (0.8, 1.2):
+        run = variant_run(scale, "no-swing")
+        assert run.sim.landing is not None
+        assert run.planned.trajectory.landing is not None
+        body_weight = run.planned.trajectory.landing.body_weight_n
+        assert body_weight == pytest.approx(scale * robot.mass_kg * 9.81, rel=1e-3)
