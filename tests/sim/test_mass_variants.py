@@ -28,36 +28,47 @@ pytestmark = pytest.mark.slow  # nine plans (5-10 s) and simulations to standsti
 #: The dynamic method's calibrated strokes of the nominal robot (docs/robots.md) [m].
 STROKES_M = {"no-swing": 0.084342, "add-swing": 0.081366, "arm-swing": 0.081818}
 HEAVIER_FALLS = (
-    "mass x 1.2 at the nominal robot's stroke: the arm swing's trunk pitches forward during "
-    "the push-off and passes the fall bound (sim.fall_tilt_rad 1.0 rad, at t = 1.77-1.78 s) "
-    "before the take-off; the nominal robot peaks at 0.80-0.84 rad there. The plan's own "
-    "landing is infeasible too (the contact and friction constraints at t = 3.38 / 3.45 s)"
+    "mass x 1.2 at the nominal robot's stroke: the plan itself pitches the trunk (base pitch "
+    "+ waist) to 1.01 rad before its take-off at 1.778 s (the nominal plan: 0.84 rad), past "
+    "the simulation's fall bound sim.fall_tilt_rad = 1.0 rad, which the plan's checks do not "
+    "bound; the simulation follows it and falls at 1.77-1.78 s, before any landing. The plan's "
+    "own landing is infeasible too (the contact and friction constraints at 3.38 / 3.45 s). "
+    "Calibrated on the variant (strokes 0.059242 / 0.049375 m) both land"
 )
 
 
-def landing_cfg(scenario: str) -> JumpgenConfig:
+#: The strokes `jumpgen run --calibrate` finds for the robot with its mass x 1.2 (the knee
+#: target not reached: the largest stroke whose plan is feasible, docs/simulation.md) [m].
+HEAVIER_CALIBRATED_M = {"add-swing": 0.05924170296922932, "arm-swing": 0.049375}
+
+
+def landing_cfg(scenario: str, stroke_m: float | None = None) -> JumpgenConfig:
     cfg = with_value(default_config(), "wholebody.method", "dynamic")
     cfg = with_value(cfg, "landing.planned", True)
     cfg = with_value(cfg, "sim.landing", "controlled")
-    return with_value(cfg, "slip.stroke_amplitude_m", STROKES_M[scenario])
+    stroke = STROKES_M[scenario] if stroke_m is None else stroke_m
+    return with_value(cfg, "slip.stroke_amplitude_m", stroke)
 
 
 @pytest.fixture(scope="module")
 def variant_run(
     tmp_path_factory: pytest.TempPathFactory,
-) -> Callable[[float, str], ScenarioRun]:
-    """The run of a scenario on the robot with its mass × a scale, made once per module."""
-    robots: dict[float, Robot] = {}
-    runs: dict[tuple[float, str], ScenarioRun] = {}
+) -> Callable[..., ScenarioRun]:
+    """The run of a scenario on the robot with its mass × a scale, made once per module.
 
-    def run(scale: float, scenario: str) -> ScenarioRun:
+    Called as ``run(scale, scenario[, stroke_m])``: the nominal robot's stroke unless given.
+    """
+    robots: dict[float, Robot] = {}
+    runs: dict[tuple[float, str, float | None], ScenarioRun] = {}
+
+    def run(scale: float, scenario: str, stroke_m: float | None = None) -> ScenarioRun:
         if scale not in robots:
             robots[scale] = load_robot(scaled_spec(tmp_path_factory.mktemp("mass"), scale))
-        if (scale, scenario) not in runs:
-            runs[scale, scenario] = run_scenario(
-                robots[scale], landing_cfg(scenario), parse_scenario(scenario)
+        if (scale, scenario, stroke_m) not in runs:
+            runs[scale, scenario, stroke_m] = run_scenario(
+                robots[scale], landing_cfg(scenario, stroke_m), parse_scenario(scenario)
             )
-        return runs[scale, scenario]
+        return runs[scale, scenario, stroke_m]
 
     return run
 
@@ -86,9 +97,20 @@ def assert_landed(sim: SimResult) -> None:
     ],
 )
 def test_the_mass_variant_lands(
-    variant_run: Callable[[float, str], ScenarioRun], scale: float, scenario: str
+    variant_run: Callable[..., ScenarioRun], scale: float, scenario: str
 ) -> None:
     run = variant_run(scale, scenario)
+    assert run.planned.trajectory.landing is not None, run.planned.trajectory.landing_failure
+    assert_landed(run.sim)
+
+
+@pytest.mark.parametrize("scenario", list(HEAVIER_CALIBRATED_M))
+def test_the_heavier_variant_lands_at_its_own_calibrated_stroke(
+    variant_run: Callable[..., ScenarioRun], scenario: str
+) -> None:
+    """Mass x 1.2 at the stroke its calibration finds: the plan feasible, the landing too."""
+    run = variant_run(1.2, scenario, HEAVIER_CALIBRATED_M[scenario])
+    assert run.planned.feasibility.feasible, run.planned.feasibility.to_dict()
     assert run.planned.trajectory.landing is not None, run.planned.trajectory.landing_failure
     assert_landed(run.sim)
 
@@ -127,7 +149,7 @@ def test_the_nominal_plan_lands_with_a_heavier_torso(
 
 
 def test_the_variants_are_the_robot_scaled(
-    variant_run: Callable[[float, str], ScenarioRun], robot: Robot
+    variant_run: Callable[..., ScenarioRun], robot: Robot
 ) -> None:
     """The runs were made on the scaled robots: planned weight and mass follow the scale."""
     for scale in (0.8, 1.2):
