@@ -226,3 +226,13 @@ def test_range_and_velocity_are_checked_over_the_whole_trajectory(
     res = traj.residuals
     assert (ViolationKind.RANGE in kinds) == bool(res.joint_limit_violations)
     assert (ViolationKind.VELOCITY in kinds) == bool(res.joint_speed_violations)
+
+
+@pytest.mark.parametrize(("fz_n", "pulls"), [(-4e-13, False), (-1e-3, True)])
+def test_a_vertical_force_of_rounding_size_is_no_pull(fz_n: float, pulls: bool) -> None:
+    """The built-in robot at mass ×0.8 planned −4e-13 N at two samples: a zero, not a pull."""
+    fz = np.full(N, 600.0)
+    fz[40:42] = fz_n
+    dyn = _dynamics(np.full(N, 0.04), fz, np.ones(N, bool), np.zeros((N, 1)))
+    report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
+    assert any(v.kind is ViolationKind.PULL for v in report.violations) is pulls

@@ -4,7 +4,7 @@ Every ground sample is checked (`check_dynamics`):
 
 * ``pull``: the motion asks for a negative vertical ground force (the floor would have to pull;
   e.g. decelerating the COM on the ground faster than gravity), or a plan's own force at a
-  point pulls (below ``-FORCE_TOLERANCE_N``);
+  point pulls, either below ``-FORCE_TOLERANCE_N`` (a force of −1e-12 N is a zero);
 * ``cop``: the centre of pressure the motion asks for lies outside the loaded contact points,
   or, with a point the tiptoe raises (a heel) down, closer than ``feasibility.cop_margin_m``
   to the rearmost or foremost loaded point, by
@@ -362,7 +362,7 @@ def check_dynamics(
     error = np.linalg.norm(dyn.wrench_error, axis=1)
     outside = cop_outside_m(dyn, params.cop_margin_m)
     fz_point, excess = point_force_extremes(dyn)
-    pull = ground & ((fz < 0.0) | (fz_point < -FORCE_TOLERANCE_N))
+    pull = ground & ((fz < -FORCE_TOLERANCE_N) | (fz_point < -FORCE_TOLERANCE_N))
     # A centre of pressure off its span by d costs the moment F_z d: within the wrench
     # tolerance it is met (the toe line on the tiptoe is held to a fraction of a millimetre).
     moment_off = np.maximum(outside, 0.0) * np.maximum(fz, 0.0)  # unchecked samples: -inf → 0
