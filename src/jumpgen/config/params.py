@@ -690,6 +690,16 @@ class LandingParams:
         gt=0.0,
         le=1000.0,
     )
+    capture_gain: float = param(
+        0.0,
+        "in flight each foot's stance offset from the COM is moved forward by this share of "
+        "the COM's capture offset v_x / omega (omega = sqrt(g / stance COM height)): the feet "
+        "touch down where the COM's horizontal speed can be stopped over them (0: the stance "
+        "offset)",
+        "",
+        ge=0.0,
+        le=2.0,
+    )
     momentum_task_weight: float = param(
         100.0,
         "weight of the landing's angular momentum task (L_y to zero)",

@@ -400,6 +400,7 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             [np.array(data.oMf[f].translation) - com0 for f in feet],
             land.feet_weight,
             land.feet_frequency_rad_s,
+            land.capture_gain,
         ),
         landing_foot=FootPitchTask(
             feet,

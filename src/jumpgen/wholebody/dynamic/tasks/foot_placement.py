@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from jumpgen.vocabulary import GRAVITY_M_S2
 from jumpgen.wholebody.dynamic.tasks.task import (
     AccelerationError,
     AccelerationTask,
@@ -31,6 +32,9 @@ class FootPlacementTask(AccelerationTask):
         offsets_m: Each frame's position minus the COM in the stance, world (3,) [m].
         cost: See `AccelerationTask`.
         frequency_rad_s: See `AccelerationTask`.
+        capture_gain: Share of the capture offset ``v_x / ω`` (``ω = √(g / h)``, ``h`` the
+            stance COM height over the feet) the feet go ahead of their stance offset
+            (``landing.capture_gain``; 0: the stance offset).
     """
 
     name: ClassVar[str] = "foot_placement"
@@ -41,10 +45,14 @@ class FootPlacementTask(AccelerationTask):
         offsets_m: Sequence[np.ndarray],
         cost: float,
         frequency_rad_s: float,
+        capture_gain: float = 0.0,
     ) -> None:
         super().__init__(cost, frequency_rad_s)
         self._frames = tuple(frames)
         self._offsets = np.array([np.asarray(d, dtype=float)[_XZ] for d in offsets_m])
+        height = -float(np.mean(self._offsets[:, 1]))  # the stance COM height over the feet
+        #: The capture offset's share per COM x speed [s]: ``gain / ω``, ``ω = √(g / h)``.
+        self._capture_s = capture_gain / np.sqrt(GRAVITY_M_S2 / height) if capture_gain else 0.0
 
     def compute_jacobian(self, terms: StepTerms) -> np.ndarray:
         """Each foot's linear x, z rows less the COM's."""
@@ -56,8 +64,10 @@ class FootPlacementTask(AccelerationTask):
         """Offset errors [m] (x, z per foot) and the commanded relative accelerations."""
         com, vcom, acom = terms.com[_XZ], terms.com_velocity[_XZ], terms.com_drift[_XZ]
         err, cmd = [], []
+        # ahead by the share of the capture offset (v_x constant in the ballistic flight)
+        shift = np.array([self._capture_s * float(vcom[0]), 0.0])
         for f, d in zip(self._frames, self._offsets, strict=True):
-            e = np.asarray(terms.data.oMf[f].translation)[_XZ] - com - d
+            e = np.asarray(terms.data.oMf[f].translation)[_XZ] - com - d - shift
             rate = terms.frame_velocity(f)[_XZ] - vcom
             drift = terms.frame_drift(f)[_XZ] - acom
             err.append(e)
