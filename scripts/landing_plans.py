@@ -68,8 +68,11 @@ def main() -> None:
             f" speed {land.end_com_speed_mps:.2e} m/s, L_y {land.end_momentum:.3f}"
         )
         if not planned.feasibility.feasible:
-            kinds = sorted({str(v.kind) for v in planned.feasibility.violations})
-            print(f"    violations: {', '.join(kinds)}")
+            for v in planned.feasibility.violations:
+                print(
+                    f"    {v.kind} at {v.where}: {v.time_s:.3f} s for {v.duration_s * 1e3:.0f} ms,"
+                    f" worst {v.worst:.4g} against {v.limit:.4g}"
+                )
 
 
 if __name__ == "__main__":

@@ -690,6 +690,15 @@ class LandingParams:
         gt=0.0,
         le=1000.0,
     )
+    takeoff_momentum_weight: float = param(
+        0.0,
+        "with a landing planned, the tiptoe's angular momentum task tracks L_y to zero at this "
+        "weight instead of Eq. 3's reference at dynamic.momentum_weight: the robot leaves the "
+        "floor without the arm swing's forward turn (0: Eq. 3's reference)",
+        "1/(N·m)²",
+        ge=0.0,
+        le=1e8,
+    )
     capture_gain: float = param(
         0.0,
         "in flight each foot's stance offset from the COM is moved forward by this share of "

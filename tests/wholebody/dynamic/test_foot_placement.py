@@ -44,7 +44,7 @@ def test_the_capture_gain_moves_each_foot_target_ahead_by_its_share_of_v_over_om
     e0, e1 = plain.compute_error(terms), moved.compute_error(terms)
     # x rows (0, 2): the foot now lags its target by gain v_x / ω; z rows unchanged
     shift = gain * vx / omega
-    assert 0.05 < shift < 0.1
+    assert 0.05 < shift < 0.1  # 0.3 m/s: about 7 cm at gain 0.7 on the built-in robot
     np.testing.assert_allclose(e0.error[[0, 2]] - e1.error[[0, 2]], shift, atol=1e-12)
     np.testing.assert_allclose(e0.error[[1, 3]], e1.error[[1, 3]], atol=0)
     np.testing.assert_allclose(

@@ -86,6 +86,8 @@ class DynamicSetup:
         landing_foot: The feet flat, in flight before and on a planned landing (the same
             weight).
         landing_momentum: L_y on a planned landing (``landing.momentum_task_weight``).
+        takeoff_momentum: With a landing planned, L_y → 0 on the tiptoe instead of Eq. 3's
+            reference (``landing.takeoff_momentum_weight``; None at 0: Eq. 3's).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
         force_regularisation: Weight of ``‖f‖²`` [1/N²].
         mirror_pairs: (left, right) joint indices of each two-sided pitch role.
@@ -119,6 +121,7 @@ class DynamicSetup:
     landing_feet: FootPlacementTask
     landing_foot: FootPitchTask
     landing_momentum: MomentumRateTask
+    takeoff_momentum: MomentumRateTask | None
     force_regularisation: float
     mirror_pairs: tuple[tuple[int, ...], ...]
     point_names: tuple[str, ...]
@@ -409,6 +412,11 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             land.feet_frequency_rad_s,
         ),
         landing_momentum=MomentumRateTask(land.momentum_task_weight, dyn.momentum_gain_1_s),
+        takeoff_momentum=(
+            MomentumRateTask(land.takeoff_momentum_weight, dyn.momentum_gain_1_s)
+            if land.takeoff_momentum_weight > 0
+            else None
+        ),
         force_regularisation=dyn.force_regularisation,
         mirror_pairs=tuple(pairs),
         point_names=tuple(p.name for p in robot.foot.points),

@@ -28,6 +28,7 @@ from jumpgen.errors import WholeBodyError
 from jumpgen.planning.landing import LandingReference
 from jumpgen.planning.phase_plan import PhasePlan, SegmentKind
 from jumpgen.robot.model import BASE_NV
+from jumpgen.vocabulary import Phase
 from jumpgen.wholebody.dynamic.constraints import ContactTransition, Equality
 from jumpgen.wholebody.dynamic.constraints.soft_contact import (
     OPEN_TOLERANCE_M,
@@ -203,14 +204,20 @@ class DynamicStepper:
     def _ground_tasks(self, k: int, terms: StepTerms) -> list[AccelerationTask]:
         s, r = self.s, self.refs
         s.com.set_target(r.com.pos[k], r.com.vel[k], r.com.acc[k])
-        s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
+        momentum: AccelerationTask = s.momentum
+        if self.lands and s.takeoff_momentum is not None and self._on_tiptoe(k):
+            # toward the landing: the tiptoe takes off without the arm swing's turn (L_y → 0)
+            s.takeoff_momentum.set_target(0.0, 0.0)
+            momentum = s.takeoff_momentum
+        else:
+            s.momentum.set_target(float(r.L_y.pos[k]), float(r.L_y.vel[k]))
         pos, vel, acc = self._arm_ref
         s.arm.set_target(pos[k], vel[k], acc[k])
         arm_task: AccelerationTask = s.arm
         if s.hand is not None:  # the hands' paths instead (the joints' error still recorded)
             s.hand.set_target(pos[k], vel[k], acc[k])
             arm_task = s.hand
-        tasks: list[AccelerationTask] = [s.com, s.momentum, arm_task]
+        tasks: list[AccelerationTask] = [s.com, momentum, arm_task]
         if s.trunk is not None:
             tasks.append(s.trunk)
         free = self._foot_free_of.get(terms.closed)
@@ -221,6 +228,10 @@ class DynamicStepper:
             s.foot.set_target(float(f.pos[k]), float(f.vel[k]), float(f.acc[k]))
             tasks.append(s.foot)
         return tasks
+
+    def _on_tiptoe(self, k: int) -> bool:
+        """Whether reference sample ``k`` is on the tiptoe (heels raised, to the take-off)."""
+        return self.plan.segments[int(self._segment_of[k])].phase is Phase.TIPTOE
 
     def _arm_joint_error(self, terms: StepTerms, flight: bool) -> np.ndarray | None:
         """The arm joints' error [rad] while the hand task tracks the arm (None in flight)."""
