@@ -705,7 +705,7 @@ class LandingParams:
         "the COM's capture offset v_x / omega (omega = sqrt(g / stance COM height)): the feet "
         "touch down where the COM's horizontal speed can be stopped over them (0: the stance "
         "offset)",
-        "",
+        "-",
         ge=0.0,
         le=2.0,
     )
