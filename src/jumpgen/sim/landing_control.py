@@ -35,7 +35,6 @@ from jumpgen.robot import Robot
 from jumpgen.robot.freejoint import quat_xyzw_to_matrix
 from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.sim.com_landing import ComLanding
-from jumpgen.sim.foot_placement import FootPlacementTask
 from jumpgen.sim.measured_state import PinocchioState
 from jumpgen.sim.planned_landing import PlannedLanding, RetimedLanding
 from jumpgen.sim.setup import SimModel
@@ -44,6 +43,7 @@ from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
 from jumpgen.wholebody.dynamic.setup import DynamicSetup, build_setup
 from jumpgen.wholebody.dynamic.tasks import (
     AccelerationTask,
+    FootPlacementTask,
     JointTask,
     MomentumRateTask,
     TrunkPitchTask,
@@ -156,6 +156,7 @@ class LandingController:
             np.array([points[mask, 0].mean() - stance_terms.com[0] for mask in sides]),
             max(p.landing_placement_weight, 1e-12),
             p.landing_placement_frequency_rad_s,
+            axes=(0,),
         )
 
     @property

@@ -38,7 +38,7 @@ def test_the_capture_gain_moves_each_foot_target_ahead_by_its_share_of_v_over_om
     assert abs(vx - 0.3) < 1e-9
     # ω from the stance COM height over the feet' points, computed here from the model
     heights = [
-        float(terms.com[2] - terms.data.oMf[f].translation[2]) for f in setup.landing_feet._frames
+        float(terms.com[2] - terms.data.oMf[f].translation[2]) for f in robot.pivot_frame_ids
     ]
     omega = np.sqrt(GRAVITY_M_S2 / np.mean(heights))
     e0, e1 = plain.compute_error(terms), moved.compute_error(terms)

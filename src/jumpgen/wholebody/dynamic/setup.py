@@ -399,8 +399,8 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             max(dyn.effort_weight, 1e-12),
         ),
         landing_feet=FootPlacementTask(
-            feet,
-            [np.array(data.oMf[f].translation) - com0 for f in feet],
+            [(f,) for f in feet],
+            np.array([(np.array(data.oMf[f].translation) - com0)[[0, 2]] for f in feet]),
             land.feet_weight,
             land.feet_frequency_rad_s,
             land.capture_gain,
