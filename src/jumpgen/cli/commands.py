@@ -64,15 +64,18 @@ def _robot_init(args: argparse.Namespace) -> int:
 
     from jumpgen.errors import RobotSpecError
     from jumpgen.results.outfile import check_out_file, write_text_file
-    from jumpgen.robot.draft import draft_file_text, draft_spec
+    from jumpgen.robot.draft import draft_file_text, draft_spec, parse_role_options
+    from jumpgen.robot.urdf import Repairs
 
     if not 0.0 <= args.knee <= 2.0:
         raise RobotSpecError(f"robot init: --knee = {args.knee:g} rad; allowed: 0 to 2 rad")
     model = [] if "://" in args.model else [Path(args.model)]
     target = check_out_file(args.out, force=args.force, protected=model)
+    roles = parse_role_options(args.role)
+    repairs = Repairs(args.balance_inertia, args.fix_massless_joints)
     console = Console(stderr=True)
     with console.status(f"drafting a spec for {args.model}"):
-        draft = draft_spec(args.model, target.path, args.package_root, args.knee)
+        draft = draft_spec(args.model, target.path, args.package_root, args.knee, roles, repairs)
     path = write_text_file(target, draft_file_text(draft, target.path, args.package_root))
     st = draft.stance_rad
     console.print(

@@ -58,6 +58,27 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="RAD",
         help="stance knee bend [rad] in the knee's flexion direction (default 0.75)",
     )
+    init.add_argument(
+        "--role",
+        action="append",
+        default=[],
+        metavar="ROLE=JOINT",
+        help="name a pitch role's joint: shoulder=arm_left_2_joint (the other side found by "
+        "mirroring the name), or per side shoulder.left=... and shoulder.right=...; "
+        "repeatable (roles not named are guessed)",
+    )
+    init.add_argument(
+        "--balance-inertia",
+        action="store_true",
+        help="repair the URDF's physically invalid inertias in both models "
+        "([model] balance_inertia = true)",
+    )
+    init.add_argument(
+        "--fix-massless-joints",
+        action="store_true",
+        help="make URDF joints that move no mass fixed in both models "
+        "([model] fix_massless_joints = true)",
+    )
     init.add_argument("--force", action="store_true", help="replace an existing --out file")
 
     plan = sub.add_parser("plan", help="task-space references and joint trajectory")

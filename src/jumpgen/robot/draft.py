@@ -26,7 +26,7 @@ import math
 import os
 import re
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,8 +41,9 @@ from jumpgen.robot.loading import robot_from_spec
 from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
-from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, check_utf8_path, load_spec
+from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, SIDES, check_utf8_path, load_spec
 from jumpgen.robot.stance import com_over_foot
+from jumpgen.robot.urdf import NO_REPAIRS, Repairs
 from jumpgen.vocabulary import Role
 
 logger = logging.getLogger(__name__)
@@ -138,29 +139,37 @@ def _axis_y(data: mujoco.MjData, j: int) -> float:
     return abs(float(data.xaxis[j, 1]))
 
 
-def guess_roles(model: mujoco.MjModel) -> tuple[RoleGuess, ...]:
-    """The six pitch roles from joint names and axes (zero posture).
+def guess_roles(
+    model: mujoco.MjModel, named: Mapping[str, Mapping[str, str]] | None = None
+) -> tuple[RoleGuess, ...]:
+    """The six pitch roles: those `named` by the user, the others from joint names and axes.
 
-    An optional role (the trunk) that no joint fits is left out: the robot lacks it.
+    An optional role (the trunk) that no joint fits is left out: the robot lacks it. Every
+    role's joints must rotate about the lateral axis y in the world at the zero posture.
 
     Raises:
-        RobotSpecError: No joint fits a required role (naming the role and the joints seen).
+        RobotSpecError: No joint fits a required role (naming the role and the joints seen),
+            or a named joint is not a hinge of the model or does not rotate about y (naming
+            the joint and its axis).
     """
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     hinges = _hinges(model)
     out = []
     for role in ROLES:
+        if named and role in named:
+            out.append(_named_pair(model, data, hinges, role, named[role]))
+            continue
         pair = _role_pair(model, data, hinges, role)
         if pair is None and role in OPTIONAL_ROLES:
             logger.info("robot init: no %s pitch joint; the role is left out", role)
             continue
         if pair is None:
-            names = ", ".join(model.joint(j).name for j in hinges)
             raise RobotSpecError(
                 f"robot init: no joint looks like the {role} pitch (name words "
-                f"{' / '.join('+'.join(w) for w in ROLE_WORDS[role])}, axis along y); "
-                f"joints: {names}"
+                f"{' / '.join('+'.join(w) for w in ROLE_WORDS[role])}, axis along y in the "
+                f"world at the zero posture); name it with --role {role}=JOINT; joints: "
+                + ", ".join(f"{model.joint(j).name} {_axis_text(data, j)}" for j in hinges)
             )
         out.append(pair)
     return tuple(out)
@@ -184,6 +193,84 @@ def _role_pair(
             if axis >= PITCH_AXIS_MIN:
                 return RoleGuess(role, model.joint(left).name, model.joint(right).name, axis)
     return None
+
+
+MIRRORS: tuple[tuple[str, str], ...] = (
+    ("left", "right"),
+    ("Left", "Right"),
+    ("LEFT", "RIGHT"),
+    ("l_", "r_"),
+    ("_l", "_r"),
+    ("L", "R"),
+)
+"""Name parts swapped to find the other side's joint (Talos ``arm_left_2_joint``, iCub
+``l_elbow``, Romeo ``LShoulderPitch``), tried in order."""
+
+
+def mirrored_joint(name: str, joints: Sequence[str]) -> str | None:
+    """The other side's joint of `name`: the first swap of `MIRRORS` that names a joint."""
+    for a, b in MIRRORS:
+        for old, new in ((a, b), (b, a)):
+            for candidate in (name.replace(old, new, 1), _swap_last(name, old, new)):
+                if candidate != name and candidate in joints:
+                    return candidate
+    return None
+
+
+def _swap_last(name: str, old: str, new: str) -> str:
+    i = name.rfind(old)
+    return name if i < 0 else name[:i] + new + name[i + len(old) :]
+
+
+def _axis_text(data: mujoco.MjData, j: int) -> str:
+    return "axis [" + ", ".join(f"{v:+.2f}" for v in data.xaxis[j]) + "]"
+
+
+def _named_pair(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    hinges: list[int],
+    role: str,
+    named: Mapping[str, str],
+) -> RoleGuess:
+    """The joints the user named for a role (``--role``), checked to be lateral hinges."""
+    names = [model.joint(j).name for j in hinges]
+    left, right = named.get("left"), named.get("right")
+    if "both" in named:
+        one = named["both"]
+        other = mirrored_joint(one, names)
+        if other is None and role not in OPTIONAL_ROLES and one in names:
+            raise RobotSpecError(
+                f"robot init: --role {role}={one}: no joint mirrors {one!r} on the other "
+                f"side; name both: --role {role}.left=JOINT --role {role}.right=JOINT"
+            )
+        other = other or one
+        side = _side(one)
+        if side is None and one in names:  # by where it is: the robot's left is +y
+            side = "left" if float(data.xanchor[hinges[names.index(one)], 1]) >= 0 else "right"
+        left, right = (other, one) if side == "right" else (one, other)
+    if left is None or right is None:
+        missing = "right" if right is None else "left"
+        raise RobotSpecError(
+            f"robot init: --role {role}.{'left' if left else 'right'} given without "
+            f"--role {role}.{missing}"
+        )
+    for side, name in (("left", left), ("right", right)):
+        if name not in names:
+            raise RobotSpecError(
+                f"robot init: --role {role}: {name!r} is not a hinge joint of the model; "
+                f"hinges: {', '.join(names)}"
+            )
+        j = hinges[names.index(name)]
+        if _axis_y(data, j) < PITCH_AXIS_MIN:
+            raise RobotSpecError(
+                f"robot init: --role {role}: joint {name!r} ({side}) rotates about "
+                f"{_axis_text(data, j)} in the world at the zero posture, not the lateral "
+                f"axis y (|axis.y| {_axis_y(data, j):.2f} < {PITCH_AXIS_MIN}); the {role} "
+                "pitch role needs a joint that rotates about y"
+            )
+    axis = min(_axis_y(data, hinges[names.index(n)]) for n in (left, right))
+    return RoleGuess(role, left, right, axis)
 
 
 def role_guess(roles: Sequence[RoleGuess], role: str) -> RoleGuess:
@@ -321,6 +408,7 @@ def _toml_text(
     feet: FootGuess,
     stance: dict[str, float],
     com_over_foot: float,
+    repairs: Repairs = NO_REPAIRS,
 ) -> str:
     kind = "urdf" if key == "urdf" else "mjcf"
 
@@ -374,7 +462,40 @@ def _toml_text(
         "# velocity_rad_s = { default = 15.0 }",
         f"# torque_nm = {{ {role_guess(roles, 'knee').left} = 100.0 }}",
     ]
+    if repairs != NO_REPAIRS:
+        lines += [
+            "",
+            "# Repairs of the maker's file, made alike in the Pinocchio and MuJoCo models",
+            "# (robot init --balance-inertia / --fix-massless-joints; `robot info` lists them).",
+            "[model]",
+            *(["balance_inertia = true"] if repairs.balance_inertia else []),
+            *(["fix_massless_joints = true"] if repairs.fix_massless_joints else []),
+        ]
     return "\n".join(lines) + "\n"
+
+
+def parse_role_options(options: Sequence[str]) -> dict[str, dict[str, str]]:
+    """``robot init --role`` values -> role -> side (``"both"``, ``"left"``, ``"right"``) -> joint.
+
+    ``shoulder=arm_left_2_joint`` names one side's joint (or a central one) and the other
+    side's is found by mirroring the name; ``shoulder.left=...`` / ``shoulder.right=...``
+    name each side.
+
+    Raises:
+        RobotSpecError: Not ``ROLE=JOINT`` / ``ROLE.SIDE=JOINT``, or an unknown role or side.
+    """
+    out: dict[str, dict[str, str]] = {}
+    for option in options:
+        key, sep, joint = option.partition("=")
+        role, _, side = key.strip().partition(".")
+        side = side or "both"
+        if not sep or not joint.strip() or role not in ROLES or side not in ("both", *SIDES):
+            raise RobotSpecError(
+                f"robot init: --role {option!r}: give ROLE=JOINT or ROLE.SIDE=JOINT with ROLE "
+                f"one of {', '.join(ROLES)} and SIDE left or right"
+            )
+        out.setdefault(role, {})[side] = joint.strip()
+    return out
 
 
 def draft_spec(
@@ -382,6 +503,8 @@ def draft_spec(
     out: str | Path,
     package_roots: Sequence[str | Path] = (),
     knee_rad: float = DEFAULT_KNEE_RAD,
+    role_options: Mapping[str, Mapping[str, str]] | None = None,
+    repairs: Repairs = NO_REPAIRS,
 ) -> Draft:
     """Draft a robot spec for a maker's URDF or MJCF (see the module text) and prove it loads.
 
@@ -390,6 +513,9 @@ def draft_spec(
         out: Where the spec will be written (model paths are written relative to it).
         package_roots: Folders holding the packages ``package://`` paths name.
         knee_rad: Knee bend of the stance [rad], in the knee's flexion direction.
+        role_options: Roles named by the user (`parse_role_options`); the others are guessed.
+        repairs: What to repair in a URDF (``[model]``, `jumpgen.robot.urdf.Repairs`),
+            written into the draft.
 
     Returns:
         The draft; nothing is written (see `draft_file_text`).
@@ -417,10 +543,10 @@ def draft_spec(
         )
     with tempfile.TemporaryDirectory(prefix="jumpgen-init-") as tmp:
         try:
-            model = maker_spec(source, roots, Path(tmp)).compile()
+            model = maker_spec(source, roots, Path(tmp), repairs).compile()
         except ValueError as exc:
             raise RobotSpecError(f"robot init: {source} does not compile: {exc}") from None
-    roles = guess_roles(model)
+    roles = guess_roles(model, role_options)
     _check_role_ranges(model, roles, source)
     feet = guess_feet(model, role_guess(roles, "ankle"))
     knee = _knee_flexion_sign(model, role_guess(roles, "knee").left) * abs(knee_rad)
@@ -428,10 +554,10 @@ def draft_spec(
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)
     model_name = _model_key(source, out, roots)
     unsolved = {"trunk": 0.0, "hip": math.nan, "knee": knee, "ankle": math.nan}
-    text = _toml_text(name, key, model_name, roles, feet, unsolved, math.nan)
+    text = _toml_text(name, key, model_name, roles, feet, unsolved, math.nan, repairs)
     robot = _load_text(text, out, package_roots)  # solves the stance
     stance, over = dict(robot.spec.stance), com_over_foot(robot)
-    text = _toml_text(name, key, model_name, roles, feet, stance, over)
+    text = _toml_text(name, key, model_name, roles, feet, stance, over, repairs)
     _load_text(text, out, package_roots)  # the final text loads as written
     return Draft(text, roles, feet, stance, over)
 
@@ -482,4 +608,12 @@ def draft_file_text(draft: Draft, out: str | Path, package_roots: Sequence[str |
     return _with_roots(draft.text, Path(out).absolute(), package_roots)
 
 
-__all__ = ["Draft", "FootGuess", "RoleGuess", "draft_file_text", "draft_spec"]
+__all__ = [
+    "Draft",
+    "FootGuess",
+    "RoleGuess",
+    "draft_file_text",
+    "draft_spec",
+    "mirrored_joint",
+    "parse_role_options",
+]

@@ -15,8 +15,8 @@ from jumpgen.errors import RobotSpecError
 from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
 from jumpgen.robot.foot import FootModel, foot_model
 from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
-from jumpgen.robot.model_import import pinocchio_urdf_text
 from jumpgen.robot.packages import is_urdf
+from jumpgen.robot.pinocchio_model import pinocchio_joint_names, pinocchio_model
 from jumpgen.robot.roles import role_joint_indices, role_matrix
 from jumpgen.robot.spec import ROLES, SIDES, RobotSpec, load_spec
 from jumpgen.robot.stance import solved_stance
@@ -39,26 +39,12 @@ def _load_mujoco(spec: RobotSpec) -> mujoco.MjModel:
 
 
 def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
-    # The MJCF <freejoint> becomes a JointModelFreeFlyer; passing a root joint would add a
-    # second one on top of it, so the one-argument form is the right call. A URDF (or a
-    # maker's MJCF without a free joint) has no base joint: Pinocchio adds the free flyer.
     # A maker's model is loaded from the maker's file itself, not from its conversion.
     source = spec.source_path
     try:
-        if source is not None and is_urdf(source):
-            text, _continuous = pinocchio_urdf_text(source)
-            model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
-        else:
-            model = pin.buildModelFromMJCF(str(source or spec.mjcf_path))
-            if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
-                model = pin.buildModelFromMJCFAndRootJoint(
-                    str(source), pin.JointModelFreeFlyer(), "root"
-                )
-    except (RuntimeError, ValueError) as exc:
-        raise RobotSpecError(
-            f"robot spec {spec.spec_path}: Pinocchio cannot load {source or spec.mjcf_path}: "
-            f"{str(exc).strip()}"
-        ) from None
+        model = pinocchio_model(source or spec.mjcf_path, spec.repairs)
+    except RobotSpecError as exc:
+        raise RobotSpecError(f"robot spec {spec.spec_path}: {exc}") from None
     if model.nq != BASE_NQ + len(joint_names) or model.nv != BASE_NV + len(joint_names):
         odd = [
             f"{model.names[j]!r} ({model.joints[j].shortname()}: {model.joints[j].nq} "
@@ -72,13 +58,38 @@ def _load_pinocchio(spec: RobotSpec, joint_names: tuple[str, ...]) -> pin.Model:
             f"jumpgen needs a free base plus one-coordinate hinge joints ({len(joint_names)} "
             "in MuJoCo's model)"
         )
-    pin_names = tuple(model.names[2:])
-    if pin_names != joint_names:
-        raise RobotSpecError(
-            f"MJCF {spec.mjcf_path}: Pinocchio joint order {pin_names} "
-            f"differs from MuJoCo's {joint_names}"
-        )
+    _check_joint_names(spec, pinocchio_joint_names(model), joint_names)
     return model
+
+
+def _check_joint_names(
+    spec: RobotSpec, pin_names: tuple[str, ...], mj_names: tuple[str, ...]
+) -> None:
+    """Raise unless both models have the same joints, by name, in one order.
+
+    The converter orders MuJoCo's joints as Pinocchio's (`jumpgen.robot.model_import`), so
+    a joint vector means the same joints in both; this checks it, naming the joints.
+    """
+    if pin_names == mj_names:
+        return
+    only_pin = sorted(set(pin_names) - set(mj_names))
+    only_mj = sorted(set(mj_names) - set(pin_names))
+    if only_pin or only_mj:
+        what = (
+            f"joints only in Pinocchio's model: {', '.join(only_pin) or 'none'}; only in "
+            f"MuJoCo's: {', '.join(only_mj) or 'none'}"
+        )
+    else:
+        first = next(i for i, (a, b) in enumerate(zip(pin_names, mj_names, strict=True)) if a != b)
+        what = (
+            f"the same joints in another order (at index {first}: Pinocchio "
+            f"{pin_names[first]!r}, MuJoCo {mj_names[first]!r}); convert the model again "
+            "(remove the cached conversion)"
+        )
+    raise RobotSpecError(
+        f"robot spec {spec.spec_path}: MJCF {spec.mjcf_path} and Pinocchio's model of "
+        f"{spec.source_path or spec.mjcf_path} differ: {what}"
+    )
 
 
 def _scale_masses(scale: float, mj_model: mujoco.MjModel, pin_model: pin.Model) -> None:

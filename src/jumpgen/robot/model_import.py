@@ -21,7 +21,7 @@ import os
 import shutil
 import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,9 +29,12 @@ import mujoco
 import numpy as np
 
 from jumpgen.errors import RobotSpecError
+from jumpgen.robot.meshes import stage_assets
 from jumpgen.robot.packages import is_urdf, resolve_package_url
+from jumpgen.robot.pinocchio_model import pinocchio_joint_names, pinocchio_model
+from jumpgen.robot.urdf import NO_REPAIRS, Repairs, mujoco_extension, read_urdf
 
-CONVERTER_VERSION = "5"
+CONVERTER_VERSION = "6"
 """Bumped whenever the conversion changes, so that stale cached models are not reused."""
 MJCF_NAME = "robot.xml"
 MESH_DIR = "meshes"
@@ -74,6 +77,8 @@ class ConversionRequest:
         contacts: The foot contact points (each point left, then right).
         radius_m: Radius of the contact spheres [m].
         torque_limits_nm: Per-joint servo force range overrides [N·m].
+        repairs: What to repair in a URDF (`jumpgen.robot.urdf.Repairs`), as in
+            Pinocchio's model of it.
     """
 
     source: Path
@@ -81,6 +86,7 @@ class ConversionRequest:
     contacts: tuple[ContactPoint, ...]
     radius_m: float
     torque_limits_nm: Mapping[str, float] = field(default_factory=dict)
+    repairs: Repairs = NO_REPAIRS
 
     @property
     def is_urdf(self) -> bool:
@@ -95,6 +101,7 @@ class ConversionRequest:
             sorted((c.name, c.side, c.link, c.point_m) for c in self.contacts),
             self.radius_m,
             sorted(self.torque_limits_nm.items()),
+            self.repairs,
         )
         h.update(repr(added).encode())
         return h.hexdigest()[:16]
@@ -106,6 +113,11 @@ def cache_root() -> Path:
         return Path(os.environ["JUMPGEN_CACHE"])
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "jumpgen"
+
+
+def mesh_cache(cache: Path | None = None) -> Path:
+    """Folder of converted meshes (`jumpgen.robot.meshes`), inside the cache root."""
+    return (cache or cache_root()) / "meshes"
 
 
 def _urdf_mesh_files(root: ET.Element, roots: Sequence[Path], urdf: Path) -> dict[str, Path]:
@@ -123,132 +135,75 @@ def _urdf_mesh_files(root: ET.Element, roots: Sequence[Path], urdf: Path) -> dic
     return out
 
 
-def check_urdf_limits(root: ET.Element, urdf: Path) -> None:
-    """Raise on a revolute or prismatic joint whose ``<limit>`` has lower above upper.
+def _urdf_spec(req: ConversionRequest, folder: Path, mesh_cache: Path) -> mujoco.MjSpec:
+    """MuJoCo's model of the URDF tree both models read, its meshes staged in ``folder/meshes``.
 
-    MuJoCo would silently drop such a range (the joint becomes unlimited) and Pinocchio keep
-    it inverted; neither is what the maker meant.
+    The meshes keep their folder structure and are converted where MuJoCo cannot read them
+    (`jumpgen.robot.meshes`); the URDF's own ``<mujoco>`` extension is kept.
     """
-    for joint in root.iter("joint"):
-        limit = joint.find("limit")
-        if joint.get("type") not in ("revolute", "prismatic") or limit is None:
-            continue
-        try:
-            lo, hi = float(limit.get("lower", "0")), float(limit.get("upper", "0"))
-        except ValueError:
-            raise RobotSpecError(
-                f"URDF {urdf}: joint {joint.get('name')!r}: <limit lower={limit.get('lower')!r} "
-                f"upper={limit.get('upper')!r}> are not numbers"
-            ) from None
-        if lo > hi:
-            unit = "rad" if joint.get("type") == "revolute" else "m"
-            raise RobotSpecError(
-                f'URDF {urdf}: joint {joint.get("name")!r} has <limit lower="{lo:g}" '
-                f'upper="{hi:g}"> ({unit}): the lower limit is above the upper; swap them'
-            )
-
-
-CONTINUOUS_PLACEHOLDER_RAD = math.pi
-"""The range a ``continuous`` joint is given in Pinocchio's model only so that it is one
-revolute coordinate (not cos/sin); jumpgen replaces it by the spec's range or none."""
-
-
-def pinocchio_urdf_text(urdf: Path) -> tuple[str, tuple[str, ...]]:
-    """The URDF's text with every ``continuous`` joint made ``revolute``, and their names.
-
-    Pinocchio models a continuous joint with two coordinates (cos, sin), MuJoCo with one
-    angle; as a revolute joint both see one angle. The placeholder range
-    (`CONTINUOUS_PLACEHOLDER_RAD`) is replaced at load (`jumpgen.robot.loading`).
-
-    Raises:
-        RobotSpecError: The file is not valid XML.
-    """
-    try:
-        root = ET.parse(urdf).getroot()
-    except ET.ParseError as exc:
-        raise RobotSpecError(f"URDF {urdf}: not valid XML ({exc})") from None
-    continuous = []
-    for joint in root.iter("joint"):
-        if joint.get("type") != "continuous":
-            continue
-        continuous.append(joint.get("name", ""))
-        joint.set("type", "revolute")
-        limit = joint.find("limit")
-        if limit is None:
-            limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
-        limit.set("lower", repr(-CONTINUOUS_PLACEHOLDER_RAD))
-        limit.set("upper", repr(CONTINUOUS_PLACEHOLDER_RAD))
-    return ET.tostring(root, encoding="unicode"), tuple(continuous)
-
-
-def _copy_asset(path: Path, folder: Path, source: Path) -> str:
-    """Copy an asset flat into ``folder/meshes``; return its new (base) name."""
-    target = folder / MESH_DIR / path.name
-    if target.exists() and target.read_bytes() != path.read_bytes():
-        raise RobotSpecError(f"model {source}: two different asset files named {path.name}")
-    target.parent.mkdir(exist_ok=True)
-    shutil.copyfile(path, target)
-    return path.name
-
-
-def _urdf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
-    """MuJoCo's model of the URDF, its meshes staged flat in ``folder/meshes``."""
-    try:
-        root = ET.parse(req.source).getroot()
-    except ET.ParseError as exc:
-        raise RobotSpecError(f"URDF {req.source}: not valid XML ({exc})") from None
-    if root.tag != "robot":
-        raise RobotSpecError(f"URDF {req.source}: no <robot> element")
-    check_urdf_limits(root, req.source)
+    root = read_urdf(req.source, req.repairs).root
     files = _urdf_mesh_files(root, req.roots, req.source)
+    staged = stage_assets(files, frozenset(files), folder / MESH_DIR, mesh_cache)
     for mesh in root.iter("mesh"):
         name = mesh.get("filename")
         if name is not None:
-            mesh.set("filename", _copy_asset(files[name], folder, req.source))
-    # keep the visual meshes (drawn in the report) and every link as a body (no fused
-    # inertias: the written numbers stay the URDF's own)
-    extension = ET.Element("mujoco")
-    ET.SubElement(
-        extension,
-        "compiler",
-        meshdir=MESH_DIR,
-        discardvisual="false",
-        fusestatic="false",
+            mesh.set("filename", str(staged[name].relative))
+    # keep the visual meshes (drawn in the report), every link as a body (no fused
+    # inertias: the written numbers stay the URDF's own) and the meshes' folders
+    mujoco_extension(
+        root, meshdir=MESH_DIR, discardvisual="false", fusestatic="false", strippath="false"
     )
-    root.insert(0, extension)
-    staged = folder / "source.urdf"
-    ET.ElementTree(root).write(staged, encoding="unicode")
+    staged_urdf = folder / "source.urdf"
+    ET.ElementTree(root).write(staged_urdf, encoding="unicode")
     try:
-        return mujoco.MjSpec.from_file(str(staged))
+        return mujoco.MjSpec.from_file(str(staged_urdf))
     except ValueError as exc:
         raise RobotSpecError(
-            f"URDF {req.source} does not compile in MuJoCo: {str(exc).strip()}"
+            f"URDF {req.source} does not compile in MuJoCo: {mujoco_message(exc)}"
         ) from None
     finally:
-        staged.unlink()
+        staged_urdf.unlink()
 
 
-def _mjcf_spec(req: ConversionRequest, folder: Path) -> mujoco.MjSpec:
-    """MuJoCo's model of the MJCF, its mesh and texture files copied flat to ``folder``.
+def mujoco_message(exc: Exception) -> str:
+    """MuJoCo's (multi-line) error message on one line, its lines joined by ``"; "``."""
+    return "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())
 
-    The model then compiles from ``folder`` (``modelfiledir``), as the written file will.
+
+def _mjcf_spec(req: ConversionRequest, folder: Path, mesh_cache: Path) -> mujoco.MjSpec:
+    """MuJoCo's model of the MJCF, its mesh and texture files staged in ``folder/meshes``.
+
+    The files keep their folder structure and meshes MuJoCo cannot read are converted
+    (`jumpgen.robot.meshes`). The model then compiles from ``folder`` (``modelfiledir``), as
+    the written file will.
     """
     try:
         spec = mujoco.MjSpec.from_file(str(req.source))
     except ValueError as exc:
         raise RobotSpecError(
-            f"MJCF {req.source} does not compile in MuJoCo: {str(exc).strip()}"
+            f"MJCF {req.source} does not compile in MuJoCo: {mujoco_message(exc)}"
         ) from None
     base = Path(spec.modelfiledir or req.source.parent)
-    for assets, subdir in ((spec.meshes, spec.meshdir), (spec.textures, spec.texturedir)):
-        for asset in assets:
+    assets: dict[str, mujoco.MjsMesh | mujoco.MjsTexture] = {}
+    files: dict[str, Path] = {}
+    for kind, group, subdir in (
+        ("mesh", spec.meshes, spec.meshdir),
+        ("texture", spec.textures, spec.texturedir),
+    ):
+        for i, asset in enumerate(group):
             if not asset.file:
                 continue
             path = Path(asset.file)
             path = path if path.is_absolute() else base / (subdir or "") / path
             if not path.is_file():
                 raise RobotSpecError(f"MJCF {req.source}: asset file not found: {asset.file}")
-            asset.file = _copy_asset(path.resolve(), folder, req.source)
+            assets[f"{kind}:{i}"], files[f"{kind}:{i}"] = asset, path
+    meshes = frozenset(k for k in files if k.startswith("mesh:"))
+    staged = stage_assets(files, meshes, folder / MESH_DIR, mesh_cache)
+    for key, asset in assets.items():
+        asset.file = str(staged[key].relative)
+        if staged[key].converted and isinstance(asset, mujoco.MjsMesh):
+            asset.content_type = ""
     spec.meshdir = spec.texturedir = MESH_DIR
     spec.modelfiledir = str(folder)
     return spec
@@ -387,37 +342,91 @@ def _add_servos(spec: mujoco.MjSpec, req: ConversionRequest) -> None:
         act.forcerange = [-limits[name], limits[name]]
 
 
-def maker_spec(source: Path, roots: Sequence[Path], folder: Path) -> mujoco.MjSpec:
+def maker_spec(
+    source: Path,
+    roots: Sequence[Path],
+    folder: Path,
+    repairs: Repairs = NO_REPAIRS,
+    cache: Path | None = None,
+) -> mujoco.MjSpec:
     """MuJoCo's model of a maker's URDF or MJCF as it comes, with a free base.
 
-    Its meshes and textures are copied flat into ``folder/meshes`` (the model compiles from
-    there); nothing else is added.
+    Its meshes and textures are staged into ``folder/meshes``, their folder structure kept
+    and unreadable meshes converted (the model compiles from there); nothing else is added.
+
+    Args:
+        source: The maker's file.
+        roots: Package roots of its ``package://`` paths.
+        folder: Where the model's files are staged.
+        repairs: What to repair in a URDF (`jumpgen.robot.urdf.Repairs`).
+        cache: Cache root (default `cache_root`): converted meshes are kept there.
 
     Raises:
-        RobotSpecError: A mesh is missing or MuJoCo cannot compile the model.
+        RobotSpecError: A mesh is missing or cannot be converted, an inertia is invalid, or
+            MuJoCo cannot compile the model.
     """
-    req = ConversionRequest(Path(source), tuple(roots), (), 0.0)
-    spec = _urdf_spec(req, folder) if req.is_urdf else _mjcf_spec(req, folder)
+    req = ConversionRequest(Path(source), tuple(roots), (), 0.0, {}, repairs)
+    meshes = mesh_cache(cache)
+    spec = _urdf_spec(req, folder, meshes) if req.is_urdf else _mjcf_spec(req, folder, meshes)
     _ensure_free_base(spec)
     return spec
 
 
-def _build(req: ConversionRequest, folder: Path) -> None:
-    spec = maker_spec(req.source, req.roots, folder)
+def _build(req: ConversionRequest, folder: Path, cache: Path | None) -> None:
+    spec = maker_spec(req.source, req.roots, folder, req.repairs, cache)
     kind = "URDF" if req.is_urdf else "MJCF"
     try:
         _add_servos(spec, req)
     except ValueError as exc:
-        raise RobotSpecError(f"{kind} {req.source} does not compile: {str(exc).strip()}") from None
+        raise RobotSpecError(
+            f"{kind} {req.source} does not compile: {mujoco_message(exc)}"
+        ) from None
     _add_contacts(spec, req.contacts, req.radius_m)
     _add_scene(spec)
     try:
         spec.compile()
     except ValueError as exc:
         raise RobotSpecError(
-            f"{kind} {req.source}: the converted model does not compile: {str(exc).strip()}"
+            f"{kind} {req.source}: the converted model does not compile: {mujoco_message(exc)}"
         ) from None
-    (folder / MJCF_NAME).write_text(full_precision_xml(spec), encoding="utf-8")
+    root = ET.fromstring(full_precision_xml(spec))
+    order = pinocchio_joint_names(pinocchio_model(req.source, req.repairs))
+    order_joints_like(root, order)
+    (folder / MJCF_NAME).write_text(ET.tostring(root, encoding="unicode"), encoding="utf-8")
+
+
+def _subtree_rank(body: ET.Element, rank: Mapping[str, int]) -> int:
+    """The smallest rank of a joint in a body's subtree (``len(rank)`` when it has none)."""
+    ranks = [rank[j.get("name", "")] for j in body.iter("joint") if j.get("name") in rank]
+    return min(ranks, default=len(rank))
+
+
+def _sort_children(parent: ET.Element, tag: str, key: Callable[[ET.Element], int]) -> None:
+    """Stable-sort `parent`'s `tag` children by `key`, other children left where they are."""
+    children = list(parent)
+    slots = [i for i, c in enumerate(children) if c.tag == tag]
+    ordered = sorted((children[i] for i in slots), key=key)
+    for i, child in zip(slots, ordered, strict=True):
+        children[i] = child
+    parent[:] = children
+
+
+def order_joints_like(root: ET.Element, order: Sequence[str]) -> None:
+    """Reorder an MJCF tree's sibling bodies (and its actuators) so its joints come in `order`.
+
+    MuJoCo numbers joints depth-first in the file's body order, Pinocchio in its parser's
+    (Talos' URDF: MuJoCo ``torso_1_joint`` first, Pinocchio ``leg_left_1_joint``). Sorting
+    each body's child bodies by the first joint of their subtree in Pinocchio's order makes
+    MuJoCo's order Pinocchio's, so one joint vector means the same joints in both models
+    (`jumpgen.robot.loading` checks it by name). The bodies' own content is unchanged.
+    """
+    rank = {name: i for i, name in enumerate(order)}
+    for parent in [root.find("worldbody"), *root.iter("body")]:
+        if parent is not None:
+            _sort_children(parent, "body", lambda b: _subtree_rank(b, rank))
+    for actuators in root.iter("actuator"):
+        for tag in {child.tag for child in actuators}:
+            _sort_children(actuators, tag, lambda a: rank.get(a.get("joint", ""), len(rank)))
 
 
 def _numbers(values: Sequence[float]) -> str:
@@ -481,10 +490,7 @@ def converted_mjcf(req: ConversionRequest, cache: Path | None = None) -> Path:
     """
     kind = "urdf" if req.is_urdf else "mjcf"
     if req.is_urdf:  # checked on every load, not only when converted
-        try:
-            check_urdf_limits(ET.parse(req.source).getroot(), req.source)
-        except ET.ParseError as exc:
-            raise RobotSpecError(f"URDF {req.source}: not valid XML ({exc})") from None
+        read_urdf(req.source, req.repairs)
     root = (cache or cache_root()) / kind
     folder = root / f"{req.source.stem}-{req.key()}"
     if (folder / MJCF_NAME).is_file():
@@ -492,7 +498,7 @@ def converted_mjcf(req: ConversionRequest, cache: Path | None = None) -> Path:
     root.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=".convert-", dir=root))
     try:
-        _build(req, tmp)
+        _build(req, tmp, cache)
         try:
             tmp.rename(folder)
         except OSError:  # another process converted it meanwhile

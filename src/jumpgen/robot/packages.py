@@ -14,8 +14,9 @@ from pathlib import Path
 
 from jumpgen.errors import RobotSpecError
 
-PACKAGE_URL = re.compile(r"package://([^/\"']+)/([^\"'\s]*)")
-"""``package://<package>/<relative path>`` as it appears in URDF attribute values."""
+PACKAGE_URL = re.compile(r"package://+([^/\"']+)/([^\"'\s]*)")
+"""``package://<package>/<relative path>`` as it appears in URDF attribute values; extra
+slashes after ``package://`` (Talos' ``package:///example-robot-data/...``) are ignored."""
 EXAMPLE_ROBOT_DATA = "example-robot-data"
 
 

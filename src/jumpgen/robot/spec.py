@@ -23,6 +23,10 @@ A spec file looks like ``data/wathlete/robot.toml``::
     [model]
     mass_scale = 1.2                      # optional: every body's mass and inertia x 1.2
                                           # in both models (a mass variant; default 1)
+    balance_inertia = true                # optional: repair a URDF's physically invalid
+                                          # inertias in both models (default false)
+    fix_massless_joints = true            # optional: a URDF joint that moves no mass is
+                                          # made fixed in both models (default false)
 
 A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
 instead of ``[sites]``: named points in the foot link's frame (any number, each with its
@@ -37,9 +41,8 @@ from __future__ import annotations
 import math
 import os
 import re
-import xml.etree.ElementTree as ET
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -50,6 +53,7 @@ from jumpgen.config.tomlfile import not_a_file, read_toml
 from jumpgen.errors import RobotSpecError
 from jumpgen.robot.model_import import ContactPoint, ConversionRequest, converted_mjcf
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
+from jumpgen.robot.urdf import NO_REPAIRS, Repairs, UrdfTree, read_urdf, urdf_velocity_limits
 from jumpgen.vocabulary import ROLES as ROLES  # re-exported: the robot layer's role order
 from jumpgen.vocabulary import Role
 
@@ -75,7 +79,7 @@ TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits",
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
 LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm", "range_rad")
-MODEL_KEYS: tuple[str, ...] = ("mass_scale",)
+MODEL_KEYS: tuple[str, ...] = ("mass_scale", "balance_inertia", "fix_massless_joints")
 MASS_SCALE_BOUNDS: tuple[float, float] = (0.5, 2.0)
 """The bounds of ``[model] mass_scale`` (a variant of the robot, not another robot)."""
 SIDES: tuple[str, ...] = ("left", "right")
@@ -124,6 +128,12 @@ class RobotSpec:
         mass_scale: The spec's ``[model] mass_scale``: every body's mass and rotational
             inertia in both models is the model file's times this factor (COM positions
             unchanged), within `MASS_SCALE_BOUNDS`; 1 leaves the model as it is.
+        repairs: The spec's ``[model] balance_inertia`` and ``fix_massless_joints``
+            (`jumpgen.robot.urdf.Repairs`), applied to a URDF in both models; the URDF's own
+            ``<compiler balanceinertia="true"/>`` sets ``balance_inertia`` too.
+        repaired_inertias: The inertias repaired: per link, one phrase (the link, what was
+            wrong, its principal moments), in file order.
+        fixed_joints: The joints made fixed (``fix_massless_joints``).
     """
 
     name: str
@@ -143,6 +153,9 @@ class RobotSpec:
     range_rad: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     tiptoe_points: tuple[str, ...] = ()
     mass_scale: float = 1.0
+    repairs: Repairs = NO_REPAIRS
+    repaired_inertias: tuple[str, ...] = ()
+    fixed_joints: tuple[str, ...] = ()
 
     @property
     def urdf_path(self) -> Path | None:
@@ -427,12 +440,29 @@ def _limits(
     return default, velocity, torque, _range_table(path, limits, joints)
 
 
-def _mass_scale(path: Path, data: Mapping[str, Any]) -> float:
-    """The ``[model] mass_scale`` factor (1 without it), checked to lie in its bounds."""
+def _model_table(path: Path, data: Mapping[str, Any]) -> Mapping[str, Any]:
     model = data.get("model", {})
     if not isinstance(model, dict):
         raise _fail(path, "model must be a table [model]")
     _reject_unknown(path, model, MODEL_KEYS, "model")
+    return model
+
+
+def _repairs(path: Path, data: Mapping[str, Any]) -> Repairs:
+    """The ``[model]`` repair switches (each false without it)."""
+    model = _model_table(path, data)
+    values = {}
+    for key in ("balance_inertia", "fix_massless_joints"):
+        value = model.get(key, False)
+        if not isinstance(value, bool):
+            raise _fail(path, f"model.{key} = {value!r} must be true or false")
+        values[key] = value
+    return Repairs(**values)
+
+
+def _mass_scale(path: Path, data: Mapping[str, Any]) -> float:
+    """The ``[model] mass_scale`` factor (1 without it), checked to lie in its bounds."""
+    model = _model_table(path, data)
     if "mass_scale" not in model:
         return 1.0
     scale = _number(path, model["mass_scale"], "model.mass_scale")
@@ -478,14 +508,23 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         )
     source: Path | None = None
     velocity_model: dict[str, float] = {}
+    repairs = _repairs(p, data)
+    repaired: tuple[str, ...] = ()
+    fixed: tuple[str, ...] = ()
     if "contacts" in data:
-        source, mjcf, sites, tiptoe = _converted_model(p, data)
+        source, mjcf, sites, tiptoe = _converted_model(p, data, repairs)
         if is_urdf(source):
-            velocity_model = urdf_velocity_limits(source)
+            tree = _read_urdf(p, source, repairs)
+            velocity_model = urdf_velocity_limits(tree.root)
+            repaired = tuple(problem.describe() for problem in tree.repaired)
+            fixed = tree.fixed_joints
+            if tree.balance_requested:
+                repairs = replace(repairs, balance_inertia=True)
     else:
         mjcf = _model_path(p, data, "mjcf")
         sites, tiptoe = _sites(p, data)
     joints, site_names = _mjcf_names(p, mjcf)
+    velocity_model = {k: v for k, v in velocity_model.items() if k in joints}
     roles = _roles(p, data)
     _check_names(p, roles, "roles", "joint", joints)
     _check_names(p, sites, "sites", "site", site_names)
@@ -510,6 +549,9 @@ def load_spec(path: str | Path | None = None) -> RobotSpec:
         range_rad=MappingProxyType(ranges),
         tiptoe_points=tiptoe,
         mass_scale=mass_scale,
+        repairs=repairs,
+        repaired_inertias=repaired,
+        fixed_joints=fixed,
     )
 
 
@@ -533,15 +575,11 @@ def _model_path(path: Path, data: Mapping[str, Any], key: str) -> Path:
         raise _fail(path, f"{key} = {name!r} cannot be resolved ({exc})") from None
 
 
-def urdf_velocity_limits(urdf: Path) -> dict[str, float]:
-    """Joint name -> the URDF's ``<limit velocity>`` [rad/s] (joints that give one > 0)."""
-    out = {}
-    for joint in ET.parse(urdf).getroot().iter("joint"):
-        limit = joint.find("limit")
-        value = None if limit is None else limit.get("velocity")
-        if value is not None and float(value) > 0:
-            out[joint.get("name", "")] = float(value)
-    return out
+def _read_urdf(path: Path, urdf: Path, repairs: Repairs) -> UrdfTree:
+    try:
+        return read_urdf(urdf, repairs)
+    except RobotSpecError as exc:
+        raise _fail(path, str(exc)) from None
 
 
 def _package_roots(path: Path, data: Mapping[str, Any]) -> list[Path]:
@@ -681,7 +719,7 @@ def _source(path: Path, data: Mapping[str, Any], roots: list[Path]) -> Path:
 
 
 def _converted_model(
-    path: Path, data: Mapping[str, Any]
+    path: Path, data: Mapping[str, Any], repairs: Repairs
 ) -> tuple[Path, Path, dict[str, SidePair], tuple[str, ...]]:
     """The maker's file, its converted MJCF, its contact sites and its tiptoe point names."""
     roots = _package_roots(path, data)
@@ -689,7 +727,7 @@ def _converted_model(
     points, radius, tiptoe = _contact_points(path, data)
     limits = data.get("limits", {})
     torque = _joint_table(path, limits, "torque_nm", None) if isinstance(limits, dict) else {}
-    req = ConversionRequest(source, tuple(roots), tuple(points), radius, torque)
+    req = ConversionRequest(source, tuple(roots), tuple(points), radius, torque, repairs)
     try:
         mjcf = converted_mjcf(req)
     except RobotSpecError as exc:
