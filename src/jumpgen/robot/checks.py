@@ -1,8 +1,9 @@
 """Checks of a loaded robot against independent evidence.
 
 The two models of one robot must be one body (`check_same_dynamics`: Pinocchio's model of the
-maker's file against MuJoCo's conversion), and the foot contact points must be on the feet
-(`check_contacts_on_feet`: against the foot links' own geometry).
+maker's file against MuJoCo's conversion), the foot contact points must be on the feet
+(`check_contacts_on_feet`: against the foot links' own geometry), and each pitch role's joint
+must rotate about the lateral axis at the stance (`check_role_axes`).
 """
 
 from __future__ import annotations
@@ -86,6 +87,36 @@ def _mj_centroidal_map(model: mujoco.MjModel, data: mujoco.MjData, com: FloatArr
         A[:3] += m * jacp
         A[3:] += m * np.cross(c - com, jacp.T).T + inertia @ jacr
     return A
+
+
+PITCH_AXIS_MIN = 0.9
+"""A pitch role's joint rotates about ``|axis · y| >=`` this in the world at the stance."""
+
+
+def check_role_axes(robot: Robot) -> None:
+    """Raise when a pitch role's joint does not rotate about the lateral axis at the stance.
+
+    The paper's method moves the six roles in the sagittal plane; a joint about another axis
+    (Talos' ``arm_left_1_joint``, a yaw about z) would move the robot out of it. The axis is
+    the joint's in the world frame at the stance (arms at 0), not in its own frame.
+    """
+    model = robot.mj_model
+    data = mujoco.MjData(model)
+    data.qpos[:] = robot.stance_qpos(0.0, 0.0)
+    mujoco.mj_kinematics(model, data)
+    for role, pair in robot.spec.roles.items():
+        for side in ("left", "right"):
+            name = getattr(pair, side)
+            axis = data.xaxis[model.joint(name).id]
+            if abs(float(axis[1])) >= PITCH_AXIS_MIN:
+                continue
+            shown = ", ".join(f"{v:+.2f}" for v in axis)
+            raise RobotSpecError(
+                f"robot spec {robot.spec.spec_path}: roles.{role}.{side} names joint {name!r}, "
+                f"which rotates about axis [{shown}] in the world at the stance, not the "
+                f"lateral axis y (|axis.y| {abs(float(axis[1])):.2f} < {PITCH_AXIS_MIN}): a "
+                "pitch role needs a joint about y"
+            )
 
 
 FOOT_MARGIN_M = 0.02

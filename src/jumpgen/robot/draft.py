@@ -41,26 +41,15 @@ from jumpgen.robot.loading import robot_from_spec
 from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
 from jumpgen.robot.packages import installed_package_roots, is_urdf, resolve_package_url
+from jumpgen.robot.role_tree import PITCH_AXIS_MIN, axis_text, axis_y, tree_roles
 from jumpgen.robot.spec import OPTIONAL_ROLES, ROLES, SIDES, check_utf8_path, load_spec
 from jumpgen.robot.stance import com_over_foot
 from jumpgen.robot.urdf import NO_REPAIRS, Repairs
-from jumpgen.vocabulary import Role
 
 logger = logging.getLogger(__name__)
 
 FloatArray = npt.NDArray[np.float64]
 
-ROLE_WORDS: dict[str, tuple[tuple[str, ...], ...]] = {
-    Role.SHOULDER: (("shoulder", "pitch"), ("shoulder",)),
-    Role.ELBOW: (("elbow",),),
-    Role.TRUNK: (("waist", "pitch"), ("torso", "pitch"), ("trunk", "pitch"), ("chest", "pitch")),
-    Role.HIP: (("hip", "pitch"), ("hip",)),
-    Role.KNEE: (("knee",),),
-    Role.ANKLE: (("ankle", "pitch"), ("ankle",)),
-}
-"""Per role, the name word sets tried in order (every word of a set must be in the name)."""
-PITCH_AXIS_MIN = 0.9
-"""A pitch joint's axis at the zero posture has ``|axis · y| >=`` this."""
 DEFAULT_RADIUS_M = 0.01
 MODEL_SUFFIXES = (".urdf", ".xml", ".mjcf")
 DEFAULT_KNEE_RAD = 0.75
@@ -135,14 +124,10 @@ def _hinges(model: mujoco.MjModel) -> list[int]:
     return [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
 
 
-def _axis_y(data: mujoco.MjData, j: int) -> float:
-    return abs(float(data.xaxis[j, 1]))
-
-
 def guess_roles(
     model: mujoco.MjModel, named: Mapping[str, Mapping[str, str]] | None = None
 ) -> tuple[RoleGuess, ...]:
-    """The six pitch roles: those `named` by the user, the others from joint names and axes.
+    """The six pitch roles: those `named` by the user, the others from the tree and axes.
 
     An optional role (the trunk) that no joint fits is left out: the robot lacks it. Every
     role's joints must rotate about the lateral axis y in the world at the zero posture.
@@ -155,44 +140,21 @@ def guess_roles(
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     hinges = _hinges(model)
+    tree = tree_roles(model, data)
     out = []
     for role in ROLES:
         if named and role in named:
             out.append(_named_pair(model, data, hinges, role, named[role]))
             continue
-        pair = _role_pair(model, data, hinges, role)
-        if pair is None and role in OPTIONAL_ROLES:
+        if role in tree.joints:
+            left, right = tree.joints[role]
+            axis = min(axis_y(data, left), axis_y(data, right))
+            out.append(RoleGuess(role, model.joint(left).name, model.joint(right).name, axis))
+        elif role in OPTIONAL_ROLES:
             logger.info("robot init: no %s pitch joint; the role is left out", role)
-            continue
-        if pair is None:
-            raise RobotSpecError(
-                f"robot init: no joint looks like the {role} pitch (name words "
-                f"{' / '.join('+'.join(w) for w in ROLE_WORDS[role])}, axis along y in the "
-                f"world at the zero posture); name it with --role {role}=JOINT; joints: "
-                + ", ".join(f"{model.joint(j).name} {_axis_text(data, j)}" for j in hinges)
-            )
-        out.append(pair)
+        else:
+            raise RobotSpecError(tree.problems[role])
     return tuple(out)
-
-
-def _role_pair(
-    model: mujoco.MjModel, data: mujoco.MjData, hinges: list[int], role: str
-) -> RoleGuess | None:
-    for words in ROLE_WORDS[role]:
-        found = [j for j in hinges if all(w in model.joint(j).name.lower() for w in words)]
-        by_side: dict[str | None, list[int]] = {}
-        for j in found:
-            by_side.setdefault(_side(model.joint(j).name), []).append(j)
-        best = {s: max(js, key=lambda j: _axis_y(data, j)) for s, js in by_side.items()}
-        if role == "trunk" and None in best:
-            j = best[None]
-            return RoleGuess(role, model.joint(j).name, model.joint(j).name, _axis_y(data, j))
-        if "left" in best and "right" in best:
-            left, right = best["left"], best["right"]
-            axis = min(_axis_y(data, left), _axis_y(data, right))
-            if axis >= PITCH_AXIS_MIN:
-                return RoleGuess(role, model.joint(left).name, model.joint(right).name, axis)
-    return None
 
 
 MIRRORS: tuple[tuple[str, str], ...] = (
@@ -220,10 +182,6 @@ def mirrored_joint(name: str, joints: Sequence[str]) -> str | None:
 def _swap_last(name: str, old: str, new: str) -> str:
     i = name.rfind(old)
     return name if i < 0 else name[:i] + new + name[i + len(old) :]
-
-
-def _axis_text(data: mujoco.MjData, j: int) -> str:
-    return "axis [" + ", ".join(f"{v:+.2f}" for v in data.xaxis[j]) + "]"
 
 
 def _named_pair(
@@ -262,14 +220,14 @@ def _named_pair(
                 f"hinges: {', '.join(names)}"
             )
         j = hinges[names.index(name)]
-        if _axis_y(data, j) < PITCH_AXIS_MIN:
+        if axis_y(data, j) < PITCH_AXIS_MIN:
             raise RobotSpecError(
                 f"robot init: --role {role}: joint {name!r} ({side}) rotates about "
-                f"{_axis_text(data, j)} in the world at the zero posture, not the lateral "
-                f"axis y (|axis.y| {_axis_y(data, j):.2f} < {PITCH_AXIS_MIN}); the {role} "
+                f"{axis_text(data, j)} in the world at the zero posture, not the lateral "
+                f"axis y (|axis.y| {axis_y(data, j):.2f} < {PITCH_AXIS_MIN}); the {role} "
                 "pitch role needs a joint that rotates about y"
             )
-    axis = min(_axis_y(data, hinges[names.index(n)]) for n in (left, right))
+    axis = min(axis_y(data, hinges[names.index(n)]) for n in (left, right))
     return RoleGuess(role, left, right, axis)
 
 
@@ -388,6 +346,30 @@ def _check_role_ranges(model: mujoco.MjModel, roles: Sequence[RoleGuess], source
 def _knee_flexion_sign(model: mujoco.MjModel, knee: str) -> float:
     lo, hi = model.jnt_range[model.joint(knee).id]
     return 1.0 if abs(hi) >= abs(lo) else -1.0
+
+
+FACING_TEST_RAD = 0.5
+"""Knee flexion with which `_check_facing` sees where the foot swings [rad]."""
+
+
+def _check_facing(model: mujoco.MjModel, knee: RoleGuess, foot: str) -> None:
+    """Raise unless the robot faces +x: a knee flexed towards its range swings the foot back.
+
+    jumpgen plans with the robot facing +x, its left at +y, from an upright base; a model
+    whose base frame faces −x (iCub's ``root_link``) would jump backwards.
+    """
+    data = mujoco.MjData(model)
+    jid = model.joint(knee.left).id
+    data.qpos[model.jnt_qposadr[jid]] = _knee_flexion_sign(model, knee.left) * FACING_TEST_RAD
+    mujoco.mj_kinematics(model, data)
+    ahead_m = float(data.xpos[model.body(foot).id, 0] - data.xanchor[jid, 0])
+    if ahead_m > 0:
+        raise RobotSpecError(
+            f"robot init: flexing the knee {knee.left!r} by {FACING_TEST_RAD} rad towards "
+            f"the longer side of its range swings the foot {ahead_m:.3f} m forward (+x): the "
+            "model's base frame faces -x; jumpgen plans with the robot facing +x (its left "
+            "at +y) and cannot turn the base yet"
+        )
 
 
 def _model_key(model_path: Path, out: Path, roots: Sequence[Path]) -> str:
@@ -549,6 +531,7 @@ def draft_spec(
     roles = guess_roles(model, role_options)
     _check_role_ranges(model, roles, source)
     feet = guess_feet(model, role_guess(roles, "ankle"))
+    _check_facing(model, role_guess(roles, "knee"), feet.left)
     knee = _knee_flexion_sign(model, role_guess(roles, "knee").left) * abs(knee_rad)
     key = "urdf" if is_urdf(source) else "mjcf"
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", source.stem)

@@ -12,7 +12,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from jumpgen.errors import RobotSpecError
-from jumpgen.robot.checks import check_contacts_on_feet, check_same_dynamics
+from jumpgen.robot.checks import check_contacts_on_feet, check_role_axes, check_same_dynamics
 from jumpgen.robot.foot import FootModel, foot_model
 from jumpgen.robot.model import BASE_NQ, BASE_NV, Robot
 from jumpgen.robot.packages import is_urdf
@@ -278,6 +278,7 @@ def robot_from_spec(spec: RobotSpec) -> Robot:
     )
     check_contacts_on_feet(robot)
     robot = solved_stance(robot)
+    check_role_axes(robot)
     logger.info(
         "loaded robot %s: %d joints, %.3f kg from %s",
         spec.name,

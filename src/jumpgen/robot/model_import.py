@@ -34,7 +34,7 @@ from jumpgen.robot.packages import is_urdf, resolve_package_url
 from jumpgen.robot.pinocchio_model import pinocchio_joint_names, pinocchio_model
 from jumpgen.robot.urdf import NO_REPAIRS, Repairs, mujoco_extension, read_urdf
 
-CONVERTER_VERSION = "6"
+CONVERTER_VERSION = "8"
 """Bumped whenever the conversion changes, so that stale cached models are not reused."""
 MJCF_NAME = "robot.xml"
 MESH_DIR = "meshes"
@@ -395,17 +395,21 @@ def _build(req: ConversionRequest, folder: Path, cache: Path | None) -> None:
     (folder / MJCF_NAME).write_text(ET.tostring(root, encoding="unicode"), encoding="utf-8")
 
 
-def _subtree_rank(body: ET.Element, rank: Mapping[str, int]) -> int:
-    """The smallest rank of a joint in a body's subtree (``len(rank)`` when it has none)."""
+def _subtree_rank(body: ET.Element, rank: Mapping[str, int]) -> int | None:
+    """The smallest rank of a joint in a body's subtree (None when it has none)."""
     ranks = [rank[j.get("name", "")] for j in body.iter("joint") if j.get("name") in rank]
-    return min(ranks, default=len(rank))
+    return min(ranks, default=None)
 
 
-def _sort_children(parent: ET.Element, tag: str, key: Callable[[ET.Element], int]) -> None:
-    """Stable-sort `parent`'s `tag` children by `key`, other children left where they are."""
+def _sort_children(parent: ET.Element, tag: str, key: Callable[[ET.Element], int | None]) -> None:
+    """Stable-sort `parent`'s `tag` children that have a `key` among their own places.
+
+    Children without a key (bodies without joints) and of other tags stay where they are, so
+    a tree already in order is left exactly as it was.
+    """
     children = list(parent)
-    slots = [i for i, c in enumerate(children) if c.tag == tag]
-    ordered = sorted((children[i] for i in slots), key=key)
+    slots = [i for i, c in enumerate(children) if c.tag == tag and key(c) is not None]
+    ordered = sorted((children[i] for i in slots), key=lambda c: key(c) or 0)
     for i, child in zip(slots, ordered, strict=True):
         children[i] = child
     parent[:] = children
@@ -426,7 +430,7 @@ def order_joints_like(root: ET.Element, order: Sequence[str]) -> None:
             _sort_children(parent, "body", lambda b: _subtree_rank(b, rank))
     for actuators in root.iter("actuator"):
         for tag in {child.tag for child in actuators}:
-            _sort_children(actuators, tag, lambda a: rank.get(a.get("joint", ""), len(rank)))
+            _sort_children(actuators, tag, lambda a: rank.get(a.get("joint", "")))
 
 
 def _numbers(values: Sequence[float]) -> str:
@@ -438,10 +442,13 @@ def full_precision_xml(spec: mujoco.MjSpec) -> str:
 
     MuJoCo's XML writer prints 6 significant digits, which moves masses by ~1e-7 kg and the
     centroidal momentum matrix by ~1e-6; the bodies' and joints' numbers are rewritten here
-    from the spec itself (``repr`` round-trips exactly). Inertias the maker left to MuJoCo
-    (no explicit ``<inertial>``) are left as written.
+    from the spec itself (``repr`` round-trips exactly), or, for a full inertia in a rotated
+    frame (a URDF ``<inertial>`` with an ``rpy``, Talos' ``rgbd_link``), from the compiled
+    model's principal axes and moments. Inertias the maker left to MuJoCo (no explicit
+    ``<inertial>``) are left as written.
     """
     root = ET.fromstring(spec.to_xml())
+    compiled: mujoco.MjModel | None = None
     for el in root.iter("body"):
         body = spec.body(el.get("name", ""))
         if body is None:
@@ -458,7 +465,16 @@ def full_precision_xml(spec: mujoco.MjSpec) -> str:
         full = list(body.fullinertia)
         for attr in ("quat", "euler", "axisangle", "xyaxes", "zaxis"):
             inertial.attrib.pop(attr, None)
-        if all(math.isfinite(v) for v in full) and any(full):
+        rotated = any(abs(v - w) > 0 for v, w in zip(body.iquat, (1, 0, 0, 0), strict=True))
+        if all(math.isfinite(v) for v in full) and any(full) and rotated:
+            # a URDF <inertial> with an rpy: MuJoCo's spec holds the inertia in that frame,
+            # which fullinertia cannot say; the compiled principal axes and moments can
+            compiled = compiled or spec.compile()
+            inertial.attrib.pop("fullinertia", None)
+            index = compiled.body(body.name).id
+            inertial.set("quat", _numbers(compiled.body_iquat[index]))
+            inertial.set("diaginertia", _numbers(compiled.body_inertia[index]))
+        elif all(math.isfinite(v) for v in full) and any(full):
             inertial.attrib.pop("diaginertia", None)
             inertial.set("fullinertia", _numbers(full))
         else:
