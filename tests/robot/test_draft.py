@@ -90,11 +90,25 @@ def test_mjcf_drafts_find_the_sites(tmp_path: Path, model: Path, hand: Path) -> 
     _check_stance(draft, tmp_path / "robot.toml")
 
 
-def test_unguessable_role_names_it(tmp_path: Path) -> None:
+def test_roles_come_from_the_tree_not_the_names(tmp_path: Path) -> None:
+    # a renamed knee is still the knee (the leg's middle joint about y) ...
     xml = (BUILTIN_SPEC.parent / "wathlete.xml").read_text(encoding="utf-8")
-    (tmp_path / "w.xml").write_text(xml.replace('"l_knee"', '"l_j4"'), encoding="utf-8")
-    with pytest.raises(RobotSpecError, match="no joint looks like the knee pitch"):
-        draft_spec(tmp_path / "w.xml", tmp_path / "robot.toml")
+    renamed = xml.replace('"l_knee"', '"l_j4"')
+    (tmp_path / "w.xml").write_text(renamed, encoding="utf-8")
+    draft = draft_spec(tmp_path / "w.xml", tmp_path / "robot.toml")
+    knee = next(r for r in draft.roles if r.role == "knee")
+    assert (knee.left, knee.right) == ("l_j4", "r_knee")
+    # ... and a knee turned to rotate about x leaves the leg two pitch joints: one line
+    # naming the leg's joints and their world axes
+    knee_line = '<joint name="l_knee" type="hinge" axis="0 1 0"'
+    assert knee_line in xml
+    (tmp_path / "x.xml").write_text(
+        xml.replace(knee_line, '<joint name="l_knee" type="hinge" axis="1 0 0"'), encoding="utf-8"
+    )
+    with pytest.raises(RobotSpecError, match=r"has 2 joint\(s\) about the lateral axis y") as err:
+        draft_spec(tmp_path / "x.xml", tmp_path / "robot.toml")
+    assert "l_knee axis [+1.00, +0.00, +0.00]" in str(err.value)
+    assert "\n" not in str(err.value)
 
 
 def test_write_never_replaces_without_force(g1_draft: tuple[Draft, Path], tmp_path: Path) -> None:

@@ -10,9 +10,10 @@ at the zero posture of MuJoCo's model of the maker's file,
 * a **pitch joint** rotates about the lateral axis: ``|axis · y| >= PITCH_AXIS_MIN`` with its
   axis in the world frame (not in the joint frame);
 * per leg, the pitch joints are hip, knee and ankle from the pelvis down (more than three:
-  the first, the one nearest half-way down, the last); per arm, the first two are shoulder
-  and elbow; the trunk is the first pitch joint between the pelvis and the chest (none: the
-  robot lacks the role).
+  the first, the one nearest half-way down, the last); per arm, the shoulder is the first
+  near the arm's root, the elbow the next one away from both ends (`SHOULDER_REACH`); the
+  trunk is the first pitch joint between the pelvis and the chest (none: the robot lacks
+  the role).
 """
 
 from __future__ import annotations
@@ -34,8 +35,9 @@ SIDE_MARGIN_M = 0.02
 """A hand lies at least this far to its side of the pelvis (|y|) [m]; the head does not."""
 SHOULDER_REACH = 0.25
 """The shoulder pitch lies within this fraction of the arm's length (its first joint to the
-hand, straight) from its first joint; the elbow between this fraction and 1 − it from the
-shoulder, the one nearest half-way (Talos' arm_left_4, the elbow, is not a shoulder)."""
+far end of the hand's geometry, straight) from its first joint; the elbow is the next pitch
+joint between this fraction and 1 − it from the shoulder (Talos' arm_left_4, its elbow, is
+not a shoulder; a wrist at the hand is not an elbow)."""
 
 
 @dataclass(frozen=True)
@@ -167,10 +169,23 @@ def _hands(
     return hands[0], hands[1]
 
 
-def _shoulder_elbow(data: mujoco.MjData, chain: list[int], hand: int) -> tuple[int, int] | None:
+def _reach_m(model: mujoco.MjModel, data: mujoco.MjData, hand: int, start: FloatArray) -> float:
+    """How far the hand reaches from `start`: its geometry's farthest corner (else origin)."""
+    far = float(np.linalg.norm(data.xpos[hand] - start))
+    for g in range(model.ngeom):
+        if int(model.geom_bodyid[g]) == hand:
+            R = data.geom_xmat[g].reshape(3, 3)
+            corners = data.geom_xpos[g] + geom_box_corners(model, g) @ R.T
+            far = max(far, float(np.max(np.linalg.norm(corners - start, axis=1))))
+    return far
+
+
+def _shoulder_elbow(
+    model: mujoco.MjModel, data: mujoco.MjData, chain: list[int], hand: int
+) -> tuple[int, int] | None:
     """The arm's shoulder and elbow pitch joints (`SHOULDER_REACH`), or None."""
     start = data.xanchor[chain[0]]
-    length = float(np.linalg.norm(data.xpos[hand] - start))
+    length = _reach_m(model, data, hand, start)
     pitch = _pitch(data, chain)
     shoulders = [
         j for j in pitch if np.linalg.norm(data.xanchor[j] - start) <= SHOULDER_REACH * length
@@ -188,8 +203,7 @@ def _shoulder_elbow(data: mujoco.MjData, chain: list[int], hand: int) -> tuple[i
     ]
     if not elbows:
         return None
-    elbow = min(elbows, key=lambda j: abs(np.linalg.norm(data.xanchor[j] - at) - 0.5 * length))
-    return shoulder, elbow
+    return shoulder, elbows[0]
 
 
 def _subtree(model: mujoco.MjModel, top: int) -> set[int]:
@@ -234,7 +248,7 @@ def _arms(
     arms = []
     for hand, path in zip(hands, hand_paths, strict=True):
         chain = _hinges_below(model, chest, path)
-        pair = _shoulder_elbow(data, chain, hand) if chain else None
+        pair = _shoulder_elbow(model, data, chain, hand) if chain else None
         if pair is None:
             found.problems[Role.SHOULDER] = found.problems[Role.ELBOW] = (
                 f"robot init: the arm to {model.body(hand).name!r} has no joint about the "
