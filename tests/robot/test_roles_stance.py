@@ -112,6 +112,7 @@ def test_robot_info(robot: Robot) -> None:
         "source_path",
         "urdf_path",
         "config_path",
+        "repairs",
         "stance_rad",
         "stance_com",
         "roles",
@@ -119,6 +120,12 @@ def test_robot_info(robot: Robot) -> None:
         "joints",
     }
     assert info["urdf_path"] is None and info["stance_rad"]["knee"] == 0.75
+    assert info["repairs"] == {
+        "balance_inertia": False,
+        "fix_massless_joints": False,
+        "inertias": [],
+        "fixed_joints": [],
+    }
     # the spec's comment: the stance trunk puts the COM over the heel-toe midpoint
     # (arms at shoulder 0, elbow -0.3; info takes elbow 0, which moves it by < 3 % of the foot)
     assert info["stance_com"]["com_over_foot"] == pytest.approx(0.5, abs=0.03)

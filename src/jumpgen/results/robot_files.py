@@ -89,8 +89,24 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
         *(f"{k} = {v!r}" for k, v in {**spec.velocity_model_rad_s, **spec.velocity_rad_s}.items()),
         *(["[limits.torque_nm]"] if spec.torque_nm else []),
         *(f"{k} = {v!r}" for k, v in spec.torque_nm.items()),
+        *_repair_lines(spec),
     ]
     return "\n".join(lines) + "\n"
+
+
+def _repair_lines(spec: RobotSpec) -> list[str]:
+    """The maker's file's repairs (``[model]``): already in the converted MJCF, recorded here."""
+    repairs = spec.repairs
+    if not (repairs.balance_inertia or repairs.fix_massless_joints):
+        return []
+    return [
+        "# The maker's file was repaired alike in both models (already in the MJCF above):",
+        *(f"# inertia repaired: {what}" for what in spec.repaired_inertias),
+        *(f"# joint made fixed (moves no mass): {name}" for name in spec.fixed_joints),
+        "[model]",
+        f"balance_inertia = {'true' if repairs.balance_inertia else 'false'}",
+        f"fix_massless_joints = {'true' if repairs.fix_massless_joints else 'false'}",
+    ]
 
 
 def _spec_text(spec: RobotSpec, mjcf_name: str) -> str:

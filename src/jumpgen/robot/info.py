@@ -126,7 +126,9 @@ def robot_info(robot: Robot) -> dict[str, Any]:
 
     Returns:
         A dict with keys ``name, mass_kg, height_m, dof, mjcf_path, source_path, urdf_path,
-        config_path, stance_rad, stance_com, roles, contacts, joints``; each joint is
+        config_path, repairs, stance_rad, stance_com, roles, contacts, joints``
+        (``repairs``: ``{balance_inertia, fix_massless_joints, inertias, fixed_joints}``,
+        what was repaired in the maker's file, alike in both models); each joint is
         ``{name, range_rad: [lo, hi], torque_limit_nm, velocity_limit_rad_s}``.
     """
     q = robot.stance_q(0.0, 0.0)
@@ -140,6 +142,12 @@ def robot_info(robot: Robot) -> dict[str, Any]:
         "source_path": None if source is None else str(source),
         "urdf_path": None if robot.spec.urdf_path is None else str(robot.spec.urdf_path),
         "config_path": None if robot.spec.config_path is None else str(robot.spec.config_path),
+        "repairs": {
+            "balance_inertia": robot.spec.repairs.balance_inertia,
+            "fix_massless_joints": robot.spec.repairs.fix_massless_joints,
+            "inertias": list(robot.spec.repaired_inertias),
+            "fixed_joints": list(robot.spec.fixed_joints),
+        },
         "stance_rad": dict(robot.spec.stance),
         "stance_com": _stance_com(robot, q),
         "roles": _roles(robot),
@@ -150,6 +158,19 @@ def robot_info(robot: Robot) -> dict[str, Any]:
 
 def _vec(values: list[float]) -> str:
     return "[" + ", ".join(f"{v:+.4f}" for v in values) + "]"
+
+
+def _repair_lines(repairs: dict[str, Any]) -> list[str]:
+    """One line per repair of the maker's file (none without repairs)."""
+    inertias, fixed = repairs.get("inertias", []), repairs.get("fixed_joints", [])
+    return [
+        *(f"repaired ([model] balance_inertia): {what}" for what in inertias),
+        *(
+            [f"made fixed ([model] fix_massless_joints, they move no mass): {', '.join(fixed)}"]
+            if fixed
+            else []
+        ),
+    ]
 
 
 def format_robot_info(info: dict[str, Any]) -> str:
@@ -165,6 +186,7 @@ def format_robot_info(info: dict[str, Any]) -> str:
             if info.get("config_path")
             else []
         ),
+        *_repair_lines(info.get("repairs", {})),
         "stance [rad]: " + ", ".join(f"{k} {v:+.4f}" for k, v in info["stance_rad"].items()),
         f"stance COM (arms at 0): x {com['com_x_m']:+.4f}, z {com['com_z_m']:.4f} m; "
         f"{com['com_over_foot'] * 100:.0f} % of the way from the raised points "
