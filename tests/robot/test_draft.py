@@ -119,7 +119,8 @@ def test_write_never_replaces_without_force(g1_draft: tuple[Draft, Path], tmp_pa
         check_out_file(out)
     assert out.read_text(encoding="utf-8") == "# my own spec\n"
     write_text_file(check_out_file(out, force=True), draft_file_text(draft, out))
-    assert out.read_text(encoding="utf-8") == draft.text
+    assert out.read_text(encoding="utf-8") == draft_file_text(draft, out)
+    assert 'config = "mine.config.toml"' in out.read_text(encoding="utf-8")
     assert [p.name for p in tmp_path.iterdir()] == ["mine.toml"]  # no temporary left
 
 
@@ -130,6 +131,24 @@ def test_cli_init_writes_a_spec_that_loads(tmp_path: Path) -> None:
     assert main(["robot", "init", str(tmp_path / "w.xml"), "--out", str(out)]) == 0
     assert 'mjcf = "../w.xml"' in out.read_text(encoding="utf-8")  # relative to the spec
     assert load_robot(out).dof == 22
+    # the spec names its configuration, written beside it: the built-in robot is the
+    # paper's 60 kg one, so the experiment scaled to it is the defaults
+    assert load_spec(out).config_path == out.parent / "w.config.toml"
+    saved = tomllib.loads((out.parent / "w.config.toml").read_text(encoding="utf-8"))
+    assert saved["slip"]["stiffness_n_per_m"] == 5600.0
+    assert saved["calibration"]["knee_power_target_w"] == 400.0
+    assert saved["arm"]["elbow_keyframes_rad"] == [-0.3, -0.05, -2.1]
+
+
+def test_g1_draft_names_its_mass_scaled_config(g1_draft: tuple[Draft, Path]) -> None:
+    """configs/g1.toml's hand-scaled numbers (3112 N/m, 222 W), and the G1's elbow, which
+    flexes positive (range [-1.0472, 2.0944] rad), gets the keyframes negated and inside."""
+    draft, _ = g1_draft
+    hand = tomllib.loads((G1_SPEC.parents[2] / "configs" / "g1.toml").read_text("utf-8"))
+    assert draft.config.stiffness_n_per_m == hand["slip"]["stiffness_n_per_m"]
+    assert draft.config.knee_power_target_w == hand["calibration"]["knee_power_target_w"]
+    assert draft.config.elbow_keyframes_rad == (0.3, 0.05, round(2.0944 - 0.05, 4))
+    assert draft.config.shoulder_keyframes_rad == (0.0, 0.6, -1.8)
 
 
 def test_cli_init_bad_knee(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

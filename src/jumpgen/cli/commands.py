@@ -65,27 +65,35 @@ def _robot_init(args: argparse.Namespace) -> int:
     from jumpgen.errors import RobotSpecError
     from jumpgen.results.outfile import check_out_file, write_text_file
     from jumpgen.robot.draft import draft_file_text, draft_spec, parse_role_options
+    from jumpgen.robot.draft_config import config_file_name
     from jumpgen.robot.urdf import Repairs
 
     if not 0.0 <= args.knee <= 2.0:
         raise RobotSpecError(f"robot init: --knee = {args.knee:g} rad; allowed: 0 to 2 rad")
     model = [] if "://" in args.model else [Path(args.model)]
     target = check_out_file(args.out, force=args.force, protected=model)
+    config_target = check_out_file(
+        target.path.parent / config_file_name(target.path), force=args.force, protected=model
+    )
     roles = parse_role_options(args.role)
     repairs = Repairs(args.balance_inertia, args.fix_massless_joints)
     console = Console(stderr=True)
     with console.status(f"drafting a spec for {args.model}"):
         draft = draft_spec(args.model, target.path, args.package_root, args.knee, roles, repairs)
+    config_path = write_text_file(config_target, draft.config_text)
     path = write_text_file(target, draft_file_text(draft, target.path, args.package_root))
     st = draft.stance_rad
+    cfg = draft.config
     console.print(
         f"wrote {path}: roles "
         + ", ".join(f"{r.role} {r.left}" for r in draft.roles)
         + f"; feet {draft.feet.left} / {draft.feet.right}, toe {list(draft.feet.toe_m)} m, "
         f"heel {list(draft.feet.heel_m)} m, radius {draft.feet.radius_m} m; stance hip "
         f"{st['hip']:+.4f}, knee {st['knee']:+.4f}, ankle {st['ankle']:+.4f} rad (COM "
-        f"{draft.com_over_foot * 100:.0f} % from heel to toe). Check it: jumpgen robot info "
-        f"--robot {args.out}",
+        f"{draft.com_over_foot * 100:.0f} % from heel to toe); wrote {config_path}, the "
+        f"experiment scaled to {cfg.mass_kg:.2f} kg (leg spring {cfg.stiffness_n_per_m:g} N/m, "
+        f"knee target {cfg.knee_power_target_w:g} W, elbow keyframes "
+        f"{list(cfg.elbow_keyframes_rad)} rad). Check it: jumpgen robot info --robot {args.out}",
         markup=False,
         highlight=False,
         soft_wrap=True,

@@ -2,9 +2,8 @@
 
 The draft is a guess for the user to check, written as commented TOML:
 
-* **roles**: per side, the hinge joint whose name carries the role's words (``knee``;
-  ``hip`` + ``pitch``, ...) and whose axis at the zero posture is closest to the world's
-  pitch axis y; a central trunk joint (``waist``/``torso``/``trunk`` + ``pitch``);
+* **roles**: those named by ``--role``, the others from the kinematic tree and the joints'
+  axes in the world at the zero posture (`jumpgen.robot.role_tree`), never from a name;
 * **feet**: the lowest body below the ankle pitch joint;
 * **toe and heel points**: from the foot's colliding geometry (every geom of the foot when
   none collides): the front and back of its extent along the world's x at the zero posture,
@@ -16,7 +15,8 @@ The draft is a guess for the user to check, written as commented TOML:
   foot.
 
 The draft is then loaded like any spec (conversion, Pinocchio check, flat soles), so a draft
-that is written is one that loads.
+that is written is one that loads; it names its configuration, the paper's experiment scaled
+to the robot (`jumpgen.robot.draft_config`), written beside it.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ import math
 import os
 import re
 import tempfile
+import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,9 +35,11 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.config.io import config_from_dict
 from jumpgen.config.tomlfile import not_a_file
-from jumpgen.errors import RobotSpecError
+from jumpgen.errors import JumpgenError, RobotSpecError
 from jumpgen.robot.checks import geom_box_corners
+from jumpgen.robot.draft_config import ScaledConfig, config_file_name, config_text, scaled_config
 from jumpgen.robot.loading import robot_from_spec
 from jumpgen.robot.model import Robot
 from jumpgen.robot.model_import import maker_spec
@@ -103,6 +106,9 @@ class Draft:
         feet: The guessed feet and contact points.
         stance_rad: trunk, hip, knee, ankle of the solved stance [rad].
         com_over_foot: Where the stance COM stands, 0 heel, 1 toe.
+        config: The robot's configuration (`jumpgen.robot.draft_config`): the paper's
+            experiment scaled by mass and the arm joints' signs.
+        config_text: Its TOML text, written beside the spec, which names it.
     """
 
     text: str
@@ -110,6 +116,8 @@ class Draft:
     feet: FootGuess
     stance_rad: dict[str, float]
     com_over_foot: float
+    config: ScaledConfig
+    config_text: str
 
 
 def _side(name: str) -> str | None:
@@ -403,8 +411,8 @@ def _toml_text(
         f'name = "{name}"',
         f'{kind} = "{model_name}"',
         "",
-        "# The six sagittal pitch roles of the paper, per side: guessed from the joint names,",
-        "# the joint whose axis is closest to the pitch axis (y) at the zero posture.",
+        "# The six sagittal pitch roles of the paper, per side: guessed from the kinematic tree",
+        "# and the joints' axes in the world at the zero posture (|axis.y|: 1 is about y).",
         "# Joints outside these roles are held at their zero posture.",
         "[roles]",
     ]
@@ -541,8 +549,16 @@ def draft_spec(
     robot = _load_text(text, out, package_roots)  # solves the stance
     stance, over = dict(robot.spec.stance), com_over_foot(robot)
     text = _toml_text(name, key, model_name, roles, feet, stance, over, repairs)
-    _load_text(text, out, package_roots)  # the final text loads as written
-    return Draft(text, roles, feet, stance, over)
+    robot = _load_text(text, out, package_roots)  # the final text loads as written
+    config = scaled_config(robot)
+    cfg_text = config_text(config, name)
+    try:
+        config_from_dict(tomllib.loads(cfg_text))  # the configuration loads as written
+    except JumpgenError as exc:
+        raise RobotSpecError(
+            f"robot init: the drafted configuration does not load: {exc}"
+        ) from None
+    return Draft(text, roles, feet, stance, over, config, cfg_text)
 
 
 def _with_roots(text: str, out: Path, package_roots: Sequence[str | Path]) -> str:
@@ -584,11 +600,17 @@ def _load_text(text: str, out: Path, package_roots: Sequence[str | Path]) -> Rob
 def draft_file_text(draft: Draft, out: str | Path, package_roots: Sequence[str | Path] = ()) -> str:
     """The text of the spec file `out` for a draft (its package roots relative to `out`).
 
+    It names the draft's configuration (``config = "<out stem>.config.toml"``, beside it),
+    which the caller writes too (`Draft.config_text`).
+
     Writing it is the caller's (``jumpgen robot init`` writes it with the single-file rule
     of `jumpgen.results.outfile`: never the model itself, a results folder's file, a device
     or a link, an existing file only with ``--force``, atomically).
     """
-    return _with_roots(draft.text, Path(out).absolute(), package_roots)
+    path = Path(out).absolute()
+    text = _with_roots(draft.text, path, package_roots)
+    line = f'config = "{config_file_name(path)}"  # the experiment scaled to this robot\n'
+    return text.replace("\n\n# The six", f"\n{line}\n# The six", 1)
 
 
 __all__ = [

@@ -1,16 +1,18 @@
 """A maker's URDF or MJCF as the MJCF jumpgen simulates: converted once by MuJoCo, cached.
 
-MuJoCo compiles the maker's file itself (``MjSpec.from_file``; a URDF's ``package://`` meshes
-are staged beside it first), and this module adds what such a file does not carry and the
-simulation needs: the free joint of the base (unless it has one), the floor (unless it has
-one), a light and the side camera, one colliding sphere (and a site of the same name) at each
-contact point the spec gives in the foot link's frame, and a force-limited position servo
-per joint in place of the maker's actuators. The servo's force range is the spec's override,
-else the model's own joint limit (URDF ``effort``, MJCF ``actuatorfrcrange``), else the
-maker's actuator (``forcerange``, or a motor's ``ctrlrange`` times its gear). Every other
-geom is visual only. The result and its meshes are written to a cache folder keyed by the
-source text and the additions, so the conversion runs once per robot; `jumpgen.robot.checks`
-checks that the MuJoCo model agrees with Pinocchio's model of the maker's file itself.
+MuJoCo compiles the maker's file itself (``MjSpec.from_file``; a URDF as the tree both models
+read, `jumpgen.robot.urdf`, its meshes staged beside it first in their own folders and
+converted where MuJoCo cannot read them, `jumpgen.robot.meshes`), and this module adds what
+such a file does not carry and the simulation needs: the free joint of the base (unless it has
+one), the floor (unless it has one), a light and the side camera, one colliding sphere (and a
+site of the same name) at each contact point the spec gives in the foot link's frame, and a
+force-limited position servo per joint in place of the maker's actuators. The servo's force
+range is the spec's override, else the model's own joint limit (URDF ``effort``, MJCF
+``actuatorfrcrange``), else the maker's actuator (``forcerange``, or a motor's ``ctrlrange``
+times its gear). Every other geom is visual only. The result and its meshes are written to a
+cache folder keyed by the source text and the additions, so the conversion runs once per robot;
+its joints are ordered as Pinocchio's (`order_joints_like`), and `jumpgen.robot.checks` checks
+that the MuJoCo model agrees with Pinocchio's model of the maker's file itself.
 """
 
 from __future__ import annotations
