@@ -363,17 +363,27 @@ def test_talos_loads_as_shipped(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
         f"{ROBOTS}/talos_data/robots/talos_reduced.urdf",
         out,
         role_options=parse_role_options(["shoulder=arm_left_4_joint", "elbow=arm_left_7_joint"]),
+        repairs=Repairs(balance_inertia=True),  # Talos' inertias are valid: nothing to repair
     )
-    out.write_text(draft.text, encoding="utf-8")
+    assert draft.text.endswith("[model]\nbalance_inertia = true\n")
+    out.write_text(draft.text + "mass_scale = 1.1\n", encoding="utf-8")
     robot = load_robot(out)  # mass, COM and momentum checked against Pinocchio's (1e-9)
     urdf = pin.buildModelFromUrdf(str(robot.spec.source_path), pin.JointModelFreeFlyer())
     assert robot.joint_names == tuple(urdf.names[2:])
     assert robot.joint_names[0] == "leg_left_1_joint"
-    assert robot.mass_kg == pytest.approx(pin.computeTotalMass(urdf), abs=1e-12)
-    assert "gripper_left_fingertip_1_joint" not in robot.spec.velocity_model_rad_s
+    assert robot.mass_kg == pytest.approx(1.1 * pin.computeTotalMass(urdf), abs=1e-12)
+    assert robot.spec.repaired_inertias == ()
+    fixed = [
+        j.get("name")
+        for j in read_urdf(robot.spec.source_path).root.findall("joint")
+        if j.get("type") == "fixed" and j.find("limit") is not None
+    ]
+    assert "gripper_left_fingertip_1_joint" in fixed
+    assert not set(fixed) & set(robot.spec.velocity_model_rad_s)
     stl = sorted(
         p.relative_to(robot.mjcf_path.parent) for p in robot.mjcf_path.parent.rglob("base_link.STL")
     )
     assert len(stl) >= 2 and len({p.parent for p in stl}) == len(stl)
-    copy = copy_robot_files(robot.spec, tmp_path / "results")
+    copy = copy_robot_files(robot.spec, tmp_path / "results")  # loads, or raises
     assert copy.velocity_rad_s["leg_left_4_joint"] == robot.spec.velocity_limit("leg_left_4_joint")
+    assert copy.mass_scale == 1.1 and copy.repairs.balance_inertia

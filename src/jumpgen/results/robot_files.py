@@ -89,21 +89,31 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
         *(f"{k} = {v!r}" for k, v in {**spec.velocity_model_rad_s, **spec.velocity_rad_s}.items()),
         *(["[limits.torque_nm]"] if spec.torque_nm else []),
         *(f"{k} = {v!r}" for k, v in spec.torque_nm.items()),
-        *_repair_lines(spec),
+        *_model_lines(spec),
     ]
     return "\n".join(lines) + "\n"
 
 
-def _repair_lines(spec: RobotSpec) -> list[str]:
-    """The maker's file's repairs (``[model]``): already in the converted MJCF, recorded here."""
+def _model_lines(spec: RobotSpec) -> list[str]:
+    """The spec's ``[model]`` for the copy: its mass scale and the maker's file's repairs.
+
+    The mass scale is applied at load (the converted MJCF is unscaled); the repairs are
+    already in the converted MJCF and are recorded here.
+    """
     repairs = spec.repairs
-    if not (repairs.balance_inertia or repairs.fix_massless_joints):
+    repaired = repairs.balance_inertia or repairs.fix_massless_joints
+    if not repaired and spec.mass_scale == 1.0:
         return []
     return [
-        "# The maker's file was repaired alike in both models (already in the MJCF above):",
+        *(
+            ["# The maker's file was repaired alike in both models (already in the MJCF):"]
+            if repaired
+            else []
+        ),
         *(f"# inertia repaired: {what}" for what in spec.repaired_inertias),
         *(f"# joint made fixed (moves no mass): {name}" for name in spec.fixed_joints),
         "[model]",
+        f"mass_scale = {spec.mass_scale!r}",
         f"balance_inertia = {'true' if repairs.balance_inertia else 'false'}",
         f"fix_massless_joints = {'true' if repairs.fix_massless_joints else 'false'}",
     ]
