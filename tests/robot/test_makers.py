@@ -366,7 +366,8 @@ def test_talos_loads_as_shipped(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
         repairs=Repairs(balance_inertia=True),  # Talos' inertias are valid: nothing to repair
     )
     assert draft.text.endswith("[model]\nbalance_inertia = true\n")
-    out.write_text(draft.text + "mass_scale = 1.1\n", encoding="utf-8")
+    extra = "mass_scale = 1.1\n[limits]\nrange_rad = { leg_left_4_joint = [0.0, 2.5] }\n"
+    out.write_text(draft.text + extra, encoding="utf-8")
     robot = load_robot(out)  # mass, COM and momentum checked against Pinocchio's (1e-9)
     urdf = pin.buildModelFromUrdf(str(robot.spec.source_path), pin.JointModelFreeFlyer())
     assert robot.joint_names == tuple(urdf.names[2:])
@@ -387,3 +388,4 @@ def test_talos_loads_as_shipped(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     copy = copy_robot_files(robot.spec, tmp_path / "results")  # loads, or raises
     assert copy.velocity_rad_s["leg_left_4_joint"] == robot.spec.velocity_limit("leg_left_4_joint")
     assert copy.mass_scale == 1.1 and copy.repairs.balance_inertia
+    assert dict(copy.range_rad) == {"leg_left_4_joint": (0.0, 2.5)}

@@ -89,6 +89,8 @@ def _converted_spec_text(spec: RobotSpec, mjcf_name: str) -> str:
         *(f"{k} = {v!r}" for k, v in {**spec.velocity_model_rad_s, **spec.velocity_rad_s}.items()),
         *(["[limits.torque_nm]"] if spec.torque_nm else []),
         *(f"{k} = {v!r}" for k, v in spec.torque_nm.items()),
+        *(["[limits.range_rad]"] if spec.range_rad else []),
+        *(f"{k} = [{lo!r}, {hi!r}]" for k, (lo, hi) in spec.range_rad.items()),
         *_model_lines(spec),
     ]
     return "\n".join(lines) + "\n"
