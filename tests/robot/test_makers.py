@@ -20,7 +20,7 @@ import pytest
 import trimesh
 
 from jumpgen.cli.main import main
-from jumpgen.errors import RobotSpecError
+from jumpgen.errors import ConfigError, RobotSpecError
 from jumpgen.robot import BUILTIN_SPEC, load_robot
 from jumpgen.robot.checks import check_same_dynamics
 from jumpgen.robot.draft import draft_spec, mirrored_joint, parse_role_options
@@ -389,3 +389,21 @@ def test_talos_loads_as_shipped(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     assert copy.velocity_rad_s["leg_left_4_joint"] == robot.spec.velocity_limit("leg_left_4_joint")
     assert copy.mass_scale == 1.1 and copy.repairs.balance_inertia
     assert dict(copy.range_rad) == {"leg_left_4_joint": (0.0, 2.5)}
+
+
+def test_arm_keyframes_are_checked_against_both_sides(tmp_path: Path) -> None:
+    """The G1 draft's keyframes were checked against the left joint's range only."""
+    from jumpgen.config import JumpgenConfig
+    from jumpgen.planning.arm import check_arm_keyframes
+    from jumpgen.wholebody.body_model import planning_body
+
+    shutil.copy(BUILTIN_SPEC.parent / "wathlete.xml", tmp_path / "wathlete.xml")
+    text = BUILTIN_SPEC.read_text(encoding="utf-8")
+    assert "[limits]\n" in text
+    narrow = "[limits]\nrange_rad = { r_shoulder_pitch = [-1.5, 1.0] }\n"
+    (tmp_path / "robot.toml").write_text(text.replace("[limits]\n", narrow), encoding="utf-8")
+    cfg = JumpgenConfig()
+    body = planning_body(load_robot(tmp_path / "robot.toml"), cfg)
+    assert body.shoulder_range_rad == (-1.5, 1.0)  # the left allows [-3.1, 1.0]
+    with pytest.raises(ConfigError, match=r"arm\.shoulder_keyframes_rad.*\[-1\.5, 1\]"):
+        check_arm_keyframes(cfg.arm, body)  # the top keyframe -1.8 rad

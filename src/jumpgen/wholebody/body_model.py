@@ -7,12 +7,15 @@ import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.planning.body import ArmSegments, PlanningBody
-from jumpgen.robot import Robot
+from jumpgen.robot import Robot, SidePair
 
 
-def _limits(model: pin.Model, joint: str) -> tuple[float, float]:
-    iq = model.joints[model.getJointId(joint)].idx_q
-    return float(model.lowerPositionLimit[iq]), float(model.upperPositionLimit[iq])
+def _limits(model: pin.Model, pair: SidePair) -> tuple[float, float]:
+    """The range both sides' joints of a role allow [rad] (the G1's shoulders differ)."""
+    ids = [model.joints[model.getJointId(name)].idx_q for name in (pair.left, pair.right)]
+    lower = max(float(model.lowerPositionLimit[iq]) for iq in ids)
+    upper = min(float(model.upperPositionLimit[iq]) for iq in ids)
+    return lower, upper
 
 
 def _arm_segments(robot: Robot, q: np.ndarray) -> ArmSegments:
@@ -57,7 +60,7 @@ def planning_body(robot: Robot, cfg: JumpgenConfig) -> PlanningBody:
         contact_names=robot.foot.names,
         tiptoe_names=robot.foot.tiptoe_names,
         arm=_arm_segments(robot, q),
-        shoulder_range_rad=_limits(model, roles["shoulder"].left),
-        elbow_range_rad=_limits(model, roles["elbow"].left),
-        ankle_range_rad=_limits(model, roles["ankle"].left),
+        shoulder_range_rad=_limits(model, roles["shoulder"]),
+        elbow_range_rad=_limits(model, roles["elbow"]),
+        ankle_range_rad=_limits(model, roles["ankle"]),
     )
