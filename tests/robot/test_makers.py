@@ -304,6 +304,7 @@ def test_a_role_not_about_y_is_an_error(tmp_path: Path) -> None:
         load_robot(spec)
 
 
+@pytest.mark.slow
 def test_named_role_is_used(tmp_path: Path) -> None:
     draft = draft_spec(
         BUILTIN_SPEC.parent / "wathlete.xml",
