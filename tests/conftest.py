@@ -62,6 +62,37 @@ def arm_swing_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return _saved_run(tmp_path_factory, "arm-swing")
 
 
+LANDING_RUN_TOML = """\
+[wholebody]
+method = "dynamic"
+[slip]
+stroke_amplitude_m = 0.084342
+[landing]
+planned = true
+[sim]
+landing = "controlled"
+"""
+"""The built-in dynamic No Swing at its calibrated stroke, its landing planned and simulated."""
+
+
+@pytest.fixture(scope="session")
+def landing_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real ``jumpgen run --scenario no-swing --no-report`` folder of a jump that lands
+    (`LANDING_RUN_TOML`: the plan's landing planned, the simulation's controlled; about 15
+    CPU-s), made once per session for every xdist worker: read it, or copy it to change it."""
+
+    def run(folder: Path) -> dict[str, int]:
+        config = folder / "land.toml"
+        config.write_text(LANDING_RUN_TOML, encoding="utf-8")
+        argv = ["run", "--scenario", "no-swing", "--no-report", "--config", str(config)]
+        code = main([*argv, "--out", str(folder / "res")])
+        assert code == 0
+        return {"code": code}
+
+    folder, _ = computed_once(tmp_path_factory, "saved-run-landing", run)
+    return folder / "res"
+
+
 @pytest.fixture
 def shared_dir() -> Iterator[Path]:
     """A folder an unprivileged user may enter (see `unprivileged`)."""

@@ -80,5 +80,18 @@ def cmd_export(args: argparse.Namespace) -> int:
     sys.stderr.write(
         f"{scenario}: {len(track.t)} samples at {args.rate:g} Hz, {len(track.joint_names)} "
         f"joints, {state} -> {', '.join(str(f) for f in files)}\n"
+        f"{scenario}: {landing_line(track.meta['landing'])}\n"
     )
     return 0
+
+
+def landing_line(landing: dict[str, object]) -> str:
+    """One line on the export's landing (its metadata's ``landing``)."""
+    if landing.get("planned") is True:
+        phases = landing.get("phases")
+        names = ", ".join(str(p["phase"]) for p in phases) if isinstance(phases, list) else ""
+        return (
+            f"landing planned: touchdown {float(str(landing['touchdown_s'])):.3f} s, "
+            f"{names} to {float(str(landing['end_s'])):.3f} s"
+        )
+    return f"no landing: {landing.get('note')}"

@@ -39,6 +39,34 @@ def _robot_spec(args: argparse.Namespace, folder: Path | None, export: Path) -> 
     return saved_spec_path(folder)
 
 
+def _export_landing(meta: dict[str, Any]) -> str:
+    """The export's landing in a few words (its metadata's ``landing``)."""
+    from jumpgen.cli.export_command import landing_line
+
+    landing = meta.get("landing")
+    if not isinstance(landing, dict):
+        return "no landing entry (an export of format version 2 or older)"
+    return landing_line(landing)
+
+
+def _landing_lines(result: Any) -> list[str]:
+    """The simulated landing's measurements in one line (none without a touchdown)."""
+    m = result.landing
+    if m is None:
+        return []
+    still = (
+        f"still {m.time_to_standstill_s:.3f} s after it"
+        if m.time_to_standstill_s == m.time_to_standstill_s
+        else "never still"
+    )
+    return [
+        f"landing: touchdown {m.touchdown_time_s:.3f} s at {m.touchdown_velocity_mps:.2f} m/s, "
+        f"{still}, peak ground force {m.peak_force_bw:.1f} body weights, COM drift "
+        f"{m.com_drift_m * 1000:.1f} mm, largest base pitch {m.max_base_pitch_rad:.3f} rad, "
+        f"servo saturation {m.saturated_share * 100:.2f} %"
+    ]
+
+
 def cmd_replay(args: argparse.Namespace) -> int:
     """`jumpgen replay EXPORT [--robot SPEC] [--config FILE] [--out DIR] [--force]`."""
     from jumpgen.config import default_config, load_config
@@ -85,8 +113,11 @@ def cmd_replay(args: argparse.Namespace) -> int:
     lines = [
         f"replay of {export} ({meta.get('scenario')}, {meta.get('rate_hz'):g} Hz, {feasible} "
         f"plan) on {robot.name}, servo gains {gains} (kp {cfg.sim.kp_nm_per_rad:g} N·m/rad, "
-        f"kd {cfg.sim.kv_nms_per_rad:g} N·m·s/rad, feed-forward {cfg.sim.feedforward})",
+        f"kd {cfg.sim.kv_nms_per_rad:g} N·m·s/rad, feed-forward {cfg.sim.feedforward}, "
+        f"damping {cfg.sim.servo_damping}, landing {cfg.sim.landing})",
+        f"export: {_export_landing(meta)}",
         f"status: {result.status.value} ({result.reason})",
+        *_landing_lines(result),
         f"jump height: {m.jump_height_m:.4f} m, take-off {m.takeoff_time_s:.3f} s, "
         f"take-off velocity {m.takeoff_velocity_mps:.3f} m/s",
         "peak power [W], ground: "
@@ -115,6 +146,8 @@ def cmd_replay(args: argparse.Namespace) -> int:
             },
             "status": result.status.value,
             "reason": result.reason,
+            "export_landing": meta.get("landing"),
+            "landing": None if result.landing is None else result.landing.to_dict(),
             "metrics": m.to_dict(),
             "tracking": tracking.to_dict(),
         }

@@ -5,8 +5,14 @@ the simulation tracks (`jumpgen.sim.motion.ServoMotion`): Pinocchio configuratio
 base pose and joint positions, velocities from the export's base twist (world frame, turned
 into Pinocchio's local one) and joint rates, and the export's feed-forward torques, so the
 replay runs exactly the servo controller that verified the plan, fed only with what the file
-holds. `replay_config` gives that controller the export's gains; `export_tracking` compares
-the simulated motion with the export.
+holds. `replay_config` gives that controller the export's gains (the jump's, their damping's
+rule, the landing's); `export_tracking` compares the simulated motion with the export.
+
+An export with a planned landing (its ``landing.planned``) is replayed into the landing as the
+plan was verified: from the apex the simulation's landing controller (``sim.landing =
+"controlled"``) follows the planned landing's references, rebuilt from the export's state
+at its touchdown by the dynamic resolution's own rule (`export_landing`), to a standstill, a
+fall or a bounce.
 """
 
 from __future__ import annotations
@@ -16,13 +22,17 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.errors import SimulationError
+from jumpgen.planning.landing import LandingReference
 from jumpgen.results.controller_export import ControllerTrack
 from jumpgen.robot import Robot
 from jumpgen.robot.model import BASE_NQ, BASE_NV
 from jumpgen.sim import SimResult, simulate
+from jumpgen.wholebody.dynamic.landing import landing_reference, touchdown_rule
+from jumpgen.wholebody.dynamic.setup import build_setup
 
 
 @dataclass(frozen=True)
@@ -86,8 +96,30 @@ def replay_motion(robot: Robot, track: ControllerTrack) -> ReplayMotion:
     return ReplayMotion(track.t, q, v, np.asarray(track.phase), robot.joint_names, idx, airborne)
 
 
+def has_landing(track: ControllerTrack) -> bool:
+    """Whether the export carries a planned landing (its metadata's ``landing.planned``)."""
+    landing = track.meta.get("landing")
+    return isinstance(landing, dict) and landing.get("planned") is True
+
+
+def _one_gain(values: Any, what: str) -> float:
+    gains = {float(x) for x in dict(values).values()}
+    if len(gains) != 1:
+        raise SimulationError(
+            f"the export's {what} differ between joints; the simulation has one pair for "
+            "every joint (pass --config to choose them)"
+        )
+    return gains.pop()
+
+
 def replay_config(track: ControllerTrack, cfg: JumpgenConfig) -> JumpgenConfig:
     """`cfg` with the servo controller the export was verified with (its ``servo`` entry).
+
+    The jump's gains, feed-forward and timestep; the servos' damping as it was applied
+    (``servo_damping.applied``: sampled or implicit, whatever the method in `cfg`); the
+    landing's gains and control (``landing``): an export with a planned landing is always
+    replayed into a controlled landing, with the plan's landing settings (its metadata's
+    ``landing.params``, `jumpgen.config.LandingParams`).
 
     Raises:
         SimulationError: The export's gains differ between joints (the simulation has one
@@ -95,34 +127,91 @@ def replay_config(track: ControllerTrack, cfg: JumpgenConfig) -> JumpgenConfig:
     """
     try:
         servo: dict[str, Any] = dict(track.meta["servo"])
-        kp = {float(x) for x in servo["kp_nm_per_rad"].values()}
-        kd = {float(x) for x in servo["kd_nms_per_rad"].values()}
-        sim = dataclasses.replace(
-            cfg.sim,
-            kp_nm_per_rad=kp.pop(),
-            kv_nms_per_rad=kd.pop(),
-            feedforward=str(servo["feedforward"]),
-            timestep_s=float(servo["timestep_s"]),
-        )
+        changes: dict[str, Any] = {
+            "kp_nm_per_rad": _one_gain(servo["kp_nm_per_rad"], "servo gains"),
+            "kv_nms_per_rad": _one_gain(servo["kd_nms_per_rad"], "servo gains"),
+            "feedforward": str(servo["feedforward"]),
+            "timestep_s": float(servo["timestep_s"]),
+        }
+        damping = servo.get("servo_damping")
+        if isinstance(damping, dict):
+            changes["servo_damping"] = str(damping["applied"])
+        landing = servo.get("landing")
+        if isinstance(landing, dict):
+            controlled = landing["mode"] == "controlled" or has_landing(track)
+            changes["landing"] = "controlled" if controlled else "none"
+            if landing["mode"] == "controlled":
+                changes["landing_kp_nm_per_rad"] = _one_gain(
+                    landing["kp_nm_per_rad"], "landing gains"
+                )
+                changes["landing_kv_nms_per_rad"] = _one_gain(
+                    landing["kd_nms_per_rad"], "landing gains"
+                )
+        elif has_landing(track):
+            changes["landing"] = "controlled"
+        sim = dataclasses.replace(cfg.sim, **changes)
+        params = track.meta.get("landing", {}).get("params")
+        planned = dataclasses.replace(cfg.landing, **params) if params else cfg.landing
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise SimulationError(
             f"the export's servo gains are missing or malformed ({exc})"
         ) from None
-    if kp or kd:
-        raise SimulationError(
-            "the export's servo gains differ between joints; the simulation has one pair "
-            "for every joint (pass --config to choose them)"
-        )
-    return dataclasses.replace(cfg, sim=sim)
+    return dataclasses.replace(cfg, sim=sim, landing=planned)
+
+
+def export_landing(robot: Robot, track: ControllerTrack, cfg: JumpgenConfig) -> LandingReference:
+    """The planned landing's references, rebuilt from an export with one (`has_landing`).
+
+    The dynamic resolution made them from its state at the touchdown step
+    (`jumpgen.wholebody.dynamic.landing.landing_reference`: the COM, its velocity and
+    ``L_y`` there, rest over the touched-down feet at the stance's height and posture,
+    ``cfg.landing``'s spring-damper, recovery and standing); here the same function is given
+    the export's state at its first landing row: its configuration, and the velocity that
+    reaches it from the row before (``q_k = q_(k-1) ⊕ v_k Δt``, the resolution's own
+    integration step: at the plan's rate its state there; at another rate the first row at
+    or after the touchdown, approximately). Not the spline's rate: it smooths the touchdown's
+    velocity step.
+
+    Raises:
+        SimulationError: The export has no planned landing or no row after its touchdown.
+    """
+    if not has_landing(track):
+        raise SimulationError("the export carries no planned landing")
+    after = np.nonzero(track.t >= float(track.meta["landing"]["touchdown_s"]) - 1e-9)[0]
+    if not after.size:
+        raise SimulationError("the export has no row after its touchdown")
+    k = int(after[0])
+    motion = replay_motion(robot, track)
+    setup = build_setup(robot, cfg, robot.contact_friction)
+    rule = touchdown_rule(setup, robot.contact_radius_m)
+    v = motion.v[k]
+    if k > 0:
+        dt = float(track.t[k] - track.t[k - 1])
+        v = pin.difference(robot.pin_model, motion.q[k - 1], motion.q[k]) / dt
+    terms = setup.model.evaluate(motion.q[k], v, ())
+    return landing_reference(rule, terms, float(track.t[k]), setup, cfg)
 
 
 def replay(robot: Robot, track: ControllerTrack, cfg: JumpgenConfig) -> SimResult:
     """Simulate an export like the plan it came from.
 
-    The export's feed-forward torques are added unless ``cfg.sim.feedforward`` is ``none``.
+    The export's feed-forward torques are added unless ``cfg.sim.feedforward`` is ``none``;
+    with ``cfg.sim.landing = "controlled"`` the landing controller follows the export's
+    planned landing (`export_landing`), where it has one.
     """
     torques = track.tau_nm if cfg.sim.feedforward == "plan" else None
-    return simulate(robot, replay_motion(robot, track), cfg, feedforward_nm=torques)
+    planned = (
+        export_landing(robot, track, cfg)
+        if has_landing(track) and cfg.sim.landing == "controlled"
+        else None
+    )
+    return simulate(
+        robot,
+        replay_motion(robot, track),
+        cfg,
+        feedforward_nm=torques,
+        planned_landing=planned,
+    )
 
 
 @dataclass(frozen=True)

@@ -14,17 +14,23 @@ controller's rate (docs/results-format.md, "Controller export"):
 * the contact points' positions by forward kinematics (MuJoCo) of the exported pose;
 * the COM and centroidal angular momentum references of ``references.csv`` up to the
   planned take-off, then the ballistic parabola the plan's flight follows (the take-off
-  momentum kept);
+  momentum kept); for a plan with a planned landing (absorption, recovery, standing) the
+  plan's own COM, COM velocity and centroidal angular momentum after the take-off instead,
+  through the flight and the landing, by MuJoCo's forward kinematics of the exported pose
+  and rates (the references end at the take-off);
 * the phase and the contact schedule (which contact point carries load: planned floor force
   > 0) as they hold at each time (the last planned sample at or before it).
 
 The plan's dynamics verdict (``plan.json``), the servo gains the simulation verified it with
-(``config.toml``), the robot's limits and the contact intervals travel in a sidecar JSON
-(csv) or inside the file (npz). An infeasible plan's torques are refused unless asked for.
+(``config.toml``: the servos of the jump, their damping's rule, the landing's), the landing
+(planned: its touchdown and phases; else why the plan ends in flight), the robot's limits and
+the contact intervals travel in a sidecar JSON (csv) or inside the file (npz). An infeasible
+plan's torques are refused unless asked for.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import zipfile
@@ -39,7 +45,7 @@ import numpy.typing as npt
 from scipy.interpolate import CubicSpline, PchipInterpolator
 from scipy.spatial.transform import Rotation, RotationSpline
 
-from jumpgen.config import load_config
+from jumpgen.config import JumpgenConfig, load_config
 from jumpgen.errors import JumpgenError, ResultsError
 from jumpgen.results.csvfile import read_csv, write_csv
 from jumpgen.results.outfile import EXPORT_WRITER, OutFile, atomic_file, atomic_files
@@ -58,7 +64,9 @@ from jumpgen.vocabulary import ViolationKind, violation_unit
 
 FloatArray = npt.NDArray[np.float64]
 FORMATS = ("csv", "npz")
-EXPORT_VERSION = 2
+EXPORT_VERSION = 3
+"""3: the landing (``landing``, ``phases``, ``servo.landing``, ``servo.servo_damping``, the
+plan's own COM and ``L_y`` from the touchdown); 2 ended the references ballistic."""
 MAX_VALUES = 5_000_000
 """Memory budget of one export: samples × columns (4.7 million values peaked at 0.49 GB
 resident while the CSV text was built); a rate that would need more is refused before
@@ -72,6 +80,10 @@ RATE_TOLERANCE = 1e-6
 """A rate up to this share above the plan's own counts as the plan's rate."""
 REFERENCE_COLUMNS = ("com_x", "com_z", "com_vx", "com_vz", "L_y")
 """The references.csv columns the export carries (same names, same units)."""
+LANDING_PHASES = ("landing", "recovery", "standing")
+"""The planned landing's phases, in order (`jumpgen.vocabulary.Phase` values)."""
+SAMPLED_DAMPING_JOINTS = "the hip, knee and ankle pitch servos (their left and right joints)"
+"""Which servos' damping is sampled (`jumpgen.sim.setup.SAMPLED_DAMPING_ROLES`)."""
 SERVO_LAW = (
     "tau = kp (q_ref - q) + kd (v_ref - v) + tau_ff, the total clipped to "
     "+-torque_limit_nm; q_ref, v_ref, tau_ff linear between samples at the physics timestep"
@@ -100,10 +112,13 @@ class ControllerTrack:
         contact: Whether each point carries load in the plan, (n, m).
         contact_force_n: Planned force of the floor on each point, world x y z [N], (n, m, 3).
         contact_pos_m: Each point's position (its sphere's centre), world [m], (n, m, 3).
-        com_m: COM reference, world x and z [m], (n, 2).
-        com_vel_mps: COM velocity reference, world x and z [m/s], (n, 2).
-        angular_momentum_y: Centroidal angular momentum reference about y [kg·m²/s], (n,).
-        meta: Rate, scenario, robot, limits per joint, verdict, servo gains, contact
+        com_m: COM reference, world x and z [m], (n, 2) (after the take-off of a plan with
+            a planned landing: the plan's own COM).
+        com_vel_mps: COM velocity reference, world x and z [m/s], (n, 2) (the same).
+        angular_momentum_y: Centroidal angular momentum reference about y [kg·m²/s], (n,)
+            (the same).
+        meta: Rate, scenario, robot, limits per joint, verdict, servo gains (the jump's,
+            the landing's, the damping's rule), the phases and the landing, contact
             intervals, units.
     """
 
@@ -177,16 +192,150 @@ def _limits(robot: Robot) -> dict[str, dict[str, Any]]:
     }
 
 
-def _servo(folder: Path, robot: Robot) -> dict[str, Any]:
-    """The servo controller that verified the plan (config.toml ``[sim]``), per joint."""
-    sim = load_config(folder / CONFIG_TOML).sim
+def damping_sampled(cfg: JumpgenConfig) -> bool:
+    """Whether the verification sampled the leg pitch servos' damping (``sim.servo_damping``).
+
+    The rule of `jumpgen.sim.run.servo_damping_sampled` (results may not import sim; a test
+    checks the two agree): ``sampled``, or ``auto`` for a dynamic plan with soft contacts.
+    """
+    mode = cfg.sim.servo_damping
+    if mode == "auto":
+        return cfg.wholebody.method == "dynamic" and cfg.dynamic.contact_model == "soft"
+    return mode == "sampled"
+
+
+def _servo(
+    cfg: JumpgenConfig, robot: Robot, phases: list[dict[str, Any]], takeoff_s: float
+) -> dict[str, Any]:
+    """The servo controller that verified the plan (config.toml ``[sim]``), per joint.
+
+    With its damping's rule (``servo_damping``), the landing's control from the apex on
+    (``landing``, ``sim.landing = "controlled"``) and the gains of every planned phase.
+    """
+    sim = cfg.sim
+    joints = robot.joint_names
+    controlled = sim.landing == "controlled"
+    landing_kp, landing_kd = (
+        (sim.landing_kp_nm_per_rad, sim.landing_kv_nms_per_rad)
+        if controlled
+        else (sim.kp_nm_per_rad, sim.kv_nms_per_rad)
+    )
+    by_phase = {
+        str(p["phase"]): {
+            "kp_nm_per_rad": landing_kp if p["phase"] in LANDING_PHASES else sim.kp_nm_per_rad,
+            "kd_nms_per_rad": landing_kd if p["phase"] in LANDING_PHASES else sim.kv_nms_per_rad,
+        }
+        for p in phases
+    }
+    sampled = damping_sampled(cfg)
     return {
         "law": SERVO_LAW,
-        "kp_nm_per_rad": {j: sim.kp_nm_per_rad for j in robot.joint_names},
-        "kd_nms_per_rad": {j: sim.kv_nms_per_rad for j in robot.joint_names},
+        "kp_nm_per_rad": {j: sim.kp_nm_per_rad for j in joints},
+        "kd_nms_per_rad": {j: sim.kv_nms_per_rad for j in joints},
         "feedforward": sim.feedforward,
         "timestep_s": sim.timestep_s,
-        "source": f"{CONFIG_TOML} [sim] kp_nm_per_rad, kv_nms_per_rad, feedforward, timestep_s",
+        "servo_damping": {
+            "setting": sim.servo_damping,
+            "applied": "sampled" if sampled else "implicit",
+            "sampled_joints": SAMPLED_DAMPING_JOINTS if sampled else "none",
+            "until_s": takeoff_s if sampled else None,
+            "rule": (
+                "sampled: kd (v_ref - v) of those servos from each physics step's velocity, "
+                "up to the take-off (the plan's first flight sample), MuJoCo's implicit "
+                "damping from there and on every other servo; implicit: MuJoCo's implicitfast "
+                "step integrates every servo's damping (docs/simulation.md 'Servo damping')"
+            ),
+        },
+        "landing": {
+            "mode": sim.landing,
+            "kp_nm_per_rad": {j: landing_kp for j in joints},
+            "kd_nms_per_rad": {j: landing_kd for j in joints},
+            "from": "the measured touchdown" if controlled else "-",
+            "control": (
+                "from the flight's apex + sim.apex_margin_s the verification ran the landing "
+                "controller: the dynamic resolution's QP on the measured state at the plan's "
+                "rate, its torques fed forward through servos with these gains from the "
+                "measured touchdown, its references the planned landing retimed to the "
+                "measured touchdown (else a spring-damper from it); docs/simulation.md "
+                "'Landing'"
+                if controlled
+                else "none: the verification tracked the plan with the servos to its end "
+                "(sim.landing = none)"
+            ),
+        },
+        "by_phase": by_phase,
+        "source": (
+            f"{CONFIG_TOML} [sim] kp_nm_per_rad, kv_nms_per_rad, feedforward, timestep_s, "
+            "servo_damping, landing, landing_kp_nm_per_rad, landing_kv_nms_per_rad"
+        ),
+    }
+
+
+def _phase_spans(plan: Mapping[str, Any], t0_s: float, t_end_s: float) -> list[dict[str, Any]]:
+    """Every planned phase's span in export time: ``phase``, ``t_start_s``, ``t_end_s``.
+
+    From plan.json ``phase_plan``; the last one ends at the plan's last sample.
+    """
+    segments = plan.get("phase_plan") or []
+    out = []
+    for k, seg in enumerate(segments):
+        end = float(seg["t_end_s"]) if k + 1 < len(segments) else t_end_s
+        out.append(
+            {
+                "phase": str(seg["phase"]),
+                "t_start_s": float(seg["t_start_s"]) - t0_s,
+                "t_end_s": min(end, t_end_s) - t0_s,
+            }
+        )
+    return out
+
+
+def landing_meta(
+    plan: Mapping[str, Any], phases: list[dict[str, Any]], cfg: JumpgenConfig
+) -> dict[str, Any]:
+    """The export's ``landing`` entry: the planned landing, or why the plan ends in flight.
+
+    Args:
+        plan: plan.json.
+        phases: `_phase_spans` (export time).
+        cfg: The results folder's configuration (its ``[landing]``: ``params``).
+
+    Returns:
+        ``planned`` (bool); with a landing: ``touchdown_s`` (export time, the first landing
+        sample), ``touchdown_planned_s`` (the ballistic touchdown), ``lowest_s``,
+        ``recovered_s``, ``end_s``, ``phases`` (the landing's spans in order) and ``params``
+        (config.toml ``[landing]``); without: ``failure`` (plan.json ``landing.failure``, or
+        None) and ``note``.
+    """
+    summary = plan.get("landing")
+    spans = [p for p in phases if p["phase"] in LANDING_PHASES]
+    if isinstance(summary, Mapping) and "failure" not in summary and spans:
+        shift = float(spans[0]["t_start_s"]) - float(summary["touchdown_s"])
+        return {
+            "planned": True,
+            "touchdown_s": float(spans[0]["t_start_s"]),
+            "touchdown_planned_s": float(summary["touchdown_planned_s"]) + shift,
+            "lowest_s": float(summary["lowest_s"]) + shift,
+            "recovered_s": float(summary["recovered_s"]) + shift,
+            "end_s": float(spans[-1]["t_end_s"]),
+            "phases": spans,
+            "params": dataclasses.asdict(cfg.landing),
+            "note": (
+                "the plan goes on from the touchdown into the planned landing (absorption, "
+                "recovery, standing) to its standstill; after the take-off com, com_vel and "
+                "L_y are the plan's own (forward kinematics of the exported pose and rates)"
+            ),
+        }
+    failure = summary.get("failure") if isinstance(summary, Mapping) else None
+    why = (
+        f"its landing plan failed ({PLAN_JSON} landing.failure: {failure})"
+        if failure
+        else "no landing was planned (the kinematic method, or landing.planned = false)"
+    )
+    return {
+        "planned": False,
+        "failure": failure,
+        "note": f"the plan ends in flight: {why}; the export holds what exists",
     }
 
 
@@ -323,6 +472,59 @@ def _contact_positions(
     return out
 
 
+@dataclass(frozen=True)
+class _Centroidal:
+    """The plan's own COM and centroidal angular momentum at some samples.
+
+    Attributes:
+        com_m: COM x, z, world [m], (n, 2).
+        com_vel_mps: COM velocity x, z, world [m/s], (n, 2).
+        angular_momentum_y: Centroidal angular momentum about world y [kg·m²/s], (n,).
+    """
+
+    com_m: FloatArray
+    com_vel_mps: FloatArray
+    angular_momentum_y: FloatArray
+
+
+def _plan_centroidal(
+    robot: Robot,
+    base: FloatArray,
+    quat_wxyz: FloatArray,
+    q: FloatArray,
+    base_vel_world: FloatArray,
+    omega_world: FloatArray,
+    v: FloatArray,
+) -> _Centroidal:
+    """COM, its velocity and L_y of the exported poses and rates, by MuJoCo.
+
+    MuJoCo's free joint takes the base's linear velocity in the world frame and its angular
+    velocity in the base frame; the whole robot's subtree COM, COM velocity and angular
+    momentum about the COM (world frame) are its ``subtree_com``, ``subtree_linvel`` and
+    ``subtree_angmom`` of the root body.
+    """
+    model = robot.mj_model
+    data = mujoco.MjData(model)
+    jnt = [model.joint(j) for j in robot.joint_names]
+    adr = np.array([j.qposadr[0] for j in jnt])
+    dof = np.array([j.dofadr[0] for j in jnt])
+    root = int(model.jnt_bodyid[np.nonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)[0][0]])
+    n = len(base)
+    com, vel, momentum = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+    local = Rotation.from_quat(quat_wxyz[:, [1, 2, 3, 0]]).inv().apply(omega_world)
+    for k in range(n):
+        data.qpos[:3], data.qpos[3:7], data.qpos[adr] = base[k], quat_wxyz[k], q[k]
+        data.qvel[:3], data.qvel[3:6], data.qvel[dof] = base_vel_world[k], local[k], v[k]
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_comVel(model, data)
+        mujoco.mj_subtreeVel(model, data)
+        com[k] = data.subtree_com[root, [0, 2]]
+        vel[k] = data.subtree_linvel[root, [0, 2]]
+        momentum[k] = data.subtree_angmom[root, 1]
+    return _Centroidal(com, vel, momentum)
+
+
 def export_track(
     folder: Path,
     scenario: str,
@@ -374,6 +576,10 @@ def export_track(
     plan = json.loads((folder / scenario / PLAN_JSON).read_text(encoding="utf-8"))
     takeoff_s = float(plan["takeoff_time_s"])
     phase_src = _phases(plan, t_src)
+    phases = _phase_spans(plan, float(t_src[0]), float(t_src[-1]))
+    cfg = load_config(folder / CONFIG_TOML)
+    landing = landing_meta(plan, phases, cfg)
+    flight_s = next((p["t_start_s"] for p in phases if p["phase"] == "flight"), takeoff_s)
     t = t_src[0] + np.arange(n) / rate_hz
     q_src = np.column_stack([traj[j] for j in joints])
     spline = CubicSpline(t_src, q_src, axis=0)
@@ -398,6 +604,14 @@ def export_track(
     base_pos, q = base(t), spline(t)
     gravity = float(-robot.mj_model.opt.gravity[2])
     com, com_vel, momentum = _reference_track(refs, takeoff_s, t, gravity)
+    base_vel, v = base(t, 1), spline(t, 1)
+    omega = np.einsum("nij,nj->ni", matrix, rot(t, 1))
+    if landing["planned"]:  # after the take-off: the plan's own COM and L_y
+        on = t > takeoff_s + 1e-9
+        own = _plan_centroidal(
+            robot, base_pos[on], quat_wxyz[on], q[on], base_vel[on], omega[on], v[on]
+        )
+        com[on], com_vel[on], momentum[on] = own.com_m, own.com_vel_mps, own.angular_momentum_y
     meta = {
         "written_by": EXPORT_WRITER,
         "format_version": EXPORT_VERSION,
@@ -407,7 +621,9 @@ def export_track(
         "source": str(folder.resolve()),
         "verdict": {**verdict, "exported_anyway": not verdict["feasible"]},
         **_limits(robot),
-        "servo": _servo(folder, robot),
+        "servo": _servo(cfg, robot, phases, flight_s),
+        "phases": phases,
+        "landing": landing,
         "joint_names": list(joints),
         "contact_points": list(sites),
         "contact_radius_m": robot.contact_radius_m,
@@ -415,6 +631,15 @@ def export_track(
             s: _intervals(t_src, loaded_src[:, k]) for k, s in enumerate(sites)
         },
         "takeoff_time_s": takeoff_s,
+        "touchdown_time_s": landing.get("touchdown_s"),
+        "references": (
+            f"com, com_vel, L_y: {REFERENCES_CSV.file_name} up to takeoff_time_s, then "
+            "ballistic (vertical acceleration -gravity_mps2, L_y kept)"
+            if not landing["planned"]
+            else f"com, com_vel, L_y: {REFERENCES_CSV.file_name} up to takeoff_time_s, then "
+            "the plan's own through its flight and landing (forward kinematics of the "
+            "exported pose and rates)"
+        ),
         "gravity_mps2": gravity,
         "units": {
             "t": "s",
@@ -446,13 +671,13 @@ def export_track(
         t=t - t_src[0],
         base_pos_m=base_pos,
         base_quat_wxyz=quat_wxyz,
-        base_vel_mps=base(t, 1),
-        base_omega_rad_s=np.einsum("nij,nj->ni", matrix, rot(t, 1)),
+        base_vel_mps=base_vel,
+        base_omega_rad_s=omega,
         base_acc_mps2=base(t, 2),
         base_omega_dot_rad_s2=np.einsum("nij,nj->ni", matrix, rot(t, 2)),
         joint_names=joints,
         q_rad=q,
-        v_rad_s=spline(t, 1),
+        v_rad_s=v,
         a_rad_s2=spline(t, 2),
         tau_nm=tau(t),
         phase=phase_src[last],
