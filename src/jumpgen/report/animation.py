@@ -47,7 +47,11 @@ def _row_at(t: np.ndarray, time_s: float) -> int:
 
 
 def key_frames(s: ScenarioData) -> list[KeyFrame]:
-    """Return 6-10 instants of a scenario: start, lowest, tiptoe, take-off, apex, between."""
+    """Return 6-10 instants of a scenario: start, lowest, tiptoe, take-off, apex, between.
+
+    The run's end closes the strip, except after a simulated landing: its own strip shows
+    it (`landing_key_frames`).
+    """
     t, com_z = s.sim["t"], s.sim["com_z"]
     pt = s.phase_times
     t0 = max(s.jump_start_s, float(t[0]))
@@ -67,13 +71,39 @@ def key_frames(s: ScenarioData) -> list[KeyFrame]:
     apex = s.apex_index()
     if apex is not None:
         events += [("rising", 0.5 * (t_flight + float(t[apex]))), ("apex", float(t[apex]))]
-    events.append(("end", float(t[-1])))
+    if s.landing is None:
+        events.append(("end", float(t[-1])))
+    return _unique_frames(t, events)
+
+
+def _unique_frames(t: np.ndarray, events: Sequence[tuple[str, float]]) -> list[KeyFrame]:
+    """The rows of the events' times, each row once (the first event's label)."""
     frames: list[KeyFrame] = []
     for label, time in events:
         row = _row_at(t, time)
         if all(f.row != row for f in frames):
             frames.append(KeyFrame(label, row))
     return frames
+
+
+def landing_key_frames(s: ScenarioData) -> list[KeyFrame]:
+    """The instants of a simulated landing (none without one).
+
+    The touchdown, the lowest COM after it, then where the robot stands still and the
+    run's end (landed), or the run's end with its status (fell, bounced, unsettled).
+    """
+    events = s.landing
+    if events is None:
+        return []
+    t, com_z = s.sim["t"], s.sim["com_z"]
+    after = t >= events.touchdown_s
+    lowest = float(t[after][np.argmin(com_z[after])]) if after.any() else events.touchdown_s
+    marks = [("touchdown", events.touchdown_s), ("lowest", lowest)]
+    if events.still_s is not None:
+        marks += [("standing still", events.still_s), (events.status, events.end_s)]
+    else:
+        marks.append((events.status, events.end_s))
+    return _unique_frames(t, marks)
 
 
 def _font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
@@ -142,12 +172,34 @@ def scenario_frames(res: Results, model: mujoco.MjModel, key: str) -> ScenarioFr
 
 def filmstrip(sf: ScenarioFrames, renderer: mujoco.Renderer, path: Path) -> Path:
     """Write the filmstrip PNG of a scenario: the key frames side by side, labelled."""
+    return _strip(sf, renderer, key_frames(sf.s), path, scenario_label(sf.s.key))
+
+
+def landing_filmstrip(sf: ScenarioFrames, renderer: mujoco.Renderer, path: Path) -> Path | None:
+    """Write the filmstrip PNG of a scenario's simulated landing (None without one).
+
+    `landing_key_frames` (3-4 renders), with the same renderer and camera as the jump's.
+    """
+    frames = landing_key_frames(sf.s)
+    if not frames:
+        return None
+    return _strip(sf, renderer, frames, path, f"{scenario_label(sf.s.key)}: landing")
+
+
+def _strip(
+    sf: ScenarioFrames,
+    renderer: mujoco.Renderer,
+    frames: Sequence[KeyFrame],
+    path: Path,
+    title: str,
+) -> Path:
+    """Write key frames side by side, labelled (the first with `title`)."""
     data = mujoco.MjData(renderer.model)
     tiles = []
-    for i, kf in enumerate(key_frames(sf.s)):
+    for i, kf in enumerate(frames):
         lines = [kf.label, f"t = {sf.time(kf.row):.3f} s"]
         if i == 0:
-            lines.insert(0, scenario_label(sf.s.key))
+            lines.insert(0, title)
         tile = _crop_centre(Image.fromarray(sf.render(renderer, data, kf.row)), STRIP_CROP_PX)
         tiles.append(stamp(np.asarray(tile), lines))
     strip = Image.new("RGB", (sum(t.width for t in tiles), tiles[0].height), "white")

@@ -12,6 +12,8 @@ from jumpgen.report.plotting import (
     all_spans,
     figure_legend,
     lacking_role_panel,
+    landing_handles,
+    mark_landing,
     new_figure,
     phase_handles,
     scenario_handles,
@@ -55,12 +57,14 @@ def joint_figure(res: Results, keys: list[str], title: str) -> Figure:
             ax.plot(
                 s.sim["t"], np.degrees(s.sim[joint_columns(joint)[0]]), color=colour, linewidth=1.4
             )
+            mark_landing(ax, s)
         ax.set_title(f"{label} ({joint})", fontsize=FONT_SIZE + 1)
         ax.set_ylabel("angle [deg]", fontsize=FONT_SIZE)
     for ax in axes[3:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     fig.suptitle(title, fontsize=FONT_SIZE + 3)
-    figure_legend(fig, scenario_handles(keys) + phase_handles(all_spans(res)))
+    handles = scenario_handles(keys) + phase_handles(all_spans(res)) + landing_handles(res)
+    figure_legend(fig, handles)
     return fig
 
 

@@ -8,13 +8,15 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from jumpgen.report.kinematics import qpos_rows, site_positions
+from jumpgen.report.kinematics import com_positions, qpos_rows, site_positions
 from jumpgen.report.load import Results, ScenarioData
 from jumpgen.report.palette import scenario_colour, scenario_label
 from jumpgen.report.plotting import (
     FONT_SIZE,
     all_spans,
     figure_legend,
+    landing_handles,
+    mark_landing,
     new_figure,
     phase_handles,
     scenario_handles,
@@ -26,11 +28,37 @@ from jumpgen.vocabulary import Phase
 ROW_HEIGHT_IN = 2.2
 
 
-def _planned_vs_sim(ax: Axes, s: ScenarioData, column: str, scale: float = 1.0) -> None:
+def _planned_vs_sim(
+    ax: Axes,
+    s: ScenarioData,
+    column: str,
+    scale: float = 1.0,
+    after: tuple[np.ndarray, np.ndarray] | None = None,
+) -> None:
+    """One scenario's `column`: planned dashed, simulated solid, phases shaded, landing marked.
+
+    Planned: references.csv's, then `after` ((t, values) of the plan past its end).
+    """
     colour = scenario_colour(s.key)
     shade_phases(ax, s.phase_spans)
     ax.plot(s.references["t"], scale * s.references[column], "--", color=colour, linewidth=1.2)
+    if after is not None and len(after[0]):
+        ax.plot(after[0], scale * after[1], "--", color=colour, linewidth=1.2)
     ax.plot(s.sim["t"], scale * s.sim[column], color=colour, linewidth=1.4)
+    mark_landing(ax, s)
+
+
+def planned_landing_com(model: mujoco.MjModel, s: ScenarioData) -> tuple[np.ndarray, ...]:
+    """The plan's own COM (t [s], x, z [m]) after references.csv ends: its landing.
+
+    By forward kinematics of trajectory.csv's poses; empty where the plan ends with them.
+    """
+    t = np.asarray(s.trajectory["t"])
+    past = t > float(s.references["t"][-1]) if len(s.references["t"]) else np.zeros_like(t, bool)
+    if not past.any():
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    com = com_positions(model, qpos_rows(model, s.trajectory, prefix="")[past])
+    return t[past], com[:, 0], com[:, 2]
 
 
 def _row_title(ax: Axes, s: ScenarioData, what: str) -> None:
@@ -42,19 +70,24 @@ def _finish(fig: Figure, axes: list[Axes], ncols: int, title: str, res: Results)
     for ax in axes[-ncols:]:
         ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     fig.suptitle(title, fontsize=FONT_SIZE + 3)
-    figure_legend(fig, scenario_handles(keys) + phase_handles(all_spans(res)))
+    handles = scenario_handles(keys) + phase_handles(all_spans(res)) + landing_handles(res)
+    figure_legend(fig, handles)
     return fig
 
 
-def com_figure(res: Results) -> Figure:
-    """COM height and forward position, planned vs simulated, one row per scenario."""
+def com_figure(res: Results, model: mujoco.MjModel) -> Figure:
+    """COM height and forward position, planned vs simulated, one row per scenario.
+
+    The plan's COM after its references (the planned landing) from trajectory.csv.
+    """
     keys = list(res.scenarios)
     fig, axes = new_figure(len(keys), 2, 10.0, 1.2 + ROW_HEIGHT_IN * len(keys))
     for i, key in enumerate(keys):
         s = res.scenarios[key]
         az, ax_ = axes[2 * i], axes[2 * i + 1]
-        _planned_vs_sim(az, s, "com_z")
-        _planned_vs_sim(ax_, s, "com_x")
+        t_land, x_land, z_land = planned_landing_com(model, s)
+        _planned_vs_sim(az, s, "com_z", after=(t_land, z_land))
+        _planned_vs_sim(ax_, s, "com_x", after=(t_land, x_land))
         _row_title(az, s, "COM height")
         _row_title(ax_, s, "COM forward position")
         az.set_ylabel("com_z [m]", fontsize=FONT_SIZE)
@@ -100,6 +133,7 @@ def foot_pitch_figure(res: Results) -> Figure:
             ax.axvline(s.phase_times[Phase.TIPTOE], color=colour, linestyle=":", linewidth=1.5)
         if s.takeoff_s is not None:
             ax.axvline(s.takeoff_s, color=colour, linestyle="-.", linewidth=1.0)
+        mark_landing(ax, s)
     ax.set_xlabel("time [s]", fontsize=FONT_SIZE)
     ax.set_ylabel("foot pitch [deg] (heel up > 0)", fontsize=FONT_SIZE)
     fig.suptitle("Foot posture (planned dashed, simulated solid)", fontsize=FONT_SIZE + 3)
@@ -107,7 +141,7 @@ def foot_pitch_figure(res: Results) -> Figure:
         Line2D([], [], color="black", linestyle=":", label="tiptoe start"),
         Line2D([], [], color="black", linestyle="-.", label="take-off"),
     ]
-    figure_legend(fig, scenario_handles(keys) + marks, ncol=4)
+    figure_legend(fig, scenario_handles(keys) + marks + landing_handles(res), ncol=4)
     return fig
 
 
@@ -133,6 +167,7 @@ def _grf_axes(ax: Axes, s: ScenarioData, points: tuple[str, ...]) -> None:
     for k, point in enumerate(points):
         column = s.sim[point_force_column(point)]
         ax.plot(s.sim["t"], column, color=_point_colour(k), linewidth=1.4, label=point)
+    mark_landing(ax, s)
     ax.set_ylabel("vertical GRF [N]", fontsize=FONT_SIZE)
     _row_title(ax, s, "ground reaction force (both feet)")
     ax.legend(fontsize=FONT_SIZE - 1, loc="upper left")
@@ -144,6 +179,7 @@ def _zmp_axes(ax: Axes, s: ScenarioData, toe_x: np.ndarray, heel_x: np.ndarray) 
     ax.plot(t, toe_x, color=_point_colour(0), linewidth=1.0, linestyle="--", label="tiptoe x")
     ax.plot(t, heel_x, color=_point_colour(1), linewidth=1.0, linestyle="--", label="raised x")
     ax.plot(t, s.sim["zmp_x"], color=scenario_colour(s.key), linewidth=1.4, label="ZMP x")
+    mark_landing(ax, s)
     ax.set_ylabel("x [m]", fontsize=FONT_SIZE)
     _row_title(ax, s, "measured ZMP and support")
     ax.legend(fontsize=FONT_SIZE - 1, loc="upper left")
@@ -165,5 +201,5 @@ def grf_zmp_figure(res: Results, model: mujoco.MjModel) -> Figure:
     fig.suptitle(
         "Ground reaction forces and ZMP (left foot sphere positions)", fontsize=FONT_SIZE + 3
     )
-    figure_legend(fig, phase_handles(all_spans(res)))
+    figure_legend(fig, phase_handles(all_spans(res)) + landing_handles(res))
     return fig

@@ -16,6 +16,8 @@ from jumpgen.report.plotting import (
     FONT_SIZE,
     figure_legend,
     lacking_role_panel,
+    landing_handles,
+    mark_landing,
     new_figure,
     scenario_handles,
 )
@@ -89,6 +91,7 @@ def power_figure(res: Results) -> Figure:
             _mark_peak(ax, s, power, _value(s.metrics, "peak_power_w", role))
             if s.takeoff_s is not None:
                 ax.axvline(s.takeoff_s, color=scenario_colour(key), linestyle=":", linewidth=1.0)
+            mark_landing(ax, s)
         _peak_box(ax, res, role)
         ax.set_title(label, fontsize=FONT_SIZE + 1)
         ax.set_ylabel("|τ·q̇| [W]", fontsize=FONT_SIZE)
@@ -101,7 +104,8 @@ def power_figure(res: Results) -> Figure:
         "Joint power, larger side (dots: ground-phase peak; dotted: take-off)",
         fontsize=FONT_SIZE + 3,
     )
-    figure_legend(fig, scenario_handles(list(res.scenarios), planned=False))
+    handles = scenario_handles(list(res.scenarios), planned=False) + landing_handles(res)
+    figure_legend(fig, handles)
     return fig
 
 

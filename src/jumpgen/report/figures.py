@@ -82,7 +82,10 @@ def figure_specs(res: Results, model: mujoco.MjModel) -> list[FigureSpec]:
     return [
         *_joint_specs(res),
         FigureSpec(
-            "com", "COM height and forward position, planned vs simulated.", lambda: com_figure(res)
+            "com",
+            "COM height and forward position, planned vs simulated (the planned landing from "
+            "the plan's poses; touchdown and standstill or fall marked).",
+            lambda: com_figure(res, model),
         ),
         FigureSpec(
             "angular_momentum",

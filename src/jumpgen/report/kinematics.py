@@ -71,3 +71,17 @@ def site_positions(
         mujoco.mj_kinematics(model, data)
         out[i] = data.site_xpos[ids]
     return out
+
+
+def com_positions(model: mujoco.MjModel, qpos: FloatArray) -> FloatArray:
+    """Return the (n, 3) world position of the whole robot's COM at every qpos row [m]."""
+    free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
+    root = int(model.jnt_bodyid[free[0]]) if free.size else 0
+    data = mujoco.MjData(model)
+    out = np.zeros((len(qpos), 3))
+    for i, row in enumerate(qpos):
+        data.qpos[:] = row
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        out[i] = data.subtree_com[root]
+    return out

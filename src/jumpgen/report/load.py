@@ -34,7 +34,7 @@ from jumpgen.results import (
 from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME
 from jumpgen.results.schema import joint_columns, point_force_column
 from jumpgen.robot import RobotSpec, load_spec
-from jumpgen.vocabulary import PREPARATION_PHASES
+from jumpgen.vocabulary import PREPARATION_PHASES, Phase
 
 logger = logging.getLogger(__name__)
 
@@ -102,6 +102,42 @@ def plan_spans(plan: Mapping[str, Any]) -> list[PhaseSpan]:
 
 
 @dataclass(frozen=True)
+class LandingEvents:
+    """The simulated landing of one scenario, from summary.json and sim.csv.
+
+    Attributes:
+        status: The run's status (``landed``, ``fell``, ``bounced``, ``unsettled``, ...).
+        touchdown_s: The measured touchdown (summary.json ``landing.touchdown_time_s``) [s].
+        still_s: Where the standstill starts (the touchdown plus ``time_to_standstill_s``),
+            None when it did not land [s].
+        end_s: Where the run stopped: the status's time (the monitor ends the recording at
+            the row that decides it; for ``landed`` the standstill's end) [s].
+    """
+
+    status: str
+    touchdown_s: float
+    still_s: float | None
+    end_s: float
+
+
+def landing_events(metrics: Mapping[str, Any], sim: Columns) -> LandingEvents | None:
+    """The landing of a scenario's summary entry and sim.csv (None: none simulated)."""
+    landing = metrics.get("landing")
+    if not isinstance(landing, Mapping) or not len(sim["t"]):
+        return None
+    touchdown = _finite(landing.get("touchdown_time_s"), None)
+    if touchdown is None:
+        return None
+    to_still = _finite(landing.get("time_to_standstill_s"), None)
+    return LandingEvents(
+        status=str(metrics.get("status")),
+        touchdown_s=float(touchdown),
+        still_s=None if to_still is None else float(touchdown) + float(to_still),
+        end_s=float(sim["t"][-1]),
+    )
+
+
+@dataclass(frozen=True)
 class ScenarioData:
     """Everything saved for one scenario.
 
@@ -122,26 +158,49 @@ class ScenarioData:
     sim: Columns
 
     @property
+    def landing(self) -> LandingEvents | None:
+        """The simulated landing's events (summary.json ``landing``), None without one."""
+        return landing_events(self.metrics, self.sim)
+
+    @property
     def phase_spans(self) -> list[PhaseSpan]:
         """The segments of the phase plan (plan.json ``phase_plan``) as they were simulated.
 
         The flight starts at the simulated take-off (the planned one if there was none): the
         ground segment before it ends there (earlier ones are cut there), and the last segment
-        runs to the end of the simulation. Empty spans are left out.
+        runs to the end of the simulation. With a simulated landing (`landing`) the flight
+        ends at the measured touchdown, and the planned landing's segments (landing,
+        recovery, standing) follow it shifted by the measured touchdown's offset from the
+        planned one (as the landing controller retimes them); a plan that ends in flight gets
+        one ``landing`` span from the touchdown. Without a simulated landing the segments
+        after the flight are left out. Empty spans are left out.
         """
         planned = plan_spans(self.plan)
-        t_plan = next((s.start_s for s in planned if s.airborne), planned[-1].end_s)
+        first_air = next((k for k, s in enumerate(planned) if s.airborne), None)
+        t_plan = planned[first_air].start_s if first_air is not None else planned[-1].end_s
         takeoff = _finite(self.metrics.get("takeoff_time_s"), float(t_plan))
         sim_end = float(self.sim["t"][-1]) if len(self.sim["t"]) else 0.0
         end = max(sim_end, takeoff)
+        landing = self.landing
+        after = [] if first_air is None else planned[first_air + 1 :]
+        before = planned if first_air is None else planned[: first_air + 1]
+        touchdown = end if landing is None else max(min(landing.touchdown_s, end), takeoff)
         spans = []
-        for s, after in zip(planned, [*planned[1:], None], strict=True):
+        for s, nxt in zip(before, [*before[1:], None], strict=True):
             if s.airborne:
-                lo, hi = takeoff, end
+                lo, hi = takeoff, touchdown
             else:
-                leaves = after is not None and after.airborne
+                leaves = nxt is not None and nxt.airborne
                 lo, hi = s.start_s, takeoff if leaves else min(s.end_s, takeoff)
             spans.append(PhaseSpan(s.phase, lo, hi, s.contacts))
+        if landing is not None and after:
+            shift = touchdown - after[0].start_s
+            spans += [
+                PhaseSpan(s.phase, s.start_s + shift, min(s.end_s + shift, end), s.contacts)
+                for s in after
+            ]
+        elif landing is not None and first_air is not None:
+            spans.append(PhaseSpan(str(Phase.LANDING), touchdown, end, planned[0].contacts))
         if spans:
             spans[-1] = dataclasses.replace(spans[-1], end_s=end)
         return [span for span in spans if span.end_s > span.start_s]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -14,7 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from jumpgen.report.load import PhaseSpan, Results
+from jumpgen.report.load import PhaseSpan, Results, ScenarioData
 from jumpgen.report.palette import (
     phase_colour,
     phase_label,
@@ -109,6 +110,44 @@ def phase_handles(spans: Iterable[PhaseSpan] = ()) -> list[Patch]:
         Patch(color=phase_colour(p), alpha=0.6, label=phase_label(p))
         for p in sorted(first, key=first.__getitem__)
     ]
+
+
+TOUCHDOWN_LINE: dict[str, Any] = {"linestyle": (0, (6, 2)), "linewidth": 1.0}
+"""The measured touchdown's vertical line (in the scenario's colour)."""
+STILL_LINE: dict[str, Any] = {"linestyle": "-", "linewidth": 2.0, "alpha": 0.5}
+"""Where the standstill of a landed run starts."""
+STOP_LINE: dict[str, Any] = {"color": "#d62728", "linestyle": (0, (1, 1)), "linewidth": 1.6}
+"""Where a run that did not land stopped (fell, bounced, unsettled: its status's time)."""
+
+
+def mark_landing(ax: Axes, s: ScenarioData) -> None:
+    """Mark a scenario's simulated landing: the touchdown, the standstill or the stop.
+
+    Nothing without a simulated landing (`ScenarioData.landing`).
+    """
+    events = s.landing
+    if events is None:
+        return
+    colour = scenario_colour(s.key)
+    ax.axvline(events.touchdown_s, color=colour, **TOUCHDOWN_LINE)
+    if events.still_s is not None:
+        ax.axvline(events.still_s, color=colour, **STILL_LINE)
+    else:
+        ax.axvline(events.end_s, **STOP_LINE)
+
+
+def landing_handles(res: Results) -> list[Line2D]:
+    """Legend entries of `mark_landing`'s lines that the results draw (none without)."""
+    events = [s.landing for s in res.scenarios.values() if s.landing is not None]
+    if not events:
+        return []
+    handles = [Line2D([], [], color="black", label="touchdown", **TOUCHDOWN_LINE)]
+    if any(e.still_s is not None for e in events):
+        handles.append(Line2D([], [], color="black", label="standing still", **STILL_LINE))
+    stops = sorted({e.status for e in events if e.still_s is None})
+    if stops:
+        handles.append(Line2D([], [], label=" / ".join(stops), **STOP_LINE))
+    return handles
 
 
 def scenario_handles(keys: list[str], planned: bool = True) -> list[Line2D]:

@@ -7,9 +7,13 @@ saved ``qpos``). The simulated robot is solid; the planned one is a ghost, overl
 it. The GUI has a timeline slider, play/pause, the speed, the scenario and the layout; the
 timeline names the phase at the current time; the ground reaction force of every contact
 sphere is an arrow (1 m per 1000 N), the simulated COM path a line, and the scenario's
-measured numbers sit beside it. A folder written by ``jumpgen plan`` (no simulation) shows the
-plan alone: the planned robot, its phases, planned forces and COM path. The camera frames the
-shown robot from its standing height. The server binds to 127.0.0.1 unless a host is given;
+measured numbers sit beside it. A simulated landing is shown to the run's end: the phases as
+simulated (the planned landing retimed to the measured touchdown), the plan's ghost through
+its planned landing (its COM path from the plan's poses), and the landing's events on the
+timeline (touchdown, standing still, then landed, or where it fell) with their times. A
+folder written by ``jumpgen plan`` (no simulation) shows the plan alone: the planned robot,
+its phases, planned forces and COM path. The camera frames the shown robot from its standing
+height. The server binds to 127.0.0.1 unless a host is given;
 the host is resolved and tried (a bounded wait) before the server starts.
 """
 
@@ -32,7 +36,7 @@ import numpy.typing as npt
 import trimesh
 
 from jumpgen.errors import JumpgenError, ResultsError
-from jumpgen.report.kinematics import qpos_rows
+from jumpgen.report.kinematics import com_positions, qpos_rows
 from jumpgen.report.load import (
     PlanOnly,
     Results,
@@ -107,6 +111,9 @@ class ScenarioMotion:
         grf_n: Simulated floor force per contact sphere, world (x, z) [N], (n, spheres, 2);
             None for a plan alone.
         com_m: Simulated COM path (x, 0, z) [m], (n, 3); None for a plan alone.
+        events: (time [s], what) of the simulated landing, in order: the touchdown, the
+            standstill's start (landed), the run's end with its status (none without a
+            simulated landing).
     """
 
     key: str
@@ -120,6 +127,7 @@ class ScenarioMotion:
     qpos_sim: FloatArray | None = None
     grf_n: FloatArray | None = None
     com_m: FloatArray | None = None
+    events: tuple[tuple[float, str], ...] = ()
 
     @property
     def simulated(self) -> bool:
@@ -140,6 +148,11 @@ class ScenarioMotion:
                 name = phase
         return name
 
+    def event_at(self, t: float) -> str | None:
+        """The last landing event at or before time `t` with its time, None before any."""
+        passed = [f"{what} at {at:.3f} s" for at, what in self.events if t >= at - 1e-9]
+        return passed[-1] if passed else None
+
 
 def _numbers(s: ScenarioData) -> tuple[str, ...]:
     m = s.metrics
@@ -153,7 +166,23 @@ def _numbers(s: ScenarioData) -> tuple[str, ...]:
         "peak power [W]: "
         + ", ".join(f"{r} {v:.0f}" for r, v in peaks.items() if isinstance(v, int | float)),
     ]
+    events = s.landing
+    if events is not None:
+        still = "" if events.still_s is None else f", standing still from {events.still_s:.3f} s"
+        lines.append(
+            f"landing: touchdown {events.touchdown_s:.3f} s{still}, {events.status} at "
+            f"{events.end_s:.3f} s ({m.get('status_reason', '-')})"
+        )
     return tuple(lines)
+
+
+def _events(s: ScenarioData) -> tuple[tuple[float, str], ...]:
+    """The simulated landing's events (`ScenarioMotion.events`)."""
+    e = s.landing
+    if e is None:
+        return ()
+    still = () if e.still_s is None else ((e.still_s, "standing still"),)
+    return ((e.touchdown_s, "touchdown"), *still, (e.end_s, e.status))
 
 
 def _plan_numbers(plan: Mapping[str, Any]) -> tuple[str, ...]:
@@ -184,6 +213,25 @@ def _phases(plan: Mapping[str, Any]) -> tuple[tuple[float, str], ...]:
     return tuple((span.start_s, span.phase) for span in plan_spans(plan))
 
 
+def _scenario_phases(s: ScenarioData) -> tuple[tuple[float, str], ...]:
+    """The planned phases; after a simulated landing the phases as simulated (its spans)."""
+    if s.landing is None:
+        return _phases(s.plan)
+    return tuple((span.start_s, span.phase) for span in s.phase_spans)
+
+
+def _plan_path(model: mujoco.MjModel, s: ScenarioData | PlanOnly) -> FloatArray:
+    """The planned COM path: references.csv's, then the plan's own after it (its landing)."""
+    refs = _path(s.references)
+    t = np.asarray(s.trajectory["t"], dtype=float)
+    end = float(s.references["t"][-1]) if len(s.references["t"]) else math.inf
+    past = t > end
+    if not past.any():
+        return refs
+    com = com_positions(model, qpos_rows(model, s.trajectory, prefix="")[past])
+    return np.vstack([refs, np.column_stack([com[:, 0], np.zeros(len(com)), com[:, 2]])])
+
+
 def _forces(table: Mapping[str, Any], sites: Sequence[str]) -> FloatArray:
     """The (x, z) floor force on each contact sphere of a sim.csv or trajectory.csv [N]."""
     t = np.asarray(table["t"], dtype=float)
@@ -209,13 +257,14 @@ def scenario_motion(model: mujoco.MjModel, s: ScenarioData, sites: Sequence[str]
         t_plan=np.asarray(s.trajectory["t"], dtype=float),
         qpos_plan=qpos_rows(model, s.trajectory, prefix=""),
         plan_grf_n=_forces(s.trajectory, sites),
-        plan_com_m=_path(s.references),
-        phases=_phases(s.plan),
+        plan_com_m=_plan_path(model, s),
+        phases=_scenario_phases(s),
         numbers=_numbers(s),
         t_sim=np.asarray(s.sim["t"], dtype=float),
         qpos_sim=qpos_rows(model, s.sim),
         grf_n=_forces(s.sim, sites),
         com_m=_path(s.sim),
+        events=_events(s),
     )
 
 
@@ -226,7 +275,7 @@ def plan_motion(model: mujoco.MjModel, p: PlanOnly, sites: Sequence[str]) -> Sce
         t_plan=np.asarray(p.trajectory["t"], dtype=float),
         qpos_plan=qpos_rows(model, p.trajectory, prefix=""),
         plan_grf_n=_forces(p.trajectory, sites),
-        plan_com_m=_path(p.references),
+        plan_com_m=_plan_path(model, p),
         phases=_phases(p.plan),
         numbers=_plan_numbers(p.plan),
     )
@@ -595,7 +644,10 @@ class JumpViewer:
         self.numbers.content = f"**{self.shown.name}: {scenario_label(m.key)}**  \n" + "  \n".join(
             m.numbers
         )
-        self.phase_text.content = f"t = {t:.3f} s, phase: **{m.phase_at(t)}**"
+        event = m.event_at(t)
+        self.phase_text.content = f"t = {t:.3f} s, phase: **{m.phase_at(t)}**" + (
+            "" if event is None else f", {event}"
+        )
 
     def _draw_forces(self, key: str, force: FloatArray, path_m: FloatArray) -> None:
         """The force arrows and the COM path of scenario `key`.

@@ -13,6 +13,7 @@ from jumpgen.errors import ResultsError, RobotSpecError
 from jumpgen.report.animation import (
     animation_frames,
     filmstrip,
+    landing_filmstrip,
     scenario_frames,
     write_gif,
     write_mp4,
@@ -119,6 +120,10 @@ def write_frames(
             label = scenario_label(key)
             strip = filmstrip(sf, renderer, out_dir / f"{key}_strip.png")
             media.append(Media(strip, f"{label}: frame by frame (paper Fig. 8).", wide=True))
+            landing = landing_filmstrip(sf, renderer, out_dir / f"{key}_landing_strip.png")
+            if landing is not None:
+                caption = f"{label}: the simulated landing (touchdown, lowest point, standing)."
+                media.append(Media(landing, caption, wide=True))
             frames = animation_frames(sf, renderer)
             gif = write_gif(frames, out_dir / f"{key}.gif")
             mp4 = write_mp4(frames, out_dir / f"{key}.mp4")
