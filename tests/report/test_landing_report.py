@@ -17,8 +17,8 @@ import pytest
 from PIL import Image
 
 from jumpgen.report import write_report
-from jumpgen.report.animation import key_frames, landing_key_frames
-from jumpgen.report.fig_motion import com_figure
+from jumpgen.report.animation import gif_rows, key_frames, landing_key_frames, scenario_frames
+from jumpgen.report.fig_motion import com_figure, planned_landing_com
 from jumpgen.report.load import load_results
 from jumpgen.report.plotting import landing_handles
 from jumpgen.report.write import FRAME_WIDTH_PX
@@ -79,6 +79,14 @@ def test_the_landing_has_its_own_filmstrip(drawn: Path) -> None:
     assert "Landing (simulated to standstill" in html  # the landing metrics' table
 
 
+def test_the_animation_runs_to_the_end_of_the_landing(drawn: Path, robot: Robot) -> None:
+    res = load_results(drawn)
+    sf = scenario_frames(res, robot.mj_model, KEY)
+    rows = gif_rows(sf)
+    assert rows[0] == 0 and rows[-1] == len(res.scenarios[KEY].sim["t"]) - 1
+    assert (drawn / "frames" / f"{KEY}.gif").is_file()
+
+
 def test_the_figures_mark_touchdown_and_standstill(drawn: Path, robot: Robot) -> None:
     res = load_results(drawn)
     s = res.scenarios[KEY]
@@ -116,8 +124,10 @@ def test_a_fall_is_marked_where_the_run_stopped(drawn: Path, tmp_path: Path) -> 
     assert [h.get_label() for h in landing_handles(res)] == ["touchdown", "fell"]
 
 
-def test_no_landing_no_landing_strip(results_dir: Path) -> None:
-    """A run without a simulated landing keeps its strip's end and has no landing strip."""
+def test_no_landing_no_landing_strip(results_dir: Path, robot: Robot) -> None:
+    """A run without a simulated landing keeps its strip's end, has no landing strip, and its
+    planned COM ends with its references."""
     s = load_results(results_dir).scenarios["arm_swing"]
     assert s.landing is None and landing_key_frames(s) == []
     assert key_frames(s)[-1].label == "end"
+    assert all(len(a) == 0 for a in planned_landing_com(robot.mj_model, s))

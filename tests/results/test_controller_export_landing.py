@@ -30,10 +30,11 @@ from jumpgen.results.controller_export import (
 )
 from jumpgen.robot import load_robot
 from jumpgen.sim.run import servo_damping_sampled
+from jumpgen.vocabulary import Phase
 
 pytestmark = pytest.mark.slow
 SCENARIO = "no_swing"
-JUMP_PHASES = ("shift", "sinking", "push_off", "tiptoe", "flight")
+JUMP_PHASES = (Phase.SHIFT, Phase.SINKING, Phase.PUSH_OFF, Phase.TIPTOE, Phase.FLIGHT)
 
 
 @pytest.fixture(scope="module")

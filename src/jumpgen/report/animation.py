@@ -219,12 +219,18 @@ def gif_rows(sf: ScenarioFrames, n_frames: int = GIF_FRAMES) -> np.ndarray:
 
 
 def animation_frames(sf: ScenarioFrames, renderer: mujoco.Renderer) -> list[Image.Image]:
-    """Render the stamped frames of the animation (slow motion factor stamped)."""
+    """Render the stamped frames of the animation (slow motion factor stamped).
+
+    `GIF_FRAMES` frames over the whole recording (with a simulated landing to its end: a
+    landing run of 4 s plays 1.3x faster than real time, where a jump alone of 2.4 s plays
+    1.2x slower).
+    """
     data = mujoco.MjData(renderer.model)
     rows = gif_rows(sf)
     duration = float(sf.s.sim["t"][-1] - sf.s.sim["t"][0])
     slow = len(rows) / GIF_FPS / duration if duration > 0 else 1.0
-    label = f"{scenario_label(sf.s.key)}  ({slow:.1f}x slower)"
+    pace = f"{slow:.1f}x slower" if slow >= 1.0 else f"{1.0 / slow:.1f}x faster"
+    label = f"{scenario_label(sf.s.key)}  ({pace})"
     return [stamp(sf.render(renderer, data, r), [label, f"t = {sf.time(r):.3f} s"]) for r in rows]
 
 

@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from jumpgen.report.kinematics import com_positions, qpos_rows, site_positions
-from jumpgen.report.load import Results, ScenarioData
+from jumpgen.report.load import Results, ScenarioData, planned_touchdown_s
 from jumpgen.report.palette import scenario_colour, scenario_label
 from jumpgen.report.plotting import (
     FONT_SIZE,
@@ -49,13 +49,14 @@ def _planned_vs_sim(
 
 
 def planned_landing_com(model: mujoco.MjModel, s: ScenarioData) -> tuple[np.ndarray, ...]:
-    """The plan's own COM (t [s], x, z [m]) after references.csv ends: its landing.
+    """The plan's own COM (t [s], x, z [m]) after references.csv ends, for a planned landing.
 
-    By forward kinematics of trajectory.csv's poses; empty where the plan ends with them.
+    By forward kinematics of trajectory.csv's poses; empty for a plan without a planned
+    landing (its flight's end is not drawn past the references, as before).
     """
     t = np.asarray(s.trajectory["t"])
     past = t > float(s.references["t"][-1]) if len(s.references["t"]) else np.zeros_like(t, bool)
-    if not past.any():
+    if planned_touchdown_s(s.plan) is None or not past.any():
         return np.zeros(0), np.zeros(0), np.zeros(0)
     com = com_positions(model, qpos_rows(model, s.trajectory, prefix="")[past])
     return t[past], com[:, 0], com[:, 2]

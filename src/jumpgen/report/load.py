@@ -101,6 +101,11 @@ def plan_spans(plan: Mapping[str, Any]) -> list[PhaseSpan]:
     ]
 
 
+def planned_touchdown_s(plan: Mapping[str, Any]) -> float | None:
+    """The start of the plan's planned landing (its ``landing`` segment) [s], None without."""
+    return next((s.start_s for s in plan_spans(plan) if s.phase == Phase.LANDING), None)
+
+
 @dataclass(frozen=True)
 class LandingEvents:
     """The simulated landing of one scenario, from summary.json and sim.csv.

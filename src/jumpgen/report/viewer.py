@@ -45,6 +45,7 @@ from jumpgen.report.load import (
     load_plan_only,
     load_results,
     plan_spans,
+    planned_touchdown_s,
 )
 from jumpgen.report.methods import METHOD_LABELS, expand_methods, method_label
 from jumpgen.report.palette import scenario_label
@@ -221,12 +222,12 @@ def _scenario_phases(s: ScenarioData) -> tuple[tuple[float, str], ...]:
 
 
 def _plan_path(model: mujoco.MjModel, s: ScenarioData | PlanOnly) -> FloatArray:
-    """The planned COM path: references.csv's, then the plan's own after it (its landing)."""
+    """The planned COM path: references.csv's, then for a planned landing the plan's own."""
     refs = _path(s.references)
     t = np.asarray(s.trajectory["t"], dtype=float)
     end = float(s.references["t"][-1]) if len(s.references["t"]) else math.inf
     past = t > end
-    if not past.any():
+    if planned_touchdown_s(s.plan) is None or not past.any():
         return refs
     com = com_positions(model, qpos_rows(model, s.trajectory, prefix="")[past])
     return np.vstack([refs, np.column_stack([com[:, 0], np.zeros(len(com)), com[:, 2]])])

@@ -60,7 +60,7 @@ from jumpgen.results.schema import (
 )
 from jumpgen.robot import Robot, load_robot
 from jumpgen.robot.info import joint_limits
-from jumpgen.vocabulary import ViolationKind, violation_unit
+from jumpgen.vocabulary import Phase, ViolationKind, violation_unit
 
 FloatArray = npt.NDArray[np.float64]
 FORMATS = ("csv", "npz")
@@ -80,8 +80,8 @@ RATE_TOLERANCE = 1e-6
 """A rate up to this share above the plan's own counts as the plan's rate."""
 REFERENCE_COLUMNS = ("com_x", "com_z", "com_vx", "com_vz", "L_y")
 """The references.csv columns the export carries (same names, same units)."""
-LANDING_PHASES = ("landing", "recovery", "standing")
-"""The planned landing's phases, in order (`jumpgen.vocabulary.Phase` values)."""
+LANDING_PHASES = (Phase.LANDING, Phase.RECOVERY, Phase.STANDING)
+"""The planned landing's phases, in order."""
 SAMPLED_DAMPING_JOINTS = "the hip, knee and ankle pitch servos (their left and right joints)"
 """Which servos' damping is sampled (`jumpgen.sim.setup.SAMPLED_DAMPING_ROLES`)."""
 SERVO_LAW = (
@@ -579,7 +579,7 @@ def export_track(
     phases = _phase_spans(plan, float(t_src[0]), float(t_src[-1]))
     cfg = load_config(folder / CONFIG_TOML)
     landing = landing_meta(plan, phases, cfg)
-    flight_s = next((p["t_start_s"] for p in phases if p["phase"] == "flight"), takeoff_s)
+    flight_s = next((p["t_start_s"] for p in phases if p["phase"] == Phase.FLIGHT), takeoff_s)
     t = t_src[0] + np.arange(n) / rate_hz
     q_src = np.column_stack([traj[j] for j in joints])
     spline = CubicSpline(t_src, q_src, axis=0)
