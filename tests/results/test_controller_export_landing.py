@@ -15,11 +15,17 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from jumpgen.cli.main import main
 from jumpgen.config import load_config
-from jumpgen.experiments.replay import export_landing, has_landing, replay_config
+from jumpgen.experiments.replay import (
+    export_landing,
+    has_landing,
+    replay_config,
+    replay_motion,
+)
 from jumpgen.results import read_csv
 from jumpgen.results.controller_export import (
     LANDING_PHASES,
@@ -28,7 +34,7 @@ from jumpgen.results.controller_export import (
     export_track,
     read_track,
 )
-from jumpgen.robot import load_robot
+from jumpgen.robot import Robot, load_robot
 from jumpgen.sim.run import servo_damping_sampled
 from jumpgen.vocabulary import Phase
 
@@ -128,6 +134,23 @@ def test_the_com_after_the_takeoff_is_the_plans_and_falls_at_g(track: Controller
     # L_y is conserved in flight (up to the plan's own flight tasks' numerics)
     ly = track.angular_momentum_y[flight]
     assert np.ptp(ly) < 0.05 * max(1.0, float(np.abs(ly).max()))
+
+
+def test_the_plans_own_com_and_momentum_are_pinocchios(
+    track: ControllerTrack, robot: Robot
+) -> None:
+    """After the take-off the exported COM, its velocity and L_y (MuJoCo's subtree values)
+    are Pinocchio's centroidal quantities of the exported state, sampled over the landing."""
+    motion = replay_motion(robot, track)
+    data = robot.pin_model.createData()
+    rows = np.flatnonzero(np.isin(track.phase, [Phase.FLIGHT, *LANDING_PHASES]))[::97]
+    assert rows.size > 20
+    for k in rows:
+        pin.computeCentroidalMomentum(robot.pin_model, data, motion.q[k], motion.v[k])
+        com = pin.centerOfMass(robot.pin_model, data, motion.q[k], motion.v[k])
+        assert np.abs(track.com_m[k] - com[[0, 2]]).max() < 1e-9
+        assert np.abs(track.com_vel_mps[k] - data.vcom[0][[0, 2]]).max() < 1e-9
+        assert abs(track.angular_momentum_y[k] - data.hg.angular[1]) < 1e-8
 
 
 def test_the_rebuilt_landing_is_the_plans(landed: Path, track: ControllerTrack) -> None:
