@@ -77,6 +77,10 @@ def test_the_landing_has_its_own_filmstrip(drawn: Path) -> None:
     jump, landing = html.index(f"{KEY}_strip.png"), html.index(f"{KEY}_landing_strip.png")
     assert jump < landing < html.index(f"{KEY}.mp4")
     assert "Landing (simulated to standstill" in html  # the landing metrics' table
+    reason = json.loads((drawn / "summary.json").read_text(encoding="utf-8"))["scenarios"][KEY][
+        "status_reason"
+    ]
+    assert reason.startswith("touchdown at t = ") and f"landed ({reason})" in html
 
 
 def test_the_animation_runs_to_the_end_of_the_landing(drawn: Path, robot: Robot) -> None:

@@ -132,6 +132,14 @@ def experiment_time_s(summary: Mapping[str, Any]) -> float | None:
     return None
 
 
+def _landing_reason(metrics: Any) -> str:
+    """A simulated landing's status reason with its times, `` (touchdown at …)``; else empty."""
+    if not isinstance(metrics, Mapping) or not isinstance(metrics.get("landing"), Mapping):
+        return ""
+    reason = metrics.get("status_reason")
+    return f" ({html.escape(str(reason))})" if reason else ""
+
+
 def verdict_html(
     summary: Mapping[str, Any],
     plans: Mapping[str, Mapping[str, Any]] | None = None,
@@ -146,10 +154,12 @@ def verdict_html(
     """
     title = title or f"What happened ({method_label(summary_method(summary))})"
     items = []
+    scenarios = summary.get("scenarios")
     for key, v in summary_verdicts(summary, plans).items():
         limits = "".join(f'<li class="broken">{html.escape(t)}</li>' for t in v.limits)
         items.append(
             f"<li><b>{html.escape(scenario_label(key))}</b>: {html.escape(v.headline)}"
+            + _landing_reason(scenarios.get(key) if isinstance(scenarios, Mapping) else None)
             + (f"<ul>{limits}</ul>" if limits else "")
             + "</li>"
         )
