@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import importlib
 import logging
 import os
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 import numpy.typing as npt
+import PIL.Image
 
 from jumpgen import check_gl_backend
 from jumpgen.errors import ResultsError
@@ -33,6 +35,10 @@ ARROW_WIDTH_M = 0.012
 ARROW_TOWARDS_CAMERA_M = 0.1
 """Arrows are drawn this far in front of the sphere (towards the side camera at −y)."""
 ARROW_RGBA = np.array([0.9, 0.05, 0.05, 1.0], dtype=np.float32)
+SUPERSAMPLING = 2
+"""Frames are drawn at this many times their width and height without MSAA and averaged
+down (`downsampled`): anti-aliased with 4 samples a pixel, as by MuJoCo's default 4× MSAA,
+at under half its CPU time on the software renderer (Mesa llvmpipe)."""
 
 
 @dataclass(frozen=True)
@@ -111,17 +117,35 @@ def _select_gl_backend() -> None:
         importlib.reload(gl_context)
 
 
+def _supersampled_model(model: mujoco.MjModel, width: int, height: int) -> mujoco.MjModel:
+    """A copy of `model` whose offscreen buffer is the supersampled frame, without MSAA."""
+    drawn = copy.copy(model)  # MuJoCo copies the whole model
+    drawn.vis.quality.offsamples = 0
+    drawn.vis.global_.offwidth = SUPERSAMPLING * width
+    drawn.vis.global_.offheight = SUPERSAMPLING * height
+    return drawn
+
+
+def downsampled(image: Image, factor: int = SUPERSAMPLING) -> Image:
+    """Each `factor` × `factor` block of pixels averaged into one, rounded (Pillow's `reduce`)."""
+    return np.asarray(PIL.Image.fromarray(image).reduce(factor), dtype=np.uint8)
+
+
 @contextmanager
 def open_renderer(model: mujoco.MjModel, width: int, height: int) -> Iterator[mujoco.Renderer]:
-    """Yield an offscreen renderer (closed afterwards).
+    """Yield an offscreen renderer of frames of `width` × `height` [px] (closed afterwards).
+
+    It draws at `SUPERSAMPLING` times the size, on a copy of `model` with its own offscreen
+    buffer; `render_pose` returns the frame at its size.
 
     Raises:
-        ResultsError: The size exceeds the model's offscreen buffer or no GL is available.
+        ResultsError: No GL is available or the renderer cannot be opened.
     """
     check_gl_backend()
     try:
         _select_gl_backend()
-        renderer = mujoco.Renderer(model, height, width)
+        drawn = _supersampled_model(model, width, height)
+        renderer = mujoco.Renderer(drawn, SUPERSAMPLING * height, SUPERSAMPLING * width)
     except Exception as exc:  # mujoco raises ValueError / RuntimeError / FatalError
         raise ResultsError(
             f"cannot open the MuJoCo offscreen renderer "
@@ -175,7 +199,7 @@ def render_pose(
     """Render one pose (shadows off for speed) and return the RGB image (h, w, 3).
 
     Args:
-        renderer: An open renderer of the model of ``data``.
+        renderer: A renderer of `open_renderer` (of the model of ``data``).
         data: Scratch data of the model.
         qpos: MuJoCo qpos of the pose.
         view: The camera.
@@ -190,4 +214,4 @@ def render_pose(
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
     if forces is not None:
         add_force_arrows(renderer.scene, model, data, forces, radius_m)
-    return np.asarray(renderer.render(), dtype=np.uint8)
+    return downsampled(np.asarray(renderer.render(), dtype=np.uint8))
