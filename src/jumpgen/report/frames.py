@@ -214,4 +214,4 @@ def render_pose(
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
     if forces is not None:
         add_force_arrows(renderer.scene, model, data, forces, radius_m)
-    return downsampled(np.asarray(renderer.render(), dtype=np.uint8))
+    return downsampled(np.asarray(renderer.render(), dtype=np.uint8), SUPERSAMPLING)
