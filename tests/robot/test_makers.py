@@ -408,3 +408,17 @@ def test_arm_keyframes_are_checked_against_both_sides(tmp_path: Path) -> None:
     assert body.shoulder_range_rad == (-1.5, 1.0)  # the left allows [-3.1, 1.0]
     with pytest.raises(ConfigError, match=r"arm\.shoulder_keyframes_rad.*\[-1\.5, 1\]"):
         check_arm_keyframes(cfg.arm, body)  # the top keyframe -1.8 rad
+
+
+def test_an_ascii_stl_is_converted(tmp_path: Path) -> None:
+    """MuJoCo reads binary STL only (example-robot-data's simple humanoid ships ASCII ones)."""
+    from jumpgen.robot.meshes import needs_conversion
+
+    box = trimesh.creation.box((0.1, 0.2, 0.3))
+    box.export(tmp_path / "binary.stl")
+    (tmp_path / "ascii.stl").write_text(trimesh.exchange.stl.export_stl_ascii(box))
+    assert not needs_conversion(tmp_path / "binary.stl")
+    assert needs_conversion(tmp_path / "ascii.stl")
+    converted = converted_mesh(tmp_path / "ascii.stl", tmp_path / "cache")
+    assert not needs_conversion(converted)
+    assert np.allclose(trimesh.load(converted).extents, (0.1, 0.2, 0.3))

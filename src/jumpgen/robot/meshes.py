@@ -3,10 +3,11 @@
 The files keep their folder structure (relative to the deepest folder holding them all), so two
 different files of one name in two folders (Talos' ``torso/base_link.STL`` and
 ``gripper/base_link.STL``, Romeo's ``visual/`` and ``collision/LAnkleRoll.dae``) stay two files.
-A mesh in a format MuJoCo does not read (COLLADA ``.dae``, ``.ply``, ``.glb``, ...) is
-converted to a binary STL by trimesh (COLLADA through pycollada): every geometry of the file's
-scene, placed by its nodes' transforms, in one mesh. Conversions are cached by the file's
-content (`converted_mesh`), so a robot's meshes are converted once per machine.
+A mesh in a format MuJoCo does not read (COLLADA ``.dae``, ``.ply``, ``.glb``, ..., an
+ASCII STL) is converted to a binary STL by trimesh (COLLADA through pycollada): every
+geometry of the file's scene, placed by its nodes' transforms, in one mesh. Conversions are
+cached by the file's content (`converted_mesh`), so a robot's meshes are converted once per
+machine.
 """
 
 from __future__ import annotations
@@ -46,9 +47,30 @@ class StagedAsset:
     converted: bool
 
 
+STL_HEADER_BYTES = 84
+STL_TRIANGLE_BYTES = 50
+
+
+def _is_binary_stl(path: Path) -> bool:
+    """Whether an ``.stl`` file is binary (MuJoCo reads no ASCII STL): its size fits its count."""
+    size = path.stat().st_size
+    if size < STL_HEADER_BYTES:
+        return False
+    with path.open("rb") as f:
+        f.seek(80)
+        count = int.from_bytes(f.read(4), "little")
+    return size == STL_HEADER_BYTES + STL_TRIANGLE_BYTES * count
+
+
 def needs_conversion(path: Path, is_mesh: bool = True) -> bool:
-    """Whether MuJoCo cannot read the mesh file itself (textures are never converted)."""
-    return is_mesh and path.suffix.lower() not in MUJOCO_MESH_SUFFIXES
+    """Whether MuJoCo cannot read the mesh file itself (textures are never converted).
+
+    A suffix MuJoCo does not decode, or an ASCII STL (example-robot-data's simple humanoid).
+    """
+    if not is_mesh:
+        return False
+    suffix = path.suffix.lower()
+    return suffix not in MUJOCO_MESH_SUFFIXES or (suffix == ".stl" and not _is_binary_stl(path))
 
 
 def _digest(path: Path) -> str:
