@@ -360,8 +360,20 @@ def test_talos_loads_as_shipped(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
 
     monkeypatch.setenv("JUMPGEN_CACHE", str(tmp_path / "cache"))
     out = tmp_path / "talos.toml"
+    talos = f"{ROBOTS}/talos_data/robots/talos_reduced.urdf"
+    # Talos numbers its joints: the tree finds no joint about y at its shoulder ...
+    with pytest.raises(RobotSpecError, match="has no joint about the lateral axis y at the") as e:
+        draft_spec(talos, out)
+    assert "arm_left_1_joint axis [+0.00, +0.00, +1.00]" in str(e.value)
+    # ... and its shoulder roll named as the shoulder pitch is refused, naming its axis
+    with pytest.raises(
+        RobotSpecError,
+        match=r"'arm_left_2_joint' \(left\) rotates about axis "
+        r"\[\+1\.00, \+0\.00, \+0\.00\]",
+    ):
+        draft_spec(talos, out, role_options=parse_role_options(["shoulder=arm_left_2_joint"]))
     draft = draft_spec(
-        f"{ROBOTS}/talos_data/robots/talos_reduced.urdf",
+        talos,
         out,
         role_options=parse_role_options(["shoulder=arm_left_4_joint", "elbow=arm_left_7_joint"]),
         repairs=Repairs(balance_inertia=True),  # Talos' inertias are valid: nothing to repair
