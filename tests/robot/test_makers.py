@@ -338,17 +338,28 @@ def test_makers_files_one_line_errors(
 
 
 @pytest.mark.slow
-def test_icub_repaired_is_refused_facing_backwards(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """iCub's COLLADA meshes convert and its inertias repair; its base frame faces -x."""
+def test_icub_repaired_and_turned(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """iCub's COLLADA meshes convert and its inertias repair; its base frame faces -x, and
+    turned half a turn (--turn-base) it drafts and loads: its l_ joints on the left (+y)."""
     monkeypatch.setenv("JUMPGEN_CACHE", str(tmp_path / "cache"))
+    icub = f"{ROBOTS}/icub_description/robots/icub_reduced.urdf"
     with pytest.raises(RobotSpecError, match="base frame faces -x"):
-        draft_spec(
-            f"{ROBOTS}/icub_description/robots/icub_reduced.urdf",
-            tmp_path / "r.toml",
-            repairs=Repairs(balance_inertia=True),
-        )
+        draft_spec(icub, tmp_path / "r.toml", repairs=Repairs(balance_inertia=True))
+    out = tmp_path / "icub.toml"
+    repairs = Repairs(balance_inertia=True, turn_base=True)
+    draft = draft_spec(icub, out, repairs=repairs)
+    assert [(r.role, r.left) for r in draft.roles if r.role in ("hip", "knee", "ankle")] == [
+        ("hip", "l_hip_pitch"),
+        ("knee", "l_knee"),
+        ("ankle", "l_ankle_pitch"),
+    ]
+    # the Y_UP COLLADA foot, turned z up: 14.6 cm from heel to toe, the toe ahead
+    assert draft.feet.toe_m[0] - draft.feet.heel_m[0] == pytest.approx(0.146, abs=0.002)
+    out.write_text(draft.text, encoding="utf-8")
+    robot = load_robot(out)  # mass, COM and momentum against Pinocchio's (1e-9)
+    raw = pin.buildModelFromUrdf(str(robot.spec.source_path), pin.JointModelFreeFlyer())
+    assert robot.mass_kg == pytest.approx(pin.computeTotalMass(raw), abs=1e-12)
+    assert len(robot.spec.repaired_inertias) == 10
 
 
 @pytest.mark.slow
@@ -434,3 +445,19 @@ def test_an_ascii_stl_is_converted(tmp_path: Path) -> None:
     converted = converted_mesh(tmp_path / "ascii.stl", tmp_path / "cache")
     assert not needs_conversion(converted)
     assert np.allclose(trimesh.load(converted).extents, (0.1, 0.2, 0.3))
+
+
+def test_collada_unit_and_up_axis_are_applied(tmp_path: Path) -> None:
+    """iCub's meshes are Y_UP (its feet were sideways without the turn); units in mm."""
+    trimesh.creation.box((300.0, 10.0, 50.0)).export(tmp_path / "y_up.dae")
+    text = (tmp_path / "y_up.dae").read_text(encoding="utf-8")
+    assert "<up_axis>Y_UP</up_axis>" in text  # trimesh writes Y_UP
+    text = text.replace("<up_axis>", '<unit meter="0.001" name="millimeter"/><up_axis>', 1)
+    (tmp_path / "y_up.dae").write_text(text, encoding="utf-8")
+    z_up = text.replace("<up_axis>Y_UP</up_axis>", "<up_axis>Z_UP</up_axis>")
+    (tmp_path / "z_up.dae").write_text(z_up, encoding="utf-8")
+    cache = tmp_path / "cache"
+    y_mesh = trimesh.load(converted_mesh(tmp_path / "y_up.dae", cache))
+    z_mesh = trimesh.load(converted_mesh(tmp_path / "z_up.dae", cache))
+    assert np.allclose(z_mesh.extents, (0.3, 0.01, 0.05))  # in metres, as written
+    assert np.allclose(y_mesh.extents, (0.3, 0.05, 0.01))  # its y up is z up

@@ -123,6 +123,7 @@ def test_robot_info(robot: Robot) -> None:
     assert info["repairs"] == {
         "balance_inertia": False,
         "fix_massless_joints": False,
+        "turn_base": False,
         "inertias": [],
         "fixed_joints": [],
     }

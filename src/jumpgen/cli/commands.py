@@ -76,7 +76,7 @@ def _robot_init(args: argparse.Namespace) -> int:
         target.path.parent / config_file_name(target.path), force=args.force, protected=model
     )
     roles = parse_role_options(args.role)
-    repairs = Repairs(args.balance_inertia, args.fix_massless_joints)
+    repairs = Repairs(args.balance_inertia, args.fix_massless_joints, args.turn_base)
     console = Console(stderr=True)
     with console.status(f"drafting a spec for {args.model}"):
         draft = draft_spec(args.model, target.path, args.package_root, args.knee, roles, repairs)

@@ -79,6 +79,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="make URDF joints that move no mass fixed in both models "
         "([model] fix_massless_joints = true)",
     )
+    init.add_argument(
+        "--turn-base",
+        action="store_true",
+        help="turn a URDF base frame that faces -x half a turn about z in both models "
+        "([model] turn_base = true)",
+    )
     init.add_argument("--force", action="store_true", help="replace an existing --out file")
 
     plan = sub.add_parser("plan", help="task-space references and joint trajectory")

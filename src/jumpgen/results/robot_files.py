@@ -103,7 +103,7 @@ def _model_lines(spec: RobotSpec) -> list[str]:
     already in the converted MJCF and are recorded here.
     """
     repairs = spec.repairs
-    repaired = repairs.balance_inertia or repairs.fix_massless_joints
+    repaired = repairs.balance_inertia or repairs.fix_massless_joints or repairs.turn_base
     if not repaired and spec.mass_scale == 1.0:
         return []
     return [
@@ -118,6 +118,7 @@ def _model_lines(spec: RobotSpec) -> list[str]:
         f"mass_scale = {spec.mass_scale!r}",
         f"balance_inertia = {'true' if repairs.balance_inertia else 'false'}",
         f"fix_massless_joints = {'true' if repairs.fix_massless_joints else 'false'}",
+        f"turn_base = {'true' if repairs.turn_base else 'false'}",
     ]
 
 

@@ -376,7 +376,7 @@ def _check_facing(model: mujoco.MjModel, knee: RoleGuess, foot: str) -> None:
             f"robot init: flexing the knee {knee.left!r} by {FACING_TEST_RAD} rad towards "
             f"the longer side of its range swings the foot {ahead_m:.3f} m forward (+x): the "
             "model's base frame faces -x; jumpgen plans with the robot facing +x (its left "
-            "at +y) and cannot turn the base yet"
+            "at +y): turn it with robot init --turn-base ([model] turn_base = true)"
         )
 
 
@@ -456,10 +456,12 @@ def _toml_text(
         lines += [
             "",
             "# Repairs of the maker's file, made alike in the Pinocchio and MuJoCo models",
-            "# (robot init --balance-inertia / --fix-massless-joints; `robot info` lists them).",
+            "# (robot init --balance-inertia / --fix-massless-joints / --turn-base; `robot info`",
+            "# lists them).",
             "[model]",
             *(["balance_inertia = true"] if repairs.balance_inertia else []),
             *(["fix_massless_joints = true"] if repairs.fix_massless_joints else []),
+            *(["turn_base = true"] if repairs.turn_base else []),
         ]
     return "\n".join(lines) + "\n"
 

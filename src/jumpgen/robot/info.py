@@ -127,7 +127,8 @@ def robot_info(robot: Robot) -> dict[str, Any]:
     Returns:
         A dict with keys ``name, mass_kg, height_m, dof, mjcf_path, source_path, urdf_path,
         config_path, repairs, stance_rad, stance_com, roles, contacts, joints``
-        (``repairs``: ``{balance_inertia, fix_massless_joints, inertias, fixed_joints}``,
+        (``repairs``: ``{balance_inertia, fix_massless_joints, turn_base, inertias,
+        fixed_joints}``,
         what was repaired in the maker's file, alike in both models); each joint is
         ``{name, range_rad: [lo, hi], torque_limit_nm, velocity_limit_rad_s}``.
     """
@@ -145,6 +146,7 @@ def robot_info(robot: Robot) -> dict[str, Any]:
         "repairs": {
             "balance_inertia": robot.spec.repairs.balance_inertia,
             "fix_massless_joints": robot.spec.repairs.fix_massless_joints,
+            "turn_base": robot.spec.repairs.turn_base,
             "inertias": list(robot.spec.repaired_inertias),
             "fixed_joints": list(robot.spec.fixed_joints),
         },
@@ -163,7 +165,11 @@ def _vec(values: list[float]) -> str:
 def _repair_lines(repairs: dict[str, Any]) -> list[str]:
     """One line per repair of the maker's file (none without repairs)."""
     inertias, fixed = repairs.get("inertias", []), repairs.get("fixed_joints", [])
+    turned = (
+        ["base turned half a turn about z ([model] turn_base)"] if repairs.get("turn_base") else []
+    )
     return [
+        *turned,
         *(f"repaired ([model] balance_inertia): {what}" for what in inertias),
         *(
             [f"made fixed ([model] fix_massless_joints, they move no mass): {', '.join(fixed)}"]

@@ -5,7 +5,8 @@ different files of one name in two folders (Talos' ``torso/base_link.STL`` and
 ``gripper/base_link.STL``, Romeo's ``visual/`` and ``collision/LAnkleRoll.dae``) stay two files.
 A mesh in a format MuJoCo does not read (COLLADA ``.dae``, ``.ply``, ``.glb``, ..., an
 ASCII STL) is converted to a binary STL by trimesh (COLLADA through pycollada): every
-geometry of the file's scene, placed by its nodes' transforms, in one mesh. Conversions are
+geometry of the file's scene, placed by its nodes' transforms, in one mesh, a COLLADA file's
+unit and up axis applied (`collada_frame`). Conversions are
 cached by the file's content (`converted_mesh`), so a robot's meshes are converted once per
 machine.
 """
@@ -15,19 +16,25 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import re
 import shutil
 import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
+import numpy as np
+import numpy.typing as npt
+
 from jumpgen.errors import RobotSpecError
 
 logger = logging.getLogger(__name__)
 
+FloatArray = npt.NDArray[np.float64]
+
 MUJOCO_MESH_SUFFIXES: tuple[str, ...] = (".stl", ".obj", ".msh")
 """Mesh file suffixes MuJoCo decodes itself (any case); others are converted."""
-MESH_CONVERTER_VERSION = "1"
+MESH_CONVERTER_VERSION = "2"
 """Bumped whenever a conversion changes, so that stale cached meshes are not reused."""
 CONVERTED_SUFFIX = ".stl"
 
@@ -73,6 +80,35 @@ def needs_conversion(path: Path, is_mesh: bool = True) -> bool:
     return suffix not in MUJOCO_MESH_SUFFIXES or (suffix == ".stl" and not _is_binary_stl(path))
 
 
+COLLADA_UP_AXIS = re.compile(rb"<up_axis>\s*([XYZ])_UP\s*</up_axis>")
+COLLADA_UNIT = re.compile(rb"<unit[^>]*\bmeter=\"([^\"]+)\"")
+COLLADA_ASSET_BYTES = 16384
+"""A COLLADA file's ``<asset>`` (up axis, unit) is read from its first this many bytes."""
+_TO_Z_UP: dict[bytes, FloatArray] = {
+    b"X": np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]),  # x up -> z up
+    b"Y": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),  # y up -> z up
+    b"Z": np.eye(3),
+}
+
+
+def collada_frame(path: Path) -> FloatArray:
+    """The 3x3 map of a COLLADA file's vertices to metres, z up (its ``<asset>``).
+
+    trimesh reads the vertices as written; the file's ``<unit meter>`` and ``<up_axis>``
+    (iCub's meshes are ``Y_UP``) are applied here, as ROS' mesh loaders apply them: a
+    ``Y_UP`` mesh is turned +90° about x (its y becomes z).
+    """
+    with path.open("rb") as f:
+        head = f.read(COLLADA_ASSET_BYTES)
+    up = COLLADA_UP_AXIS.search(head)
+    unit = COLLADA_UNIT.search(head)
+    try:
+        scale = float(unit.group(1)) if unit else 1.0
+    except ValueError:
+        scale = 1.0
+    return scale * _TO_Z_UP[up.group(1) if up else b"Y"]
+
+
 def _digest(path: Path) -> str:
     h = hashlib.sha256(MESH_CONVERTER_VERSION.encode())
     h.update(path.read_bytes())
@@ -104,6 +140,10 @@ def converted_mesh(path: Path, cache: Path) -> Path:
         ) from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise RobotSpecError(f"mesh {path}: no triangles to convert (trimesh found none)")
+    if path.suffix.lower() == ".dae":
+        frame = np.eye(4)
+        frame[:3, :3] = collada_frame(path)
+        mesh.apply_transform(frame)
     cache.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=".mesh-", suffix=CONVERTED_SUFFIX, dir=cache)
     os.close(fd)

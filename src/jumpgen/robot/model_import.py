@@ -36,7 +36,7 @@ from jumpgen.robot.packages import is_urdf, resolve_package_url
 from jumpgen.robot.pinocchio_model import pinocchio_joint_names, pinocchio_model
 from jumpgen.robot.urdf import NO_REPAIRS, Repairs, mujoco_extension, read_urdf
 
-CONVERTER_VERSION = "8"
+CONVERTER_VERSION = "9"
 """Bumped whenever the conversion changes, so that stale cached models are not reused."""
 MJCF_NAME = "robot.xml"
 MESH_DIR = "meshes"

@@ -27,6 +27,8 @@ A spec file looks like ``data/wathlete/robot.toml``::
                                           # inertias in both models (default false)
     fix_massless_joints = true            # optional: a URDF joint that moves no mass is
                                           # made fixed in both models (default false)
+    turn_base = true                      # optional: a URDF base frame facing -x turned
+                                          # half a turn in both models (default false)
 
 A maker's model (a URDF, or an MJCF without jumpgen's sites and servos) gives ``[contacts]``
 instead of ``[sites]``: named points in the foot link's frame (any number, each with its
@@ -79,7 +81,9 @@ TOP_TABLES: tuple[str, ...] = ("roles", "sites", "contacts", "stance", "limits",
 TOP_KEYS: tuple[str, ...] = ("name", "mjcf", "urdf", "package_roots", "config", *TOP_TABLES)
 """The top-level keys and tables of a spec file; anything else is rejected."""
 LIMIT_KEYS: tuple[str, ...] = ("velocity_rad_s", "torque_nm", "range_rad")
-MODEL_KEYS: tuple[str, ...] = ("mass_scale", "balance_inertia", "fix_massless_joints")
+REPAIR_KEYS: tuple[str, ...] = ("balance_inertia", "fix_massless_joints", "turn_base")
+"""The ``[model]`` switches of `jumpgen.robot.urdf.Repairs` (true or false)."""
+MODEL_KEYS: tuple[str, ...] = ("mass_scale", *REPAIR_KEYS)
 MASS_SCALE_BOUNDS: tuple[float, float] = (0.5, 2.0)
 """The bounds of ``[model] mass_scale`` (a variant of the robot, not another robot)."""
 SIDES: tuple[str, ...] = ("left", "right")
@@ -452,7 +456,7 @@ def _repairs(path: Path, data: Mapping[str, Any]) -> Repairs:
     """The ``[model]`` repair switches (each false without it)."""
     model = _model_table(path, data)
     values = {}
-    for key in ("balance_inertia", "fix_massless_joints"):
+    for key in REPAIR_KEYS:
         value = model.get(key, False)
         if not isinstance(value, bool):
             raise _fail(path, f"model.{key} = {value!r} must be true or false")

@@ -21,8 +21,10 @@ from jumpgen.robot.model import BASE_NQ, Robot
 from jumpgen.robot.roles import apply_roles
 from jumpgen.robot.spec import ROLES, SIDES
 
-FLAT_TOL_M = 1e-6
-"""Soles count as flat when their contact points differ in height by at most this [m]."""
+FLAT_TOL_M = 1e-5
+"""Soles count as flat when their contact points differ in height by at most this [m] (iCub's
+legs are mirror images to 3.2 µm: its right sole, with the ankle solved for the left, is
+3.2 µm out of level)."""
 HIP_SEARCH_RAD = 1.5
 """The balanced hip is searched within the hip's range and ``|hip| <=`` this [rad]."""
 
@@ -136,7 +138,7 @@ def solved_stance(robot: Robot) -> Robot:
     """`robot` with the stance the spec asks for solved, and its soles checked flat.
 
     Raises:
-        RobotSpecError: A solve has no solution, or the soles are not flat (1 µm).
+        RobotSpecError: A solve has no solution, or the soles are not flat (10 µm).
     """
     spec = robot.spec
     if spec.stance_balanced_hip:
@@ -145,6 +147,13 @@ def solved_stance(robot: Robot) -> Robot:
         robot = with_stance(robot, ankle=flat_ankle_rad(robot))
     for side, name in enumerate(SIDES):
         tilt = sole_tilt_m(robot, robot.spec.stance["ankle"], side)
+        if abs(tilt) > FLAT_TOL_M and spec.stance_flat_ankle:
+            raise RobotSpecError(
+                f"robot spec {spec.spec_path}: with the ankle solved for the left foot's flat "
+                f"sole, the {name} foot's tiptoe points are {tilt * 1e3:+.4f} mm above its "
+                f"raised points (allowed {FLAT_TOL_M * 1e3:g} mm): the two feet are not "
+                "mirror images at the stance (their links' frames or the contact points)"
+            )
         if abs(tilt) > FLAT_TOL_M:
             raise RobotSpecError(
                 f"robot spec {spec.spec_path}: in the stance the {name} foot's tiptoe points "

@@ -9,6 +9,7 @@ alike:
   joint's ``<limit>`` and ``<mimic>``, as on Talos' fingertips, mean nothing to either);
 * a physically invalid inertia is refused, or repaired on request (`jumpgen.robot.inertia`);
 * a joint that moves no mass (MuJoCo cannot simulate it) is refused, or made fixed on request;
+* on request, a base frame that faces −x is turned half a turn under a new root link;
 * the URDF's own ``<mujoco>`` extension (e.g. ``<compiler balanceinertia="true"/>``) is kept,
   and jumpgen's compiler settings are merged into it (`mujoco_extension`).
 """
@@ -25,6 +26,8 @@ from jumpgen.robot.inertia import InertiaProblem, check_inertias
 
 MOVING_JOINT_TYPES: tuple[str, ...] = ("revolute", "continuous", "prismatic")
 """URDF joint types that move (a ``fixed`` or ``floating`` joint's ``<limit>`` is ignored)."""
+TURNED_BASE = "jumpgen_base"
+"""The root link `Repairs.turn_base` adds (the free base of both models)."""
 CONTINUOUS_PLACEHOLDER_RAD = math.pi
 """The range a ``continuous`` joint is given in Pinocchio's model only so that it is one
 revolute coordinate (not cos/sin); jumpgen replaces it by the spec's range or none."""
@@ -38,10 +41,14 @@ class Repairs:
         balance_inertia: Replace physically invalid inertias by their isotropic mean
             (`jumpgen.robot.inertia`).
         fix_massless_joints: Make a joint that moves no mass fixed (`massless_joints`).
+        turn_base: Put the maker's root link half a turn about z under a new massless root
+            link `TURNED_BASE` (a model whose base frame faces −x, iCub's ``root_link``):
+            jumpgen plans with the robot facing +x, its left at +y.
     """
 
     balance_inertia: bool = False
     fix_massless_joints: bool = False
+    turn_base: bool = False
 
 
 NO_REPAIRS = Repairs()
@@ -169,6 +176,21 @@ def _fix_massless(root: ET.Element, urdf: Path, fix: bool) -> tuple[str, ...]:
     return tuple(found)
 
 
+def _turn_base(root: ET.Element, urdf: Path) -> None:
+    """Add `TURNED_BASE` holding the maker's root link half a turn about z (fixed joint)."""
+    children = {c.get("link") for j in root.findall("joint") if (c := j.find("child")) is not None}
+    tops = [
+        link.get("name", "") for link in root.findall("link") if link.get("name") not in children
+    ]
+    if len(tops) != 1:
+        raise RobotSpecError(f"URDF {urdf}: {len(tops)} root links ({', '.join(tops)}); one needed")
+    ET.SubElement(root, "link", name=TURNED_BASE)
+    joint = ET.SubElement(root, "joint", name=f"{TURNED_BASE}_turn", type="fixed")
+    ET.SubElement(joint, "parent", link=TURNED_BASE)
+    ET.SubElement(joint, "child", link=tops[0])
+    ET.SubElement(joint, "origin", xyz="0 0 0", rpy=f"0 0 {math.pi!r}")
+
+
 def read_urdf(urdf: Path, repairs: Repairs = NO_REPAIRS) -> UrdfTree:
     """Parse and check a maker's URDF into the tree both models read.
 
@@ -190,6 +212,8 @@ def read_urdf(urdf: Path, repairs: Repairs = NO_REPAIRS) -> UrdfTree:
     check_urdf_limits(root, urdf)
     _drop_mimics(root)
     fixed = _fix_massless(root, urdf, repairs.fix_massless_joints)
+    if repairs.turn_base:
+        _turn_base(root, urdf)
     requested = urdf_balance_requested(root)
     repaired = check_inertias(root, urdf, repairs.balance_inertia or requested)
     return UrdfTree(root, repaired, requested, fixed)
