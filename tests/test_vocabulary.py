@@ -38,6 +38,7 @@ def test_the_written_strings_are_todays() -> None:
         "clearance",
         "range",
         "velocity",
+        "tilt",
     )
     assert GRAVITY_M_S2 == 9.81
 
@@ -62,6 +63,7 @@ def test_every_kind_has_its_unit() -> None:
         "clearance": "m",
         "range": "rad",
         "velocity": "rad/s",
+        "tilt": "rad",
     }
 
 

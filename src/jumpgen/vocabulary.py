@@ -91,7 +91,8 @@ class ViolationKind(StrEnum):
     support; ``friction``: a contact wrench error; ``torque``: a joint torque beyond its limit;
     ``flight_power``: a joint's flight power above its ground-phase peak; ``clearance``: a
     foot contact point below its take-off height in flight; ``range``: a joint outside its
-    range; ``velocity``: a joint rate beyond its velocity limit.
+    range; ``velocity``: a joint rate beyond its velocity limit; ``tilt``: the trunk tilted
+    from the vertical beyond the simulation's fall bound (`jumpgen.robot.trunk`).
     """
 
     PULL = "pull"
@@ -102,6 +103,7 @@ class ViolationKind(StrEnum):
     CLEARANCE = "clearance"
     RANGE = "range"
     VELOCITY = "velocity"
+    TILT = "tilt"
 
     @property
     def unit(self) -> str:
@@ -119,6 +121,7 @@ VIOLATION_UNITS: Mapping[ViolationKind, str] = MappingProxyType(
         ViolationKind.CLEARANCE: "m",
         ViolationKind.RANGE: "rad",
         ViolationKind.VELOCITY: "rad/s",
+        ViolationKind.TILT: "rad",
     }
 )
 """The unit of each violation kind's ``worst`` and ``limit`` (plan.json ``dynamics``)."""

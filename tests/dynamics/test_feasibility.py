@@ -9,7 +9,12 @@ import pytest
 
 from jumpgen.config.params import FeasibilityParams
 from jumpgen.dynamics.contact_dynamics import PlannedDynamics
-from jumpgen.dynamics.feasibility import check_dynamics, cop_outside_m
+from jumpgen.dynamics.feasibility import (
+    TrunkTiltBound,
+    check_dynamics,
+    cop_outside_m,
+    tilt_violation,
+)
 from jumpgen.experiments.pipeline import PlannedJump
 from jumpgen.robot import Robot
 from jumpgen.vocabulary import ViolationKind
@@ -236,3 +241,18 @@ def test_a_vertical_force_of_rounding_size_is_no_pull(fz_n: float, pulls: bool) 
     dyn = _dynamics(np.full(N, 0.04), fz, np.ones(N, bool), np.zeros((N, 1)))
     report = check_dynamics(dyn, ("a",), np.array([1.0]), FeasibilityParams())
     assert any(v.kind is ViolationKind.PULL for v in report.violations) is pulls
+
+
+def test_a_trunk_tilted_beyond_the_fall_bound_is_a_tilt_violation() -> None:
+    """Found where the tilt exceeds the bound, its worst value and the bound as the limit."""
+    dyn = _dynamics(np.full(N, 0.04), np.full(N, 600.0), np.ones(N, bool), np.zeros((N, 1)))
+    tilt = np.linspace(0.5, 1.2, N)  # 0.5 + 0.7 k / 99: beyond 1.0 from k = 71
+    bound = TrunkTiltBound(tilt, 1.0)
+    feas = check_dynamics(dyn, ("knee",), np.array([100.0]), FeasibilityParams(), tilt=bound)
+    (v,) = feas.violations
+    assert v.kind is ViolationKind.TILT and v.where == "trunk"
+    assert v.time_s == pytest.approx(T[71])
+    assert v.duration_s == pytest.approx(29 * 0.001)
+    assert (v.worst, v.limit) == (pytest.approx(1.2), 1.0)
+    assert tilt_violation(T, TrunkTiltBound(tilt, 1.2)) is None  # at the bound: within
+    assert check_dynamics(dyn, ("knee",), np.array([100.0]), FeasibilityParams()).feasible

@@ -358,6 +358,21 @@ class DynamicParams:
         ge=0,
         le=1e5,
     )
+    tilt_margin_rad: float = param(
+        0.02,
+        "the plan keeps the trunk's tilt from the vertical this far below the simulation's "
+        "fall bound sim.fall_tilt_rad",
+        "rad",
+        ge=0,
+        le=0.5,
+    )
+    tilt_braking_rad_s2: float = param(
+        30.0,
+        "the trunk's tilt must be able to stop before its bound with this deceleration",
+        "rad/s²",
+        gt=0,
+        le=1e4,
+    )
     takeoff_force_n: float = param(
         1.0,
         "take-off: the planned vertical contact forces sum to at most this after the lowest point",

@@ -20,6 +20,10 @@ Every ground sample is checked (`check_dynamics`):
   outside its range, or its rate beyond its velocity limit, by more than
   `LIMIT_TOLERANCE` (the tolerance of the trajectory's residuals,
   `jumpgen.wholebody.violations`), on the ground or in flight.
+* ``tilt`` (given the trunk's tilt per sample, `TrunkTiltBound`): the trunk tilted from the
+  vertical beyond the simulation's fall bound ``sim.fall_tilt_rad`` (the one definition of the
+  tilt, `jumpgen.robot.trunk`), on the ground or in flight: the simulation would call the
+  robot fallen there however well it tracked the plan.
 
 Given the trajectory, the flight part (the samples with no loaded contact after the last
 loaded one; with a planned landing, those up to its touchdown, `PhasePlan.touchdown_s`) is
@@ -87,15 +91,29 @@ class JointLimits:
 
 
 @dataclass(frozen=True)
+class TrunkTiltBound:
+    """The trunk's tilt of a plan and the bound it is checked against.
+
+    Attributes:
+        tilt_rad: Per sample, the trunk's tilt from the vertical
+            (`jumpgen.robot.trunk.trunk_tilts_rad`) [rad], (n,).
+        limit_rad: The simulation's fall bound, ``sim.fall_tilt_rad`` [rad].
+    """
+
+    tilt_rad: FloatArray
+    limit_rad: float
+
+
+@dataclass(frozen=True)
 class DynamicViolation:
     """One way the plan cannot be realised.
 
     Attributes:
         kind: ``pull``, ``cop``, ``friction``, ``torque``, ``flight_power``, ``clearance``,
-            ``range`` or ``velocity`` (its unit, of ``worst`` and ``limit``:
+            ``range``, ``velocity`` or ``tilt`` (its unit, of ``worst`` and ``limit``:
             `ViolationKind.unit`).
         where: The joint (torque, flight_power, range, velocity), the contact point
-            (clearance) or ``contacts``.
+            (clearance), ``contacts`` or ``trunk`` (tilt).
         time_s: First time it happens [s].
         duration_s: Total time it happens [s].
         worst: The worst value: the most negative vertical force, required or at a point [N]
@@ -103,10 +121,11 @@ class DynamicViolation:
             [m] (cop), the largest wrench error or pyramid excess [N] (friction), the largest
             |torque| [N·m] (torque), the largest flight power [W] (flight_power), the deepest
             point below the take-off height [m] (clearance, negative), the farthest angle
-            outside the range [rad] (range), the largest |rate| [rad/s] (velocity).
+            outside the range [rad] (range), the largest |rate| [rad/s] (velocity), the
+            largest trunk tilt [rad] (tilt).
         limit: What was allowed (0 N, the margin [m], the tolerance [N], the torque limit,
             the ground-phase peak power [W], 0 m, the range end crossed [rad], the velocity
-            limit [rad/s]).
+            limit [rad/s], the fall bound [rad]).
     """
 
     kind: ViolationKind
@@ -330,6 +349,12 @@ def limit_violations(
     return found
 
 
+def tilt_violation(t: FloatArray, bound: TrunkTiltBound) -> DynamicViolation | None:
+    """The trunk's ``tilt`` violation: tilted beyond the fall bound (None within it)."""
+    beyond = bound.tilt_rad > bound.limit_rad
+    return _violation(ViolationKind.TILT, "trunk", t, beyond, bound.tilt_rad, bound.limit_rad)
+
+
 def check_dynamics(
     dyn: PlannedDynamics,
     joint_names: tuple[str, ...],
@@ -338,6 +363,7 @@ def check_dynamics(
     trajectory: JointTrajectory | None = None,
     joint_groups: Sequence[tuple[str, ...]] = (),
     joint_limits: JointLimits | None = None,
+    tilt: TrunkTiltBound | None = None,
 ) -> DynamicFeasibility:
     """Check the inverse dynamics of a plan against the floor and the joints' torque limits.
 
@@ -352,6 +378,7 @@ def check_dynamics(
             (each role's left and right joints, `Robot.role_joint_names`).
         joint_limits: The joints' range and velocity limits; given with ``trajectory``, the
             whole trajectory is checked against them (``range``, ``velocity``).
+        tilt: The trunk's tilt per sample and the fall bound; given, checked (``tilt``).
 
     Returns:
         The violations, the largest torque ratio and the smallest flat-foot CoP margin.
@@ -398,6 +425,8 @@ def check_dynamics(
         found.extend(_flight_violations(dyn, joint_names, trajectory, joint_groups))
         if joint_limits is not None:
             found.extend(limit_violations(t, trajectory, joint_names, joint_limits))
+    if tilt is not None:
+        found.append(tilt_violation(t, tilt))
     raised_down = ground & dyn.loaded[:, dyn.raised_points].any(axis=1)
     flat_margin = params.cop_margin_m - outside[raised_down] if raised_down.any() else np.array([])
     return DynamicFeasibility(

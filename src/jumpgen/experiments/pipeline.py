@@ -15,12 +15,18 @@ from jumpgen.dynamics.contact_dynamics import (
     plan_dynamics,
     planned_contacts,
 )
-from jumpgen.dynamics.feasibility import DynamicFeasibility, JointLimits, check_dynamics
+from jumpgen.dynamics.feasibility import (
+    DynamicFeasibility,
+    JointLimits,
+    TrunkTiltBound,
+    check_dynamics,
+)
 from jumpgen.planning.body import PlanningBody
 from jumpgen.planning.phase_plan import Pause
 from jumpgen.planning.references import References, plan_references
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
+from jumpgen.robot.trunk import trunk_tilts_rad
 from jumpgen.wholebody.body_model import planning_body
 from jumpgen.wholebody.resolution import resolve_wholebody
 from jumpgen.wholebody.trajectory import PLAN_FORCES_KEY, JointTrajectory
@@ -59,7 +65,8 @@ def planned_dynamics(
     A point carries load where the phase plan closes it and it is on the floor
     (`contact_schedule`); a plan that carries its own contact forces (the dynamic resolution,
     ``extras["contact_forces_world_n"]``) is checked with those, the kinematic one with the
-    split of its wrench (`plan_dynamics`).
+    split of its wrench (`plan_dynamics`). The trunk's tilt is checked against the
+    simulation's fall bound ``sim.fall_tilt_rad``.
     """
     closed = planned_contacts(robot, traj.t, traj.phase, traj.phase_plan)
     loaded = contact_schedule(robot, traj.q, closed, cfg.foot.heel_contact_tolerance_m)
@@ -74,6 +81,7 @@ def planned_dynamics(
         traj,
         tuple(robot.role_joint_names.values()),
         JointLimits(robot.joint_ranges_rad, robot.velocity_limits_rad_s),
+        TrunkTiltBound(trunk_tilts_rad(robot, traj.q), cfg.sim.fall_tilt_rad),
     )
     return dyn, feasibility
 

@@ -84,6 +84,10 @@ VIOLATION_WORDING: dict[ViolationKind, ViolationWording] = {
     ViolationKind.VELOCITY: ViolationWording(
         "{where}rate {worst} > {limit}", "the joint's velocity limit"
     ),
+    ViolationKind.TILT: ViolationWording(
+        "{where}tilt from the vertical {worst} > {limit}",
+        "the simulation's fall bound on the trunk tilt (sim.fall_tilt_rad)",
+    ),
 }
 """Each kind of `jumpgen.dynamics.feasibility.DynamicViolation`: its wording."""
 _UNKNOWN = ViolationWording("{where}{kind}: worst {worst}, allowed {limit}", "allowed")

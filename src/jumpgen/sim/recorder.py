@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from jumpgen.robot.trunk import tilt_from_vertical_rad
 from jumpgen.sim.contacts import ContactLog
 from jumpgen.sim.events import SampleBatch
 from jumpgen.sim.setup import SimModel
@@ -112,7 +113,7 @@ class Recorder:
         """The status rules' inputs of samples ``start .. stop - 1``, vectorised."""
         sl = slice(start, stop)
         normal, other = self.contacts.summary(start, stop)
-        tilt = np.arccos(np.clip(self.trunk_xmat[sl, 8], -1.0, 1.0))
+        tilt = tilt_from_vertical_rad(self.trunk_xmat[sl, 8])
         return SampleBatch(
             start=start,
             t=self.t[sl],

@@ -18,6 +18,7 @@ import numpy.typing as npt
 from jumpgen.config.params import SimParams
 from jumpgen.errors import SimulationError
 from jumpgen.robot import FootModel, Robot
+from jumpgen.robot.trunk import trunk_body_id
 from jumpgen.vocabulary import Role
 
 logger = logging.getLogger(__name__)
@@ -224,10 +225,7 @@ def build_sim_model(robot: Robot, params: SimParams, sampled_damping: bool = Fal
         role: (act_of_joint[pair.left], act_of_joint[pair.right])
         for role, pair in robot.spec.roles.items()
     }
-    # the trunk tilt: the body the trunk pitch joint moves, or the base itself on a robot
-    # without one (its torso is rigid with the pelvis)
-    trunk = robot.spec.roles.get("trunk")
-    trunk_body = int(model.jnt_bodyid[0 if trunk is None else model.joint(trunk.left).id])
+    trunk_body = trunk_body_id(model, robot.spec)  # the trunk tilt's body (jumpgen.robot.trunk)
     sampled = _sampled_actuators(model, roles, kv) if sampled_damping else np.zeros(model.nu, bool)
     apply_servo_gains(model, kp, kv, sampled)
     return SimModel(

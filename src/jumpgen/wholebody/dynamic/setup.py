@@ -11,6 +11,7 @@ import pinocchio as pin
 from jumpgen.config import JumpgenConfig
 from jumpgen.robot import ROLES, Robot
 from jumpgen.robot.model import BASE_NQ, BASE_NV
+from jumpgen.robot.trunk import trunk_frame_id
 from jumpgen.vocabulary import GRAVITY_M_S2
 from jumpgen.wholebody.dynamic.constraints import (
     CentreOfPressure,
@@ -21,6 +22,7 @@ from jumpgen.wholebody.dynamic.constraints import (
     FrictionPyramid,
     JointBraking,
     TorqueLimit,
+    TrunkTilt,
 )
 from jumpgen.wholebody.dynamic.constraints.joint_braking import BrakingOfContacts
 from jumpgen.wholebody.dynamic.constraints.soft_contact import (
@@ -67,6 +69,7 @@ class DynamicSetup:
         clearance: The flight's foot clearance (its heights set at take-off).
         torque: The torque limits.
         braking: The joint velocity and range bounds.
+        tilt: The trunk's tilt below the simulation's fall bound (in the braking tier).
         com: The COM task.
         momentum: The L_y task.
         arm: The arm swing task (both arms' shoulder and elbow joints).
@@ -105,6 +108,7 @@ class DynamicSetup:
     clearance: FlightClearance
     torque: TorqueLimit
     braking: JointBraking
+    tilt: TrunkTilt
     com: ComAccelerationTask
     momentum: MomentumRateTask
     arm: JointTask
@@ -351,6 +355,12 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             own_braking,
             dt,
             ground_braking(robot, cfg, q0, own_braking, raised),
+        ),
+        tilt=TrunkTilt(
+            trunk_frame_id(robot),
+            cfg.sim.fall_tilt_rad - dyn.tilt_margin_rad,
+            dyn.tilt_braking_rad_s2,
+            dt,
         ),
         com=ComAccelerationTask(dyn.com_weight, dyn.com_frequency_rad_s),
         momentum=MomentumRateTask(max(dyn.momentum_weight, 1e-12), dyn.momentum_gain_1_s),

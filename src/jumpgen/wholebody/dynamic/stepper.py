@@ -56,7 +56,8 @@ FLIGHT_POWER_SHARE = 0.98
 ACTIVE_TOL = 1e-6
 #: A soft point held down nears the floor's margin at most at its distance over this [s].
 HELD_APPROACH_S = 0.005
-#: Inequality tiers of a ground step (contacts, torque, braking): all held, the step is met.
+#: Inequality tiers of a ground step (contacts, torque, braking) that must hold for the step
+#: to be met; the trunk's tilt (`TrunkTilt`) follows them as the last tier of every step.
 TIERS_GROUND = 3
 
 
@@ -80,7 +81,8 @@ class DynamicRun:
         closed: (n, n_points) which points were closed.
         contact_drift: Largest displacement of a closed point from where it closed [m], (n,).
         limit_active: (n,) whether a torque or braking row was active.
-        tiers_kept: (n,) how many constraint tiers held (all: 3 on the ground, 4 in flight).
+        tiers_kept: (n,) how many constraint tiers held (all: 4 on the ground, 5 in flight,
+            the trunk's tilt the last).
         equality_residual: (n,) largest error of the hard equalities.
         takeoff_index: Index of the first flight step.
         touchdown_index: Index of the first landing step (-1: the plan ends in flight).
@@ -369,19 +371,21 @@ class DynamicStepper:
         eq = Equality.stack(hard, terms.layout.n_x)
         torque = s.torque.compute_qp_inequalities(terms)
         braking = s.braking.compute_qp_inequalities(terms)
+        tilt = s.tilt.compute_qp_inequalities(terms)  # the last tier: the first to give way
         if flight:
             tiers = [
                 torque,
                 braking,
                 s.flight_power.compute_qp_inequalities(terms),
                 s.clearance.compute_qp_inequalities(terms),
+                tilt,
             ]
         elif landing:  # every point closed until the end: no transition, nothing held down
             landed = (
                 s.friction.compute_qp_inequalities(terms),
                 s.cop.compute_qp_inequalities(terms, 1.0, self._touching(terms)),
             )
-            tiers = [_stacked(landed), torque, braking]
+            tiers = [_stacked(landed), torque, braking, tilt]
         else:
             t_k = k * self._dt
             share = 1.0
@@ -394,7 +398,7 @@ class DynamicStepper:
                 self.transition.compute_qp_inequalities(terms, t_k),
                 self._held_down(terms, t_k),
             )
-            tiers = [_stacked(contact), torque, braking]
+            tiers = [_stacked(contact), torque, braking, tilt]
         reg = self._regularisation.get(len(closed))
         if reg is None:
             reg = self._regularisation[len(closed)] = s.regularisation(len(closed))
@@ -622,7 +626,7 @@ def integrate(
         if closed and k * dt >= plan.t_lowest:
             point_fz = step.x[step.terms.layout.forces][2::3]
             f_z = float(np.sum(point_fz))
-            held = step.tiers == TIERS_GROUND
+            held = step.tiers >= TIERS_GROUND  # the tilt giving way alone is no take-off
             one_foot = stepper.foot_off(closed, point_fz, cfg.dynamic.takeoff_force_n)
             if f_z <= cfg.dynamic.takeoff_force_n or not held or one_foot:  # take off here
                 takeoff = k

@@ -6,7 +6,8 @@ zero before it opens), `centre_of_pressure` (the heel-toe margin), `friction`
 (unilateral forces in the linearised pyramid), `torque_limit`, `flight_power` (no joint above
 its ground peak in flight), `flight_clearance` (no foot below its take-off height while the
 COM is above its own), `joint_braking` (velocity and range kept by accelerations that can
-still brake in time). An equality is an `Equality`; an inequality is the `Constraint` of
+still brake in time), `trunk_tilt` (the trunk's tilt kept below the simulation's fall bound
+the same way). An equality is an `Equality`; an inequality is the `Constraint` of
 `jumpgen.wholebody.limits`, over the dynamic step's unknowns ``x = [q̈, f]``.
 """
 
@@ -20,6 +21,7 @@ from jumpgen.wholebody.dynamic.constraints.flight_power import FlightPower
 from jumpgen.wholebody.dynamic.constraints.friction import FrictionPyramid
 from jumpgen.wholebody.dynamic.constraints.joint_braking import JointBraking
 from jumpgen.wholebody.dynamic.constraints.torque_limit import TorqueLimit
+from jumpgen.wholebody.dynamic.constraints.trunk_tilt import TrunkTilt
 
 __all__ = [
     "CentreOfPressure",
@@ -32,4 +34,5 @@ __all__ = [
     "FrictionPyramid",
     "JointBraking",
     "TorqueLimit",
+    "TrunkTilt",
 ]
