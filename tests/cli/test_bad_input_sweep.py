@@ -24,6 +24,7 @@ from jumpgen.experiments.sweep import local_cores
 from jumpgen.results.sweep_table import SWEEP_JSON, SWEEP_PARQUET, write_sweep_table
 
 STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'
+LANDING_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n"sim.landing" = ["controlled"]\n'
 PROBLEM = """scenario = "arm-swing"
 [parameters]
 "arm.top_time_s" = [0.45, 0.75]
@@ -160,6 +161,58 @@ CASES = [
         write(
             "s.toml",
             '[grid]\n"slip.stiffness_n_per_m" = [4000.0]\n[grid.slip]\nstiffness_n_per_m = [5e3]\n',
+        ),
+    ),
+    # landing caps (a study's [caps], an optimise problem's): field, value, what is allowed
+    Case(
+        "study-cap-unknown",
+        "sweep s.toml --out o",
+        "unknown caps ['max_landing_force']; known: must_land, max_landing_force_bw,",
+        write("s.toml", LANDING_STUDY + "[caps]\nmax_landing_force = 8.0\n"),
+    ),
+    Case(
+        "study-cap-negative",
+        "sweep s.toml --out o",
+        "caps.max_landing_force_bw = -1.0: allowed: a number > 0 and at most 1000 [BW]",
+        write("s.toml", LANDING_STUDY + "[caps]\nmax_landing_force_bw = -1.0\n"),
+    ),
+    Case(
+        "study-cap-power-too-big",
+        "sweep s.toml --out o",
+        "caps.max_landing_joint_power_w = 1000000.0: allowed: a number > 0 and at most 100000 [W]",
+        write("s.toml", LANDING_STUDY + "[caps]\nmax_landing_joint_power_w = 1e6\n"),
+    ),
+    Case(
+        "study-cap-torque-share-text",
+        "sweep s.toml --out o",
+        "caps.max_landing_torque_share = '1': allowed: a number > 0 and at most 10 [-]",
+        write("s.toml", LANDING_STUDY + '[caps]\nmax_landing_torque_share = "1"\n'),
+    ),
+    Case(
+        "study-must-land-not-a-flag",
+        "sweep s.toml --out o",
+        "caps.must_land = 1: allowed: true or false",
+        write("s.toml", LANDING_STUDY + "[caps]\nmust_land = 1\n"),
+    ),
+    Case(
+        "study-cap-without-a-landing",
+        "sweep s.toml --out o",
+        "bound the landing, but point {'slip.stiffness_n_per_m': 5000.0} simulates none "
+        "(sim.landing = 'none'): allowed: sim.landing = \"controlled\"",
+        write("s.toml", STUDY + "[caps]\nmust_land = true\n"),
+    ),
+    Case(
+        "optimise-cap-without-a-landing",
+        "optimise p.toml --out o",
+        "bound the landing, but the configuration simulates none (sim.landing = 'none')",
+        _problem("[caps.peak_power_w]", "[caps]\nmax_landing_force_bw = 8.0\n[caps.peak_power_w]"),
+    ),
+    Case(
+        "optimise-cap-zero",
+        "optimise p.toml --out o",
+        "caps.max_landing_torque_share = 0: allowed: a number > 0 and at most 10 [-]",
+        _problem(
+            "[caps.peak_power_w]", "[caps]\nmax_landing_torque_share = 0\n[caps.peak_power_w]"
         ),
     ),
     # cluster options, one check for both commands

@@ -25,7 +25,12 @@ from jumpgen.report.sweep_figures import (
     sweep_figure,
     write_sweep_report,
 )
-from jumpgen.results.sweep_table import SWEEP_JSON, SWEEP_PARQUET, write_sweep_table
+from jumpgen.results.sweep_table import (
+    SWEEP_JSON,
+    SWEEP_PARQUET,
+    read_sweep_table,
+    write_sweep_table,
+)
 
 HEIGHT = {"no_swing": 0.10, "add_swing": 0.12, "arm_swing": 0.30}
 
@@ -139,3 +144,32 @@ def test_text_in_a_numeric_column_is_one_line(tmp_path: Path) -> None:
     with pytest.raises(ResultsError, match=r"jump_height_m = 'oops': allowed: a number") as err:
         write_sweep_report(folder)
     assert "\n" not in str(err.value) and not (folder / "figures").exists()
+
+
+def _marks(fig: Figure) -> list[tuple[str, list[float], list[float]]]:
+    """The height panel's marks: (marker, x, y) of each line drawn without a line style."""
+    return [
+        (str(ln.get_marker()), list(ln.get_xdata()), list(ln.get_ydata()))
+        for ln in fig.axes[0].get_lines()
+        if ln.get_linestyle() == "None"
+    ]
+
+
+def test_runs_that_did_not_land_or_broke_a_cap_are_marked(tmp_path: Path) -> None:
+    """With landings simulated, each run not landed is circled, each over a cap crossed."""
+    landed = {"status": "landed", "landing.touchdown_time_s": 2.1, "landing_caps_met": True}
+    folder = _folder(tmp_path, ["arm_swing"], edit=landed)
+    rows = read_sweep_table(folder / SWEEP_PARQUET)
+    rows[1].update(status="fell", landing_caps_met=False, landing_caps_broken="must_land: ...")
+    write_sweep_table(folder / SWEEP_PARQUET, rows, ["slip.stiffness_n_per_m"])
+    fig = sweep_figure(load_sweep(folder), "slip.stiffness_n_per_m")
+    assert _marks(fig) == [("o", [8000.0], [0.6]), ("x", [8000.0], [0.6])]  # fell after a jump
+    assert _legend(fig) == ["Arm Swing", "not landed", "over a landing cap"]
+    page = (write_sweep_report(folder)[-1]).read_text(encoding="utf-8")
+    assert "landing_caps_broken" in page and "must_land: ..." in page
+
+
+def test_without_landings_nothing_is_marked(tmp_path: Path) -> None:
+    fig = sweep_figure(load_sweep(_folder(tmp_path, ["arm_swing"])), "slip.stiffness_n_per_m")
+    assert _marks(fig) == []
+    assert _legend(fig) == ["Arm Swing"]

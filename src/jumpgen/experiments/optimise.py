@@ -9,6 +9,8 @@ on the simulated ground-phase peak power per role, and the optimiser's settings:
     [parameters]                      # config key = [lower, upper], units of `jumpgen config`
     "arm.top_time_s" = [0.45, 0.75]
     "slip.stroke_amplitude_m" = [0.04, 0.08]
+    [caps]                            # optional landing caps (jumpgen.experiments.landing_caps)
+    max_landing_force_bw = 12.0
     [caps.peak_power_w]               # per role [W], the simulated ground-phase peak
     knee = 400.0
     [optimiser]                       # scipy.optimize.differential_evolution
@@ -17,8 +19,10 @@ on the simulated ground-phase peak power per role, and the optimiser's settings:
     seed = 0
 
 Every candidate is one plan and simulation (no calibration: the caps take its place). Its
-objective is minus the jump height; a candidate that breaks a cap, fails the plan's checks,
-does not jump or fails is worse than every valid one (1 plus how far it is off). Candidates
+objective is minus the jump height; a candidate that breaks a cap (a power cap or a landing
+cap), fails the plan's checks, does not complete its jump (`SimResult.reached_apex`) or fails
+is worse than every valid one (1 plus how far it is off). The landing caps need a simulated
+landing (``sim.landing = "controlled"`` in the problem's config). Candidates
 are evaluated on the Dask cluster of `jumpgen.experiments.sweep.dask_client`, a generation
 at a time (``updating="deferred"``), so the search is the same on one worker or many.
 """
@@ -46,8 +50,10 @@ from jumpgen.config import (
 from jumpgen.config.io import check_value
 from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, JumpgenError, StudyError
+from jumpgen.experiments.landing_caps import CAP_KEYS, LandingCaps, parse_landing_caps
 from jumpgen.experiments.scenario_run import run_scenario
 from jumpgen.planning.scenarios import Scenario, parse_scenario
+from jumpgen.results.sweep_table import CAPS_MET, flatten
 from jumpgen.robot import ROLES, Robot, load_robot
 from jumpgen.vocabulary import ViolationKind, violation_kind
 
@@ -85,6 +91,7 @@ class OptimiseProblem:
         optimiser: ``maxiter``, ``popsize``, ``seed``, ``tol``.
         robot: Robot spec path, or None for the built-in robot.
         text: The file's text.
+        landing_caps: The caps on the simulated landing (none by default).
     """
 
     name: str
@@ -98,6 +105,7 @@ class OptimiseProblem:
     optimiser: Mapping[str, Any]
     robot: str | None
     text: str
+    landing_caps: LandingCaps = field(default_factory=LandingCaps)
 
     def config_at(self, x: Sequence[float]) -> JumpgenConfig:
         """The configuration of a candidate."""
@@ -124,8 +132,24 @@ def _bounds(path: Path, table: Any) -> dict[str, tuple[float, float]]:
     return out
 
 
+def _landing_caps(path: Path, data: Mapping[str, Any], base: JumpgenConfig) -> LandingCaps:
+    """The ``[caps]`` table's landing caps; they need the base config to simulate a landing."""
+    caps = parse_landing_caps(
+        data.get("caps", {}), lambda msg: _fail(path, msg), ignore=("peak_power_w",)
+    )
+    if caps.any and base.sim.landing != "controlled":
+        raise _fail(
+            path,
+            f"caps {caps.to_dict()} bound the landing, but the configuration simulates none "
+            f'(sim.landing = {base.sim.landing!r}): allowed: sim.landing = "controlled" (in '
+            "the problem's config)",
+        )
+    return caps
+
+
 def _caps(path: Path, data: Mapping[str, Any]) -> dict[str, float]:
-    caps = data.get("caps", {}).get("peak_power_w", {})
+    table = data.get("caps", {})
+    caps = table.get("peak_power_w", {}) if isinstance(table, dict) else {}
     if not isinstance(caps, dict):
         raise _fail(path, "caps.peak_power_w must be a table { role = watts }")
     out = {}
@@ -219,6 +243,7 @@ def load_problem(path: str | Path) -> OptimiseProblem:
         optimiser=_optimiser(p, data),
         robot=None if robot is None else str((p.parent / robot).resolve()),
         text=text,
+        landing_caps=_landing_caps(p, data, base_cfg),
     )
     budget = evaluation_budget(problem.optimiser, len(problem.keys))
     if budget > MAX_EVALUATIONS:
@@ -247,7 +272,9 @@ class Evaluation:
         status: The simulation status, or ``failed``.
         reason: Why the candidate is invalid ("" when valid).
         broken: What it broke, one short name each: ``knee cap``, ``plan torque check``,
-            ``fell`` (the simulation's status), ``no plan`` (empty when valid).
+            a landing cap's key (``max_landing_force_bw``, ``must_land``), ``fell`` (the
+            simulation's status, when the jump did not complete), ``no plan`` (empty when
+            valid).
     """
 
     objective: float
@@ -273,15 +300,20 @@ def evaluate(problem: OptimiseProblem, robot: Robot, x: Sequence[float]) -> Eval
     kinds = sorted({v.kind for v in feas.violations if v.kind in problem.plan_checks})
     if kinds:
         reasons.append(f"plan fails its {', '.join(kinds)} check(s)")
-    if not sim.jumped:
+    jumped = sim.reached_apex  # with a simulated landing: whatever the landing did after
+    if not jumped:
         reasons.append(f"{sim.status.value}: {sim.reason}")
+    landing = flatten({"landing": None if sim.landing is None else sim.landing.to_dict()})
+    landing_breaks = problem.landing_caps.breaks(sim.status.value, landing)
+    reasons += [b.text for b in landing_breaks]
     broken = (
         *(f"{r} cap" for r in over),
         *(f"plan {k} check" for k in kinds),
-        *(() if sim.jumped else (sim.status.value,)),
+        *(() if jumped else (sim.status.value,)),
+        *(b.name for b in landing_breaks),
     )
     if reasons:
-        off = sum(over.values()) + (0.0 if sim.jumped else 1.0)
+        off = sum(over.values()) + (0.0 if jumped else 1.0) + sum(b.excess for b in landing_breaks)
         return Evaluation(
             INVALID + off, height, peaks, sim.status.value, "; ".join(reasons), broken
         )
@@ -528,14 +560,16 @@ def write_optimise_files(
     from jumpgen.results.sweep_table import HISTORY_PARQUET, OPTIMISE_JSON, write_sweep_table
 
     h = outcome.history
-    rows = [
+    rows: list[dict[str, Any]] = [
         {
             "evaluation": i,
             "generation": g,
             **dict(zip(problem.keys, x, strict=True)),
             "objective": f,
+            "broken": ", ".join(b),
+            CAPS_MET: not set(b) & set(CAP_KEYS),
         }
-        for i, (x, f, g) in enumerate(zip(h.x, h.objective, h.generation, strict=True))
+        for i, (x, f, g, b) in enumerate(zip(h.x, h.objective, h.generation, h.broken, strict=True))
     ]
     n_valid = sum(r["objective"] < 0 for r in rows)
     write_sweep_table(folder / HISTORY_PARQUET, rows, ())
@@ -549,6 +583,7 @@ def write_optimise_files(
             "keys": list(problem.keys),
             "bounds": [list(b) for b in problem.bounds],
             "caps_peak_power_w": dict(problem.caps_w),
+            "caps_landing": problem.landing_caps.to_dict(),
             "plan_checks": list(problem.plan_checks),
             "optimiser": dict(problem.optimiser),
             "evaluations": len(rows),

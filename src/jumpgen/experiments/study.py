@@ -10,11 +10,15 @@ A study file (``jumpgen sweep STUDY.toml``) looks like ``studies/arm_gain.toml``
     [grid]                            # every combination of these values is one point
     "calibration.knee_power_target_w" = [150.0, 400.0, 800.0]
     "slip.stiffness_n_per_m" = { start = 3000.0, stop = 9000.0, num = 4 }
+    [caps]                            # optional landing caps (jumpgen.experiments.landing_caps)
+    must_land = true
+    max_landing_force_bw = 12.0
 
 Keys and units are those of ``jumpgen config``. Every point's configuration is validated when
 the study is loaded, so a bad value is one line naming the key before any work starts. A study
 names at least one swept key, each key once, and has at most `MAX_POINTS` points (counted
-before any point is built).
+before any point is built). Caps on the landing need a simulated landing at every point
+(``sim.landing = "controlled"``); the table says per row which caps it broke.
 """
 
 from __future__ import annotations
@@ -24,18 +28,19 @@ import itertools
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from jumpgen.config import config_from_dict, config_to_dict, load_config, with_value
 from jumpgen.config.tomlfile import read_toml
 from jumpgen.errors import ConfigError, StudyError
+from jumpgen.experiments.landing_caps import LandingCaps, parse_landing_caps
 from jumpgen.planning.scenarios import Scenario, parse_scenario
 
 BUILTIN = "builtin"
 """The robot name that means the built-in robot."""
-TOP_KEYS = ("name", "scenarios", "calibrate", "robots", "config", "grid")
+TOP_KEYS = ("name", "scenarios", "calibrate", "robots", "config", "grid", "caps")
 RANGE_KEYS = ("start", "stop", "num")
 MAX_POINTS = 10_000
 """Most points a study may have (robots x grid values): checked before any point is built.
@@ -72,6 +77,7 @@ class Study:
         keys: The swept configuration keys, in order.
         points: Every point, in order.
         text: The study file's text (saved with the results).
+        caps: The caps on each run's landing (`LandingCaps`; none by default).
     """
 
     name: str
@@ -81,6 +87,7 @@ class Study:
     keys: tuple[str, ...]
     points: tuple[SweepPoint, ...]
     text: str
+    caps: LandingCaps = field(default_factory=LandingCaps)
 
     @property
     def n_runs(self) -> int:
@@ -203,6 +210,21 @@ def _base_config(path: Path, data: Mapping[str, Any]) -> dict[str, dict[str, Any
         raise _fail(path, f"config = {base!r}: {exc}") from None
 
 
+def _check_caps(path: Path, caps: LandingCaps, points: list[SweepPoint]) -> None:
+    """Landing caps need a simulated landing at every point (else every run is over them)."""
+    if not caps.any:
+        return
+    for point in points:
+        landing = point.config["sim"]["landing"]
+        if landing != "controlled":
+            raise _fail(
+                path,
+                f"caps {caps.to_dict()} bound the landing, but point {dict(point.values)} "
+                f'simulates none (sim.landing = {landing!r}): allowed: sim.landing = "controlled" '
+                "(in the study's config or its grid)",
+            )
+
+
 def load_study(path: str | Path) -> Study:
     """Load and validate a study file; every point's configuration is built and checked.
 
@@ -237,4 +259,6 @@ def load_study(path: str | Path) -> Study:
             except ConfigError as exc:
                 raise _fail(p, f"point {dict(values)}: {exc}") from None
             points.append(SweepPoint(len(points), robot, values, config))
-    return Study(name, p, _scenarios(p, data), calibrate, keys, tuple(points), text)
+    caps = parse_landing_caps(data.get("caps", {}), lambda msg: _fail(p, msg))
+    _check_caps(p, caps, points)
+    return Study(name, p, _scenarios(p, data), calibrate, keys, tuple(points), text, caps)

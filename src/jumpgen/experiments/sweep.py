@@ -43,13 +43,20 @@ from typing import Any
 from jumpgen.config import config_from_dict
 from jumpgen.errors import JumpgenError, OutputDirError, ResultsError, StudyError
 from jumpgen.experiments.calibrate import calibrate
+from jumpgen.experiments.landing_caps import cap_cells
 from jumpgen.experiments.reproduce import versions
 from jumpgen.experiments.run_inputs import input_values, same_inputs, traced_config
 from jumpgen.experiments.scenario_run import run_scenario, scenario_summary, write_scenario
 from jumpgen.experiments.study import BUILTIN, Study, run_id
 from jumpgen.planning.scenarios import parse_scenario
 from jumpgen.results import MARKER, OutputTarget, atomic_dir, write_json
-from jumpgen.results.sweep_table import SWEEP_JSON, SWEEP_PARQUET, flatten, write_sweep_table
+from jumpgen.results.sweep_table import (
+    CAPS_MET,
+    SWEEP_JSON,
+    SWEEP_PARQUET,
+    flatten,
+    write_sweep_table,
+)
 from jumpgen.robot import Robot, load_robot
 
 logger = logging.getLogger(__name__)
@@ -634,6 +641,8 @@ def _write_output(
     study: Study, target: OutputTarget, work: Path, outcome: SweepOutcome, keep_points: bool
 ) -> None:
     table_rows = [{k: v for k, v in r.items() if k not in PRIVATE} for r in outcome.rows]
+    if study.caps.any:  # from each row's metrics now: a resumed sweep may change its caps
+        table_rows = [{**r, **cap_cells(study.caps, r)} for r in table_rows]
     with atomic_dir(target) as tmp:
         write_sweep_table(tmp / SWEEP_PARQUET, table_rows, study.keys)
         (tmp / ROWS_DIR).mkdir()
@@ -656,6 +665,8 @@ def _write_output(
                 "ran": outcome.ran,
                 "shared": outcome.shared,
                 "reused": outcome.reused,
+                "caps": study.caps.to_dict(),
+                "over_caps": sum(not r.get(CAPS_MET, True) for r in table_rows),
                 "workers": outcome.workers,
                 "wall_time_s": outcome.seconds,
                 "run_seconds": {r["run_id"]: r.get(SECONDS) for r in outcome.rows},

@@ -8,7 +8,12 @@ from pathlib import Path
 
 from jumpgen.errors import ResultsError
 from jumpgen.report.plotting import FONT_SIZE, new_figure, save
-from jumpgen.results.sweep_table import HISTORY_PARQUET, OPTIMISE_JSON, read_sweep_table
+from jumpgen.results.sweep_table import (
+    CAPS_MET,
+    HISTORY_PARQUET,
+    OPTIMISE_JSON,
+    read_sweep_table,
+)
 
 
 def is_optimisation(folder: Path) -> bool:
@@ -19,7 +24,9 @@ def is_optimisation(folder: Path) -> bool:
 def write_optimise_figure(folder: Path) -> Path:
     """Draw ``figures/optimise_history.png`` of a ``jumpgen optimise`` folder.
 
-    The valid candidates' heights, the best so far and the hand-set baseline at the same caps.
+    The valid candidates' heights, the best so far and the hand-set baseline at the same caps;
+    the invalid candidates at 0, those over a landing cap (history ``landing_caps_met`` false)
+    apart from the rest, and the legend names what the candidates broke most.
 
     Raises:
         ResultsError: ``optimise.json`` or the history table is missing or malformed.
@@ -39,9 +46,24 @@ def write_optimise_figure(folder: Path) -> Path:
         best_so_far.append(best)
     xs = [r["evaluation"] for r in rows]
     valid = [(-r["objective"]) if r["objective"] < 0 else math.nan for r in rows]
-    invalid = [x for x, r in zip(xs, rows, strict=True) if r["objective"] >= 0]
+    landing = [x for x, r in zip(xs, rows, strict=True) if r.get(CAPS_MET) is False]
+    invalid = [
+        x
+        for x, r in zip(xs, rows, strict=True)
+        if r["objective"] >= 0 and r.get(CAPS_MET) is not False
+    ]
     ax.plot(xs, valid, "o", ms=3, color="#1f77b4", label="valid candidate")
     ax.plot(invalid, [0.0] * len(invalid), "x", ms=3, color="#d62728", label="invalid (at 0)")
+    if landing:
+        ax.plot(
+            landing,
+            [0.0] * len(landing),
+            "s",
+            ms=4,
+            mfc="none",
+            color="#9467bd",
+            label="over a landing cap (at 0)",
+        )
     ax.plot(xs, best_so_far, color="k", linewidth=1.4, label="best so far")
     baseline = info.get("baseline", {})
     base = baseline.get("jump_height_m")
@@ -50,6 +72,11 @@ def write_optimise_figure(folder: Path) -> Path:
         ax.axhline(base, color="#ff7f0e", linestyle="--", label=f"hand-set, same caps{note}")
     ax.set_xlabel("evaluation", fontsize=FONT_SIZE)
     ax.set_ylabel("jump height [m]", fontsize=FONT_SIZE)
-    ax.set_title(f"optimise {info.get('problem', '')}: {info.get('scenario', '')}", fontsize=11)
+    title = f"optimise {info.get('problem', '')}: {info.get('scenario', '')}"
+    broken = info.get("broken_most") or {}
+    if isinstance(broken, dict) and broken:
+        name, count = next(iter(broken.items()))
+        title += f"\nbroken most: {name} ({count} of {len(rows)})"
+    ax.set_title(title, fontsize=11)
     ax.legend(fontsize=FONT_SIZE - 1, loc="lower right")
     return save(fig, folder / "figures" / "optimise_history.png")

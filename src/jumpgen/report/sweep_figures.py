@@ -5,7 +5,10 @@ each role's peak power against it (with the paper's Table II), and one figure of
 panels: the jump height of each scenario, the Arm/No and Add/No jump-height ratios (with the
 paper's "almost four" and the range arm swing adds in people), and the knee peak power (with
 the calibration target). With more than one swept key, each value of the others is a line
-style. A run that did not jump, or failed, has no height: its point is left out of the lines.
+style. A run that did not jump, or failed, has no height: its point is left out of the lines
+(a run whose jump ended in a simulated landing, landed or not, has its height). In a sweep
+that simulated landings, the height panel circles in red each run that did not land, and a
+black cross marks each run over a landing cap of the study (``landing_caps_met`` false).
 The legends name only what is drawn: a ratio only when its scenario and No Swing ran, the
 target line only for a calibrated study swept over the target. A swept key of text values
 (a choice such as ``tiptoe.momentum_profile``) is drawn at evenly spaced positions, labelled.
@@ -35,7 +38,14 @@ from jumpgen.report.html import STYLE, data_uri
 from jumpgen.report.palette import ordered_scenarios, scenario_colour, scenario_label
 from jumpgen.report.paper_tables import PAPER_HEIGHT_RATIO, PAPER_PEAK_POWER_W
 from jumpgen.report.plotting import DPI, FONT_SIZE, figure_legend, new_figure
-from jumpgen.results.sweep_table import IDENTITY, SWEEP_JSON, SWEEP_PARQUET, read_sweep_table
+from jumpgen.results.sweep_table import (
+    CAPS_BROKEN,
+    CAPS_MET,
+    IDENTITY,
+    SWEEP_JSON,
+    SWEEP_PARQUET,
+    read_sweep_table,
+)
 from jumpgen.vocabulary import ScenarioKey
 
 HUMAN_ARM_GAIN = (1.1, 1.4)
@@ -116,9 +126,30 @@ def _check_rows(path: Path, rows: Sequence[Mapping[str, Any]], keys: Sequence[st
                 )
 
 
+LANDED = "landed"
+"""The status of a run that landed and stood still (docs/simulation.md)."""
+TOUCHDOWN = "landing.touchdown_time_s"
+"""The column of a simulated landing's measured touchdown (null: none)."""
+
+
 def _height(row: Mapping[str, Any]) -> float:
+    """The jump height of a run whose jump completed: it jumped, or touched down again."""
     h = row.get("jump_height_m")
-    return float(h) if row.get("status") == "jumped" and h is not None else math.nan
+    flew = row.get("status") == "jumped" or row.get(TOUCHDOWN) is not None
+    return float(h) if flew and h is not None else math.nan
+
+
+def landing_simulated(rows: Sequence[Mapping[str, Any]]) -> bool:
+    """Whether the sweep simulated landings: some run landed or touched down."""
+    return any(r.get("status") == LANDED or r.get(TOUCHDOWN) is not None for r in rows)
+
+
+def _not_landed(row: Mapping[str, Any]) -> bool:
+    return bool(row) and row.get("status") != LANDED
+
+
+def _over_cap(row: Mapping[str, Any]) -> bool:
+    return row.get(CAPS_MET) is False
 
 
 def points(data: SweepData) -> list[dict[str, Any]]:
@@ -201,13 +232,44 @@ Positions = Mapping[Any, float] | None
 def _heights_panel(
     ax: Axes, data: SweepData, groups: Mapping[Any, Any], key: str, pos: Positions
 ) -> None:
+    marks = landing_simulated(data.rows)
     for (style, mk), es in zip(group_styles(len(groups)), groups.values(), strict=True):
         for sc in data.scenarios:
             xs = [_x(e, key, pos) for e in es]
-            ys = [_height(e["rows"].get(sc, {})) for e in es]
+            rows = [e["rows"].get(sc, {}) for e in es]
+            ys = [_height(r) for r in rows]
             ax.plot(xs, ys, style, marker=mk, ms=3, color=scenario_colour(sc), linewidth=1.3)
+            if marks:
+                _mark(ax, xs, ys, [_not_landed(r) for r in rows], "o", "#d62728")
+            _mark(ax, xs, ys, [_over_cap(r) for r in rows], "x", "k")
     ax.set_ylabel("jump height [m]", fontsize=FONT_SIZE)
     ax.set_title("Jump height", fontsize=FONT_SIZE + 1)
+
+
+def _mark(
+    ax: Axes,
+    xs: Sequence[Any],
+    ys: Sequence[float],
+    which: Sequence[bool],
+    marker: str,
+    colour: str,
+) -> None:
+    """Mark the points ``which`` (a hollow marker or a cross; a run without a height at 0)."""
+    picked = [(x, 0.0 if math.isnan(y) else y) for x, y, w in zip(xs, ys, which, strict=True) if w]
+    if picked:
+        px, py = zip(*picked, strict=True)
+        face = "none" if marker == "o" else colour
+        ax.plot(px, py, linestyle="none", marker=marker, ms=7, mfc=face, mec=colour, mew=1.3)
+
+
+def marked(data: SweepData) -> list[str]:
+    """The marks the height panel draws: ``not landed`` and ``over a cap``, each when present."""
+    out = []
+    if landing_simulated(data.rows) and any(_not_landed(r) for r in data.rows):
+        out.append("not landed")
+    if any(_over_cap(r) for r in data.rows):
+        out.append("over a cap")
+    return out
 
 
 def _ratio_panel(
@@ -289,6 +351,17 @@ def sweep_figure(data: SweepData, key: str) -> Figure:
         Line2D([], [], color=scenario_colour(s), label=scenario_label(s)) for s in data.scenarios
     ]
     handles += [Line2D([], [], color=c, label=lbl) for _, lbl, c in drawn_ratios(data.scenarios)]
+    marks = marked(data)
+    if "not landed" in marks:
+        handles.append(
+            Line2D(
+                [], [], ls="none", marker="o", ms=7, mfc="none", mec="#d62728", label="not landed"
+            )
+        )
+    if "over a cap" in marks:
+        handles.append(
+            Line2D([], [], ls="none", marker="x", ms=7, mec="k", label="over a landing cap")
+        )
     if others:
         handles += [
             Line2D([], [], color="0.3", linestyle=st, marker=mk, label=_group_label(others, g))
@@ -394,8 +467,13 @@ TABLE_METRICS = (
     "takeoff_velocity_mps",
     *(f"peak_power_w.{r}" for r in PAPER_PEAK_POWER_W),
     "calibration.value",
+    "landing.peak_force_bw",
+    "landing.time_to_standstill_s",
+    CAPS_MET,
+    CAPS_BROKEN,
 )
-"""The metrics shown in the HTML table of rows (every column is in sweep.parquet)."""
+"""The metrics shown in the HTML table of rows, those the rows have (every column is in
+sweep.parquet)."""
 
 
 def _cell(value: Any) -> str:

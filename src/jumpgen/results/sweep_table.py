@@ -4,7 +4,9 @@ Columns, in order: the run's identity (``point``, ``run_id``, ``shared_with``, `
 ``scenario``, ``calibrate``; ``shared_with`` is null for a run computed for its row, else the
 run id of the computed run whose row it shares), the swept keys (named as in ``jumpgen
 config``), ``status`` and ``message``, then every entry of the scenario's summary.json, nested
-keys joined by dots (``peak_power_w.knee``, ``calibration.value``). A failed run has ``status =
+keys joined by dots (``peak_power_w.knee``, ``calibration.value``, with a simulated landing
+``landing.peak_force_bw``, ``landing.peak_power_w.<joint>``). In a study with landing caps,
+``landing_caps_met`` and ``landing_caps_broken`` follow ``message``. A failed run has ``status =
 "failed"``, the error as its message and nulls elsewhere. Integers are int64, other numbers
 float64, flags bool, the rest text (lists as JSON). Wall-clock times are not in the table (they
 differ between identical runs); the sweep's sidecar JSON holds them.
@@ -28,7 +30,13 @@ HISTORY_PARQUET = "optimise_history.parquet"
 """``jumpgen optimise``'s every candidate, in this module's table format."""
 IDENTITY = ("point", "run_id", "shared_with", "robot", "scenario", "calibrate")
 OUTCOME = ("status", "message")
-TEXT = ("run_id", "shared_with", "robot", "scenario", "status", "message")
+CAPS_MET = "landing_caps_met"
+"""Whether a run met every landing cap of its study (only in a study with caps), and in
+``jumpgen optimise``'s history whether a candidate met the problem's landing caps."""
+CAPS_BROKEN = "landing_caps_broken"
+"""The caps a run broke, ``name: what happened`` joined by ``; `` (empty when met)."""
+CAPS = (CAPS_MET, CAPS_BROKEN)
+TEXT = ("run_id", "shared_with", "robot", "scenario", "status", "message", CAPS_BROKEN)
 """Columns that are text even when every cell is null."""
 
 
@@ -66,8 +74,9 @@ def _cell(value: Any, kind: str) -> Any:
 
 
 def column_order(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> list[str]:
-    """Identity, swept keys, outcome, then the metrics in first-seen order."""
-    head = [*IDENTITY, *keys, *OUTCOME]
+    """Identity, swept keys, outcome, the caps (when the rows have them), then the metrics."""
+    caps = [c for c in CAPS if any(c in row for row in rows)]
+    head = [*IDENTITY, *keys, *OUTCOME, *caps]
     rest = dict.fromkeys(c for row in rows for c in row if c not in head)
     return [*head, *rest]
 
