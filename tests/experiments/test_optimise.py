@@ -164,6 +164,10 @@ def test_a_search_with_no_valid_point_says_so_and_writes_no_results(
     assert all(r["objective"] >= INVALID for r in rows)
     assert info["found"] is False and info["best"] is None and info["valid_evaluations"] == 0
     assert info["broken_most"]["plan torque check"] == n
+    # the history says what each broke; no landing cap was set, so none was broken
+    assert all("plan torque check" in r["broken"].split(", ") for r in rows)
+    assert all(r["landing_caps_met"] for r in rows)
+    assert info["caps_landing"] == {}
     assert f"no evaluation met the caps and checks: 0 valid of {n} evaluations" in err
     assert f"plan torque check ({n} of {n})" in err and "best:" not in err
     assert (out / "figures" / "optimise_history.png").is_file()

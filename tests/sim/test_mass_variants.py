@@ -20,23 +20,15 @@ from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.experiments.scenario_run import ScenarioRun, run_scenario
 from jumpgen.planning.scenarios import parse_scenario
 from jumpgen.robot import Robot, load_robot
+from jumpgen.robot.trunk import trunk_tilts_rad
 from jumpgen.sim import SimResult, SimStatus, simulate
+from jumpgen.vocabulary import ViolationKind
 from mass_variant import scaled_spec
 
 pytestmark = pytest.mark.slow  # nine plans (5-10 s) and simulations to standstill (3-10 s)
 
 #: The dynamic method's calibrated strokes of the nominal robot (docs/robots.md) [m].
 STROKES_M = {"no-swing": 0.084342, "add-swing": 0.081366, "arm-swing": 0.081818}
-HEAVIER_FALLS = (
-    "mass x 1.2 at the nominal robot's stroke: the plan itself pitches the trunk (base pitch "
-    "+ waist) to 1.01 rad before its take-off at 1.778 s (the nominal plan: 0.84 rad), past "
-    "the simulation's fall bound sim.fall_tilt_rad = 1.0 rad, which the plan's checks do not "
-    "bound; the simulation follows it and falls at 1.77-1.78 s, before any landing. The plan's "
-    "own landing is infeasible too (the contact and friction constraints at 3.38 / 3.45 s). "
-    "Calibrated on the variant (strokes 0.059242 / 0.049375 m) both land"
-)
-
-
 #: The strokes `jumpgen run --calibrate` finds for the robot with its mass x 1.2 (the knee
 #: target not reached: the largest stroke whose plan is feasible, docs/simulation.md) [m].
 HEAVIER_CALIBRATED_M = {"add-swing": 0.05924170296922932, "arm-swing": 0.049375}
@@ -92,8 +84,6 @@ def assert_landed(sim: SimResult) -> None:
         (0.8, "add-swing"),
         (0.8, "arm-swing"),
         (1.2, "no-swing"),
-        pytest.param(1.2, "add-swing", marks=pytest.mark.xfail(strict=True, reason=HEAVIER_FALLS)),
-        pytest.param(1.2, "arm-swing", marks=pytest.mark.xfail(strict=True, reason=HEAVIER_FALLS)),
     ],
 )
 def test_the_mass_variant_lands(
@@ -102,6 +92,45 @@ def test_the_mass_variant_lands(
     run = variant_run(scale, scenario)
     assert run.planned.trajectory.landing is not None, run.planned.trajectory.landing_failure
     assert_landed(run.sim)
+
+
+@pytest.mark.parametrize(
+    ("scenario", "says"), [("add-swing", "tilt violation"), ("arm-swing", "no landing")]
+)
+def test_the_heavier_variant_at_the_nominal_stroke_keeps_its_trunk_up_and_says_it_cannot_land(
+    variant_run: Callable[..., ScenarioRun], robot: Robot, scenario: str, says: str
+) -> None:
+    """Mass x 1.2 at the nominal robot's strokes: the plan holds the trunk below the fall bound.
+
+    Without the plan's tilt bound these plans pitched the trunk (base pitch + waist) to 1.01-1.03
+    rad before or at their take-off, past ``sim.fall_tilt_rad`` = 1.0, with every plan check
+    passed, and the simulation fell at 1.77-1.78 s, before any landing. With the bound
+    (`jumpgen.wholebody.dynamic.constraints.TrunkTilt`, measured 2026-12-22) the trunk stays at
+    0.959 / 0.953 rad up to the take-off and the simulation flies and touches down; neither can
+    land, and the plan says so: the Add Swing's planned landing tips over (its ``tilt`` check,
+    with torque and CoP violations, reports it), the Arm Swing's cannot be planned (the plan
+    ends in flight, ``landing_failure``). The simulation falls (trunk tilt) after its
+    touchdown. Calibrated on the variant they land (below).
+    """
+    run = variant_run(1.2, scenario)
+    traj = run.planned.trajectory
+    bound = run.cfg.sim.fall_tilt_rad - run.cfg.dynamic.tilt_margin_rad
+    tilt = trunk_tilts_rad(robot, traj.q)  # the variant's kinematics are the nominal robot's
+    before = traj.t <= traj.takeoff_time_s
+    assert 0.9 < tilt[before].max() <= bound
+    kinds = {v.kind for v in run.planned.feasibility.violations}
+    if says == "tilt violation":
+        assert traj.landing is not None and ViolationKind.TILT in kinds
+        (v,) = [v for v in run.planned.feasibility.violations if v.kind is ViolationKind.TILT]
+        assert v.time_s > traj.takeoff_time_s and v.limit == run.cfg.sim.fall_tilt_rad
+    else:
+        assert traj.landing is None and traj.landing_failure is not None
+        assert "landing at t =" in traj.landing_failure
+        assert tilt.max() <= bound  # the plan up to the end of its flight
+    assert run.sim.status is SimStatus.FELL and "trunk tilt" in run.sim.reason
+    lm = run.sim.landing
+    assert lm is not None and lm.touchdown_time_s > run.sim.metrics.takeoff_time_s
+    assert run.sim.metrics.apex_time_s < lm.touchdown_time_s  # it fell after landing, not before
 
 
 @pytest.mark.parametrize("scenario", list(HEAVIER_CALIBRATED_M))

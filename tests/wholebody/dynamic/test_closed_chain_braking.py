@@ -16,6 +16,7 @@ from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot, load_robot
 from jumpgen.robot.model import BASE_NV
 from jumpgen.wholebody.dynamic.setup import closed_chain_inverse_inertia
+from jumpgen.wholebody.dynamic.stepper import TIERS_GROUND
 
 from .conftest import g1_dynamic_config
 
@@ -82,7 +83,8 @@ def test_the_g1_no_swing_sinking_keeps_the_ankles_in_range(g1: Robot) -> None:
     assert plan.trajectory.residuals.joint_limit_violations == ()
     tiers = np.asarray(plan.trajectory.extras["constraint_tiers_kept"])
     ground = plan.trajectory.t <= plan.trajectory.takeoff_time_s
-    assert int(tiers[ground].min()) == 3  # every ground step kept every hard tier
+    # every ground step kept every tier: contacts, torque, braking and the trunk's tilt
+    assert int(tiers[ground].min()) == TIERS_GROUND + 1
     ankle = g1.joint_index("left_ankle_pitch_joint")
     lo = g1.joint_ranges_rad[ankle, 0]
     assert float(np.min(plan.trajectory.q[:, 7 + ankle])) - lo < 0.02  # it does go near the end

@@ -81,8 +81,8 @@ class DynamicRun:
         closed: (n, n_points) which points were closed.
         contact_drift: Largest displacement of a closed point from where it closed [m], (n,).
         limit_active: (n,) whether a torque or braking row was active.
-        tiers_kept: (n,) how many constraint tiers held (all: 4 on the ground, 5 in flight,
-            the trunk's tilt the last).
+        tiers_kept: (n,) how many constraint tiers held (all: 4 on the ground before the
+            take-off, 5 in flight, the trunk's tilt the last; 3 on a planned landing).
         equality_residual: (n,) largest error of the hard equalities.
         takeoff_index: Index of the first flight step.
         touchdown_index: Index of the first landing step (-1: the plan ends in flight).
@@ -371,21 +371,22 @@ class DynamicStepper:
         eq = Equality.stack(hard, terms.layout.n_x)
         torque = s.torque.compute_qp_inequalities(terms)
         braking = s.braking.compute_qp_inequalities(terms)
-        tilt = s.tilt.compute_qp_inequalities(terms)  # the last tier: the first to give way
         if flight:
             tiers = [
                 torque,
                 braking,
                 s.flight_power.compute_qp_inequalities(terms),
                 s.clearance.compute_qp_inequalities(terms),
-                tilt,
+                s.tilt.compute_qp_inequalities(terms),  # the last tier: the first to give way
             ]
         elif landing:  # every point closed until the end: no transition, nothing held down
             landed = (
                 s.friction.compute_qp_inequalities(terms),
                 s.cop.compute_qp_inequalities(terms, 1.0, self._touching(terms)),
             )
-            tiers = [_stacked(landed), torque, braking, tilt]
+            # no tilt row: the landing's own tasks bring the trunk upright over the feet (a
+            # landing held at the tilt bound completed plans whose landing fails without it)
+            tiers = [_stacked(landed), torque, braking]
         else:
             t_k = k * self._dt
             share = 1.0
@@ -398,7 +399,7 @@ class DynamicStepper:
                 self.transition.compute_qp_inequalities(terms, t_k),
                 self._held_down(terms, t_k),
             )
-            tiers = [_stacked(contact), torque, braking, tilt]
+            tiers = [_stacked(contact), torque, braking, s.tilt.compute_qp_inequalities(terms)]
         reg = self._regularisation.get(len(closed))
         if reg is None:
             reg = self._regularisation[len(closed)] = s.regularisation(len(closed))

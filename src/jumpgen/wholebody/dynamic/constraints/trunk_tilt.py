@@ -11,8 +11,9 @@ deceleration ``b`` (``dynamic.tilt_braking_rad_s2``), ``θ̇⁺ ≤ −b Δt + �
 ``u`` itself is left out, zero in a sagittal motion). The row is linear in ``q̈``.
 
 Far from the bound the row is inactive and changes no step. Within reach of it the QP slows
-the lean; when it cannot (the row joins the braking tier, which gives way after the contacts
-and the torques), the plan crosses the bound and its feasibility check says so (``tilt``).
+the lean; when it cannot (the row is the last tier of a step, the first to give way), the plan
+crosses the bound and its feasibility check says so (``tilt``). The stepper adds it up to the
+touchdown (the push and the flight), not on a planned landing.
 """
 
 from __future__ import annotations
