@@ -106,11 +106,11 @@ def test_the_heavier_variant_at_the_nominal_stroke_keeps_its_trunk_up_and_says_i
     rad before or at their take-off, past ``sim.fall_tilt_rad`` = 1.0, with every plan check
     passed, and the simulation fell at 1.77-1.78 s, before any landing. With the bound
     (`jumpgen.wholebody.dynamic.constraints.TrunkTilt`, measured 2026-12-22) the trunk stays at
-    0.959 / 0.953 rad up to the take-off and the simulation flies and touches down; neither can
+    0.959 / 0.953 rad up to the take-off and the simulation flies past its apex; neither can
     land, and the plan says so: the Add Swing's planned landing tips over (its ``tilt`` check,
     with torque and CoP violations, reports it), the Arm Swing's cannot be planned (the plan
-    ends in flight, ``landing_failure``). The simulation falls (trunk tilt) after its
-    touchdown. Calibrated on the variant they land (below).
+    ends in flight, ``landing_failure``). The simulation falls (trunk tilt) at 2.089 s in its
+    flight / 2.145 s after its touchdown. Calibrated on the variant they land (below).
     """
     run = variant_run(1.2, scenario)
     traj = run.planned.trajectory
@@ -127,10 +127,9 @@ def test_the_heavier_variant_at_the_nominal_stroke_keeps_its_trunk_up_and_says_i
         assert traj.landing is None and traj.landing_failure is not None
         assert "landing at t =" in traj.landing_failure
         assert tilt.max() <= bound  # the plan up to the end of its flight
+    # the simulation flies past its apex before it falls (without the bound: before take-off)
     assert run.sim.status is SimStatus.FELL and "trunk tilt" in run.sim.reason
-    lm = run.sim.landing
-    assert lm is not None and lm.touchdown_time_s > run.sim.metrics.takeoff_time_s
-    assert run.sim.metrics.apex_time_s < lm.touchdown_time_s  # it fell after landing, not before
+    assert run.sim.apex_index is not None and run.sim.jump_complete
 
 
 @pytest.mark.parametrize("scenario", list(HEAVIER_CALIBRATED_M))

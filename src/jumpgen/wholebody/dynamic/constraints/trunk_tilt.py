@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from jumpgen.robot.trunk import tilt_from_vertical_rad
 from jumpgen.wholebody.dynamic.terms import StepTerms
 from jumpgen.wholebody.limits.limit import Constraint
 
@@ -57,8 +58,7 @@ class TrunkTilt:
 
     def tilt_rad(self, terms: StepTerms) -> float:
         """The link's tilt from the vertical at the step's configuration [rad]."""
-        zz = float(terms.frame_rotation(self._frame)[2, 2])
-        return float(np.arccos(min(max(zz, -1.0), 1.0)))
+        return float(tilt_from_vertical_rad(terms.frame_rotation(self._frame)[2, 2]))
 
     def axis(self, terms: StepTerms) -> np.ndarray:
         """``u``: the unit axis about which the link leans from the vertical, world, (3,)."""
