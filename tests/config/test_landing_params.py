@@ -28,10 +28,11 @@ def test_a_bad_landing_value_is_refused_with_its_key(key: str, value: object) ->
 
 
 def test_a_planned_landing_lengthens_the_run_estimate_of_the_dynamic_method_only() -> None:
-    cfg = default_config()
-    assert not cfg.landing.planned and landing_s(cfg) == 0.0
-    planned = with_value(cfg, "landing.planned", True)
+    planned = default_config()
+    assert planned.landing.planned  # by default
     assert landing_s(planned) == 0.0  # the paper's method plans no landing
+    cfg = with_value(planned, "landing.planned", False)
+    assert landing_s(cfg) == 0.0
     dynamic = with_value(planned, "wholebody.method", "dynamic")
     extra = LANDING_ABSORPTION_BOUND_S + cfg.landing.recovery_s + cfg.landing.standing_s
     assert landing_s(dynamic) == extra

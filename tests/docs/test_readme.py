@@ -15,7 +15,12 @@ def test_readme_python_example_runs() -> None:
     namespace: dict[str, object] = {}
     exec(compile(blocks[0], "README.md", "exec"), namespace)
     result = namespace["result"]
-    assert result.status == "jumped"  # type: ignore[attr-defined]
+    # the paper's uncalibrated Arm Swing jumps whole, and the default controlled landing does
+    # not hold it: it drifts 0.52 m after the touchdown and its base pitches 0.60 rad off
+    assert result.reached_apex  # type: ignore[attr-defined]
+    assert result.status == "fell", result.reason  # type: ignore[attr-defined]
+    assert result.reason.startswith("base pitch")  # type: ignore[attr-defined]
+    assert result.landing.com_drift_m > 0.3  # type: ignore[attr-defined]
 
 
 def test_readme_commands_exist_in_makefile() -> None:

@@ -22,8 +22,11 @@ KEY = "slip.stroke_amplitude_m"
 
 
 def _fake(knee_of: Any, calls: list[float], speeding_above: float = 1.0) -> Any:
-    def run_scenario(robot: Any, cfg: Any, scenario: Scenario, settled: Any) -> ScenarioRun:
+    def run_scenario(
+        robot: Any, cfg: Any, scenario: Scenario, settled: Any, probe: bool = False
+    ) -> ScenarioRun:
         assert isinstance(settled, SettledStates)  # one calibration's kept settlings
+        assert probe  # the jump alone (the kept run gets its landing: `complete_run`)
         x = cfg.slip.stroke_amplitude_m
         calls.append(x)
         knee, status = knee_of(x)

@@ -33,7 +33,8 @@ def probe(robot: Robot) -> tuple[float, float, float]:
     def knee(x: float) -> float | None:
         x = round(x, 6)
         if x not in knees:
-            run = run_scenario(robot, with_value(cfg, KEY, x), Scenario.NO_SWING)
+            # the jump alone, as the calibration probes it (its landing is not simulated)
+            run = run_scenario(robot, with_value(cfg, KEY, x), Scenario.NO_SWING, probe=True)
             knees[x] = run.sim.metrics.peak_power_w["knee"] if run.sim.jumped else None
         return knees[x]
 
@@ -60,7 +61,9 @@ def test_calibration_converges_and_reproduces(robot: Robot, probe: tuple[float, 
     assert rec.parameter == KEY and a <= rec.value <= b
     assert abs(rec.knee_peak_w - target) <= 0.2 * target
     assert rec.iterations >= 1
-    assert out.run.sim.jumped and out.cfg.slip.stroke_amplitude_m == rec.value
+    # the kept run is simulated with its landing, its jump measured whole
+    assert out.run.sim.reached_apex and out.run.sim.landing is not None
+    assert not out.run.probe and out.cfg.slip.stroke_amplitude_m == rec.value
     again = run_scenario(robot, out.cfg, Scenario.NO_SWING)
     assert again.sim.metrics.peak_power_w["knee"] == pytest.approx(rec.knee_peak_w, rel=1e-9)
 

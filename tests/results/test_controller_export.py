@@ -340,10 +340,12 @@ def test_replay_cli_matches_the_library(
     track = read_track(export)
     robot = load_robot(saved / "robot" / "robot.toml")
     result = replay(robot, track, replay_config(track, load_config(saved / "config.toml")))
-    assert summary["status"] == result.status.value == "jumped"
+    # the default controlled landing from the replayed apex: the paper's uncalibrated Arm
+    # Swing leaves the floor again after its touchdown
+    assert summary["status"] == result.status.value == "bounced"
     assert summary["metrics"]["jump_height_m"] == pytest.approx(result.metrics.jump_height_m)
     assert f"jump height: {result.metrics.jump_height_m:.4f} m" in printed
-    assert "status: jumped" in printed and "INFEASIBLE" in printed
+    assert "status: bounced" in printed and "INFEASIBLE" in printed
     sim = read_csv(out / "sim.csv")
     assert sim["com_z"].max() == pytest.approx(
         result.metrics.standing_com_z_m + result.metrics.jump_height_m, abs=1e-6

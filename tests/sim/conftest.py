@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from jumpgen.config import with_value
 from jumpgen.config.params import JumpgenConfig, default_config
 from jumpgen.robot import Robot
 from jumpgen.sim import SimResult, simulate
@@ -15,8 +16,13 @@ EXTENDED = {"trunk": 0.15, "hip": -0.05, "knee": 0.1, "ankle": -0.05}
 
 @pytest.fixture(scope="session")
 def cfg() -> JumpgenConfig:
-    """The default configuration."""
-    return default_config()
+    """The default configuration with the jump-only verification (``sim.landing = "none"``).
+
+    These tests are about the jump and the status rules up to its apex; the hand-made squat
+    jump cannot land (its COM comes down 8 cm ahead of its toes: with the default controlled
+    landing it falls after the apex). The landing's own tests (test_landing*.py) turn it on.
+    """
+    return with_value(default_config(), "sim.landing", "none")
 
 
 @pytest.fixture(scope="session")

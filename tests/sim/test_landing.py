@@ -35,7 +35,12 @@ PUSH_AT_S = 2.6
 
 @pytest.fixture(scope="module")
 def cfg() -> JumpgenConfig:
+    """The plan without its own landing (the controller's references from the measured
+    touchdown, `ComLanding`; the last test adds a planned one), simulated without a landing:
+    the jump's reference numbers (``landing_cfg`` turns the simulated landing on)."""
     cfg = with_value(default_config(), "wholebody.method", "dynamic")
+    cfg = with_value(cfg, "landing.planned", False)
+    cfg = with_value(cfg, "sim.landing", "none")
     return with_value(cfg, "slip.stroke_amplitude_m", STROKE_M)
 
 
@@ -81,7 +86,11 @@ def test_the_no_swing_lands_and_stands_still(landed: SimResult, robot: Robot) ->
 
 
 def test_the_jump_is_measured_as_without_a_landing(
-    robot: Robot, planned: PlannedJump, cfg: JumpgenConfig, landed: SimResult
+    robot: Robot,
+    planned: PlannedJump,
+    cfg: JumpgenConfig,
+    landing_cfg: JumpgenConfig,
+    landed: SimResult,
 ) -> None:
     """The landing does not move the jump's numbers: they end at the apex + its margin."""
     plain = _simulate(robot, planned, cfg)
@@ -90,6 +99,18 @@ def test_the_jump_is_measured_as_without_a_landing(
     assert landed.jump_end_index == plain.jump_end_index == len(plain.table["t"]) - 1
     for key, column in plain.table.items():
         assert np.array_equal(landed.jump_table[key], column, equal_nan=True), key
+    # a calibration's probe (``jump_only``) with the landing on: the same rows, stopped there
+    probe = simulate(
+        robot,
+        planned.trajectory,
+        landing_cfg,
+        feedforward_nm=planned.dynamics.joint_torques_nm,
+        jump_only=True,
+    )
+    assert probe.status is SimStatus.JUMPED and probe.landing is None
+    assert probe.metrics.to_dict() == plain.metrics.to_dict()
+    for key, column in plain.table.items():
+        assert np.array_equal(probe.table[key], column, equal_nan=True), key
 
 
 def test_pushed_up_after_the_touchdown_it_bounces(

@@ -465,11 +465,13 @@ class SimParams:
         le=10000.0,
     )
     landing: str = param(
-        "none",
-        "what happens after the flight's apex: the run stops apex_margin_s after it (none, "
-        "status jumped), or it goes on into a landing controlled from the measured touchdown "
-        "by the dynamic resolution's QP at the servo rate until the robot stands still, falls "
-        "or bounces (controlled, docs/simulation.md 'Landing')",
+        "controlled",
+        "what happens after the flight's apex: it goes on into a landing controlled from the "
+        "measured touchdown by the dynamic resolution's QP at the servo rate until the robot "
+        "stands still, falls or bounces (controlled: status landed, fell, bounced or "
+        "unsettled; docs/simulation.md 'Landing'), or no controller takes over (none, a "
+        "jump-only verification: the run stops apex_margin_s after the apex, status jumped; "
+        "a plan with its own landing is tracked by the servos to its end)",
         "-",
         choices=("none", "controlled"),
     )
@@ -640,7 +642,7 @@ class LandingParams:
     """
 
     planned: bool = param(
-        False,
+        True,
         "the dynamic resolution plans the landing after the flight, with the soft contact law "
         "(false, or dynamic.contact_model = rigid: the plan ends in flight, the joints braking "
         "toward the stance)",

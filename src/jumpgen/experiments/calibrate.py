@@ -56,6 +56,7 @@ from jumpgen.experiments.scenario_run import (
     CalibrationStep,
     ProgressFn,
     ScenarioRun,
+    complete_run,
     notify,
     run_scenario,
 )
@@ -150,24 +151,32 @@ class _Evaluator:
         )
 
     def _evaluate(self, x: float) -> _Evaluation:
+        """A probe of the jump at ``x``; within tolerance, the run with its landing."""
         cfg = self.parameter.apply(self.cfg, x)
         try:
-            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled)
+            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled, probe=True)
+            ev = self._judged(x, run)
+            if self.meets(ev):  # the value kept: planned and simulated with its landing
+                ev = self._judged(x, complete_run(self.robot, run, self.settled))
         except (PlanError, WholeBodyError) as exc:
             self._step(x, "no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.key, x, exc)
             return _Evaluation(x, None, math.nan, f"{type(exc).__name__}: {exc}")
+        if ev.run is None:
+            self._step(x, ev.failure)
+        else:
+            self._step(x, ev.run.sim.status.value, simulated_knee_w(ev.run))
+        return ev
+
+    def _judged(self, x: float, run: ScenarioRun) -> _Evaluation:
+        """Whether the run at ``x`` counts, and its knee peak."""
         limits_only = self.cfg.calibration.within_joint_limits_only
         infeasible = joint_limit_failure(run) if limits_only else ""
         if infeasible:
-            self._step(x, infeasible)
             return _Evaluation(x, None, math.nan, infeasible)
-        knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
-        status = run.sim.status
-        self._step(x, status.value, knee)
         if not run.sim.reached_apex:
-            return _Evaluation(x, run, math.nan, f"{status.value}: {run.sim.reason}")
-        return _Evaluation(x, run, knee, "")
+            return _Evaluation(x, run, math.nan, f"{run.sim.status.value}: {run.sim.reason}")
+        return _Evaluation(x, run, simulated_knee_w(run), "")
 
     def meets(self, ev: _Evaluation) -> bool:
         """Whether a successful evaluation is within tolerance of the target."""
@@ -232,10 +241,12 @@ def calibrate(
         logger.warning("%s", message)
         found = closest
     assert found.run is not None  # simulated evaluations only
+    kept = complete_run(robot, found.run, ev_of.settled)  # the closest: with its landing
+    knee = found.knee_w if math.isnan(found.knee_w) else simulated_knee_w(kept)
     record = CalibrationRecord(
-        parameter.key, found.value, len(ev_of.cache), found.knee_w, not message, message
+        parameter.key, found.value, len(ev_of.cache), knee, not message, message
     )
-    run = dataclasses.replace(found.run, calibration=record)
+    run = dataclasses.replace(kept, calibration=record)
     logger.info(
         "%s: calibrated %s = %.5g (knee %.1f W, %d evaluations)",
         scenario.key,
@@ -245,6 +256,11 @@ def calibrate(
         record.iterations,
     )
     return Calibrated(run.cfg, run, record)
+
+
+def simulated_knee_w(run: ScenarioRun) -> float:
+    """The simulated knee peak power of a run [W] (NaN: none measured)."""
+    return float(run.sim.metrics.peak_power_w.get("knee", math.nan))
 
 
 OVER_JOINT_LIMITS = "plan outside the joint limits"

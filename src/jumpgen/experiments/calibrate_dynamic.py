@@ -26,7 +26,7 @@ import numpy as np
 
 from jumpgen.config import JumpgenConfig
 from jumpgen.errors import CalibrationError, PlanError, WholeBodyError
-from jumpgen.experiments.calibrate import Calibrated, joint_limit_failure
+from jumpgen.experiments.calibrate import Calibrated, joint_limit_failure, simulated_knee_w
 from jumpgen.experiments.calibration_parameter import parameter_of
 from jumpgen.experiments.knee_search import Probe, SearchOutcome, Stop, search_knee
 from jumpgen.experiments.scenario_run import (
@@ -34,6 +34,7 @@ from jumpgen.experiments.scenario_run import (
     CalibrationStep,
     ProgressFn,
     ScenarioRun,
+    complete_run,
     notify,
     run_scenario,
 )
@@ -111,17 +112,23 @@ class _DynamicEvaluator:
         self.settled = SettledStates()  # every value settles the same standing pose
 
     def __call__(self, x: float) -> Probe:
+        """A probe of the jump at ``x``; within tolerance, the run with its landing."""
         self.count += 1
         cfg = self.parameter.apply(self.cfg, x)
+        c = self.cfg.calibration
+        target = c.knee_power_target_w
         try:
-            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled)
+            run = run_scenario(self.robot, cfg, self.scenario, settled=self.settled, probe=True)
+            knee, failure = simulated_knee_w(run), _failure(run, c.within_joint_limits_only)
+            if not failure and abs(knee - target) <= c.tolerance * target:
+                # the value kept: planned and simulated with its landing, judged again
+                run = complete_run(self.robot, run, self.settled)
+                knee, failure = simulated_knee_w(run), _failure(run, c.within_joint_limits_only)
         except (PlanError, WholeBodyError) as exc:
             self._step(x, "no plan")
             logger.debug("%s: %s = %g: %s", self.scenario.key, self.parameter.key, x, exc)
             return Probe(x, math.nan, f"no plan: {type(exc).__name__}: {exc}")
         self.runs[x] = run
-        knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
-        failure = _failure(run, self.cfg.calibration.within_joint_limits_only)
         self._step(x, failure or run.sim.status.value, knee)
         return Probe(x, knee if not failure else math.nan, failure)
 
@@ -270,17 +277,17 @@ def calibrate_dynamic(
     outcome = search_knee(
         ev, parameter.value_in(cfg), bracket, target, c.tolerance * target, MAX_SIMULATIONS
     )
-    if outcome.chosen is not None:
-        run = ev.runs[outcome.chosen.value]
-        knee = outcome.chosen.knee_w
+    if outcome.chosen is not None:  # with its landing (a run within tolerance has it)
+        run = complete_run(robot, ev.runs[outcome.chosen.value], ev.settled)
+        knee = simulated_knee_w(run)
     else:  # nothing counted: show the simulated run nearest the configured value
         if not ev.runs:
             failures = "; ".join(f"{p.value:.4g}: {p.failure}" for p in outcome.probes)
             raise CalibrationError(f"{scenario.key}: no value could be simulated ({failures})")
         start = parameter.value_in(cfg)
         x = min(ev.runs, key=lambda v: abs(v - start))
-        run = ev.runs[x]
-        knee = float(run.sim.metrics.peak_power_w.get("knee", math.nan))
+        run = complete_run(robot, ev.runs[x], ev.settled)
+        knee = simulated_knee_w(run)
     reached = outcome.stop is Stop.REACHED
     binding = "" if reached else _binding(outcome, run, bracket, target)
     if outcome.chosen is None and outcome.probes:  # every value failed: the first one's why

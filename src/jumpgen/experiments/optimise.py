@@ -273,15 +273,15 @@ def evaluate(problem: OptimiseProblem, robot: Robot, x: Sequence[float]) -> Eval
     kinds = sorted({v.kind for v in feas.violations if v.kind in problem.plan_checks})
     if kinds:
         reasons.append(f"plan fails its {', '.join(kinds)} check(s)")
-    if not sim.jumped:
+    if not sim.reached_apex:
         reasons.append(f"{sim.status.value}: {sim.reason}")
     broken = (
         *(f"{r} cap" for r in over),
         *(f"plan {k} check" for k in kinds),
-        *(() if sim.jumped else (sim.status.value,)),
+        *(() if sim.reached_apex else (sim.status.value,)),
     )
     if reasons:
-        off = sum(over.values()) + (0.0 if sim.jumped else 1.0)
+        off = sum(over.values()) + (0.0 if sim.reached_apex else 1.0)
         return Evaluation(
             INVALID + off, height, peaks, sim.status.value, "; ".join(reasons), broken
         )

@@ -95,12 +95,18 @@ def _log_infeasibility(scenario: Scenario, feasibility: DynamicFeasibility) -> N
 
 
 def plan_jump(
-    robot: Robot, cfg: JumpgenConfig, scenario: Scenario, pauses: Sequence[Pause] = ()
+    robot: Robot,
+    cfg: JumpgenConfig,
+    scenario: Scenario,
+    pauses: Sequence[Pause] = (),
+    until_touchdown: bool = False,
 ) -> PlannedJump:
     """Plan one scenario: §II-B to §II-E references, then §II-F joint trajectory.
 
     ``pauses`` are segments inserted into the phase plan where the motion is at rest
-    (`jumpgen.planning.references.plan_references`).
+    (`jumpgen.planning.references.plan_references`). ``until_touchdown``: a planned landing
+    is left out, the plan ending in flight before its touchdown (a calibration's probe,
+    `jumpgen.wholebody.resolve_wholebody`).
 
     Raises:
         ConfigError: A configuration value does not fit the robot (e.g. an arm keyframe).
@@ -108,7 +114,7 @@ def plan_jump(
     """
     body = planning_body(robot, cfg)
     refs = plan_references(body, cfg, scenario, pauses)
-    traj = resolve_wholebody(robot, refs, cfg)
+    traj = resolve_wholebody(robot, refs, cfg, until_touchdown)
     for v in traj.residuals.joint_limit_violations:
         logger.warning(
             "%s: joint %s leaves its range [%.3f, %.3f] at t = %.3f s (worst %.3f rad)",

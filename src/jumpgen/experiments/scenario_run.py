@@ -117,6 +117,9 @@ class ScenarioRun:
         planned: The plan (references and joint trajectory).
         sim: The MuJoCo verification of the plan.
         calibration: How `cfg` was calibrated, None when it was used as given.
+        probe: A calibration's probe (`run_scenario` with ``probe``): the plan without its
+            landing, the simulation stopped where the jump's measurements end; `complete_run`
+            makes it the run with the landing.
     """
 
     scenario: Scenario
@@ -124,6 +127,7 @@ class ScenarioRun:
     planned: PlannedJump
     sim: SimResult
     calibration: CalibrationRecord | None = None
+    probe: bool = False
 
 
 def notify(progress: ProgressFn | None, message: ProgressEvent) -> None:
@@ -139,12 +143,18 @@ def run_scenario(
     scenario: Scenario,
     pauses: Sequence[Pause] = (),
     settled: SettledStates | None = None,
+    probe: bool = False,
 ) -> ScenarioRun:
     """Plan one scenario with `cfg` and simulate it.
 
     ``pauses`` are segments inserted into the phase plan (`jumpgen.experiments.plan_jump`).
     ``settled``: the caller's settled states (`jumpgen.sim.settled`; a calibration's
     simulations all settle the same standing pose).
+    ``probe``: with a simulated landing (``sim.landing = "controlled"``), a calibration's
+    probe of the jump alone: the plan ends in flight before its planned landing and the
+    simulation stops where the jump's measurements end (the apex plus
+    ``sim.apex_margin_s``). Its jump metrics are those of the run with the landing
+    (`complete_run`): the plan's steps and the simulation's rows before are the same.
 
     A simulation that does not jump is not an error: its status is in ``run.sim.status``.
 
@@ -154,25 +164,76 @@ def run_scenario(
         WholeBodyError: The whole-body resolution failed.
         SimulationError: The simulation could not be set up.
     """
-    planned = plan_jump(robot, cfg, scenario, pauses)
+    probe = probe and cfg.sim.landing == "controlled"
+    planned = plan_jump(robot, cfg, scenario, pauses, until_touchdown=probe)
+    sim = _simulate_plan(robot, cfg, planned, settled, probe)
+    return _logged(ScenarioRun(scenario, cfg, planned, sim, probe=probe))
+
+
+def complete_run(
+    robot: Robot, run: ScenarioRun, settled: SettledStates | None = None
+) -> ScenarioRun:
+    """The run a calibration keeps: its probe planned with the landing and simulated to its end.
+
+    A run that is no probe is returned as it is. The plan is made again when the dynamic
+    method plans a landing (the probe's ended before it), else the probe's plan is simulated
+    again with the landing. Its jump metrics are the probe's (a warning says when not).
+
+    Raises:
+        PlanError: The references cannot be planned.
+        WholeBodyError: The whole-body resolution failed.
+        SimulationError: The simulation could not be set up.
+    """
+    if not run.probe:
+        return run
+    cfg = run.cfg
+    replan = cfg.wholebody.method == "dynamic" and cfg.landing.planned
+    planned = plan_jump(robot, cfg, run.scenario) if replan else run.planned
+    sim = _simulate_plan(robot, cfg, planned, settled, jump_only=False)
+    kept = _logged(ScenarioRun(run.scenario, cfg, planned, sim, run.calibration))
+    probe, full = run.sim.metrics.to_dict(), sim.metrics.to_dict()
+    changed = sorted(k for k in probe if k != "status" and probe[k] != full[k])
+    if changed:
+        logger.warning(
+            "%s: the run with the landing measures another jump than its probe (%s%s)",
+            run.scenario.key,
+            ", ".join(changed),
+            f"; {planned.trajectory.landing_failure}" if planned.trajectory.landing_failure else "",
+        )
+    return kept
+
+
+def _simulate_plan(
+    robot: Robot,
+    cfg: JumpgenConfig,
+    planned: PlannedJump,
+    settled: SettledStates | None,
+    jump_only: bool,
+) -> SimResult:
+    """Simulate a plan with its feed-forward torques and its landing references."""
     torques = planned.dynamics.joint_torques_nm if cfg.sim.feedforward == "plan" else None
-    sim = simulate(
+    return simulate(
         robot,
         planned.trajectory,
         cfg,
         feedforward_nm=torques,
         planned_landing=planned.trajectory.landing_reference,
         settled=settled,
+        jump_only=jump_only,
     )
+
+
+def _logged(run: ScenarioRun) -> ScenarioRun:
+    sim = run.sim
     logger.info(
         "%s: %s, knee peak %.0f W, jump height %.3f m (%s)",
-        scenario.key,
+        run.scenario.key,
         sim.status.value,
         sim.metrics.peak_power_w.get("knee", float("nan")),
         sim.metrics.jump_height_m,
         sim.reason,
     )
-    return ScenarioRun(scenario, cfg, planned, sim)
+    return run
 
 
 def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
@@ -180,6 +241,8 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
 
     Returns:
         ``sim.metrics.to_dict()`` plus ``status_reason`` (why the simulation ended so),
+        ``jump_complete`` (the jump measured to the apex plus ``sim.apex_margin_s``
+        without a fall: `SimResult.reached_apex`), ``landing`` (its metrics, or None),
         ``method`` (``wholebody.method`` of the plan: ``kinematic`` or ``dynamic``),
         ``calibration`` (or None), ``planned`` (take-off time,
         vertical and horizontal take-off velocity and jump height of the plan),
@@ -188,6 +251,7 @@ def scenario_summary(run: ScenarioRun) -> dict[str, Any]:
     plan = plan_outcome(run.planned)
     out = run.sim.metrics.to_dict()
     out["status_reason"] = run.sim.reason
+    out["jump_complete"] = run.sim.reached_apex
     out["landing"] = None if run.sim.landing is None else run.sim.landing.to_dict()
     out["method"] = run.cfg.wholebody.method
     out["calibration"] = None if run.calibration is None else run.calibration.to_dict()

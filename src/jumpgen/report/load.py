@@ -32,7 +32,7 @@ from jumpgen.results import (
     written_by_jumpgen,
 )
 from jumpgen.results.robot_files import ROBOT_DIR, SPEC_NAME
-from jumpgen.results.schema import joint_columns, point_force_column
+from jumpgen.results.schema import joint_columns, jump_measured, point_force_column
 from jumpgen.robot import RobotSpec, load_spec
 from jumpgen.vocabulary import PREPARATION_PHASES
 
@@ -413,7 +413,7 @@ def load_scenario(
             f"{key}/{SIM_CSV.file_name}",
             SIM_CSV,
             sim_cols,
-            min_rows=2 if metrics.get("status") == "jumped" else 0,
+            min_rows=2 if jump_measured(metrics) else 0,
         ),
     )
 

@@ -35,6 +35,7 @@ from jumpgen.report.html import STYLE, data_uri
 from jumpgen.report.palette import ordered_scenarios, scenario_colour, scenario_label
 from jumpgen.report.paper_tables import PAPER_HEIGHT_RATIO, PAPER_PEAK_POWER_W
 from jumpgen.report.plotting import DPI, FONT_SIZE, figure_legend, new_figure
+from jumpgen.results.schema import jump_measured
 from jumpgen.results.sweep_table import IDENTITY, SWEEP_JSON, SWEEP_PARQUET, read_sweep_table
 from jumpgen.vocabulary import ScenarioKey
 
@@ -118,7 +119,7 @@ def _check_rows(path: Path, rows: Sequence[Mapping[str, Any]], keys: Sequence[st
 
 def _height(row: Mapping[str, Any]) -> float:
     h = row.get("jump_height_m")
-    return float(h) if row.get("status") == "jumped" and h is not None else math.nan
+    return float(h) if jump_measured(row) and h is not None else math.nan
 
 
 def points(data: SweepData) -> list[dict[str, Any]]:

@@ -10,8 +10,9 @@ point name of the foot model, the same on both feet: ``grf_toe_z``); the columns
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 JOINT = "<joint>"
 """Placeholder of a joint name in a column name."""
@@ -24,6 +25,17 @@ PLACEHOLDERS = (JOINT, SITE, POINT)
 SUMMARY_JSON = "summary.json"
 PLAN_JSON = "plan.json"
 CONFIG_TOML = "config.toml"
+
+
+def jump_measured(entry: Mapping[str, Any]) -> bool:
+    """Whether a summary.json scenario entry (or sweep row) measured its jump whole.
+
+    Its ``jump_complete``: the simulation reached the apex plus ``sim.apex_margin_s`` without
+    a fall, whatever the landing did after it (``landed``, ``fell``, ...). A folder written
+    before that key says it by the status ``jumped`` alone.
+    """
+    complete = entry.get("jump_complete")
+    return bool(complete) if complete is not None else entry.get("status") == "jumped"
 
 
 @dataclass(frozen=True)

@@ -96,7 +96,9 @@ class Monitor:
     start; `SimParams.landing_time_cap_s` after the touchdown without either is
     ``unsettled``. The row where the run without a landing would have stopped (the apex
     plus `SimParams.apex_margin_s`) is kept as `jump_end_index`: the jump's measurements end
-    there, so they do not depend on the landing.
+    there, so they do not depend on the landing. With ``jump_only`` the run stops at that row
+    (status ``jumped``), the rules before it those of its ``landing`` setting: a calibration's
+    probe, the first rows of the run with the landing.
 
     Args:
         params: The status thresholds.
@@ -105,6 +107,8 @@ class Monitor:
         until_apex: Stop after the apex (the motion's phase plan ends with the flight).
         landing: Simulate the landing after the apex (overrides ``until_apex``).
         stance_pitch_rad: Base pitch standing [rad] (the landing rules' reference).
+        jump_only: Stop where the jump's measurements end (the apex plus
+            `SimParams.apex_margin_s`), ``jumped``, even with a landing or a motion that lands.
 
     Attributes:
         status: The status once decided, else None.
@@ -126,13 +130,15 @@ class Monitor:
         until_apex: bool = True,
         landing: bool = False,
         stance_pitch_rad: float = 0.0,
+        jump_only: bool = False,
     ) -> None:
         self._p = params
         self._landing = landing
-        self._until_apex = until_apex and not landing
+        self._jump_only = jump_only
+        self._until_apex = (until_apex or jump_only) and not landing
         # where the jump's measurements end: the apex + margin (with a simulated landing even
         # for a motion that lands: the controller takes over there)
-        self._jump_until_apex = until_apex or landing
+        self._jump_until_apex = until_apex or landing or jump_only
         self._stance_pitch = stance_pitch_rad
         self.stance_pitch_rad = stance_pitch_rad
         self.jump_end_index: int | None = None
@@ -240,7 +246,7 @@ class Monitor:
         self._last = (index, t, com_z)
         if t >= self._stop_at_s and self.jump_end_index is None:
             self.jump_end_index, self.jump_complete = index, True
-            if not self._landing:
+            if not self._landing or self._jump_only:
                 return self._decide(SimStatus.JUMPED, f"apex at t = {self._apex_t():.4f} s")
         if self._landing and self.apex_index is not None:
             return self._landing_rules(index, t, force, speed, pitch)

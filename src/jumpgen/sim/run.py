@@ -260,6 +260,7 @@ def simulate(
     feedforward_nm: np.ndarray | None = None,
     planned_landing: PlannedLanding | None = None,
     settled: SettledStates | None = None,
+    jump_only: bool = False,
 ) -> SimResult:
     """Simulate a joint trajectory in MuJoCo and measure the jump from the simulation.
 
@@ -283,6 +284,10 @@ def simulate(
             (`jumpgen.sim.planned_landing`); None: references from the measured touchdown.
         settled: Settled states kept by the caller (`SettledStates`, e.g. one calibration's
             simulations): a settling done before with the same inputs is not done again.
+        jump_only: Stop where the jump's measurements end (the apex plus
+            ``sim.apex_margin_s``), status ``jumped``, without the landing controller: a
+            calibration's probe. With ``sim.landing = "controlled"`` its rows and metrics are
+            the first ones of the run with the landing (the controller takes over after them).
 
     Returns:
         The status, the measured metrics and the recorded table.
@@ -308,7 +313,8 @@ def simulate(
         data = settled.settled(settle_key(robot, p, sampled, qpos0, hold), settled_data)
     motion_end = float(traj.t[-1] - traj.t[0])
     landing = p.landing == "controlled"
-    run_s = motion_end + p.max_flight_s + (p.landing_time_cap_s if landing else 0.0)
+    controlled = landing and not jump_only  # the landing controller takes over
+    run_s = motion_end + p.max_flight_s + (p.landing_time_cap_s if controlled else 0.0)
     n_steps = math.ceil(run_s / sm.timestep_s) + 1
     ctrl = servo_controls(sm, traj, n_steps, feedforward_nm)
     stride = record_stride(traj, sm.timestep_s)
@@ -319,6 +325,7 @@ def simulate(
         traj.ends_in_flight,
         landing=landing,
         stance_pitch_rad=float(base_pitch(data.xmat[sm.root_body].reshape(1, 9))[0]),
+        jump_only=jump_only,
     )
     bad = unstable(data, p.diverge_speed)
     lander = None
@@ -328,7 +335,7 @@ def simulate(
     else:
         data.time = 0.0
         implicit_from = round(_flight_start_s(traj) / sm.timestep_s)
-        if landing:
+        if controlled:
             controller = LandingController(robot, cfg, sm, planned_landing)
             margin = p.apex_margin_s + 2.0 * controller.period_s
             lander = _Lander(

@@ -155,7 +155,9 @@ RESOLVERS: dict[SegmentKind, Resolver] = {
 """The resolver of each kind of segment."""
 
 
-def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> JointTrajectory:
+def resolve_wholebody(
+    robot: Robot, refs: References, cfg: JumpgenConfig, until_touchdown: bool = False
+) -> JointTrajectory:
     """Resolve the references of one scenario into a whole-body joint trajectory.
 
     The stretches of the phase plan (consecutive segments of one kind) are planned in order,
@@ -165,6 +167,8 @@ def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joi
         robot: The robot (its stance is the initial posture).
         refs: Task-space references from `jumpgen.planning.plan_references`.
         cfg: Configuration (``wholebody`` section: rate, gains, damping, flight part).
+        until_touchdown: The dynamic method's planned landing: end the plan in flight before
+            its touchdown (a calibration's probe, `jumpgen.wholebody.dynamic.resolve_dynamic`).
 
     Returns:
         The joint trajectory from the stance to take-off plus the flight part, with residuals.
@@ -176,7 +180,7 @@ def resolve_wholebody(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joi
     if cfg.wholebody.method == "dynamic":
         from jumpgen.wholebody.dynamic import resolve_dynamic
 
-        return resolve_dynamic(robot, refs, cfg)
+        return resolve_dynamic(robot, refs, cfg, until_touchdown)
     res = Resolution(robot, refs, cfg, build_problem(robot, cfg))
     for stretch in refs.phase_plan.stretches():
         res = RESOLVERS[stretch.kind](res, stretch)

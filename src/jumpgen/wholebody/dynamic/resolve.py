@@ -12,7 +12,7 @@ from jumpgen.config import JumpgenConfig
 from jumpgen.planning.references import References
 from jumpgen.planning.scenarios import Scenario
 from jumpgen.robot import Robot
-from jumpgen.vocabulary import GRAVITY_M_S2
+from jumpgen.vocabulary import GRAVITY_M_S2, Phase
 from jumpgen.wholebody.dynamic.landing import LandingInfeasibleError
 from jumpgen.wholebody.dynamic.references import sample_dynamic_references
 from jumpgen.wholebody.dynamic.setup import build_setup
@@ -123,7 +123,9 @@ def _landing_summary(run: DynamicRun, robot: Robot, joint_names: tuple[str, ...]
     )
 
 
-def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> JointTrajectory:
+def resolve_dynamic(
+    robot: Robot, refs: References, cfg: JumpgenConfig, until_touchdown: bool = False
+) -> JointTrajectory:
     """Resolve the references by the dynamic QP (docs/method.md, "The dynamic resolution").
 
     No Swing holds the arms at their initial keyframe; Add Swing tracks the swing with the No
@@ -134,6 +136,8 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
         robot: The robot.
         refs: The references with their phase plan.
         cfg: The configuration (``wholebody`` rate and flight, ``dynamic`` weights and gains).
+        until_touchdown: With a landing planned, end the plan in flight before its touchdown
+            (a calibration's probe: every sample is the full plan's; `integrate`).
     """
     p = build_problem(robot, cfg)
     setup = build_setup(robot, cfg, robot.contact_friction)
@@ -142,7 +146,9 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
     )
     failure = None
     try:
-        run = integrate(setup, samples, refs.phase_plan, cfg, robot.contact_radius_m)
+        run = integrate(
+            setup, samples, refs.phase_plan, cfg, robot.contact_radius_m, until_touchdown
+        )
     except LandingInfeasibleError as failed:  # the plan without its landing, the failure kept
         failure = str(failed)
         logger.warning("%s: %s; the plan ends in flight", refs.scenario.key, failure)
@@ -152,12 +158,18 @@ def resolve_dynamic(robot: Robot, refs: References, cfg: JumpgenConfig) -> Joint
     dt = 1.0 / cfg.wholebody.rate_hz
     k_to, k_td = run.takeoff_index, run.touchdown_index
     states, rates = _states(p, run)
-    t_flight_end = float(run.t[k_td] if k_td >= 0 else run.t[-1])
+    left_out = run.touchdown_left_out_s  # a probe's plan: the touchdown after its last step
+    t_flight_end = float(
+        run.t[k_td] if k_td >= 0 else left_out if np.isfinite(left_out) else run.t[-1]
+    )
     plan = refs.phase_plan.with_flight_from(float(run.t[k_to]), t_flight_end)
     if run.landing is not None:
         spans = list(run.landing.phase_spans())
         spans[-1] = (spans[-1][0], spans[-1][1], max(spans[-1][2], float(run.t[-1])))
         plan = plan.with_landing(spans, setup.point_names)
+    elif np.isfinite(left_out):  # its landing begins there, as the full plan's (the flight
+        # then checked against the floor as the full plan's is), without a sample
+        plan = plan.with_landing([(Phase.LANDING, left_out, left_out + dt)], setup.point_names)
     phase = plan.phases_at(run.t)
     foot_mode = phase.copy()
     residuals = _residuals(p, run, cfg)

@@ -87,6 +87,8 @@ class DynamicRun:
         landing: The landing's references, planned at the touchdown (None without one).
         touchdown_planned_s: The phase plan's touchdown, the ballistic COM from take-off at
             the landing posture's COM height [s] (NaN without a landing).
+        touchdown_left_out_s: With ``until_touchdown`` (`integrate`), the time of the
+            touchdown step the plan stops before [s] (NaN: none left out).
     """
 
     t: np.ndarray
@@ -110,6 +112,7 @@ class DynamicRun:
     touchdown_index: int = -1
     landing: LandingReference | None = None
     touchdown_planned_s: float = float("nan")
+    touchdown_left_out_s: float = float("nan")
 
 
 class _Step(NamedTuple):
@@ -520,6 +523,7 @@ class _Recorder:
         touchdown_index: int = -1,
         landing: LandingReference | None = None,
         touchdown_planned_s: float = float("nan"),
+        touchdown_left_out_s: float = float("nan"),
     ) -> DynamicRun:
         """The recorded rows as a `DynamicRun`."""
         return DynamicRun(
@@ -544,6 +548,7 @@ class _Recorder:
             touchdown_index=touchdown_index,
             landing=landing,
             touchdown_planned_s=touchdown_planned_s,
+            touchdown_left_out_s=touchdown_left_out_s,
         )
 
 
@@ -568,6 +573,7 @@ def integrate(
     plan: PhasePlan,
     cfg: JumpgenConfig,
     radius_m: float = 0.0,
+    until_touchdown: bool = False,
 ) -> DynamicRun:
     """Integrate the dynamic resolution from the stance through take-off and the flight.
 
@@ -583,6 +589,9 @@ def integrate(
     feet braking toward flat, `jumpgen.wholebody.dynamic.landing`), and the landing runs with
     every contact point closed to the end of its standing. ``radius_m``: the contact spheres'
     radius [m] (the touchdown is where a sphere's lowest point reaches the floor).
+    ``until_touchdown``: with a landing planned, stop before the touchdown step (a
+    calibration's probe: the steps before it are the full plan's, each step depending only
+    on the steps before it).
     """
     dt = 1.0 / cfg.wholebody.rate_hz
     n_flight = max(1, round(cfg.wholebody.flight_duration_s * cfg.wholebody.rate_hz))
@@ -598,7 +607,7 @@ def integrate(
     q, v = setup.q0.copy(), np.zeros(model.nv)
     rec = _Recorder()
     takeoff, touchdown, k = -1, -1, 0
-    planned_td = float("nan")
+    planned_td = left_out = float("nan")
     while True:
         if touchdown >= 0:  # on the landing, to the end of its standing
             assert stepper.landing is not None
@@ -616,6 +625,9 @@ def integrate(
             _set_flight_targets(setup, rec, stepper.lands)
         step = stepper.solve(k, q, v, closed)
         if rule is not None and takeoff >= 0 and not closed and rule.touched(step.terms):
+            if until_touchdown:  # the plan ends in flight, before the touchdown
+                left_out = k * dt
+                break
             touchdown = k  # every point closes: the landing's references from this state
             stepper.landing = landing_reference(rule, step.terms, k * dt, setup, cfg)
             step = _landing_step(stepper, k, q, v, every_point, dt)
@@ -647,4 +659,4 @@ def integrate(
         k += 1
     if takeoff < 1:
         raise WholeBodyError("dynamic resolution: no ground step before the take-off")
-    return rec.run(dt, takeoff, touchdown, stepper.landing, planned_td)
+    return rec.run(dt, takeoff, touchdown, stepper.landing, planned_td, left_out)
