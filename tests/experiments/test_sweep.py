@@ -36,7 +36,15 @@ from jumpgen.robot import Robot
 
 pytestmark = pytest.mark.slow
 
+JUMP_ONLY = """# the sweep's machinery is tested, not the landing: each run stops 20 ms after its
+# apex (the jump-only verification), as every run did before the landing was on by default
+[sim]
+landing = "none"
+"""
+"""The base configuration of this module's studies (``config = "base.toml"`` beside them)."""
+
 STUDY = """name = "small"
+config = "base.toml"
 scenarios = ["no-swing", "arm-swing"]
 calibrate = false
 [grid]
@@ -50,6 +58,7 @@ BIN = Path(sys.executable).parent
 def study_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("study") / "small.toml"
     path.write_text(STUDY, encoding="utf-8")
+    (path.parent / "base.toml").write_text(JUMP_ONLY, encoding="utf-8")
     return path
 
 
@@ -243,6 +252,7 @@ def test_keep_points_writes_each_runs_folder(tmp_path: Path) -> None:
 
 
 DEDUP = """name = "dedup"
+config = "base.toml"
 scenarios = ["no-swing", "arm-swing"]
 calibrate = false
 [grid]
@@ -269,6 +279,7 @@ def test_each_distinct_run_is_computed_once(
     """
     study_path = tmp_path / "dedup.toml"
     study_path.write_text(DEDUP, encoding="utf-8")
+    (tmp_path / "base.toml").write_text(JUMP_ONLY, encoding="utf-8")
     out = tmp_path / "out"
     assert main(["sweep", str(study_path), "--out", str(out), "--scheduler", dask_scheduler]) == 0
     info = json.loads((out / "sweep.json").read_text(encoding="utf-8"))
@@ -324,10 +335,11 @@ def test_the_documented_way_to_read_the_table_needs_no_pandas(local_table: Path)
         json.loads(p.read_text(encoding="utf-8"))
         for p in (local_table.parent / ROWS_DIR).glob("*.json")
     ]
-    jumped = [r for r in rows if r["status"] == "jumped"]
-    best = max(jumped, key=lambda r: r["jump_height_m"])
+    measured = [r for r in rows if r["jump_complete"]]
+    assert measured and all(r["status"] == "jumped" for r in measured)  # the landing off
+    best = max(measured, key=lambda r: r["jump_height_m"])
     assert out == (
-        f"{len(rows)} rows, {len(jumped)} jumped; highest: point {best['point']}, "
+        f"{len(rows)} rows, {len(measured)} jumps measured; highest: point {best['point']}, "
         f"{best['scenario']}, {best['jump_height_m']:.3f} m\n"
     )
     assert len(rows) == 16

@@ -19,8 +19,9 @@ def cfg() -> JumpgenConfig:
     """The default configuration with the jump-only verification (``sim.landing = "none"``).
 
     These tests are about the jump and the status rules up to its apex; the hand-made squat
-    jump cannot land (its COM comes down 8 cm ahead of its toes: with the default controlled
-    landing it falls after the apex). The landing's own tests (test_landing*.py) turn it on.
+    jump cannot land: with the default controlled landing it touches down at 0.746 s and
+    falls 34 ms later (trunk tilt 1.0 rad). The landing's own tests (test_landing*.py) turn
+    it on.
     """
     return with_value(default_config(), "sim.landing", "none")
 

@@ -34,7 +34,11 @@ side) is within ``cfg.calibration.tolerance`` of
 Every scenario is calibrated on its own knee peak, including Add Swing: its plan is the No
 Swing plan with the arm swing added, so its knee peak differs from No Swing's at the same
 amplitude and its amplitude is searched separately (as the paper adjusts "each movement").
-Evaluations are cached by value, so the final run is never recomputed.
+Evaluations are cached by value. Each is a probe of the jump alone (`run_scenario` with
+``probe``: with the landing simulated, the plan up to its touchdown and the simulation up to
+the jump's end, the full run's own first samples and rows); an evaluation within tolerance,
+and the closest one kept where none is, is completed with its landing (`complete_run`) and
+judged again on that run, which is the one returned.
 """
 
 from __future__ import annotations

@@ -7,6 +7,10 @@ evaluations. An evaluation counts as successful when the simulation jumps, the p
 the joint ranges and velocity limits (``calibration.within_joint_limits_only``) and the plan
 is feasible by its own checks (plan.json ``dynamics.feasible``): the dynamic plan is meant to
 be feasible by construction, so a knee peak reached only by an infeasible plan is not one.
+Each evaluation probes the jump alone (`run_scenario` with ``probe``: the plan up to its
+touchdown, the simulation up to the jump's end); one within tolerance is planned with its
+landing and simulated to its end (`complete_run`) and judged again, its landing's plan
+included, and the run kept is always such a complete run.
 
 Where the target is not reached, the run kept is the highest feasible knee peak, and the
 record names the limit that binds (`binding_limit`): at a plateau, the joint torque at which

@@ -8,15 +8,16 @@ from enum import StrEnum
 class SimStatus(StrEnum):
     """What the simulated robot did.
 
-    Without a simulated landing (``sim.landing = "none"``) a run that reaches the flight's
-    apex is ``jumped``; with one (``sim.landing = "controlled"``) it goes on from the apex to
-    the touchdown and ends ``landed``, ``fell``, ``bounced`` or ``unsettled`` (docs/simulation.md,
-    "Landing"): ``jumped`` does not occur there.
+    With the simulated landing (``sim.landing = "controlled"``, the default) a run goes on
+    from the apex to the touchdown and ends ``landed``, ``fell``, ``bounced`` or ``unsettled``
+    (docs/simulation.md, "Landing"): ``jumped`` does not occur there. Without one (``sim.landing
+    = "none"``, the jump-only verification) and in a calibration's probe of the jump
+    (``simulate(..., jump_only=True)``) a run that reaches the flight's apex is ``jumped``.
 
     Attributes:
         JUMPED: Left the ground and reached the apex of the flight without falling (a motion
             that lands after its flight: without falling until its end). Only without a
-            simulated landing.
+            simulated landing, or in a probe of the jump alone.
         LANDED: Touched down after the apex and stood still: the feet on the floor, the COM
             speed below `SimParams.standstill_speed_mps` and the base pitch within
             `SimParams.standstill_pitch_rad` of the stance's for `SimParams.standstill_s`.
