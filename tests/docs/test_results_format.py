@@ -156,10 +156,12 @@ def test_every_summary_key_is_documented(folder: Path) -> None:
         "scenarios": {"x": {"calibration": CalibrationRecord("p", 0.06, 3, 401.0).to_dict()}}
     }
     written |= {_normalise(k) for k in _keys(calibrated)}
-    # The entry of a simulated landing (this run has none: null).
-    assert entry["landing"] is None
+    # The entry of a simulated landing (the default: this run's; every key documented, also
+    # those a run without a touchdown would leave out)
+    assert entry["landing"] is not None and entry["jump_complete"] is True
     written |= {_normalise(k) for k in _keys({"scenarios": {"x": {"landing": _landing()}}})}
     written.add("scenarios.<scenario>.calibration")
+    written.add("scenarios.<scenario>.landing")  # documented as a whole too (null: none)
     assert written == set(_documented("summary.json"))
     # The residuals of summary.json are those of plan.json (documented there).
     plan = json.loads((folder / "no_swing" / "plan.json").read_text(encoding="utf-8"))
