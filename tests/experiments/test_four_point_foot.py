@@ -19,7 +19,7 @@ import pinocchio as pin
 import pytest
 
 from four_point_foot import POINT_NAMES, TIPTOE_NAMES
-from jumpgen.config import default_config
+from jumpgen.config import default_config, with_value
 from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.experiments.scenario_run import ScenarioRun, run_scenario, write_scenario
 from jumpgen.planning.scenarios import Scenario
@@ -38,7 +38,11 @@ STANCE_LOAD_N = 20.0
 
 @pytest.fixture(scope="module")
 def run(four_point_robot: Robot) -> ScenarioRun:
-    return run_scenario(four_point_robot, default_config(), Scenario.ARM_SWING)
+    # the jump on eight spheres is tested, not the landing: with the default controlled landing
+    # the paper's uncalibrated Arm Swing falls 1.6 s after its touchdown (COM at 0.460 m at
+    # 3.801 s), so the jump-only verification keeps the run to the jump
+    cfg = with_value(default_config(), "sim.landing", "none")
+    return run_scenario(four_point_robot, cfg, Scenario.ARM_SWING)
 
 
 @pytest.fixture(scope="module")

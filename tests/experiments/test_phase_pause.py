@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgb
 
-from jumpgen.config import default_config
+from jumpgen.config import default_config, with_value
 from jumpgen.experiments.reproduce import write_summary
 from jumpgen.experiments.scenario_run import (
     ScenarioRun,
@@ -52,7 +52,8 @@ class Runs:
 
 @pytest.fixture(scope="module")
 def runs(robot: Robot, tmp_path_factory: pytest.TempPathFactory) -> Runs:
-    cfg = default_config()
+    # the stand before the jump is tested, not the landing: the jump-only verification
+    cfg = with_value(default_config(), "sim.landing", "none")
     plain = run_scenario(robot, cfg, SCENARIO)
     t_jump = plain.planned.references.phase_plan.t_jump
     paused = run_scenario(robot, cfg, SCENARIO, (Pause(Phase.STAND, t_jump, PAUSE_S),))

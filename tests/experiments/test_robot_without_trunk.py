@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from jumpgen.config import default_config
+from jumpgen.config import default_config, with_value
 from jumpgen.errors import RobotSpecError
 from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.experiments.scenario_run import run_scenario
@@ -58,7 +58,9 @@ def test_plan_without_a_trunk(no_trunk: Robot) -> None:
 
 @pytest.mark.slow
 def test_simulated_without_a_trunk(no_trunk: Robot) -> None:
-    run = run_scenario(no_trunk, default_config(), parse_scenario("no-swing"))
+    # the jump without a trunk joint is tested, not the landing: the jump-only verification
+    cfg = with_value(default_config(), "sim.landing", "none")
+    run = run_scenario(no_trunk, cfg, parse_scenario("no-swing"))
     assert run.sim.jumped, run.sim.reason
     assert run.sim.metrics.jump_height_m > 0.05
     assert np.isnan(run.sim.metrics.peak_power_w["trunk"])  # no joint: no power, not 0 W

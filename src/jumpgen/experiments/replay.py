@@ -154,9 +154,10 @@ def export_tracking(result: SimResult, track: ControllerTrack) -> ExportTracking
     """Compare the simulation's table with the export.
 
     The export is taken linearly between its samples (as the servos are fed), over the
-    recorded samples within its time span.
+    recorded samples within its time span that its servos tracked: up to the jump's end
+    (`SimResult.jump_table`), where a simulated landing's controller takes over.
     """
-    table = result.table
+    table = result.jump_table
     t_sim = np.asarray(table["t"], dtype=float)
     rows = t_sim <= track.t[-1] - track.t[0] + 1e-9
     t_sim = t_sim[rows]
