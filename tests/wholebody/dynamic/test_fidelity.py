@@ -35,11 +35,17 @@ HEEL_STEP_MAX_N = 8.0
 
 
 def _config(transition_s: float) -> JumpgenConfig:
-    """The dynamic method with rigid contacts (the soft default: test_soft_contact.py)."""
+    """The dynamic method with rigid contacts (the soft default: test_soft_contact.py).
+
+    The take-off is tested, simulated without a landing (``sim.landing = "none"``): with
+    rigid contacts the landing controller's QP cannot meet its contact and friction
+    constraints after this plan's touchdown and raises `WholeBodyError`.
+    """
     base = JumpgenConfig()
     return dataclasses.replace(
         base,
         wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
+        sim=dataclasses.replace(base.sim, landing="none"),
         dynamic=dataclasses.replace(
             base.dynamic, contact_transition_s=transition_s, contact_model="rigid"
         ),

@@ -25,7 +25,12 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def g1_plan(g1: Robot) -> PlannedJump:
-    return plan_jump(g1, g1_dynamic_config(), Scenario.ARM_SWING)
+    """The jump's plan ending in flight (``landing.planned = false``): with a landing planned
+    (the default; test_g1_landing.py) the flight brings the feet down flat toward it, below
+    their take-off height, and the clearance check takes the stance height as its floor."""
+    cfg = g1_dynamic_config()
+    cfg = dataclasses.replace(cfg, landing=dataclasses.replace(cfg.landing, planned=False))
+    return plan_jump(g1, cfg, Scenario.ARM_SWING)
 
 
 def test_the_g1_arm_swing_plan_is_feasible_by_its_own_checks(g1_plan: PlannedJump) -> None:

@@ -138,10 +138,13 @@ def test_the_clearance_row_keeps_a_sinking_point_at_its_height_over_a_step(robot
 
 
 def _cfg(arm_task: str) -> JumpgenConfig:
+    """The arm task of the jump (the plans end in flight, ``landing.planned = false``: the
+    two tasks' plans would otherwise touch down at different steps)."""
     base = JumpgenConfig()
     return dataclasses.replace(
         base,
         wholebody=dataclasses.replace(base.wholebody, method="dynamic"),
+        landing=dataclasses.replace(base.landing, planned=False),
         dynamic=dataclasses.replace(base.dynamic, arm_task=arm_task),
     )
 

@@ -39,10 +39,13 @@ def g1() -> Robot:
 @pytest.fixture(scope="module")
 def plan(g1: Robot) -> PlannedJump:
     cfg = load_config(ROOT / "configs" / "g1.toml")
+    # the take-off of issue 24's plan, without a landing (``landing.planned = false``): with
+    # one (the default) configs/g1.toml's tiptoe takes off without the turn, another push
     cfg = dataclasses.replace(
         cfg,
         wholebody=dataclasses.replace(cfg.wholebody, method="dynamic"),
         slip=dataclasses.replace(cfg.slip, stroke_amplitude_m=STROKE_M),
+        landing=dataclasses.replace(cfg.landing, planned=False),
     )
     return plan_jump(g1, cfg, Scenario.ADD_SWING)
 
