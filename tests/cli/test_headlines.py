@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 
 from jumpgen.cli.main import main
+from jumpgen.config import default_config
 from jumpgen.report.durations import format_duration
 from jumpgen.results import read_csv
 
@@ -149,7 +150,9 @@ def test_takeoff_horizontal_velocity_and_pitch_rate_match_sim_csv(run: Command) 
     q = np.column_stack([np.asarray(sim[f"base_q{c}"], dtype=float) for c in "wxyz"])
     wy = _pitch_rate_world_y(t, q)  # wy[k] is row k + 1
     assert entry["takeoff_pitch_rate_rad_s"] == pytest.approx(wy[i - 1], abs=0.02)
-    k = int(np.argmax(np.abs(wy)))
+    # the jump's rows: to the apex plus its margin (sim.csv goes on through the landing)
+    end = entry["apex_time_s"] + default_config().sim.apex_margin_s + 1e-9
+    k = int(np.argmax(np.abs(wy[: int(np.searchsorted(t, end, side="right")) - 1])))
     assert entry["peak_pitch_rate_rad_s"] == pytest.approx(wy[k], rel=0.02, abs=0.02)
     assert abs(entry["peak_pitch_rate_time_s"] - t[k + 1]) <= 0.002
     tables = (run.out / "tables.md").read_text(encoding="utf-8")

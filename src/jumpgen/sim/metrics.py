@@ -35,7 +35,8 @@ class JumpMetrics:
         takeoff_velocity_x_mps: COM horizontal (forward, world x) velocity at take-off [m/s].
         takeoff_pitch_rate_rad_s: Base pitch rate (world y) at take-off [rad/s].
         peak_pitch_rate_rad_s: The base pitch rate (world y) of largest magnitude over the
-            whole run, with its sign [rad/s].
+            table measured (the jump's rows: to the apex plus ``sim.apex_margin_s``, where a
+            simulated landing starts), with its sign [rad/s].
         peak_pitch_rate_time_s: When it occurs [s].
         sink_depth_m: `standing_com_z_m` minus the lowest COM z before take-off [m].
         peak_power_w: Role -> max |τ q̇| over the ground phase [0, take-off), larger side [W].
@@ -45,7 +46,7 @@ class JumpMetrics:
             raised by at least ``sim.heel_lift_m`` [-] (the paper plans 0.3).
         heel_penetration_m: Deepest heel-sphere point below the floor (≥ 0) [m].
         zmp_in_support: The ZMP stayed within the loaded contact points (± tolerance) [-].
-        max_trunk_pitch_rad: Largest |trunk pitch| (world y) over the run [rad].
+        max_trunk_pitch_rad: Largest |trunk pitch| (world y) over the table measured [rad].
     """
 
     status: str
