@@ -335,7 +335,7 @@ def test_the_documented_way_to_read_the_table_needs_no_pandas(local_table: Path)
         json.loads(p.read_text(encoding="utf-8"))
         for p in (local_table.parent / ROWS_DIR).glob("*.json")
     ]
-    measured = [r for r in rows if r["jump_complete"]]
+    measured = [r for r in rows if r.get("jump_complete")]  # a failed run's file has no key
     assert measured and all(r["status"] == "jumped" for r in measured)  # the landing off
     best = max(measured, key=lambda r: r["jump_height_m"])
     assert out == (
