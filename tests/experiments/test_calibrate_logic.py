@@ -242,3 +242,48 @@ def test_the_old_key_name_is_refused_naming_the_new_one() -> None:
         config_from_dict({"calibration": {"feasible_plans_only": True}})
     assert "renamed calibration.within_joint_limits_only" in str(err.value)
     assert "\n" not in str(err.value)
+
+
+def test_a_probe_within_tolerance_is_kept_only_if_its_run_with_the_landing_counts(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The dynamic search probes the jump; a probe within tolerance is completed with its
+    landing and judged again: one whose landing plan is infeasible is a failure, and the
+    search goes on to a value whose complete run counts (that run is the one returned)."""
+    from jumpgen.experiments import calibrate_dynamic as cd
+
+    def run_of(cfg: Any, scenario: Scenario, feasible: bool, probe: bool) -> ScenarioRun:
+        x = cfg.slip.stroke_amplitude_m
+        sim = SimpleNamespace(
+            status=SimStatus.JUMPED if probe else SimStatus.LANDED,
+            reason="synthetic",
+            metrics=SimpleNamespace(peak_power_w={"knee": 400.0 * (x / 0.08) ** 3}),
+            reached_apex=True,
+        )
+        res = SimpleNamespace(joint_limit_violations=(), joint_speed_violations=())
+        feas = SimpleNamespace(feasible=feasible, violations=())
+        planned = SimpleNamespace(trajectory=SimpleNamespace(residuals=res), feasibility=feas)
+        return ScenarioRun(scenario, cfg, planned, sim, probe=probe)  # type: ignore[arg-type]
+
+    completed: list[float] = []
+
+    def run_scenario(robot: Any, cfg: Any, scenario: Scenario, settled: Any, probe: bool) -> Any:
+        assert probe  # every evaluation probes the jump alone
+        return run_of(cfg, scenario, True, True)
+
+    def complete_run(robot: Any, run: ScenarioRun, settled: Any) -> ScenarioRun:
+        if not run.probe:  # a complete run is kept as it is (`complete_run`'s rule)
+            return run
+        completed.append(run.cfg.slip.stroke_amplitude_m)
+        # the first value within tolerance has an infeasible landing plan, the next does not
+        return run_of(run.cfg, run.scenario, len(completed) > 1, False)
+
+    monkeypatch.setattr(cd, "run_scenario", run_scenario)
+    monkeypatch.setattr(cd, "complete_run", complete_run)
+    cfg = with_value(_cfg(400.0, tol=0.02, bracket=(0.04, 0.12)), "wholebody.method", "dynamic")
+    out = cd.calibrate_dynamic(None, cfg, Scenario.NO_SWING)  # type: ignore[arg-type]
+    assert len(completed) == 2 and completed[0] != completed[1]
+    assert out.record.reached and out.record.value == completed[1]
+    assert not out.run.probe and out.run.sim.status is SimStatus.LANDED
+    assert out.run.planned.feasibility.feasible
+    assert abs(out.record.knee_peak_w - 400.0) <= 8.0
