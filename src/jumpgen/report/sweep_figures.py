@@ -38,6 +38,7 @@ from jumpgen.report.html import STYLE, data_uri
 from jumpgen.report.palette import ordered_scenarios, scenario_colour, scenario_label
 from jumpgen.report.paper_tables import PAPER_HEIGHT_RATIO, PAPER_PEAK_POWER_W
 from jumpgen.report.plotting import DPI, FONT_SIZE, figure_legend, new_figure
+from jumpgen.results.schema import jump_measured
 from jumpgen.results.sweep_table import (
     CAPS_BROKEN,
     CAPS_MET,
@@ -135,8 +136,7 @@ TOUCHDOWN = "landing.touchdown_time_s"
 def _height(row: Mapping[str, Any]) -> float:
     """The jump height of a run whose jump completed: it jumped, or touched down again."""
     h = row.get("jump_height_m")
-    flew = row.get("status") == "jumped" or row.get(TOUCHDOWN) is not None
-    return float(h) if flew and h is not None else math.nan
+    return float(h) if jump_measured(row) and h is not None else math.nan
 
 
 def landing_simulated(rows: Sequence[Mapping[str, Any]]) -> bool:
