@@ -116,7 +116,7 @@ def test_the_simulation_stands_then_jumps_from_the_end_of_the_stand(runs: Runs) 
 
 
 @pytest.mark.slow
-def test_the_report_shades_and_lists_the_stand(runs: Runs) -> None:
+def test_the_report_shades_and_lists_the_stand(runs: Runs, robot: Robot) -> None:
     res = load_results(runs.folder)
     s = res.scenarios[SCENARIO.key]
     spans = {span.phase: span for span in s.phase_spans}
@@ -128,7 +128,7 @@ def test_the_report_shades_and_lists_the_stand(runs: Runs) -> None:
     assert (runs.folder / "report.html").is_file()
     assert {p.name for p in (runs.folder / "figures").glob("*.png")} >= FIGURES
     # the COM figure shades the stand's span in the stand's colour
-    ax = com_figure(res).axes[0]
+    ax = com_figure(res, robot.mj_model).axes[0]
     shaded = [
         p.get_x()
         for p in ax.patches

@@ -157,7 +157,12 @@ def _marks(fig: Figure) -> list[tuple[str, list[float], list[float]]]:
 
 def test_runs_that_did_not_land_or_broke_a_cap_are_marked(tmp_path: Path) -> None:
     """With landings simulated, each run not landed is circled, each over a cap crossed."""
-    landed = {"status": "landed", "landing.touchdown_time_s": 2.1, "landing_caps_met": True}
+    landed = {
+        "status": "landed",
+        "landing.touchdown_time_s": 2.1,
+        "landing_caps_met": True,
+        "jump_complete": True,
+    }
     folder = _folder(tmp_path, ["arm_swing"], edit=landed)
     rows = read_sweep_table(folder / SWEEP_PARQUET)
     rows[1].update(status="fell", landing_caps_met=False, landing_caps_broken="must_land: ...")
