@@ -9,6 +9,11 @@ MuJoCo's soft law until it comes down), the landing's references are planned fro
 at that step (`jumpgen.planning.landing.plan_landing`: the COM's spring-damper from its
 touchdown velocity, the rest over the support's centre, ``L_y`` to zero, the joints to the
 stance) and the ground QP, with its hard limits, tracks them to the end of the standing.
+
+From the lowest COM point a posture task (`posture_ramp`, ``landing.posture_weight``) pulls
+every joint to the stance, its weight rising by a quintic over ``landing.posture_ramp_s``: the
+absorption is the spring-damper's alone, and the recovery and the standing end in the stance
+(joints, base pitch with the feet flat, the COM over the feet at the stance height, at rest).
 """
 
 from __future__ import annotations
@@ -148,3 +153,14 @@ def landing_reference(
         rule.mass_kg,
         tuple(float(a) for a in terms.q[BASE_NQ:]),
     )
+
+
+def posture_ramp(ref: LandingReference, ramp_s: float, t_s: float) -> float:
+    """The landing posture task's share of its weight at ``t_s`` [s] (0 → 1) [-].
+
+    0 on the absorption (to the lowest COM point ``ref.t_lowest_s``), then a quintic
+    ``10 u³ − 15 u⁴ + 6 u⁵`` of ``u = (t − t_lowest) / ramp_s`` (``landing.posture_ramp_s``
+    [s]), 1 after.
+    """
+    u = min(max((t_s - ref.t_lowest_s) / ramp_s, 0.0), 1.0)
+    return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)

@@ -86,6 +86,10 @@ class DynamicSetup:
         landing_foot: The feet flat, in flight before and on a planned landing (the same
             weight).
         landing_momentum: L_y on a planned landing (``landing.momentum_task_weight``).
+        landing_posture: Every joint to the stance from a planned landing's lowest point,
+            its cost ramped in (``landing.posture_weight``; None at 0).
+        landing_base: The base's pitch to the stance's, ramped in with ``landing_posture``
+            (``landing.base_weight``; None at 0).
         takeoff_momentum: With a landing planned, L_y → 0 on the tiptoe instead of Eq. 3's
             reference (``landing.takeoff_momentum_weight``; None at 0: Eq. 3's).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
@@ -121,6 +125,8 @@ class DynamicSetup:
     landing_feet: FootPlacementTask
     landing_foot: FootPitchTask
     landing_momentum: MomentumRateTask
+    landing_posture: JointTask | None
+    landing_base: TrunkPitchTask | None
     takeoff_momentum: MomentumRateTask | None
     force_regularisation: float
     mirror_pairs: tuple[tuple[int, ...], ...]
@@ -412,6 +418,27 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
             land.feet_frequency_rad_s,
         ),
         landing_momentum=MomentumRateTask(land.momentum_task_weight, dyn.momentum_gain_1_s),
+        landing_posture=(
+            JointTask(
+                "landing_posture",
+                q_idx,
+                v_idx,
+                land.posture_weight,
+                land.posture_frequency_rad_s,
+            )
+            if land.posture_weight > 0
+            else None
+        ),
+        landing_base=(
+            TrunkPitchTask(
+                _base_frame(model),
+                np.array(data.oMf[_base_frame(model)].rotation),
+                land.base_weight,
+                land.posture_frequency_rad_s,
+            )
+            if land.base_weight > 0
+            else None
+        ),
         takeoff_momentum=(
             MomentumRateTask(land.takeoff_momentum_weight, dyn.momentum_gain_1_s)
             if land.takeoff_momentum_weight > 0

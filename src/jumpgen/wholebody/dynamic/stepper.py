@@ -40,6 +40,7 @@ from jumpgen.wholebody.dynamic.landing import (
     LandingInfeasibleError,
     landing_reference,
     planned_touchdown_s,
+    posture_ramp,
     touchdown_rule,
 )
 from jumpgen.wholebody.dynamic.qp import CostRows, StepQP
@@ -170,6 +171,8 @@ class DynamicStepper:
         #: The landing's references once the touchdown has planned them (else None).
         self.landing: LandingReference | None = None
         self.lands = False  # whether the flight brakes toward the landing (set by integrate)
+        #: The landing posture task's ramp from the lowest point (``landing.posture_ramp_s``).
+        self.posture_ramp_s = 1.0
         self._support_x: float | None = None  # the feet's mean x at the touchdown [m]
         self._posture_of = np.asarray(setup.posture.v_idx) - BASE_NV
         self._arm_of = np.asarray(setup.arm.v_idx) - BASE_NV
@@ -280,6 +283,14 @@ class DynamicStepper:
         arm = self._arm_of
         s.arm.set_target(pos[arm], vel[arm], acc[arm])
         tasks: list[AccelerationTask] = [s.com, s.landing_momentum, s.arm]
+        share = posture_ramp(ref, self.posture_ramp_s, t_s)
+        if s.landing_posture is not None and share > 0.0:  # from the lowest point: the stance
+            s.landing_posture.set_share(share)
+            s.landing_posture.set_target(pos, vel, acc)
+            tasks.append(s.landing_posture)
+        if s.landing_base is not None and share > 0.0:  # the base's pitch to the stance's
+            s.landing_base.set_share(share)
+            tasks.append(s.landing_base)
         if len(self._touching(terms)) < len(terms.closed):  # a point still above the floor:
             # the foot comes down flat (once all are down the floor holds it, and its forces
             # move the centre of pressure only as the sole tilts in the soft floor)
@@ -618,6 +629,7 @@ def integrate(
         if rule is not None and takeoff >= 0 and not closed and rule.touched(step.terms):
             touchdown = k  # every point closes: the landing's references from this state
             stepper.landing = landing_reference(rule, step.terms, k * dt, setup, cfg)
+            stepper.posture_ramp_s = cfg.landing.posture_ramp_s
             step = _landing_step(stepper, k, q, v, every_point, dt)
         if closed and k * dt >= plan.t_lowest:
             point_fz = step.x[step.terms.layout.forces][2::3]

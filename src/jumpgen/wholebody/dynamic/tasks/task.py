@@ -41,7 +41,8 @@ class AccelerationTask(abc.ABC):
 
     Attributes:
         name: The task's name (the key of its recorded error).
-        cost: As given.
+        cost: The cost of the current step: as given, or its share (`set_share`).
+        full_cost: As given.
         kp: Position gain [1/s²].
         kd: Velocity gain [1/s].
     """
@@ -52,8 +53,17 @@ class AccelerationTask(abc.ABC):
         if not cost > 0.0:
             raise WholeBodyError(f"dynamic task {self.name}: cost must be > 0, got {cost}")
         self.cost = cost
+        self.full_cost = cost
         self.frequency_rad_s = frequency_rad_s
         self.kp, self.kd = frequency_rad_s**2, 2.0 * frequency_rad_s
+
+    def set_share(self, share: float) -> None:
+        """The step's cost as the share ``share`` [-] (clipped to [0, 1]) of the full cost.
+
+        A task ramped in (the planned landing's posture and base pitch,
+        `jumpgen.wholebody.dynamic.landing.posture_ramp`).
+        """
+        self.cost = self.full_cost * min(max(share, 0.0), 1.0)
 
     @abc.abstractmethod
     def compute_jacobian(self, terms: StepTerms) -> np.ndarray:
