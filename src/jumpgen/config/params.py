@@ -716,35 +716,36 @@ class LandingParams:
         gt=0.0,
         le=1e8,
     )
-    posture_weight: float = param(
-        1.0,
+    stance_posture_weight: float = param(
+        0.0,
         "weight of the landing's posture task: every joint to the stance (the blend from the "
-        "touchdown posture), ramped in from the lowest COM point over posture_ramp_s (0: not "
+        "touchdown posture), ramped in from the lowest COM point over stance_ramp_s (0: not "
         "built, the posture regulariser alone)",
         "1/(rad/s²)²",
         ge=0.0,
         le=1e6,
     )
-    base_weight: float = param(
-        1000.0,
+    stance_base_weight: float = param(
+        0.0,
         "weight of the landing's base pitch task (the base's world pitch to the stance's, the "
         "feet flat on the floor: the body upright over them), ramped in as the posture task "
-        "(0: not built)",
+        "(0: not built; off by default: on the built-in robot's No Swing and the G1's Arm "
+        "Swing it holds the base upright at the cost of the COM over the feet, docs/method.md)",
         "1/(rad/s²)²",
         ge=0.0,
         le=1e6,
     )
-    posture_frequency_rad_s: float = param(
+    stance_frequency_rad_s: float = param(
         6.0,
         "natural frequency of the landing's posture task's critically damped PD",
         "rad/s",
         gt=0.0,
         le=100.0,
     )
-    posture_ramp_s: float = param(
+    stance_ramp_s: float = param(
         0.3,
         "time over which the landing's posture task's weight rises (a quintic, 0 to "
-        "posture_weight) from the lowest COM point: the absorption is not disturbed",
+        "stance_posture_weight) from the lowest COM point: the absorption is not disturbed",
         "s",
         gt=0.0,
         le=5.0,

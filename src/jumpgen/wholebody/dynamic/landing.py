@@ -10,8 +10,8 @@ at that step (`jumpgen.planning.landing.plan_landing`: the COM's spring-damper f
 touchdown velocity, the rest over the support's centre, ``L_y`` to zero, the joints to the
 stance) and the ground QP, with its hard limits, tracks them to the end of the standing.
 
-From the lowest COM point a posture task (`posture_ramp`, ``landing.posture_weight``) pulls
-every joint to the stance, its weight rising by a quintic over ``landing.posture_ramp_s``: the
+From the lowest COM point a posture task (`posture_ramp`, ``landing.stance_posture_weight``) pulls
+every joint to the stance, its weight rising by a quintic over ``landing.stance_ramp_s``: the
 absorption is the spring-damper's alone, and the recovery and the standing end in the stance
 (joints, base pitch with the feet flat, the COM over the feet at the stance height, at rest).
 """
@@ -159,7 +159,7 @@ def posture_ramp(ref: LandingReference, ramp_s: float, t_s: float) -> float:
     """The landing posture task's share of its weight at ``t_s`` [s] (0 → 1) [-].
 
     0 on the absorption (to the lowest COM point ``ref.t_lowest_s``), then a quintic
-    ``10 u³ − 15 u⁴ + 6 u⁵`` of ``u = (t − t_lowest) / ramp_s`` (``landing.posture_ramp_s``
+    ``10 u³ − 15 u⁴ + 6 u⁵`` of ``u = (t − t_lowest) / ramp_s`` (``landing.stance_ramp_s``
     [s]), 1 after.
     """
     u = min(max((t_s - ref.t_lowest_s) / ramp_s, 0.0), 1.0)

@@ -87,9 +87,9 @@ class DynamicSetup:
             weight).
         landing_momentum: L_y on a planned landing (``landing.momentum_task_weight``).
         landing_posture: Every joint to the stance from a planned landing's lowest point,
-            its cost ramped in (``landing.posture_weight``; None at 0).
+            its cost ramped in (``landing.stance_posture_weight``; None at 0).
         landing_base: The base's pitch to the stance's, ramped in with ``landing_posture``
-            (``landing.base_weight``; None at 0).
+            (``landing.stance_base_weight``; None at 0).
         takeoff_momentum: With a landing planned, L_y → 0 on the tiptoe instead of Eq. 3's
             reference (``landing.takeoff_momentum_weight``; None at 0: Eq. 3's).
         regularisation: ``ε`` per unknown of a step with ``n_c`` contacts: `regularisation`.
@@ -423,20 +423,20 @@ def build_setup(robot: Robot, cfg: JumpgenConfig, friction: np.ndarray) -> Dynam
                 "landing_posture",
                 q_idx,
                 v_idx,
-                land.posture_weight,
-                land.posture_frequency_rad_s,
+                land.stance_posture_weight,
+                land.stance_frequency_rad_s,
             )
-            if land.posture_weight > 0
+            if land.stance_posture_weight > 0
             else None
         ),
         landing_base=(
             TrunkPitchTask(
                 _base_frame(model),
                 np.array(data.oMf[_base_frame(model)].rotation),
-                land.base_weight,
-                land.posture_frequency_rad_s,
+                land.stance_base_weight,
+                land.stance_frequency_rad_s,
             )
-            if land.base_weight > 0
+            if land.stance_base_weight > 0
             else None
         ),
         takeoff_momentum=(

@@ -171,7 +171,7 @@ class DynamicStepper:
         #: The landing's references once the touchdown has planned them (else None).
         self.landing: LandingReference | None = None
         self.lands = False  # whether the flight brakes toward the landing (set by integrate)
-        #: The landing posture task's ramp from the lowest point (``landing.posture_ramp_s``).
+        #: The landing posture task's ramp from the lowest point (``landing.stance_ramp_s``).
         self.posture_ramp_s = 1.0
         self._support_x: float | None = None  # the feet's mean x at the touchdown [m]
         self._posture_of = np.asarray(setup.posture.v_idx) - BASE_NV
@@ -629,7 +629,7 @@ def integrate(
         if rule is not None and takeoff >= 0 and not closed and rule.touched(step.terms):
             touchdown = k  # every point closes: the landing's references from this state
             stepper.landing = landing_reference(rule, step.terms, k * dt, setup, cfg)
-            stepper.posture_ramp_s = cfg.landing.posture_ramp_s
+            stepper.posture_ramp_s = cfg.landing.stance_ramp_s
             step = _landing_step(stepper, k, q, v, every_point, dt)
         if closed and k * dt >= plan.t_lowest:
             point_fz = step.x[step.terms.layout.forces][2::3]
