@@ -8,7 +8,9 @@ STROKE [m] (e.g. the calibrated ones of ``jumpgen reproduce``), no simulation. O
 plan: feasible by its own checks, the references' and the plan's peak ground force over the
 body weight, the largest COM error on the landing and when the COM task gave way, the largest
 landing torque over its limit per pitch role, and the end state over the feet (docs/method.md,
-"The planned landing"). A landing that fell back to a plan ending in flight prints its failure.
+"The planned landing") and against the stance (base pitch, the joint farthest from it, the
+largest generalized velocity). A landing that fell back to a plan ending in flight prints its
+failure.
 """
 
 from __future__ import annotations
@@ -16,12 +18,24 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import logging
+import math
+
+import numpy as np
 
 from jumpgen.config import load_config
 from jumpgen.experiments.pipeline import plan_jump
 from jumpgen.planning.scenarios import parse_scenario
 from jumpgen.robot import load_robot
+from jumpgen.robot.freejoint import quat_xyzw_to_matrix
+from jumpgen.robot.model import BASE_NQ
 from jumpgen.vocabulary import ROLES
+from jumpgen.wholebody.dynamic.setup import build_setup
+
+
+def _pitch_rad(q: np.ndarray) -> float:
+    """The base's pitch about world y of a Pinocchio configuration [rad]."""
+    R = quat_xyzw_to_matrix(q[3:7])
+    return math.atan2(R[0, 2], R[2, 2])
 
 
 def main() -> None:
@@ -66,6 +80,14 @@ def main() -> None:
             + ", ".join(roles)
             + f"; end COM-target {land.end_com_offset_m * 1e3:.3f} mm,"
             f" speed {land.end_com_speed_mps:.2e} m/s, L_y {land.end_momentum:.3f}"
+        )
+        q0 = build_setup(robot, cfg, robot.contact_friction).q0  # the stance it ends in
+        dq = traj.q[-1][BASE_NQ:] - q0[BASE_NQ:]
+        j = int(np.argmax(np.abs(dq)))
+        print(
+            f"    end against the stance: base pitch {_pitch_rad(traj.q[-1]) - _pitch_rad(q0):+.4f}"
+            f" rad, worst joint {traj.joint_names[j]} {dq[j]:+.4f} rad, largest |v|"
+            f" {float(np.max(np.abs(traj.v[-1]))):.2e}"
         )
         if not planned.feasibility.feasible:
             for v in planned.feasibility.violations:
