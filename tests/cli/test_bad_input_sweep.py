@@ -25,6 +25,8 @@ from jumpgen.results.sweep_table import SWEEP_JSON, SWEEP_PARQUET, write_sweep_t
 
 STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n'
 LANDING_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n"sim.landing" = ["controlled"]\n'
+NO_LANDING_STUDY = '[grid]\n"slip.stiffness_n_per_m" = [5000.0]\n"sim.landing" = ["none"]\n'
+"""A study with the jump-only verification (the default simulates the landing)."""
 PROBLEM = """scenario = "arm-swing"
 [parameters]
 "arm.top_time_s" = [0.45, 0.75]
@@ -116,6 +118,22 @@ def _problem(old: str, new: str) -> object:
     return write("p.toml", PROBLEM.replace(old, new))
 
 
+def _no_landing_problem(caps: str) -> object:
+    """An optimise problem whose configuration (nl.toml) has the jump-only verification."""
+    problem = write(
+        "p.toml",
+        'config = "nl.toml"\n'
+        + PROBLEM.replace("[caps.peak_power_w]", caps + "[caps.peak_power_w]"),
+    )
+    config = write("nl.toml", '[sim]\nlanding = "none"\n')
+
+    def setup(s: Path) -> None:
+        config(s)
+        problem(s)
+
+    return setup
+
+
 CORES = local_cores()
 CASES = [
     # study files
@@ -197,15 +215,15 @@ CASES = [
     Case(
         "study-cap-without-a-landing",
         "sweep s.toml --out o",
-        "bound the landing, but point {'slip.stiffness_n_per_m': 5000.0} simulates none "
-        "(sim.landing = 'none'): allowed: sim.landing = \"controlled\"",
-        write("s.toml", STUDY + "[caps]\nmust_land = true\n"),
+        "bound the landing, but point {'slip.stiffness_n_per_m': 5000.0, 'sim.landing': 'none'} "
+        "simulates none (sim.landing = 'none'): allowed: sim.landing = \"controlled\"",
+        write("s.toml", NO_LANDING_STUDY + "[caps]\nmust_land = true\n"),
     ),
     Case(
         "optimise-cap-without-a-landing",
         "optimise p.toml --out o",
         "bound the landing, but the configuration simulates none (sim.landing = 'none')",
-        _problem("[caps.peak_power_w]", "[caps]\nmax_landing_force_bw = 8.0\n[caps.peak_power_w]"),
+        _no_landing_problem("[caps]\nmax_landing_force_bw = 8.0\n"),
     ),
     Case(
         "optimise-cap-zero",
