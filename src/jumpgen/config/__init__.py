@@ -7,6 +7,7 @@ from jumpgen.config.io import (
     config_value,
     dump_config,
     load_config,
+    plans_landing,
     with_value,
 )
 from jumpgen.config.params import (
@@ -44,5 +45,6 @@ __all__ = [
     "dump_config",
     "load_config",
     "param",
+    "plans_landing",
     "with_value",
 ]

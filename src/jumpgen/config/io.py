@@ -126,12 +126,17 @@ LANDING_ABSORPTION_BOUND_S = 1.0
 """An upper estimate of a planned landing's absorption, touchdown to the lowest COM [s]."""
 
 
+def plans_landing(cfg: JumpgenConfig) -> bool:
+    """Whether the plan is asked for a landing: ``landing.planned`` with the dynamic method."""
+    return cfg.landing.planned and cfg.wholebody.method == "dynamic"
+
+
 def landing_s(cfg: JumpgenConfig) -> float:
     """The planned landing's length at most [s]: absorption, recovery, standing (0 without).
 
-    Only the dynamic method plans it (``landing.planned``).
+    Only the dynamic method plans it (`plans_landing`).
     """
-    if not (cfg.landing.planned and cfg.wholebody.method == "dynamic"):
+    if not plans_landing(cfg):
         return 0.0
     return LANDING_ABSORPTION_BOUND_S + cfg.landing.recovery_s + cfg.landing.standing_s
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from jumpgen.config import JumpgenConfig
+from jumpgen.config import JumpgenConfig, plans_landing
 from jumpgen.experiments.pipeline import PlannedJump, plan_jump
 from jumpgen.experiments.save import plan_outcome, write_plan
 from jumpgen.planning.phase_plan import Pause
@@ -187,8 +187,7 @@ def complete_run(
     if not run.probe:
         return run
     cfg = run.cfg
-    replan = cfg.wholebody.method == "dynamic" and cfg.landing.planned
-    planned = plan_jump(robot, cfg, run.scenario) if replan else run.planned
+    planned = plan_jump(robot, cfg, run.scenario) if plans_landing(cfg) else run.planned
     sim = _simulate_plan(robot, cfg, planned, settled, jump_only=False)
     kept = _logged(ScenarioRun(run.scenario, cfg, planned, sim, run.calibration))
     probe, full = run.sim.metrics.to_dict(), sim.metrics.to_dict()

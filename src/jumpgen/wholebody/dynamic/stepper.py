@@ -269,8 +269,13 @@ class DynamicStepper:
             tasks.append(s.foot)
         return tasks
 
-    def _landing_tasks(self, t_s: float, terms: StepTerms) -> list[AccelerationTask]:
-        """The landing's tasks at ``t_s`` [s]: COM, L_y → 0, arms → stance, flat feet."""
+    def _landing_tasks(
+        self, t_s: float, terms: StepTerms, touching: np.ndarray
+    ) -> list[AccelerationTask]:
+        """The landing's tasks at ``t_s`` [s]: COM, L_y → 0, arms → stance, flat feet.
+
+        ``touching``: the closed points on the floor (`_touching`).
+        """
         s, ref = self.s, self.landing
         assert ref is not None
         ts = np.array([t_s])  # the planned references; x follows the feet
@@ -296,7 +301,7 @@ class DynamicStepper:
         if s.landing_base is not None and share > 0.0:  # the base's pitch to the stance's
             s.landing_base.set_share(share)
             tasks.append(s.landing_base)
-        if len(self._touching(terms)) < len(terms.closed):  # a point still above the floor:
+        if len(touching) < len(terms.closed):  # a point still above the floor:
             # the foot comes down flat (once all are down the floor holds it, and its forces
             # move the centre of pressure only as the sole tilts in the soft floor)
             s.landing_foot.set_target(FLIGHT_FOOT_PITCH_RAD, 0.0, 0.0)
@@ -369,9 +374,10 @@ class DynamicStepper:
         s.contact.set_target(closed, terms.contact_position)
         flight = not closed
         tasks = self._common_tasks(flight)
+        touching = self._touching(terms) if landing else np.arange(0)
         if landing:
             self._landing_posture(k * self._dt)  # after _common_tasks set the stance
-            tasks = self._landing_tasks(k * self._dt, terms) + tasks
+            tasks = self._landing_tasks(k * self._dt, terms, touching) + tasks
         elif not flight:
             tasks = self._ground_tasks(k, terms) + tasks
         rows, errors = [], {}
@@ -396,7 +402,7 @@ class DynamicStepper:
         elif landing:  # every point closed until the end: no transition, nothing held down
             landed = (
                 s.friction.compute_qp_inequalities(terms),
-                s.cop.compute_qp_inequalities(terms, 1.0, self._touching(terms)),
+                s.cop.compute_qp_inequalities(terms, 1.0, touching),
             )
             # no tilt row: the landing's own tasks bring the trunk upright over the feet (a
             # landing held at the tilt bound completed plans whose landing fails without it)
